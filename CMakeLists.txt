@@ -1,0 +1,92 @@
+cmake_minimum_required(VERSION 3.25)
+project(relray VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RELRAY_WERROR "Treat warnings as errors" ON)
+option(RELRAY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RELRAY_BUILD_BENCHMARKS "Build the Google Benchmark target" ON)
+
+add_compile_options(-Wall -Wextra)
+if(RELRAY_WERROR)
+  add_compile_options(-Werror)
+endif()
+# GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string` at -O2
+# (GCC bug 105329); it is not about our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
+
+# All dependencies come from Debian bookworm (see README "Dependencies").
+find_package(embree 3.13 CONFIG REQUIRED)
+find_package(TBB 2021 CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+find_package(CLI11 2 CONFIG REQUIRED)
+find_package(OpenImageIO 2.4 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
+
+# Debian's OpenImageIO target names /usr/include/opencv4, which only exists with
+# libopencv-core-dev; drop include directories that do not exist so generation works.
+get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+if(_oiio_inc)
+  set(_oiio_inc_ok)
+  foreach(_d IN LISTS _oiio_inc)
+    if(EXISTS "${_d}" OR _d MATCHES "\\$<")
+      list(APPEND _oiio_inc_ok "${_d}")
+    endif()
+  endforeach()
+  set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc_ok}")
+endif()
+
+# Runtime data (CIE tables) are found next to the binary's install prefix or, in the
+# build tree, in the source data/ folder; RELRAY_DATA_DIR overrides both at run time.
+set(RELRAY_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# One static library per module, linked one way:
+# relativity -> spectral -> scene -> geometry -> camera -> render -> io -> cli.
+function(relray_module name)
+  cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB _src CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp")
+  add_library(relray_${name} STATIC ${_src})
+  target_include_directories(relray_${name} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  target_link_libraries(relray_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  target_compile_definitions(relray_${name} PRIVATE
+    RELRAY_VERSION="${PROJECT_VERSION}"
+    RELRAY_SOURCE_DATA_DIR="${RELRAY_SOURCE_DATA_DIR}"
+    RELRAY_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/share/relray")
+endfunction()
+
+relray_module(relativity DEPS glm::glm)
+relray_module(spectral DEPS relray_relativity)
+relray_module(scene DEPS relray_spectral nlohmann_json::nlohmann_json)
+relray_module(geometry DEPS relray_scene PRIVATE_DEPS embree)
+relray_module(camera DEPS relray_geometry)
+relray_module(render DEPS relray_camera TBB::tbb)
+relray_module(io DEPS relray_render PRIVATE_DEPS OpenImageIO::OpenImageIO PkgConfig::OCIO)
+
+# The engine as one static library for users that embed relray.
+add_library(relray_engine INTERFACE)
+target_link_libraries(relray_engine INTERFACE relray_io)
+
+file(GLOB _cli_src CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp")
+add_executable(relray ${_cli_src})
+target_link_libraries(relray PRIVATE relray_engine CLI11::CLI11)
+target_compile_definitions(relray PRIVATE RELRAY_VERSION="${PROJECT_VERSION}")
+
+install(TARGETS relray RUNTIME DESTINATION bin)
+install(DIRECTORY data/ DESTINATION share/relray)
+
+if(RELRAY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RELRAY_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,74 @@
+// RAII wrappers for an Embree device and a committed Embree scene built from the scene
+// description (Embree 3 API). Embree reports errors through a callback; we record them
+// and turn them into GeometryError exceptions after each set-up call, so that no C
+// callback ever throws through Embree.
+#pragma once
+
+#include "relray/geometry/ray.h"
+#include "relray/scene/scene.h"
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace relray::geometry {
+
+class GeometryError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+// Owns an RTCDevice. Not copyable; the scenes made from it must not outlive it.
+class Device {
+public:
+  explicit Device(const std::string& config = "");
+  ~Device();
+  Device(const Device&) = delete;
+  Device& operator=(const Device&) = delete;
+
+  void* handle() const { return device_; } // RTCDevice, opaque outside src/geometry
+  // Throws GeometryError if Embree reported an error since the last check.
+  void check(const std::string& during) const;
+
+  struct ErrorState;
+
+private:
+  void* device_ = nullptr;
+  std::unique_ptr<ErrorState> errors_;
+};
+
+// Per-object counts, for `relray info` and statistics.
+struct GeometryStats {
+  int spheres = 0, planes = 0, triangles = 0;
+};
+
+// An immutable, committed Embree scene. Thread-safe for concurrent queries.
+class SceneGeometry {
+public:
+  SceneGeometry(const Device& device, const scene::Scene& scene);
+  ~SceneGeometry();
+  SceneGeometry(const SceneGeometry&) = delete;
+  SceneGeometry& operator=(const SceneGeometry&) = delete;
+
+  // Closest hit along the ray within [tnear, tfar].
+  Hit intersect(const Ray& ray) const;
+  // True if anything blocks the ray within [tnear, tfar] (shadow rays).
+  bool occluded(const Ray& ray) const;
+
+  const GeometryStats& stats() const { return stats_; }
+  bool empty() const { return object_of_geom_.empty(); }
+
+  struct PlaneData;
+
+private:
+  const Device& device_;
+  void* scene_ = nullptr; // RTCScene
+  std::vector<int> object_of_geom_;            // geomID -> object index
+  std::vector<glm::dvec3> sphere_center_;      // per geomID (spheres only)
+  std::vector<char> is_sphere_;                // per geomID
+  std::vector<std::unique_ptr<PlaneData>> planes_; // user data for plane geometries
+  GeometryStats stats_;
+};
+
+} // namespace relray::geometry

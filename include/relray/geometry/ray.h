@@ -1,0 +1,25 @@
+// Rays and hits in the world frame S. The geometry module is the only code that talks to
+// Embree; everything it returns is in double precision and Embree-free.
+#pragma once
+
+#include <glm/vec3.hpp>
+#include <limits>
+
+namespace relray::geometry {
+
+struct Ray {
+  glm::dvec3 origin{0.0};
+  glm::dvec3 direction{0, 0, 1}; // unit
+  double tnear = 0.0;
+  double tfar = std::numeric_limits<double>::infinity();
+};
+
+struct Hit {
+  bool hit = false;
+  double t = 0.0;           // distance along the unit direction
+  glm::dvec3 position{0.0}; // origin + t * direction, in double
+  glm::dvec3 normal{0.0};   // unit geometric normal, facing against the ray
+  int object = -1;          // index into scene::Scene::objects
+};
+
+} // namespace relray::geometry

@@ -1,0 +1,24 @@
+// OpenEXR output (and input) through OpenImageIO: float32, scene-linear, with metadata.
+#pragma once
+
+#include "relray/render/image.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace relray::io {
+
+class IoError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+// Writes atomically: the image goes to a temporary file beside `path`, which is renamed
+// over `path` only once it is complete, so a failed or interrupted write never leaves a
+// partial file. Creates missing parent folders. Throws IoError naming the file.
+void write_exr(const render::Image& image, const std::filesystem::path& path);
+
+// Reads every channel of an EXR as float, with its string, int and float attributes.
+render::Image read_exr(const std::filesystem::path& path);
+
+} // namespace relray::io

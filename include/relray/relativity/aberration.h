@@ -1,0 +1,37 @@
+// Relativistic aberration of light and the Doppler factor (PHYSICS.md section 2; the
+// paper's eq. 1-4).
+//
+// A viewing direction d points from the eye into the scene; the photon travels along
+// -d. D is the wavelength Doppler factor, lambda_observed = D * lambda_world:
+//   D = gamma (1 - beta d'.n) = 1 / (gamma (1 + beta d.n)).
+// D < 1 is a blueshift (looking along the motion), D > 1 a redshift.
+#pragma once
+
+#include "relray/relativity/velocity.h"
+
+#include <glm/vec3.hpp>
+
+namespace relray::relativity {
+
+struct AberratedDirection {
+  glm::dvec3 direction; // unit viewing direction in the other frame
+  double doppler;       // D of this ray (the same number whichever frame it came from)
+};
+
+// Inverse aberration, observer -> world: the primary-ray step. `d_observer` must be unit.
+// Uses D = exp(-eta) + sinh(eta) (1 - mu') with 1 - mu' = |d' - n|^2 / 2 and
+// d = [(d' - mu' n) + (exp(-eta) - cosh(eta) (1 - mu')) n] / D, which are exact
+// rewrites of the textbook formulas that never form 1 - beta and stay finite up to
+// eta ~ 700.
+AberratedDirection observer_to_world(const Velocity& v, const glm::dvec3& d_observer);
+
+// Forward aberration, world -> observer: the same formulas with n -> -n. It returns the
+// same D as observer_to_world would for the resulting observer direction.
+AberratedDirection world_to_observer(const Velocity& v, const glm::dvec3& d_world);
+
+// D of an observer-frame viewing direction without computing the world direction.
+double doppler_from_observer(const Velocity& v, const glm::dvec3& d_observer);
+// D of a world-frame viewing direction.
+double doppler_from_world(const Velocity& v, const glm::dvec3& d_world);
+
+} // namespace relray::relativity

@@ -1,0 +1,116 @@
+// The scene description: plain structs filled by the loader (scene_loader.h) from a
+// `relray-scene/1` JSON file (DESIGN.md, docs/scene-format.md). Everything here is
+// validated; downstream modules may rely on the invariants stated per field.
+#pragma once
+
+#include "relray/relativity/effects.h"
+#include "relray/relativity/velocity.h"
+#include "relray/spectral/line_spectrum.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace relray::scene {
+
+// A spectrum as written in the scene: a grey number, {"planck": {...}},
+// {"rayleigh_jeans": {...}} or {"lines_nm": [[nm, weight], ...]}.
+struct SpectrumDesc {
+  enum class Kind { Constant, Planck, RayleighJeans, Lines };
+  Kind kind = Kind::Constant;
+  double value = 0.0;         // Constant
+  double temperature_K = 0.0; // Planck, RayleighJeans (> 0)
+  spectral::LineSpectrum lines; // Lines, wavelengths in metres (> 0), weights >= 0
+};
+
+struct CameraDesc {
+  std::string model = "pinhole";
+  double fov_deg = 60.0;     // in (0, 180)
+  char fov_axis = 'x';       // 'x' horizontal, 'y' vertical
+  int width = 640, height = 480; // >= 1
+  double time = 0.0;         // ct of the camera event in S
+  glm::dvec3 position{0.0};  // spatial event in S
+  glm::dvec3 forward{0, 0, 1}, up{0, 1, 0}; // unit, in S'; up is orthogonalised against forward
+  relativity::Velocity velocity;
+};
+
+struct LightDesc {
+  glm::dvec3 direction_to_light{0, 1, 0}; // unit, in S
+  SpectrumDesc spectrum;                  // Planck or RayleighJeans (shape only)
+  double illuminance_lux = 1000.0;        // > 0, normal to the light direction
+};
+
+struct MaterialDesc {
+  enum class Type { Lambert, Emitter };
+  std::string name;
+  Type type = Type::Lambert;
+  SpectrumDesc spectrum; // Lambert: reflectance (Constant in [0, 1] or Lines with weights in [0, 1]);
+                         // Emitter: spectral radiance shape
+  double scale = 1.0;    // Emitter: radiance multiplier (>= 0)
+};
+
+struct CheckerDesc {
+  double size = 1.0;       // > 0, edge length of a square in scene units
+  int material = -1;       // index into Scene::materials of the alternate squares
+};
+
+struct ObjectDesc {
+  enum class Type { Sphere, Plane, Box, Mesh };
+  Type type = Type::Sphere;
+  std::string name;        // optional, "objects[i]" when not given
+  int material = -1;       // index into Scene::materials
+  // Sphere
+  glm::dvec3 center{0.0};
+  double radius = 1.0;     // > 0
+  // Plane (infinite; normal unit)
+  glm::dvec3 point{0.0}, normal{0, 1, 0};
+  std::optional<CheckerDesc> checker;
+  // Box (axis-aligned, min < max per axis)
+  glm::dvec3 box_min{0.0}, box_max{1.0};
+  // Mesh: vertices and triangles (indices valid, triangles non-degenerate)
+  std::vector<glm::dvec3> vertices;
+  std::vector<glm::ivec3> triangles;
+};
+
+struct SpectralOptions {
+  std::string method = "quadrature"; // "quadrature" (the only method for now)
+  int samples = 128;                 // observer-frame wavelength nodes over 360-830 nm, >= 2
+};
+
+struct RenderOptions {
+  int spp = 16;          // >= 1
+  std::uint64_t seed = 1;
+  relativity::Effects effects;
+  SpectralOptions spectral;
+};
+
+struct OutputDesc {
+  std::filesystem::path exr = "out.exr"; // resolved against the scene file's folder
+  std::vector<std::string> aovs;         // subset of: doppler, depth, world_direction, normal, object_id, stderr
+};
+
+struct BackgroundDesc {
+  std::optional<SpectrumDesc> spectrum; // none: black
+  double scale = 1.0;
+};
+
+struct Scene {
+  std::filesystem::path file;  // the scene file as given ("" for a scene from a string)
+  std::string file_sha256;     // hex SHA-256 of the file's bytes ("" for a string scene)
+  std::string source_json;     // the effective JSON after --set overrides (for metadata)
+  std::vector<std::string> overrides; // the --set arguments applied, in order
+  double length_m = 1.0;       // units.length_m
+  CameraDesc camera;
+  std::vector<LightDesc> lights;
+  std::vector<MaterialDesc> materials;
+  std::vector<ObjectDesc> objects;
+  BackgroundDesc background;
+  RenderOptions render;
+  OutputDesc output;
+};
+
+} // namespace relray::scene

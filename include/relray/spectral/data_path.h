@@ -1,0 +1,14 @@
+// Location of runtime data files (CIE tables). Search order:
+// 1. $RELRAY_DATA_DIR, 2. <executable>/../share/relray, 3. the install prefix,
+// 4. the source tree's data/ folder (so a build tree runs without installing).
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+namespace relray::spectral {
+
+// Throws std::runtime_error naming every folder searched when the file is not found.
+std::filesystem::path find_data_file(std::string_view name);
+
+} // namespace relray::spectral

@@ -1,0 +1,50 @@
+// Tristimulus values of a world-frame spectrum as seen by an observer with Doppler
+// factor D, under the effect switches of PHYSICS.md section 3 (the paper's eq. 7-13).
+//
+//   doppler  searchlight  observed spectral radiance L'(lambda')
+//   off      off          L(lambda')
+//   on       off          L(lambda'/D)
+//   off      on           D^-4 L(lambda')
+//   on       on           D^-5 L(lambda'/D)
+//
+// Results are XYZ with Y in cd/m^2 when the spectrum is spectral radiance in SI units
+// (the quadrature weights carry K_m = 683 lm/W).
+#pragma once
+
+#include "relray/relativity/effects.h"
+#include "relray/spectral/cmf.h"
+#include "relray/spectral/line_spectrum.h"
+#include "relray/spectral/quadrature.h"
+#include "relray/spectral/spectrum.h"
+
+#include <glm/vec3.hpp>
+
+namespace relray::spectral {
+
+// The wavelength argument scale and radiance factor that the effect switches select for
+// a smooth spectrum: L'(lambda') = factor * L(lambda' * arg_scale).
+struct SmoothTransform {
+  double arg_scale; // 1/D with Doppler, else 1
+  double factor;    // D^-5, D^-4 or 1
+};
+SmoothTransform smooth_transform(double D, const relativity::Effects& fx);
+
+// Direct quadrature over the observer wavelengths of `q`.
+glm::dvec3 observed_xyz(const SmoothSpectrum& s, double D, const relativity::Effects& fx,
+                        const SpectralQuadrature& q);
+
+// A line spectrum, each line's weight multiplied by modulation(lambda_i) when given (a
+// line reflectance lit by a smooth light): exact sums, no quadrature (eq. 11-13).
+// Lines move to D lambda_i with Doppler; the weight factor is D^-4 for the full
+// transform and for searchlight only, D for Doppler only (the delta function's Jacobian)
+// and 1 with both off.
+glm::dvec3 observed_xyz(const LineSpectrum& lines, const SmoothSpectrum* modulation, double D,
+                        const relativity::Effects& fx, const ColorMatchingFunctions& cmf);
+
+// K_m * integral ybar(lambda) s(lambda) d lambda over the CMF table (trapezoid on its
+// 1 nm grid): luminance in cd/m^2 of a radiance spectrum, or illuminance in lux of an
+// irradiance spectrum. Used to normalise lights to a given illuminance.
+double luminous_integral(const SmoothSpectrum& s, const ColorMatchingFunctions& cmf);
+double luminous_integral(const LineSpectrum& lines, const ColorMatchingFunctions& cmf);
+
+} // namespace relray::spectral

@@ -1,0 +1,35 @@
+// Quadrature over observer-frame wavelengths for tristimulus values.
+//
+// XYZ' = K_m * integral cmf(lambda') L'(lambda') d lambda' (Y in cd/m^2 for L' in
+// W sr^-1 m^-3; PHYSICS.md section 4). The integrand's spectral factor L' is replaced by
+// its piecewise-linear interpolant through N uniformly spaced nodes over the CMF's
+// support (360-830 nm); the interpolant is integrated exactly against the piecewise
+// linear 1 nm CMF table. So XYZ' = sum_j W_j L'(lambda'_j) with precomputed weights W_j,
+// exact for spectra linear between nodes, with error O(h^2 max|L''|) otherwise.
+#pragma once
+
+#include "relray/spectral/cmf.h"
+
+#include <glm/vec3.hpp>
+#include <vector>
+
+namespace relray::spectral {
+
+class SpectralQuadrature {
+public:
+  // `nodes` >= 2 observer wavelengths spanning [cmf.first_nm, cmf.last_nm].
+  SpectralQuadrature(const ColorMatchingFunctions& cmf, int nodes);
+
+  int size() const { return int(lambda_m_.size()); }
+  const std::vector<double>& wavelengths_m() const { return lambda_m_; }
+  // Weights include K_m = 683 lm/W and d lambda in metres.
+  const std::vector<glm::dvec3>& weights() const { return weights_; }
+  double spacing_nm() const { return spacing_nm_; }
+
+private:
+  std::vector<double> lambda_m_;
+  std::vector<glm::dvec3> weights_;
+  double spacing_nm_ = 0.0;
+};
+
+} // namespace relray::spectral

@@ -1,0 +1,112 @@
+// The relray command line: `relray render SCENE` and `relray info SCENE`.
+#include "relray/io/exr.h"
+#include "relray/render/render_plan.h"
+#include "relray/render/renderer.h"
+#include "relray/scene/scene_loader.h"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct CommonOptions {
+  std::string scene;
+  std::vector<std::string> sets;
+  int spp = 0;
+  long long seed = -1;
+};
+
+void add_common(CLI::App* cmd, CommonOptions& o) {
+  cmd->add_option("scene", o.scene, "Scene file (relray-scene/1 JSON)")->required();
+  cmd->add_option("--set", o.sets, "Override a scene key: path=value (e.g. camera.velocity.beta=0.9); repeatable")
+      ->take_all();
+  cmd->add_option("--spp", o.spp, "Samples per pixel (overrides render.spp)")->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", o.seed, "Sampler seed (overrides render.seed)")->check(CLI::NonNegativeNumber);
+}
+
+relray::scene::Scene load(const CommonOptions& o) {
+  std::vector<std::string> overrides = o.sets;
+  if (o.spp > 0) overrides.push_back("render.spp=" + std::to_string(o.spp));
+  if (o.seed >= 0) overrides.push_back("render.seed=" + std::to_string(o.seed));
+  return relray::scene::load_scene_file(o.scene, overrides);
+}
+
+int run_render(const CommonOptions& o, const std::string& output, int threads, bool reproducible, bool verbose) {
+  relray::scene::Scene sc = load(o);
+  if (!output.empty()) {
+    sc.output.exr = std::filesystem::absolute(output);
+    sc.overrides.push_back("output.exr=" + output + " (-o)");
+  }
+  if (verbose) std::cout << relray::render::make_plan(sc).describe();
+  relray::render::RenderSettings settings;
+  settings.threads = threads;
+  settings.reproducible = reproducible;
+  const relray::render::RenderResult r = relray::render::render(sc, settings);
+  relray::io::write_exr(r.image, sc.output.exr);
+  const auto& st = r.stats;
+  const double mrays = st.seconds > 0.0 ? double(st.rays()) / st.seconds * 1e-6 : 0.0;
+  std::printf("rendered %dx%d, %d spp, %.3f s, %.2f Mrays/s (%llu primary, %llu shadow), %d threads -> %s\n",
+              r.image.width, r.image.height, sc.render.spp, st.seconds, mrays, (unsigned long long)st.primary_rays,
+              (unsigned long long)st.shadow_rays, st.threads, sc.output.exr.string().c_str());
+  if (st.nonfinite_samples > 0)
+    std::fprintf(stderr,
+                 "relray: warning: %llu samples were NaN or infinite (beyond double range, e.g. D^-5 overflow) "
+                 "and were left out of their pixels; see relray:nonfinite_samples in the metadata\n",
+                 (unsigned long long)st.nonfinite_samples);
+  if (st.clamped_values > 0)
+    std::fprintf(stderr,
+                 "relray: warning: %llu pixel values exceeded the float32 range and were clamped to +-3.4e38; "
+                 "see relray:clamped_values in the metadata\n",
+                 (unsigned long long)st.clamped_values);
+  return 0;
+}
+
+int run_info(const CommonOptions& o) {
+  const relray::scene::Scene sc = load(o);
+  std::cout << relray::scene::describe_scene(sc);
+  std::cout << "\nrender plan (what will be computed):\n" << relray::render::make_plan(sc).describe();
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"relray " RELRAY_VERSION ": a physically based special-relativistic ray tracer"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "relray " RELRAY_VERSION);
+
+  CommonOptions render_opts, info_opts;
+  std::string output;
+  int threads = 0;
+  bool reproducible = false, verbose = false;
+  CLI::App* render = app.add_subcommand("render", "Render a scene to a scene-linear EXR");
+  add_common(render, render_opts);
+  render->add_option("-o,--output", output, "Output EXR (overrides output.exr; relative to the current folder)");
+  render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  render->add_flag("--reproducible", reproducible,
+                   "Leave wall time and thread count out of the metadata (byte-identical files)");
+  render->add_flag("-v,--verbose", verbose, "Print the render plan before rendering");
+
+  CLI::App* info = app.add_subcommand("info", "Print the parsed scene and the render plan");
+  add_common(info, info_opts);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (render->parsed()) return run_render(render_opts, output, threads, reproducible, verbose);
+    return run_info(info_opts);
+  } catch (const std::exception& e) {
+    std::string msg = e.what();
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    std::fprintf(stderr, "relray: error: %s\n", msg.c_str());
+    return 1;
+  }
+}

@@ -1,0 +1,159 @@
+#include "plane_geometry.h"
+#include "relray/geometry/embree_scene.h"
+
+#include <cmath>
+#include <embree3/rtcore.h>
+#include <glm/geometric.hpp>
+#include <limits>
+
+namespace relray::geometry {
+
+namespace {
+
+RTCGeometry make_triangles(RTCDevice dev, const std::vector<glm::dvec3>& v, const std::vector<glm::ivec3>& tri) {
+  RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+  // Embree allocates these buffers itself, with the padding its 16-byte loads need.
+  auto* vb = static_cast<float*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), v.size()));
+  auto* ib = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), tri.size()));
+  if (!vb || !ib) return g; // the error callback has the reason; Device::check throws
+  for (size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k) vb[3 * i + size_t(k)] = float(v[i][k]);
+  for (size_t i = 0; i < tri.size(); ++i)
+    for (int k = 0; k < 3; ++k) ib[3 * i + size_t(k)] = unsigned(tri[i][k]);
+  return g;
+}
+
+void box_mesh(const glm::dvec3& lo, const glm::dvec3& hi, std::vector<glm::dvec3>& v, std::vector<glm::ivec3>& t) {
+  for (int i = 0; i < 8; ++i) v.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+  // Two triangles per face, wound outward (normals are faced toward the viewer anyway).
+  const int f[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : f) {
+    t.emplace_back(q[0], q[1], q[2]);
+    t.emplace_back(q[0], q[2], q[3]);
+  }
+}
+
+RTCRay to_embree(const Ray& r) {
+  RTCRay e;
+  e.org_x = float(r.origin.x);
+  e.org_y = float(r.origin.y);
+  e.org_z = float(r.origin.z);
+  e.dir_x = float(r.direction.x);
+  e.dir_y = float(r.direction.y);
+  e.dir_z = float(r.direction.z);
+  e.tnear = float(r.tnear);
+  e.tfar = r.tfar >= double(std::numeric_limits<float>::max()) ? std::numeric_limits<float>::infinity()
+                                                                 : float(r.tfar);
+  e.time = 0.0f;
+  e.mask = 0xFFFFFFFFu;
+  e.id = 0;
+  e.flags = 0;
+  return e;
+}
+
+} // namespace
+
+SceneGeometry::SceneGeometry(const Device& device, const scene::Scene& sc) : device_(device) {
+  RTCDevice dev = static_cast<RTCDevice>(device.handle());
+  RTCScene s = rtcNewScene(dev);
+  scene_ = s;
+  device.check("creating the scene");
+  rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
+  for (size_t oi = 0; oi < sc.objects.size(); ++oi) {
+    const scene::ObjectDesc& o = sc.objects[oi];
+    RTCGeometry g = nullptr;
+    glm::dvec3 center(0.0);
+    const bool sphere = o.type == scene::ObjectDesc::Type::Sphere;
+    switch (o.type) {
+    case scene::ObjectDesc::Type::Sphere: {
+      g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+      auto* vb = static_cast<float*>(
+          rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+      if (vb) {
+        vb[0] = float(o.center.x);
+        vb[1] = float(o.center.y);
+        vb[2] = float(o.center.z);
+        vb[3] = float(o.radius);
+      }
+      center = o.center;
+      ++stats_.spheres;
+      break;
+    }
+    case scene::ObjectDesc::Type::Plane: {
+      planes_.push_back(std::make_unique<PlaneData>(PlaneData{o.point, glm::normalize(o.normal)}));
+      g = make_plane_geometry(dev, planes_.back().get());
+      ++stats_.planes;
+      break;
+    }
+    case scene::ObjectDesc::Type::Box: {
+      std::vector<glm::dvec3> v;
+      std::vector<glm::ivec3> t;
+      box_mesh(o.box_min, o.box_max, v, t);
+      g = make_triangles(dev, v, t);
+      stats_.triangles += int(t.size());
+      break;
+    }
+    case scene::ObjectDesc::Type::Mesh:
+      g = make_triangles(dev, o.vertices, o.triangles);
+      stats_.triangles += int(o.triangles.size());
+      break;
+    }
+    device.check("creating geometry for objects[" + std::to_string(oi) + "]");
+    rtcCommitGeometry(g);
+    const unsigned id = rtcAttachGeometry(s, g);
+    rtcReleaseGeometry(g);
+    device.check("attaching objects[" + std::to_string(oi) + "]");
+    if (id >= object_of_geom_.size()) {
+      object_of_geom_.resize(id + 1, -1);
+      sphere_center_.resize(id + 1, glm::dvec3(0.0));
+      is_sphere_.resize(id + 1, 0);
+    }
+    is_sphere_[id] = sphere ? 1 : 0;
+    object_of_geom_[id] = int(oi);
+    sphere_center_[id] = center;
+  }
+  rtcCommitScene(s);
+  device.check("building the BVH");
+}
+
+SceneGeometry::~SceneGeometry() {
+  if (scene_) rtcReleaseScene(static_cast<RTCScene>(scene_));
+}
+
+Hit SceneGeometry::intersect(const Ray& ray) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  rh.ray = to_embree(ray);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(static_cast<RTCScene>(scene_), &ctx, &rh);
+  Hit h;
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
+  h.hit = true;
+  h.t = double(rh.ray.tfar);
+  h.position = ray.origin + h.t * ray.direction;
+  h.object = object_of_geom_[rh.hit.geomID];
+  // Spheres: the exact normal in double from the centre; others: Embree's Ng.
+  glm::dvec3 n = is_sphere_[rh.hit.geomID] ? h.position - sphere_center_[rh.hit.geomID]
+                                           : glm::dvec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+  const double len = glm::length(n);
+  n = len > 0.0 ? n / len : -ray.direction;
+  if (glm::dot(n, ray.direction) > 0.0) n = -n; // face the viewer: surfaces are two-sided
+  h.normal = n;
+  return h;
+}
+
+bool SceneGeometry::occluded(const Ray& ray) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay r = to_embree(ray);
+  rtcOccluded1(static_cast<RTCScene>(scene_), &ctx, &r);
+  return r.tfar < 0.0f;
+}
+
+} // namespace relray::geometry

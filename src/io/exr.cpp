@@ -1,0 +1,111 @@
+#include "relray/io/exr.h"
+
+#include <OpenImageIO/imageio.h>
+#include <atomic>
+#include <system_error>
+#include <unistd.h>
+
+namespace relray::io {
+
+namespace {
+
+std::filesystem::path temp_path_for(const std::filesystem::path& path) {
+  // Same folder (so rename is atomic), a name no other writer uses, and the .exr
+  // extension OpenImageIO selects the format by.
+  static std::atomic<unsigned> counter{0};
+  const std::string stem = "." + path.filename().string() + ".tmp" + std::to_string(::getpid()) + "-" +
+                           std::to_string(counter.fetch_add(1)) + ".exr";
+  return path.parent_path() / stem;
+}
+
+void add_attribute(OIIO::ImageSpec& spec, const render::Attribute& a) {
+  using T = render::Attribute::Type;
+  switch (a.type) {
+  case T::String: spec.attribute(a.name, a.s); break;
+  case T::Int: spec.attribute(a.name, int(a.i)); break; // EXR attributes are 32-bit ints
+  case T::Double: spec.attribute(a.name, OIIO::TypeDesc::DOUBLE, &a.d); break;
+  case T::FloatVector:
+    spec.attribute(a.name, OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, int(a.v.size())), a.v.data());
+    break;
+  }
+}
+
+} // namespace
+
+void write_exr(const render::Image& img, const std::filesystem::path& path) {
+  if (img.width <= 0 || img.height <= 0 || img.channels.empty())
+    throw IoError(path.string() + ": nothing to write (empty image)");
+  std::error_code ec;
+  if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path(), ec);
+  if (ec) throw IoError(path.string() + ": cannot create folder: " + ec.message());
+
+  const int nch = int(img.channels.size());
+  OIIO::ImageSpec spec(img.width, img.height, nch, OIIO::TypeDesc::FLOAT);
+  spec.channelnames.clear();
+  for (const render::Channel& c : img.channels) spec.channelnames.push_back(c.name);
+  spec.alpha_channel = -1;
+  spec.z_channel = -1;
+  for (int i = 0; i < nch; ++i)
+    if (img.channels[size_t(i)].name == "Z") spec.z_channel = i;
+  spec.attribute("compression", "zip");
+  for (const render::Attribute& a : img.attributes) add_attribute(spec, a);
+
+  // Interleave the planar channels.
+  const size_t npix = size_t(img.width) * size_t(img.height);
+  std::vector<float> buf(npix * size_t(nch));
+  for (size_t p = 0; p < npix; ++p)
+    for (size_t c = 0; c < size_t(nch); ++c) buf[p * size_t(nch) + c] = img.channels[c].data[p];
+
+  const std::filesystem::path tmp = temp_path_for(path);
+  auto out = OIIO::ImageOutput::create("openexr");
+  if (!out) throw IoError(path.string() + ": OpenImageIO has no OpenEXR writer: " + OIIO::geterror());
+  if (!out->open(tmp.string(), spec)) {
+    const std::string err = out->geterror();
+    std::filesystem::remove(tmp, ec);
+    throw IoError(path.string() + ": cannot write: " + err);
+  }
+  const bool ok = out->write_image(OIIO::TypeDesc::FLOAT, buf.data());
+  const std::string werr = ok ? std::string() : out->geterror();
+  const bool closed = out->close();
+  if (!ok || !closed) {
+    std::filesystem::remove(tmp, ec);
+    throw IoError(path.string() + ": writing failed: " + (werr.empty() ? out->geterror() : werr));
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ec2;
+    std::filesystem::remove(tmp, ec2);
+    throw IoError(path.string() + ": cannot move the finished file into place: " + ec.message());
+  }
+}
+
+render::Image read_exr(const std::filesystem::path& path) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) throw IoError(path.string() + ": cannot read: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  render::Image img;
+  img.width = spec.width;
+  img.height = spec.height;
+  const size_t npix = size_t(spec.width) * size_t(spec.height);
+  std::vector<float> buf(npix * size_t(spec.nchannels));
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, buf.data()))
+    throw IoError(path.string() + ": cannot read pixels: " + in->geterror());
+  for (int c = 0; c < spec.nchannels; ++c) {
+    render::Channel ch{spec.channelnames[size_t(c)], std::vector<float>(npix)};
+    for (size_t p = 0; p < npix; ++p) ch.data[p] = buf[p * size_t(spec.nchannels) + size_t(c)];
+    img.channels.push_back(std::move(ch));
+  }
+  for (const OIIO::ParamValue& p : spec.extra_attribs) {
+    const std::string name = p.name().string();
+    if (p.type() == OIIO::TypeDesc::STRING) img.attributes.push_back(render::Attribute::str(name, p.get_string()));
+    else if (p.type() == OIIO::TypeDesc::INT) img.attributes.push_back(render::Attribute::integer(name, p.get_int()));
+    else if (p.type() == OIIO::TypeDesc::DOUBLE)
+      img.attributes.push_back(render::Attribute::real(name, p.get<double>()));
+    else if (p.type() == OIIO::TypeDesc::FLOAT)
+      img.attributes.push_back(render::Attribute::real(name, p.get<float>()));
+  }
+  in->close();
+  return img;
+}
+
+} // namespace relray::io

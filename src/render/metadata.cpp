@@ -1,0 +1,93 @@
+#include "relray/render/metadata.h"
+
+#include "relray/spectral/colour.h"
+
+#include <cstdio>
+#include <sstream>
+
+namespace relray::render {
+
+namespace {
+std::string g17(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+// snprintf rather than string concatenation: GCC 12 raises a false -Wrestrict on
+// `"literal" + std::string` chains at -O2.
+std::string vec(const glm::dvec3& v) {
+  char buf[100];
+  std::snprintf(buf, sizeof buf, "[%.17g, %.17g, %.17g]", v.x, v.y, v.z);
+  return buf;
+}
+} // namespace
+
+std::vector<Attribute> make_metadata(const scene::Scene& sc, const RenderPlan& plan, const RenderStats& st,
+                                     const RenderSettings& settings, const camera::Camera& cam) {
+  std::vector<Attribute> a;
+  const std::string version = RELRAY_VERSION;
+  a.push_back(Attribute::str("Software", "relray " + version));
+  a.push_back(Attribute::str("relray:version", version));
+  a.push_back(Attribute::str("relray:scene_file", sc.file.string()));
+  a.push_back(Attribute::str("relray:scene_sha256", sc.file_sha256));
+  a.push_back(Attribute::str("relray:scene_json", sc.source_json));
+  std::string ov;
+  for (const std::string& o : sc.overrides) ov += (ov.empty() ? "" : "\n") + o;
+  a.push_back(Attribute::str("relray:overrides", ov));
+
+  const scene::CameraDesc& c = sc.camera;
+  a.push_back(Attribute::str("relray:camera", cam.describe()));
+  a.push_back(Attribute::str("relray:camera_model", c.model));
+  a.push_back(Attribute::real("relray:fov_deg", c.fov_deg));
+  a.push_back(Attribute::str("relray:fov_axis", std::string(1, c.fov_axis)));
+  char event[160];
+  std::snprintf(event, sizeof event, "[%.17g, %.17g, %.17g, %.17g] (ct, x, y, z) in S", c.time, c.position.x,
+                c.position.y, c.position.z);
+  a.push_back(Attribute::str("relray:camera_event", event));
+  a.push_back(Attribute::str("relray:camera_forward", vec(c.forward) + " in S'"));
+  a.push_back(Attribute::str("relray:camera_up", vec(c.up) + " in S'"));
+  a.push_back(Attribute::str("relray:pixel_convention",
+                             "pixel (i, j) from the top-left, centre at (i + 0.5, j + 0.5); box filter; "
+                             "image +x = forward x up, +y = up"));
+
+  const relativity::Velocity& v = c.velocity;
+  a.push_back(Attribute::str("relray:beta", vec(v.beta_vector())));
+  a.push_back(Attribute::real("relray:beta_magnitude", v.beta()));
+  a.push_back(Attribute::real("relray:gamma", v.gamma()));
+  a.push_back(Attribute::real("relray:rapidity", v.rapidity()));
+  a.push_back(Attribute::str("relray:velocity_direction", vec(v.direction())));
+  a.push_back(Attribute::str("relray:effects", sc.render.effects.to_string()));
+
+  a.push_back(Attribute::str("relray:spectral_method", plan.spectral_method));
+  a.push_back(Attribute::integer("relray:spectral_samples", plan.spectral_samples));
+  a.push_back(Attribute::str("relray:spectral_error",
+                             "smooth spectra: piecewise-linear interpolant on " + std::to_string(plan.spectral_samples) +
+                                 " observer wavelengths, " + g17(plan.spectral_spacing_nm) +
+                                 " nm apart, error O(h^2 max|L''|); line spectra exact"));
+  a.push_back(Attribute::integer("relray:spp", sc.render.spp));
+  a.push_back(Attribute::str("relray:seed", std::to_string(sc.render.seed)));
+  a.push_back(Attribute::str("relray:sampler", "correlated multi-jittered (Kensler 2013), counter-based hash"));
+  a.push_back(Attribute::str("relray:plan", plan.describe()));
+  a.push_back(Attribute::integer("relray:nonfinite_samples", (long long)st.nonfinite_samples));
+  a.push_back(Attribute::integer("relray:clamped_values", (long long)st.clamped_values));
+  if (!settings.reproducible) {
+    a.push_back(Attribute::real("relray:render_time_s", st.seconds));
+    a.push_back(Attribute::integer("relray:threads", st.threads));
+  }
+
+  const auto& ch = spectral::kRec709Chromaticities;
+  a.push_back(Attribute::floats("chromaticities", std::vector<float>(ch.begin(), ch.end())));
+  a.push_back(Attribute::str("relray:colorspace", "scene-linear Rec.709 primaries, D65 white (lin_rec709)"));
+  a.push_back(Attribute::str("relray:units",
+                             "Y = 683 lm/W * integral ybar(lambda) L(lambda) d lambda in cd/m^2 "
+                             "(RGB = linear Rec.709 of that XYZ)"));
+  a.push_back(Attribute::str("relray:aovs",
+                             "D: Doppler factor of the pixel-centre ray (lambda_obs = D lambda_world); "
+                             "Z: world-frame distance to the first hit along the centre ray (0 = no hit); "
+                             "world_dir: world-frame centre direction; N: world normal facing the viewer "
+                             "(0 = no hit); object_id: index into objects (-1 = no hit); "
+                             "stderr: standard error of the pixel mean"));
+  return a;
+}
+
+} // namespace relray::render

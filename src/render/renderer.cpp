@@ -1,0 +1,248 @@
+#include "relray/render/renderer.h"
+
+#include "relray/camera/camera.h"
+#include "relray/geometry/embree_scene.h"
+#include "relray/geometry/fp_mode.h"
+#include "relray/relativity/aberration.h"
+#include "relray/render/metadata.h"
+#include "relray/render/sampler.h"
+#include "relray/render/shading.h"
+#include "relray/spectral/colour.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <limits>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+namespace relray::render {
+
+namespace {
+
+constexpr int kTile = 16;
+
+// Per-object shading data: the material and, for checkered planes, the plane's frame.
+struct ObjectShading {
+  int material = -1;
+  int checker_material = -1;
+  double checker_size = 1.0;
+  glm::dvec3 origin{0.0}, u{1, 0, 0}, v{0, 0, 1};
+};
+
+std::vector<ObjectShading> prepare_objects(const scene::Scene& sc) {
+  std::vector<ObjectShading> out;
+  for (const scene::ObjectDesc& o : sc.objects) {
+    ObjectShading s;
+    s.material = o.material;
+    if (o.type == scene::ObjectDesc::Type::Plane && o.checker) {
+      s.checker_material = o.checker->material;
+      s.checker_size = o.checker->size;
+      s.origin = o.point;
+      const glm::dvec3 n = glm::normalize(o.normal);
+      // Any orthonormal in-plane frame; pick the world axis least aligned with n.
+      const glm::dvec3 a = std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+      s.u = glm::normalize(a - glm::dot(a, n) * n);
+      s.v = glm::cross(n, s.u);
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+int material_at(const ObjectShading& o, const glm::dvec3& p) {
+  if (o.checker_material < 0) return o.material;
+  const glm::dvec3 q = p - o.origin;
+  const long long a = (long long)std::floor(glm::dot(q, o.u) / o.checker_size);
+  const long long b = (long long)std::floor(glm::dot(q, o.v) / o.checker_size);
+  return ((a + b) & 1) ? o.checker_material : o.material;
+}
+
+struct Counters {
+  std::uint64_t primary = 0, shadow = 0, aov = 0, nonfinite = 0;
+};
+
+// Everything one sample needs, shared read-only by all threads.
+struct Integrator {
+  const scene::Scene& sc;
+  const RenderPlan& plan;
+  const camera::Camera& cam;
+  const geometry::SceneGeometry& geom;
+  const ShadingModel& shading;
+  const Observer& observer;
+  const std::vector<ObjectShading>& objects;
+  glm::dmat3 xyz_to_rgb;
+
+  // World direction and D of an observer-frame direction, as the plan says.
+  relativity::AberratedDirection to_world(const glm::dvec3& d_obs) const {
+    const relativity::Velocity& v = sc.camera.velocity;
+    if (plan.aberrate) return relativity::observer_to_world(v, d_obs);
+    // Aberration off or observer at rest: the world ray is the observer ray; D is still
+    // that of the observer direction (PHYSICS.md section 3).
+    return {d_obs, plan.doppler_factor ? relativity::doppler_from_observer(v, d_obs) : 1.0};
+  }
+
+  glm::dvec3 radiance_xyz(const glm::dvec3& d_obs, Counters& c) const {
+    const relativity::AberratedDirection w = to_world(d_obs);
+    geometry::Ray ray{sc.camera.position, w.direction, 0.0, std::numeric_limits<double>::infinity()};
+    ++c.primary;
+    const geometry::Hit hit = geom.intersect(ray);
+    if (!hit.hit) return shading.has_background ? observer.observe(shading.background, w.doppler) : glm::dvec3(0.0);
+    const int mi = material_at(objects[size_t(hit.object)], hit.position);
+    const PreparedMaterial& m = shading.materials[size_t(mi)];
+    if (m.emitter) return observer.observe(m.emission, w.doppler);
+    glm::dvec3 xyz(0.0);
+    // Offset shadow-ray origins along the normal, scaled to the float precision Embree
+    // works in at this position.
+    const double eps = 1e-4 * std::max(1.0, glm::length(hit.position));
+    for (size_t l = 0; l < shading.lights.size(); ++l) {
+      const double cos_theta = glm::dot(hit.normal, shading.lights[l].to_light);
+      if (cos_theta <= 0.0) continue;
+      geometry::Ray sray{hit.position + eps * hit.normal, shading.lights[l].to_light, 0.0,
+                         std::numeric_limits<double>::infinity()};
+      ++c.shadow;
+      if (geom.occluded(sray)) continue;
+      xyz += cos_theta * observer.observe(m.per_light[l], w.doppler);
+    }
+    return xyz;
+  }
+};
+
+float to_float(double v, std::uint64_t& clamped) {
+  constexpr double fmax = double(std::numeric_limits<float>::max());
+  if (v > fmax) {
+    ++clamped;
+    return std::numeric_limits<float>::max();
+  }
+  if (v < -fmax) {
+    ++clamped;
+    return -std::numeric_limits<float>::max();
+  }
+  return float(v);
+}
+
+} // namespace
+
+RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
+  RenderResult result;
+  result.plan = make_plan(sc);
+  const RenderPlan& plan = result.plan;
+  if (plan.aovs.stderr_rgb && sc.render.spp < 2)
+    throw std::runtime_error("the stderr AOV needs spp >= 2 (the sample variance is undefined for one sample)");
+
+  const spectral::ColorMatchingFunctions cmf = spectral::ColorMatchingFunctions::load_cie1931();
+  const ShadingModel shading = prepare_shading(sc, cmf);
+  const Observer observer(cmf, sc.render.spectral.samples, sc.render.effects);
+  const std::unique_ptr<camera::Camera> cam = camera::make_camera(sc.camera);
+  const geometry::Device device;
+  const geometry::SceneGeometry geom(device, sc);
+  const std::vector<ObjectShading> objects = prepare_objects(sc);
+  const Integrator in{sc, plan, *cam, geom, shading, observer, objects, spectral::xyz_to_rec709_matrix()};
+
+  const int W = cam->width(), H = cam->height();
+  const size_t npix = size_t(W) * size_t(H);
+  Image& img = result.image;
+  img.width = W;
+  img.height = H;
+  auto add = [&](const char* name) {
+    img.channels.push_back(Channel{name, std::vector<float>(npix, 0.0f)});
+    return img.channels.size() - 1;
+  };
+  const size_t cR = add("R"), cG = add("G"), cB = add("B");
+  const size_t none = size_t(-1);
+  const size_t cD = plan.aovs.doppler ? add("D") : none;
+  const size_t cZ = plan.aovs.depth ? add("Z") : none;
+  const size_t cWd = plan.aovs.world_direction ? add("world_dir.X") : none;
+  if (cWd != none) add("world_dir.Y"), add("world_dir.Z");
+  const size_t cN = plan.aovs.normal ? add("N.X") : none;
+  if (cN != none) add("N.Y"), add("N.Z");
+  const size_t cId = plan.aovs.object_id ? add("object_id") : none;
+  const size_t cE = plan.aovs.stderr_rgb ? add("stderr.R") : none;
+  if (cE != none) add("stderr.G"), add("stderr.B");
+
+  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
+  const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
+  std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, clamped{0};
+  const std::uint32_t spp = std::uint32_t(sc.render.spp);
+  const std::uint64_t seed = sc.render.seed;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
+      const geometry::ScopedTraceFpMode fp;
+      Counters c;
+      std::uint64_t clamp_count = 0;
+      for (int tile = r.begin(); tile != r.end(); ++tile) {
+        const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+        for (int y = y0; y < std::min(y0 + kTile, H); ++y)
+          for (int x = x0; x < std::min(x0 + kTile, W); ++x) {
+            const size_t p = size_t(y) * size_t(W) + size_t(x);
+            const std::uint32_t pattern = std::uint32_t(mix64(seed ^ mix64(p)));
+            // Welford's running mean and variance of the sample RGB values.
+            glm::dvec3 mean(0.0), m2(0.0);
+            std::uint32_t n = 0;
+            for (std::uint32_t s = 0; s < spp; ++s) {
+              const glm::dvec2 u = cmj_sample(s, spp, pattern);
+              const glm::dvec3 d = cam->direction(x + u.x, y + u.y);
+              const glm::dvec3 rgb = in.xyz_to_rgb * in.radiance_xyz(d, c);
+              if (!std::isfinite(rgb.x) || !std::isfinite(rgb.y) || !std::isfinite(rgb.z)) {
+                ++c.nonfinite; // dropped from the mean and reported, never written
+                continue;
+              }
+              ++n;
+              const glm::dvec3 delta = rgb - mean;
+              mean += delta / double(n);
+              m2 += delta * (rgb - mean);
+            }
+            img.channels[cR].data[p] = to_float(mean.x, clamp_count);
+            img.channels[cG].data[p] = to_float(mean.y, clamp_count);
+            img.channels[cB].data[p] = to_float(mean.z, clamp_count);
+            if (cE != none) {
+              const glm::dvec3 se = n > 1 ? glm::sqrt(m2 / (double(n) * double(n - 1))) : glm::dvec3(0.0);
+              for (int k = 0; k < 3; ++k) img.channels[cE + size_t(k)].data[p] = to_float(se[k], clamp_count);
+            }
+            if (cD == none && !plan.aovs.needs_centre_trace()) continue;
+            const glm::dvec3 dc = cam->direction(x + 0.5, y + 0.5);
+            const relativity::AberratedDirection wc = plan.aberrate
+                ? relativity::observer_to_world(sc.camera.velocity, dc)
+                : relativity::AberratedDirection{dc, relativity::doppler_from_observer(sc.camera.velocity, dc)};
+            if (cD != none) img.channels[cD].data[p] = to_float(wc.doppler, clamp_count);
+            if (cWd != none)
+              for (int k = 0; k < 3; ++k) img.channels[cWd + size_t(k)].data[p] = float(wc.direction[k]);
+            if (!plan.aovs.needs_centre_trace() || (cZ == none && cN == none && cId == none)) continue;
+            ++c.aov;
+            const geometry::Hit h = geom.intersect(
+                {sc.camera.position, wc.direction, 0.0, std::numeric_limits<double>::infinity()});
+            // Misses: depth 0, normal 0, object_id -1 (documented in docs/outputs.md).
+            if (cZ != none) img.channels[cZ].data[p] = h.hit ? to_float(h.t, clamp_count) : 0.0f;
+            if (cN != none)
+              for (int k = 0; k < 3; ++k) img.channels[cN + size_t(k)].data[p] = h.hit ? float(h.normal[k]) : 0.0f;
+            if (cId != none) img.channels[cId].data[p] = float(h.object);
+          }
+      }
+      primary += c.primary;
+      shadow += c.shadow;
+      aov += c.aov;
+      nonfinite += c.nonfinite;
+      clamped += clamp_count;
+    });
+  });
+  const auto t1 = std::chrono::steady_clock::now();
+
+  RenderStats& st = result.stats;
+  st.primary_rays = primary;
+  st.shadow_rays = shadow;
+  st.aov_rays = aov;
+  st.nonfinite_samples = nonfinite;
+  st.clamped_values = clamped;
+  st.seconds = std::chrono::duration<double>(t1 - t0).count();
+  st.threads = threads;
+  img.attributes = make_metadata(sc, plan, st, settings, *cam);
+  return result;
+}
+
+} // namespace relray::render

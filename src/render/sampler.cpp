@@ -1,0 +1,69 @@
+#include "relray/render/sampler.h"
+
+#include <cmath>
+
+namespace relray::render {
+
+std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+double uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  const std::uint64_t h = mix64(mix64(mix64(mix64(seed) ^ a) ^ b) ^ c);
+  return double(h >> 11) * 0x1.0p-53; // 53 random bits: exactly representable, < 1
+}
+
+namespace {
+// Kensler's hash-based permutation of [0, l) with cycle walking (section 3 of the
+// paper): a bijection chosen by `p`, evaluated without storing the permutation.
+std::uint32_t permute(std::uint32_t i, std::uint32_t l, std::uint32_t p) {
+  if (l <= 1) return 0;
+  std::uint32_t w = l - 1;
+  w |= w >> 1;
+  w |= w >> 2;
+  w |= w >> 4;
+  w |= w >> 8;
+  w |= w >> 16;
+  do {
+    i ^= p;
+    i *= 0xe170893d;
+    i ^= p >> 16;
+    i ^= (i & w) >> 4;
+    i ^= p >> 8;
+    i *= 0x0929eb3f;
+    i ^= p >> 23;
+    i ^= (i & w) >> 1;
+    i *= 1 | p >> 27;
+    i *= 0x6935fa69;
+    i ^= (i & w) >> 11;
+    i *= 0x74dcb303;
+    i ^= (i & w) >> 2;
+    i *= 0x9e501cc3;
+    i ^= (i & w) >> 2;
+    i *= 0xc860a3df;
+    i &= w;
+    i ^= i >> 5;
+  } while (i >= l);
+  return (i + p) % l;
+}
+
+double jitter(std::uint32_t s, std::uint32_t p) {
+  return double(mix64((std::uint64_t(p) << 32) | s) >> 11) * 0x1.0p-53;
+}
+} // namespace
+
+glm::dvec2 cmj_sample(std::uint32_t s, std::uint32_t n, std::uint32_t p) {
+  const std::uint32_t m = std::max<std::uint32_t>(1, std::uint32_t(std::sqrt(double(n))));
+  const std::uint32_t k = (n + m - 1) / m; // rows
+  s = permute(s, n, p * 0x51633e2du);
+  const std::uint32_t sx = permute(s % m, m, p * 0x68bc21ebu);
+  const std::uint32_t sy = permute(s / m, k, p * 0x02e5be93u);
+  const double jx = jitter(s, p * 0x967a889bu);
+  const double jy = jitter(s, p * 0x368cc8b7u);
+  return {(double(sx) + (double(sy) + jx) / double(k)) / double(m), (double(s) + jy) / double(n)};
+}
+
+} // namespace relray::render

@@ -1,0 +1,98 @@
+#include "relray/render/shading.h"
+
+#include "relray/spectral/observed.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace relray::render {
+
+using scene::SpectrumDesc;
+using spectral::SpectrumPtr;
+
+namespace {
+
+SpectrumPtr smooth_of(const SpectrumDesc& d, double scale) {
+  switch (d.kind) {
+  case SpectrumDesc::Kind::Constant: return std::make_shared<spectral::ConstantSpectrum>(d.value * scale);
+  case SpectrumDesc::Kind::Planck: return std::make_shared<spectral::PlanckSpectrum>(d.temperature_K, scale);
+  case SpectrumDesc::Kind::RayleighJeans:
+    return std::make_shared<spectral::RayleighJeansSpectrum>(d.temperature_K, scale);
+  case SpectrumDesc::Kind::Lines: break;
+  }
+  return nullptr;
+}
+
+RadianceTerm emission_term(const SpectrumDesc& d, double scale) {
+  RadianceTerm t;
+  if (d.kind == SpectrumDesc::Kind::Lines) {
+    t.lines = d.lines;
+    t.line_scale = scale;
+  } else {
+    t.smooth = smooth_of(d, scale);
+  }
+  return t;
+}
+
+} // namespace
+
+std::string RadianceTerm::describe() const {
+  if (smooth) return smooth->describe();
+  std::string s = lines.describe();
+  if (modulation) s += " x (" + modulation->describe() + ")";
+  return s + " x " + std::to_string(line_scale);
+}
+
+Observer::Observer(const spectral::ColorMatchingFunctions& cmf, int samples, const relativity::Effects& fx)
+    : cmf_(cmf), quadrature_(cmf, samples), effects_(fx) {}
+
+glm::dvec3 Observer::observe(const RadianceTerm& t, double D) const {
+  if (t.smooth) return spectral::observed_xyz(*t.smooth, D, effects_, quadrature_);
+  return t.line_scale * spectral::observed_xyz(t.lines, t.modulation.get(), D, effects_, cmf_);
+}
+
+ShadingModel prepare_shading(const scene::Scene& sc, const spectral::ColorMatchingFunctions& cmf) {
+  ShadingModel m;
+  for (size_t i = 0; i < sc.lights.size(); ++i) {
+    const scene::LightDesc& l = sc.lights[i];
+    const SpectrumPtr shape = smooth_of(l.spectrum, 1.0);
+    if (!shape) throw std::invalid_argument("lights[" + std::to_string(i) + "]: a light needs a smooth spectrum");
+    const double lum = spectral::luminous_integral(*shape, cmf);
+    if (!(lum > 0.0) || !std::isfinite(lum))
+      throw std::invalid_argument("lights[" + std::to_string(i) +
+                                  "].spectrum: emits no visible light, cannot normalise to illuminance_lux");
+    PreparedLight pl;
+    pl.to_light = l.direction_to_light;
+    pl.irradiance = smooth_of(l.spectrum, l.illuminance_lux / lum);
+    m.lights.push_back(pl);
+  }
+  const double inv_pi = 1.0 / std::numbers::pi;
+  for (const scene::MaterialDesc& mat : sc.materials) {
+    PreparedMaterial pm;
+    if (mat.type == scene::MaterialDesc::Type::Emitter) {
+      pm.emitter = true;
+      pm.emission = emission_term(mat.spectrum, mat.scale);
+    } else {
+      for (const PreparedLight& pl : m.lights) {
+        RadianceTerm t;
+        if (mat.spectrum.kind == SpectrumDesc::Kind::Lines) {
+          t.lines = mat.spectrum.lines;
+          t.modulation = pl.irradiance;
+          t.line_scale = inv_pi;
+        } else {
+          t.smooth = std::make_shared<spectral::ProductSpectrum>(smooth_of(mat.spectrum, 1.0), pl.irradiance, inv_pi);
+        }
+        pm.per_light.push_back(std::move(t));
+      }
+    }
+    m.materials.push_back(std::move(pm));
+  }
+  if (sc.background.spectrum && sc.background.scale > 0.0) {
+    m.has_background = true;
+    m.background = emission_term(*sc.background.spectrum, sc.background.scale);
+  }
+  return m;
+}
+
+} // namespace relray::render

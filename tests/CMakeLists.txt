@@ -1,0 +1,15 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+# One test binary; every TEST is discovered and run by ctest individually.
+file(GLOB_RECURSE _test_src CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+add_executable(relray_tests ${_test_src})
+target_include_directories(relray_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(relray_tests PRIVATE relray_engine relray_geometry embree
+  OpenImageIO::OpenImageIO GTest::gtest_main)
+target_compile_definitions(relray_tests PRIVATE
+  RELRAY_CLI="$<TARGET_FILE:relray>"
+  RELRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RELRAY_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+add_dependencies(relray_tests relray)
+gtest_discover_tests(relray_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
