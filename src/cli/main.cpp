@@ -38,8 +38,9 @@ relray::scene::Scene load(const CommonOptions& o) {
 int run_render(const CommonOptions& o, const std::string& output, int threads, bool reproducible, bool verbose) {
   relray::scene::Scene sc = load(o);
   if (!output.empty()) {
+    // Not recorded in the metadata: where a file goes does not change what is in it, and
+    // recording it would make otherwise identical renders differ in bytes.
     sc.output.exr = std::filesystem::absolute(output);
-    sc.overrides.push_back("output.exr=" + output + " (-o)");
   }
   if (verbose) std::cout << relray::render::make_plan(sc).describe();
   relray::render::RenderSettings settings;

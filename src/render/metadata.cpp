@@ -70,7 +70,11 @@ std::vector<Attribute> make_metadata(const scene::Scene& sc, const RenderPlan& p
   a.push_back(Attribute::str("relray:plan", plan.describe()));
   a.push_back(Attribute::integer("relray:nonfinite_samples", (long long)st.nonfinite_samples));
   a.push_back(Attribute::integer("relray:clamped_values", (long long)st.clamped_values));
-  if (!settings.reproducible) {
+  if (settings.reproducible) {
+    // OpenImageIO stamps EXR files with the current time unless DateTime is given; a
+    // fixed value keeps reproducible files byte-identical.
+    a.push_back(Attribute::str("DateTime", "0000:00:00 00:00:00"));
+  } else {
     a.push_back(Attribute::real("relray:render_time_s", st.seconds));
     a.push_back(Attribute::integer("relray:threads", st.threads));
   }

@@ -1,0 +1,81 @@
+// Benchmarks (never timed unit tests): per-sample costs of the pipeline stages and a
+// whole render, against a baseline measured in the same run: tracing the same primary
+// rays with Embree alone. tools/bench.py prints the ratios of medians.
+#include "relray/camera/camera.h"
+#include "relray/geometry/embree_scene.h"
+#include "relray/geometry/fp_mode.h"
+#include "relray/relativity/aberration.h"
+#include "relray/render/renderer.h"
+#include "relray/render/shading.h"
+#include "relray/scene/scene_loader.h"
+#include "relray/spectral/observed.h"
+
+#include <benchmark/benchmark.h>
+#include <glm/geometric.hpp>
+
+namespace {
+
+relray::scene::Scene bench_scene(int w, int h) {
+  return relray::scene::load_scene_file(std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json",
+                                        {"camera.resolution=[" + std::to_string(w) + "," + std::to_string(h) + "]",
+                                         "render.spp=1", "output.aovs=[]"});
+}
+
+// Baseline: the primary rays of the default scene (aberrated as the renderer does),
+// traced by Embree with no shading.
+void BM_BaselineEmbreePrimary(benchmark::State& state) {
+  const auto sc = bench_scene(160, 90);
+  relray::geometry::Device dev;
+  relray::geometry::SceneGeometry geom(dev, sc);
+  const auto cam = relray::camera::make_camera(sc.camera);
+  std::vector<glm::dvec3> dirs;
+  for (int y = 0; y < cam->height(); ++y)
+    for (int x = 0; x < cam->width(); ++x)
+      dirs.push_back(relray::relativity::observer_to_world(sc.camera.velocity, cam->direction(x + 0.5, y + 0.5)).direction);
+  relray::geometry::ScopedTraceFpMode fp;
+  for (auto _ : state)
+    for (const glm::dvec3& d : dirs) benchmark::DoNotOptimize(geom.intersect({sc.camera.position, d, 0.0, 1e30}));
+  state.SetItemsProcessed(state.iterations() * int64_t(dirs.size()));
+}
+BENCHMARK(BM_BaselineEmbreePrimary)->Unit(benchmark::kMillisecond);
+
+// The whole integrator on one thread: primary + shadow rays + spectral shading.
+void BM_RenderDefaultOneThread(benchmark::State& state) {
+  const auto sc = bench_scene(160, 90);
+  relray::render::RenderSettings s;
+  s.threads = 1;
+  for (auto _ : state) benchmark::DoNotOptimize(relray::render::render(sc, s));
+  state.SetItemsProcessed(state.iterations() * 160 * 90);
+}
+BENCHMARK(BM_RenderDefaultOneThread)->Unit(benchmark::kMillisecond);
+
+void BM_InverseAberration(benchmark::State& state) {
+  const auto v = relray::relativity::Velocity::from_beta(0.9, {0, 0, 1});
+  glm::dvec3 d = glm::normalize(glm::dvec3(0.3, 0.2, 0.9));
+  for (auto _ : state) {
+    const auto w = relray::relativity::observer_to_world(v, d);
+    benchmark::DoNotOptimize(w);
+    d.x = w.direction.x * 1e-3 + 0.3; // keep the input changing so nothing is hoisted
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_InverseAberration);
+
+// One observed-XYZ quadrature of a grey x Planck pair, per spectral sample count.
+void BM_ObservePlanckGrey(benchmark::State& state) {
+  const auto cmf = relray::spectral::ColorMatchingFunctions::load_cie1931();
+  const relray::spectral::SpectralQuadrature q(cmf, int(state.range(0)));
+  const relray::spectral::ProductSpectrum s(std::make_shared<relray::spectral::ConstantSpectrum>(0.8),
+                                            std::make_shared<relray::spectral::PlanckSpectrum>(2800, 1.0), 1.0);
+  double D = 0.4;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(relray::spectral::observed_xyz(s, D, {}, q));
+    D = D < 3.0 ? D * 1.001 : 0.4;
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_ObservePlanckGrey)->Arg(32)->Arg(128);
+
+} // namespace
+
+BENCHMARK_MAIN();

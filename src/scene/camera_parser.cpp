@@ -1,0 +1,112 @@
+// The camera section and the observer velocity.
+#include "sections.h"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+
+namespace relray::scene::detail {
+
+namespace {
+
+constexpr const char* kSpeedKeys[] = {"beta", "gamma", "rapidity", "proper_velocity"};
+
+// Camera models named in DESIGN.md that the renderer does not have yet.
+bool is_planned_model(const std::string& m) { return m == "equirect" || m == "fisheye"; }
+
+} // namespace
+
+relativity::Velocity parse_velocity(const Context& ctx, const Json& v, const std::string& path) {
+  const ObjectReader r(ctx, v, path, {"beta", "gamma", "rapidity", "proper_velocity", "direction"});
+
+  std::vector<std::string> given;
+  for (const char* k : kSpeedKeys)
+    if (r.has(k)) given.emplace_back(k);
+  if (given.size() != 1) {
+    std::string found = given.empty() ? "none" : "";
+    for (const std::string& g : given)
+      found += (found.empty() ? "" : ", ") + g;
+    ctx.fail(path, "expected exactly one of beta, gamma, rapidity, proper_velocity, got " + found);
+  }
+  const std::string& key = given.front();
+  const std::string key_p = r.path_of(key);
+  const Json& speed = *r.find(key);
+
+  try {
+    // The vector form carries its own direction.
+    if (key == "proper_velocity" && speed.is_array()) {
+      if (r.has("direction"))
+        ctx.fail(r.path_of("direction"),
+                 "must not be given when proper_velocity is a vector (the vector is the direction)");
+      return relativity::Velocity::from_proper_velocity_vector(read_vec3(ctx, speed, key_p));
+    }
+
+    const double value = read_number(ctx, speed, key_p);
+    const auto make = [&](const glm::dvec3& direction) {
+      if (key == "beta") return relativity::Velocity::from_beta(value, direction);
+      if (key == "gamma") return relativity::Velocity::from_gamma(value, direction);
+      if (key == "rapidity") return relativity::Velocity::from_rapidity(value, direction);
+      return relativity::Velocity::from_proper_velocity(value, direction);
+    };
+    // Check the speed on its own first, so that beta = 1 is reported as such even when
+    // the direction is missing too.
+    const relativity::Velocity probe = make(glm::dvec3(0, 0, 1));
+    if (const Json* d = r.find("direction")) return make(read_direction(ctx, *d, r.path_of("direction")));
+    // At rest (beta = 0, gamma = 1, ...) the direction does not matter and may be left out.
+    if (probe.at_rest()) return relativity::Velocity();
+    ctx.fail(
+        r.path_of("direction"),
+        "missing required key (expected a non-zero direction [x, y, z] of the motion; it may be left out "
+        "only at rest)");
+  } catch (const relativity::VelocityError& e) {
+    // Directions are validated by read_direction, so what is left is the speed value.
+    ctx.fail(key_p, e.what());
+  }
+}
+
+CameraDesc parse_camera(const Context& ctx, const Json& v, const std::string& path) {
+  const ObjectReader r(
+      ctx, v, path,
+      {"model", "fov_deg", "fov_axis", "resolution", "position", "time", "forward", "up", "velocity"});
+  CameraDesc cam;
+
+  if (const Json* m = r.find("model")) {
+    const std::string model = read_string(ctx, *m, r.path_of("model"));
+    if (is_planned_model(model))
+      ctx.fail(r.path_of("model"),
+               "camera model \"" + model + "\" is not supported yet; available: \"pinhole\"");
+    if (model != "pinhole")
+      ctx.fail(r.path_of("model"), "unknown camera model \"" + model + "\"; available: \"pinhole\"");
+    cam.model = model;
+  }
+  cam.fov_deg = r.number("fov_deg", Range::open(0, 180), 60.0);
+  if (const Json* a = r.find("fov_axis"))
+    cam.fov_axis = read_choice(ctx, *a, r.path_of("fov_axis"), {"x", "y"})[0];
+
+  // Both sides are bounded so that width * height (and per-pixel buffers) fit easily.
+  const std::string res_p = r.path_of("resolution");
+  const Json& res = r.require("resolution", "[width, height] in pixels");
+  if (!res.is_array() || res.size() != 2)
+    ctx.fail(res_p, "expected [width, height] (two integers >= 1), got " + describe_value(res));
+  cam.width = int(read_integer(ctx, res[0], index_path(res_p, 0), 1, 65536));
+  cam.height = int(read_integer(ctx, res[1], index_path(res_p, 1), 1, 65536));
+
+  cam.position = r.vec3("position", glm::dvec3(0.0));
+  cam.time = r.number("time", Range::any(), 0.0);
+  cam.forward = r.direction("forward", glm::dvec3(0, 0, 1));
+  const glm::dvec3 up = r.direction("up", glm::dvec3(0, 1, 0));
+  // Orthogonalise up against forward; a (nearly) parallel up leaves the image's
+  // orientation undefined.
+  const glm::dvec3 up_perp = up - glm::dot(up, cam.forward) * cam.forward;
+  if (glm::length(up_perp) < 1e-9) {
+    const std::string forward_text = r.has("forward") ? r.find("forward")->dump() : "[0, 0, 1] (the default)";
+    const std::string up_text = r.has("up") ? r.find("up")->dump() : "[0, 1, 0] (the default)";
+    ctx.fail(r.has("up") ? r.path_of("up") : r.path_of("forward"),
+             "expected up not parallel to forward " + forward_text + ", got up " + up_text);
+  }
+  cam.up = glm::normalize(up_perp);
+
+  if (const Json* vel = r.find("velocity")) cam.velocity = parse_velocity(ctx, *vel, r.path_of("velocity"));
+  return cam;
+}
+
+} // namespace relray::scene::detail

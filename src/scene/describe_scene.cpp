@@ -1,0 +1,140 @@
+// The human-readable scene summary printed by `relray info`.
+#include "relray/scene/scene_loader.h"
+
+#include <sstream>
+
+namespace relray::scene {
+
+namespace {
+
+std::string vec(const glm::dvec3& v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "(" << v.x << ", " << v.y << ", " << v.z << ")";
+  return s.str();
+}
+
+std::string spectrum(const SpectrumDesc& sp) {
+  std::ostringstream s;
+  s.precision(8);
+  switch (sp.kind) {
+  case SpectrumDesc::Kind::Constant:
+    s << "grey " << sp.value;
+    break;
+  case SpectrumDesc::Kind::Planck:
+    s << "planck T = " << sp.temperature_K << " K";
+    break;
+  case SpectrumDesc::Kind::RayleighJeans:
+    s << "rayleigh_jeans T = " << sp.temperature_K << " K";
+    break;
+  case SpectrumDesc::Kind::Lines:
+    s << sp.lines.describe();
+    break;
+  }
+  return s.str();
+}
+
+const char* object_type(ObjectDesc::Type t) {
+  switch (t) {
+  case ObjectDesc::Type::Sphere:
+    return "sphere";
+  case ObjectDesc::Type::Plane:
+    return "plane";
+  case ObjectDesc::Type::Box:
+    return "box";
+  case ObjectDesc::Type::Mesh:
+    return "mesh";
+  }
+  return "?";
+}
+
+std::string material_name(const Scene& scene, int index) {
+  if (index < 0 || std::size_t(index) >= scene.materials.size()) return "(none)";
+  return scene.materials[std::size_t(index)].name;
+}
+
+} // namespace
+
+std::string describe_scene(const Scene& scene) {
+  std::ostringstream s;
+  // Enough digits to tell beta = 0.9999999985 from 0.999999999.
+  s.precision(12);
+  s << "scene: " << (scene.file.empty() ? std::string("(from a string)") : scene.file.string()) << "\n";
+  if (!scene.file_sha256.empty()) s << "  sha256: " << scene.file_sha256 << "\n";
+  for (const std::string& o : scene.overrides)
+    s << "  --set " << o << "\n";
+  s << "  units: 1 scene unit = " << scene.length_m << " m\n";
+
+  const CameraDesc& c = scene.camera;
+  s << "camera: " << c.model << ", " << c.width << " x " << c.height << " px, fov " << c.fov_deg << " deg ("
+    << (c.fov_axis == 'y' ? "vertical" : "horizontal") << ")\n";
+  s << "  event: ct = " << c.time << ", position " << vec(c.position) << "\n";
+  s << "  forward " << vec(c.forward) << ", up " << vec(c.up) << " (in the observer frame)\n";
+  if (c.velocity.at_rest()) {
+    s << "  velocity: at rest\n";
+  } else {
+    s << "  velocity: beta = " << c.velocity.beta() << ", gamma = " << c.velocity.gamma()
+      << ", rapidity = " << c.velocity.rapidity() << ", 1 - beta = " << c.velocity.one_minus_beta()
+      << ", direction " << vec(c.velocity.direction()) << "\n";
+  }
+
+  s << "lights: " << scene.lights.size() << "\n";
+  for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+    const LightDesc& l = scene.lights[i];
+    s << "  [" << i << "] directional, to light " << vec(l.direction_to_light) << ", " << spectrum(l.spectrum)
+      << ", " << l.illuminance_lux << " lux\n";
+  }
+
+  s << "materials: " << scene.materials.size() << "\n";
+  for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+    const MaterialDesc& m = scene.materials[i];
+    if (m.type == MaterialDesc::Type::Lambert)
+      s << "  [" << i << "] " << m.name << ": lambert, reflectance " << spectrum(m.spectrum) << "\n";
+    else
+      s << "  [" << i << "] " << m.name << ": emitter, " << spectrum(m.spectrum) << " x " << m.scale << "\n";
+  }
+
+  s << "objects: " << scene.objects.size() << "\n";
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const ObjectDesc& o = scene.objects[i];
+    s << "  [" << i << "] " << o.name << ": " << object_type(o.type) << ", material "
+      << material_name(scene, o.material);
+    switch (o.type) {
+    case ObjectDesc::Type::Sphere:
+      s << ", center " << vec(o.center) << ", radius " << o.radius;
+      break;
+    case ObjectDesc::Type::Plane:
+      s << ", point " << vec(o.point) << ", normal " << vec(o.normal);
+      if (o.checker)
+        s << ", checker " << o.checker->size << " with " << material_name(scene, o.checker->material);
+      break;
+    case ObjectDesc::Type::Box:
+      s << ", min " << vec(o.box_min) << ", max " << vec(o.box_max);
+      break;
+    case ObjectDesc::Type::Mesh:
+      s << ", " << o.vertices.size() << " vertices, " << o.triangles.size() << " triangles";
+      break;
+    }
+    s << "\n";
+  }
+
+  s << "background: ";
+  if (scene.background.spectrum)
+    s << spectrum(*scene.background.spectrum) << " x " << scene.background.scale << "\n";
+  else
+    s << "black\n";
+
+  const RenderOptions& r = scene.render;
+  s << "render: " << r.spp << " spp, seed " << r.seed << ", effects " << r.effects.to_string()
+    << ", spectral " << r.spectral.method << " with " << r.spectral.samples << " samples\n";
+  s << "output: " << scene.output.exr.string();
+  if (!scene.output.aovs.empty()) {
+    s << ", aovs";
+    for (const std::string& a : scene.output.aovs)
+      s << " " << a;
+  }
+  s << "\n";
+  return s.str();
+}
+
+} // namespace relray::scene

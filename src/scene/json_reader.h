@@ -1,0 +1,132 @@
+// Internal to the scene module: typed, validating access to nlohmann::json values.
+//
+// Every reader takes the JSON path of the value it reads, so that each failure becomes a
+// SceneError of the form `<file>: <json.path>: expected <what>, got <found>`. Section
+// parsers (camera_parser.cpp, object_parser.cpp, ...) are built only from these readers,
+// which keeps the message format and the strictness (finite numbers, exact integers,
+// known keys only) in one place.
+#pragma once
+
+#include "relray/scene/scene_loader.h"
+
+#include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+namespace relray::scene::detail {
+
+using Json = nlohmann::json;
+
+// An override that was applied to the JSON: its canonical path and the --set text, so
+// that an error in a value that came from the command line says so.
+struct AppliedOverride {
+  std::string path;
+  std::string text;
+};
+
+// What every reader needs to build a message: the file name and the applied overrides.
+class Context {
+public:
+  explicit Context(std::string file, std::vector<AppliedOverride> overrides = {})
+      : file_(std::move(file)), overrides_(std::move(overrides)) {}
+
+  const std::string& file() const { return file_; }
+  // Throws SceneError("<file>: <path>: <what>"), adding "(set by --set ...)" when the
+  // value at `path` came from an override.
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const;
+
+private:
+  std::string file_;
+  std::vector<AppliedOverride> overrides_;
+};
+
+// Path building: `parent.key` (or `parent["odd key"]` for keys that are not plain
+// identifiers) and `parent[i]`. The root has the empty path.
+std::string key_path(const std::string& parent, const std::string& key);
+std::string index_path(const std::string& parent, std::size_t index);
+
+// "-1", "2.5", "nan", "true", "the string \"abc\"", "an object", "an array of 2 elements".
+std::string describe_value(const Json& value);
+// Shortest round-trip text of a double ("0.1", "1e-09", "inf").
+std::string format_double(double value);
+
+// A constraint on a number, printed as "> 0", ">= 0", "in (0, 180)" or "in [0, 1]".
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;
+
+  static Range any() { return {}; }
+  static Range greater(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
+  static Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
+  static Range open(double lo, double hi) { return {lo, hi, true, true}; }
+  static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+
+  bool contains(double v) const;
+  std::string text() const; // "" when unconstrained
+};
+
+// Free readers of one value at `path`.
+double read_number(const Context& ctx, const Json& v, const std::string& path, const Range& range = {});
+// An integer in [lo, hi]; 3.0 counts as an integer, 2.5 does not.
+long long read_integer(const Context& ctx, const Json& v, const std::string& path, long long lo,
+                       long long hi = std::numeric_limits<int>::max());
+std::uint64_t read_uint64(const Context& ctx, const Json& v, const std::string& path);
+bool read_bool(const Context& ctx, const Json& v, const std::string& path);
+std::string read_string(const Context& ctx, const Json& v, const std::string& path);
+// One of `choices`; the message lists them.
+std::string read_choice(const Context& ctx, const Json& v, const std::string& path,
+                        std::initializer_list<const char*> choices);
+// [x, y, z] of finite numbers.
+glm::dvec3 read_vec3(const Context& ctx, const Json& v, const std::string& path);
+// A non-zero [x, y, z], returned unit length.
+glm::dvec3 read_direction(const Context& ctx, const Json& v, const std::string& path);
+// Checks that `v` is an array (the message says what its elements should be).
+const Json& read_array(const Context& ctx, const Json& v, const std::string& path, const std::string& of);
+
+// A JSON object under validation. The constructor checks that the value is an object
+// and that it has no key outside `allowed` (suggesting the nearest allowed key); the
+// members then give typed access with defaults or "missing required key" errors.
+class ObjectReader {
+public:
+  ObjectReader(const Context& ctx, const Json& value, std::string path,
+               std::initializer_list<const char*> allowed);
+
+  const Context& ctx() const { return *ctx_; }
+  const std::string& path() const { return path_; }
+  std::string path_of(const std::string& key) const { return key_path(path_, key); }
+  const Json& json() const { return *value_; }
+
+  // The member, or nullptr when absent. An explicit null is not "absent": it fails the
+  // type check, so that a stray null never silently selects a default.
+  const Json* find(const std::string& key) const;
+  bool has(const std::string& key) const { return find(key) != nullptr; }
+  // The member; a missing key fails with "missing required key (expected <expected>)".
+  const Json& require(const std::string& key, const std::string& expected) const;
+
+  double number(const std::string& key, const Range& range, std::optional<double> fallback = {}) const;
+  long long integer(const std::string& key, long long lo, long long hi,
+                    std::optional<long long> fallback = {}) const;
+  bool boolean(const std::string& key, std::optional<bool> fallback = {}) const;
+  std::string string(const std::string& key, std::optional<std::string> fallback = {}) const;
+  glm::dvec3 vec3(const std::string& key, std::optional<glm::dvec3> fallback = {}) const;
+  glm::dvec3 direction(const std::string& key, std::optional<glm::dvec3> fallback = {}) const;
+
+private:
+  const Context* ctx_;
+  const Json* value_;
+  std::string path_;
+};
+
+// Expectation texts shared by readers and the "missing required key" messages.
+std::string expect_number(const Range& range);
+std::string expect_integer(long long lo, long long hi);
+
+} // namespace relray::scene::detail

@@ -1,0 +1,22 @@
+// Internal to the scene module: from text to a JSON document, and --set overrides.
+#pragma once
+
+#include "json_reader.h"
+
+#include <string>
+
+namespace relray::scene::detail {
+
+// Parses a complete JSON document. A syntax error, a number too large for a double and a
+// duplicate key (nlohmann would silently keep the last one) are SceneErrors naming
+// `file` and the line and column, or the JSON path for a duplicate key.
+Json parse_json_text(const std::string& text, const std::string& file);
+
+// Applies one "path=value" override (the CLI's --set) to `root` and returns its
+// canonical path (for error attribution). The value is parsed as JSON and, failing that,
+// taken as a string. Missing parent objects are created; an array index must exist.
+// Setting one of camera.velocity's speed keys removes the other speed keys, and a
+// vector proper_velocity also removes the direction (the vector carries it).
+AppliedOverride apply_override(Json& root, const std::string& text, const std::string& file);
+
+} // namespace relray::scene::detail

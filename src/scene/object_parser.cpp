@@ -1,0 +1,141 @@
+// Scene objects: analytic shapes and triangle meshes.
+#include "sections.h"
+
+#include <algorithm>
+#include <glm/geometric.hpp>
+
+namespace relray::scene::detail {
+
+namespace {
+
+// Index of the material called by the string at `v`.
+int material_index(const Context& ctx, const Json& v, const std::string& path,
+                   const std::vector<MaterialDesc>& materials) {
+  const std::string name = read_string(ctx, v, path);
+  const auto it =
+      std::find_if(materials.begin(), materials.end(), [&](const MaterialDesc& m) { return m.name == name; });
+  if (it != materials.end()) return int(it - materials.begin());
+  std::string known;
+  for (const MaterialDesc& m : materials)
+    known += (known.empty() ? "\"" : ", \"") + m.name + "\"";
+  ctx.fail(path, "unknown material \"" + name + "\"; " +
+                     (known.empty() ? std::string("the scene defines no materials")
+                                    : "defined materials: " + known));
+}
+
+// The keys every object type has: the optional name and the material.
+void read_common(const ObjectReader& r, ObjectDesc& obj, const std::vector<MaterialDesc>& materials) {
+  if (const Json* n = r.find("name")) {
+    obj.name = read_string(r.ctx(), *n, r.path_of("name"));
+    if (obj.name.empty()) r.ctx().fail(r.path_of("name"), "expected a non-empty string, got an empty string");
+  }
+  obj.material =
+      material_index(r.ctx(), r.require("material", "a material name"), r.path_of("material"), materials);
+}
+
+void parse_mesh(const ObjectReader& r, ObjectDesc& obj) {
+  const Context& ctx = r.ctx();
+  const std::string vp = r.path_of("vertices");
+  const Json& verts =
+      read_array(ctx, r.require("vertices", "an array of [x, y, z] vertices"), vp, "[x, y, z] vertices");
+  if (verts.empty()) ctx.fail(vp, "expected a non-empty array of [x, y, z] vertices, got an empty array");
+  for (std::size_t i = 0; i < verts.size(); ++i)
+    obj.vertices.push_back(read_vec3(ctx, verts[i], index_path(vp, i)));
+
+  const std::string tp = r.path_of("triangles");
+  const Json& tris = read_array(ctx, r.require("triangles", "an array of [i, j, k] vertex indices"), tp,
+                                "[i, j, k] vertex indices");
+  if (tris.empty())
+    ctx.fail(tp, "expected a non-empty array of [i, j, k] vertex indices, got an empty array");
+  const long long last = static_cast<long long>(obj.vertices.size()) - 1;
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const std::string p = index_path(tp, t);
+    if (!tris[t].is_array() || tris[t].size() != 3)
+      ctx.fail(p, "expected a triangle [i, j, k] of vertex indices, got " + describe_value(tris[t]));
+    glm::ivec3 tri;
+    for (int k = 0; k < 3; ++k) {
+      const std::string ip = index_path(p, std::size_t(k));
+      const Json& idx = tris[t][std::size_t(k)];
+      if (!idx.is_number())
+        ctx.fail(ip, "expected a vertex index (an integer in [0, " + std::to_string(last) + "]), got " +
+                         describe_value(idx));
+      tri[k] = int(read_integer(ctx, idx, ip, 0, last));
+    }
+    // Zero area (repeated or collinear vertices): no normal, and Embree would drop it
+    // silently. The test is relative (sine of the corner angle), so scale does not matter.
+    const glm::dvec3 e1 = obj.vertices[std::size_t(tri[1])] - obj.vertices[std::size_t(tri[0])];
+    const glm::dvec3 e2 = obj.vertices[std::size_t(tri[2])] - obj.vertices[std::size_t(tri[0])];
+    const double l1 = glm::length(e1), l2 = glm::length(e2);
+    if (l1 == 0.0 || l2 == 0.0 || glm::length(glm::cross(e1 / l1, e2 / l2)) < 1e-12)
+      ctx.fail(p, "degenerate triangle [" + std::to_string(tri[0]) + ", " + std::to_string(tri[1]) + ", " +
+                      std::to_string(tri[2]) + "]: its vertices are repeated or collinear (zero area)");
+    obj.triangles.push_back(tri);
+  }
+}
+
+} // namespace
+
+std::vector<ObjectDesc> parse_objects(const Context& ctx, const Json& v, const std::string& path,
+                                      const std::vector<MaterialDesc>& materials) {
+  read_array(ctx, v, path, "objects");
+  std::vector<ObjectDesc> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string p = index_path(path, i);
+    const Json& body = v[i];
+    if (!body.is_object()) ctx.fail(p, "expected an object, got " + describe_value(body));
+    const auto type_it = body.find("type");
+    const std::string type_p = key_path(p, "type");
+    if (type_it == body.end())
+      ctx.fail(type_p, "missing required key (expected one of \"sphere\", \"plane\", \"box\", \"mesh\")");
+    const std::string type = read_string(ctx, *type_it, type_p);
+    if (type == "gltf")
+      ctx.fail(type_p,
+               "\"gltf\" objects are not supported yet; use \"sphere\", \"plane\", \"box\" or \"mesh\"");
+    read_choice(ctx, *type_it, type_p, {"sphere", "plane", "box", "mesh"});
+
+    ObjectDesc obj;
+    obj.name = p;
+    if (type == "sphere") {
+      const ObjectReader r(ctx, body, p, {"type", "name", "material", "center", "radius"});
+      obj.type = ObjectDesc::Type::Sphere;
+      obj.center = r.vec3("center");
+      obj.radius = r.number("radius", Range::greater(0));
+      read_common(r, obj, materials);
+    } else if (type == "plane") {
+      const ObjectReader r(ctx, body, p, {"type", "name", "material", "point", "normal", "checker"});
+      obj.type = ObjectDesc::Type::Plane;
+      obj.point = r.vec3("point");
+      obj.normal = r.direction("normal");
+      if (const Json* c = r.find("checker")) {
+        const ObjectReader cr(ctx, *c, r.path_of("checker"), {"size", "material"});
+        CheckerDesc checker;
+        checker.size = cr.number("size", Range::greater(0), 1.0);
+        checker.material =
+            material_index(ctx, cr.require("material", "a material name"), cr.path_of("material"), materials);
+        obj.checker = checker;
+      }
+      read_common(r, obj, materials);
+    } else if (type == "box") {
+      const ObjectReader r(ctx, body, p, {"type", "name", "material", "min", "max"});
+      obj.type = ObjectDesc::Type::Box;
+      obj.box_min = r.vec3("min");
+      obj.box_max = r.vec3("max");
+      for (int a = 0; a < 3; ++a)
+        if (!(obj.box_min[a] < obj.box_max[a]))
+          ctx.fail(index_path(r.path_of("max"), std::size_t(a)),
+                   "expected max > min on every axis, got min " + format_double(obj.box_min[a]) +
+                       " and max " + format_double(obj.box_max[a]) + " on axis " + "xyz"[a]);
+      read_common(r, obj, materials);
+    } else {
+      const ObjectReader r(ctx, body, p, {"type", "name", "material", "vertices", "triangles"});
+      obj.type = ObjectDesc::Type::Mesh;
+      parse_mesh(r, obj);
+      read_common(r, obj, materials);
+    }
+
+    out.push_back(std::move(obj));
+  }
+  return out;
+}
+
+} // namespace relray::scene::detail

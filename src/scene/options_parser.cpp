@@ -1,0 +1,70 @@
+// The sections that configure rather than describe the scene: units, render, output.
+#include "sections.h"
+
+#include <algorithm>
+
+namespace relray::scene::detail {
+
+double parse_units(const Context& ctx, const Json& v, const std::string& path) {
+  const ObjectReader r(ctx, v, path, {"length_m"});
+  return r.number("length_m", Range::greater(0), 1.0);
+}
+
+RenderOptions parse_render(const Context& ctx, const Json& v, const std::string& path) {
+  const ObjectReader r(ctx, v, path, {"spp", "seed", "effects", "spectral"});
+  RenderOptions opt;
+  opt.spp = int(r.integer("spp", 1, std::numeric_limits<int>::max(), 16));
+  if (const Json* s = r.find("seed")) opt.seed = read_uint64(ctx, *s, r.path_of("seed"));
+
+  if (const Json* e = r.find("effects")) {
+    const ObjectReader er(ctx, *e, r.path_of("effects"), {"aberration", "doppler", "searchlight"});
+    opt.effects.aberration = er.boolean("aberration", true);
+    opt.effects.doppler = er.boolean("doppler", true);
+    opt.effects.searchlight = er.boolean("searchlight", true);
+  }
+
+  if (const Json* s = r.find("spectral")) {
+    const ObjectReader sr(ctx, *s, r.path_of("spectral"), {"method", "samples"});
+    if (const Json* m = sr.find("method")) {
+      // Quadrature is the only method so far; "auto" and "exact" are accepted now so that
+      // scenes written for the planned table shortcuts keep loading, and both mean
+      // direct quadrature until those exist.
+      read_choice(ctx, *m, sr.path_of("method"), {"quadrature", "auto", "exact"});
+      opt.spectral.method = "quadrature";
+    }
+    opt.spectral.samples = int(sr.integer("samples", 2, std::numeric_limits<int>::max(), 128));
+  }
+  return opt;
+}
+
+OutputDesc parse_output(const Context& ctx, const Json& v, const std::string& path,
+                        const std::filesystem::path& base_dir) {
+  if (v.is_object() && v.contains("display"))
+    ctx.fail(key_path(path, "display"), "display images are not supported yet; allowed keys: exr, aovs");
+  const ObjectReader r(ctx, v, path, {"exr", "aovs"});
+  OutputDesc out;
+  if (const Json* e = r.find("exr")) {
+    const std::string exr = read_string(ctx, *e, r.path_of("exr"));
+    if (exr.empty()) ctx.fail(r.path_of("exr"), "expected a non-empty file path, got an empty string");
+    out.exr = exr;
+  }
+  // Relative to the scene file, so that a scene renders to the same place from any
+  // working directory; absolute paths are kept as given.
+  if (out.exr.is_relative()) out.exr = (base_dir / out.exr).lexically_normal();
+
+  if (const Json* a = r.find("aovs")) {
+    const std::string ap = r.path_of("aovs");
+    read_array(ctx, *a, ap, "AOV names");
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const std::string name =
+          read_choice(ctx, (*a)[i], index_path(ap, i),
+                      {"doppler", "depth", "world_direction", "normal", "object_id", "stderr"});
+      if (std::find(out.aovs.begin(), out.aovs.end(), name) != out.aovs.end())
+        ctx.fail(index_path(ap, i), "duplicate AOV \"" + name + "\" (each AOV may be listed once)");
+      out.aovs.push_back(name);
+    }
+  }
+  return out;
+}
+
+} // namespace relray::scene::detail

@@ -1,0 +1,114 @@
+// Entry points of the scene loader: file reading, overrides, and the top level of a
+// `relray-scene/1` document. The sections are parsed in their own files (sections.h).
+#include "relray/scene/scene_loader.h"
+
+#include "json_text.h"
+#include "relray/scene/sha256.h"
+#include "sections.h"
+
+#include <fstream>
+#include <iterator>
+#include <system_error>
+
+namespace relray::scene {
+
+namespace {
+
+using detail::Json;
+
+constexpr const char* kFormat = "relray-scene/1";
+
+// The format key is checked before anything else, so that a JSON file that is not a
+// scene at all gets that message instead of a list of unknown keys.
+void check_format(const detail::Context& ctx, const Json& root) {
+  if (!root.is_object())
+    ctx.fail("", "expected a JSON object (a relray scene), got " + detail::describe_value(root));
+  const auto it = root.find("format");
+  if (it == root.end())
+    ctx.fail("format",
+             std::string("missing required key (expected \"") + kFormat + "\"; is this a relray scene?)");
+  const std::string format = detail::read_string(ctx, *it, "format");
+  if (format.rfind("relray-scene/", 0) == 0 && format != kFormat)
+    ctx.fail("format",
+             "unsupported format version \"" + format + "\"; this relray reads \"" + kFormat + "\"");
+  if (format != kFormat)
+    ctx.fail("format", std::string("expected \"") + kFormat + "\", got " + Json(format).dump());
+}
+
+Scene build_scene(const std::string& text, const std::string& name, const std::filesystem::path& base_dir,
+                  const std::vector<std::string>& overrides) {
+  Json root = detail::parse_json_text(text, name);
+  std::vector<detail::AppliedOverride> applied;
+  for (const std::string& o : overrides)
+    applied.push_back(detail::apply_override(root, o, name));
+
+  const detail::Context ctx(name, applied);
+  check_format(ctx, root);
+  const detail::ObjectReader r(
+      ctx, root, "",
+      {"format", "units", "camera", "lights", "materials", "objects", "background", "render", "output"});
+  Scene scene;
+  scene.overrides = overrides;
+  // Invalid UTF-8 can only come from a --set string; replace it rather than fail on it.
+  scene.source_json = root.dump(2, ' ', false, Json::error_handler_t::replace);
+
+  if (const Json* u = r.find("units")) scene.length_m = detail::parse_units(ctx, *u, "units");
+  scene.camera = detail::parse_camera(ctx, r.require("camera", "the camera object"), "camera");
+  if (const Json* l = r.find("lights")) scene.lights = detail::parse_lights(ctx, *l, "lights");
+  // Materials before objects: objects refer to them by name.
+  if (const Json* m = r.find("materials")) scene.materials = detail::parse_materials(ctx, *m, "materials");
+  if (const Json* o = r.find("objects"))
+    scene.objects = detail::parse_objects(ctx, *o, "objects", scene.materials);
+  if (const Json* b = r.find("background"))
+    scene.background = detail::parse_background(ctx, *b, "background");
+  if (const Json* rd = r.find("render")) scene.render = detail::parse_render(ctx, *rd, "render");
+  scene.output =
+      detail::parse_output(ctx, r.find("output") ? *r.find("output") : Json::object(), "output", base_dir);
+  return scene;
+}
+
+// The loader's contract is that only SceneError escapes. Our code checks types before
+// every access, so a JSON library exception here would be a loader bug; it is still
+// reported against the file rather than escaping as a different type.
+template <class F> Scene guarded(const std::string& name, F&& f) {
+  try {
+    return f();
+  } catch (const SceneError&) {
+    throw;
+  } catch (const Json::exception& e) {
+    throw SceneError(name + ": internal error while reading the scene: " + e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    throw SceneError(name + ": " + e.what());
+  }
+}
+
+} // namespace
+
+Scene load_scene_string(const std::string& json_text, const std::string& name,
+                        const std::filesystem::path& base_dir, const std::vector<std::string>& overrides) {
+  return guarded(name, [&] { return build_scene(json_text, name, base_dir, overrides); });
+}
+
+Scene load_scene_file(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  const std::string name = file.string();
+  return guarded(name, [&] {
+    std::error_code ec;
+    const auto status = std::filesystem::status(file, ec);
+    if (!std::filesystem::exists(status))
+      throw SceneError(name + ": cannot open the scene file: " +
+                       (ec ? ec.message() : std::string("no such file or directory")));
+    if (std::filesystem::is_directory(status))
+      throw SceneError(name + ": cannot open the scene file: it is a directory");
+    std::ifstream in(file, std::ios::binary);
+    if (!in.is_open()) throw SceneError(name + ": cannot open the scene file (permission denied?)");
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad()) throw SceneError(name + ": cannot read the scene file");
+
+    Scene scene = build_scene(bytes, name, file.parent_path(), overrides);
+    scene.file = file;
+    scene.file_sha256 = sha256_hex(bytes);
+    return scene;
+  });
+}
+
+} // namespace relray::scene

@@ -1,0 +1,45 @@
+// Internal to the scene module: one parser per section of a `relray-scene/1` file. Each
+// takes the section's JSON value and path and returns the validated description, or
+// throws SceneError through the Context.
+#pragma once
+
+#include "json_reader.h"
+#include "relray/scene/scene.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace relray::scene::detail {
+
+// Which spectrum forms a place accepts, and the bounds on values and line weights.
+enum class SpectrumUse {
+  Emission,    // emitters and background: grey >= 0, planck, rayleigh_jeans, lines (weights >= 0)
+  Reflectance, // lambert: grey in [0, 1] or lines with weights in [0, 1]
+  Light,       // directional lights: planck or rayleigh_jeans (the shape; lux sets the scale)
+};
+
+// spectrum_parser.cpp
+SpectrumDesc parse_spectrum(const Context& ctx, const Json& v, const std::string& path, SpectrumUse use);
+
+// camera_parser.cpp
+CameraDesc parse_camera(const Context& ctx, const Json& v, const std::string& path);
+relativity::Velocity parse_velocity(const Context& ctx, const Json& v, const std::string& path);
+
+// lighting_parser.cpp
+std::vector<LightDesc> parse_lights(const Context& ctx, const Json& v, const std::string& path);
+std::vector<MaterialDesc> parse_materials(const Context& ctx, const Json& v, const std::string& path);
+BackgroundDesc parse_background(const Context& ctx, const Json& v, const std::string& path);
+
+// object_parser.cpp; material names resolve against `materials`.
+std::vector<ObjectDesc> parse_objects(const Context& ctx, const Json& v, const std::string& path,
+                                      const std::vector<MaterialDesc>& materials);
+
+// options_parser.cpp
+double parse_units(const Context& ctx, const Json& v, const std::string& path);
+RenderOptions parse_render(const Context& ctx, const Json& v, const std::string& path);
+// Relative output paths resolve against `base_dir` (the scene file's folder).
+OutputDesc parse_output(const Context& ctx, const Json& v, const std::string& path,
+                        const std::filesystem::path& base_dir);
+
+} // namespace relray::scene::detail

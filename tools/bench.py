@@ -1,0 +1,27 @@
+#!/usr/bin/env python3
+"""Runs the relray benchmark target and prints per-item costs and ratios of medians
+against the baseline measured in the same run (raw Embree tracing of the same primary
+rays). Usage: tools/bench.py [build/bench/relray_bench] [repetitions]"""
+import json
+import subprocess
+import sys
+
+exe = sys.argv[1] if len(sys.argv) > 1 else "build/bench/relray_bench"
+reps = sys.argv[2] if len(sys.argv) > 2 else "5"
+out = subprocess.run([exe, "--benchmark_format=json", f"--benchmark_repetitions={reps}",
+                      "--benchmark_report_aggregates_only=true"],
+                     check=True, capture_output=True, text=True).stdout
+rows = {}
+for b in json.loads(out)["benchmarks"]:
+    if b.get("aggregate_name") != "median":
+        continue
+    name = b["run_name"]
+    ips = b.get("items_per_second")
+    rows[name] = 1e9 / ips if ips else None  # ns per item
+
+base = rows.get("BM_BaselineEmbreePrimary")
+print(f"{'benchmark':40s} {'ns/item (median)':>18s} {'x baseline':>12s}")
+for name, ns in rows.items():
+    ratio = f"{ns / base:12.2f}" if (ns and base) else " " * 12
+    print(f"{name:40s} {ns:18.1f} {ratio}")
+print("baseline: BM_BaselineEmbreePrimary = one Embree closest-hit query per primary ray, no shading")
