@@ -42,6 +42,7 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
     // recording it would make otherwise identical renders differ in bytes.
     sc.output.exr = std::filesystem::absolute(output);
   }
+  relray::io::check_writable(sc.output.exr);
   if (verbose) std::cout << relray::render::make_plan(sc).describe();
   relray::render::RenderSettings settings;
   settings.threads = threads;

@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <atomic>
+#include <cstdio>
 #include <system_error>
 #include <unistd.h>
 
@@ -77,6 +78,18 @@ void write_exr(const render::Image& img, const std::filesystem::path& path) {
     std::filesystem::remove(tmp, ec2);
     throw IoError(path.string() + ": cannot move the finished file into place: " + ec.message());
   }
+}
+
+void check_writable(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path(), ec);
+  if (ec) throw IoError(path.string() + ": cannot create folder: " + ec.message());
+  if (std::filesystem::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected a file name");
+  const std::filesystem::path probe = temp_path_for(path);
+  FILE* f = std::fopen(probe.c_str(), "wb");
+  if (!f) throw IoError(path.string() + ": cannot write in " + probe.parent_path().string());
+  std::fclose(f);
+  std::filesystem::remove(probe, ec);
 }
 
 render::Image read_exr(const std::filesystem::path& path) {

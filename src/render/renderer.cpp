@@ -131,7 +131,7 @@ RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
   result.plan = make_plan(sc);
   const RenderPlan& plan = result.plan;
   if (plan.aovs.stderr_rgb && sc.render.spp < 2)
-    throw std::runtime_error("the stderr AOV needs spp >= 2 (the sample variance is undefined for one sample)");
+    throw std::runtime_error(sc.file.string() + ": output.aovs: the stderr AOV needs render.spp >= 2 (the sample variance is undefined for one sample)");
 
   const spectral::ColorMatchingFunctions cmf = spectral::ColorMatchingFunctions::load_cie1931();
   const ShadingModel shading = prepare_shading(sc, cmf);

@@ -6,41 +6,68 @@
 
 namespace relray::spectral {
 
+namespace {
+
+// Where D^-5 and L(lambda'/D) each stay well inside double's range (|log10 D| <= 30 keeps
+// D^-5 below 1e150 and lambda'/D within 1e-37..1e24 m), the plain product is used;
+// outside it the factor and the spectrum are combined as logarithms.
+bool moderate(double D) { return D >= 1e-30 && D <= 1e30; }
+
+// The exponent p of the radiance factor D^p for smooth spectra under the switches.
+double smooth_exponent(const relativity::Effects& fx) {
+  if (fx.doppler && fx.searchlight) return -5.0;
+  if (fx.searchlight) return -4.0;
+  return 0.0;
+}
+
+// The exponent for a line's weight: D^-4 with the searchlight (D^-5 times the delta
+// function's Jacobian D when shifted), D with Doppler alone, 1 with neither.
+double line_exponent(const relativity::Effects& fx) {
+  if (fx.searchlight) return -4.0;
+  if (fx.doppler) return 1.0;
+  return 0.0;
+}
+
+} // namespace
+
 SmoothTransform smooth_transform(double D, const relativity::Effects& fx) {
   if (D == 1.0) return {1.0, 1.0}; // observer at rest or a ray across the motion
-  const double d4 = 1.0 / ((D * D) * (D * D));
-  if (fx.doppler && fx.searchlight) return {1.0 / D, d4 / D};
-  if (fx.doppler) return {1.0 / D, 1.0};
-  if (fx.searchlight) return {1.0, d4};
-  return {1.0, 1.0};
+  return {fx.doppler ? 1.0 / D : 1.0, std::pow(D, smooth_exponent(fx))};
 }
 
 glm::dvec3 observed_xyz(const SmoothSpectrum& s, double D, const relativity::Effects& fx,
                         const SpectralQuadrature& q) {
-  const SmoothTransform t = smooth_transform(D, fx);
   const std::vector<double>& lambda = q.wavelengths_m();
   const std::vector<glm::dvec3>& w = q.weights();
   glm::dvec3 xyz(0.0);
-  for (size_t j = 0; j < lambda.size(); ++j) xyz += w[j] * s.value(lambda[j] * t.arg_scale);
-  return t.factor * xyz;
+  if (moderate(D)) {
+    const SmoothTransform t = smooth_transform(D, fx);
+    for (size_t j = 0; j < lambda.size(); ++j) xyz += w[j] * s.value(lambda[j] * t.arg_scale);
+    return t.factor * xyz;
+  }
+  // Extreme Doppler factors (eta beyond ~69 along the motion): exp(log D^p + log L).
+  const double arg = fx.doppler ? 1.0 / D : 1.0;
+  const double log_factor = smooth_exponent(fx) * std::log(D);
+  for (size_t j = 0; j < lambda.size(); ++j) xyz += w[j] * std::exp(log_factor + s.log_value(lambda[j] * arg));
+  return xyz;
 }
 
 glm::dvec3 observed_xyz(const LineSpectrum& lines, const SmoothSpectrum* modulation, double D,
                         const relativity::Effects& fx, const ColorMatchingFunctions& cmf) {
-  double factor = 1.0;
   const bool shift = fx.doppler && D != 1.0;
-  if (D != 1.0) {
-    const double d4 = 1.0 / ((D * D) * (D * D));
-    if (fx.searchlight) factor = d4; // D^-5 * D (eq. 10-13), or D^-4 alone
-    else if (fx.doppler) factor = D; // L(lambda'/D) of a delta: weight a_i D
-  }
+  const double p = D == 1.0 ? 0.0 : line_exponent(fx);
+  const bool plain = moderate(D);
+  const double factor = plain ? std::pow(D, p) : 0.0;
+  const double log_factor = p * std::log(D);
   glm::dvec3 xyz(0.0);
   for (const SpectralLine& l : lines.lines) {
-    const double a = modulation ? l.weight * modulation->value(l.lambda_m) : l.weight;
     const double lp = shift ? D * l.lambda_m : l.lambda_m;
-    xyz += a * cmf.at_nm(lp / kNanometre);
+    const glm::dvec3 c = cmf.at_nm(lp / kNanometre);
+    if (c == glm::dvec3(0.0)) continue; // outside the visible: contributes nothing
+    const double a = kLuminousEfficacy * (modulation ? l.weight * modulation->value(l.lambda_m) : l.weight);
+    xyz += (plain ? a * factor : std::exp(std::log(a) + log_factor)) * c;
   }
-  return kLuminousEfficacy * factor * xyz;
+  return xyz;
 }
 
 double luminous_integral(const SmoothSpectrum& s, const ColorMatchingFunctions& cmf) {

@@ -115,7 +115,7 @@ TEST(Cli, MissingSceneAndUnwritableOutput) {
   const auto dir = test_dir("unwritable");
   const auto scene = write_text(dir / "s.json", small_scene("o.exr"));
   write_text(dir / "blocker", "a file where a folder should be");
-  const RunResult w = run_relray("render " + scene.string() + " --spp 1 -o " + (dir / "blocker" / "x.exr").string());
+  const RunResult w = run_relray("render " + scene.string() + " --spp 2 -o " + (dir / "blocker" / "x.exr").string());
   EXPECT_NE(w.exit_code, 0);
   EXPECT_NE(w.output.find("x.exr"), std::string::npos) << w.output;
 }

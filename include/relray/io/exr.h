@@ -18,6 +18,10 @@ public:
 // partial file. Creates missing parent folders. Throws IoError naming the file.
 void write_exr(const render::Image& image, const std::filesystem::path& path);
 
+// Fails early, before a long render, if `path` cannot be written: creates missing parent
+// folders and creates and removes a probe file beside it. Throws IoError naming the file.
+void check_writable(const std::filesystem::path& path);
+
 // Reads every channel of an EXR as float, with its string, int and float attributes.
 render::Image read_exr(const std::filesystem::path& path);
 

@@ -15,4 +15,10 @@ double planck_radiance(double lambda_m, double temperature_K);
 // L = 2 c k T lambda^-4 (the paper's eq. 8 source).
 double rayleigh_jeans_radiance(double lambda_m, double temperature_K);
 
+// Natural logarithms of the two, finite wherever the radiance is positive, even where
+// the radiance itself under- or overflows double (used at extreme Doppler factors).
+// -inf where the radiance is 0 by definition (lambda or T not positive).
+double log_planck_radiance(double lambda_m, double temperature_K);
+double log_rayleigh_jeans_radiance(double lambda_m, double temperature_K);
+
 } // namespace relray::spectral

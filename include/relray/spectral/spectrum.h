@@ -6,6 +6,7 @@
 // 360-830 nm, so every implementation states its value everywhere (PHYSICS.md section 3).
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -15,6 +16,10 @@ class SmoothSpectrum {
 public:
   virtual ~SmoothSpectrum() = default;
   virtual double value(double lambda_m) const = 0;
+  // log(value(lambda)), computed so that it stays finite where value() would under- or
+  // overflow double (strong Doppler shifts evaluate spectra at lambda'/D for D down to
+  // 1e-304). -inf where the value is 0.
+  virtual double log_value(double lambda_m) const { return std::log(value(lambda_m)); }
   // Human-readable description for `relray info` and metadata.
   virtual std::string describe() const = 0;
 };
@@ -26,6 +31,7 @@ class ConstantSpectrum final : public SmoothSpectrum {
 public:
   explicit ConstantSpectrum(double v) : v_(v) {}
   double value(double) const override { return v_; }
+  double log_value(double) const override { return std::log(v_); }
   std::string describe() const override;
   double constant() const { return v_; }
 
@@ -38,6 +44,7 @@ class PlanckSpectrum final : public SmoothSpectrum {
 public:
   PlanckSpectrum(double temperature_K, double scale) : t_(temperature_K), scale_(scale) {}
   double value(double lambda_m) const override;
+  double log_value(double lambda_m) const override;
   std::string describe() const override;
   double temperature() const { return t_; }
   double scale() const { return scale_; }
@@ -51,6 +58,7 @@ class RayleighJeansSpectrum final : public SmoothSpectrum {
 public:
   RayleighJeansSpectrum(double temperature_K, double scale) : t_(temperature_K), scale_(scale) {}
   double value(double lambda_m) const override;
+  double log_value(double lambda_m) const override;
   std::string describe() const override;
   double temperature() const { return t_; }
   double scale() const { return scale_; }
@@ -65,6 +73,9 @@ public:
   ProductSpectrum(SpectrumPtr a, SpectrumPtr b, double scale)
       : a_(std::move(a)), b_(std::move(b)), scale_(scale) {}
   double value(double lambda_m) const override { return scale_ * a_->value(lambda_m) * b_->value(lambda_m); }
+  double log_value(double lambda_m) const override {
+    return std::log(scale_) + a_->log_value(lambda_m) + b_->log_value(lambda_m);
+  }
   std::string describe() const override;
 
 private:
