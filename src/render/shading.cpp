@@ -1,5 +1,6 @@
 #include "relray/render/shading.h"
 
+#include "relray/spectral/constants.h"
 #include "relray/spectral/observed.h"
 
 #include <cmath>
@@ -78,8 +79,10 @@ ShadingModel prepare_shading(const scene::Scene& sc, const spectral::ColorMatchi
         RadianceTerm t;
         if (mat.spectrum.kind == SpectrumDesc::Kind::Lines) {
           t.lines = mat.spectrum.lines;
+          // Line reflectance weights are equivalent widths in nm (docs/scene-format.md):
+          // reflected line radiance w_i * 1 nm * E(lambda_i) / pi, in W sr^-1 m^-2.
           t.modulation = pl.irradiance;
-          t.line_scale = inv_pi;
+          t.line_scale = inv_pi * spectral::kNanometre;
         } else {
           t.smooth = std::make_shared<spectral::ProductSpectrum>(smooth_of(mat.spectrum, 1.0), pl.irradiance, inv_pi);
         }

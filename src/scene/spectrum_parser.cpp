@@ -16,7 +16,7 @@ std::string forms(SpectrumUse use) {
            "T}} "
            "or {\"lines_nm\": [[nm, weight], ...]}";
   case SpectrumUse::Reflectance:
-    return "a number in [0, 1] or {\"lines_nm\": [[nm, weight in [0, 1]], ...]}";
+    return "a number in [0, 1] or {\"lines_nm\": [[nm, equivalent width in nm >= 0], ...]}";
   case SpectrumUse::Light:
     return "{\"planck\": {\"temperature_K\": T}} or {\"rayleigh_jeans\": {\"temperature_K\": T}}";
   }
@@ -82,8 +82,9 @@ SpectrumDesc parse_spectrum(const Context& ctx, const Json& v, const std::string
     out.temperature_K = parse_temperature(ctx, body, body_path);
   } else if (key == "lines_nm") {
     out.kind = SpectrumDesc::Kind::Lines;
-    out.lines = parse_lines(ctx, body, body_path,
-                            use == SpectrumUse::Reflectance ? Range::closed(0, 1) : Range::at_least(0));
+    // Reflectance line weights are equivalent widths in nm (integral of the reflectance
+    // over wavelength), so they are not bounded by 1; see docs/scene-format.md.
+    out.lines = parse_lines(ctx, body, body_path, Range::at_least(0));
   } else {
     ctx.fail(body_path, "unknown spectrum type; expected " + forms(use));
   }

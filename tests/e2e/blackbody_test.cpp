@@ -4,6 +4,7 @@
 // REFERENCE_VALUES.md numbers (computed outside the project) where T/D hits a tabulated
 // temperature, and otherwise a trapezoid integral over the CIE table read by this test.
 #include "e2e_util.h"
+#include "support/spectral_oracle.h"
 
 #include <gtest/gtest.h>
 
@@ -21,26 +22,11 @@ std::array<double, 3> to_rgb(const std::array<double, 3>& xyz) {
   return r;
 }
 
-// 683 * trapezoid integral of B(lambda, T) cmf(lambda) over the 1 nm CIE 1931 table.
+// 683 * trapezoid integral of B(lambda, T) cmf(lambda) over the 1 nm CIE 1931 table,
+// by the shared independent oracle (tests/support).
 std::array<double, 3> blackbody_xyz(double T) {
-  std::ifstream f(std::string(RELRAY_SOURCE_DIR) + "/data/cie1931_2deg_xyz_1nm.csv");
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::array<double, 4>> rows;
-  while (std::getline(f, line)) {
-    std::array<double, 4> r{};
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &r[0], &r[1], &r[2], &r[3]) == 4) rows.push_back(r);
-  }
-  const long double h = 6.62607015e-34L, c = 299792458.0L, k = 1.380649e-23L;
-  std::array<double, 3> xyz{};
-  for (size_t i = 0; i < rows.size(); ++i) {
-    const long double l = rows[i][0] * 1e-9L;
-    const long double b = 2 * h * c * c / (l * l * l * l * l * expm1l(h * c / (l * k * T)));
-    const double w = (i == 0 || i + 1 == rows.size()) ? 0.5 : 1.0;
-    for (int j = 0; j < 3; ++j) xyz[size_t(j)] += double(w * b * rows[i][size_t(j) + 1] * 1e-9L);
-  }
-  for (double& v : xyz) v *= 683.0;
-  return xyz;
+  const auto xyz = relray_test::spectral::blackbody_xyz(T);
+  return {double(683.0L * xyz[0]), double(683.0L * xyz[1]), double(683.0L * xyz[2])};
 }
 
 std::string scene(double T, double beta, double dir_z, double fov_deg) {

@@ -3,6 +3,7 @@
 // numbers computed outside the project.
 #include "relray/render/renderer.h"
 #include "relray/scene/scene_loader.h"
+#include "support/spectral_oracle.h"
 
 #include <cmath>
 #include <gtest/gtest.h>
@@ -29,8 +30,8 @@ constexpr Ref k10000{10000, 18899498, 19415005, 29031266};
 
 // A grey wall facing the camera, lit head-on by a directional Planck light, seen by an
 // observer moving toward it with the given rapidity. Returns the centre pixel.
-glm::dvec3 wall_pixel(double temperature, double rapidity, double reflectance, double lux, double light_angle_deg,
-                      const std::string& effects = "") {
+glm::dvec3 wall_pixel(double temperature, double rapidity, const std::string& reflectance, double lux,
+                      double light_angle_deg, const std::string& effects = "") {
   const double a = light_angle_deg * std::numbers::pi / 180;
   std::ostringstream s;
   s.precision(17);
@@ -47,6 +48,14 @@ glm::dvec3 wall_pixel(double temperature, double rapidity, double reflectance, d
   const Image& img = r.image;
   const size_t p = 4 * 9 + 4;
   return {img.find("R")->data[p], img.find("G")->data[p], img.find("B")->data[p]};
+}
+
+glm::dvec3 wall_pixel(double temperature, double rapidity, double reflectance, double lux, double light_angle_deg,
+                      const std::string& effects = "") {
+  std::ostringstream r;
+  r.precision(17);
+  r << reflectance;
+  return wall_pixel(temperature, rapidity, r.str(), lux, light_angle_deg, effects);
 }
 
 void expect_rel(const glm::dvec3& got, const glm::dvec3& want, double rel) {
@@ -73,6 +82,23 @@ TEST(Integrator, LambertLitByPlanckLooksLikeBlackbodyAtTOverD) {
     const glm::dvec3 px = wall_pixel(2800, eta, rho, lux, 0);
     const double k = rho * lux / (std::numbers::pi * k2800.Y); // per unit of reference XYZ
     expect_rel(px, k * rgb_of(target.X, target.Y, target.Z), 5e-3);
+  }
+}
+
+TEST(Integrator, LineReflectanceIsExactSum) {
+  // A line reflectance of equivalent width w nm at lambda_0 lit by E(lambda): the surface
+  // radiates the line w * 1e-9 m * E(lambda_0) / pi (docs/scene-format.md); seen with
+  // Doppler factor D = exp(-eta) the line sits at D lambda_0 with weight D^-4 (PHYSICS.md
+  // oracle 7). No quadrature is involved, so the agreement is to float32 rounding.
+  namespace o = relray_test::spectral;
+  const double w = 2.0, lux = 300;
+  // E(lambda) = lux * B(lambda, 2800) / (K_m * Y_2800), with REFERENCE_VALUES Y for 2800 K.
+  const long double E = lux * o::planck(550e-9L, 2800.0L) / (683.0L * k2800.Y);
+  for (double D : {1.0, 500.0 / 550.0, 420.0 / 550.0}) {
+    const glm::dvec3 px = wall_pixel(2800, -std::log(D), R"({"lines_nm": [[550, 2]]})", lux, 0);
+    const auto c = o::CieTable::get().at_nm(D * 550.0L);
+    const long double scale = 683.0L * w * 1e-9L * E / std::numbers::pi_v<long double> / powl(D, 4);
+    expect_rel(px, rgb_of(double(scale * c[0]), double(scale * c[1]), double(scale * c[2])), 2e-5);
   }
 }
 

@@ -3,7 +3,7 @@
 // constants (Wien, Stefan-Boltzmann), and the limits: 0 rather than NaN where
 // x = hc/(lambda k T) > 700, and the Rayleigh-Jeans limit at long wavelengths.
 #include "relray/spectral/blackbody.h"
-#include "spectral_oracle.h"
+#include "support/spectral_oracle.h"
 
 #include <cmath>
 #include <limits>

@@ -4,7 +4,7 @@
 #include "relray/spectral/cmf.h"
 #include "relray/spectral/observed.h"
 #include "relray/spectral/quadrature.h"
-#include "spectral_oracle.h"
+#include "support/spectral_oracle.h"
 
 #include <cmath>
 #include <filesystem>

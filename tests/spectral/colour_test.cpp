@@ -3,7 +3,7 @@
 // ITU-R BT.709 (primaries map to themselves, the white point to equal RGB).
 #include "relray/spectral/colour.h"
 #include "relray/spectral/observed.h"
-#include "spectral_oracle.h"
+#include "support/spectral_oracle.h"
 
 #include <cmath>
 

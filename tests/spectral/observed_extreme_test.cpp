@@ -9,7 +9,7 @@
 //  - Rayleigh-Jeans (oracle 6): D^-1 * rest XYZ for every D.
 // Tolerance 3e-4: the 128-node quadrature error of a lambda^-4 spectrum (measured 1.2e-4).
 #include "relray/spectral/observed.h"
-#include "spectral_oracle.h"
+#include "support/spectral_oracle.h"
 
 #include <cmath>
 

@@ -3,7 +3,7 @@
 // effects, no quadrature. Expected values use our own CSV reader with linear
 // interpolation (spectral_oracle.h) and the REFERENCE_VALUES.md line-spectrum numbers.
 #include "relray/spectral/observed.h"
-#include "spectral_oracle.h"
+#include "support/spectral_oracle.h"
 
 #include <cmath>
 

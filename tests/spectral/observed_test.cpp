@@ -14,7 +14,7 @@
 //   D = 5, 10, 20 (T/D down to 140 K, deep Wien tail): 0.3 % to 7 % (Z at 2800 K, D = 20).
 // The error falls as h^2 (x16 per 4x nodes) toward the fine Simpson oracle.
 #include "relray/spectral/observed.h"
-#include "spectral_oracle.h"
+#include "support/spectral_oracle.h"
 
 #include <cmath>
 #include <memory>
