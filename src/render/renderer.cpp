@@ -124,6 +124,83 @@ float to_float(double v, std::uint64_t& clamped) {
   return float(v);
 }
 
+constexpr size_t kNoChannel = size_t(-1);
+
+// Where each output lives in Image::channels; AOVs not asked for are kNoChannel.
+struct ChannelLayout {
+  size_t r = 0, g = 1, b = 2;
+  size_t doppler = kNoChannel, depth = kNoChannel, world_dir = kNoChannel, normal = kNoChannel,
+         object_id = kNoChannel, stderr_rgb = kNoChannel;
+
+  ChannelLayout(Image& img, const AovFlags& aovs) {
+    const size_t npix = size_t(img.width) * size_t(img.height);
+    auto add = [&](std::initializer_list<const char*> names) {
+      const size_t first = img.channels.size();
+      for (const char* n : names) img.channels.push_back(Channel{n, std::vector<float>(npix, 0.0f)});
+      return first;
+    };
+    r = add({"R"});
+    g = add({"G"});
+    b = add({"B"});
+    if (aovs.doppler) doppler = add({"D"});
+    if (aovs.depth) depth = add({"Z"});
+    if (aovs.world_direction) world_dir = add({"world_dir.X", "world_dir.Y", "world_dir.Z"});
+    if (aovs.normal) normal = add({"N.X", "N.Y", "N.Z"});
+    if (aovs.object_id) object_id = add({"object_id"});
+    if (aovs.stderr_rgb) stderr_rgb = add({"stderr.R", "stderr.G", "stderr.B"});
+  }
+};
+
+// One pixel: the box-filtered mean of spp samples, its standard error, and the
+// pixel-centre AOVs. Writes only this pixel's entries, so tiles can run in any order.
+void render_pixel(const Integrator& in, int x, int y, std::uint64_t seed, std::uint32_t spp, Image& img,
+                  const ChannelLayout& ch, Counters& c, std::uint64_t& clamped) {
+  const size_t p = size_t(y) * size_t(img.width) + size_t(x);
+  auto put = [&](size_t channel, size_t k, double v) { img.channels[channel + k].data[p] = to_float(v, clamped); };
+  const std::uint32_t pattern = std::uint32_t(mix64(seed ^ mix64(p)));
+  // Welford's running mean and variance of the sample RGB values.
+  glm::dvec3 mean(0.0), m2(0.0);
+  std::uint32_t n = 0;
+  for (std::uint32_t s = 0; s < spp; ++s) {
+    const glm::dvec2 u = cmj_sample(s, spp, pattern);
+    const glm::dvec3 rgb = in.xyz_to_rgb * in.radiance_xyz(in.cam.direction(x + u.x, y + u.y), c);
+    if (!std::isfinite(rgb.x) || !std::isfinite(rgb.y) || !std::isfinite(rgb.z)) {
+      ++c.nonfinite; // dropped from the mean and reported, never written
+      continue;
+    }
+    ++n;
+    const glm::dvec3 delta = rgb - mean;
+    mean += delta / double(n);
+    m2 += delta * (rgb - mean);
+  }
+  put(ch.r, 0, mean.x);
+  put(ch.g, 0, mean.y);
+  put(ch.b, 0, mean.z);
+  if (ch.stderr_rgb != kNoChannel) {
+    const glm::dvec3 se = n > 1 ? glm::sqrt(m2 / (double(n) * double(n - 1))) : glm::dvec3(0.0);
+    for (size_t k = 0; k < 3; ++k) put(ch.stderr_rgb, k, se[int(k)]);
+  }
+
+  const AovFlags& aovs = in.plan.aovs;
+  if (!aovs.needs_centre_ray()) return;
+  const glm::dvec3 dc = in.cam.direction(x + 0.5, y + 0.5);
+  relativity::AberratedDirection wc = in.to_world(dc);
+  // The D AOV is the physical Doppler factor even where the effect switches leave it unused.
+  if (!in.plan.doppler_factor) wc.doppler = relativity::doppler_from_observer(in.sc.camera.velocity, dc);
+  if (ch.doppler != kNoChannel) put(ch.doppler, 0, wc.doppler);
+  if (ch.world_dir != kNoChannel)
+    for (size_t k = 0; k < 3; ++k) put(ch.world_dir, k, wc.direction[int(k)]);
+  if (!aovs.needs_centre_trace()) return;
+  ++c.aov;
+  const geometry::Hit h =
+      in.geom.intersect({in.sc.camera.position, wc.direction, 0.0, std::numeric_limits<double>::infinity()});
+  // Misses: depth 0, normal 0, object_id -1 (docs/outputs.md).
+  if (ch.depth != kNoChannel) put(ch.depth, 0, h.hit ? h.t : 0.0);
+  if (ch.normal != kNoChannel)
+    for (size_t k = 0; k < 3; ++k) put(ch.normal, k, h.hit ? h.normal[int(k)] : 0.0);
+  if (ch.object_id != kNoChannel) put(ch.object_id, 0, double(h.object));
+}
+
 } // namespace
 
 RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
@@ -131,7 +208,9 @@ RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
   result.plan = make_plan(sc);
   const RenderPlan& plan = result.plan;
   if (plan.aovs.stderr_rgb && sc.render.spp < 2)
-    throw std::runtime_error(sc.file.string() + ": output.aovs: the stderr AOV needs render.spp >= 2 (the sample variance is undefined for one sample)");
+    throw std::runtime_error((sc.file.empty() ? std::string("scene") : sc.file.string()) +
+                             ": output.aovs: the stderr AOV needs render.spp >= 2 (the sample variance is "
+                             "undefined for one sample)");
 
   const spectral::ColorMatchingFunctions cmf = spectral::ColorMatchingFunctions::load_cie1931();
   const ShadingModel shading = prepare_shading(sc, cmf);
@@ -143,31 +222,15 @@ RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
   const Integrator in{sc, plan, *cam, geom, shading, observer, objects, spectral::xyz_to_rec709_matrix()};
 
   const int W = cam->width(), H = cam->height();
-  const size_t npix = size_t(W) * size_t(H);
   Image& img = result.image;
   img.width = W;
   img.height = H;
-  auto add = [&](const char* name) {
-    img.channels.push_back(Channel{name, std::vector<float>(npix, 0.0f)});
-    return img.channels.size() - 1;
-  };
-  const size_t cR = add("R"), cG = add("G"), cB = add("B");
-  const size_t none = size_t(-1);
-  const size_t cD = plan.aovs.doppler ? add("D") : none;
-  const size_t cZ = plan.aovs.depth ? add("Z") : none;
-  const size_t cWd = plan.aovs.world_direction ? add("world_dir.X") : none;
-  if (cWd != none) add("world_dir.Y"), add("world_dir.Z");
-  const size_t cN = plan.aovs.normal ? add("N.X") : none;
-  if (cN != none) add("N.Y"), add("N.Z");
-  const size_t cId = plan.aovs.object_id ? add("object_id") : none;
-  const size_t cE = plan.aovs.stderr_rgb ? add("stderr.R") : none;
-  if (cE != none) add("stderr.G"), add("stderr.B");
+  const ChannelLayout channels(img, plan.aovs);
 
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
   const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
   std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, clamped{0};
   const std::uint32_t spp = std::uint32_t(sc.render.spp);
-  const std::uint64_t seed = sc.render.seed;
 
   const auto t0 = std::chrono::steady_clock::now();
   tbb::task_arena arena(threads);
@@ -179,51 +242,10 @@ RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
       for (int tile = r.begin(); tile != r.end(); ++tile) {
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
         for (int y = y0; y < std::min(y0 + kTile, H); ++y)
-          for (int x = x0; x < std::min(x0 + kTile, W); ++x) {
-            const size_t p = size_t(y) * size_t(W) + size_t(x);
-            const std::uint32_t pattern = std::uint32_t(mix64(seed ^ mix64(p)));
-            // Welford's running mean and variance of the sample RGB values.
-            glm::dvec3 mean(0.0), m2(0.0);
-            std::uint32_t n = 0;
-            for (std::uint32_t s = 0; s < spp; ++s) {
-              const glm::dvec2 u = cmj_sample(s, spp, pattern);
-              const glm::dvec3 d = cam->direction(x + u.x, y + u.y);
-              const glm::dvec3 rgb = in.xyz_to_rgb * in.radiance_xyz(d, c);
-              if (!std::isfinite(rgb.x) || !std::isfinite(rgb.y) || !std::isfinite(rgb.z)) {
-                ++c.nonfinite; // dropped from the mean and reported, never written
-                continue;
-              }
-              ++n;
-              const glm::dvec3 delta = rgb - mean;
-              mean += delta / double(n);
-              m2 += delta * (rgb - mean);
-            }
-            img.channels[cR].data[p] = to_float(mean.x, clamp_count);
-            img.channels[cG].data[p] = to_float(mean.y, clamp_count);
-            img.channels[cB].data[p] = to_float(mean.z, clamp_count);
-            if (cE != none) {
-              const glm::dvec3 se = n > 1 ? glm::sqrt(m2 / (double(n) * double(n - 1))) : glm::dvec3(0.0);
-              for (int k = 0; k < 3; ++k) img.channels[cE + size_t(k)].data[p] = to_float(se[k], clamp_count);
-            }
-            if (cD == none && !plan.aovs.needs_centre_trace()) continue;
-            const glm::dvec3 dc = cam->direction(x + 0.5, y + 0.5);
-            const relativity::AberratedDirection wc = plan.aberrate
-                ? relativity::observer_to_world(sc.camera.velocity, dc)
-                : relativity::AberratedDirection{dc, relativity::doppler_from_observer(sc.camera.velocity, dc)};
-            if (cD != none) img.channels[cD].data[p] = to_float(wc.doppler, clamp_count);
-            if (cWd != none)
-              for (int k = 0; k < 3; ++k) img.channels[cWd + size_t(k)].data[p] = float(wc.direction[k]);
-            if (!plan.aovs.needs_centre_trace() || (cZ == none && cN == none && cId == none)) continue;
-            ++c.aov;
-            const geometry::Hit h = geom.intersect(
-                {sc.camera.position, wc.direction, 0.0, std::numeric_limits<double>::infinity()});
-            // Misses: depth 0, normal 0, object_id -1 (documented in docs/outputs.md).
-            if (cZ != none) img.channels[cZ].data[p] = h.hit ? to_float(h.t, clamp_count) : 0.0f;
-            if (cN != none)
-              for (int k = 0; k < 3; ++k) img.channels[cN + size_t(k)].data[p] = h.hit ? float(h.normal[k]) : 0.0f;
-            if (cId != none) img.channels[cId].data[p] = float(h.object);
-          }
+          for (int x = x0; x < std::min(x0 + kTile, W); ++x)
+            render_pixel(in, x, y, sc.render.seed, spp, img, channels, c, clamp_count);
       }
+      // Integer sums: the totals do not depend on how TBB split the work.
       primary += c.primary;
       shadow += c.shadow;
       aov += c.aov;

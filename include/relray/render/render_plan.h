@@ -13,7 +13,9 @@ namespace relray::render {
 struct AovFlags {
   bool doppler = false, depth = false, world_direction = false, normal = false, object_id = false,
        stderr_rgb = false;
-  bool needs_centre_trace() const { return depth || world_direction || normal || object_id; }
+  // AOVs of the pixel-centre ray: its direction and D, and (for some) its first hit.
+  bool needs_centre_ray() const { return doppler || world_direction || needs_centre_trace(); }
+  bool needs_centre_trace() const { return depth || normal || object_id; }
 };
 
 struct RenderPlan {
