@@ -16,9 +16,10 @@
 namespace {
 
 relray::scene::Scene bench_scene(int w, int h) {
-  return relray::scene::load_scene_file(std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json",
-                                        {"camera.resolution=[" + std::to_string(w) + "," + std::to_string(h) + "]",
-                                         "render.spp=1", "output.aovs=[]"});
+  return relray::scene::load_scene_file(
+      std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json",
+      {"camera.resolution=[" + std::to_string(w) + "," + std::to_string(h) + "]", "render.spp=1",
+       "output.aovs=[]"});
 }
 
 // Baseline: the primary rays of the default scene (aberrated as the renderer does),
@@ -31,10 +32,13 @@ void BM_BaselineEmbreePrimary(benchmark::State& state) {
   std::vector<glm::dvec3> dirs;
   for (int y = 0; y < cam->height(); ++y)
     for (int x = 0; x < cam->width(); ++x)
-      dirs.push_back(relray::relativity::observer_to_world(sc.camera.velocity, cam->direction(x + 0.5, y + 0.5)).direction);
+      dirs.push_back(
+          relray::relativity::observer_to_world(sc.camera.velocity, cam->direction(x + 0.5, y + 0.5))
+              .direction);
   relray::geometry::ScopedTraceFpMode fp;
   for (auto _ : state)
-    for (const glm::dvec3& d : dirs) benchmark::DoNotOptimize(geom.intersect({sc.camera.position, d, 0.0, 1e30}));
+    for (const glm::dvec3& d : dirs)
+      benchmark::DoNotOptimize(geom.intersect({sc.camera.position, d, 0.0, 1e30}));
   state.SetItemsProcessed(state.iterations() * int64_t(dirs.size()));
 }
 BENCHMARK(BM_BaselineEmbreePrimary)->Unit(benchmark::kMillisecond);
@@ -44,7 +48,8 @@ void BM_RenderDefaultOneThread(benchmark::State& state) {
   const auto sc = bench_scene(160, 90);
   relray::render::RenderSettings s;
   s.threads = 1;
-  for (auto _ : state) benchmark::DoNotOptimize(relray::render::render(sc, s));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(relray::render::render(sc, s));
   state.SetItemsProcessed(state.iterations() * 160 * 90);
 }
 BENCHMARK(BM_RenderDefaultOneThread)->Unit(benchmark::kMillisecond);
@@ -66,7 +71,8 @@ void BM_ObservePlanckGrey(benchmark::State& state) {
   const auto cmf = relray::spectral::ColorMatchingFunctions::load_cie1931();
   const relray::spectral::SpectralQuadrature q(cmf, int(state.range(0)));
   const relray::spectral::ProductSpectrum s(std::make_shared<relray::spectral::ConstantSpectrum>(0.8),
-                                            std::make_shared<relray::spectral::PlanckSpectrum>(2800, 1.0), 1.0);
+                                            std::make_shared<relray::spectral::PlanckSpectrum>(2800, 1.0),
+                                            1.0);
   double D = 0.4;
   for (auto _ : state) {
     benchmark::DoNotOptimize(relray::spectral::observed_xyz(s, D, {}, q));

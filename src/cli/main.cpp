@@ -22,7 +22,8 @@ struct CommonOptions {
 
 void add_common(CLI::App* cmd, CommonOptions& o) {
   cmd->add_option("scene", o.scene, "Scene file (relray-scene/1 JSON)")->required();
-  cmd->add_option("--set", o.sets, "Override a scene key: path=value (e.g. camera.velocity.beta=0.9); repeatable")
+  cmd->add_option("--set", o.sets,
+                  "Override a scene key: path=value (e.g. camera.velocity.beta=0.9); repeatable")
       ->take_all();
   cmd->add_option("--spp", o.spp, "Samples per pixel (overrides render.spp)")->check(CLI::PositiveNumber);
   cmd->add_option("--seed", o.seed, "Sampler seed (overrides render.seed)")->check(CLI::NonNegativeNumber);
@@ -35,7 +36,8 @@ relray::scene::Scene load(const CommonOptions& o) {
   return relray::scene::load_scene_file(o.scene, overrides);
 }
 
-int run_render(const CommonOptions& o, const std::string& output, int threads, bool reproducible, bool verbose) {
+int run_render(const CommonOptions& o, const std::string& output, int threads, bool reproducible,
+               bool verbose) {
   relray::scene::Scene sc = load(o);
   if (!output.empty()) {
     // Not recorded in the metadata: where a file goes does not change what is in it, and
@@ -52,18 +54,21 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
   const auto& st = r.stats;
   const double mrays = st.seconds > 0.0 ? double(st.rays()) / st.seconds * 1e-6 : 0.0;
   std::printf("rendered %dx%d, %d spp, %.3f s, %.2f Mrays/s (%llu primary, %llu shadow), %d threads -> %s\n",
-              r.image.width, r.image.height, sc.render.spp, st.seconds, mrays, (unsigned long long)st.primary_rays,
-              (unsigned long long)st.shadow_rays, st.threads, sc.output.exr.string().c_str());
+              r.image.width, r.image.height, sc.render.spp, st.seconds, mrays,
+              (unsigned long long)st.primary_rays, (unsigned long long)st.shadow_rays, st.threads,
+              sc.output.exr.string().c_str());
   if (st.nonfinite_samples > 0)
-    std::fprintf(stderr,
-                 "relray: warning: %llu samples were NaN or infinite (beyond double range, e.g. D^-5 overflow) "
-                 "and were left out of their pixels; see relray:nonfinite_samples in the metadata\n",
-                 (unsigned long long)st.nonfinite_samples);
+    std::fprintf(
+        stderr,
+        "relray: warning: %llu samples were NaN or infinite (beyond double range, e.g. D^-5 overflow) "
+        "and were left out of their pixels; see relray:nonfinite_samples in the metadata\n",
+        (unsigned long long)st.nonfinite_samples);
   if (st.clamped_values > 0)
-    std::fprintf(stderr,
-                 "relray: warning: %llu pixel values exceeded the float32 range and were clamped to +-3.4e38; "
-                 "see relray:clamped_values in the metadata\n",
-                 (unsigned long long)st.clamped_values);
+    std::fprintf(
+        stderr,
+        "relray: warning: %llu pixel values exceeded the float32 range and were clamped to +-3.4e38; "
+        "see relray:clamped_values in the metadata\n",
+        (unsigned long long)st.clamped_values);
   return 0;
 }
 
@@ -87,7 +92,8 @@ int main(int argc, char** argv) {
   bool reproducible = false, verbose = false;
   CLI::App* render = app.add_subcommand("render", "Render a scene to a scene-linear EXR");
   add_common(render, render_opts);
-  render->add_option("-o,--output", output, "Output EXR (overrides output.exr; relative to the current folder)");
+  render->add_option("-o,--output", output,
+                     "Output EXR (overrides output.exr; relative to the current folder)");
   render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
   render->add_flag("--reproducible", reproducible,
                    "Leave wall time and thread count out of the metadata (byte-identical files)");

@@ -15,13 +15,20 @@ struct Device::ErrorState {
 namespace {
 const char* error_name(RTCError code) {
   switch (code) {
-  case RTC_ERROR_NONE: return "none";
-  case RTC_ERROR_UNKNOWN: return "unknown error";
-  case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
-  case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
-  case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
-  case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
-  case RTC_ERROR_CANCELLED: return "cancelled";
+  case RTC_ERROR_NONE:
+    return "none";
+  case RTC_ERROR_UNKNOWN:
+    return "unknown error";
+  case RTC_ERROR_INVALID_ARGUMENT:
+    return "invalid argument";
+  case RTC_ERROR_INVALID_OPERATION:
+    return "invalid operation";
+  case RTC_ERROR_OUT_OF_MEMORY:
+    return "out of memory";
+  case RTC_ERROR_UNSUPPORTED_CPU:
+    return "unsupported CPU";
+  case RTC_ERROR_CANCELLED:
+    return "cancelled";
   }
   return "error";
 }
@@ -36,7 +43,9 @@ void on_error(void* user, RTCError code, const char* str) {
 
 Device::Device(const std::string& config) : errors_(std::make_unique<ErrorState>()) {
   RTCDevice d = rtcNewDevice(config.empty() ? nullptr : config.c_str());
-  if (!d) throw GeometryError("Embree: cannot create device (" + std::string(error_name(rtcGetDeviceError(nullptr))) + ")");
+  if (!d)
+    throw GeometryError("Embree: cannot create device (" +
+                        std::string(error_name(rtcGetDeviceError(nullptr))) + ")");
   device_ = d;
   rtcSetDeviceErrorFunction(d, on_error, errors_.get());
 }

@@ -11,7 +11,8 @@ void plane_bounds(const RTCBoundsFunctionArguments* args) {
   const auto* p = static_cast<const SceneGeometry::PlaneData*>(args->geometryUserPtr);
   // Half-extent of a disc of radius R with normal n along axis i: R * sqrt(1 - n_i^2).
   glm::dvec3 half;
-  for (int i = 0; i < 3; ++i) half[i] = kPlaneExtent * std::sqrt(std::max(0.0, 1.0 - p->normal[i] * p->normal[i]));
+  for (int i = 0; i < 3; ++i)
+    half[i] = kPlaneExtent * std::sqrt(std::max(0.0, 1.0 - p->normal[i] * p->normal[i]));
   // A little thickness so that axis-aligned planes do not have zero-width bounds.
   half += glm::dvec3(1e-3);
   RTCBounds* b = args->bounds_o;

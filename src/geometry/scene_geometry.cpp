@@ -10,23 +10,28 @@ namespace relray::geometry {
 
 namespace {
 
-RTCGeometry make_triangles(RTCDevice dev, const std::vector<glm::dvec3>& v, const std::vector<glm::ivec3>& tri) {
+RTCGeometry make_triangles(RTCDevice dev, const std::vector<glm::dvec3>& v,
+                           const std::vector<glm::ivec3>& tri) {
   RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
   // Embree allocates these buffers itself, with the padding its 16-byte loads need.
   auto* vb = static_cast<float*>(
       rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), v.size()));
-  auto* ib = static_cast<unsigned*>(
-      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), tri.size()));
+  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                            3 * sizeof(unsigned), tri.size()));
   if (!vb || !ib) return g; // the error callback has the reason; Device::check throws
   for (size_t i = 0; i < v.size(); ++i)
-    for (int k = 0; k < 3; ++k) vb[3 * i + size_t(k)] = float(v[i][k]);
+    for (int k = 0; k < 3; ++k)
+      vb[3 * i + size_t(k)] = float(v[i][k]);
   for (size_t i = 0; i < tri.size(); ++i)
-    for (int k = 0; k < 3; ++k) ib[3 * i + size_t(k)] = unsigned(tri[i][k]);
+    for (int k = 0; k < 3; ++k)
+      ib[3 * i + size_t(k)] = unsigned(tri[i][k]);
   return g;
 }
 
-void box_mesh(const glm::dvec3& lo, const glm::dvec3& hi, std::vector<glm::dvec3>& v, std::vector<glm::ivec3>& t) {
-  for (int i = 0; i < 8; ++i) v.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+void box_mesh(const glm::dvec3& lo, const glm::dvec3& hi, std::vector<glm::dvec3>& v,
+              std::vector<glm::ivec3>& t) {
+  for (int i = 0; i < 8; ++i)
+    v.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
   // Two triangles per face, wound outward (normals are faced toward the viewer anyway).
   const int f[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& q : f) {
@@ -45,7 +50,7 @@ RTCRay to_embree(const Ray& r) {
   e.dir_z = float(r.direction.z);
   e.tnear = float(r.tnear);
   e.tfar = r.tfar >= double(std::numeric_limits<float>::max()) ? std::numeric_limits<float>::infinity()
-                                                                 : float(r.tfar);
+                                                               : float(r.tfar);
   e.time = 0.0f;
   e.mask = 0xFFFFFFFFu;
   e.id = 0;

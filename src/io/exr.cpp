@@ -22,9 +22,15 @@ std::filesystem::path temp_path_for(const std::filesystem::path& path) {
 void add_attribute(OIIO::ImageSpec& spec, const render::Attribute& a) {
   using T = render::Attribute::Type;
   switch (a.type) {
-  case T::String: spec.attribute(a.name, a.s); break;
-  case T::Int: spec.attribute(a.name, int(a.i)); break; // EXR attributes are 32-bit ints
-  case T::Double: spec.attribute(a.name, OIIO::TypeDesc::DOUBLE, &a.d); break;
+  case T::String:
+    spec.attribute(a.name, a.s);
+    break;
+  case T::Int:
+    spec.attribute(a.name, int(a.i));
+    break; // EXR attributes are 32-bit ints
+  case T::Double:
+    spec.attribute(a.name, OIIO::TypeDesc::DOUBLE, &a.d);
+    break;
   case T::FloatVector:
     spec.attribute(a.name, OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, int(a.v.size())), a.v.data());
     break;
@@ -43,19 +49,22 @@ void write_exr(const render::Image& img, const std::filesystem::path& path) {
   const int nch = int(img.channels.size());
   OIIO::ImageSpec spec(img.width, img.height, nch, OIIO::TypeDesc::FLOAT);
   spec.channelnames.clear();
-  for (const render::Channel& c : img.channels) spec.channelnames.push_back(c.name);
+  for (const render::Channel& c : img.channels)
+    spec.channelnames.push_back(c.name);
   spec.alpha_channel = -1;
   spec.z_channel = -1;
   for (int i = 0; i < nch; ++i)
     if (img.channels[size_t(i)].name == "Z") spec.z_channel = i;
   spec.attribute("compression", "zip");
-  for (const render::Attribute& a : img.attributes) add_attribute(spec, a);
+  for (const render::Attribute& a : img.attributes)
+    add_attribute(spec, a);
 
   // Interleave the planar channels.
   const size_t npix = size_t(img.width) * size_t(img.height);
   std::vector<float> buf(npix * size_t(nch));
   for (size_t p = 0; p < npix; ++p)
-    for (size_t c = 0; c < size_t(nch); ++c) buf[p * size_t(nch) + c] = img.channels[c].data[p];
+    for (size_t c = 0; c < size_t(nch); ++c)
+      buf[p * size_t(nch) + c] = img.channels[c].data[p];
 
   const std::filesystem::path tmp = temp_path_for(path);
   auto out = OIIO::ImageOutput::create("openexr");
@@ -84,7 +93,8 @@ void check_writable(const std::filesystem::path& path) {
   std::error_code ec;
   if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path(), ec);
   if (ec) throw IoError(path.string() + ": cannot create folder: " + ec.message());
-  if (std::filesystem::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected a file name");
+  if (std::filesystem::is_directory(path, ec))
+    throw IoError(path.string() + ": is a folder, expected a file name");
   const std::filesystem::path probe = temp_path_for(path);
   FILE* f = std::fopen(probe.c_str(), "wb");
   if (!f) throw IoError(path.string() + ": cannot write in " + probe.parent_path().string());
@@ -105,13 +115,16 @@ render::Image read_exr(const std::filesystem::path& path) {
     throw IoError(path.string() + ": cannot read pixels: " + in->geterror());
   for (int c = 0; c < spec.nchannels; ++c) {
     render::Channel ch{spec.channelnames[size_t(c)], std::vector<float>(npix)};
-    for (size_t p = 0; p < npix; ++p) ch.data[p] = buf[p * size_t(spec.nchannels) + size_t(c)];
+    for (size_t p = 0; p < npix; ++p)
+      ch.data[p] = buf[p * size_t(spec.nchannels) + size_t(c)];
     img.channels.push_back(std::move(ch));
   }
   for (const OIIO::ParamValue& p : spec.extra_attribs) {
     const std::string name = p.name().string();
-    if (p.type() == OIIO::TypeDesc::STRING) img.attributes.push_back(render::Attribute::str(name, p.get_string()));
-    else if (p.type() == OIIO::TypeDesc::INT) img.attributes.push_back(render::Attribute::integer(name, p.get_int()));
+    if (p.type() == OIIO::TypeDesc::STRING)
+      img.attributes.push_back(render::Attribute::str(name, p.get_string()));
+    else if (p.type() == OIIO::TypeDesc::INT)
+      img.attributes.push_back(render::Attribute::integer(name, p.get_int()));
     else if (p.type() == OIIO::TypeDesc::DOUBLE)
       img.attributes.push_back(render::Attribute::real(name, p.get<double>()));
     else if (p.type() == OIIO::TypeDesc::FLOAT)

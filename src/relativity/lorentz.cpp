@@ -5,9 +5,7 @@
 
 namespace relray::relativity {
 
-double minkowski_dot(const FourVector& a, const FourVector& b) {
-  return -a.t * b.t + glm::dot(a.x, b.x);
-}
+double minkowski_dot(const FourVector& a, const FourVector& b) { return -a.t * b.t + glm::dot(a.x, b.x); }
 
 namespace {
 // Boost by rapidity `eta` along unit `n`; eta < 0 boosts the other way.

@@ -28,9 +28,11 @@ glm::dvec3 unit_direction(const glm::dvec3& v, const std::string& what) {
 
 Velocity Velocity::from_rapidity(double eta, const glm::dvec3& direction) {
   if (!std::isfinite(eta)) throw VelocityError("rapidity must be finite, got " + fmt(eta));
-  if (eta < 0.0) throw VelocityError("rapidity must be >= 0 (reverse the direction instead), got " + fmt(eta));
+  if (eta < 0.0)
+    throw VelocityError("rapidity must be >= 0 (reverse the direction instead), got " + fmt(eta));
   // sinh and cosh overflow just above 710; keep a margin so that products stay finite.
-  if (eta > 700.0) throw VelocityError("rapidity must be <= 700 (cosh overflows double above ~710), got " + fmt(eta));
+  if (eta > 700.0)
+    throw VelocityError("rapidity must be <= 700 (cosh overflows double above ~710), got " + fmt(eta));
   if (eta == 0.0) {
     // At rest the direction is irrelevant; accept a zero vector but still reject NaN.
     const bool zero = direction == glm::dvec3(0.0);
@@ -42,7 +44,8 @@ Velocity Velocity::from_rapidity(double eta, const glm::dvec3& direction) {
 Velocity Velocity::from_beta(double beta, const glm::dvec3& direction) {
   if (!std::isfinite(beta)) throw VelocityError("beta must be finite, got " + fmt(beta));
   if (beta < 0.0) throw VelocityError("beta must be >= 0 (reverse the direction instead), got " + fmt(beta));
-  if (beta >= 1.0) throw VelocityError("beta must be < 1 (the speed of light is not reachable), got " + fmt(beta));
+  if (beta >= 1.0)
+    throw VelocityError("beta must be < 1 (the speed of light is not reachable), got " + fmt(beta));
   // atanh is accurate for beta close to 1 because 1 - beta of a double is exact.
   return from_rapidity(std::atanh(beta), direction);
 }
@@ -60,7 +63,8 @@ Velocity Velocity::from_gamma(double gamma, const glm::dvec3& direction) {
 
 Velocity Velocity::from_proper_velocity(double u, const glm::dvec3& direction) {
   if (!std::isfinite(u)) throw VelocityError("proper velocity must be finite, got " + fmt(u));
-  if (u < 0.0) throw VelocityError("proper velocity must be >= 0 (reverse the direction instead), got " + fmt(u));
+  if (u < 0.0)
+    throw VelocityError("proper velocity must be >= 0 (reverse the direction instead), got " + fmt(u));
   return from_rapidity(std::asinh(u), direction);
 }
 

@@ -32,7 +32,8 @@ std::vector<Attribute> make_metadata(const scene::Scene& sc, const RenderPlan& p
   a.push_back(Attribute::str("relray:scene_sha256", sc.file_sha256));
   a.push_back(Attribute::str("relray:scene_json", sc.source_json));
   std::string ov;
-  for (const std::string& o : sc.overrides) ov += (ov.empty() ? "" : "\n") + o;
+  for (const std::string& o : sc.overrides)
+    ov += (ov.empty() ? "" : "\n") + o;
   a.push_back(Attribute::str("relray:overrides", ov));
 
   const scene::CameraDesc& c = sc.camera;
@@ -60,13 +61,15 @@ std::vector<Attribute> make_metadata(const scene::Scene& sc, const RenderPlan& p
 
   a.push_back(Attribute::str("relray:spectral_method", plan.spectral_method));
   a.push_back(Attribute::integer("relray:spectral_samples", plan.spectral_samples));
-  a.push_back(Attribute::str("relray:spectral_error",
-                             "smooth spectra: piecewise-linear interpolant on " + std::to_string(plan.spectral_samples) +
-                                 " observer wavelengths, " + g17(plan.spectral_spacing_nm) +
-                                 " nm apart, error O(h^2 max|L''|); line spectra exact"));
+  a.push_back(
+      Attribute::str("relray:spectral_error", "smooth spectra: piecewise-linear interpolant on " +
+                                                  std::to_string(plan.spectral_samples) +
+                                                  " observer wavelengths, " + g17(plan.spectral_spacing_nm) +
+                                                  " nm apart, error O(h^2 max|L''|); line spectra exact"));
   a.push_back(Attribute::integer("relray:spp", sc.render.spp));
   a.push_back(Attribute::str("relray:seed", std::to_string(sc.render.seed)));
-  a.push_back(Attribute::str("relray:sampler", "correlated multi-jittered (Kensler 2013), counter-based hash"));
+  a.push_back(
+      Attribute::str("relray:sampler", "correlated multi-jittered (Kensler 2013), counter-based hash"));
   a.push_back(Attribute::str("relray:plan", plan.describe()));
   a.push_back(Attribute::integer("relray:nonfinite_samples", (long long)st.nonfinite_samples));
   a.push_back(Attribute::integer("relray:clamped_values", (long long)st.clamped_values));

@@ -24,12 +24,18 @@ RenderPlan make_plan(const scene::Scene& sc) {
   p.spectral_samples = sc.render.spectral.samples;
   p.spectral_spacing_nm = 470.0 / double(p.spectral_samples - 1);
   for (const std::string& a : sc.output.aovs) {
-    if (a == "doppler") p.aovs.doppler = true;
-    else if (a == "depth") p.aovs.depth = true;
-    else if (a == "world_direction") p.aovs.world_direction = true;
-    else if (a == "normal") p.aovs.normal = true;
-    else if (a == "object_id") p.aovs.object_id = true;
-    else if (a == "stderr") p.aovs.stderr_rgb = true;
+    if (a == "doppler")
+      p.aovs.doppler = true;
+    else if (a == "depth")
+      p.aovs.depth = true;
+    else if (a == "world_direction")
+      p.aovs.world_direction = true;
+    else if (a == "normal")
+      p.aovs.normal = true;
+    else if (a == "object_id")
+      p.aovs.object_id = true;
+    else if (a == "stderr")
+      p.aovs.stderr_rgb = true;
   }
   return p;
 }
@@ -42,8 +48,9 @@ std::string RenderPlan::describe() const {
   s << "Doppler factor per sample: " << on(doppler_factor) << "\n";
   s << "shadow rays: " << on(shadow_rays) << " (" << lambert_light_pairs << " material-light pairs)\n";
   s << "background: " << (background ? "spectrum" : "black") << "\n";
-  s << "spectral: " << spectral_method << ", " << spectral_samples << " observer wavelengths over 360-830 nm ("
-    << spectral_spacing_nm << " nm apart), piecewise-linear interpolant, lines exact\n";
+  s << "spectral: " << spectral_method << ", " << spectral_samples
+    << " observer wavelengths over 360-830 nm (" << spectral_spacing_nm
+    << " nm apart), piecewise-linear interpolant, lines exact\n";
   s << "AOVs:";
   bool any = false;
   auto aov = [&](bool b, const char* n) {

@@ -90,7 +90,8 @@ struct Integrator {
     geometry::Ray ray{sc.camera.position, w.direction, 0.0, std::numeric_limits<double>::infinity()};
     ++c.primary;
     const geometry::Hit hit = geom.intersect(ray);
-    if (!hit.hit) return shading.has_background ? observer.observe(shading.background, w.doppler) : glm::dvec3(0.0);
+    if (!hit.hit)
+      return shading.has_background ? observer.observe(shading.background, w.doppler) : glm::dvec3(0.0);
     const int mi = material_at(objects[size_t(hit.object)], hit.position);
     const PreparedMaterial& m = shading.materials[size_t(mi)];
     if (m.emitter) return observer.observe(m.emission, w.doppler);
@@ -136,7 +137,8 @@ struct ChannelLayout {
     const size_t npix = size_t(img.width) * size_t(img.height);
     auto add = [&](std::initializer_list<const char*> names) {
       const size_t first = img.channels.size();
-      for (const char* n : names) img.channels.push_back(Channel{n, std::vector<float>(npix, 0.0f)});
+      for (const char* n : names)
+        img.channels.push_back(Channel{n, std::vector<float>(npix, 0.0f)});
       return first;
     };
     r = add({"R"});
@@ -156,7 +158,9 @@ struct ChannelLayout {
 void render_pixel(const Integrator& in, int x, int y, std::uint64_t seed, std::uint32_t spp, Image& img,
                   const ChannelLayout& ch, Counters& c, std::uint64_t& clamped) {
   const size_t p = size_t(y) * size_t(img.width) + size_t(x);
-  auto put = [&](size_t channel, size_t k, double v) { img.channels[channel + k].data[p] = to_float(v, clamped); };
+  auto put = [&](size_t channel, size_t k, double v) {
+    img.channels[channel + k].data[p] = to_float(v, clamped);
+  };
   const std::uint32_t pattern = std::uint32_t(mix64(seed ^ mix64(p)));
   // Welford's running mean and variance of the sample RGB values.
   glm::dvec3 mean(0.0), m2(0.0);
@@ -178,7 +182,8 @@ void render_pixel(const Integrator& in, int x, int y, std::uint64_t seed, std::u
   put(ch.b, 0, mean.z);
   if (ch.stderr_rgb != kNoChannel) {
     const glm::dvec3 se = n > 1 ? glm::sqrt(m2 / (double(n) * double(n - 1))) : glm::dvec3(0.0);
-    for (size_t k = 0; k < 3; ++k) put(ch.stderr_rgb, k, se[int(k)]);
+    for (size_t k = 0; k < 3; ++k)
+      put(ch.stderr_rgb, k, se[int(k)]);
   }
 
   const AovFlags& aovs = in.plan.aovs;
@@ -189,7 +194,8 @@ void render_pixel(const Integrator& in, int x, int y, std::uint64_t seed, std::u
   if (!in.plan.doppler_factor) wc.doppler = relativity::doppler_from_observer(in.sc.camera.velocity, dc);
   if (ch.doppler != kNoChannel) put(ch.doppler, 0, wc.doppler);
   if (ch.world_dir != kNoChannel)
-    for (size_t k = 0; k < 3; ++k) put(ch.world_dir, k, wc.direction[int(k)]);
+    for (size_t k = 0; k < 3; ++k)
+      put(ch.world_dir, k, wc.direction[int(k)]);
   if (!aovs.needs_centre_trace()) return;
   ++c.aov;
   const geometry::Hit h =
@@ -197,7 +203,8 @@ void render_pixel(const Integrator& in, int x, int y, std::uint64_t seed, std::u
   // Misses: depth 0, normal 0, object_id -1 (docs/outputs.md).
   if (ch.depth != kNoChannel) put(ch.depth, 0, h.hit ? h.t : 0.0);
   if (ch.normal != kNoChannel)
-    for (size_t k = 0; k < 3; ++k) put(ch.normal, k, h.hit ? h.normal[int(k)] : 0.0);
+    for (size_t k = 0; k < 3; ++k)
+      put(ch.normal, k, h.hit ? h.normal[int(k)] : 0.0);
   if (ch.object_id != kNoChannel) put(ch.object_id, 0, double(h.object));
 }
 

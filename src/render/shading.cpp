@@ -16,11 +16,14 @@ namespace {
 
 SpectrumPtr smooth_of(const SpectrumDesc& d, double scale) {
   switch (d.kind) {
-  case SpectrumDesc::Kind::Constant: return std::make_shared<spectral::ConstantSpectrum>(d.value * scale);
-  case SpectrumDesc::Kind::Planck: return std::make_shared<spectral::PlanckSpectrum>(d.temperature_K, scale);
+  case SpectrumDesc::Kind::Constant:
+    return std::make_shared<spectral::ConstantSpectrum>(d.value * scale);
+  case SpectrumDesc::Kind::Planck:
+    return std::make_shared<spectral::PlanckSpectrum>(d.temperature_K, scale);
   case SpectrumDesc::Kind::RayleighJeans:
     return std::make_shared<spectral::RayleighJeansSpectrum>(d.temperature_K, scale);
-  case SpectrumDesc::Kind::Lines: break;
+  case SpectrumDesc::Kind::Lines:
+    break;
   }
   return nullptr;
 }
@@ -58,7 +61,8 @@ ShadingModel prepare_shading(const scene::Scene& sc, const spectral::ColorMatchi
   for (size_t i = 0; i < sc.lights.size(); ++i) {
     const scene::LightDesc& l = sc.lights[i];
     const SpectrumPtr shape = smooth_of(l.spectrum, 1.0);
-    if (!shape) throw std::invalid_argument("lights[" + std::to_string(i) + "]: a light needs a smooth spectrum");
+    if (!shape)
+      throw std::invalid_argument("lights[" + std::to_string(i) + "]: a light needs a smooth spectrum");
     const double lum = spectral::luminous_integral(*shape, cmf);
     if (!(lum > 0.0) || !std::isfinite(lum))
       throw std::invalid_argument("lights[" + std::to_string(i) +
@@ -84,7 +88,8 @@ ShadingModel prepare_shading(const scene::Scene& sc, const spectral::ColorMatchi
           t.modulation = pl.irradiance;
           t.line_scale = inv_pi * spectral::kNanometre;
         } else {
-          t.smooth = std::make_shared<spectral::ProductSpectrum>(smooth_of(mat.spectrum, 1.0), pl.irradiance, inv_pi);
+          t.smooth = std::make_shared<spectral::ProductSpectrum>(smooth_of(mat.spectrum, 1.0), pl.irradiance,
+                                                                 inv_pi);
         }
         pm.per_light.push_back(std::move(t));
       }

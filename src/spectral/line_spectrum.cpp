@@ -8,7 +8,8 @@ std::string LineSpectrum::describe() const {
   std::ostringstream s;
   s.precision(8);
   s << "lines";
-  for (const SpectralLine& l : lines) s << " [" << l.lambda_m * 1e9 << " nm, " << l.weight << "]";
+  for (const SpectralLine& l : lines)
+    s << " [" << l.lambda_m * 1e9 << " nm, " << l.weight << "]";
   return s.str();
 }
 

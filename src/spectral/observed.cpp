@@ -42,13 +42,15 @@ glm::dvec3 observed_xyz(const SmoothSpectrum& s, double D, const relativity::Eff
   glm::dvec3 xyz(0.0);
   if (moderate(D)) {
     const SmoothTransform t = smooth_transform(D, fx);
-    for (size_t j = 0; j < lambda.size(); ++j) xyz += w[j] * s.value(lambda[j] * t.arg_scale);
+    for (size_t j = 0; j < lambda.size(); ++j)
+      xyz += w[j] * s.value(lambda[j] * t.arg_scale);
     return t.factor * xyz;
   }
   // Extreme Doppler factors (eta beyond ~69 along the motion): exp(log D^p + log L).
   const double arg = fx.doppler ? 1.0 / D : 1.0;
   const double log_factor = smooth_exponent(fx) * std::log(D);
-  for (size_t j = 0; j < lambda.size(); ++j) xyz += w[j] * std::exp(log_factor + s.log_value(lambda[j] * arg));
+  for (size_t j = 0; j < lambda.size(); ++j)
+    xyz += w[j] * std::exp(log_factor + s.log_value(lambda[j] * arg));
   return xyz;
 }
 
@@ -83,7 +85,8 @@ double luminous_integral(const SmoothSpectrum& s, const ColorMatchingFunctions& 
 
 double luminous_integral(const LineSpectrum& lines, const ColorMatchingFunctions& cmf) {
   double sum = 0.0;
-  for (const SpectralLine& l : lines.lines) sum += l.weight * cmf.at_nm(l.lambda_m / kNanometre).y;
+  for (const SpectralLine& l : lines.lines)
+    sum += l.weight * cmf.at_nm(l.lambda_m / kNanometre).y;
   return kLuminousEfficacy * sum;
 }
 

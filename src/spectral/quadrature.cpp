@@ -17,13 +17,16 @@ SpectralQuadrature::SpectralQuadrature(const ColorMatchingFunctions& cmf, int no
   spacing_nm_ = h;
   lambda_m_.resize(size_t(nodes));
   weights_.assign(size_t(nodes), glm::dvec3(0.0));
-  for (int j = 0; j < nodes; ++j) lambda_m_[size_t(j)] = (a + h * j) * kNanometre;
+  for (int j = 0; j < nodes; ++j)
+    lambda_m_[size_t(j)] = (a + h * j) * kNanometre;
 
   // W_j = integral cmf(l) hat_j(l) dl. Both factors are linear on every piece between
   // consecutive breakpoints of either grid, so Simpson's rule on each piece is exact.
   std::vector<double> breaks;
-  for (int j = 0; j < nodes; ++j) breaks.push_back(a + h * j);
-  for (size_t i = 0; i < cmf.samples().size(); ++i) breaks.push_back(cmf.first_nm() + cmf.step_nm() * double(i));
+  for (int j = 0; j < nodes; ++j)
+    breaks.push_back(a + h * j);
+  for (size_t i = 0; i < cmf.samples().size(); ++i)
+    breaks.push_back(cmf.first_nm() + cmf.step_nm() * double(i));
   std::sort(breaks.begin(), breaks.end());
   const double scale = kLuminousEfficacy * kNanometre; // lm/W and d lambda in metres
   for (size_t p = 0; p + 1 < breaks.size(); ++p) {
@@ -37,8 +40,8 @@ SpectralQuadrature::SpectralQuadrature(const ColorMatchingFunctions& cmf, int no
     const double w = (l1 - l0) / 6.0;
     const glm::dvec3 c0 = cmf.at_nm(l0), cm = cmf.at_nm(lm), c1 = cmf.at_nm(l1);
     const glm::dvec3 right = w * (c0 * hat_right(l0) + 4.0 * cm * hat_right(lm) + c1 * hat_right(l1));
-    const glm::dvec3 left = w * (c0 * (1.0 - hat_right(l0)) + 4.0 * cm * (1.0 - hat_right(lm)) +
-                                 c1 * (1.0 - hat_right(l1)));
+    const glm::dvec3 left =
+        w * (c0 * (1.0 - hat_right(l0)) + 4.0 * cm * (1.0 - hat_right(lm)) + c1 * (1.0 - hat_right(l1)));
     weights_[size_t(j)] += scale * left;
     weights_[size_t(j + 1)] += scale * right;
   }

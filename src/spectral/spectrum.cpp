@@ -22,9 +22,7 @@ double PlanckSpectrum::value(double lambda_m) const { return scale_ * planck_rad
 double PlanckSpectrum::log_value(double lambda_m) const {
   return std::log(scale_) + log_planck_radiance(lambda_m, t_);
 }
-std::string PlanckSpectrum::describe() const {
-  return "planck T=" + num(t_) + " K, scale " + num(scale_);
-}
+std::string PlanckSpectrum::describe() const { return "planck T=" + num(t_) + " K, scale " + num(scale_); }
 
 double RayleighJeansSpectrum::value(double lambda_m) const {
   return scale_ * rayleigh_jeans_radiance(lambda_m, t_);

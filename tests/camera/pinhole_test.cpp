@@ -21,7 +21,9 @@ scene::CameraDesc desc(int w, int h, double fov, char axis = 'x') {
   return d;
 }
 
-double angle(const glm::dvec3& a, const glm::dvec3& b) { return std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0)); }
+double angle(const glm::dvec3& a, const glm::dvec3& b) {
+  return std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0));
+}
 
 TEST(Pinhole, CentreLooksForward) {
   const PinholeCamera c(desc(100, 50, 60));

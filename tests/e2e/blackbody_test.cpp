@@ -18,7 +18,8 @@ const double kM[3][3] = {{3.2409699, -1.5373832, -0.49861076},
 
 std::array<double, 3> to_rgb(const std::array<double, 3>& xyz) {
   std::array<double, 3> r{};
-  for (int i = 0; i < 3; ++i) r[size_t(i)] = kM[i][0] * xyz[0] + kM[i][1] * xyz[1] + kM[i][2] * xyz[2];
+  for (int i = 0; i < 3; ++i)
+    r[size_t(i)] = kM[i][0] * xyz[0] + kM[i][1] * xyz[1] + kM[i][2] * xyz[2];
   return r;
 }
 
@@ -33,9 +34,12 @@ std::string scene(double T, double beta, double dir_z, double fov_deg) {
   std::ostringstream s;
   s.precision(17);
   s << R"({ "format": "relray-scene/1",
-  "camera": { "fov_deg": )" << fov_deg << R"(, "resolution": [33, 33], "position": [0, 0, 0], "forward": [0, 0, 1],
-              "velocity": { "beta": )" << beta << R"(, "direction": [0, 0, )" << dir_z << R"(] } },
-  "materials": { "bb": { "type": "emitter", "spectrum": { "planck": { "temperature_K": )" << T << R"( } } } },
+  "camera": { "fov_deg": )"
+    << fov_deg << R"(, "resolution": [33, 33], "position": [0, 0, 0], "forward": [0, 0, 1],
+              "velocity": { "beta": )"
+    << beta << R"(, "direction": [0, 0, )" << dir_z << R"(] } },
+  "materials": { "bb": { "type": "emitter", "spectrum": { "planck": { "temperature_K": )"
+    << T << R"( } } } },
   "objects": [ { "type": "sphere", "center": [0, 0, 20], "radius": 5, "material": "bb" } ],
   "render": { "spp": 4 },
   "output": { "exr": "out.exr", "aovs": ["doppler"] } })";
@@ -66,7 +70,8 @@ TEST(Blackbody, ApproachingAtBeta06Looks10000K) {
   // D = sqrt((1 - beta) / (1 + beta)) = 0.5 along the motion: 5000 K looks like 10000 K.
   const auto px = centre_pixel("bb_06", 5000.0, 0.6, 1.0);
   EXPECT_NEAR(px[3], 0.5, 1e-6);
-  const std::array<double, 3> ref = {683.0 * 18899498, 683.0 * 19415005, 683.0 * 29031266}; // REFERENCE_VALUES
+  const std::array<double, 3> ref = {683.0 * 18899498, 683.0 * 19415005,
+                                     683.0 * 29031266}; // REFERENCE_VALUES
   expect_rgb_near(px, to_rgb(ref), 0.005);
 }
 
@@ -96,7 +101,8 @@ TEST(Blackbody, ExtremeBetaStaysFinite) {
   // beta = 0.9999999985 (gamma ~ 18257): T/D ~ 1.1e8 K for 1000 K; the colour is the
   // Rayleigh-Jeans limit of a blackbody, finite and blue.
   const auto px = centre_pixel("bb_extreme", 1000.0, 0.9999999985, 1.0, 0.005);
-  for (int i = 0; i < 3; ++i) EXPECT_TRUE(std::isfinite(px[size_t(i)]));
+  for (int i = 0; i < 3; ++i)
+    EXPECT_TRUE(std::isfinite(px[size_t(i)]));
   const double D = std::sqrt(1.5e-9 / (2.0 - 1.5e-9));
   EXPECT_NEAR(px[3], D, 1e-5 * D);
   expect_rgb_near(px, to_rgb(blackbody_xyz(1000.0 / D)), 0.005);

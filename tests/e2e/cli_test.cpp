@@ -23,7 +23,8 @@ std::string small_scene(const std::string& exr) {
                { "type": "sphere", "center": [2, 1, 5], "radius": 1, "material": "e" },
                { "type": "box", "min": [-3, 0, 4], "max": [-2, 2, 5], "material": "a" } ],
   "render": { "spp": 5, "seed": 7, "spectral": { "samples": 40 } },
-  "output": { "exr": ")" + exr + R"(", "aovs": ["doppler", "depth", "normal", "object_id", "stderr", "world_direction"] }
+  "output": { "exr": ")" +
+         exr + R"(", "aovs": ["doppler", "depth", "normal", "object_id", "stderr", "world_direction"] }
 })";
 }
 
@@ -60,14 +61,17 @@ TEST(Cli, RenderPrintsOneLineSummaryAndWritesExr) {
   EXPECT_NE(e.spec.find_attribute("relray:render_time_s"), nullptr);
   // No pixel may hold NaN or inf.
   for (const auto& [name, data] : e.channels)
-    for (float v : data) ASSERT_TRUE(std::isfinite(v)) << name;
+    for (float v : data)
+      ASSERT_TRUE(std::isfinite(v)) << name;
 }
 
 TEST(Cli, SameBytesOnOneAndTwoThreads) {
   const auto dir = test_dir("threads");
   const auto scene = write_text(dir / "s.json", small_scene("unused.exr"));
-  const RunResult a = run_relray("render " + scene.string() + " --reproducible --threads 1 -o " + (dir / "t1.exr").string());
-  const RunResult b = run_relray("render " + scene.string() + " --reproducible --threads 2 -o " + (dir / "t2.exr").string());
+  const RunResult a =
+      run_relray("render " + scene.string() + " --reproducible --threads 1 -o " + (dir / "t1.exr").string());
+  const RunResult b =
+      run_relray("render " + scene.string() + " --reproducible --threads 2 -o " + (dir / "t2.exr").string());
   ASSERT_EQ(a.exit_code, 0) << a.output;
   ASSERT_EQ(b.exit_code, 0) << b.output;
   const std::string fa = read_bytes(dir / "t1.exr"), fb = read_bytes(dir / "t2.exr");
@@ -115,7 +119,8 @@ TEST(Cli, MissingSceneAndUnwritableOutput) {
   const auto dir = test_dir("unwritable");
   const auto scene = write_text(dir / "s.json", small_scene("o.exr"));
   write_text(dir / "blocker", "a file where a folder should be");
-  const RunResult w = run_relray("render " + scene.string() + " --spp 2 -o " + (dir / "blocker" / "x.exr").string());
+  const RunResult w =
+      run_relray("render " + scene.string() + " --spp 2 -o " + (dir / "blocker" / "x.exr").string());
   EXPECT_NE(w.exit_code, 0);
   EXPECT_NE(w.output.find("x.exr"), std::string::npos) << w.output;
 }

@@ -14,9 +14,12 @@ void check_doppler(double beta, std::array<double, 3> n, std::array<double, 3> f
   std::ostringstream s;
   s.precision(17);
   s << R"({ "format": "relray-scene/1",
-  "camera": { "fov_deg": )" << fov << R"(, "resolution": [)" << W << ", " << H << R"(],
-              "forward": )" << vec3(fwd[0], fwd[1], fwd[2]) << R"(, "up": [0, 1, 0],
-              "velocity": { "beta": )" << beta << ", \"direction\": " << vec3(n[0], n[1], n[2]) << R"( } },
+  "camera": { "fov_deg": )"
+    << fov << R"(, "resolution": [)" << W << ", " << H << R"(],
+              "forward": )"
+    << vec3(fwd[0], fwd[1], fwd[2]) << R"(, "up": [0, 1, 0],
+              "velocity": { "beta": )"
+    << beta << ", \"direction\": " << vec3(n[0], n[1], n[2]) << R"( } },
   "render": { "spp": 1, "spectral": { "samples": 8 } },
   "output": { "exr": "out.exr", "aovs": ["doppler"] } })";
   const auto scene = write_text(dir / "s.json", s.str());

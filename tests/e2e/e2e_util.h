@@ -31,7 +31,8 @@ inline RunResult run_relray(const std::string& args) {
   if (!p) throw std::runtime_error("popen failed: " + cmd);
   std::array<char, 4096> buf{};
   size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0)
+    r.output.append(buf.data(), n);
   const int status = pclose(p);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
@@ -62,7 +63,9 @@ struct Exr {
   int width = 0, height = 0;
   std::map<std::string, std::vector<float>> channels;
   OIIO::ImageSpec spec;
-  float at(const std::string& ch, int x, int y) const { return channels.at(ch)[size_t(y) * size_t(width) + size_t(x)]; }
+  float at(const std::string& ch, int x, int y) const {
+    return channels.at(ch)[size_t(y) * size_t(width) + size_t(x)];
+  }
   bool has(const std::string& ch) const { return channels.count(ch) != 0; }
 };
 
@@ -79,7 +82,8 @@ inline Exr read_exr(const std::filesystem::path& p) {
     throw std::runtime_error("cannot read " + p.string());
   for (int c = 0; c < nc; ++c) {
     std::vector<float> v(size_t(e.width) * size_t(e.height));
-    for (size_t i = 0; i < v.size(); ++i) v[i] = buf[i * size_t(nc) + size_t(c)];
+    for (size_t i = 0; i < v.size(); ++i)
+      v[i] = buf[i * size_t(nc) + size_t(c)];
     e.channels[e.spec.channelnames[size_t(c)]] = std::move(v);
   }
   return e;
@@ -100,7 +104,8 @@ struct PinholeConvention {
   std::array<double, 3> f, r, u;
   double tx, ty;
   int w, h;
-  PinholeConvention(std::array<double, 3> fwd, std::array<double, 3> up, double fov_deg, int w_, int h_) : w(w_), h(h_) {
+  PinholeConvention(std::array<double, 3> fwd, std::array<double, 3> up, double fov_deg, int w_, int h_)
+      : w(w_), h(h_) {
     auto norm = [](std::array<double, 3> a) {
       const double l = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
       return std::array<double, 3>{a[0] / l, a[1] / l, a[2] / l};
@@ -114,7 +119,8 @@ struct PinholeConvention {
   }
   std::array<double, 3> dir(double px, double py) const {
     const double sx = (2.0 * px / w - 1.0) * tx, sy = (1.0 - 2.0 * py / h) * ty;
-    std::array<double, 3> d{f[0] + sx * r[0] + sy * u[0], f[1] + sx * r[1] + sy * u[1], f[2] + sx * r[2] + sy * u[2]};
+    std::array<double, 3> d{f[0] + sx * r[0] + sy * u[0], f[1] + sx * r[1] + sy * u[1],
+                            f[2] + sx * r[2] + sy * u[2]};
     const double l = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     return {d[0] / l, d[1] / l, d[2] / l};
   }

@@ -14,7 +14,8 @@ std::string scene(const std::string& velocity, bool effects) {
   return R"({
   "format": "relray-scene/1",
   "camera": { "fov_deg": 80, "resolution": [80, 60], "position": [0, 1.5, -4],
-              "forward": [0.1, -0.1, 1], "velocity": )" + velocity + R"( },
+              "forward": [0.1, -0.1, 1], "velocity": )" +
+         velocity + R"( },
   "lights": [ { "type": "directional", "direction_to_light": [0.5, 1, -0.2],
                 "spectrum": { "planck": { "temperature_K": 2800 } }, "illuminance_lux": 500 },
               { "type": "directional", "direction_to_light": [-0.7, 0.4, 0.1],
@@ -29,7 +30,8 @@ std::string scene(const std::string& velocity, bool effects) {
                { "type": "mesh", "vertices": [[1.5, 0, 5], [3, 0, 5], [2, 2.5, 6]], "triangles": [[0, 1, 2]], "material": "g" } ],
   "background": { "spectrum": { "planck": { "temperature_K": 12000 } }, "scale": 1e-9 },
   "render": { "spp": 3, "seed": 3, "spectral": { "samples": 32 },
-              "effects": { "aberration": )" + fx + R"(, "doppler": )" + fx + R"(, "searchlight": )" + fx + R"( } },
+              "effects": { "aberration": )" +
+         fx + R"(, "doppler": )" + fx + R"(, "searchlight": )" + fx + R"( } },
   "output": { "exr": "out.exr", "aovs": ["depth", "normal", "object_id"] }
 })";
 }
@@ -48,7 +50,8 @@ void expect_identical(const Exr& a, const Exr& b) {
     const auto& other = b.channels.at(name);
     ASSERT_EQ(data.size(), other.size());
     size_t diff = 0;
-    for (size_t i = 0; i < data.size(); ++i) diff += data[i] != other[i];
+    for (size_t i = 0; i < data.size(); ++i)
+      diff += data[i] != other[i];
     EXPECT_EQ(diff, 0u) << "channel " << name << " differs in " << diff << " pixels";
   }
 }
@@ -59,7 +62,8 @@ TEST(Effects, RestEqualsEffectsOffBitForBit) {
   expect_identical(on, off);
   // The image is not trivially black.
   double sum = 0.0;
-  for (float v : on.channels.at("G")) sum += v;
+  for (float v : on.channels.at("G"))
+    sum += v;
   EXPECT_GT(sum, 0.0);
 }
 
@@ -76,7 +80,8 @@ TEST(Effects, MovingWithEffectsOnDiffers) {
   size_t diff = 0;
   const auto& a = rest.channels.at("G");
   const auto& b = moving.channels.at("G");
-  for (size_t i = 0; i < a.size(); ++i) diff += a[i] != b[i];
+  for (size_t i = 0; i < a.size(); ++i)
+    diff += a[i] != b[i];
   EXPECT_GT(diff, a.size() / 2);
 }
 

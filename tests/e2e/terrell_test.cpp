@@ -23,20 +23,22 @@ V3 cross(const V3& a, const V3& b) {
 
 struct Circle {
   V3 axis;
-  double radius;   // angular radius, rad
-  double max_dev;  // largest |angle to axis - radius| of the fitted points
+  double radius;  // angular radius, rad
+  double max_dev; // largest |angle to axis - radius| of the fitted points
 };
 
 // Least-squares plane a.d = c through unit vectors: a is the eigenvector of the smallest
 // eigenvalue of their covariance (cyclic Jacobi rotations on the 3x3 matrix).
 Circle fit_circle(const std::vector<V3>& pts) {
   V3 m{0, 0, 0};
-  for (const V3& p : pts) m = add(m, p);
+  for (const V3& p : pts)
+    m = add(m, p);
   m = scale(m, 1.0 / double(pts.size()));
   double A[3][3] = {};
   for (const V3& p : pts)
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) A[i][j] += (p[size_t(i)] - m[size_t(i)]) * (p[size_t(j)] - m[size_t(j)]);
+      for (int j = 0; j < 3; ++j)
+        A[i][j] += (p[size_t(i)] - m[size_t(i)]) * (p[size_t(j)] - m[size_t(j)]);
   double E[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   for (int sweep = 0; sweep < 60; ++sweep)
     for (int p = 0; p < 3; ++p)
@@ -66,10 +68,12 @@ Circle fit_circle(const std::vector<V3>& pts) {
   V3 a = unit({E[0][best], E[1][best], E[2][best]});
   if (dot(a, m) < 0) a = scale(a, -1.0);
   double mean = 0.0;
-  for (const V3& p : pts) mean += std::acos(std::clamp(dot(a, p), -1.0, 1.0));
+  for (const V3& p : pts)
+    mean += std::acos(std::clamp(dot(a, p), -1.0, 1.0));
   mean /= double(pts.size());
   double dev = 0.0;
-  for (const V3& p : pts) dev = std::max(dev, std::abs(std::acos(std::clamp(dot(a, p), -1.0, 1.0)) - mean));
+  for (const V3& p : pts)
+    dev = std::max(dev, std::abs(std::acos(std::clamp(dot(a, p), -1.0, 1.0)) - mean));
   return {a, mean, dev};
 }
 
@@ -82,7 +86,8 @@ Circle analytic_outline(const V3& center, double radius, double beta, const V3& 
   std::vector<V3> pts;
   for (int k = 0; k < 720; ++k) {
     const double phi = 2 * M_PI * k / 720.0;
-    const V3 d = add(scale(c, std::cos(rho)), scale(add(scale(e1, std::cos(phi)), scale(e2, std::sin(phi))), std::sin(rho)));
+    const V3 d = add(scale(c, std::cos(rho)),
+                     scale(add(scale(e1, std::cos(phi)), scale(e2, std::sin(phi))), std::sin(rho)));
     const double ct = dot(d, n);
     const double ctp = (ct + beta) / (1 + beta * ct);
     const V3 perp = unit(add(d, scale(n, -ct)));
@@ -103,11 +108,15 @@ void check_terrell(double beta) {
   std::ostringstream s;
   s.precision(17);
   s << R"({ "format": "relray-scene/1",
-  "camera": { "fov_deg": )" << fov_deg << R"(, "resolution": [)" << W << ", " << W << R"(], "position": [0, 0, 0],
-              "forward": )" << vec3(expect.axis[0], expect.axis[1], expect.axis[2]) << R"(, "up": [0, 1, 0],
-              "velocity": { "beta": )" << beta << R"(, "direction": [1, 0, 0] } },
+  "camera": { "fov_deg": )"
+    << fov_deg << R"(, "resolution": [)" << W << ", " << W << R"(], "position": [0, 0, 0],
+              "forward": )"
+    << vec3(expect.axis[0], expect.axis[1], expect.axis[2]) << R"(, "up": [0, 1, 0],
+              "velocity": { "beta": )"
+    << beta << R"(, "direction": [1, 0, 0] } },
   "materials": { "e": { "type": "emitter", "spectrum": 1.0 } },
-  "objects": [ { "type": "sphere", "center": )" << vec3(center[0], center[1], center[2]) << R"(, "radius": )" << radius << R"(, "material": "e" } ],
+  "objects": [ { "type": "sphere", "center": )"
+    << vec3(center[0], center[1], center[2]) << R"(, "radius": )" << radius << R"(, "material": "e" } ],
   "render": { "spp": 1, "spectral": { "samples": 8 } },
   "output": { "exr": "out.exr", "aovs": ["object_id"] } })";
   const auto scene = write_text(dir / "s.json", s.str());
@@ -116,7 +125,9 @@ void check_terrell(double beta) {
   const Exr e = read_exr(dir / "out.exr");
   const PinholeConvention cam({expect.axis[0], expect.axis[1], expect.axis[2]}, {0, 1, 0}, fov_deg, W, W);
   std::vector<V3> edge;
-  auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < W && e.at("object_id", x, y) == 0.0f; };
+  auto inside = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < W && y < W && e.at("object_id", x, y) == 0.0f;
+  };
   for (int y = 0; y < W; ++y)
     for (int x = 0; x < W; ++x)
       if (inside(x, y) && (!inside(x - 1, y) || !inside(x + 1, y) || !inside(x, y - 1) || !inside(x, y + 1)))
@@ -127,7 +138,8 @@ void check_terrell(double beta) {
   const double px = 2 * std::tan(fov_deg * M_PI / 360) / W * std::pow(std::cos(expect.radius), 2);
   const Circle fit = fit_circle(edge);
   EXPECT_LT(fit.max_dev, px) << "silhouette is not a circle within a pixel at beta " << beta;
-  EXPECT_LT(std::acos(std::clamp(dot(fit.axis, expect.axis), -1.0, 1.0)), px) << "circle centre off at beta " << beta;
+  EXPECT_LT(std::acos(std::clamp(dot(fit.axis, expect.axis), -1.0, 1.0)), px)
+      << "circle centre off at beta " << beta;
   EXPECT_LT(std::abs(fit.radius - expect.radius), px) << "circle radius off at beta " << beta;
 }
 

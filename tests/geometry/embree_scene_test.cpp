@@ -12,11 +12,14 @@ namespace {
 
 scene::Scene load(const std::string& objects) {
   return scene::load_scene_string(R"({ "format": "relray-scene/1", "camera": { "resolution": [4, 4] },
-    "materials": { "m": { "type": "lambert", "reflectance": 0.5 } }, "objects": )" + objects + " }",
+    "materials": { "m": { "type": "lambert", "reflectance": 0.5 } }, "objects": )" +
+                                      objects + " }",
                                   "geometry_test.json", ".");
 }
 
-Ray ray(glm::dvec3 o, glm::dvec3 d) { return Ray{o, glm::normalize(d), 0.0, std::numeric_limits<double>::infinity()}; }
+Ray ray(glm::dvec3 o, glm::dvec3 d) {
+  return Ray{o, glm::normalize(d), 0.0, std::numeric_limits<double>::infinity()};
+}
 
 TEST(EmbreeScene, SphereHitDistanceAndNormal) {
   const Device dev;

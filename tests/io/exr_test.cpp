@@ -23,13 +23,15 @@ render::Image sample_image() {
   img.height = 3;
   for (const char* n : {"R", "G", "B", "D", "Z"}) {
     render::Channel c{n, {}};
-    for (int i = 0; i < 15; ++i) c.data.push_back(float(i) * 0.25f + float(c.name[0]));
+    for (int i = 0; i < 15; ++i)
+      c.data.push_back(float(i) * 0.25f + float(c.name[0]));
     img.channels.push_back(c);
   }
   img.attributes.push_back(render::Attribute::str("relray:effects", "doppler"));
   img.attributes.push_back(render::Attribute::integer("relray:spp", 17));
   img.attributes.push_back(render::Attribute::real("relray:gamma", 2.294157338705618));
-  img.attributes.push_back(render::Attribute::floats("chromaticities", {0.64f, 0.33f, 0.3f, 0.6f, 0.15f, 0.06f, 0.3127f, 0.329f}));
+  img.attributes.push_back(
+      render::Attribute::floats("chromaticities", {0.64f, 0.33f, 0.3f, 0.6f, 0.15f, 0.06f, 0.3127f, 0.329f}));
   return img;
 }
 
@@ -55,7 +57,8 @@ TEST(Exr, RoundTripThroughOpenImageIO) {
   for (int c = 0; c < spec.nchannels; ++c) {
     const render::Channel* src = img.find(spec.channelnames[size_t(c)]);
     ASSERT_NE(src, nullptr) << spec.channelnames[size_t(c)];
-    for (size_t p = 0; p < 15; ++p) EXPECT_EQ(px[p * size_t(spec.nchannels) + size_t(c)], src->data[p]);
+    for (size_t p = 0; p < 15; ++p)
+      EXPECT_EQ(px[p * size_t(spec.nchannels) + size_t(c)], src->data[p]);
   }
   // Our reader agrees.
   const render::Image back = read_exr(d / "a.exr");

@@ -186,7 +186,8 @@ TEST(AberrationStability, FiniteUnitOutputsUpTo700) {
   for (double eta : {19.0, 50.0, 100.0, 300.0, 500.0, 650.0, 700.0}) {
     const Velocity v = Velocity::from_rapidity(eta, n);
     std::vector<glm::dvec3> dirs = {n, -n};
-    for (int i = 0; i < 3000; ++i) dirs.push_back(random_unit(rng));
+    for (int i = 0; i < 3000; ++i)
+      dirs.push_back(random_unit(rng));
     for (double e : {1e-10, 1e-100, 1e-200, 1e-300}) {
       const glm::dvec3 p = glm::normalize(glm::cross(n, glm::dvec3(1, 0, 0)));
       dirs.push_back(glm::normalize(n + e * p));
@@ -195,7 +196,8 @@ TEST(AberrationStability, FiniteUnitOutputsUpTo700) {
     const double lo = std::exp(-eta) * (1 - 1e-14), hi = std::exp(eta) * (1 + 1e-14);
     for (const glm::dvec3& d : dirs) {
       for (const auto& r : {observer_to_world(v, d), world_to_observer(v, d)}) {
-        ASSERT_TRUE(std::isfinite(r.direction.x) && std::isfinite(r.direction.y) && std::isfinite(r.direction.z))
+        ASSERT_TRUE(std::isfinite(r.direction.x) && std::isfinite(r.direction.y) &&
+                    std::isfinite(r.direction.z))
             << "eta " << eta;
         ASSERT_TRUE(std::isfinite(r.doppler)) << "eta " << eta;
         EXPECT_NEAR(glm::length(r.direction), 1.0, 4 * kEps);

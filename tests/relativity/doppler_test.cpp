@@ -165,8 +165,8 @@ TEST(DopplerFactor, SolidAngleIntegralIsFourPi) {
     double tilt;
     int nphi;
   };
-  for (const Case& c : {Case{0.5, 0.0, 8}, Case{0.9, 0.0, 8}, Case{0.99, 0.0, 8}, Case{0.5, 0.6, 128},
-                        Case{0.9, 0.3, 256}}) {
+  for (const Case& c :
+       {Case{0.5, 0.0, 8}, Case{0.9, 0.0, 8}, Case{0.99, 0.0, 8}, Case{0.5, 0.6, 128}, Case{0.9, 0.3, 256}}) {
     const Velocity v = Velocity::from_beta(c.beta, n);
     // Orthonormal frame whose pole is n tilted by c.tilt.
     const glm::dvec3 p = glm::normalize(glm::cross(n, glm::dvec3(1, 0, 0)));

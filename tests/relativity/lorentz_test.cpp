@@ -98,7 +98,8 @@ TEST(LorentzBoost, BoostToWorldInvertsBoostToObserver) {
       const double tol = 16 * kEps * std::cosh(eta) * std::cosh(eta) * mag(a);
       for (const FourVector& r : {r1, r2}) {
         EXPECT_NEAR(r.t, a.t, tol);
-        for (int k = 0; k < 3; ++k) EXPECT_NEAR(r.x[k], a.x[k], tol);
+        for (int k = 0; k < 3; ++k)
+          EXPECT_NEAR(r.x[k], a.x[k], tol);
       }
     }
   }
@@ -143,7 +144,8 @@ TEST(LorentzBoost, CollinearBoostsAddRapidities) {
       const FourVector two = boost_to_observer(v2, boost_to_observer(v1, a));
       const FourVector one = boost_to_observer(v12, a);
       EXPECT_NEAR(two.t, one.t, tol_scale * mag(a));
-      for (int k = 0; k < 3; ++k) EXPECT_NEAR(two.x[k], one.x[k], tol_scale * mag(a));
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(two.x[k], one.x[k], tol_scale * mag(a));
     }
     // Opposite collinear boost undoes it.
     const Velocity back = Velocity::from_rapidity(pr[0], -n);

@@ -19,8 +19,8 @@ const glm::dvec3 kX(1.0, 0.0, 0.0);
 
 void expect_rel(double got, long double expected, double tol, const char* what) {
   const long double err = std::abs((static_cast<long double>(got) - expected) / expected);
-  EXPECT_LE(static_cast<double>(err), tol) << what << ": got " << got << ", expected "
-                                           << static_cast<double>(expected);
+  EXPECT_LE(static_cast<double>(err), tol)
+      << what << ": got " << got << ", expected " << static_cast<double>(expected);
 }
 
 // beta 0.6 <-> gamma 1.25 <-> u = gamma beta 0.75 <-> eta = atanh(0.6) = ln 2: the 3-4-5

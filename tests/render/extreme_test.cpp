@@ -14,7 +14,8 @@ RenderResult render_at(double eta) {
   s.precision(17);
   s << R"({ "format": "relray-scene/1",
     "camera": { "fov_deg": 60, "resolution": [31, 31], "position": [0, 1, 0],
-                "velocity": { "rapidity": )" << eta << R"(, "direction": [0, 0, 1] } },
+                "velocity": { "rapidity": )"
+    << eta << R"(, "direction": [0, 0, 1] } },
     "lights": [ { "type": "directional", "direction_to_light": [0.2, 1, -0.3],
                   "spectrum": { "rayleigh_jeans": { "temperature_K": 5000 } }, "illuminance_lux": 1000 } ],
     "materials": { "g": { "type": "lambert", "reflectance": 0.5 },
@@ -36,7 +37,8 @@ TEST_P(Extreme, NoNonFiniteValueReachesAPixel) {
   const double eta = GetParam();
   const RenderResult r = render_at(eta);
   for (const Channel& c : r.image.channels)
-    for (float v : c.data) ASSERT_TRUE(std::isfinite(v)) << c.name << " at eta " << eta;
+    for (float v : c.data)
+      ASSERT_TRUE(std::isfinite(v)) << c.name << " at eta " << eta;
   // The centre ray looks along the motion: D = exp(-eta), where float32 can hold it.
   const float d = r.image.find("D")->data[15 * 31 + 15];
   if (eta < 85) {

@@ -23,7 +23,9 @@ glm::dvec3 rgb_of(double X, double Y, double Z) {
 double luminance(const glm::dvec3& rgb) { return 0.2126 * rgb.x + 0.7152 * rgb.y + 0.0722 * rgb.z; }
 
 // Reference blackbody XYZ (no 683 factor), REFERENCE_VALUES.md.
-struct Ref { double T, X, Y, Z; };
+struct Ref {
+  double T, X, Y, Z;
+};
 constexpr Ref k2800{2800, 26790.066, 24227.197, 8271.5678};
 constexpr Ref k6500{6500, 4358133.2, 4498563.7, 5043690.1};
 constexpr Ref k10000{10000, 18899498, 19415005, 29031266};
@@ -37,12 +39,17 @@ glm::dvec3 wall_pixel(double temperature, double rapidity, const std::string& re
   s.precision(17);
   s << R"({ "format": "relray-scene/1",
     "camera": { "fov_deg": 0.5, "resolution": [9, 9], "position": [0, 0, 0],
-                "velocity": { "rapidity": )" << rapidity << R"(, "direction": [0, 0, 1] } },
-    "lights": [ { "type": "directional", "direction_to_light": [)" << std::sin(a) << ", 0, " << -std::cos(a) << R"(],
-                  "spectrum": { "planck": { "temperature_K": )" << temperature << R"( } }, "illuminance_lux": )" << lux << R"( } ],
-    "materials": { "grey": { "type": "lambert", "reflectance": )" << reflectance << R"( } },
+                "velocity": { "rapidity": )"
+    << rapidity << R"(, "direction": [0, 0, 1] } },
+    "lights": [ { "type": "directional", "direction_to_light": [)"
+    << std::sin(a) << ", 0, " << -std::cos(a) << R"(],
+                  "spectrum": { "planck": { "temperature_K": )"
+    << temperature << R"( } }, "illuminance_lux": )" << lux << R"( } ],
+    "materials": { "grey": { "type": "lambert", "reflectance": )"
+    << reflectance << R"( } },
     "objects": [ { "type": "plane", "point": [0, 0, 10], "normal": [0, 0, -1], "material": "grey" } ],
-    "render": { "spp": 4 )" << effects << R"( } })";
+    "render": { "spp": 4 )"
+    << effects << R"( } })";
   const scene::Scene sc = scene::load_scene_string(s.str(), "wall.json", ".");
   const RenderResult r = render(sc, RenderSettings{});
   const Image& img = r.image;
@@ -50,8 +57,8 @@ glm::dvec3 wall_pixel(double temperature, double rapidity, const std::string& re
   return {img.find("R")->data[p], img.find("G")->data[p], img.find("B")->data[p]};
 }
 
-glm::dvec3 wall_pixel(double temperature, double rapidity, double reflectance, double lux, double light_angle_deg,
-                      const std::string& effects = "") {
+glm::dvec3 wall_pixel(double temperature, double rapidity, double reflectance, double lux,
+                      double light_angle_deg, const std::string& effects = "") {
   std::ostringstream r;
   r.precision(17);
   r << reflectance;
@@ -59,7 +66,8 @@ glm::dvec3 wall_pixel(double temperature, double rapidity, double reflectance, d
 }
 
 void expect_rel(const glm::dvec3& got, const glm::dvec3& want, double rel) {
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(got[i], want[i], rel * std::abs(want[i])) << "channel " << i;
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(got[i], want[i], rel * std::abs(want[i])) << "channel " << i;
 }
 
 TEST(Integrator, LambertAtRestHasLuminanceRhoEOverPi) {
@@ -106,7 +114,8 @@ TEST(Integrator, PaperFigure7BrightnessGain) {
   // Oracle 11: at beta = 0.9 head-on, D = sqrt(0.1/1.9) and the luminance is about three
   // orders of magnitude above the rest value.
   const double eta = std::atanh(0.9);
-  const double gain = luminance(wall_pixel(2800, eta, 0.7, 1000, 0)) / luminance(wall_pixel(2800, 0, 0.7, 1000, 0));
+  const double gain =
+      luminance(wall_pixel(2800, eta, 0.7, 1000, 0)) / luminance(wall_pixel(2800, 0, 0.7, 1000, 0));
   EXPECT_GT(gain, 300);
   EXPECT_LT(gain, 3000);
 }
@@ -115,13 +124,15 @@ TEST(Integrator, EffectSwitchesBrightnessOnly) {
   // Searchlight only: D^-4 L(lambda'): the colour of rest, the luminance times D^-4.
   const double eta = 0.7, D = std::exp(-eta);
   const glm::dvec3 rest = wall_pixel(2800, 0, 0.6, 500, 0);
-  const glm::dvec3 bright = wall_pixel(2800, eta, 0.6, 500, 0,
-      R"(, "effects": { "aberration": true, "doppler": false, "searchlight": true })");
+  const glm::dvec3 bright =
+      wall_pixel(2800, eta, 0.6, 500, 0,
+                 R"(, "effects": { "aberration": true, "doppler": false, "searchlight": true })");
   expect_rel(bright, rest / std::pow(D, 4), 1e-6); // float32 output
   // Doppler only: L(lambda'/D) = D^5 B(lambda', T/D): the T/D blackbody colour, dimmer by D^5.
   const double eta10 = std::log(k10000.T / k2800.T), D10 = std::exp(-eta10);
-  const glm::dvec3 shifted = wall_pixel(2800, eta10, 0.6, 500, 0,
-      R"(, "effects": { "aberration": true, "doppler": true, "searchlight": false })");
+  const glm::dvec3 shifted =
+      wall_pixel(2800, eta10, 0.6, 500, 0,
+                 R"(, "effects": { "aberration": true, "doppler": true, "searchlight": false })");
   const double k = 0.6 * 500 / (std::numbers::pi * k2800.Y);
   expect_rel(shifted, std::pow(D10, 5) * k * rgb_of(k10000.X, k10000.Y, k10000.Z), 5e-3);
 }
@@ -129,13 +140,15 @@ TEST(Integrator, EffectSwitchesBrightnessOnly) {
 // The wall point on the centre ray is shadowed by a sphere off to the side, toward the
 // light; without the sphere the same pixel is lit.
 glm::dvec3 shadow_pixel(bool with_sphere) {
-  const std::string sphere = with_sphere ? R"(, { "type": "sphere", "center": [2, 0, 8], "radius": 0.5, "material": "g" })" : "";
+  const std::string sphere =
+      with_sphere ? R"(, { "type": "sphere", "center": [2, 0, 8], "radius": 0.5, "material": "g" })" : "";
   const scene::Scene sc = scene::load_scene_string(R"({ "format": "relray-scene/1",
     "camera": { "fov_deg": 1, "resolution": [3, 3], "position": [0, 0, 0] },
     "lights": [ { "type": "directional", "direction_to_light": [1, 0, -1],
                   "spectrum": { "planck": { "temperature_K": 4000 } }, "illuminance_lux": 1000 } ],
     "materials": { "g": { "type": "lambert", "reflectance": 0.5 } },
-    "objects": [ { "type": "plane", "point": [0, 0, 10], "normal": [0, 0, -1], "material": "g" })" + sphere + "] }",
+    "objects": [ { "type": "plane", "point": [0, 0, 10], "normal": [0, 0, -1], "material": "g" })" +
+                                                       sphere + "] }",
                                                    "shadow.json", ".");
   const RenderResult r = render(sc, RenderSettings{});
   EXPECT_EQ(r.stats.shadow_rays, r.stats.primary_rays);

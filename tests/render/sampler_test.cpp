@@ -2,8 +2,8 @@
 // multi-jittered points stratified in y over n strata and in x over m*k substrata.
 #include "relray/render/sampler.h"
 
-#include <gtest/gtest.h>
 #include <cmath>
+#include <gtest/gtest.h>
 #include <set>
 #include <vector>
 
@@ -40,7 +40,7 @@ TEST(Sampler, CmjIsStratifiedForAnyCount) {
         ys.insert(std::uint32_t(p.y * n));
         xs.insert(std::uint32_t(p.x * m * k));
       }
-      EXPECT_EQ(ys.size(), n) << "y strata, n = " << n; // one sample in each of n rows
+      EXPECT_EQ(ys.size(), n) << "y strata, n = " << n;    // one sample in each of n rows
       EXPECT_EQ(xs.size(), n) << "x substrata, n = " << n; // never two in one column
     }
   }

@@ -190,8 +190,9 @@ TEST(SceneErrors, Spectra) {
   EXPECT_SCENE_ERROR(
       error_with("/materials/white/reflectance", Json::parse(R"({"table": {"file": "a.csv"}})")),
       "materials.white.reflectance.table", "not supported yet");
-  EXPECT_SCENE_ERROR(error_with("/materials/white/reflectance", Json::parse(R"({"lines_nm": [[500, -0.5]]})")),
-                     "materials.white.reflectance.lines_nm[0][1]", "expected a number >= 0, got -0.5");
+  EXPECT_SCENE_ERROR(
+      error_with("/materials/white/reflectance", Json::parse(R"({"lines_nm": [[500, -0.5]]})")),
+      "materials.white.reflectance.lines_nm[0][1]", "expected a number >= 0, got -0.5");
   EXPECT_SCENE_ERROR(
       error_with("/materials/white/reflectance", Json::parse(R"({"lines_nm": [[-500, 0.5]]})")),
       "materials.white.reflectance.lines_nm[0][0]", "expected a number > 0, got -500");

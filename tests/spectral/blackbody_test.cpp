@@ -22,9 +22,9 @@ struct Point {
 };
 
 TEST(PlanckRadiance, MatchesLongDoubleTextbookFormula) {
-  const Point pts[] = {{500e-9, 5778.0}, {555e-9, 6500.0}, {300e-9, 2800.0}, {830e-9, 1000.0},
-                       {360e-9, 10000.0}, {10e-6, 300.0},  {1e-3, 2.725},   {2e-6, 1500.0},
-                       {1e-7, 1e6},      {3.17e-9, 6500.0} /* x ~ 699, value ~1e-277 */};
+  const Point pts[] = {{500e-9, 5778.0},  {555e-9, 6500.0}, {300e-9, 2800.0}, {830e-9, 1000.0},
+                       {360e-9, 10000.0}, {10e-6, 300.0},   {1e-3, 2.725},    {2e-6, 1500.0},
+                       {1e-7, 1e6},       {3.17e-9, 6500.0} /* x ~ 699, value ~1e-277 */};
   for (const Point& p : pts) {
     const long double expected = o::planck(p.lambda_m, p.T);
     const double got = planck_radiance(p.lambda_m, p.T);
@@ -39,9 +39,7 @@ TEST(PlanckRadiance, MatchesLongDoubleTextbookFormula) {
 
 // A few absolute anchors so that a constant typo in both code and oracle cannot hide:
 // B(500 nm, 5778 K) = 2.6377e13 W sr^-1 m^-3 (well-known solar blackbody value).
-TEST(PlanckRadiance, AbsoluteAnchor) {
-  EXPECT_NEAR(planck_radiance(500e-9, 5778.0) / 2.6377e13, 1.0, 2e-4);
-}
+TEST(PlanckRadiance, AbsoluteAnchor) { EXPECT_NEAR(planck_radiance(500e-9, 5778.0) / 2.6377e13, 1.0, 2e-4); }
 
 // Wien's displacement law, b = 2.897771955e-3 m K (CODATA 2018): B has its maximum over
 // lambda at b / T. Check that B at the peak exceeds B 0.1 % to either side.
@@ -77,8 +75,9 @@ TEST(PlanckRadiance, StefanBoltzmann) {
 // x > 700 (tiny lambda or tiny T): the value is 0, never NaN or inf. Non-positive inputs
 // give 0 as documented.
 TEST(PlanckRadiance, ZeroNotNanWhereExponentOverflows) {
-  const Point pts[] = {{1e-9, 1.0}, {1e-300, 6500.0}, {500e-9, 1e-300}, {1e-12, 3.0},
-                       {3.1e-9, 6500.0} /* x ~ 714 */, {500e-9, 1.0}, {4.9e-324, 1e4}};
+  const Point pts[] = {
+      {1e-9, 1.0},   {1e-300, 6500.0}, {500e-9, 1e-300}, {1e-12, 3.0}, {3.1e-9, 6500.0} /* x ~ 714 */,
+      {500e-9, 1.0}, {4.9e-324, 1e4}};
   for (const Point& p : pts) {
     const double v = planck_radiance(p.lambda_m, p.T);
     EXPECT_EQ(v, 0.0) << p.lambda_m << " m, " << p.T << " K";

@@ -58,7 +58,8 @@ TEST(CieTable, ColumnSumsAndPhotopicPeak) {
   EXPECT_NEAR(double(sy) / 106.85692, 1.0, 1e-7);
   EXPECT_NEAR(double(sz) / 106.89225, 1.0, 1e-7);
   EXPECT_EQ(cmf().at_nm(555.0).y, 1.0);
-  for (double l = 360.0; l <= 830.0; l += 0.5) EXPECT_LE(cmf().at_nm(l).y, 1.0) << l;
+  for (double l = 360.0; l <= 830.0; l += 0.5)
+    EXPECT_LE(cmf().at_nm(l).y, 1.0) << l;
 }
 
 // Linear interpolation between samples, zero outside [360, 830] (also for NaN).
@@ -66,7 +67,8 @@ TEST(CieTable, InterpolationAndSupport) {
   for (double l : {360.0, 360.25, 447.5, 554.9, 600.123, 829.5, 830.0}) {
     const auto e = o::CieTable::get().at_nm(l);
     const glm::dvec3 g = cmf().at_nm(l);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(g[k], double(e[size_t(k)]), 1e-15) << l;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(g[k], double(e[size_t(k)]), 1e-15) << l;
   }
   for (double l : {359.999, 0.0, -5.0, 830.001, 1e6, std::numeric_limits<double>::quiet_NaN(),
                    std::numeric_limits<double>::infinity()})
@@ -85,8 +87,7 @@ TEST(CieTable, MalformedFilesThrowWithFileName) {
       write("no_header.csv", "360,1,2,3\n361,1,2,3\n"),
       write("bad_number.csv", "wavelength_nm,xbar,ybar,zbar\n360,1,2,3\n361,1,x,3\n"),
       write("uneven.csv", "wavelength_nm,xbar,ybar,zbar\n360,1,2,3\n361,1,2,3\n363,1,2,3\n"),
-      write("one_row.csv", "wavelength_nm,xbar,ybar,zbar\n360,1,2,3\n"),
-      dir / "does_not_exist.csv"};
+      write("one_row.csv", "wavelength_nm,xbar,ybar,zbar\n360,1,2,3\n"), dir / "does_not_exist.csv"};
   for (const auto& p : bad) {
     try {
       (void)ColorMatchingFunctions::load(p);
@@ -115,7 +116,8 @@ TEST(SpectralQuadratureWeights, NodesAndExactForConstants) {
       EXPECT_GE(w.y, 0.0);
       EXPECT_GE(w.z, 0.0);
     }
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(sum[k] / double(683.0L * exact[size_t(k)]), 1.0, 1e-12) << N;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(sum[k] / double(683.0L * exact[size_t(k)]), 1.0, 1e-12) << N;
   }
   EXPECT_THROW(SpectralQuadrature(cmf(), 1), std::invalid_argument);
   EXPECT_THROW(SpectralQuadrature(cmf(), 0), std::invalid_argument);
@@ -128,8 +130,10 @@ TEST(SpectralQuadratureWeights, ExactForLinearSpectra) {
   for (int N : {2, 7, 128}) {
     const SpectralQuadrature q(cmf(), N);
     glm::dvec3 m(0.0);
-    for (int j = 0; j < N; ++j) m += q.weights()[size_t(j)] * q.wavelengths_m()[size_t(j)];
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(m[k] / double(683.0L * exact[size_t(k)]), 1.0, 1e-12) << N;
+    for (int j = 0; j < N; ++j)
+      m += q.weights()[size_t(j)] * q.wavelengths_m()[size_t(j)];
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(m[k] / double(683.0L * exact[size_t(k)]), 1.0, 1e-12) << N;
   }
 }
 
@@ -143,9 +147,10 @@ TEST(LuminousIntegral, PlanckMatchesReference) {
     const double expected = double(683.0L * o::blackbody_xyz(T)[1]);
     EXPECT_NEAR(luminous_integral(PlanckSpectrum(T, 3.0), cmf()) / (3.0 * expected), 1.0, 1e-12) << T;
   }
-  EXPECT_NEAR(luminous_integral(ConstantSpectrum(2.0), cmf()) /
-                  double(2.0L * 683.0L * o::CieTable::get().trapezoid_xyz([](long double) { return 1.0L; })[1]),
-              1.0, 1e-13);
+  EXPECT_NEAR(
+      luminous_integral(ConstantSpectrum(2.0), cmf()) /
+          double(2.0L * 683.0L * o::CieTable::get().trapezoid_xyz([](long double) { return 1.0L; })[1]),
+      1.0, 1e-13);
 }
 
 } // namespace

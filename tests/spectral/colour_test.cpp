@@ -25,16 +25,19 @@ const double kM[3][3] = {{3.2409699, -1.5373832, -0.49861076},
 TEST(Rec709Colour, MatrixMatchesReference) {
   const glm::dmat3 m = xyz_to_rec709_matrix(); // glm: m[column][row]
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(m[c][r], kM[r][c], 1e-6) << r << "," << c;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(m[c][r], kM[r][c], 1e-6) << r << "," << c;
   // And xyz_to_rec709 applies it as RGB = M XYZ (not the transpose).
   const glm::dvec3 rgb = xyz_to_rec709(glm::dvec3(0.2, 0.5, 0.9));
-  for (int r = 0; r < 3; ++r) EXPECT_NEAR(rgb[r], kM[r][0] * 0.2 + kM[r][1] * 0.5 + kM[r][2] * 0.9, 2e-6);
+  for (int r = 0; r < 3; ++r)
+    EXPECT_NEAR(rgb[r], kM[r][0] * 0.2 + kM[r][1] * 0.5 + kM[r][2] * 0.9, 2e-6);
 }
 
 TEST(Rec709Colour, InverseAndDefiningChromaticities) {
   for (const glm::dvec3& v : {glm::dvec3(1, 0, 0), glm::dvec3(0.3, -0.2, 2.0), glm::dvec3(5, 6, 7)}) {
     const glm::dvec3 r = xyz_to_rec709(rec709_to_xyz(v));
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(r[k], v[k], 1e-14);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(r[k], v[k], 1e-14);
   }
   // BT.709 primaries R (0.64, 0.33), G (0.30, 0.60), B (0.15, 0.06), white D65 (0.3127, 0.3290).
   const double prim[3][2] = {{0.64, 0.33}, {0.30, 0.60}, {0.15, 0.06}};
@@ -59,7 +62,8 @@ TEST(Rec709Colour, InverseAndDefiningChromaticities) {
 // 5 nm-SPD D65 chromaticity (0.31271107, 0.32900848) to equal RGB within 1e-4.
 TEST(Rec709Colour, D65IsEqualRgb) {
   const glm::dvec3 rgb = xyz_to_rec709(xyz_from_xy(0.3127, 0.3290));
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(rgb[k], 1.0, 1e-12);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(rgb[k], 1.0, 1e-12);
   const glm::dvec3 rgb2 = xyz_to_rec709(xyz_from_xy(0.31271107, 0.32900848));
   EXPECT_NEAR(rgb2.r / rgb2.g, 1.0, 1e-4);
   EXPECT_NEAR(rgb2.b / rgb2.g, 1.0, 1e-4);
@@ -77,17 +81,21 @@ TEST(Rec709Colour, Blackbody2800K) {
   const glm::dvec3 expected(1.876198, 0.81838023, 0.21840557);
   const glm::dvec3 ref_xyz = glm::dvec3(26790.066, 24227.197, 8271.5678) / 24227.197;
   const glm::dvec3 rgb = xyz_to_rec709(ref_xyz);
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(rgb[k] / expected[k], 1.0, 1e-4) << k;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(rgb[k] / expected[k], 1.0, 1e-4) << k;
 
-  const ColorMatchingFunctions cmf = ColorMatchingFunctions::load(RELRAY_SOURCE_DIR "/data/cie1931_2deg_xyz_1nm.csv");
+  const ColorMatchingFunctions cmf =
+      ColorMatchingFunctions::load(RELRAY_SOURCE_DIR "/data/cie1931_2deg_xyz_1nm.csv");
   const SpectralQuadrature q(cmf, 128);
   const glm::dvec3 xyz = observed_xyz(PlanckSpectrum(2800.0, 1.0), 1.0, relray::relativity::Effects{}, q);
   const glm::dvec3 rgb2 = xyz_to_rec709(xyz / xyz.y);
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(rgb2[k] / expected[k], 1.0, 5e-4) << k;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(rgb2[k] / expected[k], 1.0, 5e-4) << k;
   // And from our own trapezoid oracle.
   const auto m = o::blackbody_xyz(2800.0L);
   const glm::dvec3 rgb3 = xyz_to_rec709(glm::dvec3(double(m[0]), double(m[1]), double(m[2])) / double(m[1]));
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(rgb3[k] / expected[k], 1.0, 1e-6) << k;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(rgb3[k] / expected[k], 1.0, 1e-6) << k;
 }
 
 TEST(Rec709Colour, Chromaticity) {

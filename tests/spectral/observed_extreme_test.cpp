@@ -21,7 +21,8 @@ namespace o = relray_test::spectral;
 using namespace relray::spectral;
 
 const ColorMatchingFunctions& cmf() {
-  static const ColorMatchingFunctions c = ColorMatchingFunctions::load(RELRAY_SOURCE_DIR "/data/cie1931_2deg_xyz_1nm.csv");
+  static const ColorMatchingFunctions c =
+      ColorMatchingFunctions::load(RELRAY_SOURCE_DIR "/data/cie1931_2deg_xyz_1nm.csv");
   return c;
 }
 const SpectralQuadrature& q128() {
@@ -51,8 +52,8 @@ TEST(ObservedExtremeDoppler, PlanckBlueshiftIsTemperatureOverD) {
   for (double D : {1e-20, 1e-40, 1e-60, 1e-62, 1e-70, 1e-100, 1e-200, 1e-250}) {
     const long double Tp = 6500.0L / D;
     ASSERT_LT(o::kH * o::kC / (360e-9L * o::kK * Tp), 1e-15L); // Rayleigh-Jeans regime
-    expect_close(observed_xyz(PlanckSpectrum(6500.0, 1.0), D, relray::relativity::Effects{}, q128()), rj_xyz(Tp),
-                 3e-4, D);
+    expect_close(observed_xyz(PlanckSpectrum(6500.0, 1.0), D, relray::relativity::Effects{}, q128()),
+                 rj_xyz(Tp), 3e-4, D);
   }
 }
 
@@ -60,7 +61,8 @@ TEST(ObservedExtremeDoppler, PlanckBlueshiftIsTemperatureOverD) {
 // NaN.
 TEST(ObservedExtremeDoppler, PlanckRedshiftGoesToZero) {
   for (double D : {1e3, 1e20, 1e80, 1e200, 1e304}) {
-    const glm::dvec3 xyz = observed_xyz(PlanckSpectrum(6500.0, 1.0), D, relray::relativity::Effects{}, q128());
+    const glm::dvec3 xyz =
+        observed_xyz(PlanckSpectrum(6500.0, 1.0), D, relray::relativity::Effects{}, q128());
     EXPECT_EQ(xyz, glm::dvec3(0.0)) << D;
   }
 }
@@ -73,7 +75,8 @@ TEST(ObservedExtremeDoppler, RayleighJeansIsInverseDEverywhere) {
   const auto rest = rj_xyz(6500.0L);
   for (double D : {1e-60, 1e-70, 1e-80, 1e-250, 1e60, 1e70, 1e80, 1e250}) {
     std::array<long double, 3> expected = rest;
-    for (long double& c : expected) c /= D;
+    for (long double& c : expected)
+      c /= D;
     expect_close(observed_xyz(RayleighJeansSpectrum(6500.0, 1.0), D, relray::relativity::Effects{}, q128()),
                  expected, 3e-4, D);
   }

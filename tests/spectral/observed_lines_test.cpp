@@ -16,7 +16,8 @@ using namespace relray::spectral;
 using relray::relativity::Effects;
 
 const ColorMatchingFunctions& cmf() {
-  static const ColorMatchingFunctions c = ColorMatchingFunctions::load(RELRAY_SOURCE_DIR "/data/cie1931_2deg_xyz_1nm.csv");
+  static const ColorMatchingFunctions c =
+      ColorMatchingFunctions::load(RELRAY_SOURCE_DIR "/data/cie1931_2deg_xyz_1nm.csv");
   return c;
 }
 
@@ -28,21 +29,21 @@ Effects fx(bool dop, bool search, bool aberr = true) {
   return e;
 }
 
-LineSpectrum three_lines() {
-  return LineSpectrum{{{435e-9, 1.0}, {545e-9, 1.0}, {700e-9, 1.0}}};
-}
+LineSpectrum three_lines() { return LineSpectrum{{{435e-9, 1.0}, {545e-9, 1.0}, {700e-9, 1.0}}}; }
 
 // Oracle sum: weight_factor * sum_i a_i cmf(shift * lambda_i) (no 683).
 std::array<long double, 3> line_sum(const LineSpectrum& s, long double shift, long double weight_factor) {
   std::array<long double, 3> r{0, 0, 0};
   for (const SpectralLine& l : s.lines) {
     const auto c = o::CieTable::get().at_nm(shift * (long double)l.lambda_m * 1e9L);
-    for (int k = 0; k < 3; ++k) r[size_t(k)] += weight_factor * l.weight * c[size_t(k)];
+    for (int k = 0; k < 3; ++k)
+      r[size_t(k)] += weight_factor * l.weight * c[size_t(k)];
   }
   return r;
 }
 
-void expect_xyz(const glm::dvec3& code, const std::array<long double, 3>& oracle, double tol, const char* what) {
+void expect_xyz(const glm::dvec3& code, const std::array<long double, 3>& oracle, double tol,
+                const char* what) {
   for (int k = 0; k < 3; ++k) {
     const double e = double(oracle[size_t(k)]);
     if (e == 0.0) {
@@ -99,8 +100,8 @@ TEST(ObservedLines, EffectSwitchTable) {
   for (double D : {0.7, 0.95, 1.0, 1.05, 1.3}) {
     const long double Dl = D;
     for (bool aberr : {true, false}) {
-      expect_xyz(observed_xyz(s, nullptr, D, fx(true, true, aberr), cmf()), line_sum(s, Dl, std::pow(Dl, -4.0L)),
-                 1e-12, "full");
+      expect_xyz(observed_xyz(s, nullptr, D, fx(true, true, aberr), cmf()),
+                 line_sum(s, Dl, std::pow(Dl, -4.0L)), 1e-12, "full");
       expect_xyz(observed_xyz(s, nullptr, D, fx(true, false, aberr), cmf()), line_sum(s, Dl, Dl), 1e-12,
                  "doppler only");
       expect_xyz(observed_xyz(s, nullptr, D, fx(false, true, aberr), cmf()),
@@ -122,7 +123,8 @@ TEST(ObservedLines, ModulationIsEvaluatedAtWorldWavelength) {
     for (const SpectralLine& l : s.lines) {
       const auto c = o::CieTable::get().at_nm(Dl * (long double)l.lambda_m * 1e9L);
       const long double a = l.weight * 1e-13L * o::planck(l.lambda_m, 2800.0L);
-      for (int k = 0; k < 3; ++k) expected[size_t(k)] += std::pow(Dl, -4.0L) * a * c[size_t(k)];
+      for (int k = 0; k < 3; ++k)
+        expected[size_t(k)] += std::pow(Dl, -4.0L) * a * c[size_t(k)];
     }
     expect_xyz(observed_xyz(s, &light, D, fx(true, true), cmf()), expected, 1e-12, "modulated");
   }

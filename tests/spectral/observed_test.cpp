@@ -28,7 +28,8 @@ using namespace relray::spectral;
 using relray::relativity::Effects;
 
 const ColorMatchingFunctions& cmf() {
-  static const ColorMatchingFunctions c = ColorMatchingFunctions::load(RELRAY_SOURCE_DIR "/data/cie1931_2deg_xyz_1nm.csv");
+  static const ColorMatchingFunctions c =
+      ColorMatchingFunctions::load(RELRAY_SOURCE_DIR "/data/cie1931_2deg_xyz_1nm.csv");
   return c;
 }
 const SpectralQuadrature& q128() {
@@ -85,7 +86,8 @@ TEST(ObservedPlanck, RestFrameMatchesReferenceValues) {
     // More samples move toward the reference (measured at 2800 K, Z: 1.2e-4, 1.6e-5, 8.9e-6).
     double prev = 1.0;
     for (int N : {32, 128, 512, 2048}) {
-      const double e = worst_rel(observed_xyz(PlanckSpectrum(r.T, 1.0), 1.0, kFull, SpectralQuadrature(cmf(), N)), ref);
+      const double e =
+          worst_rel(observed_xyz(PlanckSpectrum(r.T, 1.0), 1.0, kFull, SpectralQuadrature(cmf(), N)), ref);
       EXPECT_LT(e, prev) << "T " << r.T << " N " << N;
       prev = e;
     }
@@ -127,7 +129,7 @@ TEST(ObservedPlanck, TemperatureOverDopplerConvergesWithSamples) {
       const double e512 = worst_rel(observed_xyz(PlanckSpectrum(T, 1.0), D, kFull, q512), fine);
       const double e4096 = worst_rel(observed_xyz(PlanckSpectrum(T, 1.0), D, kFull, q4096), fine);
       EXPECT_LT(e128, 0.1) << "T " << T << " D " << D;
-      EXPECT_LT(e512, e128 / 10) << "T " << T << " D " << D; // h^2 predicts / 16
+      EXPECT_LT(e512, e128 / 10) << "T " << T << " D " << D;  // h^2 predicts / 16
       EXPECT_LT(e4096, e512 / 20) << "T " << T << " D " << D; // h^2 predicts / 64
       EXPECT_LT(e4096, 1e-4) << "T " << T << " D " << D;
     }
@@ -138,8 +140,8 @@ TEST(ObservedPlanck, TemperatureOverDopplerConvergesWithSamples) {
 // the constant geometric factor, here `scale`).
 TEST(ObservedPlanck, GreyLambertianTimesPlanck) {
   for (double rho : {0.18, 0.8}) {
-    const ProductSpectrum s(std::make_shared<ConstantSpectrum>(rho), std::make_shared<PlanckSpectrum>(2800.0, 1.0),
-                            0.25);
+    const ProductSpectrum s(std::make_shared<ConstantSpectrum>(rho),
+                            std::make_shared<PlanckSpectrum>(2800.0, 1.0), 0.25);
     for (double D : {0.2294, 0.5, 1.0, 2.0}) {
       const auto expected = o::blackbody_xyz(2800.0L / D);
       const double tol = D <= 1.0 ? 5e-4 : 5e-3;
@@ -153,7 +155,8 @@ TEST(ObservedPlanck, GreyLambertianTimesPlanck) {
 TEST(ObservedPlanck, PaperFigureSevenHeadOn) {
   const double D = std::sqrt(0.1 / 1.9);
   EXPECT_NEAR(2800.0 / D, 12205.0, 1.0);
-  const ProductSpectrum s(std::make_shared<ConstantSpectrum>(0.5), std::make_shared<PlanckSpectrum>(2800.0, 1.0), 1.0);
+  const ProductSpectrum s(std::make_shared<ConstantSpectrum>(0.5),
+                          std::make_shared<PlanckSpectrum>(2800.0, 1.0), 1.0);
   const double ratio = observed_xyz(s, D, kFull, q128()).y / observed_xyz(s, 1.0, kFull, q128()).y;
   const long double expected = o::blackbody_xyz(2800.0L / D)[1] / o::blackbody_xyz(2800.0L)[1];
   EXPECT_NEAR(ratio / double(expected), 1.0, 5e-4);
@@ -168,11 +171,13 @@ TEST(ObservedPlanck, PaperFigureSevenHeadOn) {
 TEST(ObservedRayleighJeans, FullEffectsScaleByInverseD) {
   const RayleighJeansSpectrum rj(6500.0, 1.0);
   const glm::dvec3 rest = observed_xyz(rj, 1.0, kFull, q128());
-  const auto oracle = o::CieTable::get().trapezoid_xyz([](long double l) { return o::rayleigh_jeans(l, 6500.0L); });
+  const auto oracle =
+      o::CieTable::get().trapezoid_xyz([](long double l) { return o::rayleigh_jeans(l, 6500.0L); });
   EXPECT_LE(worst_rel(rest, oracle), 3e-4);
   for (double D : {0.05, 0.3, 1.0, 3.0, 20.0}) {
     const glm::dvec3 got = observed_xyz(rj, D, kFull, q128());
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k] / (rest[k] / D), 1.0, 1e-13) << "D " << D << " c " << k;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(got[k] / (rest[k] / D), 1.0, 1e-13) << "D " << D << " c " << k;
     EXPECT_LE(worst_rel(got, oracle, 1.0L / D), 3e-4) << D;
     // Other switch settings, also exact: Doppler only L(l'/D) = D^4 L(l'); searchlight
     // only D^-4 L(l'); neither L(l').
@@ -216,7 +221,8 @@ TEST(ObservedSmooth, EffectSwitchTableIsExactForLinearSpectra) {
     for (const Row& r : rows) {
       for (bool aberr : {true, false}) { // aberration does not enter the spectrum
         const glm::dvec3 got = observed_xyz(s, D, fx(r.dop, r.sea, aberr), q128());
-        EXPECT_LE(worst_rel(got, *r.base, r.factor), 1e-12) << "D " << D << " dop " << r.dop << " sea " << r.sea;
+        EXPECT_LE(worst_rel(got, *r.base, r.factor), 1e-12)
+            << "D " << D << " dop " << r.dop << " sea " << r.sea;
       }
       const SmoothTransform t = smooth_transform(D, fx(r.dop, r.sea));
       EXPECT_NEAR(t.arg_scale, r.dop ? 1.0 / D : 1.0, 1e-15);

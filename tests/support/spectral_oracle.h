@@ -88,7 +88,8 @@ public:
       s[1] += v * rows_[i].y;
       s[2] += v * rows_[i].z;
     }
-    for (long double& c : s) c *= 1e-9L;
+    for (long double& c : s)
+      c *= 1e-9L;
     return s;
   }
 
@@ -111,7 +112,8 @@ public:
         s[2] += v * (a.z + f * (b.z - a.z));
       }
     }
-    for (long double& c : s) c *= 1e-9L / (3.0L * sub);
+    for (long double& c : s)
+      c *= 1e-9L / (3.0L * sub);
     return s;
   }
 
@@ -124,8 +126,6 @@ inline std::array<long double, 3> blackbody_xyz(long double T) {
   return CieTable::get().trapezoid_xyz([T](long double l) { return planck(l, T); });
 }
 
-inline double rel_err(double got, double expected) {
-  return std::abs(got - expected) / std::abs(expected);
-}
+inline double rel_err(double got, double expected) { return std::abs(got - expected) / std::abs(expected); }
 
 } // namespace relray_test::spectral

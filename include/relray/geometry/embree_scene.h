@@ -63,10 +63,10 @@ public:
 
 private:
   const Device& device_;
-  void* scene_ = nullptr; // RTCScene
-  std::vector<int> object_of_geom_;            // geomID -> object index
-  std::vector<glm::dvec3> sphere_center_;      // per geomID (spheres only)
-  std::vector<char> is_sphere_;                // per geomID
+  void* scene_ = nullptr;                          // RTCScene
+  std::vector<int> object_of_geom_;                // geomID -> object index
+  std::vector<glm::dvec3> sphere_center_;          // per geomID (spheres only)
+  std::vector<char> is_sphere_;                    // per geomID
   std::vector<std::unique_ptr<PlaneData>> planes_; // user data for plane geometries
   GeometryStats stats_;
 };

@@ -10,8 +10,8 @@
 namespace relray::relativity {
 
 struct FourVector {
-  double t = 0.0;     // time component (ct, same unit as lengths)
-  glm::dvec3 x{0.0};  // spatial part
+  double t = 0.0;    // time component (ct, same unit as lengths)
+  glm::dvec3 x{0.0}; // spatial part
 };
 
 // Minkowski product with signature (-+++).

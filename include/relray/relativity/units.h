@@ -4,8 +4,8 @@
 
 namespace relray::relativity {
 
-inline constexpr double kSpeedOfLight = 299792458.0;  // m/s, exact (SI)
-inline constexpr double kStandardGravity = 9.80665;   // m/s^2, exact (CGPM 1901)
+inline constexpr double kSpeedOfLight = 299792458.0; // m/s, exact (SI)
+inline constexpr double kStandardGravity = 9.80665;  // m/s^2, exact (CGPM 1901)
 
 // Proper acceleration a (m/s^2) as a / c^2 in 1/m.
 constexpr double acceleration_per_metre(double a_si) { return a_si / (kSpeedOfLight * kSpeedOfLight); }

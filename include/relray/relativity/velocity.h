@@ -39,11 +39,11 @@ public:
   const glm::dvec3& direction() const { return n_; }
   bool at_rest() const { return eta_ == 0.0; }
 
-  double beta() const;            // tanh(eta)
-  double gamma() const;           // cosh(eta)
-  double gamma_beta() const;      // sinh(eta)
-  double one_minus_beta() const;  // exp(-eta) / cosh(eta), never by subtraction
-  glm::dvec3 beta_vector() const; // beta * n
+  double beta() const;                // tanh(eta)
+  double gamma() const;               // cosh(eta)
+  double gamma_beta() const;          // sinh(eta)
+  double one_minus_beta() const;      // exp(-eta) / cosh(eta), never by subtraction
+  glm::dvec3 beta_vector() const;     // beta * n
   glm::dvec3 proper_velocity() const; // sinh(eta) * n
 
 private:

@@ -20,9 +20,15 @@ struct Attribute {
   long long i = 0;
   double d = 0.0;
   std::vector<float> v;
-  static Attribute str(std::string n, std::string value) { return {std::move(n), Type::String, std::move(value), 0, 0.0, {}}; }
-  static Attribute integer(std::string n, long long value) { return {std::move(n), Type::Int, {}, value, 0.0, {}}; }
-  static Attribute real(std::string n, double value) { return {std::move(n), Type::Double, {}, 0, value, {}}; }
+  static Attribute str(std::string n, std::string value) {
+    return {std::move(n), Type::String, std::move(value), 0, 0.0, {}};
+  }
+  static Attribute integer(std::string n, long long value) {
+    return {std::move(n), Type::Int, {}, value, 0.0, {}};
+  }
+  static Attribute real(std::string n, double value) {
+    return {std::move(n), Type::Double, {}, 0, value, {}};
+  }
   static Attribute floats(std::string n, std::vector<float> value) {
     return {std::move(n), Type::FloatVector, {}, 0, 0.0, std::move(value)};
   }

@@ -12,7 +12,8 @@
 
 namespace relray::render {
 
-std::vector<Attribute> make_metadata(const scene::Scene& scene, const RenderPlan& plan, const RenderStats& stats,
-                                     const RenderSettings& settings, const camera::Camera& camera);
+std::vector<Attribute> make_metadata(const scene::Scene& scene, const RenderPlan& plan,
+                                     const RenderStats& stats, const RenderSettings& settings,
+                                     const camera::Camera& camera);
 
 } // namespace relray::render

@@ -52,7 +52,7 @@ struct PreparedLight {
 
 struct PreparedMaterial {
   bool emitter = false;
-  RadianceTerm emission;             // emitter
+  RadianceTerm emission;               // emitter
   std::vector<RadianceTerm> per_light; // Lambert: rho E_l / pi for each light l
 };
 

@@ -22,18 +22,18 @@ namespace relray::scene {
 struct SpectrumDesc {
   enum class Kind { Constant, Planck, RayleighJeans, Lines };
   Kind kind = Kind::Constant;
-  double value = 0.0;         // Constant
-  double temperature_K = 0.0; // Planck, RayleighJeans (> 0)
+  double value = 0.0;           // Constant
+  double temperature_K = 0.0;   // Planck, RayleighJeans (> 0)
   spectral::LineSpectrum lines; // Lines, wavelengths in metres (> 0), weights >= 0
 };
 
 struct CameraDesc {
   std::string model = "pinhole";
-  double fov_deg = 60.0;     // in (0, 180)
-  char fov_axis = 'x';       // 'x' horizontal, 'y' vertical
-  int width = 640, height = 480; // >= 1
-  double time = 0.0;         // ct of the camera event in S
-  glm::dvec3 position{0.0};  // spatial event in S
+  double fov_deg = 60.0;                    // in (0, 180)
+  char fov_axis = 'x';                      // 'x' horizontal, 'y' vertical
+  int width = 640, height = 480;            // >= 1
+  double time = 0.0;                        // ct of the camera event in S
+  glm::dvec3 position{0.0};                 // spatial event in S
   glm::dvec3 forward{0, 0, 1}, up{0, 1, 0}; // unit, in S'; up is orthogonalised against forward
   relativity::Velocity velocity;
 };
@@ -54,18 +54,18 @@ struct MaterialDesc {
 };
 
 struct CheckerDesc {
-  double size = 1.0;       // > 0, edge length of a square in scene units
-  int material = -1;       // index into Scene::materials of the alternate squares
+  double size = 1.0; // > 0, edge length of a square in scene units
+  int material = -1; // index into Scene::materials of the alternate squares
 };
 
 struct ObjectDesc {
   enum class Type { Sphere, Plane, Box, Mesh };
   Type type = Type::Sphere;
-  std::string name;        // optional, "objects[i]" when not given
-  int material = -1;       // index into Scene::materials
+  std::string name;  // optional, "objects[i]" when not given
+  int material = -1; // index into Scene::materials
   // Sphere
   glm::dvec3 center{0.0};
-  double radius = 1.0;     // > 0
+  double radius = 1.0; // > 0
   // Plane (infinite; normal unit)
   glm::dvec3 point{0.0}, normal{0, 1, 0};
   std::optional<CheckerDesc> checker;
@@ -82,7 +82,7 @@ struct SpectralOptions {
 };
 
 struct RenderOptions {
-  int spp = 16;          // >= 1
+  int spp = 16; // >= 1
   std::uint64_t seed = 1;
   relativity::Effects effects;
   SpectralOptions spectral;
@@ -90,7 +90,7 @@ struct RenderOptions {
 
 struct OutputDesc {
   std::filesystem::path exr = "out.exr"; // resolved against the scene file's folder
-  std::vector<std::string> aovs;         // subset of: doppler, depth, world_direction, normal, object_id, stderr
+  std::vector<std::string> aovs; // subset of: doppler, depth, world_direction, normal, object_id, stderr
 };
 
 struct BackgroundDesc {
@@ -99,11 +99,11 @@ struct BackgroundDesc {
 };
 
 struct Scene {
-  std::filesystem::path file;  // the scene file as given ("" for a scene from a string)
-  std::string file_sha256;     // hex SHA-256 of the file's bytes ("" for a string scene)
-  std::string source_json;     // the effective JSON after --set overrides (for metadata)
+  std::filesystem::path file;         // the scene file as given ("" for a scene from a string)
+  std::string file_sha256;            // hex SHA-256 of the file's bytes ("" for a string scene)
+  std::string source_json;            // the effective JSON after --set overrides (for metadata)
   std::vector<std::string> overrides; // the --set arguments applied, in order
-  double length_m = 1.0;       // units.length_m
+  double length_m = 1.0;              // units.length_m
   CameraDesc camera;
   std::vector<LightDesc> lights;
   std::vector<MaterialDesc> materials;

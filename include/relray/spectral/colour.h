@@ -11,7 +11,7 @@ namespace relray::spectral {
 
 // Chromaticities of the output space, as OpenEXR's `chromaticities` attribute wants
 // them: red, green, blue, white (x, y) pairs.
-inline constexpr std::array<double, 8> kRec709Chromaticities = {0.64, 0.33, 0.30, 0.60,
+inline constexpr std::array<double, 8> kRec709Chromaticities = {0.64, 0.33, 0.30,   0.60,
                                                                 0.15, 0.06, 0.3127, 0.3290};
 
 // The XYZ -> linear Rec.709 matrix derived from those primaries and white.
