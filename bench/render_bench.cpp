@@ -55,10 +55,10 @@ void BM_RenderDefaultOneThread(benchmark::State& state) {
 BENCHMARK(BM_RenderDefaultOneThread)->Unit(benchmark::kMillisecond);
 
 void BM_InverseAberration(benchmark::State& state) {
-  const auto v = relray::relativity::Velocity::from_beta(0.9, {0, 0, 1});
+  const relray::relativity::Aberration ab(relray::relativity::Velocity::from_beta(0.9, {0, 0, 1}));
   glm::dvec3 d = glm::normalize(glm::dvec3(0.3, 0.2, 0.9));
   for (auto _ : state) {
-    const auto w = relray::relativity::observer_to_world(v, d);
+    const auto w = ab.to_world(d);
     benchmark::DoNotOptimize(w);
     d.x = w.direction.x * 1e-3 + 0.3; // keep the input changing so nothing is hoisted
   }

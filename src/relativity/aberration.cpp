@@ -27,22 +27,18 @@ struct Kernel {
   double k;
 };
 
-Kernel aberrate(double eta, const glm::dvec3& n, const glm::dvec3& d) {
+// e = exp(-eta); sqsh, sqch = sqrt(sinh eta), sqrt(cosh eta), precomputed per velocity.
+Kernel aberrate(double e, double sqsh, double sqch, const glm::dvec3& n, const glm::dvec3& d) {
   const double mu = glm::dot(d, n);
   const glm::dvec3 perp = d - mu * n;
   // 1 - mu = |d - n|^2 / 2, stable as mu -> 1. Multiply by sinh / cosh through the
   // square roots so that neither the square nor the product under/overflows at eta ~ 700.
   double s = 0.0;
-  const double len = scaled_norm(d - n, s); // |d - n| = s * len
-  const double sh = std::sinh(eta);
-  const double ch = std::cosh(eta);
-  const double e = std::exp(-eta);
-  const double a = s * len;
-  // sinh(eta) (1 - mu) and cosh(eta) (1 - mu), each as 0.5 * (sqrt(f) |d - n|)^2.
-  const double sqsh = std::sqrt(sh) * a;
-  const double sqch = std::sqrt(ch) * a;
-  const double sh_omm = 0.5 * sqsh * sqsh;
-  const double ch_omm = 0.5 * sqch * sqch;
+  const double len = scaled_norm(d - n, s);
+  const double a = s * len; // |d - n|
+  const double qs = sqsh * a, qc = sqch * a;
+  const double sh_omm = 0.5 * qs * qs; // sinh(eta) (1 - mu)
+  const double ch_omm = 0.5 * qc * qc; // cosh(eta) (1 - mu)
   const double k = e + sh_omm;
   // gamma (mu - beta) = gamma (1 - beta) - gamma (1 - mu) = exp(-eta) - cosh(eta) (1 - mu).
   const double par = e - ch_omm;
@@ -56,32 +52,50 @@ Kernel aberrate(double eta, const glm::dvec3& n, const glm::dvec3& d) {
 
 } // namespace
 
-AberratedDirection observer_to_world(const Velocity& v, const glm::dvec3& d_observer) {
-  if (v.at_rest()) return {d_observer, 1.0};
-  const Kernel r = aberrate(v.rapidity(), v.direction(), d_observer);
+Aberration::Aberration(const Velocity& v)
+    : rest_(v.at_rest()), n_(v.direction()), e_(std::exp(-v.rapidity())),
+      sqrt_sinh_(std::sqrt(std::sinh(v.rapidity()))), sqrt_cosh_(std::sqrt(std::cosh(v.rapidity()))) {}
+
+AberratedDirection Aberration::to_world(const glm::dvec3& d_observer) const {
+  if (rest_) return {d_observer, 1.0};
+  const Kernel r = aberrate(e_, sqrt_sinh_, sqrt_cosh_, n_, d_observer);
   return {r.direction, r.k};
 }
 
-AberratedDirection world_to_observer(const Velocity& v, const glm::dvec3& d_world) {
-  if (v.at_rest()) return {d_world, 1.0};
-  const Kernel r = aberrate(v.rapidity(), -v.direction(), d_world);
+AberratedDirection Aberration::to_observer(const glm::dvec3& d_world) const {
+  if (rest_) return {d_world, 1.0};
+  const Kernel r = aberrate(e_, sqrt_sinh_, sqrt_cosh_, -n_, d_world);
   return {r.direction, 1.0 / r.k};
 }
 
-double doppler_from_observer(const Velocity& v, const glm::dvec3& d_observer) {
-  if (v.at_rest()) return 1.0;
+double Aberration::doppler_from_observer(const glm::dvec3& d_observer) const {
+  if (rest_) return 1.0;
   double s = 0.0;
-  const double len = scaled_norm(d_observer - v.direction(), s);
-  const double q = std::sqrt(std::sinh(v.rapidity())) * s * len;
-  return std::exp(-v.rapidity()) + 0.5 * q * q;
+  const double q = sqrt_sinh_ * scaled_norm(d_observer - n_, s) * s;
+  return e_ + 0.5 * q * q;
+}
+
+double Aberration::doppler_from_world(const glm::dvec3& d_world) const {
+  if (rest_) return 1.0;
+  double s = 0.0;
+  const double q = sqrt_sinh_ * scaled_norm(d_world + n_, s) * s;
+  return 1.0 / (e_ + 0.5 * q * q);
+}
+
+AberratedDirection observer_to_world(const Velocity& v, const glm::dvec3& d_observer) {
+  return Aberration(v).to_world(d_observer);
+}
+
+AberratedDirection world_to_observer(const Velocity& v, const glm::dvec3& d_world) {
+  return Aberration(v).to_observer(d_world);
+}
+
+double doppler_from_observer(const Velocity& v, const glm::dvec3& d_observer) {
+  return Aberration(v).doppler_from_observer(d_observer);
 }
 
 double doppler_from_world(const Velocity& v, const glm::dvec3& d_world) {
-  if (v.at_rest()) return 1.0;
-  double s = 0.0;
-  const double len = scaled_norm(d_world + v.direction(), s);
-  const double q = std::sqrt(std::sinh(v.rapidity())) * s * len;
-  return 1.0 / (std::exp(-v.rapidity()) + 0.5 * q * q);
+  return Aberration(v).doppler_from_world(d_world);
 }
 
 } // namespace relray::relativity

@@ -76,13 +76,14 @@ struct Integrator {
   const std::vector<ObjectShading>& objects;
   glm::dmat3 xyz_to_rgb;
 
+  relativity::Aberration aberration;
+
   // World direction and D of an observer-frame direction, as the plan says.
   relativity::AberratedDirection to_world(const glm::dvec3& d_obs) const {
-    const relativity::Velocity& v = sc.camera.velocity;
-    if (plan.aberrate) return relativity::observer_to_world(v, d_obs);
+    if (plan.aberrate) return aberration.to_world(d_obs);
     // Aberration off or observer at rest: the world ray is the observer ray; D is still
     // that of the observer direction (PHYSICS.md section 3).
-    return {d_obs, plan.doppler_factor ? relativity::doppler_from_observer(v, d_obs) : 1.0};
+    return {d_obs, plan.doppler_factor ? aberration.doppler_from_observer(d_obs) : 1.0};
   }
 
   glm::dvec3 radiance_xyz(const glm::dvec3& d_obs, Counters& c) const {
@@ -191,7 +192,7 @@ void render_pixel(const Integrator& in, int x, int y, std::uint64_t seed, std::u
   const glm::dvec3 dc = in.cam.direction(x + 0.5, y + 0.5);
   relativity::AberratedDirection wc = in.to_world(dc);
   // The D AOV is the physical Doppler factor even where the effect switches leave it unused.
-  if (!in.plan.doppler_factor) wc.doppler = relativity::doppler_from_observer(in.sc.camera.velocity, dc);
+  if (!in.plan.doppler_factor) wc.doppler = in.aberration.doppler_from_observer(dc);
   if (ch.doppler != kNoChannel) put(ch.doppler, 0, wc.doppler);
   if (ch.world_dir != kNoChannel)
     for (size_t k = 0; k < 3; ++k)
@@ -226,7 +227,15 @@ RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
   const geometry::Device device;
   const geometry::SceneGeometry geom(device, sc);
   const std::vector<ObjectShading> objects = prepare_objects(sc);
-  const Integrator in{sc, plan, *cam, geom, shading, observer, objects, spectral::xyz_to_rec709_matrix()};
+  const Integrator in{sc,
+                      plan,
+                      *cam,
+                      geom,
+                      shading,
+                      observer,
+                      objects,
+                      spectral::xyz_to_rec709_matrix(),
+                      relativity::Aberration(sc.camera.velocity)};
 
   const int W = cam->width(), H = cam->height();
   Image& img = result.image;

@@ -69,7 +69,8 @@ ShadingModel prepare_shading(const scene::Scene& sc, const spectral::ColorMatchi
                                   "].spectrum: emits no visible light, cannot normalise to illuminance_lux");
     PreparedLight pl;
     pl.to_light = l.direction_to_light;
-    pl.irradiance = smooth_of(l.spectrum, l.illuminance_lux / lum);
+    pl.scale = l.illuminance_lux / lum;
+    pl.irradiance = smooth_of(l.spectrum, pl.scale);
     m.lights.push_back(pl);
   }
   const double inv_pi = 1.0 / std::numbers::pi;
@@ -79,7 +80,8 @@ ShadingModel prepare_shading(const scene::Scene& sc, const spectral::ColorMatchi
       pm.emitter = true;
       pm.emission = emission_term(mat.spectrum, mat.scale);
     } else {
-      for (const PreparedLight& pl : m.lights) {
+      for (size_t li = 0; li < m.lights.size(); ++li) {
+        const PreparedLight& pl = m.lights[li];
         RadianceTerm t;
         if (mat.spectrum.kind == SpectrumDesc::Kind::Lines) {
           t.lines = mat.spectrum.lines;
@@ -87,6 +89,9 @@ ShadingModel prepare_shading(const scene::Scene& sc, const spectral::ColorMatchi
           // reflected line radiance w_i * 1 nm * E(lambda_i) / pi, in W sr^-1 m^-2.
           t.modulation = pl.irradiance;
           t.line_scale = inv_pi * spectral::kNanometre;
+        } else if (mat.spectrum.kind == SpectrumDesc::Kind::Constant) {
+          // Grey: fold rho / pi into the light's own closed form (no product, one call per node).
+          t.smooth = smooth_of(sc.lights[li].spectrum, pl.scale * mat.spectrum.value * inv_pi);
         } else {
           t.smooth = std::make_shared<spectral::ProductSpectrum>(smooth_of(mat.spectrum, 1.0), pl.irradiance,
                                                                  inv_pi);

@@ -18,6 +18,24 @@ struct AberratedDirection {
   double doppler;       // D of this ray (the same number whichever frame it came from)
 };
 
+// The aberration map of one velocity, with the boost's constants (exp(-eta),
+// sqrt(sinh eta), sqrt(cosh eta)) computed once: the per-ray form used by the renderer.
+class Aberration {
+public:
+  explicit Aberration(const Velocity& v);
+  // Inverse aberration, observer -> world (the primary-ray step); see observer_to_world.
+  AberratedDirection to_world(const glm::dvec3& d_observer) const;
+  // Forward aberration, world -> observer; see world_to_observer.
+  AberratedDirection to_observer(const glm::dvec3& d_world) const;
+  double doppler_from_observer(const glm::dvec3& d_observer) const;
+  double doppler_from_world(const glm::dvec3& d_world) const;
+
+private:
+  bool rest_;
+  glm::dvec3 n_;
+  double e_, sqrt_sinh_, sqrt_cosh_;
+};
+
 // Inverse aberration, observer -> world: the primary-ray step. `d_observer` must be unit.
 // Uses D = exp(-eta) + sinh(eta) (1 - mu') with 1 - mu' = |d' - n|^2 / 2 and
 // d = [(d' - mu' n) + (exp(-eta) - cosh(eta) (1 - mu')) n] / D, which are exact

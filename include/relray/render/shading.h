@@ -48,6 +48,7 @@ private:
 struct PreparedLight {
   glm::dvec3 to_light;              // unit, in S
   spectral::SpectrumPtr irradiance; // spectral irradiance normal to the light, W m^-3
+  double scale = 1.0;               // irradiance = scale * (the light's unit-scale shape)
 };
 
 struct PreparedMaterial {
