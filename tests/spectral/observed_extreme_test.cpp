@@ -9,6 +9,7 @@
 //  - Rayleigh-Jeans (oracle 6): D^-1 * rest XYZ for every D.
 // Tolerance 3e-4: the 128-node quadrature error of a lambda^-4 spectrum (measured 1.2e-4).
 #include "relray/spectral/observed.h"
+#include "support/spectral_fixtures.h"
 #include "support/spectral_oracle.h"
 
 #include <cmath>
@@ -18,17 +19,10 @@
 namespace {
 
 namespace o = relray_test::spectral;
+using o::cmf;
+using o::q128;
 using namespace relray::spectral;
 
-const ColorMatchingFunctions& cmf() {
-  static const ColorMatchingFunctions c =
-      ColorMatchingFunctions::load(RELRAY_SOURCE_DIR "/data/cie1931_2deg_xyz_1nm.csv");
-  return c;
-}
-const SpectralQuadrature& q128() {
-  static const SpectralQuadrature q(cmf(), 128);
-  return q;
-}
 
 // Rayleigh-Jeans XYZ (no 683) of temperature T: 2ckT * integral cmf lambda^-4.
 std::array<long double, 3> rj_xyz(long double T) {

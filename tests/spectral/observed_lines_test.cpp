@@ -3,6 +3,7 @@
 // effects, no quadrature. Expected values use our own CSV reader with linear
 // interpolation (spectral_oracle.h) and the REFERENCE_VALUES.md line-spectrum numbers.
 #include "relray/spectral/observed.h"
+#include "support/spectral_fixtures.h"
 #include "support/spectral_oracle.h"
 
 #include <cmath>
@@ -12,14 +13,11 @@
 namespace {
 
 namespace o = relray_test::spectral;
+using o::cmf;
+using o::q128;
 using namespace relray::spectral;
 using relray::relativity::Effects;
 
-const ColorMatchingFunctions& cmf() {
-  static const ColorMatchingFunctions c =
-      ColorMatchingFunctions::load(RELRAY_SOURCE_DIR "/data/cie1931_2deg_xyz_1nm.csv");
-  return c;
-}
 
 Effects fx(bool dop, bool search, bool aberr = true) {
   Effects e;

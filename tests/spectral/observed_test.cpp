@@ -14,6 +14,7 @@
 //   D = 5, 10, 20 (T/D down to 140 K, deep Wien tail): 0.3 % to 7 % (Z at 2800 K, D = 20).
 // The error falls as h^2 (x16 per 4x nodes) toward the fine Simpson oracle.
 #include "relray/spectral/observed.h"
+#include "support/spectral_fixtures.h"
 #include "support/spectral_oracle.h"
 
 #include <cmath>
@@ -24,18 +25,11 @@
 namespace {
 
 namespace o = relray_test::spectral;
+using o::cmf;
+using o::q128;
 using namespace relray::spectral;
 using relray::relativity::Effects;
 
-const ColorMatchingFunctions& cmf() {
-  static const ColorMatchingFunctions c =
-      ColorMatchingFunctions::load(RELRAY_SOURCE_DIR "/data/cie1931_2deg_xyz_1nm.csv");
-  return c;
-}
-const SpectralQuadrature& q128() {
-  static const SpectralQuadrature q(cmf(), 128);
-  return q;
-}
 
 Effects fx(bool dop, bool search, bool aberr = true) {
   Effects e;

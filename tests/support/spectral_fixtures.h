@@ -1,0 +1,21 @@
+// The code under test's CIE table and quadratures, loaded once per test binary. (The
+// independent oracles live in spectral_oracle.h; these are the objects being tested.)
+#pragma once
+
+#include "relray/spectral/cmf.h"
+#include "relray/spectral/quadrature.h"
+
+namespace relray_test::spectral {
+
+inline const relray::spectral::ColorMatchingFunctions& cmf() {
+  static const relray::spectral::ColorMatchingFunctions c =
+      relray::spectral::ColorMatchingFunctions::load(RELRAY_SOURCE_DIR "/data/cie1931_2deg_xyz_1nm.csv");
+  return c;
+}
+
+inline const relray::spectral::SpectralQuadrature& q128() {
+  static const relray::spectral::SpectralQuadrature q(cmf(), 128);
+  return q;
+}
+
+} // namespace relray_test::spectral
