@@ -53,9 +53,11 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
   relray::io::write_exr(r.image, sc.output.exr);
   const auto& st = r.stats;
   const double mrays = st.seconds > 0.0 ? double(st.rays()) / st.seconds * 1e-6 : 0.0;
-  std::printf("rendered %dx%d, %d spp, %.3f s, %.2f Mrays/s (%llu primary, %llu shadow), %d threads -> %s\n",
+  char noise[64] = "noise n/a (spp < 2)";
+  if (st.relative_noise >= 0.0) std::snprintf(noise, sizeof noise, "noise %.3g %%", 100.0 * st.relative_noise);
+  std::printf("rendered %dx%d, %d spp, %.3f s, %.2f Mrays/s (%llu primary, %llu shadow), %d threads, %s -> %s\n",
               r.image.width, r.image.height, sc.render.spp, st.seconds, mrays,
-              (unsigned long long)st.primary_rays, (unsigned long long)st.shadow_rays, st.threads,
+              (unsigned long long)st.primary_rays, (unsigned long long)st.shadow_rays, st.threads, noise,
               sc.output.exr.string().c_str());
   if (st.nonfinite_samples > 0)
     std::fprintf(

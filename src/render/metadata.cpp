@@ -71,6 +71,10 @@ std::vector<Attribute> make_metadata(const scene::Scene& sc, const RenderPlan& p
   a.push_back(
       Attribute::str("relray:sampler", "correlated multi-jittered (Kensler 2013), counter-based hash"));
   a.push_back(Attribute::str("relray:plan", plan.describe()));
+  a.push_back(Attribute::real("relray:relative_noise", st.relative_noise));
+  a.push_back(Attribute::str("relray:relative_noise_definition",
+                             "rms over pixels of the standard error of pixel luminance / mean pixel luminance; "
+                             "-1 when spp < 2"));
   a.push_back(Attribute::integer("relray:nonfinite_samples", (long long)st.nonfinite_samples));
   a.push_back(Attribute::integer("relray:clamped_values", (long long)st.clamped_values));
   if (settings.reproducible) {

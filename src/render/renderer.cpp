@@ -128,6 +128,12 @@ float to_float(double v, std::uint64_t& clamped) {
 
 constexpr size_t kNoChannel = size_t(-1);
 
+// Per-pixel luminance and variance of its mean, reduced in pixel order after the
+// parallel loop so that the estimate is the same on any thread count.
+struct PixelNoise {
+  std::vector<double> luminance, variance;
+};
+
 // Where each output lives in Image::channels; AOVs not asked for are kNoChannel.
 struct ChannelLayout {
   size_t r = 0, g = 1, b = 2;
@@ -157,7 +163,7 @@ struct ChannelLayout {
 // One pixel: the box-filtered mean of spp samples, its standard error, and the
 // pixel-centre AOVs. Writes only this pixel's entries, so tiles can run in any order.
 void render_pixel(const Integrator& in, int x, int y, std::uint64_t seed, std::uint32_t spp, Image& img,
-                  const ChannelLayout& ch, Counters& c, std::uint64_t& clamped) {
+                  const ChannelLayout& ch, Counters& c, std::uint64_t& clamped, PixelNoise& noise) {
   const size_t p = size_t(y) * size_t(img.width) + size_t(x);
   auto put = [&](size_t channel, size_t k, double v) {
     img.channels[channel + k].data[p] = to_float(v, clamped);
@@ -181,6 +187,11 @@ void render_pixel(const Integrator& in, int x, int y, std::uint64_t seed, std::u
   put(ch.r, 0, mean.x);
   put(ch.g, 0, mean.y);
   put(ch.b, 0, mean.z);
+  // Luminance (the Rec.709 Y row) and the variance of its pixel mean, for the image's noise
+  // estimate; both are exact functions of this pixel's samples.
+  const glm::dvec3 yrow(0.2126, 0.7152, 0.0722);
+  noise.luminance[p] = glm::dot(yrow, mean);
+  noise.variance[p] = n > 1 ? glm::dot(yrow * yrow, m2) / (double(n) * double(n - 1)) : 0.0;
   if (ch.stderr_rgb != kNoChannel) {
     const glm::dvec3 se = n > 1 ? glm::sqrt(m2 / (double(n) * double(n - 1))) : glm::dvec3(0.0);
     for (size_t k = 0; k < 3; ++k)
@@ -248,6 +259,8 @@ RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
   std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, clamped{0};
   const std::uint32_t spp = std::uint32_t(sc.render.spp);
 
+  const size_t npix = size_t(W) * size_t(H);
+  PixelNoise noise{std::vector<double>(npix, 0.0), std::vector<double>(npix, 0.0)};
   const auto t0 = std::chrono::steady_clock::now();
   tbb::task_arena arena(threads);
   arena.execute([&] {
@@ -259,7 +272,7 @@ RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
         for (int y = y0; y < std::min(y0 + kTile, H); ++y)
           for (int x = x0; x < std::min(x0 + kTile, W); ++x)
-            render_pixel(in, x, y, sc.render.seed, spp, img, channels, c, clamp_count);
+            render_pixel(in, x, y, sc.render.seed, spp, img, channels, c, clamp_count, noise);
       }
       // Integer sums: the totals do not depend on how TBB split the work.
       primary += c.primary;
@@ -279,6 +292,16 @@ RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
   st.clamped_values = clamped;
   st.seconds = std::chrono::duration<double>(t1 - t0).count();
   st.threads = threads;
+  if (spp >= 2) {
+    // Relative noise: the rms standard error of pixel luminance over the mean luminance
+    // (the error a viewer of the image sees, with the box filter's own sampling).
+    double sum_y = 0.0, sum_var = 0.0;
+    for (size_t p = 0; p < npix; ++p) {
+      sum_y += noise.luminance[p];
+      sum_var += noise.variance[p];
+    }
+    st.relative_noise = sum_y > 0.0 ? std::sqrt(sum_var / double(npix)) / (sum_y / double(npix)) : 0.0;
+  }
   img.attributes = make_metadata(sc, plan, st, settings, *cam);
   return result;
 }

@@ -180,3 +180,52 @@ TEST(Integrator, EmitterOnlySceneTracesNoShadowRays) {
 
 } // namespace
 } // namespace relray::render
+
+namespace relray::render {
+namespace {
+
+RenderResult sphere_edges(int spp) {
+  std::ostringstream s;
+  s << R"({ "format": "relray-scene/1",
+    "camera": { "fov_deg": 40, "resolution": [32, 32], "velocity": { "beta": 0.6, "direction": [0.3, 0, 1] } },
+    "materials": { "e": { "type": "emitter", "spectrum": { "planck": { "temperature_K": 4000 } } } },
+    "objects": [ { "type": "sphere", "center": [0, 0, 5], "radius": 1, "material": "e" },
+                 { "type": "sphere", "center": [1.2, 0.8, 6], "radius": 0.7, "material": "e" } ],
+    "render": { "spp": )" << spp << R"(, "spectral": { "samples": 16 } } })";
+  return render(scene::load_scene_string(s.str(), "noise.json", "."), RenderSettings{});
+}
+
+TEST(NoiseEstimate, UndefinedForOneSampleAndZeroForFlatImages) {
+  EXPECT_LT(sphere_edges(1).stats.relative_noise, 0.0);
+  // A wall filling the view has the same radiance everywhere in a pixel: no variance.
+  const scene::Scene wall = scene::load_scene_string(R"({ "format": "relray-scene/1",
+    "camera": { "fov_deg": 1, "resolution": [8, 8] },
+    "materials": { "e": { "type": "emitter", "spectrum": 1 } },
+    "objects": [ { "type": "plane", "point": [0, 0, 10], "normal": [0, 0, -1], "material": "e" } ],
+    "render": { "spp": 4 } })",
+                                                     "flat.json", ".");
+  EXPECT_EQ(render(wall, RenderSettings{}).stats.relative_noise, 0.0);
+}
+
+TEST(NoiseEstimate, BoundsTheActualError) {
+  // The estimate treats samples as independent; stratified (CMJ) samples do better, so
+  // the actual rms error against a converged reference must not exceed it, and a sane
+  // estimate is not wildly pessimistic either.
+  const RenderResult ref = sphere_edges(1024), r = sphere_edges(16);
+  auto lum = [](const Image& img, size_t p) {
+    return 0.2126 * img.find("R")->data[p] + 0.7152 * img.find("G")->data[p] + 0.0722 * img.find("B")->data[p];
+  };
+  double se = 0.0, sum = 0.0;
+  for (size_t p = 0; p < 32 * 32; ++p) {
+    const double d = lum(r.image, p) - lum(ref.image, p);
+    se += d * d;
+    sum += lum(ref.image, p);
+  }
+  const double actual = std::sqrt(se / (32 * 32)) / (sum / (32 * 32));
+  EXPECT_GT(r.stats.relative_noise, 0.0);
+  EXPECT_LE(actual, 1.1 * r.stats.relative_noise) << actual << " vs " << r.stats.relative_noise;
+  EXPECT_GE(actual, 0.05 * r.stats.relative_noise) << actual << " vs " << r.stats.relative_noise;
+}
+
+} // namespace
+} // namespace relray::render

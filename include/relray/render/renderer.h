@@ -30,6 +30,9 @@ struct RenderStats {
   std::uint64_t nonfinite_samples = 0; // samples whose value was NaN or inf (dropped, reported)
   std::uint64_t clamped_values = 0;    // pixel values beyond float32 range (clamped, reported)
   double seconds = 0.0;                // wall time of the render loop
+  // Estimated Monte Carlo error: rms over pixels of the standard error of pixel luminance,
+  // divided by the mean pixel luminance. Negative when spp < 2 (no estimate possible).
+  double relative_noise = -1.0;
   int threads = 0;
   std::uint64_t rays() const { return primary_rays + shadow_rays + aov_rays; }
 };
