@@ -17,7 +17,7 @@ struct CommonOptions {
   std::string scene;
   std::vector<std::string> sets;
   int spp = 0;
-  long long seed = -1;
+  std::string seed; // passed to the loader as text, which checks the full uint64 range
 };
 
 void add_common(CLI::App* cmd, CommonOptions& o) {
@@ -25,14 +25,14 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
   cmd->add_option("--set", o.sets,
                   "Override a scene key: path=value (e.g. camera.velocity.beta=0.9); repeatable")
       ->take_all();
-  cmd->add_option("--spp", o.spp, "Samples per pixel (overrides render.spp)")->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", o.seed, "Sampler seed (overrides render.seed)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--spp", o.spp, "Samples per pixel (overrides render.spp)")->check(CLI::Range(1, 1 << 24));
+  cmd->add_option("--seed", o.seed, "Sampler seed, 0 to 2^64-1 (overrides render.seed)");
 }
 
 relray::scene::Scene load(const CommonOptions& o) {
   std::vector<std::string> overrides = o.sets;
   if (o.spp > 0) overrides.push_back("render.spp=" + std::to_string(o.spp));
-  if (o.seed >= 0) overrides.push_back("render.seed=" + std::to_string(o.seed));
+  if (!o.seed.empty()) overrides.push_back("render.seed=" + o.seed);
   return relray::scene::load_scene_file(o.scene, overrides);
 }
 
@@ -53,12 +53,13 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
   relray::io::write_exr(r.image, sc.output.exr);
   const auto& st = r.stats;
   const double mrays = st.seconds > 0.0 ? double(st.rays()) / st.seconds * 1e-6 : 0.0;
-  char noise[64] = "noise n/a (spp < 2)";
-  if (st.relative_noise >= 0.0) std::snprintf(noise, sizeof noise, "noise %.3g %%", 100.0 * st.relative_noise);
-  std::printf("rendered %dx%d, %d spp, %.3f s, %.2f Mrays/s (%llu primary, %llu shadow), %d threads, %s -> %s\n",
-              r.image.width, r.image.height, sc.render.spp, st.seconds, mrays,
-              (unsigned long long)st.primary_rays, (unsigned long long)st.shadow_rays, st.threads, noise,
-              sc.output.exr.string().c_str());
+  char noise[64] = "noise n/a (needs spp >= 2 and a non-black image)";
+  if (st.relative_noise >= 0.0)
+    std::snprintf(noise, sizeof noise, "noise %.3g %%", 100.0 * st.relative_noise);
+  std::printf(
+      "rendered %dx%d, %d spp, %.3f s, %.2f Mrays/s (%llu primary, %llu shadow), %d threads, %s -> %s\n",
+      r.image.width, r.image.height, sc.render.spp, st.seconds, mrays, (unsigned long long)st.primary_rays,
+      (unsigned long long)st.shadow_rays, st.threads, noise, sc.output.exr.string().c_str());
   if (st.nonfinite_samples > 0)
     std::fprintf(
         stderr,
@@ -96,7 +97,7 @@ int main(int argc, char** argv) {
   add_common(render, render_opts);
   render->add_option("-o,--output", output,
                      "Output EXR (overrides output.exr; relative to the current folder)");
-  render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
   render->add_flag("--reproducible", reproducible,
                    "Leave wall time and thread count out of the metadata (byte-identical files)");
   render->add_flag("-v,--verbose", verbose, "Print the render plan before rendering");
@@ -106,8 +107,12 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::Success& e) { // --help, --version
     return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line, like every other relray error; --help explains the options.
+    std::fprintf(stderr, "relray: error: %s (see relray --help)\n", e.what());
+    return 2;
   }
   try {
     if (render->parsed()) return run_render(render_opts, output, threads, reproducible, verbose);

@@ -40,7 +40,19 @@ void box_mesh(const glm::dvec3& lo, const glm::dvec3& hi, std::vector<glm::dvec3
   }
 }
 
+// Embree aborts (an assertion, even in release builds) on rays it considers invalid:
+// non-finite components or origins beyond ~1.8e19. The scene loader bounds coordinates
+// far below that; this guard turns any ray that still gets here into an exception.
+void check_ray(const Ray& r) {
+  constexpr double kMax = 1e18;
+  for (int i = 0; i < 3; ++i)
+    if (!(std::abs(r.origin[i]) < kMax) || !std::isfinite(r.direction[i]))
+      throw GeometryError(
+          "ray outside the range Embree can trace (origin beyond 1e18 or non-finite direction)");
+}
+
 RTCRay to_embree(const Ray& r) {
+  check_ray(r);
   RTCRay e;
   e.org_x = float(r.origin.x);
   e.org_y = float(r.origin.y);

@@ -72,11 +72,13 @@ std::vector<Attribute> make_metadata(const scene::Scene& sc, const RenderPlan& p
       Attribute::str("relray:sampler", "correlated multi-jittered (Kensler 2013), counter-based hash"));
   a.push_back(Attribute::str("relray:plan", plan.describe()));
   a.push_back(Attribute::real("relray:relative_noise", st.relative_noise));
-  a.push_back(Attribute::str("relray:relative_noise_definition",
-                             "rms over pixels of the standard error of pixel luminance / mean pixel luminance; "
-                             "-1 when spp < 2"));
-  a.push_back(Attribute::integer("relray:nonfinite_samples", (long long)st.nonfinite_samples));
-  a.push_back(Attribute::integer("relray:clamped_values", (long long)st.clamped_values));
+  a.push_back(
+      Attribute::str("relray:relative_noise_definition",
+                     "rms over pixels of the standard error of pixel luminance / mean pixel luminance; "
+                     "-1 when there is no estimate (spp < 2, black image)"));
+  // Counts as doubles: exact up to 2^53, where EXR's int attributes stop at 2^31.
+  a.push_back(Attribute::real("relray:nonfinite_samples", double(st.nonfinite_samples)));
+  a.push_back(Attribute::real("relray:clamped_values", double(st.clamped_values)));
   if (settings.reproducible) {
     // OpenImageIO stamps EXR files with the current time unless DateTime is given; a
     // fixed value keeps reproducible files byte-identical.

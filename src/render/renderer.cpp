@@ -9,6 +9,7 @@
 #include "relray/render/shading.h"
 #include "relray/spectral/colour.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -97,9 +98,13 @@ struct Integrator {
     const PreparedMaterial& m = shading.materials[size_t(mi)];
     if (m.emitter) return observer.observe(m.emission, w.doppler);
     glm::dvec3 xyz(0.0);
-    // Offset shadow-ray origins along the normal, scaled to the float precision Embree
-    // works in at this position.
-    const double eps = 1e-4 * std::max(1.0, glm::length(hit.position));
+    // Offset shadow-ray origins along the normal by ~64 float ulps of the largest
+    // coordinate involved (hit point, ray origin, distance): the rounding of Embree's
+    // single-precision hit, independent of the scene's scale.
+    const double mag =
+        std::max({std::abs(hit.position.x), std::abs(hit.position.y), std::abs(hit.position.z),
+                  std::abs(ray.origin.x), std::abs(ray.origin.y), std::abs(ray.origin.z), hit.t});
+    const double eps = 64.0 * 0x1.0p-24 * std::max(mag, 1e-30);
     for (size_t l = 0; l < shading.lights.size(); ++l) {
       const double cos_theta = glm::dot(hit.normal, shading.lights[l].to_light);
       if (cos_theta <= 0.0) continue;
@@ -220,6 +225,26 @@ void render_pixel(const Integrator& in, int x, int y, std::uint64_t seed, std::u
   if (ch.object_id != kNoChannel) put(ch.object_id, 0, double(h.object));
 }
 
+// The rms standard error of pixel luminance over the mean pixel luminance (the error a
+// viewer of the image sees, with the box filter's own sampling). Sums are scaled by the
+// brightest pixel so that they cannot overflow; -1 where no estimate exists (spp < 2,
+// a black image, or non-finite sums).
+double relative_noise(const PixelNoise& noise, std::uint32_t spp) {
+  if (spp < 2 || noise.luminance.empty()) return -1.0;
+  double peak = 0.0;
+  for (double y : noise.luminance)
+    peak = std::max(peak, std::abs(y));
+  if (!(peak > 0.0) || !std::isfinite(peak)) return -1.0;
+  double sum_y = 0.0, sum_var = 0.0;
+  for (size_t p = 0; p < noise.luminance.size(); ++p) {
+    sum_y += noise.luminance[p] / peak;
+    sum_var += noise.variance[p] / peak / peak;
+  }
+  const double n = double(noise.luminance.size());
+  const double r = std::sqrt(sum_var / n) / (sum_y / n);
+  return std::isfinite(r) && r >= 0.0 ? r : -1.0;
+}
+
 } // namespace
 
 RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
@@ -255,7 +280,9 @@ RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
   const ChannelLayout channels(img, plan.aovs);
 
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
-  const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
+  // More threads than cores only oversubscribe; TBB would refuse the extra workers anyway.
+  const int cores = tbb::this_task_arena::max_concurrency();
+  const int threads = settings.threads > 0 ? std::min(settings.threads, cores) : cores;
   std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, clamped{0};
   const std::uint32_t spp = std::uint32_t(sc.render.spp);
 
@@ -292,16 +319,7 @@ RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
   st.clamped_values = clamped;
   st.seconds = std::chrono::duration<double>(t1 - t0).count();
   st.threads = threads;
-  if (spp >= 2) {
-    // Relative noise: the rms standard error of pixel luminance over the mean luminance
-    // (the error a viewer of the image sees, with the box filter's own sampling).
-    double sum_y = 0.0, sum_var = 0.0;
-    for (size_t p = 0; p < npix; ++p) {
-      sum_y += noise.luminance[p];
-      sum_var += noise.variance[p];
-    }
-    st.relative_noise = sum_y > 0.0 ? std::sqrt(sum_var / double(npix)) / (sum_y / double(npix)) : 0.0;
-  }
+  st.relative_noise = relative_noise(noise, spp);
   img.attributes = make_metadata(sc, plan, st, settings, *cam);
   return result;
 }

@@ -1,6 +1,8 @@
 // The camera section and the observer velocity.
 #include "sections.h"
 
+#include "relray/scene/limits.h"
+
 #include <cmath>
 #include <glm/geometric.hpp>
 
@@ -89,8 +91,11 @@ CameraDesc parse_camera(const Context& ctx, const Json& v, const std::string& pa
     ctx.fail(res_p, "expected [width, height] (two integers >= 1), got " + describe_value(res));
   cam.width = int(read_integer(ctx, res[0], index_path(res_p, 0), 1, 65536));
   cam.height = int(read_integer(ctx, res[1], index_path(res_p, 1), 1, 65536));
+  if ((long long)cam.width * cam.height > kMaxPixels)
+    ctx.fail(res_p, "expected at most " + std::to_string(kMaxPixels) + " pixels (8192 x 8192), got " +
+                        std::to_string(cam.width) + " x " + std::to_string(cam.height));
 
-  cam.position = r.vec3("position", glm::dvec3(0.0));
+  cam.position = r.position("position", glm::dvec3(0.0));
   cam.time = r.number("time", Range::any(), 0.0);
   cam.forward = r.direction("forward", glm::dvec3(0, 0, 1));
   const glm::dvec3 up = r.direction("up", glm::dvec3(0, 1, 0));

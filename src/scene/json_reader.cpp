@@ -1,5 +1,7 @@
 #include "json_reader.h"
 
+#include "relray/scene/limits.h"
+
 #include "relray/relativity/velocity.h"
 
 #include <algorithm>
@@ -215,6 +217,16 @@ glm::dvec3 read_vec3(const Context& ctx, const Json& v, const std::string& path)
   return out;
 }
 
+glm::dvec3 read_position(const Context& ctx, const Json& v, const std::string& path) {
+  const glm::dvec3 p = read_vec3(ctx, v, path);
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(p[i]) > kMaxCoordinate)
+      ctx.fail(index_path(path, std::size_t(i)),
+               "expected a coordinate with magnitude <= " + format_double(kMaxCoordinate) +
+                   " scene units (rays are traced in single precision), got " + format_double(p[i]));
+  return p;
+}
+
 glm::dvec3 read_direction(const Context& ctx, const Json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 3)
     ctx.fail(path, "expected a non-zero direction [x, y, z], got " + describe_value(v));
@@ -290,6 +302,12 @@ std::string ObjectReader::string(const std::string& key, std::optional<std::stri
   const Json* v = find(key);
   if (!v && fallback) return *fallback;
   return read_string(*ctx_, v ? *v : require(key, "a string"), path_of(key));
+}
+
+glm::dvec3 ObjectReader::position(const std::string& key, std::optional<glm::dvec3> fallback) const {
+  const Json* v = find(key);
+  if (!v && fallback) return *fallback;
+  return read_position(*ctx_, v ? *v : require(key, "an array of 3 numbers [x, y, z]"), path_of(key));
 }
 
 glm::dvec3 ObjectReader::vec3(const std::string& key, std::optional<glm::dvec3> fallback) const {

@@ -88,6 +88,8 @@ std::string read_choice(const Context& ctx, const Json& v, const std::string& pa
 glm::dvec3 read_vec3(const Context& ctx, const Json& v, const std::string& path);
 // A non-zero [x, y, z], returned unit length.
 glm::dvec3 read_direction(const Context& ctx, const Json& v, const std::string& path);
+// A point in scene units: a vec3 with every |component| <= kMaxCoordinate (limits.h).
+glm::dvec3 read_position(const Context& ctx, const Json& v, const std::string& path);
 // Checks that `v` is an array (the message says what its elements should be).
 const Json& read_array(const Context& ctx, const Json& v, const std::string& path, const std::string& of);
 
@@ -117,6 +119,7 @@ public:
   bool boolean(const std::string& key, std::optional<bool> fallback = {}) const;
   std::string string(const std::string& key, std::optional<std::string> fallback = {}) const;
   glm::dvec3 vec3(const std::string& key, std::optional<glm::dvec3> fallback = {}) const;
+  glm::dvec3 position(const std::string& key, std::optional<glm::dvec3> fallback = {}) const;
   glm::dvec3 direction(const std::string& key, std::optional<glm::dvec3> fallback = {}) const;
 
 private:

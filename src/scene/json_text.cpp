@@ -38,6 +38,7 @@ std::string bare_message(const std::string& what) {
 // without one).
 class DomBuilder {
 public:
+  static constexpr std::size_t kMaxDepth = 64;
   Json root;
   std::string error_path; // set for a duplicate key
   std::string error_what; // set for any error
@@ -105,6 +106,13 @@ private:
   }
   // Pointers to open containers stay valid: only the innermost one grows.
   bool open(Json&& container) {
+    // No scene needs deep nesting; the cap keeps hostile files from costing memory and
+    // time quadratic in their depth (every open container keeps its path).
+    if (stack_.size() >= kMaxDepth) {
+      error_path = paths_.back();
+      error_what = "JSON nested deeper than " + std::to_string(kMaxDepth) + " levels";
+      return false;
+    }
     auto [ptr, path] = insert(std::move(container));
     stack_.push_back(ptr);
     paths_.push_back(std::move(path));

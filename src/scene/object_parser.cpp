@@ -1,12 +1,28 @@
 // Scene objects: analytic shapes and triangle meshes.
 #include "sections.h"
 
+#include "relray/scene/limits.h"
+
+#include <glm/common.hpp>
+
 #include <algorithm>
 #include <glm/geometric.hpp>
 
 namespace relray::scene::detail {
 
 namespace {
+
+// A feature (radius, box edge) must be large against the float spacing at its position,
+// or Embree's single-precision geometry cannot represent it.
+void require_resolvable(const ObjectReader& r, const std::string& key, double size, const glm::dvec3& where) {
+  const double m = std::max({1.0, std::abs(where.x), std::abs(where.y), std::abs(where.z)});
+  const double lo = kMinRelativeFeature * m;
+  if (size < lo)
+    r.ctx().fail(r.path_of(key), "expected a size >= " + format_double(lo) +
+                                     " (1e-6 of the distance from the origin; rays are traced in "
+                                     "single precision), got " +
+                                     format_double(size));
+}
 
 // Index of the material called by the string at `v`.
 int material_index(const Context& ctx, const Json& v, const std::string& path,
@@ -40,7 +56,7 @@ void parse_mesh(const ObjectReader& r, ObjectDesc& obj) {
       read_array(ctx, r.require("vertices", "an array of [x, y, z] vertices"), vp, "[x, y, z] vertices");
   if (verts.empty()) ctx.fail(vp, "expected a non-empty array of [x, y, z] vertices, got an empty array");
   for (std::size_t i = 0; i < verts.size(); ++i)
-    obj.vertices.push_back(read_vec3(ctx, verts[i], index_path(vp, i)));
+    obj.vertices.push_back(read_position(ctx, verts[i], index_path(vp, i)));
 
   const std::string tp = r.path_of("triangles");
   const Json& tris = read_array(ctx, r.require("triangles", "an array of [i, j, k] vertex indices"), tp,
@@ -98,13 +114,18 @@ std::vector<ObjectDesc> parse_objects(const Context& ctx, const Json& v, const s
     if (type == "sphere") {
       const ObjectReader r(ctx, body, p, {"type", "name", "material", "center", "radius"});
       obj.type = ObjectDesc::Type::Sphere;
-      obj.center = r.vec3("center");
+      obj.center = r.position("center");
       obj.radius = r.number("radius", Range::greater(0));
+      if (obj.radius > kMaxCoordinate)
+        ctx.fail(r.path_of("radius"), "expected a radius <= " + format_double(kMaxCoordinate) +
+                                          " scene units (rays are traced in single precision), got " +
+                                          format_double(obj.radius));
+      require_resolvable(r, "radius", obj.radius, obj.center);
       read_common(r, obj, materials);
     } else if (type == "plane") {
       const ObjectReader r(ctx, body, p, {"type", "name", "material", "point", "normal", "checker"});
       obj.type = ObjectDesc::Type::Plane;
-      obj.point = r.vec3("point");
+      obj.point = r.position("point");
       obj.normal = r.direction("normal");
       if (const Json* c = r.find("checker")) {
         const ObjectReader cr(ctx, *c, r.path_of("checker"), {"size", "material"});
@@ -118,13 +139,16 @@ std::vector<ObjectDesc> parse_objects(const Context& ctx, const Json& v, const s
     } else if (type == "box") {
       const ObjectReader r(ctx, body, p, {"type", "name", "material", "min", "max"});
       obj.type = ObjectDesc::Type::Box;
-      obj.box_min = r.vec3("min");
-      obj.box_max = r.vec3("max");
+      obj.box_min = r.position("min");
+      obj.box_max = r.position("max");
       for (int a = 0; a < 3; ++a)
         if (!(obj.box_min[a] < obj.box_max[a]))
           ctx.fail(index_path(r.path_of("max"), std::size_t(a)),
                    "expected max > min on every axis, got min " + format_double(obj.box_min[a]) +
                        " and max " + format_double(obj.box_max[a]) + " on axis " + "xyz"[a]);
+      for (int a = 0; a < 3; ++a)
+        require_resolvable(r, "max", obj.box_max[a] - obj.box_min[a],
+                           glm::max(glm::abs(obj.box_min), glm::abs(obj.box_max)));
       read_common(r, obj, materials);
     } else {
       const ObjectReader r(ctx, body, p, {"type", "name", "material", "vertices", "triangles"});

@@ -1,6 +1,8 @@
 // The sections that configure rather than describe the scene: units, render, output.
 #include "sections.h"
 
+#include "relray/scene/limits.h"
+
 #include <algorithm>
 
 namespace relray::scene::detail {
@@ -13,7 +15,7 @@ double parse_units(const Context& ctx, const Json& v, const std::string& path) {
 RenderOptions parse_render(const Context& ctx, const Json& v, const std::string& path) {
   const ObjectReader r(ctx, v, path, {"spp", "seed", "effects", "spectral"});
   RenderOptions opt;
-  opt.spp = int(r.integer("spp", 1, std::numeric_limits<int>::max(), 16));
+  opt.spp = int(r.integer("spp", 1, kMaxSpp, 16));
   if (const Json* s = r.find("seed")) opt.seed = read_uint64(ctx, *s, r.path_of("seed"));
 
   if (const Json* e = r.find("effects")) {
@@ -32,7 +34,7 @@ RenderOptions parse_render(const Context& ctx, const Json& v, const std::string&
       read_choice(ctx, *m, sr.path_of("method"), {"quadrature", "auto", "exact"});
       opt.spectral.method = "quadrature";
     }
-    opt.spectral.samples = int(sr.integer("samples", 2, std::numeric_limits<int>::max(), 128));
+    opt.spectral.samples = int(sr.integer("samples", 2, kMaxSpectralSamples, 128));
   }
   return opt;
 }

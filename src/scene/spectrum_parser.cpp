@@ -4,6 +4,8 @@
 // with a message that says so, rather than as unknown keys.
 #include "sections.h"
 
+#include "relray/scene/limits.h"
+
 namespace relray::scene::detail {
 
 namespace {
@@ -25,7 +27,12 @@ std::string forms(SpectrumUse use) {
 
 double parse_temperature(const Context& ctx, const Json& v, const std::string& path) {
   const ObjectReader r(ctx, v, path, {"temperature_K"});
-  return r.number("temperature_K", Range::greater(0));
+  const double t = r.number("temperature_K", Range::greater(0));
+  if (t > kMaxTemperature)
+    r.ctx().fail(r.path_of("temperature_K"),
+                 "expected a temperature <= " + format_double(kMaxTemperature) +
+                     " K (Planck radiance must stay finite at any Doppler factor), got " + format_double(t));
+  return t;
 }
 
 spectral::LineSpectrum parse_lines(const Context& ctx, const Json& v, const std::string& path,

@@ -125,6 +125,16 @@ TEST(Cli, MissingSceneAndUnwritableOutput) {
   EXPECT_NE(w.output.find("x.exr"), std::string::npos) << w.output;
 }
 
+TEST(Cli, CommandLineErrorsAreOneLine) {
+  for (const char* args : {"", "render", "render s.json --spp -1", "render s.json --bogus", "frobnicate"}) {
+    const RunResult r = run_relray(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    EXPECT_EQ(r.output.rfind("relray: error: ", 0), 0u) << args << ": " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << args << ": " << r.output;
+  }
+  EXPECT_EQ(run_relray("--version").exit_code, 0);
+}
+
 TEST(Cli, InfoPrintsSceneAndPlan) {
   const auto dir = test_dir("info");
   const auto scene = write_text(dir / "s.json", small_scene("o.exr"));

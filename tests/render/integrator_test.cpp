@@ -191,7 +191,8 @@ RenderResult sphere_edges(int spp) {
     "materials": { "e": { "type": "emitter", "spectrum": { "planck": { "temperature_K": 4000 } } } },
     "objects": [ { "type": "sphere", "center": [0, 0, 5], "radius": 1, "material": "e" },
                  { "type": "sphere", "center": [1.2, 0.8, 6], "radius": 0.7, "material": "e" } ],
-    "render": { "spp": )" << spp << R"(, "spectral": { "samples": 16 } } })";
+    "render": { "spp": )"
+    << spp << R"(, "spectral": { "samples": 16 } } })";
   return render(scene::load_scene_string(s.str(), "noise.json", "."), RenderSettings{});
 }
 
@@ -213,7 +214,8 @@ TEST(NoiseEstimate, BoundsTheActualError) {
   // estimate is not wildly pessimistic either.
   const RenderResult ref = sphere_edges(1024), r = sphere_edges(16);
   auto lum = [](const Image& img, size_t p) {
-    return 0.2126 * img.find("R")->data[p] + 0.7152 * img.find("G")->data[p] + 0.0722 * img.find("B")->data[p];
+    return 0.2126 * img.find("R")->data[p] + 0.7152 * img.find("G")->data[p] +
+           0.0722 * img.find("B")->data[p];
   };
   double se = 0.0, sum = 0.0;
   for (size_t p = 0; p < 32 * 32; ++p) {

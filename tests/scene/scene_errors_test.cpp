@@ -57,7 +57,7 @@ TEST(SceneErrors, WrongTypes) {
   EXPECT_SCENE_ERROR(error_with("/camera/position", Json::parse("[0, true, 0]")), "camera.position[1]",
                      "expected a number, got true");
   EXPECT_SCENE_ERROR(error_with("/render", Json::parse(R"({"spp": 2.5})")), "render.spp",
-                     "expected an integer >= 1, got 2.5");
+                     "expected an integer in [1, 16777216], got 2.5");
   EXPECT_SCENE_ERROR(error_with("/render", Json::parse(R"({"effects": {"doppler": 0}})")),
                      "render.effects.doppler", "expected true or false, got 0");
   EXPECT_SCENE_ERROR(error_with("/render", Json::parse(R"({"seed": -1})")), "render.seed",
@@ -247,9 +247,9 @@ TEST(SceneErrors, Spectra) {
 
 TEST(SceneErrors, RenderAndOutput) {
   EXPECT_SCENE_ERROR(error_with("/render", Json::parse(R"({"spp": 0})")), "render.spp",
-                     "expected an integer >= 1, got 0");
+                     "expected an integer in [1, 16777216], got 0");
   EXPECT_SCENE_ERROR(error_with("/render", Json::parse(R"({"spectral": {"samples": 1}})")),
-                     "render.spectral.samples", "expected an integer >= 2, got 1");
+                     "render.spectral.samples", "expected an integer in [2, 4096], got 1");
   EXPECT_SCENE_ERROR(error_with("/render", Json::parse(R"({"spectral": {"method": "fast"}})")),
                      "render.spectral.method", "expected one of \"quadrature\", \"auto\", \"exact\"");
   EXPECT_SCENE_ERROR(error_with("/output", Json::parse(R"({"aovs": ["depth", "normal", "depth"]})")),
@@ -289,6 +289,47 @@ TEST(SceneErrors, OddKeysAreQuotedInPaths) {
   Json j = minimal_scene();
   j["materials"]["my white"] = Json::parse(R"({"type": "lambert", "reflectance": 2})");
   EXPECT_SCENE_ERROR(error_of(j), "materials[\"my white\"].reflectance", "got 2");
+}
+
+} // namespace
+} // namespace relray::scene
+
+namespace relray::scene {
+namespace {
+
+// Limits that keep every accepted scene renderable (include/relray/scene/limits.h):
+// single-precision tracing and memory.
+TEST(SceneLimits, SinglePrecisionAndMemoryBounds) {
+  using test::error_of;
+  using test::minimal_scene;
+  auto with = [](const std::string& pointer, const Json& value) {
+    Json j = minimal_scene();
+    j[Json::json_pointer(pointer)] = value;
+    return error_of(j);
+  };
+  EXPECT_SCENE_ERROR(with("/camera/position", Json::parse("[0, 1e20, 0]")), "camera.position[1]",
+                     "magnitude <= 1e+12");
+  EXPECT_SCENE_ERROR(with("/objects/0/center", Json::parse("[1e300, 0, 0]")), "objects[0].center[0]",
+                     "magnitude <= 1e+12");
+  EXPECT_SCENE_ERROR(with("/objects/0/radius", 1e-300), "objects[0].radius", "expected a size >=");
+  EXPECT_SCENE_ERROR(with("/objects/0/radius", 1e39), "objects[0].radius", "expected a radius <= 1e+12");
+  EXPECT_SCENE_ERROR(with("/camera/resolution", Json::parse("[65536, 65536]")), "camera.resolution",
+                     "at most 67108864 pixels");
+  EXPECT_SCENE_ERROR(with("/render", Json::parse(R"({"spectral": {"samples": 100000000}})")),
+                     "render.spectral.samples", "expected an integer in [2, 4096]");
+  EXPECT_SCENE_ERROR(
+      with("/materials/white",
+           Json::parse(R"({"type": "emitter", "spectrum": {"planck": {"temperature_K": 1e308}}})")),
+      "materials.white.spectrum.planck.temperature_K", "temperature <= 1e+12");
+  // A sphere that is small but well resolved at its position is fine.
+  EXPECT_EQ(with("/objects/0/radius", 1e-5), "");
+}
+
+TEST(SceneLimits, DeepNestingIsRejectedQuickly) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string text = R"({"format": "relray-scene/1", "zz": )" + deep + "}";
+  const std::string msg = test::error_of_text(text);
+  EXPECT_NE(msg.find("nested deeper than 64 levels"), std::string::npos) << msg.substr(0, 200);
 }
 
 } // namespace

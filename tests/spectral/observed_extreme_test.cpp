@@ -23,7 +23,6 @@ using o::cmf;
 using o::q128;
 using namespace relray::spectral;
 
-
 // Rayleigh-Jeans XYZ (no 683) of temperature T: 2ckT * integral cmf lambda^-4.
 std::array<long double, 3> rj_xyz(long double T) {
   return o::CieTable::get().trapezoid_xyz([T](long double l) { return o::rayleigh_jeans(l, T); });

@@ -30,7 +30,6 @@ using o::q128;
 using namespace relray::spectral;
 using relray::relativity::Effects;
 
-
 Effects fx(bool dop, bool search, bool aberr = true) {
   Effects e;
   e.aberration = aberr;

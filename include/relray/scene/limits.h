@@ -1,0 +1,24 @@
+// Bounds the loader enforces so that every accepted scene can be rendered faithfully:
+// Embree traces in single precision, and every buffer must fit in memory.
+#pragma once
+
+#include <cstdint>
+
+namespace relray::scene {
+
+// |coordinate| of any position, centre, corner or vertex, in scene units. Embree rejects
+// ray origins beyond ~1.8e19 and float spacing there is already ~1e5 units at 1e12.
+inline constexpr double kMaxCoordinate = 1e12;
+// Smallest feature (sphere radius, box edge) relative to max(1, |position|): below this,
+// float rounding of the position is a sizeable part of the object.
+inline constexpr double kMinRelativeFeature = 1e-6;
+// Pixels per image (8192 x 8192): each pixel holds up to 16 float channels and 2 doubles.
+inline constexpr long long kMaxPixels = 8192LL * 8192LL;
+inline constexpr long long kMaxSpp = 1LL << 24;
+// Observer-frame wavelength nodes: 4096 is ~0.1 nm spacing, far finer than the 1 nm CMFs.
+inline constexpr long long kMaxSpectralSamples = 4096;
+// Temperatures in kelvin: Planck and Rayleigh-Jeans stay finite at any Doppler factor
+// relray handles (D down to exp(-700)) only with headroom below double's range.
+inline constexpr double kMaxTemperature = 1e12;
+
+} // namespace relray::scene
