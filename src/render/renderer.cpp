@@ -44,10 +44,17 @@ std::vector<ObjectShading> prepare_objects(const scene::Scene& sc) {
       s.checker_size = o.checker->size;
       s.origin = o.point;
       const glm::dvec3 n = glm::normalize(o.normal);
-      // Any orthonormal in-plane frame; pick the world axis least aligned with n.
-      const glm::dvec3 a = std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
-      s.u = glm::normalize(a - glm::dot(a, n) * n);
-      s.v = glm::cross(n, s.u);
+      // The squares follow the two world axes other than the normal's dominant one, in
+      // x, y, z order, projected into the plane (docs/scene-format.md): for a y-up floor
+      // the cells are floor(x / size) + floor(z / size) measured from `point`.
+      const glm::dvec3 an = glm::abs(n);
+      const int dominant = an.x >= an.y && an.x >= an.z ? 0 : (an.y >= an.z ? 1 : 2);
+      glm::dvec3 e[2];
+      for (int i = 0, k = 0; i < 3; ++i)
+        if (i != dominant) e[k++] = glm::dvec3(i == 0, i == 1, i == 2);
+      s.u = glm::normalize(e[0] - glm::dot(e[0], n) * n);
+      const glm::dvec3 v = e[1] - glm::dot(e[1], n) * n - glm::dot(e[1], s.u) * s.u;
+      s.v = glm::normalize(v);
     }
     out.push_back(s);
   }

@@ -231,3 +231,28 @@ TEST(NoiseEstimate, BoundsTheActualError) {
 
 } // namespace
 } // namespace relray::render
+
+namespace relray::render {
+namespace {
+
+TEST(Integrator, CheckerFollowsTheDocumentedGrid) {
+  // Floor y = 0 seen from straight above; material "a" is bright, "b" dark. With cells
+  // floor(x) + floor(z) from the origin, x in [0.25, 0.75] is even for z in [0, 1)
+  // (bright) and odd for z in [1, 2) (dark), whatever the frame's handedness.
+  const scene::Scene sc = scene::load_scene_string(R"({ "format": "relray-scene/1",
+    "camera": { "fov_deg": 1, "resolution": [1, 1], "position": [0.5, 10, 0.5], "forward": [0, -1, 0], "up": [0, 0, 1] },
+    "materials": { "a": { "type": "emitter", "spectrum": 1 }, "b": { "type": "emitter", "spectrum": 0 } },
+    "objects": [ { "type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "a",
+                   "checker": { "size": 1, "material": "b" } } ],
+    "render": { "spp": 1 } })",
+                                                   "checker.json", ".");
+  EXPECT_GT(render(sc, RenderSettings{}).image.find("G")->data[0], 0.0f);
+  scene::Scene moved = sc;
+  moved.camera.position = {0.5, 10, 1.5};
+  EXPECT_EQ(render(moved, RenderSettings{}).image.find("G")->data[0], 0.0f);
+  moved.camera.position = {-0.5, 10, 1.5}; // cell (-1, 1): even again
+  EXPECT_GT(render(moved, RenderSettings{}).image.find("G")->data[0], 0.0f);
+}
+
+} // namespace
+} // namespace relray::render
