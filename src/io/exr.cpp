@@ -90,16 +90,30 @@ void write_exr(const render::Image& img, const std::filesystem::path& path) {
 }
 
 void check_writable(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path(), ec);
-  if (ec) throw IoError(path.string() + ": cannot create folder: " + ec.message());
-  if (std::filesystem::is_directory(path, ec))
-    throw IoError(path.string() + ": is a folder, expected a file name");
-  const std::filesystem::path probe = temp_path_for(path);
-  FILE* f = std::fopen(probe.c_str(), "wb");
-  if (!f) throw IoError(path.string() + ": cannot write in " + probe.parent_path().string());
-  std::fclose(f);
-  std::filesystem::remove(probe, ec);
+  if (fs::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected a file name");
+  const fs::path parent = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  if (fs::is_directory(parent, ec)) {
+    // Probe with a real file: permissions, read-only mounts and quotas all show up here.
+    const fs::path probe = temp_path_for(path);
+    FILE* f = std::fopen(probe.c_str(), "wb");
+    if (!f) throw IoError(path.string() + ": cannot write in " + parent.string());
+    std::fclose(f);
+    fs::remove(probe, ec);
+    return;
+  }
+  // The folder does not exist yet: write_exr will create it. Check that the nearest
+  // existing ancestor is a folder we may write in, without creating anything now (a
+  // failed render must leave nothing behind).
+  fs::path a = parent;
+  while (!a.empty() && !fs::exists(a, ec) && a != a.parent_path()) a = a.parent_path();
+  if (a.empty()) a = ".";
+  if (!fs::is_directory(a, ec))
+    throw IoError(path.string() + ": cannot create folder " + parent.string() + ": " + a.string() +
+                  " is not a folder");
+  if (::access(a.c_str(), W_OK | X_OK) != 0)
+    throw IoError(path.string() + ": cannot create folder " + parent.string() + " in " + a.string());
 }
 
 render::Image read_exr(const std::filesystem::path& path) {

@@ -94,7 +94,10 @@ TEST(Exr, FailureKeepsTheOldFileAndNamesThePath) {
   EXPECT_THROW(write_exr(sample_image(), d / "file" / "b.exr"), IoError);
   EXPECT_THROW(check_writable(d / "file" / "b.exr"), IoError);
   EXPECT_NO_THROW(check_writable(d / "sub" / "c.exr"));
-  EXPECT_FALSE(std::filesystem::exists(d / "sub" / "c.exr"));
+  // Checking creates nothing: a render that fails afterwards leaves no trace.
+  EXPECT_FALSE(std::filesystem::exists(d / "sub"));
+  write_exr(sample_image(), d / "sub" / "deeper" / "c.exr"); // folders made on write
+  EXPECT_TRUE(std::filesystem::exists(d / "sub" / "deeper" / "c.exr"));
 }
 
 } // namespace
