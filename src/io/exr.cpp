@@ -107,7 +107,8 @@ void check_writable(const std::filesystem::path& path) {
   // existing ancestor is a folder we may write in, without creating anything now (a
   // failed render must leave nothing behind).
   fs::path a = parent;
-  while (!a.empty() && !fs::exists(a, ec) && a != a.parent_path()) a = a.parent_path();
+  while (!a.empty() && !fs::exists(a, ec) && a != a.parent_path())
+    a = a.parent_path();
   if (a.empty()) a = ".";
   if (!fs::is_directory(a, ec))
     throw IoError(path.string() + ": cannot create folder " + parent.string() + ": " + a.string() +

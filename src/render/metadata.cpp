@@ -61,11 +61,12 @@ std::vector<Attribute> make_metadata(const scene::Scene& sc, const RenderPlan& p
 
   a.push_back(Attribute::str("relray:spectral_method", plan.spectral_method));
   a.push_back(Attribute::integer("relray:spectral_samples", plan.spectral_samples));
-  a.push_back(
-      Attribute::str("relray:spectral_error", "smooth spectra: piecewise-linear interpolant on " +
-                                                  std::to_string(plan.spectral_samples) +
-                                                  " observer wavelengths, " + g17(plan.spectral_spacing_nm) +
-                                                  " nm apart, error O(h^2 max|L''|); line spectra exact"));
+  a.push_back(Attribute::str(
+      "relray:spectral_error",
+      "smooth spectra: piecewise-linear interpolant on " + std::to_string(plan.spectral_samples) +
+          " observer wavelengths, " + g17(plan.spectral_spacing_nm) +
+          " nm apart, error O(h^2 max|L''|) (method auto evaluates the same sum in closed form where "
+          "exact); line spectra exact"));
   a.push_back(Attribute::integer("relray:spp", sc.render.spp));
   a.push_back(Attribute::str("relray:seed", std::to_string(sc.render.seed)));
   a.push_back(

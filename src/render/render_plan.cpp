@@ -50,7 +50,13 @@ std::string RenderPlan::describe() const {
   s << "background: " << (background ? "spectrum" : "black") << "\n";
   s << "spectral: " << spectral_method << ", " << spectral_samples
     << " observer wavelengths over 360-830 nm (" << spectral_spacing_nm
-    << " nm apart), piecewise-linear interpolant, lines exact\n";
+    << " nm apart, piecewise-linear interpolant)\n";
+  if (spectral_method == "auto")
+    s << "  Planck terms: B(lambda', T/D) per node; Rayleigh-Jeans and constant terms: D^p x a constant "
+         "XYZ;\n"
+         "  other smooth terms: direct quadrature D^-5 L(lambda'/D); lines: exact sums\n";
+  else
+    s << "  every smooth term: direct quadrature D^-5 L(lambda'/D); lines: exact sums\n";
   s << "AOVs:";
   bool any = false;
   auto aov = [&](bool b, const char* n) {

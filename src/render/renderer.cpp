@@ -264,8 +264,10 @@ RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
                              "undefined for one sample)");
 
   const spectral::ColorMatchingFunctions cmf = spectral::ColorMatchingFunctions::load_cie1931();
-  const ShadingModel shading = prepare_shading(sc, cmf);
-  const Observer observer(cmf, sc.render.spectral.samples, sc.render.effects);
+  const Observer observer(cmf, sc.render.spectral.samples, sc.render.effects,
+                          sc.render.spectral.method == "auto");
+  ShadingModel shading = prepare_shading(sc, cmf);
+  observer.bind(shading);
   const std::unique_ptr<camera::Camera> cam = camera::make_camera(sc.camera);
   const geometry::Device device;
   const geometry::SceneGeometry geom(device, sc);

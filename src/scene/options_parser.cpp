@@ -28,11 +28,10 @@ RenderOptions parse_render(const Context& ctx, const Json& v, const std::string&
   if (const Json* s = r.find("spectral")) {
     const ObjectReader sr(ctx, *s, r.path_of("spectral"), {"method", "samples"});
     if (const Json* m = sr.find("method")) {
-      // Quadrature is the only method so far; "auto" and "exact" are accepted now so that
-      // scenes written for the planned table shortcuts keep loading, and both mean
-      // direct quadrature until those exist.
-      read_choice(ctx, *m, sr.path_of("method"), {"quadrature", "auto", "exact"});
-      opt.spectral.method = "quadrature";
+      // "auto": exact closed forms per spectrum where they exist (same quadrature);
+      // "exact" (alias "quadrature"): direct quadrature of every smooth spectrum.
+      const std::string method = read_choice(ctx, *m, sr.path_of("method"), {"auto", "exact", "quadrature"});
+      opt.spectral.method = method == "auto" ? "auto" : "exact";
     }
     opt.spectral.samples = int(sr.integer("samples", 2, kMaxSpectralSamples, 128));
   }

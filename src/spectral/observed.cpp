@@ -49,8 +49,12 @@ glm::dvec3 observed_xyz(const SmoothSpectrum& s, double D, const relativity::Eff
   // Extreme Doppler factors (eta beyond ~69 along the motion): exp(log D^p + log L).
   const double arg = fx.doppler ? 1.0 / D : 1.0;
   const double log_factor = smooth_exponent(fx) * std::log(D);
-  for (size_t j = 0; j < lambda.size(); ++j)
-    xyz += w[j] * std::exp(log_factor + s.log_value(lambda[j] * arg));
+  for (size_t j = 0; j < lambda.size(); ++j) {
+    const double lv = log_factor + s.log_value(lambda[j] * arg);
+    // Per component, skipping zero weights: 0 * exp(800) must stay 0, not become NaN.
+    for (int c = 0; c < 3; ++c)
+      if (w[j][c] > 0.0) xyz[c] += std::exp(std::log(w[j][c]) + lv);
+  }
   return xyz;
 }
 
@@ -67,7 +71,12 @@ glm::dvec3 observed_xyz(const LineSpectrum& lines, const SmoothSpectrum* modulat
     const glm::dvec3 c = cmf.at_nm(lp / kNanometre);
     if (c == glm::dvec3(0.0)) continue; // outside the visible: contributes nothing
     const double a = kLuminousEfficacy * (modulation ? l.weight * modulation->value(l.lambda_m) : l.weight);
-    xyz += (plain ? a * factor : std::exp(std::log(a) + log_factor)) * c;
+    if (plain) {
+      xyz += a * factor * c;
+    } else {
+      for (int k = 0; k < 3; ++k) // per component: a zero CMF value must not meet an inf
+        if (c[k] > 0.0) xyz[k] += std::exp(std::log(a * c[k]) + log_factor);
+    }
   }
   return xyz;
 }

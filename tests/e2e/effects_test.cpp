@@ -73,6 +73,32 @@ TEST(Effects, MovingWithAllEffectsOffEqualsRest) {
   expect_identical(rest, moving);
 }
 
+TEST(Effects, SpectralMethodAutoEqualsExact) {
+  // "auto" evaluates Planck, Rayleigh-Jeans and grey terms by exact rearrangements of the
+  // same quadrature that "exact" sums directly; the images agree to float32 rounding.
+  const auto dir = test_dir("methods");
+  const auto s = write_text(dir / "s.json", scene(R"({ "beta": 0.8, "direction": [0.2, 0.1, 1] })", true));
+  const RunResult a = run_relray("render " + s.string() + " -o " + (dir / "auto.exr").string());
+  const RunResult b = run_relray("render " + s.string() + " --set render.spectral.method=exact -o " +
+                                 (dir / "exact.exr").string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  const Exr ea = read_exr(dir / "auto.exr"), eb = read_exr(dir / "exact.exr");
+  EXPECT_EQ(ea.spec.get_string_attribute("relray:spectral_method"), "auto");
+  EXPECT_EQ(eb.spec.get_string_attribute("relray:spectral_method"), "exact");
+  double worst = 0.0, peak = 0.0;
+  for (const char* ch : {"R", "G", "B"})
+    for (float v : ea.channels.at(ch))
+      peak = std::max(peak, double(std::abs(v)));
+  for (const char* ch : {"R", "G", "B"}) {
+    const auto& x = ea.channels.at(ch);
+    const auto& y = eb.channels.at(ch);
+    for (size_t i = 0; i < x.size(); ++i)
+      worst = std::max(worst, std::abs(double(x[i]) - double(y[i])) / (std::abs(double(y[i])) + 1e-6 * peak));
+  }
+  EXPECT_LT(worst, 1e-5);
+}
+
 TEST(Effects, MovingWithEffectsOnDiffers) {
   // Guards the two tests above against a renderer that ignores velocity altogether.
   const Exr rest = render("rest_ref2", R"({ "beta": 0, "direction": [0, 0, 1] })", true);

@@ -251,7 +251,7 @@ TEST(SceneErrors, RenderAndOutput) {
   EXPECT_SCENE_ERROR(error_with("/render", Json::parse(R"({"spectral": {"samples": 1}})")),
                      "render.spectral.samples", "expected an integer in [2, 4096], got 1");
   EXPECT_SCENE_ERROR(error_with("/render", Json::parse(R"({"spectral": {"method": "fast"}})")),
-                     "render.spectral.method", "expected one of \"quadrature\", \"auto\", \"exact\"");
+                     "render.spectral.method", "expected one of \"auto\", \"exact\", \"quadrature\"");
   EXPECT_SCENE_ERROR(error_with("/output", Json::parse(R"({"aovs": ["depth", "normal", "depth"]})")),
                      "output.aovs[2]", "duplicate AOV \"depth\"");
   EXPECT_SCENE_ERROR(error_with("/output", Json::parse(R"({"aovs": ["albedo"]})")), "output.aovs[0]",

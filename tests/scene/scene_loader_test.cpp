@@ -156,7 +156,7 @@ TEST(SceneLoader, FullSceneFromFile) {
   EXPECT_TRUE(s.render.effects.aberration);
   EXPECT_FALSE(s.render.effects.doppler);
   EXPECT_TRUE(s.render.effects.searchlight);
-  EXPECT_EQ(s.render.spectral.method, "quadrature"); // "auto" maps to quadrature for now
+  EXPECT_EQ(s.render.spectral.method, "auto");
   EXPECT_EQ(s.render.spectral.samples, 64);
 
   EXPECT_EQ(s.output.exr, path.parent_path() / "renders" / "full.exr");
@@ -186,7 +186,7 @@ TEST(SceneLoader, Defaults) {
   EXPECT_EQ(s.render.spp, 16);
   EXPECT_EQ(s.render.seed, 1u);
   EXPECT_TRUE(s.render.effects.aberration && s.render.effects.doppler && s.render.effects.searchlight);
-  EXPECT_EQ(s.render.spectral.method, "quadrature");
+  EXPECT_EQ(s.render.spectral.method, "auto");
   EXPECT_EQ(s.render.spectral.samples, 128);
   EXPECT_EQ(s.output.exr, std::filesystem::path("/scenes/out.exr")); // against base_dir
   EXPECT_TRUE(s.output.aovs.empty());
@@ -207,11 +207,11 @@ TEST(SceneLoader, IntegralFloatsCountAsIntegers) {
   EXPECT_EQ(s.render.spp, 1000);
 }
 
-TEST(SceneLoader, MethodExactMapsToQuadrature) {
+TEST(SceneLoader, MethodQuadratureIsAnAliasOfExact) {
   Json j = test::minimal_scene();
-  j["render"] = Json::parse(R"({"spectral": {"method": "exact", "samples": 2}})");
+  j["render"] = Json::parse(R"({"spectral": {"method": "quadrature", "samples": 2}})");
   const Scene s = test::load(j);
-  EXPECT_EQ(s.render.spectral.method, "quadrature");
+  EXPECT_EQ(s.render.spectral.method, "exact");
   EXPECT_EQ(s.render.spectral.samples, 2);
 }
 
@@ -321,7 +321,7 @@ TEST(SceneLoader, DescribeScene) {
        {"pinhole", "320 x 200", "fov 75 deg (vertical)", "beta = 0.9", "gamma = 2.2941573387",
         "rapidity = 1.4722194895", "2800 K", "500 lux", "lambert", "emitter", "ball: sphere",
         "checker 0.5 with lines", "4 vertices, 2 triangles", "64 spp", "seed 12345678901234",
-        "aberration,searchlight", "quadrature with 64 samples", "/scenes/renders/full.exr", "object_id"})
+        "aberration,searchlight", "auto with 64 samples", "/scenes/renders/full.exr", "object_id"})
     EXPECT_NE(d.find(part), std::string::npos) << "missing \"" << part << "\" in:\n" << d;
 }
 

@@ -24,7 +24,7 @@ struct RenderPlan {
   bool doppler_factor = false; // compute D per sample (needed by Doppler or searchlight)
   bool shadow_rays = false;    // some Lambert surface and some light exist
   bool background = false;     // a background spectrum is set
-  std::string spectral_method; // "quadrature"
+  std::string spectral_method; // "auto" or "exact"
   int spectral_samples = 0;    // observer wavelength nodes
   double spectral_spacing_nm = 0.0;
   int lambert_light_pairs = 0; // (material, light) radiance terms prepared

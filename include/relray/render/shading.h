@@ -12,6 +12,7 @@
 #include "relray/scene/scene.h"
 #include "relray/spectral/cmf.h"
 #include "relray/spectral/line_spectrum.h"
+#include "relray/spectral/observation.h"
 #include "relray/spectral/quadrature.h"
 #include "relray/spectral/spectrum.h"
 
@@ -27,6 +28,9 @@ struct RadianceTerm {
   spectral::LineSpectrum lines;
   spectral::SpectrumPtr modulation; // optional, lines only
   double line_scale = 1.0;
+  // The smooth spectrum bound to the render's quadrature (Observer::bind): its exact
+  // closed form where one exists, else direct quadrature.
+  std::shared_ptr<const spectral::Observation> observation;
   bool is_lines() const { return !smooth; }
   std::string describe() const;
 };
@@ -34,7 +38,12 @@ struct RadianceTerm {
 // Observed tristimulus values (Y in cd/m^2) of a term at Doppler factor D.
 class Observer {
 public:
-  Observer(const spectral::ColorMatchingFunctions& cmf, int spectral_samples, const relativity::Effects& fx);
+  // `closed_forms`: spectral method "auto" (exact closed forms per spectrum where they
+  // exist) rather than "exact" (direct quadrature of every smooth spectrum).
+  Observer(const spectral::ColorMatchingFunctions& cmf, int spectral_samples, const relativity::Effects& fx,
+           bool closed_forms);
+  // Binds every smooth term of the model to this observer's quadrature, once per render.
+  void bind(struct ShadingModel& model) const;
   glm::dvec3 observe(const RadianceTerm& t, double D) const;
   const spectral::SpectralQuadrature& quadrature() const { return quadrature_; }
   const spectral::ColorMatchingFunctions& cmf() const { return cmf_; }
@@ -43,6 +52,7 @@ private:
   const spectral::ColorMatchingFunctions& cmf_;
   spectral::SpectralQuadrature quadrature_;
   relativity::Effects effects_;
+  bool closed_forms_;
 };
 
 struct PreparedLight {

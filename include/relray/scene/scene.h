@@ -77,8 +77,8 @@ struct ObjectDesc {
 };
 
 struct SpectralOptions {
-  std::string method = "quadrature"; // "quadrature" (the only method for now)
-  int samples = 128;                 // observer-frame wavelength nodes over 360-830 nm, >= 2
+  std::string method = "auto"; // "auto" (closed forms where exact) or "exact" (direct quadrature)
+  int samples = 128;           // observer-frame wavelength nodes over 360-830 nm, >= 2
 };
 
 struct RenderOptions {

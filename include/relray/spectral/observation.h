@@ -1,0 +1,41 @@
+// A smooth world-frame spectrum bound to a quadrature, observed at any Doppler factor.
+//
+// Direct quadrature (observed_xyz in observed.h) evaluates D^p L(lambda' arg) at every
+// node for every sample. For the closed-form spectra the same sum can be rearranged
+// exactly, with the per-node constants computed once:
+//   Planck:          D^-5 B(lambda'/D, T) = B(lambda', T/D)        (PHYSICS.md section 3)
+//                    so XYZ = sum_j A_j / expm1(c_j D), A_j = W_j s 2hc^2 lambda_j^-5,
+//                    c_j = hc / (lambda_j k T): one expm1 per node and no powers of D;
+//   Rayleigh-Jeans:  D^-5 RJ(lambda'/D) = D^-1 RJ(lambda')           (eq. 8)
+//                    so XYZ = D^-1 K with one constant vector K: no wavelength loop;
+//   constant:        D^-5 c, a constant vector times a power of D.
+// These are the same quadrature (same nodes and weights), not approximations: they
+// agree with direct quadrature to rounding, which the tests check. Other spectra (such
+// as products with a line-free reflectance) use direct quadrature.
+#pragma once
+
+#include "relray/relativity/effects.h"
+#include "relray/spectral/quadrature.h"
+#include "relray/spectral/spectrum.h"
+
+#include <glm/vec3.hpp>
+#include <memory>
+#include <string>
+
+namespace relray::spectral {
+
+class Observation {
+public:
+  virtual ~Observation() = default;
+  // XYZ (Y in cd/m^2) seen at Doppler factor D under the effect switches.
+  virtual glm::dvec3 xyz(double D) const = 0;
+  // "planck closed form", "rayleigh-jeans constant", "constant", "direct quadrature".
+  virtual std::string method() const = 0;
+};
+
+// `closed_forms` false forces direct quadrature for every spectrum (method "exact").
+// The quadrature must outlive the observation.
+std::unique_ptr<const Observation> make_observation(const SpectrumPtr& spectrum, const SpectralQuadrature& q,
+                                                    const relativity::Effects& fx, bool closed_forms);
+
+} // namespace relray::spectral

@@ -1,0 +1,129 @@
+#include "relray/spectral/observation.h"
+
+#include "relray/spectral/constants.h"
+#include "relray/spectral/observed.h"
+
+#include <cmath>
+#include <vector>
+
+namespace relray::spectral {
+
+namespace {
+
+// D^p for the exponents the switches produce, without under/overflow of intermediate
+// powers: exact repeated products in the usual range, exp(p log D) outside it.
+double power(double D, int p) {
+  if (p == 0 || D == 1.0) return 1.0;
+  if (D >= 1e-30 && D <= 1e30) return std::pow(D, double(p));
+  return std::exp(double(p) * std::log(D));
+}
+
+// m * v where m may overflow on its own although the product is finite: combine
+// logarithms per component (the vectors here are non-negative sums of weights).
+glm::dvec3 scaled(const glm::dvec3& v, double D, int p) {
+  const double m = power(D, p);
+  if (std::isfinite(m) && m > 0.0) return m * v;
+  glm::dvec3 r;
+  for (int i = 0; i < 3; ++i)
+    r[i] = v[i] > 0.0 ? std::exp(std::log(v[i]) + double(p) * std::log(D)) : 0.0;
+  return r;
+}
+
+class DirectQuadrature final : public Observation {
+public:
+  DirectQuadrature(SpectrumPtr s, const SpectralQuadrature& q, const relativity::Effects& fx)
+      : s_(std::move(s)), q_(q), fx_(fx) {}
+  glm::dvec3 xyz(double D) const override { return observed_xyz(*s_, D, fx_, q_); }
+  std::string method() const override { return "direct quadrature"; }
+
+private:
+  SpectrumPtr s_;
+  const SpectralQuadrature& q_;
+  relativity::Effects fx_;
+};
+
+// Planck: the observed radiance at node j is D^p' B(lambda_j, T') with T' = T/D when the
+// Doppler switch is on (T' = T otherwise) and p' = 0 (full), 5 (Doppler only), -4
+// (searchlight only) or 0 (neither): D^-5 B(l/D, T) = B(l, T/D) and B(l/D, T) = D^5 B(l, T/D).
+class PlanckObservation final : public Observation {
+public:
+  PlanckObservation(const PlanckSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx)
+      : doppler_(fx.doppler) {
+    power_ = fx.doppler ? (fx.searchlight ? 0 : 5) : (fx.searchlight ? -4 : 0);
+    const std::vector<double>& l = q.wavelengths_m();
+    for (size_t j = 0; j < l.size(); ++j) {
+      const double l2 = l[j] * l[j];
+      const double radiance_numerator = 2.0 * kPlanck * kLightSpeed * kLightSpeed / (l2 * l2 * l[j]);
+      a_.push_back(q.weights()[j] * (s.scale() * radiance_numerator));
+      c_.push_back(kPlanck * kLightSpeed / (l[j] * kBoltzmann * s.temperature()));
+    }
+  }
+  glm::dvec3 xyz(double D) const override {
+    const double k = doppler_ ? D : 1.0; // x_j = c_j / (T'/T) = c_j D
+    if (power_ == 0 || (D >= 1e-30 && D <= 1e30)) {
+      glm::dvec3 sum(0.0);
+      for (size_t j = 0; j < a_.size(); ++j) {
+        const double x = c_[j] * k;
+        if (x > 700.0) continue; // exp(-700) relative to the peak: nothing left
+        sum += a_[j] / std::expm1(x);
+      }
+      return scaled(sum, D, power_);
+    }
+    // Extreme D with a power of D left over (Doppler-only or searchlight-only switches):
+    // combine per node in logarithms, log(expm1(x)) = x + log(1 - exp(-x)) for x > 1.
+    const double lp = double(power_) * std::log(D);
+    glm::dvec3 sum(0.0);
+    for (size_t j = 0; j < a_.size(); ++j) {
+      const double x = c_[j] * k;
+      const double lx = x > 1.0 ? x + std::log(-std::expm1(-x)) : std::log(std::expm1(x));
+      for (int c = 0; c < 3; ++c)
+        if (a_[j][c] > 0.0) sum[c] += std::exp(std::log(a_[j][c]) - lx + lp);
+    }
+    return sum;
+  }
+  std::string method() const override { return "planck closed form B(lambda', T/D)"; }
+
+private:
+  bool doppler_;
+  int power_ = 0;
+  std::vector<glm::dvec3> a_;
+  std::vector<double> c_;
+};
+
+// L = s lambda^-q (Rayleigh-Jeans: q = 4) or a constant (q = 0): every switch setting
+// gives D^p times the rest-frame sum, p = q - 5 (full), q (Doppler only), -4, 0.
+class PowerLawObservation final : public Observation {
+public:
+  PowerLawObservation(const SmoothSpectrum& s, int q, const SpectralQuadrature& quad,
+                      const relativity::Effects& fx, std::string name)
+      : name_(std::move(name)) {
+    for (size_t j = 0; j < quad.wavelengths_m().size(); ++j)
+      rest_ += quad.weights()[j] * s.value(quad.wavelengths_m()[j]);
+    // L(lambda'/D) = D^q L(lambda') for L ~ lambda^-q.
+    power_ = (fx.doppler ? q : 0) + (fx.searchlight ? (fx.doppler ? -5 : -4) : 0);
+  }
+  glm::dvec3 xyz(double D) const override { return scaled(rest_, D, power_); }
+  std::string method() const override { return name_; }
+
+private:
+  glm::dvec3 rest_{0.0};
+  int power_ = 0;
+  std::string name_;
+};
+
+} // namespace
+
+std::unique_ptr<const Observation> make_observation(const SpectrumPtr& spectrum, const SpectralQuadrature& q,
+                                                    const relativity::Effects& fx, bool closed_forms) {
+  if (closed_forms) {
+    if (const auto* p = dynamic_cast<const PlanckSpectrum*>(spectrum.get()))
+      return std::make_unique<PlanckObservation>(*p, q, fx);
+    if (const auto* r = dynamic_cast<const RayleighJeansSpectrum*>(spectrum.get()))
+      return std::make_unique<PowerLawObservation>(*r, 4, q, fx, "rayleigh-jeans D^-1 x constant");
+    if (const auto* c = dynamic_cast<const ConstantSpectrum*>(spectrum.get()))
+      return std::make_unique<PowerLawObservation>(*c, 0, q, fx, "constant D^-5 x constant");
+  }
+  return std::make_unique<DirectQuadrature>(spectrum, q, fx);
+}
+
+} // namespace relray::spectral
