@@ -8,6 +8,7 @@
 #include "relray/render/renderer.h"
 #include "relray/render/shading.h"
 #include "relray/scene/scene_loader.h"
+#include "relray/spectral/observation.h"
 #include "relray/spectral/observed.h"
 
 #include <benchmark/benchmark.h>
@@ -81,6 +82,21 @@ void BM_ObservePlanckGrey(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_ObservePlanckGrey)->Arg(32)->Arg(128);
+
+// The same observation through method "auto": Planck terms as B(lambda', T/D) per node.
+void BM_ObservePlanckClosedForm(benchmark::State& state) {
+  const auto cmf = relray::spectral::ColorMatchingFunctions::load_cie1931();
+  const relray::spectral::SpectralQuadrature q(cmf, int(state.range(0)));
+  const auto obs = relray::spectral::make_observation(std::make_shared<relray::spectral::PlanckSpectrum>(2800, 0.8),
+                                                      q, {}, true);
+  double D = 0.4;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(obs->xyz(D));
+    D = D < 3.0 ? D * 1.001 : 0.4;
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_ObservePlanckClosedForm)->Arg(32)->Arg(128);
 
 } // namespace
 
