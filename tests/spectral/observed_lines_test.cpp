@@ -18,13 +18,7 @@ using o::q128;
 using namespace relray::spectral;
 using relray::relativity::Effects;
 
-Effects fx(bool dop, bool search, bool aberr = true) {
-  Effects e;
-  e.aberration = aberr;
-  e.doppler = dop;
-  e.searchlight = search;
-  return e;
-}
+using o::fx;
 
 LineSpectrum three_lines() { return LineSpectrum{{{435e-9, 1.0}, {545e-9, 1.0}, {700e-9, 1.0}}}; }
 

@@ -30,13 +30,7 @@ using o::q128;
 using namespace relray::spectral;
 using relray::relativity::Effects;
 
-Effects fx(bool dop, bool search, bool aberr = true) {
-  Effects e;
-  e.aberration = aberr;
-  e.doppler = dop;
-  e.searchlight = search;
-  return e;
-}
+using o::fx;
 const Effects kFull = fx(true, true);
 
 // Largest relative component error of code XYZ (with 683) against an oracle (without).

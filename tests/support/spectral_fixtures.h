@@ -2,6 +2,7 @@
 // independent oracles live in spectral_oracle.h; these are the objects being tested.)
 #pragma once
 
+#include "relray/relativity/effects.h"
 #include "relray/spectral/cmf.h"
 #include "relray/spectral/quadrature.h"
 
@@ -16,6 +17,15 @@ inline const relray::spectral::ColorMatchingFunctions& cmf() {
 inline const relray::spectral::SpectralQuadrature& q128() {
   static const relray::spectral::SpectralQuadrature q(cmf(), 128);
   return q;
+}
+
+// Effect switches by name: fx(doppler, searchlight[, aberration]).
+inline relray::relativity::Effects fx(bool dop, bool search, bool aberr = true) {
+  relray::relativity::Effects e;
+  e.aberration = aberr;
+  e.doppler = dop;
+  e.searchlight = search;
+  return e;
 }
 
 } // namespace relray_test::spectral
