@@ -16,19 +16,22 @@ void plane_bounds(const RTCBoundsFunctionArguments* args) {
   // A little thickness so that axis-aligned planes do not have zero-width bounds.
   half += glm::dvec3(1e-3);
   RTCBounds* b = args->bounds_o;
-  b->lower_x = float(p->point.x - half.x);
-  b->lower_y = float(p->point.y - half.y);
-  b->lower_z = float(p->point.z - half.z);
-  b->upper_x = float(p->point.x + half.x);
-  b->upper_y = float(p->point.y + half.y);
-  b->upper_z = float(p->point.z + half.z);
+  b->lower_x = float(p->center.x - half.x);
+  b->lower_y = float(p->center.y - half.y);
+  b->lower_z = float(p->center.z - half.z);
+  b->upper_x = float(p->center.x + half.x);
+  b->upper_y = float(p->center.y + half.y);
+  b->upper_z = float(p->center.z + half.z);
 }
 
 // Ray parameter of the plane hit in double, or NaN when there is none.
 double plane_t(const SceneGeometry::PlaneData& p, const glm::dvec3& o, const glm::dvec3& d) {
   const double denom = glm::dot(p.normal, d);
   if (denom == 0.0) return std::nan("");
-  return glm::dot(p.point - o, p.normal) / denom;
+  const double t = glm::dot(p.center - o, p.normal) / denom;
+  // Only the disc of radius kPlaneExtent is the plane (see plane_geometry.h).
+  const glm::dvec3 q = o + t * d - p.center;
+  return glm::dot(q, q) <= kPlaneExtent * kPlaneExtent ? t : std::nan("");
 }
 
 void plane_intersect(const RTCIntersectFunctionNArguments* args) {

@@ -7,13 +7,15 @@
 
 namespace relray::geometry {
 
-// Planes are intersected analytically in double. Their BVH bounds are a box around a
-// disc of radius kPlaneExtent about `point`: beyond that distance the plane subtends
-// less than height / kPlaneExtent radians, far below a pixel for any practical camera.
+// Planes are intersected analytically in double, as the disc of radius kPlaneExtent
+// centred below the camera (the camera position projected onto the plane): beyond that
+// distance the plane subtends less than height / kPlaneExtent radians, far below a pixel
+// for any practical camera, and hits stay where single-precision shadow rays can start.
+// The BVH bounds are the box around that disc, so bounds and hits agree.
 inline constexpr double kPlaneExtent = 1e6;
 
 struct SceneGeometry::PlaneData {
-  glm::dvec3 point;
+  glm::dvec3 center; // on the plane, below the camera
   glm::dvec3 normal; // unit
 };
 

@@ -100,7 +100,9 @@ SceneGeometry::SceneGeometry(const Device& device, const scene::Scene& sc) : dev
       break;
     }
     case scene::ObjectDesc::Type::Plane: {
-      planes_.push_back(std::make_unique<PlaneData>(PlaneData{o.point, glm::normalize(o.normal)}));
+      const glm::dvec3 n = glm::normalize(o.normal);
+      const glm::dvec3 below_camera = sc.camera.position - glm::dot(sc.camera.position - o.point, n) * n;
+      planes_.push_back(std::make_unique<PlaneData>(PlaneData{below_camera, n}));
       g = make_plane_geometry(dev, planes_.back().get());
       ++stats_.planes;
       break;

@@ -64,9 +64,11 @@ std::vector<ObjectShading> prepare_objects(const scene::Scene& sc) {
 int material_at(const ObjectShading& o, const glm::dvec3& p) {
   if (o.checker_material < 0) return o.material;
   const glm::dvec3 q = p - o.origin;
-  const long long a = (long long)std::floor(glm::dot(q, o.u) / o.checker_size);
-  const long long b = (long long)std::floor(glm::dot(q, o.v) / o.checker_size);
-  return ((a + b) & 1) ? o.checker_material : o.material;
+  // Parity of floor(u) + floor(v) computed on doubles (fmod is exact), so that no cast
+  // can overflow for far hits or tiny squares; non-finite cells count as even.
+  auto odd = [](double x) { return std::isfinite(x) && std::fmod(std::floor(x), 2.0) != 0.0; };
+  const bool a = odd(glm::dot(q, o.u) / o.checker_size), b = odd(glm::dot(q, o.v) / o.checker_size);
+  return a != b ? o.checker_material : o.material;
 }
 
 struct Counters {

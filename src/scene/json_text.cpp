@@ -200,8 +200,18 @@ AppliedOverride apply_override(Json& root, const std::string& text, const std::s
 
   // JSON first (numbers, booleans, arrays, objects, quoted strings); anything else,
   // like foo.exr, is meant as a plain string.
-  Json value = Json::parse(value_text, nullptr, /*allow_exceptions=*/false);
-  if (value.is_discarded()) value = value_text;
+  // The same depth-capped builder as for files, so a hostile value cannot recurse deeply.
+  Json value;
+  {
+    DomBuilder builder;
+    if (Json::sax_parse(value_text, &builder)) {
+      value = std::move(builder.root);
+    } else {
+      if (builder.error_what.find("nested deeper") != std::string::npos)
+        override_error(file, text, builder.error_what);
+      value = value_text;
+    }
+  }
 
   if (!root.is_object()) override_error(file, text, "the scene's top level is not an object");
   Json* node = &root;

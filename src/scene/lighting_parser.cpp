@@ -2,6 +2,8 @@
 // direction.
 #include "sections.h"
 
+#include "relray/scene/limits.h"
+
 namespace relray::scene::detail {
 
 namespace {
@@ -33,7 +35,7 @@ std::vector<LightDesc> parse_lights(const Context& ctx, const Json& v, const std
     light.spectrum =
         parse_spectrum(ctx, r.require("spectrum", "{\"planck\": ...} or {\"rayleigh_jeans\": ...}"),
                        r.path_of("spectrum"), SpectrumUse::Light);
-    light.illuminance_lux = r.number("illuminance_lux", Range::greater(0), 1000.0);
+    light.illuminance_lux = r.number("illuminance_lux", Range::open(0, kMaxScale), 1000.0);
     out.push_back(std::move(light));
   }
   return out;
@@ -61,7 +63,7 @@ std::vector<MaterialDesc> parse_materials(const Context& ctx, const Json& v, con
       m.type = MaterialDesc::Type::Emitter;
       m.spectrum = parse_spectrum(ctx, r.require("spectrum", "a spectrum"), r.path_of("spectrum"),
                                   SpectrumUse::Emission);
-      m.scale = r.number("scale", Range::at_least(0), 1.0);
+      m.scale = r.number("scale", Range::closed(0, kMaxScale), 1.0);
     }
     out.push_back(std::move(m));
   }
@@ -73,7 +75,7 @@ BackgroundDesc parse_background(const Context& ctx, const Json& v, const std::st
   BackgroundDesc bg;
   if (const Json* s = r.find("spectrum"))
     bg.spectrum = parse_spectrum(ctx, *s, r.path_of("spectrum"), SpectrumUse::Emission);
-  bg.scale = r.number("scale", Range::at_least(0), 1.0);
+  bg.scale = r.number("scale", Range::closed(0, kMaxScale), 1.0);
   return bg;
 }
 

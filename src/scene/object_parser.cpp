@@ -15,11 +15,11 @@ namespace {
 // A feature (radius, box edge) must be large against the float spacing at its position,
 // or Embree's single-precision geometry cannot represent it.
 void require_resolvable(const ObjectReader& r, const std::string& key, double size, const glm::dvec3& where) {
-  const double m = std::max({1.0, std::abs(where.x), std::abs(where.y), std::abs(where.z)});
+  const double m = std::max({1e-24, std::abs(where.x), std::abs(where.y), std::abs(where.z)});
   const double lo = kMinRelativeFeature * m;
   if (size < lo)
     r.ctx().fail(r.path_of(key), "expected a size >= " + format_double(lo) +
-                                     " (1e-6 of the distance from the origin; rays are traced in "
+                                     " (1e-6 of the object's largest coordinate; rays are traced in "
                                      "single precision), got " +
                                      format_double(size));
 }

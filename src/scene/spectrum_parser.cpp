@@ -29,9 +29,8 @@ double parse_temperature(const Context& ctx, const Json& v, const std::string& p
   const ObjectReader r(ctx, v, path, {"temperature_K"});
   const double t = r.number("temperature_K", Range::greater(0));
   if (t > kMaxTemperature)
-    r.ctx().fail(r.path_of("temperature_K"),
-                 "expected a temperature <= " + format_double(kMaxTemperature) +
-                     " K (Planck radiance must stay finite at any Doppler factor), got " + format_double(t));
+    r.ctx().fail(r.path_of("temperature_K"), "expected a temperature <= " + format_double(kMaxTemperature) +
+                                                 " K (a sanity bound), got " + format_double(t));
   return t;
 }
 
@@ -59,8 +58,8 @@ SpectrumDesc parse_spectrum(const Context& ctx, const Json& v, const std::string
   SpectrumDesc out;
   if (v.is_number() && use != SpectrumUse::Light) {
     out.kind = SpectrumDesc::Kind::Constant;
-    out.value =
-        read_number(ctx, v, path, use == SpectrumUse::Reflectance ? Range::closed(0, 1) : Range::at_least(0));
+    out.value = read_number(
+        ctx, v, path, use == SpectrumUse::Reflectance ? Range::closed(0, 1) : Range::closed(0, kMaxScale));
     return out;
   }
   if (!v.is_object() || v.size() != 1) {
@@ -91,7 +90,7 @@ SpectrumDesc parse_spectrum(const Context& ctx, const Json& v, const std::string
     out.kind = SpectrumDesc::Kind::Lines;
     // Reflectance line weights are equivalent widths in nm (integral of the reflectance
     // over wavelength), so they are not bounded by 1; see docs/scene-format.md.
-    out.lines = parse_lines(ctx, body, body_path, Range::at_least(0));
+    out.lines = parse_lines(ctx, body, body_path, Range::closed(0, kMaxScale));
   } else {
     ctx.fail(body_path, "unknown spectrum type; expected " + forms(use));
   }

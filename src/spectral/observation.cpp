@@ -4,6 +4,7 @@
 #include "relray/spectral/observed.h"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace relray::spectral {
@@ -22,7 +23,9 @@ double power(double D, int p) {
 // logarithms per component (the vectors here are non-negative sums of weights).
 glm::dvec3 scaled(const glm::dvec3& v, double D, int p) {
   const double m = power(D, p);
-  if (std::isfinite(m) && m > 0.0) return m * v;
+  // Normal factors multiply directly; overflowed, underflowed or subnormal ones (which
+  // would lose relative precision) go through logarithms.
+  if (std::isfinite(m) && m >= std::numeric_limits<double>::min()) return m * v;
   glm::dvec3 r;
   for (int i = 0; i < 3; ++i)
     r[i] = v[i] > 0.0 ? std::exp(std::log(v[i]) + double(p) * std::log(D)) : 0.0;
@@ -119,9 +122,9 @@ std::unique_ptr<const Observation> make_observation(const SpectrumPtr& spectrum,
     if (const auto* p = dynamic_cast<const PlanckSpectrum*>(spectrum.get()))
       return std::make_unique<PlanckObservation>(*p, q, fx);
     if (const auto* r = dynamic_cast<const RayleighJeansSpectrum*>(spectrum.get()))
-      return std::make_unique<PowerLawObservation>(*r, 4, q, fx, "rayleigh-jeans D^-1 x constant");
+      return std::make_unique<PowerLawObservation>(*r, 4, q, fx, "rayleigh-jeans: D^p x constant XYZ");
     if (const auto* c = dynamic_cast<const ConstantSpectrum*>(spectrum.get()))
-      return std::make_unique<PowerLawObservation>(*c, 0, q, fx, "constant D^-5 x constant");
+      return std::make_unique<PowerLawObservation>(*c, 0, q, fx, "constant: D^p x constant XYZ");
   }
   return std::make_unique<DirectQuadrature>(spectrum, q, fx);
 }

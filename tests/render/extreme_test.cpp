@@ -53,7 +53,10 @@ TEST_P(Extreme, NoNonFiniteValueReachesAPixel) {
 }
 
 // Up to eta ~ 19 beta is distinguishable from 1 in double; beyond, only rapidity works.
-INSTANTIATE_TEST_SUITE_P(Rapidities, Extreme, ::testing::Values(1e-9, 3.0, 19.0, 40.0, 150.0, 400.0, 700.0));
+// 38..94 is where world rays graze the lit floor and meet it ~1e18 units away (shadow
+// rays must still be traceable there).
+INSTANTIATE_TEST_SUITE_P(Rapidities, Extreme,
+                         ::testing::Values(1e-9, 3.0, 19.0, 38.0, 40.0, 60.0, 90.0, 150.0, 400.0, 700.0));
 
 TEST(Extreme, UnrepresentableValuesAreCounted) {
   // At eta = 700 the forward emitter would have luminance ~exp(700) cd/m^2: beyond double.

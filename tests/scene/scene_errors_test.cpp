@@ -192,7 +192,7 @@ TEST(SceneErrors, Spectra) {
       "materials.white.reflectance.table", "not supported yet");
   EXPECT_SCENE_ERROR(
       error_with("/materials/white/reflectance", Json::parse(R"({"lines_nm": [[500, -0.5]]})")),
-      "materials.white.reflectance.lines_nm[0][1]", "expected a number >= 0, got -0.5");
+      "materials.white.reflectance.lines_nm[0][1]", "expected a number in [0, 1e+30], got -0.5");
   EXPECT_SCENE_ERROR(
       error_with("/materials/white/reflectance", Json::parse(R"({"lines_nm": [[-500, 0.5]]})")),
       "materials.white.reflectance.lines_nm[0][0]", "expected a number > 0, got -500");
@@ -203,7 +203,7 @@ TEST(SceneErrors, Spectra) {
       error_with("/materials/white/reflectance", Json::parse(R"({"planck": {"temperature_K": 5}})")),
       "materials.white.reflectance.planck", "cannot be a \"planck\" spectrum");
   EXPECT_SCENE_ERROR(error_with("/materials/hot", Json::parse(R"({"type": "emitter", "spectrum": -1})")),
-                     "materials.hot.spectrum", "expected a number >= 0, got -1");
+                     "materials.hot.spectrum", "expected a number in [0, 1e+30], got -1");
   EXPECT_SCENE_ERROR(
       error_with("/materials/hot",
                  Json::parse(R"({"type": "emitter", "spectrum": {"planck": {"temperature_K": 0}}})")),
@@ -214,13 +214,13 @@ TEST(SceneErrors, Spectra) {
   EXPECT_SCENE_ERROR(
       error_with("/materials/hot", Json::parse(R"({"type": "emitter", "spectrum": {"lines_nm": [[500,
                                                                     -1]]}})")),
-      "materials.hot.spectrum.lines_nm[0][1]", "expected a number >= 0, got -1");
+      "materials.hot.spectrum.lines_nm[0][1]", "expected a number in [0, 1e+30], got -1");
   EXPECT_SCENE_ERROR(error_with("/materials/hot", Json::parse(R"({"type": "emitter", "spectrum": {"planck": {
                                                                     "temperature_K": 1}, "lines_nm": []}})")),
                      "materials.hot.spectrum", "got an object with keys lines_nm planck");
   EXPECT_SCENE_ERROR(
       error_with("/materials/hot", Json::parse(R"({"type": "emitter", "spectrum": 1, "scale": -2})")),
-      "materials.hot.scale", "expected a number >= 0, got -2");
+      "materials.hot.scale", "expected a number in [0, 1e+30], got -2");
   EXPECT_SCENE_ERROR(error_with("/materials/hot", Json::parse(R"({"type": "glass"})")), "materials.hot.type",
                      "expected one of \"lambert\", \"emitter\"");
   EXPECT_SCENE_ERROR(
@@ -235,7 +235,7 @@ TEST(SceneErrors, Spectra) {
       error_with("/lights", Json::parse(R"([{"type": "directional", "direction_to_light": [0, 1, 0],
                                                            "spectrum": {"planck": {"temperature_K": 3000}},
                                                            "illuminance_lux": 0}])")),
-      "lights[0].illuminance_lux", "expected a number > 0, got 0");
+      "lights[0].illuminance_lux", "expected a number in (0, 1e+30), got 0");
   EXPECT_SCENE_ERROR(
       error_with("/lights", Json::parse(R"([{"type": "spot", "direction_to_light": [0, 1, 0]}])")),
       "lights[0].type", "expected one of \"directional\"");
@@ -323,6 +323,21 @@ TEST(SceneLimits, SinglePrecisionAndMemoryBounds) {
       "materials.white.spectrum.planck.temperature_K", "temperature <= 1e+12");
   // A sphere that is small but well resolved at its position is fine.
   EXPECT_EQ(with("/objects/0/radius", 1e-5), "");
+}
+
+TEST(SceneLimits, DeepOverrideValuesAreRejected) {
+  const std::string deep = std::string(60000, '[') + std::string(60000, ']');
+  const std::string msg = test::error_of(test::minimal_scene(), {"objects[0].name=" + deep});
+  EXPECT_NE(msg.find("nested deeper than 64 levels"), std::string::npos) << msg.substr(0, 200);
+}
+
+TEST(SceneLimits, FeatureLimitIsScaleFree) {
+  Json j = test::minimal_scene();
+  j["objects"][0]["center"] = Json::parse("[0, 0, 1.5e-5]");
+  j["objects"][0]["radius"] = 1e-6; // 1/15 of its distance: well resolved in float
+  EXPECT_EQ(test::error_of(j), "");
+  j["objects"][0]["radius"] = 1e-12; // 1e-7 of its distance: not
+  EXPECT_NE(test::error_of(j).find("expected a size >="), std::string::npos);
 }
 
 TEST(SceneLimits, DeepNestingIsRejectedQuickly) {

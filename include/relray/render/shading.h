@@ -42,6 +42,9 @@ public:
   // exist) rather than "exact" (direct quadrature of every smooth spectrum).
   Observer(const spectral::ColorMatchingFunctions& cmf, int spectral_samples, const relativity::Effects& fx,
            bool closed_forms);
+  // Bound observations refer to this object's quadrature: not copyable or movable.
+  Observer(const Observer&) = delete;
+  Observer& operator=(const Observer&) = delete;
   // Binds every smooth term of the model to this observer's quadrature, once per render.
   void bind(struct ShadingModel& model) const;
   glm::dvec3 observe(const RadianceTerm& t, double D) const;

@@ -9,16 +9,21 @@ namespace relray::scene {
 // |coordinate| of any position, centre, corner or vertex, in scene units. Embree rejects
 // ray origins beyond ~1.8e19 and float spacing there is already ~1e5 units at 1e12.
 inline constexpr double kMaxCoordinate = 1e12;
-// Smallest feature (sphere radius, box edge) relative to max(1, |position|): below this,
-// float rounding of the position is a sizeable part of the object.
+// Smallest feature (sphere radius, box edge) relative to the object's largest coordinate
+// magnitude (at least 1e-24): below this, float rounding of the position is a sizeable
+// part of the object. Scale-free, so millimetre and astronomical scenes both work.
 inline constexpr double kMinRelativeFeature = 1e-6;
 // Pixels per image (8192 x 8192): each pixel holds up to 16 float channels and 2 doubles.
 inline constexpr long long kMaxPixels = 8192LL * 8192LL;
 inline constexpr long long kMaxSpp = 1LL << 24;
 // Observer-frame wavelength nodes: 4096 is ~0.1 nm spacing, far finer than the 1 nm CMFs.
 inline constexpr long long kMaxSpectralSamples = 4096;
-// Temperatures in kelvin: Planck and Rayleigh-Jeans stay finite at any Doppler factor
-// relray handles (D down to exp(-700)) only with headroom below double's range.
+// Temperatures in kelvin: a sanity bound (hotter than any physical blackbody source a
+// scene would hold). Radiance beyond double's range at extreme Doppler factors is
+// handled at render time: such samples are dropped and counted, never written.
 inline constexpr double kMaxTemperature = 1e12;
+// Illuminance (lux), emitter and background scales: a sanity bound that keeps the
+// spectral weights' products finite.
+inline constexpr double kMaxScale = 1e30;
 
 } // namespace relray::scene
