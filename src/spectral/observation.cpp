@@ -15,7 +15,7 @@ namespace {
 // powers: exact repeated products in the usual range, exp(p log D) outside it.
 double power(double D, int p) {
   if (p == 0 || D == 1.0) return 1.0;
-  if (D >= 1e-30 && D <= 1e30) return std::pow(D, double(p));
+  if (moderate_doppler(D)) return std::pow(D, double(p));
   return std::exp(double(p) * std::log(D));
 }
 
@@ -63,7 +63,7 @@ public:
   }
   glm::dvec3 xyz(double D) const override {
     const double k = doppler_ ? D : 1.0; // x_j = c_j / (T'/T) = c_j D
-    if (power_ == 0 || (D >= 1e-30 && D <= 1e30)) {
+    if (power_ == 0 || moderate_doppler(D)) {
       glm::dvec3 sum(0.0);
       for (size_t j = 0; j < a_.size(); ++j) {
         const double x = c_[j] * k;

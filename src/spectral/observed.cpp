@@ -8,11 +8,6 @@ namespace relray::spectral {
 
 namespace {
 
-// Where D^-5 and L(lambda'/D) each stay well inside double's range (|log10 D| <= 30 keeps
-// D^-5 below 1e150 and lambda'/D within 1e-37..1e24 m), the plain product is used;
-// outside it the factor and the spectrum are combined as logarithms.
-bool moderate(double D) { return D >= 1e-30 && D <= 1e30; }
-
 // The exponent p of the radiance factor D^p for smooth spectra under the switches.
 double smooth_exponent(const relativity::Effects& fx) {
   if (fx.doppler && fx.searchlight) return -5.0;
@@ -40,7 +35,7 @@ glm::dvec3 observed_xyz(const SmoothSpectrum& s, double D, const relativity::Eff
   const std::vector<double>& lambda = q.wavelengths_m();
   const std::vector<glm::dvec3>& w = q.weights();
   glm::dvec3 xyz(0.0);
-  if (moderate(D)) {
+  if (moderate_doppler(D)) {
     const SmoothTransform t = smooth_transform(D, fx);
     for (size_t j = 0; j < lambda.size(); ++j)
       xyz += w[j] * s.value(lambda[j] * t.arg_scale);
@@ -62,7 +57,7 @@ glm::dvec3 observed_xyz(const LineSpectrum& lines, const SmoothSpectrum* modulat
                         const relativity::Effects& fx, const ColorMatchingFunctions& cmf) {
   const bool shift = fx.doppler && D != 1.0;
   const double p = D == 1.0 ? 0.0 : line_exponent(fx);
-  const bool plain = moderate(D);
+  const bool plain = moderate_doppler(D);
   const double factor = plain ? std::pow(D, p) : 0.0;
   const double log_factor = p * std::log(D);
   glm::dvec3 xyz(0.0);

@@ -29,6 +29,11 @@ struct SmoothTransform {
 };
 SmoothTransform smooth_transform(double D, const relativity::Effects& fx);
 
+// Where D^-5 and L(lambda'/D) each stay well inside double's range (|log10 D| <= 30 keeps
+// D^-5 below 1e150 and lambda'/D within 1e-37..1e24 m), plain products are used; outside
+// it factors and spectra are combined as logarithms.
+inline bool moderate_doppler(double D) { return D >= 1e-30 && D <= 1e30; }
+
 // Direct quadrature over the observer wavelengths of `q`.
 glm::dvec3 observed_xyz(const SmoothSpectrum& s, double D, const relativity::Effects& fx,
                         const SpectralQuadrature& q);
