@@ -1,12 +1,22 @@
 #!/usr/bin/env bash
-# Installs relray's build and test dependencies from Debian bookworm's packages.
-# Run as root (or with sudo available). Safe to run again: apt-get skips what is there.
+# Installs everything relray's build, tests and tools need from Debian bookworm's
+# packages, on a bare (minbase) system: nothing else is assumed present. Run as root (or
+# with sudo available). Safe to run again: it installs only what is missing.
+#
+# Why each non-obvious package is here:
+# - openimageio-tools: Debian's OpenImageIO CMake package declares imported targets for
+#   its command-line programs (OpenImageIO::iconvert -> /usr/bin/iconvert), so
+#   find_package(OpenImageIO) fails at configure time without them.
+# - pkg-config: OpenColorIO is found through its .pc file (Debian's CMake config for it is
+#   not on CMake's search path).
+# - python3: tools/bench.py.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libembree-dev libtbb-dev libglm-dev nlohmann-json3-dev libcli11-dev
-  libopenimageio-dev libopenexr-dev libopencolorio-dev
+  libopenimageio-dev openimageio-tools libopenexr-dev libopencolorio-dev
   libgtest-dev libbenchmark-dev
+  python3
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -17,7 +27,13 @@ if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi
 SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+if [ "$(id -u)" -ne 0 ]; then
+  if ! command -v sudo >/dev/null 2>&1; then
+    echo "install-deps: not root and no sudo: run this script as root" >&2
+    exit 1
+  fi
+  SUDO="sudo"
+fi
 echo "install-deps: installing ${missing[*]}"
 $SUDO apt-get update -qq
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
