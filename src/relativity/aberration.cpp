@@ -21,7 +21,7 @@ double scaled_norm(const glm::dvec3& a, double& scale) {
 // to the output frame's view (n for observer->world, -n for world->observer), and `d`
 // the unit input direction. Returns the output direction and
 // k = exp(-eta) + sinh(eta) (1 - mu), mu = d.n, which is D for observer->world and 1/D
-// for world->observer (PHYSICS.md section 2).
+// for world->observer (docs/physics.md section 2).
 struct Kernel {
   glm::dvec3 direction;
   double k;

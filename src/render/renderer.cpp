@@ -82,7 +82,7 @@ struct Integrator {
   const camera::Camera& cam;
   const geometry::SceneGeometry& geom;
   const ShadingModel& shading;
-  const Observer& observer;
+  const SpectralSensor& observer;
   const std::vector<ObjectShading>& objects;
   glm::dmat3 xyz_to_rgb;
 
@@ -92,7 +92,7 @@ struct Integrator {
   relativity::AberratedDirection to_world(const glm::dvec3& d_obs) const {
     if (plan.aberrate) return aberration.to_world(d_obs);
     // Aberration off or observer at rest: the world ray is the observer ray; D is still
-    // that of the observer direction (PHYSICS.md section 3).
+    // that of the observer direction (docs/physics.md section 3).
     return {d_obs, plan.doppler_factor ? aberration.doppler_from_observer(d_obs) : 1.0};
   }
 
@@ -266,7 +266,7 @@ RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
                              "undefined for one sample)");
 
   const spectral::ColorMatchingFunctions cmf = spectral::ColorMatchingFunctions::load_cie1931();
-  const Observer observer(cmf, sc.render.spectral.samples, sc.render.effects,
+  const SpectralSensor observer(cmf, sc.render.spectral.samples, sc.render.effects,
                           sc.render.spectral.method == "auto");
   ShadingModel shading = prepare_shading(sc, cmf);
   observer.bind(shading);

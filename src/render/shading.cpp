@@ -48,11 +48,11 @@ std::string RadianceTerm::describe() const {
   return s + " x " + std::to_string(line_scale);
 }
 
-Observer::Observer(const spectral::ColorMatchingFunctions& cmf, int samples, const relativity::Effects& fx,
+SpectralSensor::SpectralSensor(const spectral::ColorMatchingFunctions& cmf, int samples, const relativity::Effects& fx,
                    bool closed_forms)
     : cmf_(cmf), quadrature_(cmf, samples), effects_(fx), closed_forms_(closed_forms) {}
 
-void Observer::bind(ShadingModel& m) const {
+void SpectralSensor::bind(ShadingModel& m) const {
   auto bind_term = [&](RadianceTerm& t) {
     if (t.smooth) t.observation = spectral::make_observation(t.smooth, quadrature_, effects_, closed_forms_);
   };
@@ -64,7 +64,7 @@ void Observer::bind(ShadingModel& m) const {
   if (m.has_background) bind_term(m.background);
 }
 
-glm::dvec3 Observer::observe(const RadianceTerm& t, double D) const {
+glm::dvec3 SpectralSensor::observe(const RadianceTerm& t, double D) const {
   if (t.observation) return t.observation->xyz(D);
   if (t.smooth) return spectral::observed_xyz(*t.smooth, D, effects_, quadrature_);
   return t.line_scale * spectral::observed_xyz(t.lines, t.modulation.get(), D, effects_, cmf_);

@@ -12,7 +12,7 @@ namespace {
 
 constexpr const char* kSpeedKeys[] = {"beta", "gamma", "rapidity", "proper_velocity"};
 
-// Camera models named in DESIGN.md that the renderer does not have yet.
+// Camera models in the design the renderer does not have yet.
 bool is_planned_model(const std::string& m) { return m == "equirect" || m == "fisheye"; }
 
 } // namespace

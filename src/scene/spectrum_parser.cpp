@@ -1,6 +1,6 @@
 // Spectra as written in scene files: a grey number, {"planck": {...}},
 // {"rayleigh_jeans": {...}} or {"lines_nm": [[nm, weight], ...]}. The forms that
-// DESIGN.md announces but the renderer cannot evaluate yet (rgb, table) are rejected
+// the design announces but the renderer cannot evaluate yet (rgb, table) are rejected
 // with a message that says so, rather than as unknown keys.
 #include "sections.h"
 

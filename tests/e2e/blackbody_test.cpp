@@ -1,7 +1,7 @@
-// Acceptance point (b), PHYSICS.md oracle 5: a Planck emitter sphere seen head-on by an
+// Acceptance point (b), docs/physics.md section 6, oracle 5: a Planck emitter sphere seen head-on by an
 // observer moving at beta looks like a blackbody of temperature T/D, with D the Doppler
 // factor of the line of sight. The expected colour is computed here independently: the
-// REFERENCE_VALUES.md numbers (computed outside the project) where T/D hits a tabulated
+// data/reference_values.md numbers (computed outside the project) where T/D hits a tabulated
 // temperature, and otherwise a trapezoid integral over the CIE table read by this test.
 #include "e2e_util.h"
 #include "support/spectral_oracle.h"
@@ -11,7 +11,7 @@
 namespace relray::e2e {
 namespace {
 
-// XYZ -> linear Rec.709 from REFERENCE_VALUES.md (derived outside this project).
+// XYZ -> linear Rec.709 from data/reference_values.md (derived outside this project).
 const double kM[3][3] = {{3.2409699, -1.5373832, -0.49861076},
                          {-0.96924364, 1.8759675, 0.041555057},
                          {0.05563008, -0.20397696, 1.0569715}};
@@ -71,7 +71,7 @@ TEST(Blackbody, ApproachingAtBeta06Looks10000K) {
   const auto px = centre_pixel("bb_06", 5000.0, 0.6, 1.0);
   EXPECT_NEAR(px[3], 0.5, 1e-6);
   const std::array<double, 3> ref = {683.0 * 18899498, 683.0 * 19415005,
-                                     683.0 * 29031266}; // REFERENCE_VALUES
+                                     683.0 * 29031266}; // data/reference_values.md
   expect_rgb_near(px, to_rgb(ref), 0.005);
 }
 
@@ -84,7 +84,7 @@ TEST(Blackbody, RecedingAtBeta06Looks2800K) {
 }
 
 TEST(Blackbody, PaperFigure7TemperatureAtBeta09) {
-  // PHYSICS.md oracle 11: 2800 K at beta = 0.9 head-on: D = sqrt(0.1/1.9), T/D = 12205 K.
+  // docs/physics.md section 6, oracle 11: 2800 K at beta = 0.9 head-on: D = sqrt(0.1/1.9), T/D = 12205 K.
   const double D = std::sqrt(0.1 / 1.9);
   const auto px = centre_pixel("bb_09", 2800.0, 0.9, 1.0);
   EXPECT_NEAR(px[3], D, 1e-6 * D);

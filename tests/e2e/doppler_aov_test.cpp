@@ -1,5 +1,5 @@
 // Acceptance point (d): the D AOV holds, per pixel, the Doppler factor of the pixel-centre
-// ray, D = gamma (1 - beta d'.n) (PHYSICS.md section 2), with d' from the documented
+// ray, D = gamma (1 - beta d'.n) (docs/physics.md section 2), with d' from the documented
 // pinhole convention computed here independently.
 #include "e2e_util.h"
 

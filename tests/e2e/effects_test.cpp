@@ -1,5 +1,5 @@
 // Acceptance point (a): an observer at rest renders exactly the non-relativistic image,
-// and a moving observer with every effect switched off does too (PHYSICS.md section 3:
+// and a moving observer with every effect switched off does too (docs/physics.md section 3:
 // with aberration off the world ray is the observer ray; without Doppler and
 // searchlight the spectrum is unchanged).
 #include "e2e_util.h"

@@ -1,4 +1,4 @@
-// Acceptance point (c), PHYSICS.md oracle 8 (Penrose-Terrell): the outline of a sphere
+// Acceptance point (c), docs/physics.md section 6, oracle 8 (Penrose-Terrell): the outline of a sphere
 // on the moving observer's sky is a circle at any velocity. The test renders the
 // object_id AOV, takes the sphere's silhouette pixels, maps them back to observer
 // directions with the documented pinhole convention, and fits a circle on the sky

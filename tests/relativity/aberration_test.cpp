@@ -1,4 +1,4 @@
-// Aberration of viewing directions (PHYSICS.md section 2) against the analytic oracles
+// Aberration of viewing directions (docs/physics.md section 2) against the analytic oracles
 // of section 6: oracle 1 (round trip is the identity), oracle 2 (collinear composition),
 // closed forms for the direction seen across the motion, and finiteness up to eta = 700.
 #include "relray/relativity/aberration.h"

@@ -1,4 +1,4 @@
-// The Doppler factor D (PHYSICS.md section 2, eq. 1-4) against oracle 3 (both forms agree
+// The Doppler factor D (docs/physics.md section 2, eq. 1-4) against oracle 3 (both forms agree
 // and match the textbook formula), oracle 4 (integral of D^-2 over the observer's sphere
 // is 4 pi, eq. 4) and the half-angle aberration identity.
 #include "relray/relativity/aberration.h"
@@ -113,7 +113,7 @@ TEST(DopplerFactor, AlongAndAgainstAreExponentials) {
   }
 }
 
-// PHYSICS.md oracle 12: beta = 0.99 looking backward, D = sqrt((1 + b)/(1 - b)) ~ 14.1,
+// docs/physics.md section 6, oracle 12: beta = 0.99 looking backward, D = sqrt((1 + b)/(1 - b)) ~ 14.1,
 // about 7 times the non-relativistic 1 + beta.
 TEST(DopplerFactor, BackwardAtBeta099IsSevenTimesNonRelativistic) {
   const glm::dvec3 n(1, 0, 0);
@@ -193,7 +193,7 @@ TEST(DopplerFactor, SolidAngleIntegralIsFourPi) {
   }
 }
 
-// Half-angle form (PHYSICS.md section 2): tan(alpha'/2) = e^-eta tan(alpha/2), alpha and
+// Half-angle form (docs/physics.md section 2): tan(alpha'/2) = e^-eta tan(alpha/2), alpha and
 // alpha' the angles to the motion direction in S and S'. tan(x/2) = |d - n| / |d + n|
 // (chord lengths), which is well conditioned near both ends. Axis-aligned n keeps the
 // world perpendicular part exact; for eta <= 20 the rounding of the parallel component

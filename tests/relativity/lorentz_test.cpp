@@ -1,4 +1,4 @@
-// Pure Lorentz boosts between S and S' (PHYSICS.md sections 1 and 5, signature -+++).
+// Pure Lorentz boosts between S and S' (docs/physics.md sections 1 and 5, signature -+++).
 // Oracles: textbook boost components, invariance of the Minkowski product, inversion,
 // the observer at rest in its own frame, and additivity of collinear rapidities.
 #include "relray/relativity/lorentz.h"

@@ -1,4 +1,4 @@
-// Velocity factories (PHYSICS.md section 1): every input form converts to (eta, n), and
+// Velocity factories (docs/physics.md section 1): every input form converts to (eta, n), and
 // 1 - beta is never formed by subtraction. Expected values come from closed forms or
 // from long double evaluations of the textbook formulas, never from relray itself.
 #include "relray/relativity/velocity.h"

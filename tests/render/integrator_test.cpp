@@ -1,5 +1,5 @@
 // Analytic-scene tests of the integrator (pbrt-v4 style): real Embree scenes rendered
-// through render::render, compared with closed forms and with REFERENCE_VALUES.md
+// through render::render, compared with closed forms and with data/reference_values.md
 // numbers computed outside the project.
 #include "relray/render/renderer.h"
 #include "relray/scene/scene_loader.h"
@@ -12,7 +12,7 @@
 namespace relray::render {
 namespace {
 
-// XYZ -> linear Rec.709 (REFERENCE_VALUES.md) and the Rec.709 luminance row.
+// XYZ -> linear Rec.709 (data/reference_values.md) and the Rec.709 luminance row.
 const double kM[3][3] = {{3.2409699, -1.5373832, -0.49861076},
                          {-0.96924364, 1.8759675, 0.041555057},
                          {0.05563008, -0.20397696, 1.0569715}};
@@ -22,7 +22,7 @@ glm::dvec3 rgb_of(double X, double Y, double Z) {
 }
 double luminance(const glm::dvec3& rgb) { return 0.2126 * rgb.x + 0.7152 * rgb.y + 0.0722 * rgb.z; }
 
-// Reference blackbody XYZ (no 683 factor), REFERENCE_VALUES.md.
+// Reference blackbody XYZ (no 683 factor), data/reference_values.md.
 struct Ref {
   double T, X, Y, Z;
 };
@@ -71,10 +71,10 @@ void expect_rel(const glm::dvec3& got, const glm::dvec3& want, double rel) {
 }
 
 TEST(Integrator, LambertAtRestHasLuminanceRhoEOverPi) {
-  // L_v = rho E cos(theta) / pi for a Lambert surface (PHYSICS.md section 3).
+  // L_v = rho E cos(theta) / pi for a Lambert surface (docs/physics.md section 3).
   const glm::dvec3 px = wall_pixel(2800, 0.0, 0.8, 1000, 0);
   EXPECT_NEAR(luminance(px), 0.8 * 1000 / std::numbers::pi, 1e-3 * 254.65);
-  // Its colour is that of the 2800 K light (REFERENCE_VALUES: linear Rec.709 for Y = 1).
+  // Its colour is that of the 2800 K light (data/reference_values.md: linear Rec.709 for Y = 1).
   expect_rel(px / luminance(px), {1.876198, 0.81838023, 0.21840557}, 5e-3);
   const glm::dvec3 tilted = wall_pixel(2800, 0.0, 0.8, 1000, 60);
   EXPECT_NEAR(luminance(tilted), 0.5 * luminance(px), 1e-3 * luminance(px));
@@ -96,11 +96,11 @@ TEST(Integrator, LambertLitByPlanckLooksLikeBlackbodyAtTOverD) {
 TEST(Integrator, LineReflectanceIsExactSum) {
   // A line reflectance of equivalent width w nm at lambda_0 lit by E(lambda): the surface
   // radiates the line w * 1e-9 m * E(lambda_0) / pi (docs/scene-format.md); seen with
-  // Doppler factor D = exp(-eta) the line sits at D lambda_0 with weight D^-4 (PHYSICS.md
+  // Doppler factor D = exp(-eta) the line sits at D lambda_0 with weight D^-4 (docs/physics.md
   // oracle 7). No quadrature is involved, so the agreement is to float32 rounding.
   namespace o = relray_test::spectral;
   const double w = 2.0, lux = 300;
-  // E(lambda) = lux * B(lambda, 2800) / (K_m * Y_2800), with REFERENCE_VALUES Y for 2800 K.
+  // E(lambda) = lux * B(lambda, 2800) / (K_m * Y_2800), with data/reference_values.md Y for 2800 K.
   const long double E = lux * o::planck(550e-9L, 2800.0L) / (683.0L * k2800.Y);
   for (double D : {1.0, 500.0 / 550.0, 420.0 / 550.0}) {
     const glm::dvec3 px = wall_pixel(2800, -std::log(D), R"({"lines_nm": [[550, 2]]})", lux, 0);

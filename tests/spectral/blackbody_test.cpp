@@ -1,4 +1,4 @@
-// Planck and Rayleigh-Jeans spectral radiance (PHYSICS.md section 3) against long double
+// Planck and Rayleigh-Jeans spectral radiance (docs/physics.md section 3) against long double
 // textbook evaluations (spectral_oracle.h), physical laws with independently known
 // constants (Wien, Stefan-Boltzmann), and the limits: 0 rather than NaN where
 // x = hc/(lambda k T) > 700, and the Rayleigh-Jeans limit at long wavelengths.
@@ -114,8 +114,8 @@ TEST(PlanckRadiance, RayleighJeansLimitAtLongWavelengths) {
   }
 }
 
-// PHYSICS.md section 3: every spectrum must be defined for every lambda > 0 because the
-// renderer evaluates lambda'/D (PHYSICS.md section 2 promises eta up to ~700, where
+// docs/physics.md section 3: every spectrum must be defined for every lambda > 0 because the
+// renderer evaluates lambda'/D (docs/physics.md section 2 promises eta up to ~700, where
 // 1/D ~ 1e304). In the Rayleigh-Jeans regime the radiance 2ckT lambda^-4 is a normal
 // double up to lambda ~ 1e74 m (T = 2800 K), so B must stay within rounding of it there,
 // rather than dropping to 0 when the intermediate lambda^5 overflows (lambda > ~1.4e61 m).
@@ -143,7 +143,7 @@ TEST(RayleighJeansRadiance, MatchesClosedForm) {
   EXPECT_GT(rayleigh_jeans_radiance(500e-9, 6500.0), planck_radiance(500e-9, 6500.0));
 }
 
-// The exact identity of PHYSICS.md section 3 / oracle 5, pointwise:
+// The exact identity of docs/physics.md section 3 / oracle 5, pointwise:
 // D^-5 B(lambda'/D, T) = B(lambda', T/D), for observer wavelengths across the CMF range.
 TEST(PlanckRadiance, TemperatureDopplerIdentityPointwise) {
   for (double T : {2800.0, 6500.0}) {

@@ -1,6 +1,6 @@
 // CIE 1931 colour-matching table, the wavelength quadrature built on it, and the
-// luminous integral (PHYSICS.md section 4). Oracles: our own CSV reader, the column sums
-// and luminance in REFERENCE_VALUES.md, and exact properties of the quadrature weights.
+// luminous integral (docs/physics.md section 4). Oracles: our own CSV reader, the column sums
+// and luminance in data/reference_values.md, and exact properties of the quadrature weights.
 #include "relray/spectral/cmf.h"
 #include "relray/spectral/observed.h"
 #include "relray/spectral/quadrature.h"
@@ -46,7 +46,7 @@ TEST(CieTable, LoadsTheWholeTable) {
   EXPECT_EQ(rt.samples()[195].y, 1.0);
 }
 
-// REFERENCE_VALUES.md: plain 1 nm sums of the columns, and ybar(555) = 1 by definition.
+// data/reference_values.md: plain 1 nm sums of the columns, and ybar(555) = 1 by definition.
 TEST(CieTable, ColumnSumsAndPhotopicPeak) {
   long double sx = 0, sy = 0, sz = 0;
   for (const glm::dvec3& c : cmf().samples()) {
@@ -137,7 +137,7 @@ TEST(SpectralQuadratureWeights, ExactForLinearSpectra) {
   }
 }
 
-// REFERENCE_VALUES.md: 2800 K luminance L_v = 683 * 24227.197 cd/m^2 (1 nm trapezoid,
+// data/reference_values.md: 2800 K luminance L_v = 683 * 24227.197 cd/m^2 (1 nm trapezoid,
 // the same rule luminous_integral documents), and our own oracle at other T.
 TEST(LuminousIntegral, PlanckMatchesReference) {
   EXPECT_NEAR(luminous_integral(PlanckSpectrum(2800.0, 1.0), cmf()) / (683.0 * 24227.197), 1.0, 1e-6);

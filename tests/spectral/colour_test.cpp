@@ -1,5 +1,5 @@
-// XYZ <-> linear Rec.709 / sRGB primaries, D65 white (PHYSICS.md section 4). Oracles: the
-// REFERENCE_VALUES.md matrix and 2800 K colour, and the defining chromaticities of
+// XYZ <-> linear Rec.709 / sRGB primaries, D65 white (docs/physics.md section 4). Oracles: the
+// data/reference_values.md matrix and 2800 K colour, and the defining chromaticities of
 // ITU-R BT.709 (primaries map to themselves, the white point to equal RGB).
 #include "relray/spectral/colour.h"
 #include "relray/spectral/observed.h"
@@ -17,7 +17,7 @@ using namespace relray::spectral;
 
 glm::dvec3 xyz_from_xy(double x, double y, double Y = 1.0) { return {x / y * Y, Y, (1.0 - x - y) / y * Y}; }
 
-// REFERENCE_VALUES.md, rows of M with RGB = M XYZ.
+// data/reference_values.md, rows of M with RGB = M XYZ.
 const double kM[3][3] = {{3.2409699, -1.5373832, -0.49861076},
                          {-0.96924364, 1.8759675, 0.041555057},
                          {0.05563008, -0.20397696, 1.0569715}};
@@ -58,7 +58,7 @@ TEST(Rec709Colour, InverseAndDefiningChromaticities) {
   EXPECT_NEAR(rec709_to_xyz(glm::dvec3(0, 0, 1)).y, 0.0722, 1e-4);
 }
 
-// D65 white (0.3127, 0.3290) with Y = 1 maps to RGB = (1, 1, 1); the REFERENCE_VALUES.md
+// D65 white (0.3127, 0.3290) with Y = 1 maps to RGB = (1, 1, 1); the data/reference_values.md
 // 5 nm-SPD D65 chromaticity (0.31271107, 0.32900848) to equal RGB within 1e-4.
 TEST(Rec709Colour, D65IsEqualRgb) {
   const glm::dvec3 rgb = xyz_to_rec709(xyz_from_xy(0.3127, 0.3290));
@@ -73,7 +73,7 @@ TEST(Rec709Colour, D65IsEqualRgb) {
   EXPECT_GT(a.g, a.b);
 }
 
-// REFERENCE_VALUES.md: 2800 K with Y = 1 is (1.876198, 0.81838023, 0.21840557) in linear
+// data/reference_values.md: 2800 K with Y = 1 is (1.876198, 0.81838023, 0.21840557) in linear
 // Rec.709. Once from the reference XYZ (tests the matrix, 1e-4 relative per the brief;
 // measured agreement is ~1e-7), once from the code's own 128-node XYZ (quadrature error
 // 1.25e-4 in Z, see observed_test.cpp; tolerance 5e-4).

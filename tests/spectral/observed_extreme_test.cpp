@@ -1,4 +1,4 @@
-// Oracles 5 and 6 at extreme Doppler factors. PHYSICS.md section 2 promises finite,
+// Oracles 5 and 6 at extreme Doppler factors. docs/physics.md section 2 promises finite,
 // accurate aberration up to eta ~ 700, and a ray along the motion has D = e^-eta, so the
 // renderer hands observed_xyz factors from ~1e-304 to ~1e304. Where the exact observed
 // value is a normal double the result must be finite and correct, not inf or NaN:

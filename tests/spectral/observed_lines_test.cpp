@@ -1,7 +1,7 @@
-// Line spectra (PHYSICS.md section 3, the paper's eq. 9-13; oracle 7): the observed
+// Line spectra (docs/physics.md section 3, the paper's eq. 9-13; oracle 7): the observed
 // tristimulus values are exact sums, X = D^-4 sum_i a_i xbar(D lambda_i) with full
 // effects, no quadrature. Expected values use our own CSV reader with linear
-// interpolation (spectral_oracle.h) and the REFERENCE_VALUES.md line-spectrum numbers.
+// interpolation (spectral_oracle.h) and the data/reference_values.md line-spectrum numbers.
 #include "relray/spectral/observed.h"
 #include "support/spectral_fixtures.h"
 #include "support/spectral_oracle.h"
@@ -45,7 +45,7 @@ void expect_xyz(const glm::dvec3& code, const std::array<long double, 3>& oracle
   }
 }
 
-// REFERENCE_VALUES.md: unit peaks at 435, 545, 700 nm at rest,
+// data/reference_values.md: unit peaks at 435, 545, 700 nm at rest,
 // XYZ = (0.69955916, 1.001242, 1.63636) (the Z is given to 6 digits).
 TEST(ObservedLines, RestFrameMatchesReferenceValues) {
   const glm::dvec3 xyz = observed_xyz(three_lines(), nullptr, 1.0, fx(true, true), cmf()) / 683.0;
@@ -82,7 +82,7 @@ TEST(ObservedLines, LineLandsOnTableSample) {
   EXPECT_NEAR(got.y / (2.0 * std::pow(D, -4.0)), 1.0, 1e-12);
 }
 
-// Effect-switch table for lines (observed.h / PHYSICS.md section 3 applied to deltas):
+// Effect-switch table for lines (observed.h / docs/physics.md section 3 applied to deltas):
 // Doppler only: lines at D lambda_i with weight D (the Jacobian of delta(lambda'/D));
 // searchlight only: at lambda_i with weight D^-4; neither: at lambda_i, weight 1.
 // Aberration does not enter.

@@ -1,6 +1,6 @@
-// Observed tristimulus values of smooth spectra (PHYSICS.md sections 3-4): oracle 5
+// Observed tristimulus values of smooth spectra (docs/physics.md sections 3-4): oracle 5
 // (Planck: T -> T/D), oracle 6 (Rayleigh-Jeans: D^-1), oracle 11 (paper figure 7), the
-// rest-frame REFERENCE_VALUES.md numbers, and the effect-switch table of section 3.
+// rest-frame data/reference_values.md numbers, and the effect-switch table of section 3.
 //
 // Expected values come from spectral_oracle.h (own CSV reader, long double Planck,
 // trapezoid or fine Simpson sums) or from exact identities; the code's XYZ carry
@@ -41,7 +41,7 @@ double worst_rel(const glm::dvec3& code, const std::array<long double, 3>& oracl
   return w;
 }
 
-// REFERENCE_VALUES.md: blackbody XYZ at rest (no 683 factor).
+// data/reference_values.md: blackbody XYZ at rest (no 683 factor).
 struct RefRow {
   double T, X, Y, Z;
 };
@@ -59,7 +59,7 @@ TEST(ObservedPlanck, OwnTrapezoidOracleMatchesReferenceTable) {
   }
 }
 
-// Rest-frame XYZ against REFERENCE_VALUES.md. 128 nodes: measured <= 1.25e-4 (Z, 2800 K),
+// Rest-frame XYZ against data/reference_values.md. 128 nodes: measured <= 1.25e-4 (Z, 2800 K),
 // tolerance 3e-4. 4096 nodes: the remaining ~1e-5 is the difference between the exact
 // piecewise-linear product (code) and the 1 nm trapezoid (reference): tolerance 2e-5.
 TEST(ObservedPlanck, RestFrameMatchesReferenceValues) {
@@ -182,7 +182,7 @@ TEST(ObservedRayleighJeans, FullEffectsScaleByInverseD) {
 // A spectrum linear in wavelength, L = p + q lambda (positive on every range used). Its
 // Doppler-shifted form L(lambda'/D) is linear in lambda' too, so the quadrature is exact
 // and the fine oracle with 2 Simpson pieces per nm (exact for linear x linear) must agree
-// to rounding: this pins the effect-switch table of PHYSICS.md section 3 exactly.
+// to rounding: this pins the effect-switch table of docs/physics.md section 3 exactly.
 class LinearSpectrum final : public SmoothSpectrum {
 public:
   double value(double l) const override { return 3.0e9 + 2.0e15 * l; }

@@ -1,9 +1,9 @@
-// Independent oracles for the spectral tests (PHYSICS.md sections 3-4 and 6).
+// Independent oracles for the spectral tests (docs/physics.md sections 3-4 and 6).
 //
 // Nothing here calls relray: the CIE table is read by our own small CSV reader, Planck
 // and Rayleigh-Jeans are written out in long double from the CODATA constants, and the
 // tristimulus integrals are plain trapezoid sums over the 1 nm table, the same recipe
-// that produced data/REFERENCE_VALUES.md (colour-science, trapezoid, 360-830 nm). The
+// that produced data/reference_values.md (colour-science, trapezoid, 360-830 nm). The
 // results carry no K_m = 683 lm/W factor; the code's XYZ do, so tests divide by 683.
 #pragma once
 
@@ -78,7 +78,7 @@ public:
   }
 
   // Trapezoid rule on the 1 nm grid of integral cmf(lambda) L(lambda) d lambda, with
-  // d lambda in metres (no 683): the REFERENCE_VALUES.md recipe.
+  // d lambda in metres (no 683): the data/reference_values.md recipe.
   std::array<long double, 3> trapezoid_xyz(const std::function<long double(long double)>& L) const {
     std::array<long double, 3> s{0.0L, 0.0L, 0.0L};
     for (size_t i = 0; i < rows_.size(); ++i) {

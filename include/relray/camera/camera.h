@@ -1,4 +1,4 @@
-// Camera models in the observer frame S' (DESIGN.md "Camera models" conventions):
+// Camera models in the observer frame S' (docs/camera.md conventions):
 // the camera looks along `forward`; image +x is forward x up (right), image +y is up;
 // pixel (i, j) counts from the top-left and its centre is at (i + 0.5, j + 0.5).
 // Directions returned are unit viewing directions d' in S' (from the eye outward).

@@ -1,4 +1,4 @@
-// Relativistic aberration of light and the Doppler factor (PHYSICS.md section 2; the
+// Relativistic aberration of light and the Doppler factor (docs/physics.md section 2; the
 // paper's eq. 1-4).
 //
 // A viewing direction d points from the eye into the scene; the photon travels along

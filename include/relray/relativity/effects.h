@@ -1,4 +1,4 @@
-// The three relativistic effect switches (PHYSICS.md section 3; the paper's figures 6, 8).
+// The three relativistic effect switches (docs/physics.md section 3; the paper's figures 6, 8).
 #pragma once
 
 #include <string>

@@ -1,5 +1,5 @@
 // Four-vectors and the pure Lorentz boost between the world frame S and the observer
-// frame S' (PHYSICS.md section 1; the paper's eq. 1-5). Signature (-+++): a four-vector
+// frame S' (docs/physics.md section 1; the paper's eq. 1-5). Signature (-+++): a four-vector
 // is (ct, x, y, z) and u.u = -1 for a four-velocity.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Unit conventions at the edges (PHYSICS.md section 1): c = 1, lengths in scene units,
+// Unit conventions at the edges (docs/physics.md section 1): c = 1, lengths in scene units,
 // proper acceleration in 1/length.
 #pragma once
 

@@ -1,6 +1,6 @@
 // Velocity of the observer frame S' relative to the world frame S, stored as rapidity.
 //
-// PHYSICS.md section 1: every velocity input (beta, gamma, rapidity, proper velocity)
+// docs/physics.md section 1: every velocity input (beta, gamma, rapidity, proper velocity)
 // is converted once to (eta, n) with eta >= 0 and |n| = 1. Everything downstream uses
 // eta, so that quantities like 1 - beta stay accurate when beta rounds to 1 in double
 // (already at eta ~ 19).

@@ -1,4 +1,4 @@
-// The metadata every output carries (DESIGN.md "Outputs"): enough to reproduce the image
+// The metadata every output carries (docs/outputs.md): enough to reproduce the image
 // and to compare it with another renderer pixel for pixel.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The render plan: which stages a scene and its options need (DESIGN.md "The render
+// The render plan: which stages a scene and its options need (docs/architecture.md "The render
 // plan"). Stages that are not needed are not run: an observer at rest does no
 // aberration or Doppler work, emitter-only scenes trace no shadow rays, AOVs are
 // computed only when asked for. `relray info` prints it and the EXR stores it.

@@ -1,6 +1,6 @@
 // The integrator: one relativistic primary ray per sample, traced in the world frame.
 //
-// Per sample (DESIGN.md "Pipeline"): film point -> observer direction d' (camera, S')
+// Per sample (docs/architecture.md): film point -> observer direction d' (camera, S')
 // -> inverse aberration -> world direction d and Doppler factor D -> Embree trace in S
 // -> Lambert shading with shadow rays / emission / background -> observed XYZ of the
 // world-frame spectrum at D (D^-5 transform under the effect switches) -> linear

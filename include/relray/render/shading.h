@@ -2,7 +2,7 @@
 //
 // Lights and surfaces are both at rest in S, so a Lambert surface lit by a directional
 // light reflects L(lambda) = rho(lambda) / pi * E(lambda) * cos(theta) * V
-// (PHYSICS.md section 3). Per (material, light) pair the spectral factor
+// (docs/physics.md section 3). Per (material, light) pair the spectral factor
 // rho(lambda) E(lambda) / pi is fixed; only the scalar cos(theta) V changes per hit. So
 // every pair is prepared once as a RadianceTerm, and a hit needs one observation per
 // lit pair (the place where the render plan's fast spectral paths will plug in).
@@ -28,23 +28,25 @@ struct RadianceTerm {
   spectral::LineSpectrum lines;
   spectral::SpectrumPtr modulation; // optional, lines only
   double line_scale = 1.0;
-  // The smooth spectrum bound to the render's quadrature (Observer::bind): its exact
+  // The smooth spectrum bound to the render's quadrature (SpectralSensor::bind): its exact
   // closed form where one exists, else direct quadrature.
   std::shared_ptr<const spectral::Observation> observation;
   bool is_lines() const { return !smooth; }
   std::string describe() const;
 };
 
-// Observed tristimulus values (Y in cd/m^2) of a term at Doppler factor D.
-class Observer {
+// The spectral sensor: CIE colour-matching functions and the observer-frame wavelength
+// quadrature, giving observed tristimulus values (Y in cd/m^2) of a term at Doppler
+// factor D. (Not the moving observer: that is camera::Observer.)
+class SpectralSensor {
 public:
   // `closed_forms`: spectral method "auto" (exact closed forms per spectrum where they
   // exist) rather than "exact" (direct quadrature of every smooth spectrum).
-  Observer(const spectral::ColorMatchingFunctions& cmf, int spectral_samples, const relativity::Effects& fx,
+  SpectralSensor(const spectral::ColorMatchingFunctions& cmf, int spectral_samples, const relativity::Effects& fx,
            bool closed_forms);
   // Bound observations refer to this object's quadrature: not copyable or movable.
-  Observer(const Observer&) = delete;
-  Observer& operator=(const Observer&) = delete;
+  SpectralSensor(const SpectralSensor&) = delete;
+  SpectralSensor& operator=(const SpectralSensor&) = delete;
   // Binds every smooth term of the model to this observer's quadrature, once per render.
   void bind(struct ShadingModel& model) const;
   glm::dvec3 observe(const RadianceTerm& t, double D) const;

@@ -1,5 +1,5 @@
 // The scene description: plain structs filled by the loader (scene_loader.h) from a
-// `relray-scene/1` JSON file (DESIGN.md, docs/scene-format.md). Everything here is
+// `relray-scene/1` JSON file (docs/scene-format.md). Everything here is
 // validated; downstream modules may rely on the invariants stated per field.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Planck and Rayleigh-Jeans spectral radiance (PHYSICS.md section 3), in double.
+// Planck and Rayleigh-Jeans spectral radiance (docs/physics.md section 3), in double.
 //
 // Units: wavelength in metres, temperature in kelvin, radiance per unit wavelength in
 // W sr^-1 m^-3. Both are defined for every lambda > 0 (the Doppler shift evaluates

@@ -1,4 +1,4 @@
-// CIE colour-matching functions, tabulated at 1 nm (PHYSICS.md section 4).
+// CIE colour-matching functions, tabulated at 1 nm (docs/physics.md section 4).
 #pragma once
 
 #include <filesystem>

@@ -1,5 +1,5 @@
 // Colour spaces: XYZ to scene-linear Rec.709 / sRGB primaries with D65 white
-// (PHYSICS.md section 4). Out-of-gamut values are kept (negative components allowed).
+// (docs/physics.md section 4). Out-of-gamut values are kept (negative components allowed).
 #pragma once
 
 #include <array>

@@ -3,7 +3,7 @@
 // Direct quadrature (observed_xyz in observed.h) evaluates D^p L(lambda' arg) at every
 // node for every sample. For the closed-form spectra the same sum can be rearranged
 // exactly, with the per-node constants computed once:
-//   Planck:          D^-5 B(lambda'/D, T) = B(lambda', T/D)        (PHYSICS.md section 3)
+//   Planck:          D^-5 B(lambda'/D, T) = B(lambda', T/D)        (docs/physics.md section 3)
 //                    so XYZ = sum_j A_j / expm1(c_j D), A_j = W_j s 2hc^2 lambda_j^-5,
 //                    c_j = hc / (lambda_j k T): one expm1 per node and no powers of D;
 //   Rayleigh-Jeans:  D^-5 RJ(lambda'/D) = D^-1 RJ(lambda')           (eq. 8)

@@ -1,5 +1,5 @@
 // Tristimulus values of a world-frame spectrum as seen by an observer with Doppler
-// factor D, under the effect switches of PHYSICS.md section 3 (the paper's eq. 7-13).
+// factor D, under the effect switches of docs/physics.md section 3 (the paper's eq. 7-13).
 //
 //   doppler  searchlight  observed spectral radiance L'(lambda')
 //   off      off          L(lambda')

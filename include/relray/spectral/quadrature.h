@@ -1,7 +1,7 @@
 // Quadrature over observer-frame wavelengths for tristimulus values.
 //
 // XYZ' = K_m * integral cmf(lambda') L'(lambda') d lambda' (Y in cd/m^2 for L' in
-// W sr^-1 m^-3; PHYSICS.md section 4). The integrand's spectral factor L' is replaced by
+// W sr^-1 m^-3; docs/physics.md section 4). The integrand's spectral factor L' is replaced by
 // its piecewise-linear interpolant through N uniformly spaced nodes over the CMF's
 // support (360-830 nm); the interpolant is integrated exactly against the piecewise
 // linear 1 nm CMF table. So XYZ' = sum_j W_j L'(lambda'_j) with precomputed weights W_j,

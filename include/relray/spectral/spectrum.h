@@ -3,7 +3,7 @@
 // A SmoothSpectrum is a function of wavelength (metres). Emission spectra are spectral
 // radiance (W sr^-1 m^-3), light spectra spectral irradiance (W m^-3), reflectances
 // dimensionless in [0, 1]. The Doppler shift evaluates them at lambda'/D, far outside
-// 360-830 nm, so every implementation states its value everywhere (PHYSICS.md section 3).
+// 360-830 nm, so every implementation states its value everywhere (docs/physics.md section 3).
 #pragma once
 
 #include <cmath>
