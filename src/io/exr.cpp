@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <atomic>
+#include <cctype>
 #include <cstdio>
 #include <system_error>
 #include <unistd.h>
@@ -37,9 +38,22 @@ void add_attribute(OIIO::ImageSpec& spec, const render::Attribute& a) {
   }
 }
 
+// relray writes scene-linear OpenEXR only: OpenImageIO would pick the format from the
+// extension, and a display image needs tone mapping that does not exist yet, so any other
+// extension is refused instead of writing EXR bytes (or a clipped picture) under it.
+void check_exr_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext)
+    c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".exr")
+    throw IoError(path.string() + ": expected an .exr file name (relray writes scene-linear OpenEXR only; " +
+                  (ext.empty() ? std::string("no extension given") : "'" + ext + "' is not .exr") + ")");
+}
+
 } // namespace
 
 void write_exr(const render::Image& img, const std::filesystem::path& path) {
+  check_exr_extension(path);
   if (img.width <= 0 || img.height <= 0 || img.channels.empty())
     throw IoError(path.string() + ": nothing to write (empty image)");
   std::error_code ec;
@@ -93,6 +107,7 @@ void check_writable(const std::filesystem::path& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected a file name");
+  check_exr_extension(path);
   const fs::path parent = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   if (fs::is_directory(parent, ec)) {
     // Probe with a real file: permissions, read-only mounts and quotas all show up here.

@@ -2,6 +2,7 @@
 // thread counts (acceptance point (e)) and no partial output on failure.
 #include "e2e_util.h"
 
+#include <algorithm>
 #include <gtest/gtest.h>
 
 namespace relray::e2e {
@@ -37,6 +38,31 @@ TEST(Cli, HelpListsSubcommands) {
   EXPECT_EQ(rr.exit_code, 0);
   EXPECT_NE(rr.output.find("--threads"), std::string::npos);
   EXPECT_NE(rr.output.find("--set"), std::string::npos);
+}
+
+// Until display output exists, a non-EXR name must not receive EXR bytes: one line, exit 1,
+// and no file of any kind left behind.
+TEST(Cli, NonExrOutputNameIsAnErrorAndWritesNothing) {
+  const auto dir = test_dir("non_exr");
+  const auto scene = write_text(dir / "s.json", small_scene("out.exr"));
+  for (const char* name : {"x.png", "x.jpg", "x.EXR.tif", "x"}) {
+    const RunResult r = run_relray("render " + scene.string() + " -o " + (dir / name).string());
+    EXPECT_EQ(r.exit_code, 1) << name << ": " << r.output;
+    EXPECT_NE(r.output.find("relray: error: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("expected an .exr file name"), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  }
+  // The scene's own output.exr is held to the same rule.
+  const auto scene_png = write_text(dir / "p.json", small_scene("out.png"));
+  const RunResult r = run_relray("render " + scene_png.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    files += e.path().extension() != ".json";
+  EXPECT_EQ(files, 0u) << "a failed render left files in " << dir;
+  // Upper-case .EXR is an EXR name.
+  const RunResult ok = run_relray("render " + scene.string() + " -o " + (dir / "y.EXR").string());
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
 }
 
 TEST(Cli, RenderPrintsOneLineSummaryAndWritesExr) {
