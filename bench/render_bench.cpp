@@ -1,7 +1,8 @@
 // Benchmarks (never timed unit tests): per-sample costs of the pipeline stages and a
 // whole render, against a baseline measured in the same run: tracing the same primary
 // rays with Embree alone. tools/bench.py prints the ratios of medians.
-#include "relray/camera/camera.h"
+#include "relray/camera/observer.h"
+#include "relray/camera/projection.h"
 #include "relray/geometry/embree_scene.h"
 #include "relray/geometry/fp_mode.h"
 #include "relray/relativity/aberration.h"
@@ -29,13 +30,12 @@ void BM_BaselineEmbreePrimary(benchmark::State& state) {
   const auto sc = bench_scene(160, 90);
   relray::geometry::Device dev;
   relray::geometry::SceneGeometry geom(dev, sc);
-  const auto cam = relray::camera::make_camera(sc.camera);
+  const auto proj = relray::camera::make_projection(sc.camera);
+  const auto obs = relray::camera::Observer::from_camera(sc.camera);
   std::vector<glm::dvec3> dirs;
-  for (int y = 0; y < cam->height(); ++y)
-    for (int x = 0; x < cam->width(); ++x)
-      dirs.push_back(
-          relray::relativity::observer_to_world(sc.camera.velocity, cam->direction(x + 0.5, y + 0.5))
-              .direction);
+  for (int y = 0; y < proj->height(); ++y)
+    for (int x = 0; x < proj->width(); ++x)
+      dirs.push_back(obs.aberration().to_world(obs.to_frame(*proj->direction(x + 0.5, y + 0.5))).direction);
   relray::geometry::ScopedTraceFpMode fp;
   for (auto _ : state)
     for (const glm::dvec3& d : dirs)

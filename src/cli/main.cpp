@@ -1,5 +1,9 @@
 // The relray command line: `relray render SCENE` and `relray info SCENE`.
+#include "relray/camera/observer.h"
+#include "relray/camera/projection.h"
 #include "relray/io/exr.h"
+#include "relray/render/film.h"
+#include "relray/render/prepared_scene.h"
 #include "relray/render/render_plan.h"
 #include "relray/render/renderer.h"
 #include "relray/scene/scene_loader.h"
@@ -45,11 +49,17 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
     sc.output.exr = std::filesystem::absolute(output);
   }
   relray::io::check_writable(sc.output.exr);
-  if (verbose) std::cout << relray::render::make_plan(sc).describe();
-  relray::render::RenderSettings settings;
-  settings.threads = threads;
-  settings.reproducible = reproducible;
-  const relray::render::RenderResult r = relray::render::render(sc, settings);
+  // Prepared once; each frame is one render_observer call on it (one frame today).
+  const relray::render::PreparedScene prepared(sc);
+  const relray::camera::Observer observer = relray::camera::Observer::from_camera(sc.camera);
+  const std::unique_ptr<const relray::camera::Projection> projection = relray::camera::make_projection(sc.camera);
+  const relray::render::FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, threads};
+  if (verbose) {
+    const relray::render::Film film(projection->width(), projection->height(), sc.output.aovs);
+    std::cout << relray::render::make_plan(prepared, observer, film).describe();
+  }
+  const relray::render::RenderResult r =
+      relray::render::render_observer(prepared, observer, *projection, sc.output.aovs, options, reproducible);
   relray::io::write_exr(r.image, sc.output.exr);
   const auto& st = r.stats;
   const double mrays = st.seconds > 0.0 ? double(st.rays()) / st.seconds * 1e-6 : 0.0;
@@ -78,7 +88,12 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
 int run_info(const CommonOptions& o) {
   const relray::scene::Scene sc = load(o);
   std::cout << relray::scene::describe_scene(sc);
-  std::cout << "\nrender plan (what will be computed):\n" << relray::render::make_plan(sc).describe();
+  // The plan is read from what is built for the render (the BVH and shading included).
+  const relray::render::PreparedScene prepared(sc);
+  const relray::camera::Observer observer = relray::camera::Observer::from_camera(sc.camera);
+  const relray::render::Film film(sc.camera.width, sc.camera.height, sc.output.aovs);
+  std::cout << "\nrender plan (what will be computed):\n"
+            << relray::render::make_plan(prepared, observer, film).describe();
   return 0;
 }
 

@@ -1,4 +1,3 @@
-#include "plane_geometry.h"
 #include "relray/geometry/embree_scene.h"
 
 #include <cmath>
@@ -99,14 +98,11 @@ SceneGeometry::SceneGeometry(const Device& device, const scene::Scene& sc) : dev
       ++stats_.spheres;
       break;
     }
-    case scene::ObjectDesc::Type::Plane: {
-      const glm::dvec3 n = glm::normalize(o.normal);
-      const glm::dvec3 below_camera = sc.camera.position - glm::dot(sc.camera.position - o.point, n) * n;
-      planes_.push_back(std::make_unique<PlaneData>(PlaneData{below_camera, n}));
-      g = make_plane_geometry(dev, planes_.back().get());
+    case scene::ObjectDesc::Type::Plane:
+      planes_.push_back(Plane{o.point, glm::normalize(o.normal), int(oi)});
       ++stats_.planes;
-      break;
-    }
+      continue; // not in the BVH
+
     case scene::ObjectDesc::Type::Box: {
       std::vector<glm::dvec3> v;
       std::vector<glm::ivec3> t;
@@ -136,6 +132,58 @@ SceneGeometry::SceneGeometry(const Device& device, const scene::Scene& sc) : dev
   }
   rtcCommitScene(s);
   device.check("building the BVH");
+  bvh_empty_ = object_of_geom_.empty();
+  if (!bvh_empty_) {
+    RTCBounds b;
+    rtcGetSceneBounds(s, &b);
+    bvh_lower_ = {b.lower_x, b.lower_y, b.lower_z};
+    bvh_upper_ = {b.upper_x, b.upper_y, b.upper_z};
+  }
+}
+
+// Planes see the ray as Embree's geometry does, with origin and direction rounded to
+// float (then intersected in double), so that a plane and the triangles resting on it
+// resolve their contact alike.
+SceneGeometry::PlaneHit SceneGeometry::nearest_plane(const Ray& ray) const {
+  PlaneHit best{ray.tfar, nullptr};
+  // (Origins beyond float's range, on far plane hits, stay in double.)
+  const bool in_float = glm::length(ray.origin) < 1e30;
+  const glm::dvec3 o = in_float ? glm::dvec3(glm::vec3(ray.origin)) : ray.origin;
+  const glm::dvec3 d(glm::vec3(ray.direction));
+  for (const Plane& p : planes_) {
+    const double denom = glm::dot(p.normal, d);
+    if (denom == 0.0) continue;
+    const double t = glm::dot(p.point - o, p.normal) / denom;
+    if (t >= ray.tnear && t <= best.t) best = {t, &p};
+  }
+  return best;
+}
+
+// The loader keeps coordinates within 1e12, so only origins on far plane hits (rays close
+// to grazing reach them at any distance) lie beyond; Embree aborts on origins past ~1e18
+// and loses all precision well before. Such a ray is moved along itself to where it meets
+// the BVH's bounds (which it then cannot have met earlier), or reported as missing it.
+Ray SceneGeometry::traceable(const Ray& ray, bool& misses_bvh) const {
+  misses_bvh = bvh_empty_;
+  constexpr double kNear = 1e12;
+  const glm::dvec3& o = ray.origin;
+  if (misses_bvh || (std::abs(o.x) <= kNear && std::abs(o.y) <= kNear && std::abs(o.z) <= kNear)) return ray;
+  double t0 = ray.tnear, t1 = ray.tfar;
+  for (int i = 0; i < 3; ++i) {
+    const double inv = 1.0 / ray.direction[i];
+    double ta = (bvh_lower_[i] - o[i]) * inv, tb = (bvh_upper_[i] - o[i]) * inv;
+    if (ta > tb) std::swap(ta, tb);
+    if (!std::isnan(ta)) t0 = std::max(t0, ta);
+    if (!std::isnan(tb)) t1 = std::min(t1, tb);
+  }
+  if (!(t0 <= t1)) {
+    misses_bvh = true;
+    return ray;
+  }
+  // Start a little before the box (its size, in double) and keep the remaining range.
+  const double margin = glm::length(bvh_upper_ - bvh_lower_) + 1.0;
+  const double start = std::max(ray.tnear, t0 - margin);
+  return Ray{o + start * ray.direction, ray.direction, 0.0, ray.tfar - start};
 }
 
 SceneGeometry::~SceneGeometry() {
@@ -143,18 +191,34 @@ SceneGeometry::~SceneGeometry() {
 }
 
 Hit SceneGeometry::intersect(const Ray& ray) const {
+  Hit h;
+  // Planes first, in double; their distance is reported at Embree's single precision like
+  // every other hit, so that one shadow-ray offset (64 float ulps) fits all geometry.
+  const PlaneHit ph = nearest_plane(ray);
+  Ray bounded = ray;
+  if (ph.plane) {
+    const double tf = ph.t < double(std::numeric_limits<float>::max()) ? double(float(ph.t)) : ph.t;
+    bounded.tfar = tf;
+    h.hit = true;
+    h.t = tf;
+    h.position = ray.origin + h.t * ray.direction;
+    h.object = ph.plane->object;
+    h.normal = glm::dot(ph.plane->normal, ray.direction) > 0.0 ? -ph.plane->normal : ph.plane->normal;
+  }
+  bool misses_bvh = false;
+  const Ray r = traceable(bounded, misses_bvh);
+  if (misses_bvh) return h;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
-  rh.ray = to_embree(ray);
+  rh.ray = to_embree(r);
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(static_cast<RTCScene>(scene_), &ctx, &rh);
-  Hit h;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
   h.hit = true;
-  h.t = double(rh.ray.tfar);
+  h.t = double(rh.ray.tfar) + (r.origin == ray.origin ? 0.0 : glm::length(r.origin - ray.origin));
   h.position = ray.origin + h.t * ray.direction;
   h.object = object_of_geom_[rh.hit.geomID];
   // Spheres: the exact normal in double from the centre; others: Embree's Ng.
@@ -168,9 +232,13 @@ Hit SceneGeometry::intersect(const Ray& ray) const {
 }
 
 bool SceneGeometry::occluded(const Ray& ray) const {
+  if (nearest_plane(ray).plane) return true;
+  bool misses_bvh = false;
+  const Ray t = traceable(ray, misses_bvh);
+  if (misses_bvh) return false;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  RTCRay r = to_embree(ray);
+  RTCRay r = to_embree(t);
   rtcOccluded1(static_cast<RTCScene>(scene_), &ctx, &r);
   return r.tfar < 0.0f;
 }

@@ -3,6 +3,7 @@
 #include "relray/spectral/colour.h"
 
 #include <cstdio>
+#include <variant>
 #include <sstream>
 
 namespace relray::render {
@@ -22,9 +23,11 @@ std::string vec(const glm::dvec3& v) {
 }
 } // namespace
 
-std::vector<Attribute> make_metadata(const scene::Scene& sc, const RenderPlan& plan, const RenderStats& st,
-                                     const RenderSettings& settings, const camera::Camera& cam) {
+std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::Observer& observer,
+                                     const camera::Projection& projection, const RenderPlan& plan,
+                                     const RenderStats& st, const FrameOptions& options, bool reproducible) {
   std::vector<Attribute> a;
+  const SceneInfo& sc = scene.info();
   const std::string version = RELRAY_VERSION;
   a.push_back(Attribute::str("Software", "relray " + version));
   a.push_back(Attribute::str("relray:version", version));
@@ -36,28 +39,29 @@ std::vector<Attribute> make_metadata(const scene::Scene& sc, const RenderPlan& p
     ov += (ov.empty() ? "" : "\n") + o;
   a.push_back(Attribute::str("relray:overrides", ov));
 
-  const scene::CameraDesc& c = sc.camera;
-  a.push_back(Attribute::str("relray:camera", cam.describe()));
-  a.push_back(Attribute::str("relray:camera_model", c.model));
-  a.push_back(Attribute::real("relray:fov_deg", c.fov_deg));
-  a.push_back(Attribute::str("relray:fov_axis", std::string(1, c.fov_axis)));
+  a.push_back(Attribute::str("relray:camera", projection.describe()));
+  a.push_back(Attribute::str("relray:camera_model", projection.model()));
+  for (const camera::ProjectionParameter& p : projection.parameters()) {
+    if (const double* d = std::get_if<double>(&p.value))
+      a.push_back(Attribute::real("relray:" + p.name, *d));
+    else
+      a.push_back(Attribute::str("relray:" + p.name, std::get<std::string>(p.value)));
+  }
   char event[160];
-  std::snprintf(event, sizeof event, "[%.17g, %.17g, %.17g, %.17g] (ct, x, y, z) in S", c.time, c.position.x,
-                c.position.y, c.position.z);
+  std::snprintf(event, sizeof event, "[%.17g, %.17g, %.17g, %.17g] (ct, x, y, z) in S", observer.time(),
+                observer.position().x, observer.position().y, observer.position().z);
   a.push_back(Attribute::str("relray:camera_event", event));
-  a.push_back(Attribute::str("relray:camera_forward", vec(c.forward) + " in S'"));
-  a.push_back(Attribute::str("relray:camera_up", vec(c.up) + " in S'"));
-  a.push_back(Attribute::str("relray:pixel_convention",
-                             "pixel (i, j) from the top-left, centre at (i + 0.5, j + 0.5); box filter; "
-                             "image +x = forward x up, +y = up"));
+  a.push_back(Attribute::str("relray:camera_forward", vec(sc.camera_forward) + " in S'"));
+  a.push_back(Attribute::str("relray:camera_up", vec(sc.camera_up) + " in S'"));
+  a.push_back(Attribute::str("relray:pixel_convention", projection.pixel_convention()));
 
-  const relativity::Velocity& v = c.velocity;
+  const relativity::Velocity& v = observer.velocity();
   a.push_back(Attribute::str("relray:beta", vec(v.beta_vector())));
   a.push_back(Attribute::real("relray:beta_magnitude", v.beta()));
   a.push_back(Attribute::real("relray:gamma", v.gamma()));
   a.push_back(Attribute::real("relray:rapidity", v.rapidity()));
   a.push_back(Attribute::str("relray:velocity_direction", vec(v.direction())));
-  a.push_back(Attribute::str("relray:effects", sc.render.effects.to_string()));
+  a.push_back(Attribute::str("relray:effects", scene.effects().to_string()));
 
   a.push_back(Attribute::str("relray:spectral_method", plan.spectral_method));
   a.push_back(Attribute::integer("relray:spectral_samples", plan.spectral_samples));
@@ -67,8 +71,8 @@ std::vector<Attribute> make_metadata(const scene::Scene& sc, const RenderPlan& p
           " observer wavelengths, " + g17(plan.spectral_spacing_nm) +
           " nm apart, error O(h^2 max|L''|) (method auto evaluates the same sum in closed form where "
           "exact); line spectra exact"));
-  a.push_back(Attribute::integer("relray:spp", sc.render.spp));
-  a.push_back(Attribute::str("relray:seed", std::to_string(sc.render.seed)));
+  a.push_back(Attribute::integer("relray:spp", options.spp));
+  a.push_back(Attribute::str("relray:seed", std::to_string(options.seed)));
   a.push_back(
       Attribute::str("relray:sampler", "correlated multi-jittered (Kensler 2013), counter-based hash"));
   a.push_back(Attribute::str("relray:plan", plan.describe()));
@@ -80,7 +84,7 @@ std::vector<Attribute> make_metadata(const scene::Scene& sc, const RenderPlan& p
   // Counts as doubles: exact up to 2^53, where EXR's int attributes stop at 2^31.
   a.push_back(Attribute::real("relray:nonfinite_samples", double(st.nonfinite_samples)));
   a.push_back(Attribute::real("relray:clamped_values", double(st.clamped_values)));
-  if (settings.reproducible) {
+  if (reproducible) {
     // OpenImageIO stamps EXR files with the current time unless DateTime is given; a
     // fixed value keeps reproducible files byte-identical.
     a.push_back(Attribute::str("DateTime", "0000:00:00 00:00:00"));
@@ -95,12 +99,13 @@ std::vector<Attribute> make_metadata(const scene::Scene& sc, const RenderPlan& p
   a.push_back(Attribute::str("relray:units",
                              "Y = 683 lm/W * integral ybar(lambda) L(lambda) d lambda in cd/m^2 "
                              "(RGB = linear Rec.709 of that XYZ)"));
-  a.push_back(Attribute::str("relray:aovs",
-                             "D: Doppler factor of the pixel-centre ray (lambda_obs = D lambda_world); "
-                             "Z: world-frame distance to the first hit along the centre ray (0 = no hit); "
-                             "world_dir: world-frame centre direction; N: world normal facing the viewer "
-                             "(0 = no hit); object_id: index into objects (-1 = no hit); "
-                             "stderr: standard error of the pixel mean"));
+  std::string aovs;
+  for (const AovSpec& t : aov_table()) {
+    // Channel groups by the name before their first dot ("N" for N.X, N.Y, N.Z).
+    const std::string ch = t.channels.front();
+    aovs += (aovs.empty() ? "" : "; ") + ch.substr(0, ch.find('.')) + ": " + t.doc;
+  }
+  a.push_back(Attribute::str("relray:aovs", aovs));
   return a;
 }
 

@@ -4,39 +4,22 @@
 
 namespace relray::render {
 
-RenderPlan make_plan(const scene::Scene& sc) {
+RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observer, const Film& film) {
   RenderPlan p;
-  const auto& fx = sc.render.effects;
-  p.at_rest = sc.camera.velocity.at_rest();
+  const relativity::Effects& fx = scene.effects();
+  // The same decisions render_frame takes from the same objects.
+  p.at_rest = observer.at_rest();
   p.aberrate = !p.at_rest && fx.aberration;
   p.doppler_factor = !p.at_rest && (fx.doppler || fx.searchlight);
-  bool lambert = false;
-  int lambert_count = 0;
-  for (const auto& m : sc.materials)
-    if (m.type == scene::MaterialDesc::Type::Lambert) {
-      lambert = true;
-      ++lambert_count;
-    }
-  p.shadow_rays = lambert && !sc.lights.empty() && !sc.objects.empty();
-  p.lambert_light_pairs = lambert_count * int(sc.lights.size());
-  p.background = sc.background.spectrum.has_value() && sc.background.scale > 0.0;
-  p.spectral_method = sc.render.spectral.method;
-  p.spectral_samples = sc.render.spectral.samples;
-  p.spectral_spacing_nm = 470.0 / double(p.spectral_samples - 1);
-  for (const std::string& a : sc.output.aovs) {
-    if (a == "doppler")
-      p.aovs.doppler = true;
-    else if (a == "depth")
-      p.aovs.depth = true;
-    else if (a == "world_direction")
-      p.aovs.world_direction = true;
-    else if (a == "normal")
-      p.aovs.normal = true;
-    else if (a == "object_id")
-      p.aovs.object_id = true;
-    else if (a == "stderr")
-      p.aovs.stderr_rgb = true;
-  }
+  p.shadow_rays = scene.casts_shadow_rays();
+  p.lambert_light_pairs = scene.lambert_light_pairs();
+  p.background = scene.has_background();
+  p.spectral_method = scene.info().spectral_method;
+  const spectral::SpectralQuadrature& q = scene.sensor().quadrature();
+  p.spectral_samples = q.size();
+  p.spectral_spacing_nm = q.spacing_nm();
+  for (const AovSpec* a : film.aovs())
+    p.aovs.push_back(a->key);
   return p;
 }
 
@@ -58,20 +41,9 @@ std::string RenderPlan::describe() const {
   else
     s << "  every smooth term: direct quadrature D^-5 L(lambda'/D); lines: exact sums\n";
   s << "AOVs:";
-  bool any = false;
-  auto aov = [&](bool b, const char* n) {
-    if (b) {
-      s << " " << n;
-      any = true;
-    }
-  };
-  aov(aovs.doppler, "doppler");
-  aov(aovs.depth, "depth");
-  aov(aovs.world_direction, "world_direction");
-  aov(aovs.normal, "normal");
-  aov(aovs.object_id, "object_id");
-  aov(aovs.stderr_rgb, "stderr");
-  if (!any) s << " none";
+  for (const std::string& a : aovs)
+    s << " " << a;
+  if (aovs.empty()) s << " none";
   s << "\n";
   return s.str();
 }

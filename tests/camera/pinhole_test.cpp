@@ -1,6 +1,7 @@
 // The pinhole convention of docs/camera.md: the centre looks along forward, image +x is
 // forward x up, +y is up, fov_deg spans the width (or the height with fov_axis "y").
-#include "relray/camera/camera.h"
+#include "relray/camera/observer.h"
+#include "relray/camera/pinhole.h"
 
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -20,6 +21,18 @@ scene::CameraDesc desc(int w, int h, double fov, char axis = 'x') {
   d.up = {0, 1, 0};
   return d;
 }
+
+// The S' viewing direction of the scene camera: the pinhole's camera-axes direction turned
+// by the observer's orientation, as the renderer composes them.
+struct PinholeCamera {
+  explicit PinholeCamera(const scene::CameraDesc& d) : observer(Observer::from_camera(d)), projection(d) {}
+  glm::dvec3 direction(double x, double y) const { return observer.to_frame(*projection.direction(x, y)); }
+  const glm::dvec3& forward() const { return observer.forward(); }
+  const glm::dvec3& right() const { return observer.right(); }
+  const glm::dvec3& up() const { return observer.up(); }
+  Observer observer;
+  PinholeProjection projection;
+};
 
 double angle(const glm::dvec3& a, const glm::dvec3& b) {
   return std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0));
@@ -63,7 +76,7 @@ TEST(Pinhole, UpIsOrthogonalised) {
 TEST(Pinhole, UnknownModelIsAnError) {
   scene::CameraDesc d = desc(10, 10, 50);
   d.model = "orthographic";
-  EXPECT_THROW(make_camera(d), std::invalid_argument);
+  EXPECT_THROW(make_projection(d), std::invalid_argument);
 }
 
 } // namespace

@@ -43,7 +43,10 @@ struct GeometryStats {
   int spheres = 0, planes = 0, triangles = 0;
 };
 
-// An immutable, committed Embree scene. Thread-safe for concurrent queries.
+// An immutable, committed Embree scene plus the scene's infinite planes. Thread-safe for
+// concurrent queries. It does not depend on where the camera is: spheres, boxes and meshes
+// are in Embree's BVH, and planes are intersected analytically in double beside it (an
+// infinite plane has no finite bounds for a BVH), so one build serves an observer anywhere.
 class SceneGeometry {
 public:
   SceneGeometry(const Device& device, const scene::Scene& scene);
@@ -57,17 +60,30 @@ public:
   bool occluded(const Ray& ray) const;
 
   const GeometryStats& stats() const { return stats_; }
-  bool empty() const { return object_of_geom_.empty(); }
-
-  struct PlaneData;
+  bool empty() const { return bvh_empty_ && planes_.empty(); }
 
 private:
+  struct Plane {
+    glm::dvec3 point, normal; // normal unit
+    int object;
+  };
+  // The nearest plane hit with t in [tnear, tfar], or none.
+  struct PlaneHit {
+    double t;
+    const Plane* plane;
+  };
+  PlaneHit nearest_plane(const Ray& ray) const;
+  // Embree's part of a query, for rays whose origin may lie beyond what Embree traces.
+  Ray traceable(const Ray& ray, bool& misses_bvh) const;
+
   const Device& device_;
-  void* scene_ = nullptr;                          // RTCScene
-  std::vector<int> object_of_geom_;                // geomID -> object index
-  std::vector<glm::dvec3> sphere_center_;          // per geomID (spheres only)
-  std::vector<char> is_sphere_;                    // per geomID
-  std::vector<std::unique_ptr<PlaneData>> planes_; // user data for plane geometries
+  void* scene_ = nullptr;                 // RTCScene
+  std::vector<int> object_of_geom_;       // geomID -> object index
+  std::vector<glm::dvec3> sphere_center_; // per geomID (spheres only)
+  std::vector<char> is_sphere_;           // per geomID
+  std::vector<Plane> planes_;
+  glm::dvec3 bvh_lower_{0.0}, bvh_upper_{0.0}; // bounds of the BVH's geometry
+  bool bvh_empty_ = true;
   GeometryStats stats_;
 };
 

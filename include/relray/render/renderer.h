@@ -1,18 +1,18 @@
-// The integrator: one relativistic primary ray per sample, traced in the world frame.
-//
-// Per sample (docs/architecture.md): film point -> observer direction d' (camera, S')
-// -> inverse aberration -> world direction d and Doppler factor D -> Embree trace in S
-// -> Lambert shading with shadow rays / emission / background -> observed XYZ of the
-// world-frame spectrum at D (D^-5 transform under the effect switches) -> linear
-// Rec.709 -> box-filtered pixel mean. Tiles run in parallel on TBB; every random number
-// is a function of (seed, pixel, sample), so the bytes do not depend on the thread count.
+// Rendering a scene: prepare once (PreparedScene), then one frame per observer
+// (render_observer: film, plan, render_frame, develop, metadata). render() does both for
+// the scene's own camera, for callers that render one image.
 #pragma once
 
+#include "relray/camera/observer.h"
+#include "relray/camera/projection.h"
 #include "relray/render/image.h"
+#include "relray/render/prepared_scene.h"
+#include "relray/render/render_frame.h"
 #include "relray/render/render_plan.h"
 #include "relray/scene/scene.h"
 
-#include <cstdint>
+#include <string>
+#include <vector>
 
 namespace relray::render {
 
@@ -23,28 +23,22 @@ struct RenderSettings {
   bool reproducible = false;
 };
 
-struct RenderStats {
-  std::uint64_t primary_rays = 0;
-  std::uint64_t shadow_rays = 0;
-  std::uint64_t aov_rays = 0;          // pixel-centre rays for AOVs
-  std::uint64_t nonfinite_samples = 0; // samples whose value was NaN or inf (dropped, reported)
-  std::uint64_t clamped_values = 0;    // pixel values beyond float32 range (clamped, reported)
-  double seconds = 0.0;                // wall time of the render loop
-  // Estimated Monte Carlo error: rms over pixels of the standard error of pixel luminance,
-  // divided by the mean pixel luminance. Negative when spp < 2 (no estimate possible).
-  double relative_noise = -1.0;
-  int threads = 0;
-  std::uint64_t rays() const { return primary_rays + shadow_rays + aov_rays; }
-};
-
 struct RenderResult {
-  Image image;
+  Image image; // with its metadata
   RenderStats stats;
   RenderPlan plan;
 };
 
-// Throws std::runtime_error (with a message meant for the user) for anything the scene
-// loader could not have known, such as a light without visible power.
+// One developed frame of a prepared scene for `observer` through `projection`, with the
+// AOVs named by `aovs` (keys of aov_table()). Throws std::invalid_argument for an
+// unknown AOV key or for the stderr AOV with fewer than 2 samples per pixel.
+RenderResult render_observer(const PreparedScene& scene, const camera::Observer& observer,
+                             const camera::Projection& projection, const std::vector<std::string>& aovs,
+                             const FrameOptions& options, bool reproducible);
+
+// Prepares `scene` and renders its camera's view. Throws std::runtime_error (with a
+// message meant for the user) for anything the scene loader could not have known, such as
+// a light without visible power.
 RenderResult render(const scene::Scene& scene, const RenderSettings& settings);
 
 } // namespace relray::render

@@ -1,0 +1,104 @@
+// The film: where pixels live (docs/outputs.md). It owns the channel layout, the table of
+// AOVs (the one place their keys, channel names, units and meanings are written), the
+// per-pixel estimate and its standard error, the image's noise estimate, the float32
+// clamping and its count, and the conversion of XYZ to the output colour space
+// (scene-linear Rec.709, D65). develop() hands an Image to io.
+//
+// Threads: each pixel is written by one thread (commit), so tiles run in any order and
+// the developed bytes do not depend on the thread count.
+#pragma once
+
+#include "relray/render/image.h"
+
+#include <atomic>
+#include <cstdint>
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+#include <string>
+#include <vector>
+
+namespace relray::render {
+
+// What the pixel-centre ray gives the AOVs (docs/outputs.md): its Doppler factor and world
+// direction, and its first hit where a trace was asked for.
+struct CentreSample {
+  bool has_ray = false; // the projection has a ray through the pixel centre
+  double doppler = 0.0;
+  glm::dvec3 world_direction{0.0};
+  bool hit = false;
+  double depth = 0.0;
+  glm::dvec3 normal{0.0};
+  int object = -1;
+};
+
+struct PixelEstimate;
+
+// One row of the AOV table.
+struct AovSpec {
+  const char* key;                    // output.aovs key
+  std::vector<const char*> channels;  // EXR channel names
+  const char* unit;                   // for docs and `relray info`
+  const char* doc;                    // meaning, as written into the metadata
+  bool needs_trace;                   // needs the centre ray's first hit
+  bool from_samples;                  // filled from the samples, not the centre ray
+  double (*value)(const CentreSample&, const PixelEstimate&, int k); // channel k's value
+};
+const std::vector<AovSpec>& aov_table();
+const AovSpec* find_aov(const std::string& key);
+
+// Welford's running mean and variance of one pixel's RGB samples.
+struct PixelEstimate {
+  glm::dvec3 mean{0.0}, m2{0.0};
+  std::uint32_t n = 0;
+  // Standard error of the mean per channel (0 for fewer than two samples).
+  glm::dvec3 standard_error() const;
+};
+
+struct FilmOutput {
+  Image image;                      // channels only: metadata is added by the caller
+  double relative_noise = -1.0;     // see Film::relative_noise
+  std::uint64_t clamped_values = 0; // values clamped to the float32 range, over all commits
+};
+
+class Film {
+public:
+  // `aovs`: keys of aov_table(); throws std::invalid_argument for an unknown one.
+  Film(int width, int height, const std::vector<std::string>& aovs);
+  Film(const Film&) = delete;
+  Film& operator=(const Film&) = delete;
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  const std::vector<const AovSpec*>& aovs() const { return aovs_; }
+  bool wants(const char* key) const;
+  bool needs_centre_ray() const { return needs_centre_ray_; }
+  bool needs_centre_trace() const { return needs_centre_trace_; }
+
+  // Adds one XYZ sample to a pixel's estimate, in the output colour space. Samples that are
+  // not finite are dropped and counted (never written); returns false for them.
+  bool add_sample(PixelEstimate& e, const glm::dvec3& xyz) const;
+  // Writes pixel (x, y): its estimate and, where the film has AOVs, its centre sample.
+  // Values beyond the float32 range are clamped and counted; returns how many this pixel had.
+  std::uint64_t commit(int x, int y, const PixelEstimate& e, const CentreSample& c);
+
+  FilmOutput develop() const;
+
+  // The rms standard error of pixel luminance over the mean pixel luminance (the error a
+  // viewer of the image sees, with the box filter's own sampling); -1 where no estimate
+  // exists (fewer than 2 samples in every pixel, a black image, non-finite sums).
+  double relative_noise() const;
+
+private:
+  int width_, height_;
+  glm::dmat3 xyz_to_rgb_;
+  std::vector<const AovSpec*> aovs_;
+  std::vector<size_t> first_channel_; // per aovs_ entry
+  bool needs_centre_ray_ = false, needs_centre_trace_ = false;
+  Image image_;
+  // Per-pixel luminance and variance of its mean, reduced in pixel order by develop().
+  std::vector<double> luminance_, variance_;
+  std::vector<std::uint32_t> samples_; // per pixel, the number of finite samples
+  std::atomic<std::uint64_t> clamped_{0};
+};
+
+} // namespace relray::render

@@ -1,0 +1,37 @@
+// The integrator: the radiance a world-frame ray brings back to the observer (the paper's
+// eq. 7-13, docs/physics.md section 3). Li(ray, D) traces the ray in S, shades the hit
+// (Lambert with one shadow ray per light, emitters, or the background on a miss) and
+// observes the world-frame spectrum at Doppler factor D under the effect switches the
+// prepared scene was bound with. It knows nothing of cameras, pixels or observers, so
+// tests can call it on rays of their own and packets can later replace its insides.
+#pragma once
+
+#include "relray/geometry/ray.h"
+#include "relray/render/prepared_scene.h"
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+
+namespace relray::render {
+
+// Work counters (per thread; summed into the frame's statistics). They are the render
+// plan's test hooks: a stage the plan skips leaves its counter at 0.
+struct IntegratorCounters {
+  std::uint64_t primary = 0, shadow = 0, aov = 0;
+  std::uint64_t spectral = 0; // observations of a radiance term (one per emitter hit, lit light, background)
+};
+
+class Integrator {
+public:
+  explicit Integrator(const PreparedScene& scene) : scene_(scene) {}
+  // XYZ (Y in cd/m^2) arriving along the world ray (its origin is the observer's event,
+  // its direction the viewing direction d in S) at Doppler factor D.
+  glm::dvec3 Li(const geometry::Ray& ray, double D, IntegratorCounters& c) const;
+  // The first hit of a world ray, for AOVs.
+  geometry::Hit first_hit(const geometry::Ray& ray, IntegratorCounters& c) const;
+
+private:
+  const PreparedScene& scene_;
+};
+
+} // namespace relray::render

@@ -1,0 +1,77 @@
+// Everything a scene needs before its first frame, built once and shared read-only by all
+// frames and threads (docs/architecture.md): the CIE tables and wavelength quadrature (the
+// spectral sensor), every radiance term bound to its observation method, the Embree
+// geometry and the per-object shading. Nothing here depends on the observer, so an
+// animation renders every frame from one PreparedScene.
+#pragma once
+
+#include "relray/geometry/embree_scene.h"
+#include "relray/relativity/effects.h"
+#include "relray/render/shading.h"
+#include "relray/scene/scene.h"
+#include "relray/spectral/cmf.h"
+
+#include <glm/vec3.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace relray::render {
+
+// Per-object shading data: the material and, for checkered planes, the plane's frame.
+struct ObjectShading {
+  int material = -1;
+  int checker_material = -1;
+  double checker_size = 1.0;
+  glm::dvec3 origin{0.0}, u{1, 0, 0}, v{0, 0, 1};
+  // The material at world point p (the checker's squares: docs/scene-format.md).
+  int material_at(const glm::dvec3& p) const;
+};
+
+// The scene's identity and options as they go into each frame's metadata.
+struct SceneInfo {
+  std::filesystem::path file;
+  std::string file_sha256;
+  std::string source_json;
+  std::vector<std::string> overrides;
+  std::string spectral_method; // "auto" or "exact"
+  int spectral_samples = 0;
+  glm::dvec3 camera_forward{0, 0, 1}, camera_up{0, 1, 0}; // as the scene gave them, in S'
+};
+
+class PreparedScene {
+public:
+  // Throws std::runtime_error naming the scene file for what the loader could not know
+  // (a light without visible power), GeometryError for Embree failures.
+  explicit PreparedScene(const scene::Scene& scene);
+  PreparedScene(const PreparedScene&) = delete;
+  PreparedScene& operator=(const PreparedScene&) = delete;
+
+  const spectral::ColorMatchingFunctions& cmf() const { return *cmf_; }
+  const SpectralSensor& sensor() const { return *sensor_; }
+  const ShadingModel& shading() const { return shading_; }
+  const geometry::SceneGeometry& geometry() const { return *geometry_; }
+  const std::vector<ObjectShading>& objects() const { return objects_; }
+  const relativity::Effects& effects() const { return effects_; }
+  const SceneInfo& info() const { return info_; }
+
+  // What was built, for the render plan: a Lambert material lit by some light is used
+  // by some object (shadow rays are cast), and how many (material, light) terms exist.
+  bool casts_shadow_rays() const { return shadow_rays_; }
+  int lambert_light_pairs() const { return lambert_light_pairs_; }
+  bool has_background() const { return shading_.has_background; }
+
+private:
+  SceneInfo info_;
+  relativity::Effects effects_;
+  std::unique_ptr<const spectral::ColorMatchingFunctions> cmf_;
+  std::unique_ptr<const SpectralSensor> sensor_; // refers to *cmf_
+  ShadingModel shading_;                         // bound to *sensor_
+  std::unique_ptr<const geometry::Device> device_;
+  std::unique_ptr<const geometry::SceneGeometry> geometry_; // made from *device_
+  std::vector<ObjectShading> objects_;
+  bool shadow_rays_ = false;
+  int lambert_light_pairs_ = 0;
+};
+
+} // namespace relray::render

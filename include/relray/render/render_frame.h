@@ -1,0 +1,47 @@
+// One frame: the tile loop over a film, for one observer and one projection, on a scene
+// prepared once (docs/architecture.md). Per sample: film point -> camera direction
+// (projection) -> S' direction (observer orientation) -> inverse aberration -> world ray
+// and Doppler factor D -> Integrator::Li -> the film's estimate. Tiles run on TBB; every
+// random number is a function of (seed, pixel, sample), so the bytes do not depend on the
+// thread count, and a frame depends only on its own inputs (frames can be split across
+// processes in any way).
+#pragma once
+
+#include "relray/camera/observer.h"
+#include "relray/camera/projection.h"
+#include "relray/render/film.h"
+#include "relray/render/prepared_scene.h"
+
+#include <cstdint>
+
+namespace relray::render {
+
+struct FrameOptions {
+  std::uint32_t spp = 1; // >= 1
+  std::uint64_t seed = 1;
+  int threads = 0; // 0: all hardware threads
+};
+
+struct RenderStats {
+  std::uint64_t primary_rays = 0;
+  std::uint64_t shadow_rays = 0;
+  std::uint64_t aov_rays = 0;          // pixel-centre rays for AOVs
+  std::uint64_t nonfinite_samples = 0; // samples whose value was NaN or inf (dropped, reported)
+  std::uint64_t clamped_values = 0;    // pixel values beyond float32 range (clamped, reported)
+  // Work the render plan may skip, counted so that tests can check it was skipped.
+  std::uint64_t aberrations = 0;          // inverse aberrations of a direction
+  std::uint64_t doppler_evaluations = 0;  // D computed without aberration
+  std::uint64_t spectral_evaluations = 0; // observations of a radiance term
+  double seconds = 0.0;                   // wall time of the tile loop
+  // Estimated Monte Carlo error (Film::relative_noise); negative when there is none.
+  double relative_noise = -1.0;
+  int threads = 0;
+  std::uint64_t rays() const { return primary_rays + shadow_rays + aov_rays; }
+};
+
+// Renders into `film` (whose size must be the projection's). Fills every counter but
+// relative_noise and clamped_values, which come from film.develop().
+RenderStats render_frame(const PreparedScene& scene, const camera::Observer& observer,
+                         const camera::Projection& projection, Film& film, const FrameOptions& options);
+
+} // namespace relray::render

@@ -1,0 +1,152 @@
+#include "relray/render/film.h"
+
+#include "relray/spectral/colour.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace relray::render {
+
+namespace {
+
+// The Rec.709 luminance row (Y of linear Rec.709 RGB).
+constexpr glm::dvec3 kLuminanceRow(0.2126, 0.7152, 0.0722);
+
+float to_float(double v, std::uint64_t& clamped) {
+  constexpr double fmax = double(std::numeric_limits<float>::max());
+  if (v > fmax) {
+    ++clamped;
+    return std::numeric_limits<float>::max();
+  }
+  if (v < -fmax) {
+    ++clamped;
+    return -std::numeric_limits<float>::max();
+  }
+  return float(v);
+}
+
+} // namespace
+
+// The AOVs, in channel order. Misses: depth 0, normal 0, object_id -1.
+const std::vector<AovSpec>& aov_table() {
+  static const std::vector<AovSpec> table = {
+      {"doppler", {"D"}, "1", "Doppler factor of the pixel-centre ray (lambda_obs = D lambda_world)", false, false,
+       [](const CentreSample& c, const PixelEstimate&, int) { return c.doppler; }},
+      {"depth", {"Z"}, "scene units", "world-frame distance to the first hit along the centre ray (0 = no hit)",
+       true, false, [](const CentreSample& c, const PixelEstimate&, int) { return c.hit ? c.depth : 0.0; }},
+      {"world_direction", {"world_dir.X", "world_dir.Y", "world_dir.Z"}, "unit vector",
+       "world-frame centre direction", false, false,
+       [](const CentreSample& c, const PixelEstimate&, int k) { return c.world_direction[k]; }},
+      {"normal", {"N.X", "N.Y", "N.Z"}, "unit vector", "world normal facing the viewer (0 = no hit)", true, false,
+       [](const CentreSample& c, const PixelEstimate&, int k) { return c.hit ? c.normal[k] : 0.0; }},
+      {"object_id", {"object_id"}, "index", "index into objects (-1 = no hit)", true, false,
+       [](const CentreSample& c, const PixelEstimate&, int) { return double(c.object); }},
+      {"stderr", {"stderr.R", "stderr.G", "stderr.B"}, "as R, G, B", "standard error of the pixel mean", false,
+       true, [](const CentreSample&, const PixelEstimate& e, int k) { return e.standard_error()[k]; }},
+  };
+  return table;
+}
+
+const AovSpec* find_aov(const std::string& key) {
+  for (const AovSpec& a : aov_table())
+    if (key == a.key) return &a;
+  return nullptr;
+}
+
+glm::dvec3 PixelEstimate::standard_error() const {
+  return n > 1 ? glm::sqrt(m2 / (double(n) * double(n - 1))) : glm::dvec3(0.0);
+}
+
+Film::Film(int width, int height, const std::vector<std::string>& keys)
+    : width_(width), height_(height), xyz_to_rgb_(spectral::xyz_to_rec709_matrix()) {
+  if (width <= 0 || height <= 0) throw std::invalid_argument("film: width and height must be >= 1");
+  const size_t npix = size_t(width) * size_t(height);
+  image_.width = width;
+  image_.height = height;
+  for (const char* n : {"R", "G", "B"})
+    image_.channels.push_back(Channel{n, std::vector<float>(npix, 0.0f)});
+  // Channels follow the table's order, whatever order the scene listed the keys in.
+  for (const AovSpec& a : aov_table()) {
+    bool asked = false;
+    for (const std::string& k : keys)
+      asked = asked || k == a.key;
+    if (!asked) continue;
+    aovs_.push_back(&a);
+    first_channel_.push_back(image_.channels.size());
+    for (const char* n : a.channels)
+      image_.channels.push_back(Channel{n, std::vector<float>(npix, 0.0f)});
+    needs_centre_ray_ = needs_centre_ray_ || !a.from_samples;
+    needs_centre_trace_ = needs_centre_trace_ || a.needs_trace;
+  }
+  for (const std::string& k : keys)
+    if (!find_aov(k)) throw std::invalid_argument("film: unknown AOV '" + k + "'");
+  luminance_.assign(npix, 0.0);
+  variance_.assign(npix, 0.0);
+  samples_.assign(npix, 0);
+}
+
+bool Film::wants(const char* key) const {
+  for (const AovSpec* a : aovs_)
+    if (std::string(a->key) == key) return true;
+  return false;
+}
+
+bool Film::add_sample(PixelEstimate& e, const glm::dvec3& xyz) const {
+  const glm::dvec3 rgb = xyz_to_rgb_ * xyz;
+  if (!std::isfinite(rgb.x) || !std::isfinite(rgb.y) || !std::isfinite(rgb.z)) return false;
+  ++e.n;
+  const glm::dvec3 delta = rgb - e.mean;
+  e.mean += delta / double(e.n);
+  e.m2 += delta * (rgb - e.mean);
+  return true;
+}
+
+std::uint64_t Film::commit(int x, int y, const PixelEstimate& e, const CentreSample& c) {
+  const size_t p = size_t(y) * size_t(width_) + size_t(x);
+  std::uint64_t clamped = 0;
+  for (int k = 0; k < 3; ++k)
+    image_.channels[size_t(k)].data[p] = to_float(e.mean[k], clamped);
+  // Luminance and the variance of its pixel mean, for the image's noise estimate; both are
+  // exact functions of this pixel's samples.
+  luminance_[p] = glm::dot(kLuminanceRow, e.mean);
+  variance_[p] = e.n > 1 ? glm::dot(kLuminanceRow * kLuminanceRow, e.m2) / (double(e.n) * double(e.n - 1)) : 0.0;
+  samples_[p] = e.n;
+  for (size_t i = 0; i < aovs_.size(); ++i) {
+    const AovSpec& a = *aovs_[i];
+    for (size_t k = 0; k < a.channels.size(); ++k)
+      image_.channels[first_channel_[i] + k].data[p] = to_float(a.value(c, e, int(k)), clamped);
+  }
+  if (clamped > 0) clamped_ += clamped; // rare: no contention in the common case
+  return clamped;
+}
+
+double Film::relative_noise() const {
+  // Sums are scaled by the brightest pixel so that they cannot overflow.
+  bool some_variance = false;
+  for (std::uint32_t n : samples_)
+    some_variance = some_variance || n > 1;
+  if (!some_variance || luminance_.empty()) return -1.0;
+  double peak = 0.0;
+  for (double y : luminance_)
+    peak = std::max(peak, std::abs(y));
+  if (!(peak > 0.0) || !std::isfinite(peak)) return -1.0;
+  double sum_y = 0.0, sum_var = 0.0;
+  for (size_t p = 0; p < luminance_.size(); ++p) {
+    sum_y += luminance_[p] / peak;
+    sum_var += variance_[p] / peak / peak;
+  }
+  const double n = double(luminance_.size());
+  const double r = std::sqrt(sum_var / n) / (sum_y / n);
+  return std::isfinite(r) && r >= 0.0 ? r : -1.0;
+}
+
+FilmOutput Film::develop() const {
+  FilmOutput out;
+  out.image = image_;
+  out.relative_noise = relative_noise();
+  out.clamped_values = clamped_.load();
+  return out;
+}
+
+} // namespace relray::render

@@ -1,0 +1,85 @@
+#include "relray/render/prepared_scene.h"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <stdexcept>
+
+namespace relray::render {
+
+namespace {
+
+std::vector<ObjectShading> prepare_objects(const scene::Scene& sc) {
+  std::vector<ObjectShading> out;
+  for (const scene::ObjectDesc& o : sc.objects) {
+    ObjectShading s;
+    s.material = o.material;
+    if (o.type == scene::ObjectDesc::Type::Plane && o.checker) {
+      s.checker_material = o.checker->material;
+      s.checker_size = o.checker->size;
+      s.origin = o.point;
+      const glm::dvec3 n = glm::normalize(o.normal);
+      // The squares follow the two world axes other than the normal's dominant one, in
+      // x, y, z order, projected into the plane (docs/scene-format.md): for a y-up floor
+      // the cells are floor(x / size) + floor(z / size) measured from `point`.
+      const glm::dvec3 an = glm::abs(n);
+      const int dominant = an.x >= an.y && an.x >= an.z ? 0 : (an.y >= an.z ? 1 : 2);
+      glm::dvec3 e[2];
+      for (int i = 0, k = 0; i < 3; ++i)
+        if (i != dominant) e[k++] = glm::dvec3(i == 0, i == 1, i == 2);
+      s.u = glm::normalize(e[0] - glm::dot(e[0], n) * n);
+      const glm::dvec3 v = e[1] - glm::dot(e[1], n) * n - glm::dot(e[1], s.u) * s.u;
+      s.v = glm::normalize(v);
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string scene_name(const scene::Scene& sc) { return sc.file.empty() ? std::string("scene") : sc.file.string(); }
+
+} // namespace
+
+int ObjectShading::material_at(const glm::dvec3& p) const {
+  if (checker_material < 0) return material;
+  const glm::dvec3 q = p - origin;
+  // Parity of floor(u) + floor(v) computed on doubles (fmod is exact), so that no cast
+  // can overflow for far hits or tiny squares; non-finite cells count as even.
+  auto odd = [](double x) { return std::isfinite(x) && std::fmod(std::floor(x), 2.0) != 0.0; };
+  const bool a = odd(glm::dot(q, u) / checker_size), b = odd(glm::dot(q, v) / checker_size);
+  return a != b ? checker_material : material;
+}
+
+PreparedScene::PreparedScene(const scene::Scene& sc)
+    : info_{sc.file,
+            sc.file_sha256,
+            sc.source_json,
+            sc.overrides,
+            sc.render.spectral.method,
+            sc.render.spectral.samples,
+            sc.camera.forward,
+            sc.camera.up},
+      effects_(sc.render.effects) {
+  cmf_ = std::make_unique<const spectral::ColorMatchingFunctions>(spectral::ColorMatchingFunctions::load_cie1931());
+  sensor_ = std::make_unique<const SpectralSensor>(*cmf_, sc.render.spectral.samples, sc.render.effects,
+                                                   sc.render.spectral.method == "auto");
+  try {
+    shading_ = prepare_shading(sc, *cmf_);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(scene_name(sc) + ": " + e.what());
+  }
+  sensor_->bind(shading_);
+  device_ = std::make_unique<const geometry::Device>();
+  geometry_ = std::make_unique<const geometry::SceneGeometry>(*device_, sc);
+  objects_ = prepare_objects(sc);
+
+  // From what was built: a Lambert material with per-light terms, used by an object (as
+  // its material or its checker's), makes shadow rays.
+  for (const PreparedMaterial& m : shading_.materials)
+    if (!m.emitter) lambert_light_pairs_ += int(m.per_light.size());
+  for (const ObjectShading& o : objects_)
+    for (int mi : {o.material, o.checker_material})
+      if (mi >= 0 && !shading_.materials[size_t(mi)].emitter && !shading_.materials[size_t(mi)].per_light.empty())
+        shadow_rays_ = true;
+}
+
+} // namespace relray::render

@@ -1,0 +1,152 @@
+#include "relray/render/render_frame.h"
+
+#include "relray/geometry/fp_mode.h"
+#include "relray/render/integrator.h"
+#include "relray/render/sampler.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <limits>
+#include <stdexcept>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+namespace relray::render {
+
+namespace {
+
+constexpr int kTile = 16;
+
+struct Counters {
+  IntegratorCounters in;
+  std::uint64_t nonfinite = 0, aberrations = 0, dopplers = 0;
+};
+
+// The per-frame constants of the loop: what the plan decided, read once.
+struct FrameContext {
+  const PreparedScene& scene;
+  const camera::Observer& observer;
+  const camera::Projection& projection;
+  Film& film;
+  Integrator integrator;
+  bool aberrate;       // inverse-aberrate primary rays
+  bool doppler_factor; // D per sample (Doppler or searchlight on, observer moving)
+
+  // World direction and D of an S' direction, as the plan says.
+  relativity::AberratedDirection to_world(const glm::dvec3& d_obs, Counters& c) const {
+    if (aberrate) {
+      ++c.aberrations;
+      return observer.aberration().to_world(d_obs);
+    }
+    // Aberration off or observer at rest: the world ray is the observer ray; D is still
+    // that of the observer direction (docs/physics.md section 3).
+    if (!doppler_factor) return {d_obs, 1.0};
+    ++c.dopplers;
+    return {d_obs, observer.aberration().doppler_from_observer(d_obs)};
+  }
+
+  geometry::Ray world_ray(const glm::dvec3& d) const {
+    return {observer.position(), d, 0.0, std::numeric_limits<double>::infinity()};
+  }
+
+  // One pixel: the box-filtered mean of spp samples, its standard error, and the
+  // pixel-centre AOVs. Writes only this pixel, so tiles can run in any order.
+  void pixel(int x, int y, std::uint64_t seed, std::uint32_t spp, Counters& c) const {
+    const size_t p = size_t(y) * size_t(film.width()) + size_t(x);
+    const std::uint32_t pattern = std::uint32_t(mix64(seed ^ mix64(p)));
+    PixelEstimate e;
+    for (std::uint32_t s = 0; s < spp; ++s) {
+      const glm::dvec2 u = cmj_sample(s, spp, pattern);
+      const std::optional<glm::dvec3> d = projection.direction(x + u.x, y + u.y);
+      if (!d) continue; // no ray through this film point: the sample adds nothing
+      const relativity::AberratedDirection w = to_world(observer.to_frame(*d), c);
+      if (!film.add_sample(e, integrator.Li(world_ray(w.direction), w.doppler, c.in)))
+        ++c.nonfinite; // dropped from the mean and reported, never written
+    }
+    CentreSample cs;
+    if (film.needs_centre_ray()) centre(x, y, cs, c);
+    film.commit(x, y, e, cs);
+  }
+
+  void centre(int x, int y, CentreSample& cs, Counters& c) const {
+    const std::optional<glm::dvec3> d = projection.direction(x + 0.5, y + 0.5);
+    if (!d) return;
+    cs.has_ray = true;
+    const glm::dvec3 dc = observer.to_frame(*d);
+    relativity::AberratedDirection wc = to_world(dc, c);
+    // The D AOV is the physical Doppler factor even where the effect switches leave it unused.
+    if (!doppler_factor) {
+      ++c.dopplers;
+      wc.doppler = observer.aberration().doppler_from_observer(dc);
+    }
+    cs.doppler = wc.doppler;
+    cs.world_direction = wc.direction;
+    if (!film.needs_centre_trace()) return;
+    const geometry::Hit h = integrator.first_hit(world_ray(wc.direction), c.in);
+    cs.hit = h.hit;
+    cs.depth = h.t;
+    cs.normal = h.normal;
+    cs.object = h.object;
+  }
+};
+
+} // namespace
+
+RenderStats render_frame(const PreparedScene& scene, const camera::Observer& observer,
+                         const camera::Projection& projection, Film& film, const FrameOptions& opt) {
+  if (film.width() != projection.width() || film.height() != projection.height())
+    throw std::invalid_argument("render_frame: the film's size differs from the projection's");
+  if (opt.spp < 1) throw std::invalid_argument("render_frame: spp must be >= 1");
+  const relativity::Effects& fx = scene.effects();
+  const bool moving = !observer.at_rest();
+  const FrameContext ctx{scene,    observer, projection, film, Integrator(scene), moving && fx.aberration,
+                         moving && (fx.doppler || fx.searchlight)};
+
+  const int W = film.width(), H = film.height();
+  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
+  // More threads than cores only oversubscribe; TBB would refuse the extra workers anyway.
+  const int cores = tbb::this_task_arena::max_concurrency();
+  const int threads = opt.threads > 0 ? std::min(opt.threads, cores) : cores;
+  std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, aberrations{0}, dopplers{0},
+      spectral{0};
+
+  const auto t0 = std::chrono::steady_clock::now();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
+      const geometry::ScopedTraceFpMode fp;
+      Counters c;
+      for (int tile = r.begin(); tile != r.end(); ++tile) {
+        const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+        for (int y = y0; y < std::min(y0 + kTile, H); ++y)
+          for (int x = x0; x < std::min(x0 + kTile, W); ++x)
+            ctx.pixel(x, y, opt.seed, opt.spp, c);
+      }
+      // Integer sums: the totals do not depend on how TBB split the work.
+      primary += c.in.primary;
+      shadow += c.in.shadow;
+      aov += c.in.aov;
+      spectral += c.in.spectral;
+      nonfinite += c.nonfinite;
+      aberrations += c.aberrations;
+      dopplers += c.dopplers;
+    });
+  });
+  const auto t1 = std::chrono::steady_clock::now();
+
+  RenderStats st;
+  st.primary_rays = primary;
+  st.shadow_rays = shadow;
+  st.aov_rays = aov;
+  st.nonfinite_samples = nonfinite;
+  st.aberrations = aberrations;
+  st.doppler_evaluations = dopplers;
+  st.spectral_evaluations = spectral;
+  st.seconds = std::chrono::duration<double>(t1 - t0).count();
+  st.threads = threads;
+  return st;
+}
+
+} // namespace relray::render

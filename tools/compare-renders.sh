@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Renders every scene in scenes/ (and a few variants that exercise other render-plan
+# stages) with two relray binaries and compares the EXR files byte for byte. Used to show
+# that a refactor changes no pixel and no metadata:
+#   bash tools/compare-renders.sh OLD_BINARY NEW_BINARY [spp]
+# Exits 1 if any pair differs. --reproducible makes the files byte-comparable.
+set -euo pipefail
+old=$1
+new=$2
+spp=${3:-2}
+repo=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d /tmp/relray-compare.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+variants=(
+  ""
+  "--set camera.velocity.beta=0"
+  "--set camera.velocity.rapidity=12"
+  "--set camera.velocity.beta=0.9 --set camera.velocity.direction=[0,0,-1]"
+  "--set render.effects={\"aberration\":true,\"doppler\":false,\"searchlight\":true}"
+  "--set render.spectral.method=\"exact\""
+  "--set output.aovs=[\"doppler\",\"depth\",\"world_direction\",\"normal\",\"object_id\",\"stderr\"]"
+)
+fail=0
+n=0
+for scene in "$repo"/scenes/*.json; do
+  for i in "${!variants[@]}"; do
+    v=${variants[$i]}
+    name=$(basename "$scene" .json)-$i
+    # shellcheck disable=SC2086
+    "$old" render "$scene" --spp "$spp" --reproducible -o "$work/$name-old.exr" $v >/dev/null 2>"$work/err-old" || { echo "old failed: $name"; cat "$work/err-old"; fail=1; continue; }
+    # shellcheck disable=SC2086
+    "$new" render "$scene" --spp "$spp" --reproducible -o "$work/$name-new.exr" $v >/dev/null 2>"$work/err-new" || { echo "new failed: $name"; cat "$work/err-new"; fail=1; continue; }
+    n=$((n + 1))
+    if cmp -s "$work/$name-old.exr" "$work/$name-new.exr"; then
+      echo "same    $name ($v)"
+    else
+      echo "DIFFER  $name ($v)"
+      fail=1
+    fi
+  done
+done
+echo "compared $n renders: $([ $fail -eq 0 ] && echo all byte-identical || echo SOME DIFFER)"
+exit $fail
