@@ -12,7 +12,9 @@
 #include "relray/spectral/observation.h"
 #include "relray/spectral/observed.h"
 
+#include <algorithm>
 #include <benchmark/benchmark.h>
+#include <chrono>
 #include <glm/geometric.hpp>
 
 namespace {
@@ -54,6 +56,44 @@ void BM_RenderDefaultOneThread(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 160 * 90);
 }
 BENCHMARK(BM_RenderDefaultOneThread)->Unit(benchmark::kMillisecond);
+
+// Ten frames of one prepared scene (an animation's shape), all of the same observer so
+// that every frame does the same work. Counters: later_over_first, the median whole cost
+// (film, loop, develop, metadata) of frames 2..10 over the first frame's tile loop (at or
+// below ~1: later frames rebuild nothing); later_overhead_ms, the median time of frames
+// 2..10 outside their tile loop.
+void BM_TenFramesOnePreparedScene(benchmark::State& state) {
+  const auto sc = bench_scene(160, 90);
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<double> ratios, overheads;
+  for (auto _ : state) {
+    const relray::render::PreparedScene prepared(sc);
+    const auto proj = relray::camera::make_projection(sc.camera);
+    const auto observer = relray::camera::Observer::from_camera(sc.camera);
+    double first_loop = 0.0;
+    std::vector<double> walls, over;
+    for (int i = 0; i < 10; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto r = relray::render::render_observer(prepared, observer, *proj, {}, {1, 1, 1}, true);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (i == 0) {
+        first_loop = r.stats.seconds;
+      } else {
+        walls.push_back(wall);
+        over.push_back(wall - r.stats.seconds);
+      }
+    }
+    ratios.push_back(median(walls) / first_loop);
+    overheads.push_back(1e3 * median(over));
+  }
+  state.counters["later_over_first"] = median(ratios);
+  state.counters["later_overhead_ms"] = median(overheads);
+  state.SetItemsProcessed(state.iterations() * 10 * 160 * 90);
+}
+BENCHMARK(BM_TenFramesOnePreparedScene)->Unit(benchmark::kMillisecond);
 
 void BM_InverseAberration(benchmark::State& state) {
   const relray::relativity::Aberration ab(relray::relativity::Velocity::from_beta(0.9, {0, 0, 1}));

@@ -13,3 +13,7 @@ target_compile_definitions(relray_tests PRIVATE
   RELRAY_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(relray_tests relray)
 gtest_discover_tests(relray_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The module order of the include graph (relativity -> ... -> cli), as a test of its own.
+add_test(NAME ModuleOrder.HeadersPointDownOnly
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_module_order.cmake)

@@ -12,12 +12,15 @@ out = subprocess.run([exe, "--benchmark_format=json", f"--benchmark_repetitions=
                       "--benchmark_report_aggregates_only=true"],
                      check=True, capture_output=True, text=True).stdout
 rows = {}
+counters = {}
 for b in json.loads(out)["benchmarks"]:
     if b.get("aggregate_name") != "median":
         continue
     name = b["run_name"]
     ips = b.get("items_per_second")
     rows[name] = 1e9 / ips if ips else None  # ns per item
+    if "later_over_first" in b:
+        counters[name] = (b["later_over_first"], b["later_overhead_ms"])
 
 base = rows.get("BM_BaselineEmbreePrimary")
 print(f"{'benchmark':40s} {'ns/item (median)':>18s} {'x baseline':>12s}")
@@ -25,3 +28,6 @@ for name, ns in rows.items():
     ratio = f"{ns / base:12.2f}" if (ns and base) else " " * 12
     print(f"{name:40s} {ns:18.1f} {ratio}")
 print("baseline: BM_BaselineEmbreePrimary = one Embree closest-hit query per primary ray, no shading")
+for name, (ratio, over) in counters.items():
+    print(f"{name}: frames 2..10, whole frame / frame 1's tile loop = {ratio:.2f} (median); "
+          f"time outside the tile loop {over:.3f} ms per frame")

@@ -51,8 +51,10 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
   std::snprintf(event, sizeof event, "[%.17g, %.17g, %.17g, %.17g] (ct, x, y, z) in S", observer.time(),
                 observer.position().x, observer.position().y, observer.position().z);
   a.push_back(Attribute::str("relray:camera_event", event));
-  a.push_back(Attribute::str("relray:camera_forward", vec(sc.camera_forward) + " in S'"));
-  a.push_back(Attribute::str("relray:camera_up", vec(sc.camera_up) + " in S'"));
+  // The orientation the frame used (unit, up orthogonal to forward), which for an animation
+  // is the observer's of that frame rather than the scene's camera.
+  a.push_back(Attribute::str("relray:camera_forward", vec(observer.forward()) + " in S'"));
+  a.push_back(Attribute::str("relray:camera_up", vec(observer.up()) + " in S'"));
   a.push_back(Attribute::str("relray:pixel_convention", projection.pixel_convention()));
 
   const relativity::Velocity& v = observer.velocity();

@@ -55,9 +55,7 @@ PreparedScene::PreparedScene(const scene::Scene& sc)
             sc.source_json,
             sc.overrides,
             sc.render.spectral.method,
-            sc.render.spectral.samples,
-            sc.camera.forward,
-            sc.camera.up},
+            sc.render.spectral.samples},
       effects_(sc.render.effects) {
   cmf_ = std::make_unique<const spectral::ColorMatchingFunctions>(spectral::ColorMatchingFunctions::load_cie1931());
   sensor_ = std::make_unique<const SpectralSensor>(*cmf_, sc.render.spectral.samples, sc.render.effects,

@@ -36,7 +36,6 @@ struct SceneInfo {
   std::vector<std::string> overrides;
   std::string spectral_method; // "auto" or "exact"
   int spectral_samples = 0;
-  glm::dvec3 camera_forward{0, 0, 1}, camera_up{0, 1, 0}; // as the scene gave them, in S'
 };
 
 class PreparedScene {
