@@ -116,16 +116,31 @@ private:
 
 } // namespace
 
+// The closed forms each spectrum kind offers (spectrum.h); the default is none.
+std::unique_ptr<const Observation> SmoothSpectrum::closed_form(const SpectralQuadrature&,
+                                                               const relativity::Effects&) const {
+  return nullptr;
+}
+
+std::unique_ptr<const Observation> PlanckSpectrum::closed_form(const SpectralQuadrature& q,
+                                                               const relativity::Effects& fx) const {
+  return std::make_unique<PlanckObservation>(*this, q, fx);
+}
+
+std::unique_ptr<const Observation> RayleighJeansSpectrum::closed_form(const SpectralQuadrature& q,
+                                                                      const relativity::Effects& fx) const {
+  return std::make_unique<PowerLawObservation>(*this, 4, q, fx, "rayleigh-jeans: D^p x constant XYZ");
+}
+
+std::unique_ptr<const Observation> ConstantSpectrum::closed_form(const SpectralQuadrature& q,
+                                                                 const relativity::Effects& fx) const {
+  return std::make_unique<PowerLawObservation>(*this, 0, q, fx, "constant: D^p x constant XYZ");
+}
+
 std::unique_ptr<const Observation> make_observation(const SpectrumPtr& spectrum, const SpectralQuadrature& q,
                                                     const relativity::Effects& fx, bool closed_forms) {
-  if (closed_forms) {
-    if (const auto* p = dynamic_cast<const PlanckSpectrum*>(spectrum.get()))
-      return std::make_unique<PlanckObservation>(*p, q, fx);
-    if (const auto* r = dynamic_cast<const RayleighJeansSpectrum*>(spectrum.get()))
-      return std::make_unique<PowerLawObservation>(*r, 4, q, fx, "rayleigh-jeans: D^p x constant XYZ");
-    if (const auto* c = dynamic_cast<const ConstantSpectrum*>(spectrum.get()))
-      return std::make_unique<PowerLawObservation>(*c, 0, q, fx, "constant: D^p x constant XYZ");
-  }
+  if (closed_forms)
+    if (std::unique_ptr<const Observation> exact = spectrum->closed_form(q, fx)) return exact;
   return std::make_unique<DirectQuadrature>(spectrum, q, fx);
 }
 

@@ -3,6 +3,8 @@
 #include "relray/spectral/constants.h"
 
 #include <cmath>
+#include <span>
+#include <vector>
 
 namespace relray::spectral {
 
@@ -23,6 +25,44 @@ double line_exponent(const relativity::Effects& fx) {
   return 0.0;
 }
 
+// Per-thread buffer for the node arguments and values of direct quadrature: grown to
+// the largest quadrature once, then reused, so a call allocates nothing. A sample()
+// that itself runs a quadrature (re-entry on the same thread) gets its own vector.
+class NodeScratch {
+public:
+  explicit NodeScratch(std::size_t n) {
+    if (shared().busy) {
+      own_.resize(n);
+      data_ = own_.data();
+      return;
+    }
+    Shared& sh = shared();
+    if (sh.buffer.size() < n) sh.buffer.resize(n);
+    sh.busy = true;
+    held_ = true;
+    data_ = sh.buffer.data();
+  }
+  ~NodeScratch() {
+    if (held_) shared().busy = false;
+  }
+  NodeScratch(const NodeScratch&) = delete;
+  NodeScratch& operator=(const NodeScratch&) = delete;
+  std::span<double> span(std::size_t offset, std::size_t n) const { return {data_ + offset, n}; }
+
+private:
+  struct Shared {
+    std::vector<double> buffer;
+    bool busy = false;
+  };
+  static Shared& shared() {
+    thread_local Shared s;
+    return s;
+  }
+  std::vector<double> own_;
+  double* data_ = nullptr;
+  bool held_ = false;
+};
+
 } // namespace
 
 SmoothTransform smooth_transform(double D, const relativity::Effects& fx) {
@@ -37,8 +77,15 @@ glm::dvec3 observed_xyz(const SmoothSpectrum& s, double D, const relativity::Eff
   glm::dvec3 xyz(0.0);
   if (moderate_doppler(D)) {
     const SmoothTransform t = smooth_transform(D, fx);
-    for (size_t j = 0; j < lambda.size(); ++j)
-      xyz += w[j] * s.value(lambda[j] * t.arg_scale);
+    // Every node in one sample() call: arguments lambda'_j / D, then the values.
+    const std::size_t n = lambda.size();
+    NodeScratch scratch(2 * n);
+    const std::span<double> args = scratch.span(0, n), values = scratch.span(n, n);
+    for (std::size_t j = 0; j < n; ++j)
+      args[j] = lambda[j] * t.arg_scale;
+    s.sample(args, values);
+    for (std::size_t j = 0; j < n; ++j)
+      xyz += w[j] * values[j];
     return t.factor * xyz;
   }
   // Extreme Doppler factors (eta beyond ~69 along the motion): exp(log D^p + log L).

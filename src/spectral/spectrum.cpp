@@ -2,8 +2,10 @@
 
 #include "relray/spectral/blackbody.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace relray::spectral {
 
@@ -14,28 +16,99 @@ std::string num(double v) {
   s << v;
   return s.str();
 }
+
+// ", scale s", left out at unit scale (the shapes a scene file describes).
+std::string scale_text(double scale) { return scale == 1.0 ? std::string() : ", scale " + num(scale); }
+
+// k * s(lambda) for a spectrum without its own scale parameter (SmoothSpectrum::scaled's
+// default).
+class ScaledSpectrum final : public SmoothSpectrum {
+public:
+  ScaledSpectrum(SpectrumPtr s, double k) : s_(std::move(s)), k_(k) {}
+  double value(double lambda_m) const override { return k_ * s_->value(lambda_m); }
+  void sample(std::span<const double> lambda_m, std::span<double> out) const override {
+    s_->sample(lambda_m, out);
+    for (double& v : out)
+      v = k_ * v;
+  }
+  double log_value(double lambda_m) const override { return std::log(k_) + s_->log_value(lambda_m); }
+  std::string describe() const override { return num(k_) + " * (" + s_->describe() + ")"; }
+  SpectrumPtr scaled(double k) const override { return std::make_shared<ScaledSpectrum>(s_, k_ * k); }
+
+private:
+  SpectrumPtr s_;
+  double k_;
+};
 } // namespace
 
+void SmoothSpectrum::sample(std::span<const double> lambda_m, std::span<double> out) const {
+  for (std::size_t i = 0; i < lambda_m.size(); ++i)
+    out[i] = value(lambda_m[i]);
+}
+
+SpectrumPtr SmoothSpectrum::scaled(double k) const {
+  SpectrumPtr self = weak_from_this().lock();
+  if (!self)
+    throw std::logic_error("SmoothSpectrum::scaled: \"" + describe() +
+                           "\" is not owned by a SpectrumPtr; create it with std::make_shared or override "
+                           "scaled()");
+  return std::make_shared<ScaledSpectrum>(std::move(self), k);
+}
+
+void ConstantSpectrum::sample(std::span<const double> lambda_m, std::span<double> out) const {
+  std::fill_n(out.begin(), lambda_m.size(), v_);
+}
 std::string ConstantSpectrum::describe() const { return "constant " + num(v_); }
+SpectrumPtr ConstantSpectrum::scaled(double k) const { return std::make_shared<ConstantSpectrum>(v_ * k); }
 
 double PlanckSpectrum::value(double lambda_m) const { return scale_ * planck_radiance(lambda_m, t_); }
+void PlanckSpectrum::sample(std::span<const double> lambda_m, std::span<double> out) const {
+  for (std::size_t i = 0; i < lambda_m.size(); ++i)
+    out[i] = scale_ * planck_radiance(lambda_m[i], t_);
+}
 double PlanckSpectrum::log_value(double lambda_m) const {
   return std::log(scale_) + log_planck_radiance(lambda_m, t_);
 }
-std::string PlanckSpectrum::describe() const { return "planck T=" + num(t_) + " K, scale " + num(scale_); }
+std::string PlanckSpectrum::describe() const { return "planck T=" + num(t_) + " K" + scale_text(scale_); }
+SpectrumPtr PlanckSpectrum::scaled(double k) const {
+  return std::make_shared<PlanckSpectrum>(t_, scale_ * k);
+}
 
 double RayleighJeansSpectrum::value(double lambda_m) const {
   return scale_ * rayleigh_jeans_radiance(lambda_m, t_);
+}
+void RayleighJeansSpectrum::sample(std::span<const double> lambda_m, std::span<double> out) const {
+  for (std::size_t i = 0; i < lambda_m.size(); ++i)
+    out[i] = scale_ * rayleigh_jeans_radiance(lambda_m[i], t_);
 }
 double RayleighJeansSpectrum::log_value(double lambda_m) const {
   return std::log(scale_) + log_rayleigh_jeans_radiance(lambda_m, t_);
 }
 std::string RayleighJeansSpectrum::describe() const {
-  return "rayleigh-jeans T=" + num(t_) + " K, scale " + num(scale_);
+  return "rayleigh-jeans T=" + num(t_) + " K" + scale_text(scale_);
+}
+SpectrumPtr RayleighJeansSpectrum::scaled(double k) const {
+  return std::make_shared<RayleighJeansSpectrum>(t_, scale_ * k);
 }
 
+void ProductSpectrum::sample(std::span<const double> lambda_m, std::span<double> out) const {
+  // A fixed block on the stack: no allocation, and nested products each have their own.
+  constexpr std::size_t kBlock = 128;
+  double b[kBlock];
+  for (std::size_t i = 0; i < lambda_m.size(); i += kBlock) {
+    const std::size_t n = std::min(kBlock, lambda_m.size() - i);
+    const std::span<double> o = out.subspan(i, n);
+    a_->sample(lambda_m.subspan(i, n), o);
+    b_->sample(lambda_m.subspan(i, n), std::span<double>(b, n));
+    for (std::size_t k = 0; k < n; ++k)
+      o[k] = scale_ * o[k] * b[k]; // the order of value(): (scale a) b
+  }
+}
 std::string ProductSpectrum::describe() const {
   return num(scale_) + " * (" + a_->describe() + ") * (" + b_->describe() + ")";
+}
+SpectrumPtr ProductSpectrum::scaled(double k) const {
+  return std::make_shared<ProductSpectrum>(a_, b_, scale_ * k);
 }
 
 } // namespace relray::spectral

@@ -10,8 +10,9 @@
 //                    so XYZ = D^-1 K with one constant vector K: no wavelength loop;
 //   constant:        D^-5 c, a constant vector times a power of D.
 // These are the same quadrature (same nodes and weights), not approximations: they
-// agree with direct quadrature to rounding, which the tests check. Other spectra (such
-// as products with a line-free reflectance) use direct quadrature.
+// agree with direct quadrature to rounding, which the tests check. Each spectrum kind
+// offers its closed form through SmoothSpectrum::closed_form (spectrum.h); the others
+// (such as products with a line-free reflectance) use direct quadrature.
 #pragma once
 
 #include "relray/relativity/effects.h"
@@ -33,7 +34,8 @@ public:
   virtual std::string method() const = 0;
 };
 
-// `closed_forms` false forces direct quadrature for every spectrum (method "exact").
+// The spectrum's closed form when it has one and `closed_forms` is true (method "auto"),
+// else direct quadrature: `closed_forms` false forces it for every spectrum ("exact").
 // The quadrature must outlive the observation.
 std::unique_ptr<const Observation> make_observation(const SpectrumPtr& spectrum, const SpectralQuadrature& q,
                                                     const relativity::Effects& fx, bool closed_forms);

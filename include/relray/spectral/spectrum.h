@@ -4,36 +4,71 @@
 // radiance (W sr^-1 m^-3), light spectra spectral irradiance (W m^-3), reflectances
 // dimensionless in [0, 1]. The Doppler shift evaluates them at lambda'/D, far outside
 // 360-830 nm, so every implementation states its value everywhere (docs/physics.md section 3).
+//
+// A new kind of spectrum is one class: value() and describe() are all it must define.
+// The other virtuals have generic defaults (sample() loops value(), scaled() wraps the
+// spectrum, closed_form() selects direct quadrature) that a kind may specialise.
 #pragma once
+
+#include "relray/relativity/effects.h"
 
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 
 namespace relray::spectral {
 
-class SmoothSpectrum {
+class Observation;
+class SpectralQuadrature;
+class SmoothSpectrum;
+
+using SpectrumPtr = std::shared_ptr<const SmoothSpectrum>;
+
+class SmoothSpectrum : public std::enable_shared_from_this<SmoothSpectrum> {
 public:
   virtual ~SmoothSpectrum() = default;
   virtual double value(double lambda_m) const = 0;
+  // out[i] = value(lambda_m[i]) for every i; the spans have the same size. Direct
+  // quadrature evaluates all its nodes in one call. An override must give exactly the
+  // values value() gives (bit for bit): images do not depend on which one is called.
+  virtual void sample(std::span<const double> lambda_m, std::span<double> out) const;
   // log(value(lambda)), computed so that it stays finite where value() would under- or
   // overflow double (strong Doppler shifts evaluate spectra at lambda'/D for D down to
   // 1e-304). -inf where the value is 0.
   virtual double log_value(double lambda_m) const { return std::log(value(lambda_m)); }
   // Human-readable description for `relray info` and metadata.
   virtual std::string describe() const = 0;
-};
 
-using SpectrumPtr = std::shared_ptr<const SmoothSpectrum>;
+  // k times this spectrum. The closed forms return their own kind with the scale folded
+  // in (so a light's scaled copy keeps its closed form); the default wraps the spectrum,
+  // which must then be owned by a SpectrumPtr (std::logic_error otherwise).
+  virtual SpectrumPtr scaled(double k) const;
+  // The value when the spectrum is the same at every wavelength (a grey reflectance,
+  // which shading folds into a light's own form), otherwise nullopt.
+  virtual std::optional<double> constant_value() const { return std::nullopt; }
+  // An exact rearrangement of the direct quadrature sum over `q`'s nodes under the
+  // effect switches `fx` (spectral method "auto"; observation.h), or nullptr, the
+  // default, for direct quadrature. The quadrature must outlive the observation, and
+  // the observation must not refer to this spectrum (it may outlive it).
+  virtual std::unique_ptr<const Observation> closed_form(const SpectralQuadrature& q,
+                                                         const relativity::Effects& fx) const;
+};
 
 // The same value at every wavelength (a grey reflectance, or a flat emitter).
 class ConstantSpectrum final : public SmoothSpectrum {
 public:
   explicit ConstantSpectrum(double v) : v_(v) {}
   double value(double) const override { return v_; }
+  void sample(std::span<const double> lambda_m, std::span<double> out) const override;
   double log_value(double) const override { return std::log(v_); }
   std::string describe() const override;
-  double constant() const { return v_; }
+  SpectrumPtr scaled(double k) const override;
+  std::optional<double> constant_value() const override { return v_; }
+  // D^p times a constant XYZ (observation.cpp).
+  std::unique_ptr<const Observation> closed_form(const SpectralQuadrature& q,
+                                                 const relativity::Effects& fx) const override;
 
 private:
   double v_;
@@ -44,8 +79,13 @@ class PlanckSpectrum final : public SmoothSpectrum {
 public:
   PlanckSpectrum(double temperature_K, double scale) : t_(temperature_K), scale_(scale) {}
   double value(double lambda_m) const override;
+  void sample(std::span<const double> lambda_m, std::span<double> out) const override;
   double log_value(double lambda_m) const override;
   std::string describe() const override;
+  SpectrumPtr scaled(double k) const override;
+  // B(lambda', T/D) per node (observation.cpp).
+  std::unique_ptr<const Observation> closed_form(const SpectralQuadrature& q,
+                                                 const relativity::Effects& fx) const override;
   double temperature() const { return t_; }
   double scale() const { return scale_; }
 
@@ -58,8 +98,13 @@ class RayleighJeansSpectrum final : public SmoothSpectrum {
 public:
   RayleighJeansSpectrum(double temperature_K, double scale) : t_(temperature_K), scale_(scale) {}
   double value(double lambda_m) const override;
+  void sample(std::span<const double> lambda_m, std::span<double> out) const override;
   double log_value(double lambda_m) const override;
   std::string describe() const override;
+  SpectrumPtr scaled(double k) const override;
+  // D^p times a constant XYZ (observation.cpp).
+  std::unique_ptr<const Observation> closed_form(const SpectralQuadrature& q,
+                                                 const relativity::Effects& fx) const override;
   double temperature() const { return t_; }
   double scale() const { return scale_; }
 
@@ -73,10 +118,13 @@ public:
   ProductSpectrum(SpectrumPtr a, SpectrumPtr b, double scale)
       : a_(std::move(a)), b_(std::move(b)), scale_(scale) {}
   double value(double lambda_m) const override { return scale_ * a_->value(lambda_m) * b_->value(lambda_m); }
+  // Element-wise: a.sample, b.sample, multiply (in blocks of a fixed stack buffer).
+  void sample(std::span<const double> lambda_m, std::span<double> out) const override;
   double log_value(double lambda_m) const override {
     return std::log(scale_) + a_->log_value(lambda_m) + b_->log_value(lambda_m);
   }
   std::string describe() const override;
+  SpectrumPtr scaled(double k) const override;
 
 private:
   SpectrumPtr a_, b_;
