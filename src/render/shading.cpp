@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 namespace relray::render {
@@ -14,27 +15,14 @@ using spectral::SpectrumPtr;
 
 namespace {
 
-SpectrumPtr smooth_of(const SpectrumDesc& d, double scale) {
-  switch (d.kind) {
-  case SpectrumDesc::Kind::Constant:
-    return std::make_shared<spectral::ConstantSpectrum>(d.value * scale);
-  case SpectrumDesc::Kind::Planck:
-    return std::make_shared<spectral::PlanckSpectrum>(d.temperature_K, scale);
-  case SpectrumDesc::Kind::RayleighJeans:
-    return std::make_shared<spectral::RayleighJeansSpectrum>(d.temperature_K, scale);
-  case SpectrumDesc::Kind::Lines:
-    break;
-  }
-  return nullptr;
-}
-
+// An emitter's or the background's radiance: scale times the described spectrum.
 RadianceTerm emission_term(const SpectrumDesc& d, double scale) {
   RadianceTerm t;
-  if (d.kind == SpectrumDesc::Kind::Lines) {
+  if (d.is_lines()) {
     t.lines = d.lines;
     t.line_scale = scale;
   } else {
-    t.smooth = smooth_of(d, scale);
+    t.smooth = d.smooth->scaled(scale);
   }
   return t;
 }
@@ -48,8 +36,8 @@ std::string RadianceTerm::describe() const {
   return s + " x " + std::to_string(line_scale);
 }
 
-SpectralSensor::SpectralSensor(const spectral::ColorMatchingFunctions& cmf, int samples, const relativity::Effects& fx,
-                   bool closed_forms)
+SpectralSensor::SpectralSensor(const spectral::ColorMatchingFunctions& cmf, int samples,
+                               const relativity::Effects& fx, bool closed_forms)
     : cmf_(cmf), quadrature_(cmf, samples), effects_(fx), closed_forms_(closed_forms) {}
 
 void SpectralSensor::bind(ShadingModel& m) const {
@@ -74,7 +62,7 @@ ShadingModel prepare_shading(const scene::Scene& sc, const spectral::ColorMatchi
   ShadingModel m;
   for (size_t i = 0; i < sc.lights.size(); ++i) {
     const scene::LightDesc& l = sc.lights[i];
-    const SpectrumPtr shape = smooth_of(l.spectrum, 1.0);
+    const SpectrumPtr& shape = l.spectrum.smooth; // at unit scale
     if (!shape)
       throw std::invalid_argument("lights[" + std::to_string(i) + "]: a light needs a smooth spectrum");
     const double lum = spectral::luminous_integral(*shape, cmf);
@@ -84,7 +72,7 @@ ShadingModel prepare_shading(const scene::Scene& sc, const spectral::ColorMatchi
     PreparedLight pl;
     pl.to_light = l.direction_to_light;
     pl.scale = l.illuminance_lux / lum;
-    pl.irradiance = smooth_of(l.spectrum, pl.scale);
+    pl.irradiance = shape->scaled(pl.scale);
     m.lights.push_back(pl);
   }
   const double inv_pi = 1.0 / std::numbers::pi;
@@ -97,18 +85,19 @@ ShadingModel prepare_shading(const scene::Scene& sc, const spectral::ColorMatchi
       for (size_t li = 0; li < m.lights.size(); ++li) {
         const PreparedLight& pl = m.lights[li];
         RadianceTerm t;
-        if (mat.spectrum.kind == SpectrumDesc::Kind::Lines) {
+        if (mat.spectrum.is_lines()) {
           t.lines = mat.spectrum.lines;
           // Line reflectance weights are equivalent widths in nm (docs/scene-format.md):
           // reflected line radiance w_i * 1 nm * E(lambda_i) / pi, in W sr^-1 m^-2.
           t.modulation = pl.irradiance;
           t.line_scale = inv_pi * spectral::kNanometre;
-        } else if (mat.spectrum.kind == SpectrumDesc::Kind::Constant) {
-          // Grey: fold rho / pi into the light's own closed form (no product, one call per node).
-          t.smooth = smooth_of(sc.lights[li].spectrum, pl.scale * mat.spectrum.value * inv_pi);
+        } else if (const std::optional<double> grey = mat.spectrum.smooth->constant_value()) {
+          // Grey: fold rho / pi into the light's own form (its closed form, when it has
+          // one; no product, one call per node). Scaling the unit-scale shape by
+          // scale * rho / pi keeps the light's scale the one product it always was.
+          t.smooth = sc.lights[li].spectrum.smooth->scaled(pl.scale * *grey * inv_pi);
         } else {
-          t.smooth = std::make_shared<spectral::ProductSpectrum>(smooth_of(mat.spectrum, 1.0), pl.irradiance,
-                                                                 inv_pi);
+          t.smooth = std::make_shared<spectral::ProductSpectrum>(mat.spectrum.smooth, pl.irradiance, inv_pi);
         }
         pm.per_light.push_back(std::move(t));
       }

@@ -10,16 +10,19 @@ namespace relray::scene::detail {
 
 namespace {
 
-constexpr const char* kSpeedKeys[] = {"beta", "gamma", "rapidity", "proper_velocity"};
-
 // Camera models in the design the renderer does not have yet.
 bool is_planned_model(const std::string& m) { return m == "equirect" || m == "fisheye"; }
 
-} // namespace
+// "beta, gamma, rapidity, proper_velocity".
+std::string speed_key_list() {
+  std::string list;
+  for (const char* k : kSpeedKeys)
+    list += (list.empty() ? "" : ", ") + std::string(k);
+  return list;
+}
 
-relativity::Velocity parse_velocity(const Context& ctx, const Json& v, const std::string& path) {
-  const ObjectReader r(ctx, v, path, {"beta", "gamma", "rapidity", "proper_velocity", "direction"});
-
+relativity::Velocity read_velocity(ObjectReader& r) {
+  const Context& ctx = r.ctx();
   std::vector<std::string> given;
   for (const char* k : kSpeedKeys)
     if (r.has(k)) given.emplace_back(k);
@@ -27,32 +30,33 @@ relativity::Velocity parse_velocity(const Context& ctx, const Json& v, const std
     std::string found = given.empty() ? "none" : "";
     for (const std::string& g : given)
       found += (found.empty() ? "" : ", ") + g;
-    ctx.fail(path, "expected exactly one of beta, gamma, rapidity, proper_velocity, got " + found);
+    ctx.fail(r.path(), "expected exactly one of " + speed_key_list() + ", got " + found);
   }
   const std::string& key = given.front();
   const std::string key_p = r.path_of(key);
   const Json& speed = *r.find(key);
+  const Json* direction = r.find("direction");
 
   try {
     // The vector form carries its own direction.
     if (key == "proper_velocity" && speed.is_array()) {
-      if (r.has("direction"))
+      if (direction)
         ctx.fail(r.path_of("direction"),
                  "must not be given when proper_velocity is a vector (the vector is the direction)");
       return relativity::Velocity::from_proper_velocity_vector(read_vec3(ctx, speed, key_p));
     }
 
     const double value = read_number(ctx, speed, key_p);
-    const auto make = [&](const glm::dvec3& direction) {
-      if (key == "beta") return relativity::Velocity::from_beta(value, direction);
-      if (key == "gamma") return relativity::Velocity::from_gamma(value, direction);
-      if (key == "rapidity") return relativity::Velocity::from_rapidity(value, direction);
-      return relativity::Velocity::from_proper_velocity(value, direction);
+    const auto make = [&](const glm::dvec3& dir) {
+      if (key == "beta") return relativity::Velocity::from_beta(value, dir);
+      if (key == "gamma") return relativity::Velocity::from_gamma(value, dir);
+      if (key == "rapidity") return relativity::Velocity::from_rapidity(value, dir);
+      return relativity::Velocity::from_proper_velocity(value, dir);
     };
     // Check the speed on its own first, so that beta = 1 is reported as such even when
     // the direction is missing too.
     const relativity::Velocity probe = make(glm::dvec3(0, 0, 1));
-    if (const Json* d = r.find("direction")) return make(read_direction(ctx, *d, r.path_of("direction")));
+    if (direction) return make(read_direction(ctx, *direction, r.path_of("direction")));
     // At rest (beta = 0, gamma = 1, ...) the direction does not matter and may be left out.
     if (probe.at_rest()) return relativity::Velocity();
     ctx.fail(
@@ -65,10 +69,17 @@ relativity::Velocity parse_velocity(const Context& ctx, const Json& v, const std
   }
 }
 
+} // namespace
+
+relativity::Velocity parse_velocity(const Context& ctx, const Json& v, const std::string& path) {
+  ObjectReader r(ctx, v, path);
+  const relativity::Velocity velocity = read_velocity(r);
+  r.finish();
+  return velocity;
+}
+
 CameraDesc parse_camera(const Context& ctx, const Json& v, const std::string& path) {
-  const ObjectReader r(
-      ctx, v, path,
-      {"model", "fov_deg", "fov_axis", "resolution", "position", "time", "forward", "up", "velocity"});
+  ObjectReader r(ctx, v, path);
   CameraDesc cam;
 
   if (const Json* m = r.find("model")) {
@@ -86,14 +97,15 @@ CameraDesc parse_camera(const Context& ctx, const Json& v, const std::string& pa
 
   // Both sides are bounded so that width * height (and per-pixel buffers) fit easily.
   const std::string res_p = r.path_of("resolution");
-  const Json& res = r.require("resolution", "[width, height] in pixels");
-  if (!res.is_array() || res.size() != 2)
-    ctx.fail(res_p, "expected [width, height] (two integers >= 1), got " + describe_value(res));
-  cam.width = int(read_integer(ctx, res[0], index_path(res_p, 0), 1, 65536));
-  cam.height = int(read_integer(ctx, res[1], index_path(res_p, 1), 1, 65536));
-  if ((long long)cam.width * cam.height > kMaxPixels)
-    ctx.fail(res_p, "expected at most " + std::to_string(kMaxPixels) + " pixels (8192 x 8192), got " +
-                        std::to_string(cam.width) + " x " + std::to_string(cam.height));
+  if (const Json* res = r.require("resolution", "[width, height] in pixels")) {
+    if (!res->is_array() || res->size() != 2)
+      ctx.fail(res_p, "expected [width, height] (two integers >= 1), got " + describe_value(*res));
+    cam.width = int(read_integer(ctx, (*res)[0], index_path(res_p, 0), 1, 65536));
+    cam.height = int(read_integer(ctx, (*res)[1], index_path(res_p, 1), 1, 65536));
+    if ((long long)cam.width * cam.height > kMaxPixels)
+      ctx.fail(res_p, "expected at most " + std::to_string(kMaxPixels) + " pixels (8192 x 8192), got " +
+                          std::to_string(cam.width) + " x " + std::to_string(cam.height));
+  }
 
   cam.position = r.position("position", glm::dvec3(0.0));
   cam.time = r.number("time", Range::any(), 0.0);
@@ -111,6 +123,7 @@ CameraDesc parse_camera(const Context& ctx, const Json& v, const std::string& pa
   cam.up = glm::normalize(up_perp);
 
   if (const Json* vel = r.find("velocity")) cam.velocity = parse_velocity(ctx, *vel, r.path_of("velocity"));
+  r.finish();
   return cam;
 }
 

@@ -14,25 +14,7 @@ std::string vec(const glm::dvec3& v) {
   return s.str();
 }
 
-std::string spectrum(const SpectrumDesc& sp) {
-  std::ostringstream s;
-  s.precision(8);
-  switch (sp.kind) {
-  case SpectrumDesc::Kind::Constant:
-    s << "grey " << sp.value;
-    break;
-  case SpectrumDesc::Kind::Planck:
-    s << "planck T = " << sp.temperature_K << " K";
-    break;
-  case SpectrumDesc::Kind::RayleighJeans:
-    s << "rayleigh_jeans T = " << sp.temperature_K << " K";
-    break;
-  case SpectrumDesc::Kind::Lines:
-    s << sp.lines.describe();
-    break;
-  }
-  return s.str();
-}
+std::string spectrum(const SpectrumDesc& sp) { return sp.describe(); }
 
 const char* object_type(ObjectDesc::Type t) {
   switch (t) {

@@ -244,82 +244,114 @@ const Json& read_array(const Context& ctx, const Json& v, const std::string& pat
   return v;
 }
 
-ObjectReader::ObjectReader(const Context& ctx, const Json& value, std::string path,
-                           std::initializer_list<const char*> allowed)
+ObjectReader::ObjectReader(const Context& ctx, const Json& value, std::string path)
     : ctx_(&ctx), value_(&value), path_(std::move(path)) {
   if (!value.is_object()) ctx.fail(path_, "expected an object, got " + describe_value(value));
-  for (const auto& [key, member] : value.items()) {
-    if (std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) continue;
-    std::string list, best;
-    std::size_t best_distance = 3; // suggest only close matches
-    for (const char* a : allowed) {
-      list += (list.empty() ? "" : ", ") + std::string(a);
-      // A truncated key ("fov" for "fov_deg") is as good a guess as a typo.
-      const std::string allowed_key = a;
-      const bool prefix = key.size() >= 3 && allowed_key.rfind(key, 0) == 0;
-      const std::size_t d = prefix ? 1 : edit_distance(key, allowed_key);
-      if (d < best_distance) best_distance = d, best = a;
-    }
-    std::string msg = "unknown key";
-    if (!best.empty()) msg += " (did you mean \"" + best + "\"?)";
-    msg += list.empty() ? "; no keys are allowed here" : "; allowed keys: " + list;
-    ctx.fail(key_path(path_, key), msg);
-  }
 }
 
-const Json* ObjectReader::find(const std::string& key) const {
+const Json* ObjectReader::find(const std::string& key) {
+  if (std::find(read_.begin(), read_.end(), key) == read_.end()) read_.push_back(key);
   const auto it = value_->find(key);
   return it == value_->end() ? nullptr : &*it;
 }
 
-const Json& ObjectReader::require(const std::string& key, const std::string& expected) const {
-  const Json* v = find(key);
-  if (!v) ctx_->fail(path_of(key), "missing required key (expected " + expected + ")");
-  return *v;
+void ObjectReader::missing(const std::string& key, const std::string& expected) {
+  if (!missing_) missing_.emplace(key, expected);
 }
 
-double ObjectReader::number(const std::string& key, const Range& range,
-                            std::optional<double> fallback) const {
+const Json* ObjectReader::require(const std::string& key, const std::string& expected) {
   const Json* v = find(key);
-  if (!v && fallback) return *fallback;
-  return read_number(*ctx_, v ? *v : require(key, expect_number(range)), path_of(key), range);
+  if (!v) missing(key, expected);
+  return v;
+}
+
+void ObjectReader::planned(const std::string& key, std::string message) {
+  planned_.emplace_back(key, std::move(message));
+}
+
+std::string ObjectReader::known_keys() const {
+  std::string list;
+  for (const std::string& k : read_)
+    list += (list.empty() ? "" : ", ") + k;
+  return list;
+}
+
+void ObjectReader::finish() const {
+  for (const auto& [key, member] : value_->items()) {
+    if (std::find(read_.begin(), read_.end(), key) != read_.end()) continue;
+    const std::string list = known_keys();
+    for (const auto& [planned_key, message] : planned_)
+      if (planned_key == key) ctx_->fail(path_of(key), message + "; allowed keys: " + list);
+    std::string best;
+    std::size_t best_distance = 3; // suggest only close matches
+    for (const std::string& known : read_) {
+      // A truncated key ("fov" for "fov_deg") is as good a guess as a typo.
+      const bool prefix = key.size() >= 3 && known.rfind(key, 0) == 0;
+      const std::size_t d = prefix ? 1 : edit_distance(key, known);
+      if (d < best_distance) best_distance = d, best = known;
+    }
+    std::string msg = "unknown key";
+    if (!best.empty()) msg += " (did you mean \"" + best + "\"?)";
+    msg += list.empty() ? "; no keys are allowed here" : "; allowed keys: " + list;
+    ctx_->fail(path_of(key), msg);
+  }
+  if (missing_)
+    ctx_->fail(path_of(missing_->first), "missing required key (expected " + missing_->second + ")");
+}
+
+// Required typed members: absent, the key is recorded as missing and a placeholder returned.
+double ObjectReader::number(const std::string& key, const Range& range, std::optional<double> fallback) {
+  const Json* v = find(key);
+  if (v) return read_number(*ctx_, *v, path_of(key), range);
+  if (!fallback) missing(key, expect_number(range));
+  return fallback.value_or(std::numeric_limits<double>::quiet_NaN());
 }
 
 long long ObjectReader::integer(const std::string& key, long long lo, long long hi,
-                                std::optional<long long> fallback) const {
+                                std::optional<long long> fallback) {
   const Json* v = find(key);
-  if (!v && fallback) return *fallback;
-  return read_integer(*ctx_, v ? *v : require(key, expect_integer(lo, hi)), path_of(key), lo, hi);
+  if (v) return read_integer(*ctx_, *v, path_of(key), lo, hi);
+  if (!fallback) missing(key, expect_integer(lo, hi));
+  return fallback.value_or(lo);
 }
 
-bool ObjectReader::boolean(const std::string& key, std::optional<bool> fallback) const {
+bool ObjectReader::boolean(const std::string& key, std::optional<bool> fallback) {
   const Json* v = find(key);
-  if (!v && fallback) return *fallback;
-  return read_bool(*ctx_, v ? *v : require(key, "true or false"), path_of(key));
+  if (v) return read_bool(*ctx_, *v, path_of(key));
+  if (!fallback) missing(key, "true or false");
+  return fallback.value_or(false);
 }
 
-std::string ObjectReader::string(const std::string& key, std::optional<std::string> fallback) const {
+std::string ObjectReader::string(const std::string& key, std::optional<std::string> fallback) {
   const Json* v = find(key);
-  if (!v && fallback) return *fallback;
-  return read_string(*ctx_, v ? *v : require(key, "a string"), path_of(key));
+  if (v) return read_string(*ctx_, *v, path_of(key));
+  if (!fallback) missing(key, "a string");
+  return fallback.value_or(std::string());
 }
 
-glm::dvec3 ObjectReader::position(const std::string& key, std::optional<glm::dvec3> fallback) const {
-  const Json* v = find(key);
-  if (!v && fallback) return *fallback;
-  return read_position(*ctx_, v ? *v : require(key, "an array of 3 numbers [x, y, z]"), path_of(key));
+namespace {
+const glm::dvec3 kNoVector(std::numeric_limits<double>::quiet_NaN());
 }
 
-glm::dvec3 ObjectReader::vec3(const std::string& key, std::optional<glm::dvec3> fallback) const {
+glm::dvec3 ObjectReader::position(const std::string& key, std::optional<glm::dvec3> fallback) {
   const Json* v = find(key);
-  if (!v && fallback) return *fallback;
-  return read_vec3(*ctx_, v ? *v : require(key, "an array of 3 numbers [x, y, z]"), path_of(key));
+  if (v) return read_position(*ctx_, *v, path_of(key));
+  if (!fallback) missing(key, "an array of 3 numbers [x, y, z]");
+  return fallback.value_or(kNoVector);
 }
 
-glm::dvec3 ObjectReader::direction(const std::string& key, std::optional<glm::dvec3> fallback) const {
+glm::dvec3 ObjectReader::vec3(const std::string& key, std::optional<glm::dvec3> fallback) {
   const Json* v = find(key);
-  if (!v && fallback) return *fallback;
-  return read_direction(*ctx_, v ? *v : require(key, "a non-zero direction [x, y, z]"), path_of(key));
+  if (v) return read_vec3(*ctx_, *v, path_of(key));
+  if (!fallback) missing(key, "an array of 3 numbers [x, y, z]");
+  return fallback.value_or(kNoVector);
+}
+
+glm::dvec3 ObjectReader::direction(const std::string& key, std::optional<glm::dvec3> fallback) {
+  const Json* v = find(key);
+  if (v) return read_direction(*ctx_, *v, path_of(key));
+  if (!fallback) missing(key, "a non-zero direction [x, y, z]");
+  return fallback.value_or(kNoVector);
 }
 
 } // namespace relray::scene::detail

@@ -4,7 +4,7 @@
 // SceneError of the form `<file>: <json.path>: expected <what>, got <found>`. Section
 // parsers (camera_parser.cpp, object_parser.cpp, ...) are built only from these readers,
 // which keeps the message format and the strictness (finite numbers, exact integers,
-// known keys only) in one place.
+// known keys only: ObjectReader::finish) in one place.
 #pragma once
 
 #include "relray/scene/scene_loader.h"
@@ -93,39 +93,63 @@ glm::dvec3 read_position(const Context& ctx, const Json& v, const std::string& p
 // Checks that `v` is an array (the message says what its elements should be).
 const Json& read_array(const Context& ctx, const Json& v, const std::string& path, const std::string& of);
 
-// A JSON object under validation. The constructor checks that the value is an object
-// and that it has no key outside `allowed` (suggesting the nearest allowed key); the
-// members then give typed access with defaults or "missing required key" errors.
+// A JSON object under validation, read the way pbrt's ParameterDictionary and Mitsuba's
+// Properties are: every access records the key as known, and finish() then reports the
+// keys nobody read. So the keys an object accepts are exactly the keys its parser reads
+// (for the object's model: a plane's keys are unknown on a sphere), written once.
+//
+// Values are checked as they are read. A missing required key is recorded and reported
+// by finish(), after any unread key: a misspelt required key is reported as the unknown
+// key it is, with the keys read as the allowed ones. A parser therefore reads every key
+// first, calls finish(), and only then uses required values or checks several together.
 class ObjectReader {
 public:
-  ObjectReader(const Context& ctx, const Json& value, std::string path,
-               std::initializer_list<const char*> allowed);
+  // Fails unless `value` is an object.
+  ObjectReader(const Context& ctx, const Json& value, std::string path);
 
   const Context& ctx() const { return *ctx_; }
   const std::string& path() const { return path_; }
   std::string path_of(const std::string& key) const { return key_path(path_, key); }
   const Json& json() const { return *value_; }
 
-  // The member, or nullptr when absent. An explicit null is not "absent": it fails the
-  // type check, so that a stray null never silently selects a default.
-  const Json* find(const std::string& key) const;
-  bool has(const std::string& key) const { return find(key) != nullptr; }
-  // The member; a missing key fails with "missing required key (expected <expected>)".
-  const Json& require(const std::string& key, const std::string& expected) const;
+  // The member, or nullptr when absent; the key is known from now on. An explicit null is
+  // not "absent": it fails the type check, so that a stray null never selects a default.
+  const Json* find(const std::string& key);
+  bool has(const std::string& key) { return find(key) != nullptr; }
+  // A member that must be given. When absent, records "missing required key (expected
+  // <expected>)" for finish() and returns nullptr.
+  const Json* require(const std::string& key, const std::string& expected);
 
-  double number(const std::string& key, const Range& range, std::optional<double> fallback = {}) const;
+  // Typed members. With a fallback the key is optional; without one it is required, and
+  // when absent the result (NaN, or "" for a string) is a placeholder until finish().
+  double number(const std::string& key, const Range& range, std::optional<double> fallback = {});
   long long integer(const std::string& key, long long lo, long long hi,
-                    std::optional<long long> fallback = {}) const;
-  bool boolean(const std::string& key, std::optional<bool> fallback = {}) const;
-  std::string string(const std::string& key, std::optional<std::string> fallback = {}) const;
-  glm::dvec3 vec3(const std::string& key, std::optional<glm::dvec3> fallback = {}) const;
-  glm::dvec3 position(const std::string& key, std::optional<glm::dvec3> fallback = {}) const;
-  glm::dvec3 direction(const std::string& key, std::optional<glm::dvec3> fallback = {}) const;
+                    std::optional<long long> fallback = {});
+  bool boolean(const std::string& key, std::optional<bool> fallback = {});
+  std::string string(const std::string& key, std::optional<std::string> fallback = {});
+  glm::dvec3 vec3(const std::string& key, std::optional<glm::dvec3> fallback = {});
+  glm::dvec3 position(const std::string& key, std::optional<glm::dvec3> fallback = {});
+  glm::dvec3 direction(const std::string& key, std::optional<glm::dvec3> fallback = {});
+
+  // A key the format reserves for a later version: finish() reports it, when present,
+  // with `message` (and the allowed keys) instead of as an unknown key.
+  void planned(const std::string& key, std::string message);
+
+  // Reports the first member (in the object's order) whose key was not read: "unknown
+  // key", a "did you mean" among the keys read and "allowed keys: <the keys read, in
+  // reading order>"; else the first missing required key. Call once, after every read.
+  void finish() const;
 
 private:
+  void missing(const std::string& key, const std::string& expected);
+  std::string known_keys() const; // the keys read, in reading order, comma separated
+
   const Context* ctx_;
   const Json* value_;
   std::string path_;
+  std::vector<std::string> read_;                              // keys read, in order
+  std::vector<std::pair<std::string, std::string>> planned_;   // key, message
+  std::optional<std::pair<std::string, std::string>> missing_; // first missing key, expectation
 };
 
 // Expectation texts shared by readers and the "missing required key" messages.

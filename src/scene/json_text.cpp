@@ -1,5 +1,7 @@
 #include "json_text.h"
 
+#include "sections.h"
+
 #include <algorithm>
 #include <cstddef>
 #include <variant>
@@ -176,8 +178,6 @@ std::vector<Segment> parse_path(const std::string& path, const std::string& file
   if (out.empty()) bad("empty path");
   return out;
 }
-
-constexpr const char* kSpeedKeys[] = {"beta", "gamma", "rapidity", "proper_velocity"};
 
 } // namespace
 

@@ -39,28 +39,75 @@ int material_index(const Context& ctx, const Json& v, const std::string& path,
                                     : "defined materials: " + known));
 }
 
-// The keys every object type has: the optional name and the material.
-void read_common(const ObjectReader& r, ObjectDesc& obj, const std::vector<MaterialDesc>& materials) {
+// The keys every object type has, read right after its type: the optional name and the
+// material.
+void read_common(ObjectReader& r, ObjectDesc& obj, const std::vector<MaterialDesc>& materials) {
   if (const Json* n = r.find("name")) {
     obj.name = read_string(r.ctx(), *n, r.path_of("name"));
     if (obj.name.empty()) r.ctx().fail(r.path_of("name"), "expected a non-empty string, got an empty string");
   }
-  obj.material =
-      material_index(r.ctx(), r.require("material", "a material name"), r.path_of("material"), materials);
+  if (const Json* m = r.require("material", "a material name"))
+    obj.material = material_index(r.ctx(), *m, r.path_of("material"), materials);
 }
 
-void parse_mesh(const ObjectReader& r, ObjectDesc& obj) {
+void read_sphere(ObjectReader& r, ObjectDesc& obj) {
+  obj.type = ObjectDesc::Type::Sphere;
+  obj.center = r.position("center");
+  obj.radius = r.number("radius", Range::greater(0));
+  r.finish();
+  if (obj.radius > kMaxCoordinate)
+    r.ctx().fail(r.path_of("radius"), "expected a radius <= " + format_double(kMaxCoordinate) +
+                                          " scene units (rays are traced in single precision), got " +
+                                          format_double(obj.radius));
+  require_resolvable(r, "radius", obj.radius, obj.center);
+}
+
+void read_plane(ObjectReader& r, ObjectDesc& obj, const std::vector<MaterialDesc>& materials) {
+  obj.type = ObjectDesc::Type::Plane;
+  obj.point = r.position("point");
+  obj.normal = r.direction("normal");
+  if (const Json* c = r.find("checker")) {
+    ObjectReader cr(r.ctx(), *c, r.path_of("checker"));
+    CheckerDesc checker;
+    checker.size = cr.number("size", Range::greater(0), 1.0);
+    if (const Json* m = cr.require("material", "a material name"))
+      checker.material = material_index(r.ctx(), *m, cr.path_of("material"), materials);
+    cr.finish();
+    obj.checker = checker;
+  }
+  r.finish();
+}
+
+void read_box(ObjectReader& r, ObjectDesc& obj) {
+  obj.type = ObjectDesc::Type::Box;
+  obj.box_min = r.position("min");
+  obj.box_max = r.position("max");
+  r.finish();
+  for (int a = 0; a < 3; ++a)
+    if (!(obj.box_min[a] < obj.box_max[a]))
+      r.ctx().fail(index_path(r.path_of("max"), std::size_t(a)),
+                   "expected max > min on every axis, got min " + format_double(obj.box_min[a]) +
+                       " and max " + format_double(obj.box_max[a]) + " on axis " + "xyz"[a]);
+  for (int a = 0; a < 3; ++a)
+    require_resolvable(r, "max", obj.box_max[a] - obj.box_min[a],
+                       glm::max(glm::abs(obj.box_min), glm::abs(obj.box_max)));
+}
+
+void read_mesh(ObjectReader& r, ObjectDesc& obj) {
+  obj.type = ObjectDesc::Type::Mesh;
   const Context& ctx = r.ctx();
   const std::string vp = r.path_of("vertices");
-  const Json& verts =
-      read_array(ctx, r.require("vertices", "an array of [x, y, z] vertices"), vp, "[x, y, z] vertices");
+  const std::string tp = r.path_of("triangles");
+  const Json* verts_json = r.require("vertices", "an array of [x, y, z] vertices");
+  const Json* tris_json = r.require("triangles", "an array of [i, j, k] vertex indices");
+  r.finish();
+
+  const Json& verts = read_array(ctx, *verts_json, vp, "[x, y, z] vertices");
   if (verts.empty()) ctx.fail(vp, "expected a non-empty array of [x, y, z] vertices, got an empty array");
   for (std::size_t i = 0; i < verts.size(); ++i)
     obj.vertices.push_back(read_position(ctx, verts[i], index_path(vp, i)));
 
-  const std::string tp = r.path_of("triangles");
-  const Json& tris = read_array(ctx, r.require("triangles", "an array of [i, j, k] vertex indices"), tp,
-                                "[i, j, k] vertex indices");
+  const Json& tris = read_array(ctx, *tris_json, tp, "[i, j, k] vertex indices");
   if (tris.empty())
     ctx.fail(tp, "expected a non-empty array of [i, j, k] vertex indices, got an empty array");
   const long long last = static_cast<long long>(obj.vertices.size()) - 1;
@@ -97,66 +144,29 @@ std::vector<ObjectDesc> parse_objects(const Context& ctx, const Json& v, const s
   std::vector<ObjectDesc> out;
   for (std::size_t i = 0; i < v.size(); ++i) {
     const std::string p = index_path(path, i);
-    const Json& body = v[i];
-    if (!body.is_object()) ctx.fail(p, "expected an object, got " + describe_value(body));
-    const auto type_it = body.find("type");
-    const std::string type_p = key_path(p, "type");
-    if (type_it == body.end())
+    ObjectReader r(ctx, v[i], p);
+    // The type selects the model, and with it every other key the object may have.
+    const std::string type_p = r.path_of("type");
+    const Json* type_json = r.find("type");
+    if (!type_json)
       ctx.fail(type_p, "missing required key (expected one of \"sphere\", \"plane\", \"box\", \"mesh\")");
-    const std::string type = read_string(ctx, *type_it, type_p);
+    const std::string type = read_string(ctx, *type_json, type_p);
     if (type == "gltf")
       ctx.fail(type_p,
                "\"gltf\" objects are not supported yet; use \"sphere\", \"plane\", \"box\" or \"mesh\"");
-    read_choice(ctx, *type_it, type_p, {"sphere", "plane", "box", "mesh"});
+    read_choice(ctx, *type_json, type_p, {"sphere", "plane", "box", "mesh"});
 
     ObjectDesc obj;
     obj.name = p;
-    if (type == "sphere") {
-      const ObjectReader r(ctx, body, p, {"type", "name", "material", "center", "radius"});
-      obj.type = ObjectDesc::Type::Sphere;
-      obj.center = r.position("center");
-      obj.radius = r.number("radius", Range::greater(0));
-      if (obj.radius > kMaxCoordinate)
-        ctx.fail(r.path_of("radius"), "expected a radius <= " + format_double(kMaxCoordinate) +
-                                          " scene units (rays are traced in single precision), got " +
-                                          format_double(obj.radius));
-      require_resolvable(r, "radius", obj.radius, obj.center);
-      read_common(r, obj, materials);
-    } else if (type == "plane") {
-      const ObjectReader r(ctx, body, p, {"type", "name", "material", "point", "normal", "checker"});
-      obj.type = ObjectDesc::Type::Plane;
-      obj.point = r.position("point");
-      obj.normal = r.direction("normal");
-      if (const Json* c = r.find("checker")) {
-        const ObjectReader cr(ctx, *c, r.path_of("checker"), {"size", "material"});
-        CheckerDesc checker;
-        checker.size = cr.number("size", Range::greater(0), 1.0);
-        checker.material =
-            material_index(ctx, cr.require("material", "a material name"), cr.path_of("material"), materials);
-        obj.checker = checker;
-      }
-      read_common(r, obj, materials);
-    } else if (type == "box") {
-      const ObjectReader r(ctx, body, p, {"type", "name", "material", "min", "max"});
-      obj.type = ObjectDesc::Type::Box;
-      obj.box_min = r.position("min");
-      obj.box_max = r.position("max");
-      for (int a = 0; a < 3; ++a)
-        if (!(obj.box_min[a] < obj.box_max[a]))
-          ctx.fail(index_path(r.path_of("max"), std::size_t(a)),
-                   "expected max > min on every axis, got min " + format_double(obj.box_min[a]) +
-                       " and max " + format_double(obj.box_max[a]) + " on axis " + "xyz"[a]);
-      for (int a = 0; a < 3; ++a)
-        require_resolvable(r, "max", obj.box_max[a] - obj.box_min[a],
-                           glm::max(glm::abs(obj.box_min), glm::abs(obj.box_max)));
-      read_common(r, obj, materials);
-    } else {
-      const ObjectReader r(ctx, body, p, {"type", "name", "material", "vertices", "triangles"});
-      obj.type = ObjectDesc::Type::Mesh;
-      parse_mesh(r, obj);
-      read_common(r, obj, materials);
-    }
-
+    read_common(r, obj, materials);
+    if (type == "sphere")
+      read_sphere(r, obj);
+    else if (type == "plane")
+      read_plane(r, obj, materials);
+    else if (type == "box")
+      read_box(r, obj);
+    else
+      read_mesh(r, obj);
     out.push_back(std::move(obj));
   }
   return out;

@@ -8,25 +8,28 @@
 namespace relray::scene::detail {
 
 double parse_units(const Context& ctx, const Json& v, const std::string& path) {
-  const ObjectReader r(ctx, v, path, {"length_m"});
-  return r.number("length_m", Range::greater(0), 1.0);
+  ObjectReader r(ctx, v, path);
+  const double length_m = r.number("length_m", Range::greater(0), 1.0);
+  r.finish();
+  return length_m;
 }
 
 RenderOptions parse_render(const Context& ctx, const Json& v, const std::string& path) {
-  const ObjectReader r(ctx, v, path, {"spp", "seed", "effects", "spectral"});
+  ObjectReader r(ctx, v, path);
   RenderOptions opt;
   opt.spp = int(r.integer("spp", 1, kMaxSpp, 16));
   if (const Json* s = r.find("seed")) opt.seed = read_uint64(ctx, *s, r.path_of("seed"));
 
   if (const Json* e = r.find("effects")) {
-    const ObjectReader er(ctx, *e, r.path_of("effects"), {"aberration", "doppler", "searchlight"});
+    ObjectReader er(ctx, *e, r.path_of("effects"));
     opt.effects.aberration = er.boolean("aberration", true);
     opt.effects.doppler = er.boolean("doppler", true);
     opt.effects.searchlight = er.boolean("searchlight", true);
+    er.finish();
   }
 
   if (const Json* s = r.find("spectral")) {
-    const ObjectReader sr(ctx, *s, r.path_of("spectral"), {"method", "samples"});
+    ObjectReader sr(ctx, *s, r.path_of("spectral"));
     if (const Json* m = sr.find("method")) {
       // "auto": exact closed forms per spectrum where they exist (same quadrature);
       // "exact" (alias "quadrature"): direct quadrature of every smooth spectrum.
@@ -34,15 +37,16 @@ RenderOptions parse_render(const Context& ctx, const Json& v, const std::string&
       opt.spectral.method = method == "auto" ? "auto" : "exact";
     }
     opt.spectral.samples = int(sr.integer("samples", 2, kMaxSpectralSamples, 128));
+    sr.finish();
   }
+  r.finish();
   return opt;
 }
 
 OutputDesc parse_output(const Context& ctx, const Json& v, const std::string& path,
                         const std::filesystem::path& base_dir) {
-  if (v.is_object() && v.contains("display"))
-    ctx.fail(key_path(path, "display"), "display images are not supported yet; allowed keys: exr, aovs");
-  const ObjectReader r(ctx, v, path, {"exr", "aovs"});
+  ObjectReader r(ctx, v, path);
+  r.planned("display", "display images are not supported yet");
   OutputDesc out;
   if (const Json* e = r.find("exr")) {
     const std::string exr = read_string(ctx, *e, r.path_of("exr"));
@@ -65,6 +69,7 @@ OutputDesc parse_output(const Context& ctx, const Json& v, const std::string& pa
       out.aovs.push_back(name);
     }
   }
+  r.finish();
   return out;
 }
 

@@ -20,14 +20,12 @@ constexpr const char* kFormat = "relray-scene/1";
 
 // The format key is checked before anything else, so that a JSON file that is not a
 // scene at all gets that message instead of a list of unknown keys.
-void check_format(const detail::Context& ctx, const Json& root) {
-  if (!root.is_object())
-    ctx.fail("", "expected a JSON object (a relray scene), got " + detail::describe_value(root));
-  const auto it = root.find("format");
-  if (it == root.end())
+void check_format(const detail::Context& ctx, detail::ObjectReader& r) {
+  const Json* f = r.find("format");
+  if (!f)
     ctx.fail("format",
              std::string("missing required key (expected \"") + kFormat + "\"; is this a relray scene?)");
-  const std::string format = detail::read_string(ctx, *it, "format");
+  const std::string format = detail::read_string(ctx, *f, "format");
   if (format.rfind("relray-scene/", 0) == 0 && format != kFormat)
     ctx.fail("format",
              "unsupported format version \"" + format + "\"; this relray reads \"" + kFormat + "\"");
@@ -43,17 +41,18 @@ Scene build_scene(const std::string& text, const std::string& name, const std::f
     applied.push_back(detail::apply_override(root, o, name));
 
   const detail::Context ctx(name, applied);
-  check_format(ctx, root);
-  const detail::ObjectReader r(
-      ctx, root, "",
-      {"format", "units", "camera", "lights", "materials", "objects", "background", "render", "output"});
+  if (!root.is_object())
+    ctx.fail("", "expected a JSON object (a relray scene), got " + detail::describe_value(root));
+  detail::ObjectReader r(ctx, root, "");
+  check_format(ctx, r);
   Scene scene;
   scene.overrides = overrides;
   // Invalid UTF-8 can only come from a --set string; replace it rather than fail on it.
   scene.source_json = root.dump(2, ' ', false, Json::error_handler_t::replace);
 
   if (const Json* u = r.find("units")) scene.length_m = detail::parse_units(ctx, *u, "units");
-  scene.camera = detail::parse_camera(ctx, r.require("camera", "the camera object"), "camera");
+  if (const Json* c = r.require("camera", "the camera object"))
+    scene.camera = detail::parse_camera(ctx, *c, "camera");
   if (const Json* l = r.find("lights")) scene.lights = detail::parse_lights(ctx, *l, "lights");
   // Materials before objects: objects refer to them by name.
   if (const Json* m = r.find("materials")) scene.materials = detail::parse_materials(ctx, *m, "materials");
@@ -62,8 +61,9 @@ Scene build_scene(const std::string& text, const std::string& name, const std::f
   if (const Json* b = r.find("background"))
     scene.background = detail::parse_background(ctx, *b, "background");
   if (const Json* rd = r.find("render")) scene.render = detail::parse_render(ctx, *rd, "render");
-  scene.output =
-      detail::parse_output(ctx, r.find("output") ? *r.find("output") : Json::object(), "output", base_dir);
+  const Json* out = r.find("output");
+  scene.output = detail::parse_output(ctx, out ? *out : Json::object(), "output", base_dir);
+  r.finish();
   return scene;
 }
 

@@ -1,11 +1,13 @@
 // Internal to the scene module: one parser per section of a `relray-scene/1` file. Each
 // takes the section's JSON value and path and returns the validated description, or
-// throws SceneError through the Context.
+// throws SceneError through the Context. Each object is read by an ObjectReader whose
+// finish() rejects the keys its parser did not read (json_reader.h).
 #pragma once
 
 #include "json_reader.h"
 #include "relray/scene/scene.h"
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -25,6 +27,9 @@ SpectrumDesc parse_spectrum(const Context& ctx, const Json& v, const std::string
 // camera_parser.cpp
 CameraDesc parse_camera(const Context& ctx, const Json& v, const std::string& path);
 relativity::Velocity parse_velocity(const Context& ctx, const Json& v, const std::string& path);
+// A velocity's speed keys: exactly one is given (and a --set of one replaces the others,
+// json_text.cpp).
+inline constexpr std::array<const char*, 4> kSpeedKeys = {"beta", "gamma", "rapidity", "proper_velocity"};
 
 // lighting_parser.cpp
 std::vector<LightDesc> parse_lights(const Context& ctx, const Json& v, const std::string& path);

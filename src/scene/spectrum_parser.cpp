@@ -1,67 +1,127 @@
-// Spectra as written in scene files: a grey number, {"planck": {...}},
-// {"rayleigh_jeans": {...}} or {"lines_nm": [[nm, weight], ...]}. The forms that
-// the design announces but the renderer cannot evaluate yet (rgb, table) are rejected
-// with a message that says so, rather than as unknown keys.
+// Spectra as written in scene files. Every form is one entry of kForms below: its key,
+// the places that accept it, its text in messages and its parse function, which builds
+// the spectrum object (spectral/spectrum.h) or the lines. A new kind of spectrum is one
+// SmoothSpectrum class and one entry here. The forms the design announces but the
+// renderer cannot evaluate yet (rgb, table) are entries without a parser, rejected with
+// a message that says so rather than as unknown keys.
 #include "sections.h"
 
 #include "relray/scene/limits.h"
+#include "relray/spectral/spectrum.h"
+
+#include <memory>
+#include <vector>
 
 namespace relray::scene::detail {
 
 namespace {
 
-// The forms a place accepts, for messages.
-std::string forms(SpectrumUse use) {
-  switch (use) {
-  case SpectrumUse::Emission:
-    return "a number >= 0, {\"planck\": {\"temperature_K\": T}}, {\"rayleigh_jeans\": {\"temperature_K\": "
-           "T}} "
-           "or {\"lines_nm\": [[nm, weight], ...]}";
-  case SpectrumUse::Reflectance:
-    return "a number in [0, 1] or {\"lines_nm\": [[nm, equivalent width in nm >= 0], ...]}";
-  case SpectrumUse::Light:
-    return "{\"planck\": {\"temperature_K\": T}} or {\"rayleigh_jeans\": {\"temperature_K\": T}}";
-  }
-  return "";
-}
+using Parse = SpectrumDesc (*)(const Context& ctx, const Json& body, const std::string& path,
+                               SpectrumUse use);
+
+// Bit flags of the SpectrumUse values that accept a form.
+constexpr unsigned bit(SpectrumUse u) { return 1u << unsigned(u); }
+constexpr unsigned kEmission = bit(SpectrumUse::Emission);
+constexpr unsigned kReflectance = bit(SpectrumUse::Reflectance);
+constexpr unsigned kLight = bit(SpectrumUse::Light);
+
+struct SpectrumForm {
+  const char* key;              // {"key": body}; nullptr for the bare number (a grey spectrum)
+  unsigned uses;                // where it is accepted; 0: planned, not supported yet
+  const char* text;             // the form in messages
+  const char* reflectance_text; // the form in messages about reflectances, when it differs
+  Parse parse;                  // nullptr for planned forms
+};
 
 double parse_temperature(const Context& ctx, const Json& v, const std::string& path) {
-  const ObjectReader r(ctx, v, path, {"temperature_K"});
+  ObjectReader r(ctx, v, path);
   const double t = r.number("temperature_K", Range::greater(0));
+  r.finish();
   if (t > kMaxTemperature)
-    r.ctx().fail(r.path_of("temperature_K"), "expected a temperature <= " + format_double(kMaxTemperature) +
-                                                 " K (a sanity bound), got " + format_double(t));
+    ctx.fail(r.path_of("temperature_K"), "expected a temperature <= " + format_double(kMaxTemperature) +
+                                             " K (a sanity bound), got " + format_double(t));
   return t;
 }
 
-spectral::LineSpectrum parse_lines(const Context& ctx, const Json& v, const std::string& path,
-                                   const Range& weight_range) {
+SpectrumDesc smooth(spectral::SpectrumPtr s) {
+  SpectrumDesc d;
+  d.smooth = std::move(s);
+  return d;
+}
+
+SpectrumDesc parse_grey(const Context& ctx, const Json& v, const std::string& path, SpectrumUse use) {
+  const Range range = use == SpectrumUse::Reflectance ? Range::closed(0, 1) : Range::closed(0, kMaxScale);
+  return smooth(std::make_shared<spectral::ConstantSpectrum>(read_number(ctx, v, path, range)));
+}
+
+SpectrumDesc parse_planck(const Context& ctx, const Json& v, const std::string& path, SpectrumUse) {
+  return smooth(std::make_shared<spectral::PlanckSpectrum>(parse_temperature(ctx, v, path), 1.0));
+}
+
+SpectrumDesc parse_rayleigh_jeans(const Context& ctx, const Json& v, const std::string& path, SpectrumUse) {
+  return smooth(std::make_shared<spectral::RayleighJeansSpectrum>(parse_temperature(ctx, v, path), 1.0));
+}
+
+// Reflectance line weights are equivalent widths in nm (integral of the reflectance over
+// wavelength), so they are not bounded by 1; see docs/scene-format.md.
+SpectrumDesc parse_lines(const Context& ctx, const Json& v, const std::string& path, SpectrumUse) {
   const std::string of = "[wavelength_nm, weight] pairs";
   read_array(ctx, v, path, of);
   if (v.empty()) ctx.fail(path, "expected a non-empty array of " + of + ", got an empty array");
-  spectral::LineSpectrum out;
+  SpectrumDesc out;
   for (std::size_t i = 0; i < v.size(); ++i) {
     const std::string p = index_path(path, i);
     const Json& line = v[i];
     if (!line.is_array() || line.size() != 2)
       ctx.fail(p, "expected a pair [wavelength_nm, weight], got " + describe_value(line));
     const double nm = read_number(ctx, line[0], index_path(p, 0), Range::greater(0));
-    const double weight = read_number(ctx, line[1], index_path(p, 1), weight_range);
-    out.lines.push_back({nm * 1e-9, weight}); // stored in metres, like every wavelength in code
+    const double weight = read_number(ctx, line[1], index_path(p, 1), Range::closed(0, kMaxScale));
+    out.lines.lines.push_back({nm * 1e-9, weight}); // stored in metres, like every wavelength in code
   }
   return out;
+}
+
+// The forms, in the order messages list them.
+constexpr SpectrumForm kForms[] = {
+    {nullptr, kEmission | kReflectance, "a number >= 0", "a number in [0, 1]", parse_grey},
+    {"planck", kEmission | kLight, "{\"planck\": {\"temperature_K\": T}}", nullptr, parse_planck},
+    {"rayleigh_jeans", kEmission | kLight, "{\"rayleigh_jeans\": {\"temperature_K\": T}}", nullptr,
+     parse_rayleigh_jeans},
+    {"lines_nm", kEmission | kReflectance, "{\"lines_nm\": [[nm, weight], ...]}",
+     "{\"lines_nm\": [[nm, equivalent width in nm >= 0], ...]}", parse_lines},
+    {"rgb", 0, nullptr, nullptr, nullptr},
+    {"table", 0, nullptr, nullptr, nullptr},
+};
+
+bool accepts(const SpectrumForm& f, SpectrumUse use) { return (f.uses & bit(use)) != 0; }
+
+// "A, B or C": the forms a place accepts, for messages.
+std::string forms(SpectrumUse use) {
+  std::vector<std::string> texts;
+  for (const SpectrumForm& f : kForms)
+    if (accepts(f, use))
+      texts.emplace_back(use == SpectrumUse::Reflectance && f.reflectance_text ? f.reflectance_text : f.text);
+  std::string out;
+  for (std::size_t i = 0; i < texts.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == texts.size() ? " or " : ", ") + texts[i];
+  return out;
+}
+
+// Why a place does not take a form it knows: lights need a smooth shape (the lux value
+// sets the scale), reflectances are bounded (no radiance shapes).
+std::string rejection(const std::string& key, SpectrumUse use) {
+  if (use == SpectrumUse::Light) return "lights need a smooth spectrum shape; use " + forms(use);
+  if (use == SpectrumUse::Reflectance)
+    return "a reflectance cannot be a \"" + key + "\" spectrum; use " + forms(use);
+  return "\"" + key + "\" spectra are not accepted here; use " + forms(use);
 }
 
 } // namespace
 
 SpectrumDesc parse_spectrum(const Context& ctx, const Json& v, const std::string& path, SpectrumUse use) {
-  SpectrumDesc out;
-  if (v.is_number() && use != SpectrumUse::Light) {
-    out.kind = SpectrumDesc::Kind::Constant;
-    out.value = read_number(
-        ctx, v, path, use == SpectrumUse::Reflectance ? Range::closed(0, 1) : Range::closed(0, kMaxScale));
-    return out;
-  }
+  if (v.is_number())
+    for (const SpectrumForm& f : kForms)
+      if (!f.key && accepts(f, use)) return f.parse(ctx, v, path, use);
   if (!v.is_object() || v.size() != 1) {
     std::string found = describe_value(v);
     if (v.is_object() && !v.empty()) {
@@ -73,28 +133,14 @@ SpectrumDesc parse_spectrum(const Context& ctx, const Json& v, const std::string
   }
 
   const std::string key = v.begin().key();
-  const Json& body = v.begin().value();
   const std::string body_path = key_path(path, key);
-  if (key == "rgb" || key == "table") {
-    ctx.fail(body_path, "\"" + key + "\" spectra are not supported yet; use " + forms(use));
+  for (const SpectrumForm& f : kForms) {
+    if (!f.key || key != f.key) continue;
+    if (!f.parse) ctx.fail(body_path, "\"" + key + "\" spectra are not supported yet; use " + forms(use));
+    if (!accepts(f, use)) ctx.fail(body_path, rejection(key, use));
+    return f.parse(ctx, v.begin().value(), body_path, use);
   }
-  if (use == SpectrumUse::Light && key == "lines_nm")
-    ctx.fail(body_path, "lights need a smooth spectrum shape; use " + forms(use));
-  if (use == SpectrumUse::Reflectance && (key == "planck" || key == "rayleigh_jeans"))
-    ctx.fail(body_path, "a reflectance cannot be a \"" + key + "\" spectrum; use " + forms(use));
-
-  if (key == "planck" || key == "rayleigh_jeans") {
-    out.kind = key == "planck" ? SpectrumDesc::Kind::Planck : SpectrumDesc::Kind::RayleighJeans;
-    out.temperature_K = parse_temperature(ctx, body, body_path);
-  } else if (key == "lines_nm") {
-    out.kind = SpectrumDesc::Kind::Lines;
-    // Reflectance line weights are equivalent widths in nm (integral of the reflectance
-    // over wavelength), so they are not bounded by 1; see docs/scene-format.md.
-    out.lines = parse_lines(ctx, body, body_path, Range::closed(0, kMaxScale));
-  } else {
-    ctx.fail(body_path, "unknown spectrum type; expected " + forms(use));
-  }
-  return out;
+  ctx.fail(body_path, "unknown spectrum type; expected " + forms(use));
 }
 
 } // namespace relray::scene::detail

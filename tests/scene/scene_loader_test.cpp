@@ -88,31 +88,31 @@ TEST(SceneLoader, FullSceneFromFile) {
   ASSERT_EQ(s.lights.size(), 2u);
   EXPECT_NEAR(s.lights[0].direction_to_light.y, 0.6, 1e-15);
   EXPECT_NEAR(s.lights[0].direction_to_light.z, 0.8, 1e-15);
-  EXPECT_EQ(s.lights[0].spectrum.kind, SpectrumDesc::Kind::Planck);
-  EXPECT_DOUBLE_EQ(s.lights[0].spectrum.temperature_K, 2800);
+  EXPECT_EQ(test::kind_of(s.lights[0].spectrum), "planck");
+  EXPECT_DOUBLE_EQ(test::temperature_of(s.lights[0].spectrum), 2800);
   EXPECT_DOUBLE_EQ(s.lights[0].illuminance_lux, 500);
-  EXPECT_EQ(s.lights[1].spectrum.kind, SpectrumDesc::Kind::RayleighJeans);
+  EXPECT_EQ(test::kind_of(s.lights[1].spectrum), "rayleigh_jeans");
   EXPECT_DOUBLE_EQ(s.lights[1].illuminance_lux, 1000); // default
 
   ASSERT_EQ(s.materials.size(), 6u);
   const MaterialDesc& white = s.materials[std::size_t(material(s, "white"))];
   EXPECT_EQ(white.type, MaterialDesc::Type::Lambert);
-  EXPECT_EQ(white.spectrum.kind, SpectrumDesc::Kind::Constant);
-  EXPECT_DOUBLE_EQ(white.spectrum.value, 0.8);
+  EXPECT_EQ(test::kind_of(white.spectrum), "constant");
+  EXPECT_DOUBLE_EQ(test::value_of(white.spectrum), 0.8);
   const MaterialDesc& lines = s.materials[std::size_t(material(s, "lines"))];
-  ASSERT_EQ(lines.spectrum.kind, SpectrumDesc::Kind::Lines);
+  ASSERT_EQ(test::kind_of(lines.spectrum), "lines");
   ASSERT_EQ(lines.spectrum.lines.lines.size(), 3u);
   EXPECT_DOUBLE_EQ(lines.spectrum.lines.lines[1].lambda_m, 545e-9); // nm in the file, metres in code
   EXPECT_DOUBLE_EQ(lines.spectrum.lines.lines[1].weight, 0.5);
   const MaterialDesc& hot = s.materials[std::size_t(material(s, "hot"))];
   EXPECT_EQ(hot.type, MaterialDesc::Type::Emitter);
-  EXPECT_EQ(hot.spectrum.kind, SpectrumDesc::Kind::Planck);
-  EXPECT_DOUBLE_EQ(hot.spectrum.temperature_K, 10000);
+  EXPECT_EQ(test::kind_of(hot.spectrum), "planck");
+  EXPECT_DOUBLE_EQ(test::temperature_of(hot.spectrum), 10000);
   EXPECT_DOUBLE_EQ(hot.scale, 2.5);
   const MaterialDesc& rj = s.materials[std::size_t(material(s, "rj"))];
-  EXPECT_EQ(rj.spectrum.kind, SpectrumDesc::Kind::RayleighJeans);
+  EXPECT_EQ(test::kind_of(rj.spectrum), "rayleigh_jeans");
   EXPECT_DOUBLE_EQ(rj.scale, 1.0);
-  EXPECT_DOUBLE_EQ(s.materials[std::size_t(material(s, "grey"))].spectrum.value, 0.25);
+  EXPECT_DOUBLE_EQ(test::value_of(s.materials[std::size_t(material(s, "grey"))].spectrum), 0.25);
   const MaterialDesc& neon = s.materials[std::size_t(material(s, "neon"))];
   ASSERT_EQ(neon.spectrum.lines.lines.size(), 2u);
   EXPECT_DOUBLE_EQ(neon.spectrum.lines.lines[0].lambda_m, 640.2e-9);
@@ -147,8 +147,8 @@ TEST(SceneLoader, FullSceneFromFile) {
   EXPECT_EQ(mesh.material, material(s, "neon"));
 
   ASSERT_TRUE(s.background.spectrum.has_value());
-  EXPECT_EQ(s.background.spectrum->kind, SpectrumDesc::Kind::Planck);
-  EXPECT_DOUBLE_EQ(s.background.spectrum->temperature_K, 2.725);
+  EXPECT_EQ(test::kind_of(*s.background.spectrum), "planck");
+  EXPECT_DOUBLE_EQ(test::temperature_of(*s.background.spectrum), 2.725);
   EXPECT_DOUBLE_EQ(s.background.scale, 3);
 
   EXPECT_EQ(s.render.spp, 64);
@@ -254,8 +254,8 @@ TEST(SceneLoader, BackgroundOnlyScene) {
       "background": {"spectrum": 0.5}})"));
   EXPECT_TRUE(s.objects.empty());
   ASSERT_TRUE(s.background.spectrum.has_value());
-  EXPECT_EQ(s.background.spectrum->kind, SpectrumDesc::Kind::Constant);
-  EXPECT_DOUBLE_EQ(s.background.spectrum->value, 0.5);
+  EXPECT_EQ(test::kind_of(*s.background.spectrum), "constant");
+  EXPECT_DOUBLE_EQ(test::value_of(*s.background.spectrum), 0.5);
 }
 
 TEST(SceneLoader, UpIsOrthogonalisedAgainstForward) {

@@ -48,7 +48,7 @@ TEST(SceneOverrides, CreateMissingParents) {
   EXPECT_NEAR(s.camera.velocity.gamma(), 2, 1e-14);
   EXPECT_EQ(s.camera.velocity.direction(), glm::dvec3(1, 0, 0));
   ASSERT_TRUE(s.background.spectrum.has_value());
-  EXPECT_EQ(s.background.spectrum->kind, SpectrumDesc::Kind::Planck);
+  EXPECT_EQ(test::kind_of(*s.background.spectrum), "planck");
 }
 
 TEST(SceneOverrides, SpeedKeyReplacesTheOtherSpeedKeys) {
@@ -121,7 +121,7 @@ TEST(SceneOverrides, QuotedKeysAndStrings) {
   for (const MaterialDesc& m : s.materials)
     if (m.name == "my white") {
       found = true;
-      EXPECT_DOUBLE_EQ(m.spectrum.value, 0.25);
+      EXPECT_DOUBLE_EQ(test::value_of(m.spectrum), 0.25);
     }
   EXPECT_TRUE(found);
   EXPECT_EQ(s.objects[0].name, "42"); // a JSON string, not the number 42

@@ -2,7 +2,9 @@
 #pragma once
 
 #include "relray/scene/scene_loader.h"
+#include "relray/spectral/spectrum.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -37,6 +39,26 @@ inline Json minimal_scene() {
     "materials": { "white": { "type": "lambert", "reflectance": 0.8 } },
     "objects": [ { "type": "sphere", "center": [0, 0, 5], "radius": 1, "material": "white" } ]
   })");
+}
+
+// What a SpectrumDesc holds, for assertions: the kind of spectrum the loader built
+// ("constant", "planck", "rayleigh_jeans", "lines", or "other"), its temperature (Planck
+// and Rayleigh-Jeans, else NaN) and its constant value (grey, else NaN).
+inline std::string kind_of(const SpectrumDesc& d) {
+  if (d.is_lines()) return "lines";
+  if (dynamic_cast<const spectral::ConstantSpectrum*>(d.smooth.get())) return "constant";
+  if (dynamic_cast<const spectral::PlanckSpectrum*>(d.smooth.get())) return "planck";
+  if (dynamic_cast<const spectral::RayleighJeansSpectrum*>(d.smooth.get())) return "rayleigh_jeans";
+  return "other";
+}
+inline double temperature_of(const SpectrumDesc& d) {
+  if (const auto* p = dynamic_cast<const spectral::PlanckSpectrum*>(d.smooth.get())) return p->temperature();
+  if (const auto* r = dynamic_cast<const spectral::RayleighJeansSpectrum*>(d.smooth.get()))
+    return r->temperature();
+  return std::nan("");
+}
+inline double value_of(const SpectrumDesc& d) {
+  return d.smooth ? d.smooth->constant_value().value_or(std::nan("")) : std::nan("");
 }
 
 inline Scene load(const Json& j, const std::vector<std::string>& overrides = {}) {

@@ -42,8 +42,8 @@ class SpectralSensor {
 public:
   // `closed_forms`: spectral method "auto" (exact closed forms per spectrum where they
   // exist) rather than "exact" (direct quadrature of every smooth spectrum).
-  SpectralSensor(const spectral::ColorMatchingFunctions& cmf, int spectral_samples, const relativity::Effects& fx,
-           bool closed_forms);
+  SpectralSensor(const spectral::ColorMatchingFunctions& cmf, int spectral_samples,
+                 const relativity::Effects& fx, bool closed_forms);
   // Bound observations refer to this object's quadrature: not copyable or movable.
   SpectralSensor(const SpectralSensor&) = delete;
   SpectralSensor& operator=(const SpectralSensor&) = delete;

@@ -6,6 +6,7 @@
 #include "relray/relativity/effects.h"
 #include "relray/relativity/velocity.h"
 #include "relray/spectral/line_spectrum.h"
+#include "relray/spectral/spectrum.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -17,14 +18,18 @@
 
 namespace relray::scene {
 
-// A spectrum as written in the scene: a grey number, {"planck": {...}},
-// {"rayleigh_jeans": {...}} or {"lines_nm": [[nm, weight], ...]}.
+// A spectrum of the scene: a smooth spectrum object, or lines. The loader builds it from
+// one of the forms of docs/scene-format.md (a grey number, {"planck": {...}},
+// {"rayleigh_jeans": {...}} or {"lines_nm": [[nm, weight], ...]}; the table in
+// src/scene/spectrum_parser.cpp); a scene built in C++ may hold any SmoothSpectrum.
 struct SpectrumDesc {
-  enum class Kind { Constant, Planck, RayleighJeans, Lines };
-  Kind kind = Kind::Constant;
-  double value = 0.0;           // Constant
-  double temperature_K = 0.0;   // Planck, RayleighJeans (> 0)
-  spectral::LineSpectrum lines; // Lines, wavelengths in metres (> 0), weights >= 0
+  // The smooth spectrum at unit scale (emitters, lights and the background apply their
+  // own scale): a radiance or irradiance shape, or a reflectance in [0, 1]. Null for lines.
+  spectral::SpectrumPtr smooth;
+  spectral::LineSpectrum lines; // when `smooth` is null: wavelengths in metres (> 0), weights >= 0
+
+  bool is_lines() const { return !smooth; }
+  std::string describe() const { return smooth ? smooth->describe() : lines.describe(); }
 };
 
 struct CameraDesc {
@@ -40,7 +45,7 @@ struct CameraDesc {
 
 struct LightDesc {
   glm::dvec3 direction_to_light{0, 1, 0}; // unit, in S
-  SpectrumDesc spectrum;                  // Planck or RayleighJeans (shape only)
+  SpectrumDesc spectrum;                  // smooth (planck or rayleigh_jeans in files), unit scale
   double illuminance_lux = 1000.0;        // > 0, normal to the light direction
 };
 
@@ -48,8 +53,8 @@ struct MaterialDesc {
   enum class Type { Lambert, Emitter };
   std::string name;
   Type type = Type::Lambert;
-  SpectrumDesc spectrum; // Lambert: reflectance (Constant in [0, 1] or Lines with weights in [0, 1]);
-                         // Emitter: spectral radiance shape
+  SpectrumDesc spectrum; // Lambert: reflectance (smooth in [0, 1], a grey number in files, or lines
+                         // with weights in nm of equivalent width); Emitter: spectral radiance shape
   double scale = 1.0;    // Emitter: radiance multiplier (>= 0)
 };
 
