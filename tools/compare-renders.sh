@@ -34,8 +34,16 @@ for scene in "$repo"/scenes/*.json; do
     if cmp -s "$work/$name-old.exr" "$work/$name-new.exr"; then
       echo "same    $name ($v)"
     else
-      echo "DIFFER  $name ($v)"
       fail=1
+      # Say what differs: the pixels (idiff, zero tolerance) and/or which attributes.
+      if idiff -fail 0 -warn 0 "$work/$name-old.exr" "$work/$name-new.exr" >/dev/null 2>&1; then
+        px="pixels identical"
+      else
+        px="PIXELS DIFFER ($(idiff -fail 0 -warn 0 "$work/$name-old.exr" "$work/$name-new.exr" 2>&1 | grep -m1 'pixels' | sed 's/^ *//' || true))"
+      fi
+      attrs=$(diff <(iinfo -v "$work/$name-old.exr" | tail -n +2) <(iinfo -v "$work/$name-new.exr" | tail -n +2) |
+        sed -n 's/^[<>] *\([^ ]*\): .*/\1/p' | sort -u | tr '\n' ' ' || true)
+      echo "DIFFER  $name ($v): $px; attributes differing: ${attrs:-none}"
     fi
   done
 done
