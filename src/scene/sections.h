@@ -14,10 +14,11 @@
 
 namespace relray::scene::detail {
 
-// Which spectrum forms a place accepts, and the bounds on values and line weights.
+// Which spectrum forms a place accepts (kForms in spectrum_parser.cpp), and the bounds on
+// grey values.
 enum class SpectrumUse {
   Emission,    // emitters and background: grey >= 0, planck, rayleigh_jeans, lines (weights >= 0)
-  Reflectance, // lambert: grey in [0, 1] or lines with weights in [0, 1]
+  Reflectance, // lambert: grey in [0, 1] or lines (weights >= 0: equivalent widths in nm)
   Light,       // directional lights: planck or rayleigh_jeans (the shape; lux sets the scale)
 };
 
