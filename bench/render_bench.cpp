@@ -127,8 +127,8 @@ BENCHMARK(BM_ObservePlanckGrey)->Arg(32)->Arg(128);
 void BM_ObservePlanckClosedForm(benchmark::State& state) {
   const auto cmf = relray::spectral::ColorMatchingFunctions::load_cie1931();
   const relray::spectral::SpectralQuadrature q(cmf, int(state.range(0)));
-  const auto obs = relray::spectral::make_observation(std::make_shared<relray::spectral::PlanckSpectrum>(2800, 0.8),
-                                                      q, {}, true);
+  const auto obs = relray::spectral::make_observation(
+      std::make_shared<relray::spectral::PlanckSpectrum>(2800, 0.8), q, {}, true);
   double D = 0.4;
   for (auto _ : state) {
     benchmark::DoNotOptimize(obs->xyz(D));

@@ -31,34 +31,63 @@ float to_float(double v, std::uint64_t& clamped) {
 // The AOVs, in channel order. Misses: depth 0, normal 0, object_id -1.
 const std::vector<AovSpec>& aov_table() {
   static const std::vector<AovSpec> table = {
-      {"doppler", {"D"}, "1", "Doppler factor of the pixel-centre ray (lambda_obs = D lambda_world)", false, false,
+      {scene::Aov::Doppler,
+       {"D"},
+       "1",
+       "Doppler factor of the pixel-centre ray (lambda_obs = D lambda_world)",
+       false,
+       false,
        [](const CentreSample& c, const PixelEstimate&, int) { return c.doppler; }},
-      {"depth", {"Z"}, "scene units", "world-frame distance to the first hit along the centre ray (0 = no hit)",
-       true, false, [](const CentreSample& c, const PixelEstimate&, int) { return c.hit ? c.depth : 0.0; }},
-      {"world_direction", {"world_dir.X", "world_dir.Y", "world_dir.Z"}, "unit vector",
-       "world-frame centre direction", false, false,
+      {scene::Aov::Depth,
+       {"Z"},
+       "scene units",
+       "world-frame distance to the first hit along the centre ray (0 = no hit)",
+       true,
+       false,
+       [](const CentreSample& c, const PixelEstimate&, int) { return c.hit ? c.depth : 0.0; }},
+      {scene::Aov::WorldDirection,
+       {"world_dir.X", "world_dir.Y", "world_dir.Z"},
+       "unit vector",
+       "world-frame centre direction",
+       false,
+       false,
        [](const CentreSample& c, const PixelEstimate&, int k) { return c.world_direction[k]; }},
-      {"normal", {"N.X", "N.Y", "N.Z"}, "unit vector", "world normal facing the viewer (0 = no hit)", true, false,
+      {scene::Aov::Normal,
+       {"N.X", "N.Y", "N.Z"},
+       "unit vector",
+       "world normal facing the viewer (0 = no hit)",
+       true,
+       false,
        [](const CentreSample& c, const PixelEstimate&, int k) { return c.hit ? c.normal[k] : 0.0; }},
-      {"object_id", {"object_id"}, "index", "index into objects (-1 = no hit)", true, false,
+      {scene::Aov::ObjectId,
+       {"object_id"},
+       "index",
+       "index into objects (-1 = no hit)",
+       true,
+       false,
        [](const CentreSample& c, const PixelEstimate&, int) { return double(c.object); }},
-      {"stderr", {"stderr.R", "stderr.G", "stderr.B"}, "as R, G, B", "standard error of the pixel mean", false,
-       true, [](const CentreSample&, const PixelEstimate& e, int k) { return e.standard_error()[k]; }},
+      {scene::Aov::Stderr,
+       {"stderr.R", "stderr.G", "stderr.B"},
+       "as R, G, B",
+       "standard error of the pixel mean",
+       false,
+       true,
+       [](const CentreSample&, const PixelEstimate& e, int k) { return e.standard_error()[k]; }},
   };
   return table;
 }
 
-const AovSpec* find_aov(const std::string& key) {
+const AovSpec& aov_spec(scene::Aov aov) {
   for (const AovSpec& a : aov_table())
-    if (key == a.key) return &a;
-  return nullptr;
+    if (a.aov == aov) return a;
+  throw std::logic_error("film: the AOV table has no row for " + std::string(scene::to_string(aov)));
 }
 
 glm::dvec3 PixelEstimate::standard_error() const {
   return n > 1 ? glm::sqrt(m2 / (double(n) * double(n - 1))) : glm::dvec3(0.0);
 }
 
-Film::Film(int width, int height, const std::vector<std::string>& keys)
+Film::Film(int width, int height, const std::vector<scene::Aov>& keys)
     : width_(width), height_(height), xyz_to_rgb_(spectral::xyz_to_rec709_matrix()) {
   if (width <= 0 || height <= 0) throw std::invalid_argument("film: width and height must be >= 1");
   const size_t npix = size_t(width) * size_t(height);
@@ -69,8 +98,8 @@ Film::Film(int width, int height, const std::vector<std::string>& keys)
   // Channels follow the table's order, whatever order the scene listed the keys in.
   for (const AovSpec& a : aov_table()) {
     bool asked = false;
-    for (const std::string& k : keys)
-      asked = asked || k == a.key;
+    for (scene::Aov k : keys)
+      asked = asked || k == a.aov;
     if (!asked) continue;
     aovs_.push_back(&a);
     first_channel_.push_back(image_.channels.size());
@@ -79,16 +108,16 @@ Film::Film(int width, int height, const std::vector<std::string>& keys)
     needs_centre_ray_ = needs_centre_ray_ || !a.from_samples;
     needs_centre_trace_ = needs_centre_trace_ || a.needs_trace;
   }
-  for (const std::string& k : keys)
-    if (!find_aov(k)) throw std::invalid_argument("film: unknown AOV '" + k + "'");
+  for (scene::Aov k : keys)
+    aov_spec(k); // every key has its row
   luminance_.assign(npix, 0.0);
   variance_.assign(npix, 0.0);
   samples_.assign(npix, 0);
 }
 
-bool Film::wants(const char* key) const {
+bool Film::wants(scene::Aov aov) const {
   for (const AovSpec* a : aovs_)
-    if (std::string(a->key) == key) return true;
+    if (a->aov == aov) return true;
   return false;
 }
 
@@ -110,7 +139,8 @@ std::uint64_t Film::commit(int x, int y, const PixelEstimate& e, const CentreSam
   // Luminance and the variance of its pixel mean, for the image's noise estimate; both are
   // exact functions of this pixel's samples.
   luminance_[p] = glm::dot(kLuminanceRow, e.mean);
-  variance_[p] = e.n > 1 ? glm::dot(kLuminanceRow * kLuminanceRow, e.m2) / (double(e.n) * double(e.n - 1)) : 0.0;
+  variance_[p] =
+      e.n > 1 ? glm::dot(kLuminanceRow * kLuminanceRow, e.m2) / (double(e.n) * double(e.n - 1)) : 0.0;
   samples_[p] = e.n;
   for (size_t i = 0; i < aovs_.size(); ++i) {
     const AovSpec& a = *aovs_[i];

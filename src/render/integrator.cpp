@@ -27,8 +27,9 @@ glm::dvec3 Integrator::Li(const geometry::Ray& ray, double D, IntegratorCounters
   // Offset shadow-ray origins along the normal by ~64 float ulps of the largest
   // coordinate involved (hit point, ray origin, distance): the rounding of Embree's
   // single-precision hit, independent of the scene's scale.
-  const double mag = std::max({std::abs(hit.position.x), std::abs(hit.position.y), std::abs(hit.position.z),
-                               std::abs(ray.origin.x), std::abs(ray.origin.y), std::abs(ray.origin.z), hit.t});
+  const double mag =
+      std::max({std::abs(hit.position.x), std::abs(hit.position.y), std::abs(hit.position.z),
+                std::abs(ray.origin.x), std::abs(ray.origin.y), std::abs(ray.origin.z), hit.t});
   const double eps = 64.0 * 0x1.0p-24 * std::max(mag, 1e-30);
   for (size_t l = 0; l < shading.lights.size(); ++l) {
     const double cos_theta = glm::dot(hit.normal, shading.lights[l].to_light);

@@ -3,8 +3,8 @@
 #include "relray/spectral/colour.h"
 
 #include <cstdio>
-#include <variant>
 #include <sstream>
+#include <variant>
 
 namespace relray::render {
 
@@ -65,7 +65,7 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
   a.push_back(Attribute::str("relray:velocity_direction", vec(v.direction())));
   a.push_back(Attribute::str("relray:effects", scene.effects().to_string()));
 
-  a.push_back(Attribute::str("relray:spectral_method", plan.spectral_method));
+  a.push_back(Attribute::str("relray:spectral_method", scene::to_string(plan.spectral_method)));
   a.push_back(Attribute::integer("relray:spectral_samples", plan.spectral_samples));
   a.push_back(Attribute::str(
       "relray:spectral_error",

@@ -35,7 +35,9 @@ std::vector<ObjectShading> prepare_objects(const scene::Scene& sc) {
   return out;
 }
 
-std::string scene_name(const scene::Scene& sc) { return sc.file.empty() ? std::string("scene") : sc.file.string(); }
+std::string scene_name(const scene::Scene& sc) {
+  return sc.file.empty() ? std::string("scene") : sc.file.string();
+}
 
 } // namespace
 
@@ -57,9 +59,10 @@ PreparedScene::PreparedScene(const scene::Scene& sc)
             sc.render.spectral.method,
             sc.render.spectral.samples},
       effects_(sc.render.effects) {
-  cmf_ = std::make_unique<const spectral::ColorMatchingFunctions>(spectral::ColorMatchingFunctions::load_cie1931());
+  cmf_ = std::make_unique<const spectral::ColorMatchingFunctions>(
+      spectral::ColorMatchingFunctions::load_cie1931());
   sensor_ = std::make_unique<const SpectralSensor>(*cmf_, sc.render.spectral.samples, sc.render.effects,
-                                                   sc.render.spectral.method == "auto");
+                                                   sc.render.spectral.method == scene::SpectralMethod::Auto);
   try {
     shading_ = prepare_shading(sc, *cmf_);
   } catch (const std::invalid_argument& e) {
@@ -76,7 +79,8 @@ PreparedScene::PreparedScene(const scene::Scene& sc)
     if (!m.emitter) lambert_light_pairs_ += int(m.per_light.size());
   for (const ObjectShading& o : objects_)
     for (int mi : {o.material, o.checker_material})
-      if (mi >= 0 && !shading_.materials[size_t(mi)].emitter && !shading_.materials[size_t(mi)].per_light.empty())
+      if (mi >= 0 && !shading_.materials[size_t(mi)].emitter &&
+          !shading_.materials[size_t(mi)].per_light.empty())
         shadow_rays_ = true;
 }
 

@@ -101,7 +101,12 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   if (opt.spp < 1) throw std::invalid_argument("render_frame: spp must be >= 1");
   const relativity::Effects& fx = scene.effects();
   const bool moving = !observer.at_rest();
-  const FrameContext ctx{scene,    observer, projection, film, Integrator(scene), moving && fx.aberration,
+  const FrameContext ctx{scene,
+                         observer,
+                         projection,
+                         film,
+                         Integrator(scene),
+                         moving && fx.aberration,
                          moving && (fx.doppler || fx.searchlight)};
 
   const int W = film.width(), H = film.height();

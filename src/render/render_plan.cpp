@@ -19,7 +19,7 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
   p.spectral_samples = q.size();
   p.spectral_spacing_nm = q.spacing_nm();
   for (const AovSpec* a : film.aovs())
-    p.aovs.push_back(a->key);
+    p.aovs.push_back(a->aov);
   return p;
 }
 
@@ -31,18 +31,18 @@ std::string RenderPlan::describe() const {
   s << "Doppler factor per sample: " << on(doppler_factor) << "\n";
   s << "shadow rays: " << on(shadow_rays) << " (" << lambert_light_pairs << " material-light pairs)\n";
   s << "background: " << (background ? "spectrum" : "black") << "\n";
-  s << "spectral: " << spectral_method << ", " << spectral_samples
+  s << "spectral: " << scene::to_string(spectral_method) << ", " << spectral_samples
     << " observer wavelengths over 360-830 nm (" << spectral_spacing_nm
     << " nm apart, piecewise-linear interpolant)\n";
-  if (spectral_method == "auto")
+  if (spectral_method == scene::SpectralMethod::Auto)
     s << "  Planck terms: B(lambda', T/D) per node; Rayleigh-Jeans and constant terms: D^p x a constant "
          "XYZ;\n"
          "  other smooth terms: direct quadrature D^-5 L(lambda'/D); lines: exact sums\n";
   else
     s << "  every smooth term: direct quadrature D^-5 L(lambda'/D); lines: exact sums\n";
   s << "AOVs:";
-  for (const std::string& a : aovs)
-    s << " " << a;
+  for (scene::Aov a : aovs)
+    s << " " << scene::to_string(a);
   if (aovs.empty()) s << " none";
   s << "\n";
   return s.str();

@@ -8,9 +8,9 @@ namespace relray::render {
 
 namespace {
 
-void check_stderr_aov(const std::vector<std::string>& aovs, std::uint32_t spp, const std::string& scene) {
-  for (const std::string& a : aovs)
-    if (a == "stderr" && spp < 2)
+void check_stderr_aov(const std::vector<scene::Aov>& aovs, std::uint32_t spp, const std::string& scene) {
+  for (scene::Aov a : aovs)
+    if (a == scene::Aov::Stderr && spp < 2)
       throw std::runtime_error(scene +
                                ": output.aovs: the stderr AOV needs render.spp >= 2 (the sample variance is "
                                "undefined for one sample)");
@@ -19,7 +19,7 @@ void check_stderr_aov(const std::vector<std::string>& aovs, std::uint32_t spp, c
 } // namespace
 
 RenderResult render_observer(const PreparedScene& scene, const camera::Observer& observer,
-                             const camera::Projection& projection, const std::vector<std::string>& aovs,
+                             const camera::Projection& projection, const std::vector<scene::Aov>& aovs,
                              const FrameOptions& options, bool reproducible) {
   check_stderr_aov(aovs, options.spp, scene.info().file.empty() ? "scene" : scene.info().file.string());
   Film film(projection.width(), projection.height(), aovs);

@@ -108,12 +108,12 @@ std::string describe_scene(const Scene& scene) {
 
   const RenderOptions& r = scene.render;
   s << "render: " << r.spp << " spp, seed " << r.seed << ", effects " << r.effects.to_string()
-    << ", spectral " << r.spectral.method << " with " << r.spectral.samples << " samples\n";
+    << ", spectral " << to_string(r.spectral.method) << " with " << r.spectral.samples << " samples\n";
   s << "output: " << scene.output.exr.string();
   if (!scene.output.aovs.empty()) {
     s << ", aovs";
-    for (const std::string& a : scene.output.aovs)
-      s << " " << a;
+    for (Aov a : scene.output.aovs)
+      s << " " << to_string(a);
   }
   s << "\n";
   return s.str();

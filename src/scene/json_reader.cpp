@@ -197,6 +197,11 @@ std::string read_string(const Context& ctx, const Json& v, const std::string& pa
 
 std::string read_choice(const Context& ctx, const Json& v, const std::string& path,
                         std::initializer_list<const char*> choices) {
+  return read_choice(ctx, v, path, std::vector<const char*>(choices));
+}
+
+std::string read_choice(const Context& ctx, const Json& v, const std::string& path,
+                        const std::vector<const char*>& choices) {
   std::string list;
   for (const char* c : choices)
     list += (list.empty() ? "\"" : ", \"") + std::string(c) + "\"";

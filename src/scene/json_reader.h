@@ -7,7 +7,8 @@
 // known keys only: ObjectReader::finish) in one place.
 #pragma once
 
-#include "relray/scene/scene_loader.h"
+#include "relray/scene/scene.h"
+#include "relray/scene/scene_error.h"
 
 #include <cstdint>
 #include <initializer_list>
@@ -84,6 +85,8 @@ std::string read_string(const Context& ctx, const Json& v, const std::string& pa
 // One of `choices`; the message lists them.
 std::string read_choice(const Context& ctx, const Json& v, const std::string& path,
                         std::initializer_list<const char*> choices);
+std::string read_choice(const Context& ctx, const Json& v, const std::string& path,
+                        const std::vector<const char*>& choices);
 // [x, y, z] of finite numbers.
 glm::dvec3 read_vec3(const Context& ctx, const Json& v, const std::string& path);
 // A non-zero [x, y, z], returned unit length.

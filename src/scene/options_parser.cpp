@@ -34,7 +34,7 @@ RenderOptions parse_render(const Context& ctx, const Json& v, const std::string&
       // "auto": exact closed forms per spectrum where they exist (same quadrature);
       // "exact" (alias "quadrature"): direct quadrature of every smooth spectrum.
       const std::string method = read_choice(ctx, *m, sr.path_of("method"), {"auto", "exact", "quadrature"});
-      opt.spectral.method = method == "auto" ? "auto" : "exact";
+      opt.spectral.method = method == "auto" ? SpectralMethod::Auto : SpectralMethod::Exact;
     }
     opt.spectral.samples = int(sr.integer("samples", 2, kMaxSpectralSamples, 128));
     sr.finish();
@@ -61,12 +61,14 @@ OutputDesc parse_output(const Context& ctx, const Json& v, const std::string& pa
     const std::string ap = r.path_of("aovs");
     read_array(ctx, *a, ap, "AOV names");
     for (std::size_t i = 0; i < a->size(); ++i) {
-      const std::string name =
-          read_choice(ctx, (*a)[i], index_path(ap, i),
-                      {"doppler", "depth", "world_direction", "normal", "object_id", "stderr"});
-      if (std::find(out.aovs.begin(), out.aovs.end(), name) != out.aovs.end())
+      std::vector<const char*> keys;
+      for (Aov k : all_aovs())
+        keys.push_back(to_string(k));
+      const std::string name = read_choice(ctx, (*a)[i], index_path(ap, i), keys);
+      const Aov aov = *aov_from_string(name);
+      if (std::find(out.aovs.begin(), out.aovs.end(), aov) != out.aovs.end())
         ctx.fail(index_path(ap, i), "duplicate AOV \"" + name + "\" (each AOV may be listed once)");
-      out.aovs.push_back(name);
+      out.aovs.push_back(aov);
     }
   }
   r.finish();

@@ -67,8 +67,8 @@ TEST(Frames, TenObserversOfOnePreparedSceneEqualSingleFrameRenders) {
   for (int i = 0; i < 10; ++i) {
     scene::Scene single = base;
     set_observer(single.camera, i);
-    const RenderResult frame = render_observer(prepared, camera::Observer::from_camera(single.camera), *projection,
-                                               base.output.aovs, options, true);
+    const RenderResult frame = render_observer(prepared, camera::Observer::from_camera(single.camera),
+                                               *projection, base.output.aovs, options, true);
     RenderSettings settings;
     settings.reproducible = true;
     const RenderResult alone = render(single, settings); // prepares everything again
@@ -87,7 +87,9 @@ public:
   }
   std::string describe() const override { return "right-half pinhole (test)"; }
   std::string model() const override { return "right_half"; }
-  std::vector<camera::ProjectionParameter> parameters() const override { return {{"half", std::string("right")}}; }
+  std::vector<camera::ProjectionParameter> parameters() const override {
+    return {{"half", std::string("right")}};
+  }
   std::string pixel_convention() const override { return "as pinhole, left half empty"; }
 
 private:
@@ -99,9 +101,10 @@ TEST(Frames, AProjectionDefinedInTestCodeRendersAndCanSayNoRay) {
   const PreparedScene prepared(sc);
   const camera::Observer observer = camera::Observer::from_camera(sc.camera);
   const FrameOptions options{3, 11, 0};
-  const RenderResult toy = render_observer(prepared, observer, RightHalfPinhole(sc.camera), {"stderr"}, options, true);
-  const RenderResult pin =
-      render_observer(prepared, observer, camera::PinholeProjection(sc.camera), {"stderr"}, options, true);
+  const RenderResult toy =
+      render_observer(prepared, observer, RightHalfPinhole(sc.camera), {scene::Aov::Stderr}, options, true);
+  const RenderResult pin = render_observer(prepared, observer, camera::PinholeProjection(sc.camera),
+                                           {scene::Aov::Stderr}, options, true);
   const int W = sc.camera.width, H = sc.camera.height;
   // Pixels wholly right of the middle see exactly the pinhole; wholly left, nothing at all.
   int lit_right = 0;
@@ -132,15 +135,16 @@ TEST(Frames, AProjectionDefinedInTestCodeRendersAndCanSayNoRay) {
 // Each stage the plan turns off does no work, counted by the frame's statistics.
 TEST(Frames, SkippedStagesDoNoWork) {
   const FrameOptions options{2, 1, 0};
-  auto frame = [&](scene::Scene sc, const std::vector<std::string>& aovs) {
+  auto frame = [&](scene::Scene sc, const std::vector<scene::Aov>& aovs) {
     const PreparedScene prepared(sc);
-    return render_observer(prepared, camera::Observer::from_camera(sc.camera), *camera::make_projection(sc.camera),
-                           aovs, options, true);
+    return render_observer(prepared, camera::Observer::from_camera(sc.camera),
+                           *camera::make_projection(sc.camera), aovs, options, true);
   };
   const scene::Scene moving = load();
-  const RenderResult all = frame(moving, {"doppler", "depth"});
+  const RenderResult all = frame(moving, {scene::Aov::Doppler, scene::Aov::Depth});
   EXPECT_TRUE(all.plan.aberrate);
-  EXPECT_EQ(all.stats.aberrations, all.stats.primary_rays + all.stats.aov_rays); // every sample and centre ray
+  EXPECT_EQ(all.stats.aberrations,
+            all.stats.primary_rays + all.stats.aov_rays); // every sample and centre ray
   EXPECT_EQ(all.stats.doppler_evaluations, 0u);
   EXPECT_GT(all.stats.shadow_rays, 0u);
   EXPECT_GT(all.stats.spectral_evaluations, 0u);

@@ -156,12 +156,12 @@ TEST(SceneLoader, FullSceneFromFile) {
   EXPECT_TRUE(s.render.effects.aberration);
   EXPECT_FALSE(s.render.effects.doppler);
   EXPECT_TRUE(s.render.effects.searchlight);
-  EXPECT_EQ(s.render.spectral.method, "auto");
+  EXPECT_EQ(s.render.spectral.method, SpectralMethod::Auto);
   EXPECT_EQ(s.render.spectral.samples, 64);
 
   EXPECT_EQ(s.output.exr, path.parent_path() / "renders" / "full.exr");
-  EXPECT_EQ(s.output.aovs, (std::vector<std::string>{"doppler", "depth", "world_direction", "normal",
-                                                     "object_id", "stderr"}));
+  EXPECT_EQ(s.output.aovs, (std::vector<Aov>{Aov::Doppler, Aov::Depth, Aov::WorldDirection, Aov::Normal,
+                                             Aov::ObjectId, Aov::Stderr}));
 
   // The effective JSON is kept for the output metadata and parses back to the input.
   EXPECT_EQ(Json::parse(s.source_json), Json::parse(kFullScene));
@@ -186,7 +186,7 @@ TEST(SceneLoader, Defaults) {
   EXPECT_EQ(s.render.spp, 16);
   EXPECT_EQ(s.render.seed, 1u);
   EXPECT_TRUE(s.render.effects.aberration && s.render.effects.doppler && s.render.effects.searchlight);
-  EXPECT_EQ(s.render.spectral.method, "auto");
+  EXPECT_EQ(s.render.spectral.method, SpectralMethod::Auto);
   EXPECT_EQ(s.render.spectral.samples, 128);
   EXPECT_EQ(s.output.exr, std::filesystem::path("/scenes/out.exr")); // against base_dir
   EXPECT_TRUE(s.output.aovs.empty());
@@ -211,7 +211,7 @@ TEST(SceneLoader, MethodQuadratureIsAnAliasOfExact) {
   Json j = test::minimal_scene();
   j["render"] = Json::parse(R"({"spectral": {"method": "quadrature", "samples": 2}})");
   const Scene s = test::load(j);
-  EXPECT_EQ(s.render.spectral.method, "exact");
+  EXPECT_EQ(s.render.spectral.method, SpectralMethod::Exact);
   EXPECT_EQ(s.render.spectral.samples, 2);
 }
 

@@ -28,7 +28,7 @@ public:
            const glm::dvec3& forward, const glm::dvec3& up);
   static Observer from_camera(const scene::CameraDesc& camera);
 
-  double time() const { return time_; }                     // ct of the event in S
+  double time() const { return time_; }                    // ct of the event in S
   const glm::dvec3& position() const { return position_; } // spatial event in S
   const relativity::Velocity& velocity() const { return velocity_; }
   const relativity::Aberration& aberration() const { return aberration_; }

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "relray/render/image.h"
+#include "relray/scene/choices.h"
 
 #include <atomic>
 #include <cstdint>
@@ -35,16 +36,16 @@ struct PixelEstimate;
 
 // One row of the AOV table.
 struct AovSpec {
-  const char* key;                    // output.aovs key
-  std::vector<const char*> channels;  // EXR channel names
-  const char* unit;                   // for docs and `relray info`
-  const char* doc;                    // meaning, as written into the metadata
-  bool needs_trace;                   // needs the centre ray's first hit
-  bool from_samples;                  // filled from the samples, not the centre ray
+  scene::Aov aov;                    // its output.aovs key: scene::to_string(aov)
+  std::vector<const char*> channels; // EXR channel names
+  const char* unit;                  // for docs and `relray info`
+  const char* doc;                   // meaning, as written into the metadata
+  bool needs_trace;                  // needs the centre ray's first hit
+  bool from_samples;                 // filled from the samples, not the centre ray
   double (*value)(const CentreSample&, const PixelEstimate&, int k); // channel k's value
 };
 const std::vector<AovSpec>& aov_table();
-const AovSpec* find_aov(const std::string& key);
+const AovSpec& aov_spec(scene::Aov aov);
 
 // Welford's running mean and variance of one pixel's RGB samples.
 struct PixelEstimate {
@@ -62,15 +63,15 @@ struct FilmOutput {
 
 class Film {
 public:
-  // `aovs`: keys of aov_table(); throws std::invalid_argument for an unknown one.
-  Film(int width, int height, const std::vector<std::string>& aovs);
+  // Channels follow the AOV table's order, whatever the order of `aovs`.
+  Film(int width, int height, const std::vector<scene::Aov>& aovs);
   Film(const Film&) = delete;
   Film& operator=(const Film&) = delete;
 
   int width() const { return width_; }
   int height() const { return height_; }
   const std::vector<const AovSpec*>& aovs() const { return aovs_; }
-  bool wants(const char* key) const;
+  bool wants(scene::Aov aov) const;
   bool needs_centre_ray() const { return needs_centre_ray_; }
   bool needs_centre_trace() const { return needs_centre_trace_; }
 

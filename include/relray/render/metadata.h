@@ -20,6 +20,7 @@ namespace relray::render {
 // are byte-identical across runs and machines.
 std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::Observer& observer,
                                      const camera::Projection& projection, const RenderPlan& plan,
-                                     const RenderStats& stats, const FrameOptions& options, bool reproducible);
+                                     const RenderStats& stats, const FrameOptions& options,
+                                     bool reproducible);
 
 } // namespace relray::render

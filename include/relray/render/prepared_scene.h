@@ -34,7 +34,7 @@ struct SceneInfo {
   std::string file_sha256;
   std::string source_json;
   std::vector<std::string> overrides;
-  std::string spectral_method; // "auto" or "exact"
+  scene::SpectralMethod spectral_method = scene::SpectralMethod::Auto;
   int spectral_samples = 0;
 };
 

@@ -22,11 +22,11 @@ struct RenderPlan {
   bool doppler_factor = false; // compute D per sample (needed by Doppler or searchlight)
   bool shadow_rays = false;    // some object has a Lambert material lit by some light
   bool background = false;     // a background spectrum is set
-  std::string spectral_method; // "auto" or "exact"
-  int spectral_samples = 0;    // observer wavelength nodes
+  scene::SpectralMethod spectral_method = scene::SpectralMethod::Auto;
+  int spectral_samples = 0; // observer wavelength nodes
   double spectral_spacing_nm = 0.0;
-  int lambert_light_pairs = 0;   // (material, light) radiance terms prepared
-  std::vector<std::string> aovs; // the film's AOV keys, in channel order
+  int lambert_light_pairs = 0;  // (material, light) radiance terms prepared
+  std::vector<scene::Aov> aovs; // the film's AOVs, in channel order
 
   // One line per decision, e.g. "aberration of primary rays: on".
   std::string describe() const;

@@ -30,10 +30,10 @@ struct RenderResult {
 };
 
 // One developed frame of a prepared scene for `observer` through `projection`, with the
-// AOVs named by `aovs` (keys of aov_table()). Throws std::invalid_argument for an
-// unknown AOV key or for the stderr AOV with fewer than 2 samples per pixel.
+// AOVs `aovs`. Throws std::runtime_error for the stderr AOV with fewer than 2 samples per
+// pixel.
 RenderResult render_observer(const PreparedScene& scene, const camera::Observer& observer,
-                             const camera::Projection& projection, const std::vector<std::string>& aovs,
+                             const camera::Projection& projection, const std::vector<scene::Aov>& aovs,
                              const FrameOptions& options, bool reproducible);
 
 // Prepares `scene` and renders its camera's view. Throws std::runtime_error (with a

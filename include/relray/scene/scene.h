@@ -5,6 +5,7 @@
 
 #include "relray/relativity/effects.h"
 #include "relray/relativity/velocity.h"
+#include "relray/scene/choices.h"
 #include "relray/spectral/line_spectrum.h"
 #include "relray/spectral/spectrum.h"
 
@@ -82,8 +83,8 @@ struct ObjectDesc {
 };
 
 struct SpectralOptions {
-  std::string method = "auto"; // "auto" (closed forms where exact) or "exact" (direct quadrature)
-  int samples = 128;           // observer-frame wavelength nodes over 360-830 nm, >= 2
+  SpectralMethod method = SpectralMethod::Auto;
+  int samples = 128; // observer-frame wavelength nodes over 360-830 nm, >= 2
 };
 
 struct RenderOptions {
@@ -95,7 +96,7 @@ struct RenderOptions {
 
 struct OutputDesc {
   std::filesystem::path exr = "out.exr"; // resolved against the scene file's folder
-  std::vector<std::string> aovs; // subset of: doppler, depth, world_direction, normal, object_id, stderr
+  std::vector<Aov> aovs;                 // each at most once, in the order the scene lists them
 };
 
 struct BackgroundDesc {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "relray/scene/scene.h"
+#include "relray/scene/scene_error.h"
 
 #include <filesystem>
 #include <stdexcept>
@@ -13,11 +14,6 @@
 #include <vector>
 
 namespace relray::scene {
-
-class SceneError : public std::runtime_error {
-public:
-  using std::runtime_error::runtime_error;
-};
 
 // `overrides` are "path=value" strings (the CLI's --set): path uses dots and [i]
 // (camera.velocity.beta, objects[0].radius); value is parsed as JSON and, when that

@@ -1,0 +1,24 @@
+// The scene's named choices as enums: strings are read once, at the loader, and
+// everything downstream compares enums (docs/scene-format.md). Each list here is the one
+// place its names are written.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace relray::scene {
+
+// render.spectral.method: "auto" evaluates the quadrature through each spectrum's exact
+// closed form where one exists; "exact" (alias "quadrature") is direct quadrature.
+enum class SpectralMethod { Auto, Exact };
+const char* to_string(SpectralMethod m);
+
+// output.aovs keys, in the order of their EXR channels (render/film.cpp has the table of
+// channels, units and meanings per AOV).
+enum class Aov { Doppler, Depth, WorldDirection, Normal, ObjectId, Stderr };
+const std::vector<Aov>& all_aovs();
+const char* to_string(Aov a);
+std::optional<Aov> aov_from_string(const std::string& key);
+
+} // namespace relray::scene

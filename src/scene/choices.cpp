@@ -1,0 +1,37 @@
+#include "relray/scene/choices.h"
+
+namespace relray::scene {
+
+const char* to_string(SpectralMethod m) { return m == SpectralMethod::Auto ? "auto" : "exact"; }
+
+const std::vector<Aov>& all_aovs() {
+  static const std::vector<Aov> all = {Aov::Doppler, Aov::Depth,    Aov::WorldDirection,
+                                       Aov::Normal,  Aov::ObjectId, Aov::Stderr};
+  return all;
+}
+
+const char* to_string(Aov a) {
+  switch (a) {
+  case Aov::Doppler:
+    return "doppler";
+  case Aov::Depth:
+    return "depth";
+  case Aov::WorldDirection:
+    return "world_direction";
+  case Aov::Normal:
+    return "normal";
+  case Aov::ObjectId:
+    return "object_id";
+  case Aov::Stderr:
+    return "stderr";
+  }
+  return "?";
+}
+
+std::optional<Aov> aov_from_string(const std::string& key) {
+  for (Aov a : all_aovs())
+    if (key == to_string(a)) return a;
+  return std::nullopt;
+}
+
+} // namespace relray::scene
