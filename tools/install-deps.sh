@@ -9,12 +9,13 @@
 #   find_package(OpenImageIO) fails at configure time without them.
 # - pkg-config: OpenColorIO is found through its .pc file (Debian's CMake config for it is
 #   not on CMake's search path).
-# - python3: tools/bench.py.
+# - opencolorio-tools: ociocheck, which the test suite runs on data/config.ocio.
+# - python3: tools/bench.py, tools/make_filmic_lut.py.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libembree-dev libtbb-dev libglm-dev nlohmann-json3-dev libcli11-dev
-  libopenimageio-dev openimageio-tools libopenexr-dev libopencolorio-dev
+  libopenimageio-dev openimageio-tools libopenexr-dev libopencolorio-dev opencolorio-tools
   libgtest-dev libbenchmark-dev
   python3
 )
