@@ -1,0 +1,36 @@
+// Reading `relray-worldline/1` CSV files (docs/worldlines.md).
+//
+// The reader is strict: a wrong header or column line, a value that is not a finite
+// number, tau not strictly increasing, a spacelike step, a four-velocity that disagrees
+// with the events, a non-unit orientation or fewer than two rows each raise
+// WorldlineFileError, whose what() is one line: "<file>:<line>: expected ..., got ...".
+#pragma once
+
+#include "relray/relativity/worldline.h"
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+namespace relray::scene {
+
+class WorldlineFileError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+// The first line of every worldline file, exactly (trailing spaces aside).
+inline constexpr const char* kWorldlineHeader =
+    "# relray-worldline/1 units: c = 1, lengths in scene units, tau and t in scene units / c";
+
+// `initial_orientation` (body axes -> S' axes) starts the Fermi-Walker transport when the
+// file has no qw, qx, qy, qz columns; it is ignored when it has them.
+relativity::Worldline load_worldline_file(const std::filesystem::path& file,
+                                          const glm::dquat& initial_orientation = glm::dquat(1.0, 0.0, 0.0,
+                                                                                             0.0));
+// The same from text; `name` stands for the file in messages.
+relativity::Worldline load_worldline_string(const std::string& text, const std::string& name,
+                                            const glm::dquat& initial_orientation = glm::dquat(1.0, 0.0, 0.0,
+                                                                                               0.0));
+
+} // namespace relray::scene

@@ -1,0 +1,101 @@
+// A frame of a worldline camera: an Observer built from a worldline sample and rendered
+// with render_observer on one PreparedScene equals, byte for byte, the single-frame
+// render() of a scene whose camera has that sample's event, velocity and orientation.
+#include "relray/camera/observer.h"
+#include "relray/render/renderer.h"
+#include "relray/scene/scene_loader.h"
+#include "relray/scene/worldline_file.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <gtest/gtest.h>
+#include <numbers>
+
+namespace relray::render {
+namespace {
+
+const char* kScene = R"({ "format": "relray-scene/1",
+  "camera": { "fov_deg": 80, "resolution": [40, 24], "position": [0, 1, -4], "forward": [0.2, -0.1, 1], "up": [0, 1, 0] },
+  "lights": [ { "type": "directional", "direction_to_light": [0.3, 1, -0.5],
+                "spectrum": { "planck": { "temperature_K": 5000 } }, "illuminance_lux": 1000 } ],
+  "materials": { "a": { "type": "lambert", "reflectance": 0.6 },
+                 "b": { "type": "lambert", "reflectance": { "lines_nm": [[470, 20], [620, 30]] } },
+                 "e": { "type": "emitter", "spectrum": { "planck": { "temperature_K": 3000 } }, "scale": 1e-4 } },
+  "objects": [ { "type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "a",
+                 "checker": { "size": 1, "material": "b" } },
+               { "type": "sphere", "center": [0, 1, 3], "radius": 1, "material": "b" },
+               { "type": "sphere", "center": [2, 1, 6], "radius": 1, "material": "e" } ],
+  "render": { "spp": 2, "seed": 5, "spectral": { "samples": 16 } },
+  "output": { "aovs": ["doppler", "depth", "world_direction"] } })";
+
+void expect_same_bytes(const Image& a, const Image& b, const std::string& what) {
+  ASSERT_EQ(a.width, b.width) << what;
+  ASSERT_EQ(a.channels.size(), b.channels.size()) << what;
+  for (size_t c = 0; c < a.channels.size(); ++c) {
+    EXPECT_EQ(a.channels[c].name, b.channels[c].name) << what;
+    ASSERT_EQ(a.channels[c].data.size(), b.channels[c].data.size()) << what;
+    EXPECT_EQ(std::memcmp(a.channels[c].data.data(), b.channels[c].data.data(),
+                          a.channels[c].data.size() * sizeof(float)),
+              0)
+        << what << ": channel " << a.channels[c].name;
+  }
+  ASSERT_EQ(a.attributes.size(), b.attributes.size()) << what;
+  for (size_t i = 0; i < a.attributes.size(); ++i) {
+    const Attribute &x = a.attributes[i], &y = b.attributes[i];
+    EXPECT_EQ(x.name, y.name) << what;
+    EXPECT_TRUE(x.s == y.s && x.i == y.i && x.v == y.v && std::memcmp(&x.d, &y.d, sizeof x.d) == 0)
+        << what << ": attribute " << x.name;
+  }
+}
+
+// A quarter of a circular orbit at beta = 0.6 around (0, 1, 0) in the xz plane, 64 rows,
+// no orientation columns: the camera is Fermi-Walker transported (and so turns, Thomas).
+std::string orbit_file() {
+  const double beta = 0.6, gamma = 1.25, R = 4.0, omega = beta / R;
+  std::string text = std::string(scene::kWorldlineHeader) + "\ntau,t,x,y,z,ux,uy,uz\n";
+  char buf[512];
+  for (int k = 0; k <= 64; ++k) {
+    const double phi = 0.5 * std::numbers::pi * k / 64, t = phi / omega;
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,1,%.17g,%.17g,0,%.17g\n", t / gamma, t,
+                  R * std::sin(phi), -R * std::cos(phi), gamma * beta * std::cos(phi),
+                  gamma * beta * std::sin(phi));
+    text += buf;
+  }
+  return text;
+}
+
+TEST(WorldlineFrame, ObserverFromASampleEqualsTheSingleFrameRenderOfThatCamera) {
+  const scene::Scene base = scene::load_scene_string(kScene, "wl_frame.json", ".");
+  const PreparedScene prepared(base);
+  const auto projection = camera::make_projection(base.camera);
+  const FrameOptions options{std::uint32_t(base.render.spp), base.render.seed, 2};
+  const relativity::Worldline w = scene::load_worldline_string(orbit_file(), "orbit.csv");
+  bool turned = false;
+  for (double f : {0.0, 0.37, 0.81, 1.0}) {
+    const double tau = w.tau_begin() + f * (w.tau_end() - w.tau_begin());
+    const relativity::WorldlineSample s = w.sample(tau);
+    const glm::dvec3 forward = s.orientation * base.camera.forward, up = s.orientation * base.camera.up;
+    turned = turned || std::abs(glm::dot(forward, base.camera.forward) - 1.0) > 1e-6;
+    const camera::Observer observer(s.event.t, s.event.x, s.velocity, forward, up);
+    const RenderResult frame =
+        render_observer(prepared, observer, *projection, base.output.aovs, options, true);
+
+    scene::Scene single = base;
+    single.camera.time = s.event.t;
+    single.camera.position = s.event.x;
+    single.camera.velocity = s.velocity;
+    single.camera.forward = forward;
+    single.camera.up = up;
+    RenderSettings settings;
+    settings.reproducible = true;
+    const RenderResult alone = render(single, settings);
+    expect_same_bytes(frame.image, alone.image, "tau " + std::to_string(tau));
+    EXPECT_GT(frame.stats.primary_rays, 0u);
+    EXPECT_NEAR(s.velocity.beta(), 0.6, 1e-3); // a geodesic step dips a little below the circle's speed
+  }
+  EXPECT_TRUE(turned); // the orientation is not the identity: the test sees it
+}
+
+} // namespace
+} // namespace relray::render
