@@ -5,6 +5,7 @@
 #include "relray/camera/pinhole.h"
 #include "relray/render/renderer.h"
 #include "relray/scene/scene_loader.h"
+#include "support/image_compare.h"
 
 #include <cmath>
 #include <cstring>
@@ -31,26 +32,6 @@ const char* kScene = R"({ "format": "relray-scene/1",
 
 scene::Scene load() { return scene::load_scene_string(kScene, "frames.json", "."); }
 
-void expect_same_bytes(const Image& a, const Image& b, const std::string& what) {
-  ASSERT_EQ(a.width, b.width) << what;
-  ASSERT_EQ(a.channels.size(), b.channels.size()) << what;
-  for (size_t c = 0; c < a.channels.size(); ++c) {
-    EXPECT_EQ(a.channels[c].name, b.channels[c].name) << what;
-    ASSERT_EQ(a.channels[c].data.size(), b.channels[c].data.size()) << what;
-    EXPECT_EQ(std::memcmp(a.channels[c].data.data(), b.channels[c].data.data(),
-                          a.channels[c].data.size() * sizeof(float)),
-              0)
-        << what << ": channel " << a.channels[c].name;
-  }
-  ASSERT_EQ(a.attributes.size(), b.attributes.size()) << what;
-  for (size_t i = 0; i < a.attributes.size(); ++i) {
-    const Attribute &x = a.attributes[i], &y = b.attributes[i];
-    EXPECT_EQ(x.name, y.name) << what;
-    EXPECT_TRUE(x.s == y.s && x.i == y.i && x.v == y.v && std::memcmp(&x.d, &y.d, sizeof x.d) == 0)
-        << what << ": attribute " << x.name;
-  }
-}
-
 // The i-th of ten observers: moving along a line, speeding up and turning.
 void set_observer(scene::CameraDesc& c, int i) {
   c.time = 0.5 * i;
@@ -72,7 +53,7 @@ TEST(Frames, TenObserversOfOnePreparedSceneEqualSingleFrameRenders) {
     RenderSettings settings;
     settings.reproducible = true;
     const RenderResult alone = render(single, settings); // prepares everything again
-    expect_same_bytes(frame.image, alone.image, "frame " + std::to_string(i));
+    relray_test::expect_same_bytes(frame.image, alone.image, "frame " + std::to_string(i));
     EXPECT_GT(frame.stats.primary_rays, 0u);
   }
 }
