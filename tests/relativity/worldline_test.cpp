@@ -269,3 +269,54 @@ TEST(WorldlineOrientation, FermiWalkerStartsFromTheInitialOrientation) {
 
 } // namespace
 } // namespace relray::relativity
+
+namespace relray::relativity {
+namespace {
+
+// Largest consistency mismatch (in units of dtau gamma) of a circular orbit's rows, and the
+// largest event error between rows against the closed form, relative to the radius.
+struct CircleErrors {
+  double mismatch = 0.0, event = 0.0;
+};
+CircleErrors circle_errors(double beta, int steps) {
+  const double R = 2.0, gamma = 1.0 / std::sqrt((1.0 - beta) * (1.0 + beta)), omega = beta / R;
+  const std::vector<WorldlineRow> rows = circle(beta, R, steps);
+  CircleErrors e;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const auto p = worldline_step_problem(rows[i - 1], rows[i]);
+    if (p) e.mismatch = 1.0; // over the tolerance
+  }
+  if (e.mismatch > 0.0) return e;
+  const Worldline w(rows);
+  for (int k = 0; k < steps; ++k) {
+    const double tau = (k + 0.5) * (rows[1].tau - rows[0].tau);
+    const WorldlineSample s = w.sample(tau);
+    const double phi = omega * gamma * tau;
+    e.event = std::max(e.event, std::abs(s.event.t - gamma * tau) / R);
+    e.event =
+        std::max(e.event, glm::length(s.event.x - R * glm::dvec3(std::cos(phi), std::sin(phi), 0.0)) / R);
+  }
+  return e;
+}
+
+TEST(WorldlineSample, ACurvedPathBetweenRowsConvergesAtFourthOrder) {
+  // A circle is not a step of constant proper acceleration along a fixed direction: the
+  // Hermite spread of the mismatch carries the event between rows.
+  const CircleErrors c64 = circle_errors(0.8, 64), c128 = circle_errors(0.8, 128);
+  std::cout << "[ circle ] beta 0.8, midpoint event error / R: 64 rows " << c64.event << ", 128 rows "
+            << c128.event << "\n";
+  EXPECT_LT(c64.event, 1e-5);
+  EXPECT_GT(c64.event / c128.event, 12.0); // fourth order: 16
+}
+
+TEST(WorldlineSample, TheConsistencyToleranceAcceptsCirclesTurningByRapidityBelow03PerRow) {
+  // The velocity turns by d = gamma beta 2 pi / rows per row; the mismatch is about d^2 / 12.
+  EXPECT_EQ(circle_errors(0.8, 40).mismatch, 0.0);   // d = 0.21
+  EXPECT_EQ(circle_errors(0.99, 160).mismatch, 0.0); // d = 0.28
+  // and rejects rows far from any constant-acceleration step
+  EXPECT_EQ(circle_errors(0.99, 40).mismatch, 1.0); // d = 1.1
+  EXPECT_EQ(circle_errors(0.8, 8).mismatch, 1.0);   // d = 1.05
+}
+
+} // namespace
+} // namespace relray::relativity

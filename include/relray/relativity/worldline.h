@@ -59,7 +59,10 @@ struct WorldlineSample {
 // The four-velocity's consistency with the rows' events: the end of a step's constant-
 // proper-acceleration integral must match the next row's event to this fraction of
 // dtau * max(gamma_a, gamma_b), per component, beyond the rounding of the written values.
-inline constexpr double kWorldlineConsistencyTolerance = 1e-3;
+// A path whose acceleration turns (a circle) misses a single constant-acceleration step by
+// about d^2 / 12, d the rapidity by which the velocity turns in the step: rows with d up to
+// about 0.3 pass.
+inline constexpr double kWorldlineConsistencyTolerance = 1e-2;
 
 // What is wrong with the step from row a to row b (the first problem found), or nothing:
 // tau not strictly increasing, t not increasing, a spacelike step (|dx| >= dt beyond
