@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <numbers>
 
 namespace relray::scene {
 namespace {
@@ -51,6 +52,22 @@ TEST(WorldlineFile, TheExampleMatchesTheClosedFormItWasWrittenFrom) {
     EXPECT_EQ(s.event.x.x, 0.0);
     EXPECT_EQ(s.event.x.y, 1.0);
   }
+}
+
+TEST(WorldlineFile, TheOrbitExampleShowsThomasPrecession) {
+  // scenes/worldline_orbit.csv: one orbit at beta 0.5 about -y (x = 5 cos phi, z = 5 sin phi),
+  // 256 rows. Fermi-Walker transport turns the camera by 2 pi (gamma - 1) about +y; with 256
+  // geodesic steps the polygon's shortfall (about 1/rows^2) is ~1e-4 rad.
+  const relativity::Worldline w =
+      load_worldline_file(std::filesystem::path(RELRAY_SOURCE_DIR) / "scenes/worldline_orbit.csv");
+  ASSERT_EQ(w.rows().size(), 257u);
+  const double gamma = 2.0 / std::sqrt(3.0);
+  const glm::dvec3 x = w.row_orientations().back() * glm::dvec3(1, 0, 0);
+  const double turned = std::atan2(-x.z, x.x); // about +y: x goes toward -z
+  const double err = std::abs(turned - 2.0 * std::numbers::pi * (gamma - 1.0));
+  std::cout << "[ orbit example ] turned " << turned << " rad about +y, error " << err << " rad\n";
+  EXPECT_LE(err, 5e-4);
+  EXPECT_NEAR(x.y, 0.0, 1e-12);
 }
 
 TEST(WorldlineFile, HyperbolicMotionToRapidity50ThroughText) {
