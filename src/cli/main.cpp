@@ -1,4 +1,5 @@
-// The relray command line: `relray render SCENE` and `relray info SCENE`.
+// The relray command line: `relray render SCENE`, `relray info SCENE` and `relray display`.
+#include "display_command.h"
 #include "relray/camera/observer.h"
 #include "relray/camera/projection.h"
 #include "relray/io/exr.h"
@@ -41,7 +42,7 @@ relray::scene::Scene load(const CommonOptions& o) {
 }
 
 int run_render(const CommonOptions& o, const std::string& output, int threads, bool reproducible,
-               bool verbose) {
+               bool verbose, const relray::cli::DisplayArgs& display_args) {
   relray::scene::Scene sc = load(o);
   if (!output.empty()) {
     // Not recorded in the metadata: where a file goes does not change what is in it, and
@@ -49,6 +50,7 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
     sc.output.exr = std::filesystem::absolute(output);
   }
   relray::io::check_writable(sc.output.exr);
+  const std::optional<relray::cli::DisplayJob> display = relray::cli::prepare_display(display_args);
   // Prepared once; each frame is one render_observer call on it (one frame today).
   const relray::render::PreparedScene prepared(sc);
   const relray::camera::Observer observer = relray::camera::Observer::from_camera(sc.camera);
@@ -82,6 +84,7 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
         "relray: warning: %llu pixel values exceeded the float32 range and were clamped to +-3.4e38; "
         "see relray:clamped_values in the metadata\n",
         (unsigned long long)st.clamped_values);
+  if (display) relray::cli::finish_display(*display, r.image);
   return 0;
 }
 
@@ -116,9 +119,12 @@ int main(int argc, char** argv) {
   render->add_flag("--reproducible", reproducible,
                    "Leave wall time and thread count out of the metadata (byte-identical files)");
   render->add_flag("-v,--verbose", verbose, "Print the render plan before rendering");
+  relray::cli::DisplayArgs render_display, display_args;
+  relray::cli::add_display_options(render, render_display);
 
   CLI::App* info = app.add_subcommand("info", "Print the parsed scene and the render plan");
   add_common(info, info_opts);
+  CLI::App* display = relray::cli::add_display_subcommand(app, display_args);
 
   try {
     app.parse(argc, argv);
@@ -130,7 +136,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (render->parsed()) return run_render(render_opts, output, threads, reproducible, verbose);
+    if (render->parsed())
+      return run_render(render_opts, output, threads, reproducible, verbose, render_display);
+    if (display->parsed()) return relray::cli::run_display(display_args);
     return run_info(info_opts);
   } catch (const std::exception& e) {
     std::string msg = e.what();
