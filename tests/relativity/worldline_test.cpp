@@ -320,3 +320,53 @@ TEST(WorldlineSample, TheConsistencyToleranceAcceptsCirclesTurningByRapidityBelo
 
 } // namespace
 } // namespace relray::relativity
+
+namespace relray::relativity {
+namespace {
+
+TEST(WorldlineHyperbolic, AccelerationAcrossTheMotionAtRapidity30) {
+  // Hyperbolic motion seen from a frame moving at rapidity 30 across the acceleration: in S,
+  // u(tau) = (cosh 30 cosh(a tau), sinh 30 cosh(a tau) z + sinh(a tau) x), one geodesic of the
+  // velocity hyperboloid, with the event its integral (no cancellation in either form).
+  const double eta0 = 30.0, a = 0.4;
+  const double ch0 = std::cosh(eta0), sh0 = std::sinh(eta0);
+  auto row = [&](double tau) {
+    const double e = a * tau, h = std::sinh(0.5 * e);
+    WorldlineRow r;
+    r.tau = tau;
+    r.event = FourVector{ch0 * std::sinh(e) / a, {2.0 * h * h / a, 0.0, sh0 * std::sinh(e) / a}};
+    r.u = {std::sinh(e), 0.0, sh0 * std::cosh(e)};
+    return r;
+  };
+  std::vector<WorldlineRow> rows;
+  for (int k = 0; k <= 20; ++k)
+    rows.push_back(row(0.5 * k));
+  const Worldline w(rows);
+  double max_eta = 0.0, max_event = 0.0;
+  for (double tau = 0.05; tau < 10.0; tau += 0.377) {
+    const WorldlineSample s = w.sample(tau);
+    const WorldlineRow o = row(tau);
+    const double eta = std::asinh(std::hypot(o.u.x, o.u.z));
+    max_eta = std::max(max_eta, rel(s.velocity.rapidity(), eta));
+    const glm::dvec3 u = s.velocity.proper_velocity();
+    max_event = std::max({max_event, rel(u.x, o.u.x), rel(u.z, o.u.z)});
+    max_event = std::max(
+        {max_event, rel(s.event.t, o.event.t), rel(s.event.x.x, o.event.x.x), rel(s.event.x.z, o.event.x.z)});
+    EXPECT_EQ(s.event.x.y, 0.0);
+    // Fermi-Walker: the pure boost from u(0) to u(tau), i.e. orthogonal boosts eta0 then
+    // a tau, whose Thomas-Wigner angle is atan2(sinh eta1 sinh eta2, cosh eta1 + cosh eta2)
+    // (the cos = (gamma1 + gamma2) / (1 + gamma1 gamma2) form), about -(z x x) = -y.
+    const double eps = std::atan2(std::tanh(eta0) * std::sinh(a * tau), 1.0 + std::cosh(a * tau) / ch0);
+    const glm::dquat q = s.orientation;
+    EXPECT_NEAR(2.0 * std::atan2(q.y, q.w), -eps, 1e-12) << tau;
+    EXPECT_NEAR(q.x, 0.0, 1e-15);
+    EXPECT_NEAR(q.z, 0.0, 1e-15);
+  }
+  std::cout << "[ across, rapidity 30 ] max relative error: rapidity " << max_eta
+            << ", event and proper velocity components " << max_event << "\n";
+  EXPECT_LE(max_eta, 1e-12);
+  EXPECT_LE(max_event, 1e-9);
+}
+
+} // namespace
+} // namespace relray::relativity
