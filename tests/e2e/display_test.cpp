@@ -16,7 +16,7 @@ std::string scene_text() {
   "lights": [ { "type": "directional", "direction_to_light": [0.3, 1, -0.4],
                 "spectrum": { "planck": { "temperature_K": 3500 } }, "illuminance_lux": 2000 } ],
   "materials": { "a": { "type": "lambert", "reflectance": 0.7 },
-                 "b": { "type": "lambert", "reflectance": { "lines_nm": [[460, 0.5], [610, 0.8]] } },
+                 "b": { "type": "lambert", "reflectance": { "lines_nm": [[900, 0.5], [1100, 0.8]] } },
                  "c": { "type": "lambert", "reflectance": 0.2 } },
   "objects": [ { "type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "a",
                  "checker": { "size": 1, "material": "c" } },
@@ -62,6 +62,14 @@ std::string display_line(const std::string& out) {
   const size_t at = out.find("display: ");
   if (at == std::string::npos) return "";
   return out.substr(at, out.find('\n', at) - at);
+}
+
+// The number before `what` in the display line.
+long count_before(const std::string& line, const std::string& what) {
+  const size_t at = line.find(what);
+  if (at == std::string::npos) throw std::runtime_error("no '" + what + "' in: " + line);
+  const size_t start = line.rfind(' ', at - 2) + 1;
+  return std::stol(line.substr(start, at - start));
 }
 
 size_t files_in(const std::filesystem::path& dir) {
@@ -113,6 +121,23 @@ TEST(DisplayCli, RenderWritesPngBesideTheUnchangedExr) {
         if (y >= 24) black_floor += code == 0;
       }
   EXPECT_LE(worst, 1);
+  // The counts, recomputed from the EXR: the sphere's lines (900 and 1100 nm, seen at
+  // D = 0.5 as 450-550 nm) are outside the Rec.709 gamut.
+  long negative = 0, above = 0;
+  for (int y = 0; y < e.height; ++y)
+    for (int x = 0; x < e.width; ++x) {
+      bool neg = false, clip = false;
+      for (const char* c : names) {
+        neg |= e.at(c, x, y) < 0.0f;
+        clip |= double(e.at(c, x, y)) * std::exp2(ev) > 1.0;
+      }
+      negative += neg;
+      above += clip;
+    }
+  EXPECT_GT(negative, 0) << line;
+  EXPECT_EQ(count_before(line, " of 2560 pixels out of gamut"), negative) << line;
+  EXPECT_NEAR(double(count_before(line, " clipped")), double(above), 1.0) << line;
+  EXPECT_GT(above, 0) << line;
   // The top rows look at the black sky, the bottom 16 at the lit checker floor.
   EXPECT_EQ(black_sky, 3 * 64 * 10) << "the sky should be black";
   EXPECT_LT(black_floor, 3 * 64 * 16 / 10) << "the floor is mostly black";
