@@ -131,11 +131,14 @@ std::optional<std::string> worldline_step_problem(const WorldlineRow& a, const W
            " after " + fmt(a.event.t);
   const double dx = norm(b.event.x - a.event.x);
   // The written values resolve |dx| and dt only to their rounding: near the speed of light
-  // |dx| and dt agree to more digits than a double has. (A lightlike step within that
-  // rounding passes here and fails the four-velocity check below.)
+  // |dx| and dt agree to more digits than a double has, so |dx| may exceed dt by that
+  // rounding. The gap dt - |dx| is at least dtau exp(-max(eta_a, eta_b)) (gamma - |u| =
+  // exp(-eta)); where that is above the rounding, |dx| >= dt is an error (a lightlike step).
   const double rounding =
       8.0 * kEps * (std::abs(a.event.t) + std::abs(b.event.t) + max_abs(a.event.x) + max_abs(b.event.x));
-  if (dx > dt + rounding)
+  const double eta_max = std::asinh(std::max(norm(a.u), norm(b.u)));
+  const double gap_min = (b.tau - a.tau) * std::exp(-eta_max);
+  if (dx > dt + rounding || (dx >= dt && gap_min > rounding))
     return "expected a timelike step from the previous row (|dx/dt| < 1), got |dx|/dt = " + fmt(dx / dt);
   StepKinematics k;
   try {

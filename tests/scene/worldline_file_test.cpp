@@ -131,6 +131,9 @@ TEST(WorldlineFile, BadFilesAreOneLineErrorsNamingTheLine) {
   expect_error(kHead + kCols + "0,0,0,0,0,0.75,0,0\n2,2.5,3,0,0,0.75,0,0\n", 4,
                "expected a timelike step from the previous row (|dx/dt| < 1), got |dx|/dt = 1.2");
   expect_error(kHead + kCols + "0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0\n", 4, "expected t to increase");
+  // Lightlike: |dx| = dt exactly, at speeds where a timelike step would leave a visible gap.
+  expect_error(kHead + kCols + "0,0,0,0,0,0,0,0\n1,1,1,0,0,0,0,0\n", 4,
+               "expected a timelike step from the previous row (|dx/dt| < 1), got |dx|/dt = 1");
   // NaN, inf, not a number, wrong count.
   expect_error(kHead + kCols + "0,0,0,0,0,0.75,0,0\n2,2.5,nan,0,0,0.75,0,0\n", 4,
                "expected a finite number in column 'x', got 'nan'");
