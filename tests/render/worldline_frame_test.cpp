@@ -5,10 +5,10 @@
 #include "relray/render/renderer.h"
 #include "relray/scene/scene_loader.h"
 #include "relray/scene/worldline_file.h"
+#include "support/image_compare.h"
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <gtest/gtest.h>
 #include <numbers>
 
@@ -28,26 +28,6 @@ const char* kScene = R"({ "format": "relray-scene/1",
                { "type": "sphere", "center": [2, 1, 6], "radius": 1, "material": "e" } ],
   "render": { "spp": 2, "seed": 5, "spectral": { "samples": 16 } },
   "output": { "aovs": ["doppler", "depth", "world_direction"] } })";
-
-void expect_same_bytes(const Image& a, const Image& b, const std::string& what) {
-  ASSERT_EQ(a.width, b.width) << what;
-  ASSERT_EQ(a.channels.size(), b.channels.size()) << what;
-  for (size_t c = 0; c < a.channels.size(); ++c) {
-    EXPECT_EQ(a.channels[c].name, b.channels[c].name) << what;
-    ASSERT_EQ(a.channels[c].data.size(), b.channels[c].data.size()) << what;
-    EXPECT_EQ(std::memcmp(a.channels[c].data.data(), b.channels[c].data.data(),
-                          a.channels[c].data.size() * sizeof(float)),
-              0)
-        << what << ": channel " << a.channels[c].name;
-  }
-  ASSERT_EQ(a.attributes.size(), b.attributes.size()) << what;
-  for (size_t i = 0; i < a.attributes.size(); ++i) {
-    const Attribute &x = a.attributes[i], &y = b.attributes[i];
-    EXPECT_EQ(x.name, y.name) << what;
-    EXPECT_TRUE(x.s == y.s && x.i == y.i && x.v == y.v && std::memcmp(&x.d, &y.d, sizeof x.d) == 0)
-        << what << ": attribute " << x.name;
-  }
-}
 
 // A quarter of a circular orbit at beta = 0.6 around (0, 1, 0) in the xz plane, 64 rows,
 // no orientation columns: the camera is Fermi-Walker transported (and so turns, Thomas).
@@ -90,7 +70,7 @@ TEST(WorldlineFrame, ObserverFromASampleEqualsTheSingleFrameRenderOfThatCamera) 
     RenderSettings settings;
     settings.reproducible = true;
     const RenderResult alone = render(single, settings);
-    expect_same_bytes(frame.image, alone.image, "tau " + std::to_string(tau));
+    relray_test::expect_same_bytes(frame.image, alone.image, "tau " + std::to_string(tau));
     EXPECT_GT(frame.stats.primary_rays, 0u);
     EXPECT_NEAR(s.velocity.beta(), 0.6, 1e-3); // a geodesic step dips a little below the circle's speed
   }
