@@ -17,8 +17,8 @@ void add_view_options(CLI::App* cmd, DisplayArgs& a, CLI::Option* needs) {
       cmd->add_option("--view", a.view, "Display view: standard, filmic or raw (default standard)");
   CLI::Option* pct =
       cmd->add_option("--auto-percentile", a.percentile,
-                      "Automatic exposure: the EV that puts this percentile of luminance at the view's white "
-                      "(default 99)")
+                      "Automatic exposure: the EV that takes this percentile of luminance to scene-linear 1, "
+                      "display white in the standard view (default 99)")
           ->check(CLI::Range(1e-9, 100.0));
   a.exposure_opt->excludes(pct);
   if (needs) {

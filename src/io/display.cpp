@@ -159,9 +159,8 @@ std::string DisplayStats::summary(const std::filesystem::path& output) const {
   std::string ev;
   if (automatic) {
     std::snprintf(buf, sizeof buf,
-                  "exposure EV %.4f (auto: Y at percentile %g = %.4g -> %.4g, the view's white; reuse "
-                  "with --exposure %.4f)",
-                  exposure_ev, percentile, percentile_luminance, white, exposure_ev);
+                  "exposure EV %.4f (auto: Y at percentile %g = %.4g -> 1; reuse with --exposure %.4f)",
+                  exposure_ev, percentile, percentile_luminance, exposure_ev);
     ev = buf;
   } else {
     std::snprintf(buf, sizeof buf, "exposure EV %.4f", exposure_ev);
@@ -197,9 +196,10 @@ DisplayImage make_display(const render::Image& image, const DisplayTransform& vi
     st.automatic = true;
     st.percentile = settings.percentile;
     st.percentile_luminance = luminance_percentile(image, settings.percentile);
-    // Rounded to the 4 decimals the summary prints, so that --exposure with the printed
-    // value gives the same image.
-    st.exposure_ev = std::round(auto_exposure_ev(st.percentile_luminance, st.white) * 1e4) / 1e4;
+    // Y_P -> scene-linear 1, display white in the standard view, in every view (the
+    // filmic view then rolls off what lies above instead of clipping it). Rounded to the 4 decimals the
+    // summary prints, so that --exposure with the printed value gives the same image.
+    st.exposure_ev = std::round(auto_exposure_ev(st.percentile_luminance, 1.0) * 1e4) / 1e4;
   }
   const double scale = std::exp2(st.exposure_ev);
   const std::size_t n = std::size_t(image.width) * std::size_t(image.height);

@@ -171,12 +171,11 @@ TEST(DisplayCli, DisplaySubcommandOnAnExr) {
   EXPECT_EQ(ft.channels, 3);
   EXPECT_EQ(ft.format, OIIO::TypeDesc::UINT8);
   EXPECT_FALSE(ft.px == read_png(dir / "auto.png").px);
-  // Auto exposure in the filmic view puts the 99th percentile at its white, 6.5 stops above
-  // the standard view's (0.18 * 2^6.5 against 1).
+  // Auto exposure takes the 99th percentile to 1 in every view: the same EV for filmic.
   const RunResult fa = run_relray("display " + (dir / "out.exr").string() + " " + (dir / "fa.png").string() +
                                   " --view filmic");
   ASSERT_EQ(fa.exit_code, 0) << fa.output;
-  EXPECT_NEAR(reuse_ev(fa.output) - ev, std::log2(0.18 * std::exp2(6.5)), 2e-3) << fa.output;
+  EXPECT_EQ(reuse_ev(fa.output), ev) << fa.output;
 }
 
 TEST(DisplayCli, BadNamesAndViewsAreOneLineErrorsAndWriteNothing) {

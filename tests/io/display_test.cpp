@@ -200,7 +200,7 @@ TEST(DisplayExposure, PercentileIsNearestRank) {
   EXPECT_DOUBLE_EQ(auto_exposure_ev(-1.0, 1.0), 0.0);
 }
 
-TEST(DisplayExposure, AutoPutsThePercentileAtTheViewsWhite) {
+TEST(DisplayExposure, AutoTakesThePercentileToOne) {
   std::vector<float> v;
   for (int i = 1; i <= 100; ++i)
     v.push_back(float(i) * 1000.0f); // cd/m^2-like magnitudes
@@ -209,13 +209,23 @@ TEST(DisplayExposure, AutoPutsThePercentileAtTheViewsWhite) {
     const DisplayImage d = make_display(grey_image(v), t, {view, std::nullopt, 90});
     EXPECT_TRUE(d.stats.automatic);
     EXPECT_NEAR(d.stats.percentile_luminance, 90000.0, 1e-6);
-    // EV = log2(white / Y_P), rounded to the 4 decimals it is printed with.
-    EXPECT_NEAR(d.stats.exposure_ev, std::log2(t.white() / 90000.0), 0.5e-4 + 1e-12) << view;
+    // EV = log2(1 / Y_P) in every view, rounded to the 4 decimals it is printed with.
+    EXPECT_NEAR(d.stats.exposure_ev, std::log2(1.0 / 90000.0), 0.5e-4 + 1e-12) << view;
     EXPECT_EQ(d.stats.exposure_ev, std::round(d.stats.exposure_ev * 1e4) / 1e4);
-    EXPECT_EQ(d.rgb[3 * 89], 255) << view; // the 90th percentile pixel is white
-    EXPECT_LT(d.rgb[3 * 59], 255) << view; // 2/3 of it is not
-    EXPECT_GE(d.stats.clipped, 10u);       // 91..100 are above white
-    EXPECT_LE(d.stats.clipped, 11u);       // (90 sits on it, to rounding)
+    if (std::string(view) == "standard") {
+      EXPECT_EQ(d.rgb[3 * 89], 255);   // the 90th percentile pixel is white
+      EXPECT_LT(d.rgb[3 * 59], 255);   // 2/3 of it is not
+      EXPECT_GE(d.stats.clipped, 10u); // 91..100 are above white
+      EXPECT_LE(d.stats.clipped, 11u); // (90 sits on it, to rounding)
+    } else {
+      // The filmic view shows 1 as y(1) = 0.639, sRGB 0.820, code 209, and rolls off the
+      // brighter pixels (up to 1.11) instead of clipping them.
+      EXPECT_NEAR(d.rgb[3 * 89], std::lround(255.0 * srgb_encode(filmic_linear(1.0))), 1);
+      EXPECT_NEAR(d.rgb[3 * 89], 209, 1);
+      EXPECT_GT(d.rgb[3 * 99], d.rgb[3 * 89]);
+      EXPECT_LT(d.rgb[3 * 99], 255);
+      EXPECT_EQ(d.stats.clipped, 0u);
+    }
   }
   const DisplayImage black = make_display(grey_image({0, 0, 0}), DisplayTransform(kConfig, "standard"), {});
   EXPECT_EQ(black.stats.exposure_ev, 0.0);

@@ -60,7 +60,9 @@ double auto_exposure_ev(double y, double target);
 
 struct DisplaySettings {
   std::string view = "standard";
-  std::optional<double> exposure_ev; // none: automatic, from `percentile` (rounded to 1e-4 stops)
+  // None: automatic, EV = log2(1 / Y_P) with Y_P the `percentile` of luminance (so Y_P becomes
+  // scene-linear 1, display white in the standard view), rounded to 1e-4 stops.
+  std::optional<double> exposure_ev;
   double percentile = kDefaultAutoPercentile;
 };
 
@@ -75,7 +77,7 @@ struct DisplayStats {
   std::size_t clipped = 0;      // some component * 2^EV > white (display > 1 without the view's clip)
   std::size_t nonfinite = 0;    // some component NaN or infinite (shown black)
   // One line, e.g. "display: view standard, exposure EV -15.5760 (auto: Y at percentile 99 =
-  // 4.885e+04 -> 1, the view's white; reuse with --exposure -15.5760), 12092 of 230400 pixels
+  // 4.885e+04 -> 1; reuse with --exposure -15.5760), 12092 of 230400 pixels
   // out of gamut (negative component), 4358 clipped (> 1 after the view) -> out.png".
   std::string summary(const std::filesystem::path& output) const;
 };
