@@ -1,5 +1,6 @@
 // The relray command line: `relray render SCENE`, `relray info SCENE` and `relray display`.
 #include "display_command.h"
+#include "sequence.h"
 #include "relray/camera/observer.h"
 #include "relray/camera/projection.h"
 #include "relray/io/exr.h"
@@ -119,6 +120,13 @@ int main(int argc, char** argv) {
   render->add_flag("--reproducible", reproducible,
                    "Leave wall time and thread count out of the metadata (byte-identical files)");
   render->add_flag("-v,--verbose", verbose, "Print the render plan before rendering");
+  relray::cli::SequenceOptions seq;
+  render->add_option("--worldline", seq.worldline,
+                     "Render a frame sequence along this camera worldline CSV (docs/worldlines.md)");
+  render->add_option("--frames", seq.frames, "With --worldline: frames A:B, inclusive (default: all)");
+  render->add_option("--fps", seq.fps, "With --worldline: frames per unit of proper time (frame k at tau_0 + k/fps)");
+  render->add_flag("--per-row", seq.per_row, "With --worldline: one frame per worldline row");
+  render->add_flag("--resume", seq.resume, "With --worldline: skip frames whose file is already complete");
   relray::cli::DisplayArgs render_display, display_args;
   relray::cli::add_display_options(render, render_display);
 
@@ -136,8 +144,19 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (render->parsed())
+    if (render->parsed() && !seq.worldline.empty()) {
+      if (!render_display.output.empty())
+        throw std::runtime_error("--display makes one image: with --worldline, run `relray display` on the frames");
+      seq.output = output;
+      seq.threads = threads;
+      seq.reproducible = reproducible;
+      return relray::cli::run_sequence(load(render_opts), seq);
+    }
+    if (render->parsed()) {
+      if (!seq.frames.empty() || seq.fps != 0.0 || seq.per_row || seq.resume)
+        throw std::runtime_error("--frames, --fps, --per-row and --resume go with --worldline");
       return run_render(render_opts, output, threads, reproducible, verbose, render_display);
+    }
     if (display->parsed()) return relray::cli::run_display(display_args);
     return run_info(info_opts);
   } catch (const std::exception& e) {
