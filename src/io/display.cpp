@@ -1,5 +1,7 @@
 #include "relray/io/display.h"
 
+#include "atomic_image.h"
+
 #include "relray/spectral/colour.h"
 #include "relray/spectral/data_path.h"
 
@@ -28,15 +30,6 @@ std::string lower_extension(const std::filesystem::path& path) {
   for (char& c : ext)
     c = char(std::tolower(static_cast<unsigned char>(c)));
   return ext;
-}
-
-std::filesystem::path temp_path_for(const std::filesystem::path& path) {
-  // Same folder (rename is atomic there), a name no other writer uses, and the real
-  // extension, by which OpenImageIO picks the format.
-  static std::atomic<unsigned> counter{0};
-  const std::string name = "." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
-                           std::to_string(counter.fetch_add(1)) + path.extension().string();
-  return path.parent_path() / name;
 }
 
 OCIO::ConstConfigRcPtr load_config(const std::filesystem::path& config) {
@@ -260,10 +253,6 @@ void write_display(const DisplayImage& img, const std::filesystem::path& path, c
   if (img.width <= 0 || img.height <= 0 ||
       img.rgb.size() != 3 * std::size_t(img.width) * std::size_t(img.height))
     throw IoError(path.string() + ": nothing to write (empty display image)");
-  std::error_code ec;
-  if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path(), ec);
-  if (ec) throw IoError(path.string() + ": cannot create folder: " + ec.message());
-
   OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);
   spec.channelnames = {"R", "G", "B"};
   spec.attribute("oiio:ColorSpace", "sRGB");
@@ -278,27 +267,7 @@ void write_display(const DisplayImage& img, const std::filesystem::path& path, c
           (a.name == "relray:version" || a.name == "relray:scene_file" || a.name == "relray:scene_sha256"))
         spec.attribute(a.name, a.s);
 
-  const std::filesystem::path tmp = temp_path_for(path);
-  auto out = OIIO::ImageOutput::create(tmp.string());
-  if (!out) throw IoError(path.string() + ": OpenImageIO has no writer for it: " + OIIO::geterror());
-  if (!out->open(tmp.string(), spec)) {
-    const std::string err = out->geterror();
-    std::filesystem::remove(tmp, ec);
-    throw IoError(path.string() + ": cannot write: " + err);
-  }
-  const bool ok = out->write_image(OIIO::TypeDesc::UINT8, img.rgb.data());
-  const std::string werr = ok ? std::string() : out->geterror();
-  const bool closed = out->close();
-  if (!ok || !closed) {
-    std::filesystem::remove(tmp, ec);
-    throw IoError(path.string() + ": writing failed: " + (werr.empty() ? out->geterror() : werr));
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ec2;
-    std::filesystem::remove(tmp, ec2);
-    throw IoError(path.string() + ": cannot move the finished file into place: " + ec.message());
-  }
+  write_image_atomically(path, spec, OIIO::TypeDesc::UINT8, img.rgb.data(), "");
 }
 
 } // namespace relray::io

@@ -1,5 +1,7 @@
 #include "relray/io/exr.h"
 
+#include "atomic_image.h"
+
 #include <OpenImageIO/imageio.h>
 #include <atomic>
 #include <cctype>
@@ -10,15 +12,6 @@
 namespace relray::io {
 
 namespace {
-
-std::filesystem::path temp_path_for(const std::filesystem::path& path) {
-  // Same folder (so rename is atomic), a name no other writer uses, and the .exr
-  // extension OpenImageIO selects the format by.
-  static std::atomic<unsigned> counter{0};
-  const std::string stem = "." + path.filename().string() + ".tmp" + std::to_string(::getpid()) + "-" +
-                           std::to_string(counter.fetch_add(1)) + ".exr";
-  return path.parent_path() / stem;
-}
 
 void add_attribute(OIIO::ImageSpec& spec, const render::Attribute& a) {
   using T = render::Attribute::Type;
@@ -56,10 +49,6 @@ void write_exr(const render::Image& img, const std::filesystem::path& path) {
   check_exr_extension(path);
   if (img.width <= 0 || img.height <= 0 || img.channels.empty())
     throw IoError(path.string() + ": nothing to write (empty image)");
-  std::error_code ec;
-  if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path(), ec);
-  if (ec) throw IoError(path.string() + ": cannot create folder: " + ec.message());
-
   const int nch = int(img.channels.size());
   OIIO::ImageSpec spec(img.width, img.height, nch, OIIO::TypeDesc::FLOAT);
   spec.channelnames.clear();
@@ -80,27 +69,7 @@ void write_exr(const render::Image& img, const std::filesystem::path& path) {
     for (size_t c = 0; c < size_t(nch); ++c)
       buf[p * size_t(nch) + c] = img.channels[c].data[p];
 
-  const std::filesystem::path tmp = temp_path_for(path);
-  auto out = OIIO::ImageOutput::create("openexr");
-  if (!out) throw IoError(path.string() + ": OpenImageIO has no OpenEXR writer: " + OIIO::geterror());
-  if (!out->open(tmp.string(), spec)) {
-    const std::string err = out->geterror();
-    std::filesystem::remove(tmp, ec);
-    throw IoError(path.string() + ": cannot write: " + err);
-  }
-  const bool ok = out->write_image(OIIO::TypeDesc::FLOAT, buf.data());
-  const std::string werr = ok ? std::string() : out->geterror();
-  const bool closed = out->close();
-  if (!ok || !closed) {
-    std::filesystem::remove(tmp, ec);
-    throw IoError(path.string() + ": writing failed: " + (werr.empty() ? out->geterror() : werr));
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ec2;
-    std::filesystem::remove(tmp, ec2);
-    throw IoError(path.string() + ": cannot move the finished file into place: " + ec.message());
-  }
+  write_image_atomically(path, spec, OIIO::TypeDesc::FLOAT, buf.data(), "openexr");
 }
 
 void check_writable(const std::filesystem::path& path) {
