@@ -40,8 +40,8 @@ TEST(Cli, HelpListsSubcommands) {
   EXPECT_NE(rr.output.find("--set"), std::string::npos);
 }
 
-// Until display output exists, a non-EXR name must not receive EXR bytes: one line, exit 1,
-// and no file of any kind left behind.
+// -o names the scene-linear EXR (display images go to --display): a non-EXR name must not
+// receive EXR bytes: one line, exit 1, and no file of any kind left behind.
 TEST(Cli, NonExrOutputNameIsAnErrorAndWritesNothing) {
   const auto dir = test_dir("non_exr");
   const auto scene = write_text(dir / "s.json", small_scene("out.exr"));
