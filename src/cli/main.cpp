@@ -1,14 +1,13 @@
 // The relray command line: `relray render SCENE`, `relray info SCENE` and `relray display`.
 #include "display_command.h"
-#include "sequence.h"
 #include "relray/camera/observer.h"
 #include "relray/camera/projection.h"
 #include "relray/io/exr.h"
-#include "relray/render/film.h"
 #include "relray/render/prepared_scene.h"
 #include "relray/render/render_plan.h"
 #include "relray/render/renderer.h"
 #include "relray/scene/scene_loader.h"
+#include "sequence.h"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -55,11 +54,11 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
   // Prepared once; each frame is one render_observer call on it (one frame today).
   const relray::render::PreparedScene prepared(sc);
   const relray::camera::Observer observer = relray::camera::Observer::from_camera(sc.camera);
-  const std::unique_ptr<const relray::camera::Projection> projection = relray::camera::make_projection(sc.camera);
+  const std::unique_ptr<const relray::camera::Projection> projection =
+      relray::camera::make_projection(sc.camera);
   const relray::render::FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, threads};
   if (verbose) {
-    const relray::render::Film film(projection->width(), projection->height(), sc.output.aovs);
-    std::cout << relray::render::make_plan(prepared, observer, film).describe();
+    std::cout << relray::render::make_plan(prepared, observer, sc.output.aovs).describe();
   }
   const relray::render::RenderResult r =
       relray::render::render_observer(prepared, observer, *projection, sc.output.aovs, options, reproducible);
@@ -95,9 +94,8 @@ int run_info(const CommonOptions& o) {
   // The plan is read from what is built for the render (the BVH and shading included).
   const relray::render::PreparedScene prepared(sc);
   const relray::camera::Observer observer = relray::camera::Observer::from_camera(sc.camera);
-  const relray::render::Film film(sc.camera.width, sc.camera.height, sc.output.aovs);
   std::cout << "\nrender plan (what will be computed):\n"
-            << relray::render::make_plan(prepared, observer, film).describe();
+            << relray::render::make_plan(prepared, observer, sc.output.aovs).describe();
   return 0;
 }
 
@@ -124,7 +122,8 @@ int main(int argc, char** argv) {
   render->add_option("--worldline", seq.worldline,
                      "Render a frame sequence along this camera worldline CSV (docs/worldlines.md)");
   render->add_option("--frames", seq.frames, "With --worldline: frames A:B, inclusive (default: all)");
-  render->add_option("--fps", seq.fps, "With --worldline: frames per unit of proper time (frame k at tau_0 + k/fps)");
+  render->add_option("--fps", seq.fps,
+                     "With --worldline: frames per unit of proper time (frame k at tau_0 + k/fps)");
   render->add_flag("--per-row", seq.per_row, "With --worldline: one frame per worldline row");
   render->add_flag("--resume", seq.resume, "With --worldline: skip frames whose file is already complete");
   relray::cli::DisplayArgs render_display, display_args;
@@ -146,7 +145,8 @@ int main(int argc, char** argv) {
   try {
     if (render->parsed() && !seq.worldline.empty()) {
       if (!render_display.output.empty())
-        throw std::runtime_error("--display makes one image: with --worldline, run `relray display` on the frames");
+        throw std::runtime_error(
+            "--display makes one image: with --worldline, run `relray display` on the frames");
       seq.output = output;
       seq.threads = threads;
       seq.reproducible = reproducible;

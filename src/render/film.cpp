@@ -2,6 +2,7 @@
 
 #include "relray/spectral/colour.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -83,6 +84,15 @@ const AovSpec& aov_spec(scene::Aov aov) {
   throw std::logic_error("film: the AOV table has no row for " + std::string(scene::to_string(aov)));
 }
 
+std::vector<const AovSpec*> aov_specs(const std::vector<scene::Aov>& keys) {
+  for (scene::Aov k : keys)
+    aov_spec(k); // every key has its row
+  std::vector<const AovSpec*> out;
+  for (const AovSpec& a : aov_table())
+    if (std::find(keys.begin(), keys.end(), a.aov) != keys.end()) out.push_back(&a);
+  return out;
+}
+
 glm::dvec3 PixelEstimate::standard_error() const {
   return n > 1 ? glm::sqrt(m2 / (double(n) * double(n - 1))) : glm::dvec3(0.0);
 }
@@ -96,20 +106,14 @@ Film::Film(int width, int height, const std::vector<scene::Aov>& keys)
   for (const char* n : {"R", "G", "B"})
     image_.channels.push_back(Channel{n, std::vector<float>(npix, 0.0f)});
   // Channels follow the table's order, whatever order the scene listed the keys in.
-  for (const AovSpec& a : aov_table()) {
-    bool asked = false;
-    for (scene::Aov k : keys)
-      asked = asked || k == a.aov;
-    if (!asked) continue;
-    aovs_.push_back(&a);
+  aovs_ = aov_specs(keys);
+  for (const AovSpec* a : aovs_) {
     first_channel_.push_back(image_.channels.size());
-    for (const char* n : a.channels)
+    for (const char* n : a->channels)
       image_.channels.push_back(Channel{n, std::vector<float>(npix, 0.0f)});
-    needs_centre_ray_ = needs_centre_ray_ || !a.from_samples;
-    needs_centre_trace_ = needs_centre_trace_ || a.needs_trace;
+    needs_centre_ray_ = needs_centre_ray_ || !a->from_samples;
+    needs_centre_trace_ = needs_centre_trace_ || a->needs_trace;
   }
-  for (scene::Aov k : keys)
-    aov_spec(k); // every key has its row
   luminance_.assign(npix, 0.0);
   variance_.assign(npix, 0.0);
   samples_.assign(npix, 0);

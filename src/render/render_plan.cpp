@@ -4,7 +4,8 @@
 
 namespace relray::render {
 
-RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observer, const Film& film) {
+RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observer,
+                     const std::vector<scene::Aov>& aovs) {
   RenderPlan p;
   const relativity::Effects& fx = scene.effects();
   // The same decisions render_frame takes from the same objects.
@@ -18,7 +19,7 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
   const spectral::SpectralQuadrature& q = scene.sensor().quadrature();
   p.spectral_samples = q.size();
   p.spectral_spacing_nm = q.spacing_nm();
-  for (const AovSpec* a : film.aovs())
+  for (const AovSpec* a : aov_specs(aovs))
     p.aovs.push_back(a->aov);
   return p;
 }

@@ -24,7 +24,7 @@ RenderResult render_observer(const PreparedScene& scene, const camera::Observer&
   check_stderr_aov(aovs, options.spp, scene.info().file.empty() ? "scene" : scene.info().file.string());
   Film film(projection.width(), projection.height(), aovs);
   RenderResult r;
-  r.plan = make_plan(scene, observer, film);
+  r.plan = make_plan(scene, observer, aovs);
   r.stats = render_frame(scene, observer, projection, film, options);
   FilmOutput out = film.develop();
   r.stats.relative_noise = out.relative_noise;

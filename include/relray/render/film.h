@@ -46,6 +46,9 @@ struct AovSpec {
 };
 const std::vector<AovSpec>& aov_table();
 const AovSpec& aov_spec(scene::Aov aov);
+// The rows of `keys` in the table's (channel) order: the film's channel order, and the
+// plan's AOV list.
+std::vector<const AovSpec*> aov_specs(const std::vector<scene::Aov>& keys);
 
 // Welford's running mean and variance of one pixel's RGB samples.
 struct PixelEstimate {

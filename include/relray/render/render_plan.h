@@ -32,6 +32,9 @@ struct RenderPlan {
   std::string describe() const;
 };
 
-RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observer, const Film& film);
+// `aovs`: the AOVs the frame's film has (no film need exist: `relray info` plans without
+// allocating one).
+RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observer,
+                     const std::vector<scene::Aov>& aovs);
 
 } // namespace relray::render
