@@ -119,12 +119,6 @@ Film::Film(int width, int height, const std::vector<scene::Aov>& keys)
   samples_.assign(npix, 0);
 }
 
-bool Film::wants(scene::Aov aov) const {
-  for (const AovSpec* a : aovs_)
-    if (a->aov == aov) return true;
-  return false;
-}
-
 bool Film::add_sample(PixelEstimate& e, const glm::dvec3& xyz) const {
   const glm::dvec3 rgb = xyz_to_rgb_ * xyz;
   if (!std::isfinite(rgb.x) || !std::isfinite(rgb.y) || !std::isfinite(rgb.z)) return false;
@@ -175,9 +169,9 @@ double Film::relative_noise() const {
   return std::isfinite(r) && r >= 0.0 ? r : -1.0;
 }
 
-FilmOutput Film::develop() const {
+FilmOutput Film::develop() && {
   FilmOutput out;
-  out.image = image_;
+  out.image = std::move(image_);
   out.relative_noise = relative_noise();
   out.clamped_values = clamped_.load();
   return out;

@@ -26,7 +26,7 @@ RenderResult render_observer(const PreparedScene& scene, const camera::Observer&
   RenderResult r;
   r.plan = make_plan(scene, observer, aovs);
   r.stats = render_frame(scene, observer, projection, film, options);
-  FilmOutput out = film.develop();
+  FilmOutput out = std::move(film).develop();
   r.stats.relative_noise = out.relative_noise;
   r.stats.clamped_values = out.clamped_values;
   r.image = std::move(out.image);

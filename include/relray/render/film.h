@@ -74,7 +74,6 @@ public:
   int width() const { return width_; }
   int height() const { return height_; }
   const std::vector<const AovSpec*>& aovs() const { return aovs_; }
-  bool wants(scene::Aov aov) const;
   bool needs_centre_ray() const { return needs_centre_ray_; }
   bool needs_centre_trace() const { return needs_centre_trace_; }
 
@@ -85,7 +84,8 @@ public:
   // Values beyond the float32 range are clamped and counted; returns how many this pixel had.
   std::uint64_t commit(int x, int y, const PixelEstimate& e, const CentreSample& c);
 
-  FilmOutput develop() const;
+  // Moves the image out (no copy of a full-size film): the film is spent afterwards.
+  FilmOutput develop() &&;
 
   // The rms standard error of pixel luminance over the mean pixel luminance (the error a
   // viewer of the image sees, with the box filter's own sampling); -1 where no estimate
