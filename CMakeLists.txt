@@ -75,9 +75,16 @@ relray_module(io DEPS relray_render PRIVATE_DEPS OpenImageIO::OpenImageIO PkgCon
 add_library(relray_engine INTERFACE)
 target_link_libraries(relray_engine INTERFACE relray_io)
 
+# The command line: its subcommands as a library (the benchmarks run the real frame-sequence
+# code) and main.cpp as the executable.
 file(GLOB _cli_src CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp")
-add_executable(relray ${_cli_src})
-target_link_libraries(relray PRIVATE relray_engine CLI11::CLI11)
+list(REMOVE_ITEM _cli_src "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/main.cpp")
+add_library(relray_cli STATIC ${_cli_src})
+target_include_directories(relray_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src/cli")
+target_link_libraries(relray_cli PUBLIC relray_engine CLI11::CLI11)
+target_compile_definitions(relray_cli PRIVATE RELRAY_VERSION="${PROJECT_VERSION}")
+add_executable(relray src/cli/main.cpp)
+target_link_libraries(relray PRIVATE relray_cli)
 target_compile_definitions(relray PRIVATE RELRAY_VERSION="${PROJECT_VERSION}")
 
 install(TARGETS relray RUNTIME DESTINATION bin)

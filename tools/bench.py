@@ -13,6 +13,7 @@ out = subprocess.run([exe, "--benchmark_format=json", f"--benchmark_repetitions=
                      check=True, capture_output=True, text=True).stdout
 rows = {}
 counters = {}
+sequences = {}
 for b in json.loads(out)["benchmarks"]:
     if b.get("aggregate_name") != "median":
         continue
@@ -21,6 +22,8 @@ for b in json.loads(out)["benchmarks"]:
     rows[name] = 1e9 / ips if ips else None  # ns per item
     if "later_over_first" in b:
         counters[name] = (b["later_over_first"], b["later_overhead_ms"])
+    if "sequence_over_100_loops" in b:
+        sequences[name] = (b["sequence_over_100_loops"], b["sequence_s"], b["hundred_loops_s"], b["wall_ratio"])
 
 base = rows.get("BM_BaselineEmbreePrimary")
 print(f"{'benchmark':40s} {'ns/item (median)':>18s} {'x baseline':>12s}")
@@ -31,3 +34,6 @@ print("baseline: BM_BaselineEmbreePrimary = one Embree closest-hit query per pri
 for name, (ratio, over) in counters.items():
     print(f"{name}: frames 2..10, whole frame / frame 1's tile loop = {ratio:.2f} (median); "
           f"time outside the tile loop {over:.3f} ms per frame")
+for name, (ratio, seq, loops, wall) in sequences.items():
+    print(f"{name}: 100-frame sequence (set-up, EXR writes) / 100 x one frame = {ratio:.3f} in CPU time "
+          f"(median; {seq:.2f} s vs {loops:.2f} s; target <= 1.1), {wall:.3f} in wall time")

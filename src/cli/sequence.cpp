@@ -109,7 +109,8 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
   size_t done = 0;
   for (const Frame& f : frames) {
     if (o.resume && complete(f.file, projection->width(), projection->height())) {
-      std::printf("frame %ld: %s is complete, skipped (--resume)\n", f.number, f.file.string().c_str());
+      if (!o.quiet)
+        std::printf("frame %ld: %s is complete, skipped (--resume)\n", f.number, f.file.string().c_str());
       ++done;
       continue;
     }
@@ -134,6 +135,7 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
                                              "first row"));
     io::write_exr(r.image, f.file);
     ++done;
+    if (o.quiet) continue;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double left = elapsed / double(done) * double(frames.size() - done);
     std::printf("frame %ld (%zu/%zu), tau %.6g, beta %.9g: %.3f s, about %.0f s left -> %s\n", f.number, done,

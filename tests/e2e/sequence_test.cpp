@@ -3,6 +3,12 @@
 // frame number and tau, --resume skips complete frames, and bad options are one-line
 // errors that render nothing.
 #include "e2e_util.h"
+#include "relray/relativity/worldline.h"
+#include "relray/scene/scene_loader.h"
+#include "relray/scene/worldline_file.h"
+
+#include <cstring>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -20,14 +26,17 @@ std::string seq(const std::filesystem::path& dir, const std::string& extra) {
 }
 
 TEST(Sequence, FramesSplitAcrossRunsEqualOneRun) {
+  // Frames 0:9 in one run, and 0:4 and 5:9 in two runs with different thread counts (two
+  // jobs of a render farm), give the same bytes.
   const auto one = test_dir("seq_one"), two = test_dir("seq_two");
-  const RunResult a = run_relray(seq(one, "--fps 0.25 --frames 0:3"));
+  const RunResult a = run_relray(seq(one, "--fps 0.25 --frames 0:9"));
   ASSERT_EQ(a.exit_code, 0) << a.output;
-  const RunResult b1 = run_relray(seq(two, "--fps 0.25 --frames 0:1 --threads 1"));
-  const RunResult b2 = run_relray(seq(two, "--fps 0.25 --frames 2:3"));
+  const RunResult b1 = run_relray(seq(two, "--fps 0.25 --frames 0:4 --threads 1"));
+  const RunResult b2 = run_relray(seq(two, "--fps 0.25 --frames 5:9 --threads 2"));
   ASSERT_EQ(b1.exit_code, 0) << b1.output;
   ASSERT_EQ(b2.exit_code, 0) << b2.output;
-  for (const char* f : {"f.000.exr", "f.001.exr", "f.002.exr", "f.003.exr"}) {
+  for (int k = 0; k <= 9; ++k) {
+    const std::string f = "f.00" + std::to_string(k) + ".exr";
     ASSERT_TRUE(std::filesystem::exists(one / f)) << f;
     EXPECT_EQ(read_bytes(one / f), read_bytes(two / f)) << f;
   }
@@ -38,6 +47,46 @@ TEST(Sequence, FramesSplitAcrossRunsEqualOneRun) {
   // Hyperbolic motion at alpha = 0.05: rapidity alpha tau = 0.6 at tau = 12.
   EXPECT_NEAR(f3.spec.get_float_attribute("relray:rapidity"), 0.6, 1e-7); // read back as float
   EXPECT_NE(read_bytes(one / "f.000.exr"), read_bytes(one / "f.003.exr"));
+}
+
+// A frame of a sequence is the single-frame render of a scene whose camera has the
+// worldline sample's event, velocity and orientation: the sequence adds no effect of its
+// own (acceleration does not change a snapshot; the paper, section "Acceleration in Special
+// Relativity"). The sample is taken from the library; the scene is written with 17 digits,
+// so it carries the same doubles. The orbit worldline has no quaternions, so the camera is
+// Fermi-Walker transported and turned by Thomas precession: the comparison includes the
+// orientation. Pixels are compared bit for bit (the metadata differs: frame, tau, file).
+TEST(Sequence, AFrameEqualsTheSingleRenderOfItsSample) {
+  const auto dir = test_dir("seq_sample");
+  const std::string orbit = std::string(RELRAY_SOURCE_DIR) + "/scenes/worldline_orbit.csv";
+  const scene::Scene base = scene::load_scene_file(kScene);
+  const relativity::Worldline w = scene::load_worldline_file(orbit);
+  for (const size_t row : {size_t(0), size_t(131), w.rows().size() - 1}) {
+    const std::string k = std::to_string(row);
+    const RunResult a = run_relray("render " + kScene + " --worldline " + orbit + " --per-row --frames " + k +
+                                   ":" + k + " -o " + (dir / "seq.%d.exr").string() + kSmall);
+    ASSERT_EQ(a.exit_code, 0) << a.output;
+    const relativity::WorldlineSample s = w.sample(w.rows()[row].tau);
+    const glm::dvec3 u = w.rows()[row].u, f = s.orientation * base.camera.forward,
+                     up = s.orientation * base.camera.up;
+    std::ostringstream t;
+    t.precision(17);
+    t << "camera.time=" << s.event.t;
+    const std::string cam = " --set 'camera.position=" + vec3(s.event.x.x, s.event.x.y, s.event.x.z) +
+                            "' --set " + t.str() + " --set 'camera.forward=" +
+                            vec3(f.x, f.y, f.z) + "' --set 'camera.up=" + vec3(up.x, up.y, up.z) +
+                            "' --set 'camera.velocity={\"proper_velocity\": " + vec3(u.x, u.y, u.z) + "}'";
+    const auto single = dir / ("single." + k + ".exr");
+    const RunResult b = run_relray("render " + kScene + cam + " -o " + single.string() + kSmall);
+    ASSERT_EQ(b.exit_code, 0) << b.output;
+    const Exr e1 = read_exr(dir / ("seq." + k + ".exr")), e2 = read_exr(single);
+    ASSERT_EQ(e1.channels.size(), e2.channels.size());
+    for (const auto& [name, v] : e1.channels) {
+      ASSERT_TRUE(e2.has(name)) << name;
+      EXPECT_EQ(0, std::memcmp(v.data(), e2.channels.at(name).data(), v.size() * sizeof(float)))
+          << "row " << row << ", channel " << name;
+    }
+  }
 }
 
 TEST(Sequence, ResumeSkipsCompleteFrames) {

@@ -1,0 +1,112 @@
+// A frame sequence along a worldline in one process (issue: animation along camera
+// worldlines): 100 frames of the default scene at 320x180 through the real
+// `relray render --worldline` code (cli::run_sequence, EXR writing included), against 100
+// times the tile loop of one frame of the same observer measured in the same run. The
+// ratio is what the sequence costs beyond rendering: the one-time set-up (scene
+// preparation, BVH) and the per-frame work outside the tile loop (worldline sample,
+// film, develop, metadata, EXR write). Counter `sequence_over_100_loops`: target <= 1.1.
+// Both sides are measured in process CPU time (getrusage), which other programs on a
+// shared machine do not inflate the way they inflate wall time; `wall_ratio` is beside it.
+#include "relray/camera/observer.h"
+#include "relray/camera/projection.h"
+#include "relray/render/renderer.h"
+#include "relray/scene/scene_loader.h"
+#include "sequence.h"
+
+#include <algorithm>
+#include <benchmark/benchmark.h>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/resource.h>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+constexpr int kFrames = 100;
+
+double cpu_seconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// An inertial worldline with the default camera's event and velocity (beta 0.7 along +z),
+// rows 1e-6 apart in proper time so that every frame sees the same image and does the same
+// work as the single frame it is compared with.
+std::filesystem::path write_inertial_worldline(const std::filesystem::path& dir,
+                                               const relray::scene::CameraDesc& cam) {
+  const double eta = cam.velocity.rapidity();
+  const glm::dvec3 n = cam.velocity.direction();
+  const glm::dvec3 u = std::sinh(eta) * n;
+  const std::filesystem::path f = dir / "inertial.csv";
+  std::ofstream o(f);
+  o << "# relray-worldline/1 units: c = 1, lengths in scene units, tau and t in scene units / c\n"
+    << "tau,t,x,y,z,ux,uy,uz\n";
+  char line[512];
+  for (int k = 0; k < kFrames; ++k) {
+    const double tau = 1e-6 * k;
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", tau,
+                  cam.time + std::cosh(eta) * tau, cam.position.x + u.x * tau, cam.position.y + u.y * tau,
+                  cam.position.z + u.z * tau, u.x, u.y, u.z);
+    o << line;
+  }
+  return f;
+}
+
+void BM_HundredFrameSequence(benchmark::State& state) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("relray_bench_seq_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto sc = relray::scene::load_scene_file(std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json",
+                                                 {"camera.resolution=[320,180]"});
+  const std::filesystem::path worldline = write_inertial_worldline(dir, sc.camera);
+  const int threads = int(state.range(0));
+  double ratio = 0.0, wall_ratio = 0.0, seq_s = 0.0, loop_s = 0.0;
+  for (auto _ : state) {
+    // 100 x the tile loop of one frame: the median of three single frames, times 100.
+    {
+      const relray::render::PreparedScene prepared(sc);
+      const auto proj = relray::camera::make_projection(sc.camera);
+      const auto obs = relray::camera::Observer::from_camera(sc.camera);
+      std::vector<double> cpu, wall;
+      for (int i = 0; i < 3; ++i) {
+        const double c0 = cpu_seconds();
+        const auto r = relray::render::render_observer(
+            prepared, obs, *proj, sc.output.aovs, {std::uint32_t(sc.render.spp), sc.render.seed, threads}, true);
+        cpu.push_back(cpu_seconds() - c0);
+        wall.push_back(r.stats.seconds);
+      }
+      std::sort(cpu.begin(), cpu.end());
+      std::sort(wall.begin(), wall.end());
+      loop_s = kFrames * cpu[1];
+      wall_ratio = kFrames * wall[1];
+    }
+    relray::cli::SequenceOptions o;
+    o.worldline = worldline.string();
+    o.per_row = true;
+    o.output = (dir / "f.%04d.exr").string();
+    o.threads = threads;
+    o.reproducible = true;
+    o.quiet = true;
+    const double c0 = cpu_seconds();
+    const auto t0 = std::chrono::steady_clock::now();
+    relray::cli::run_sequence(sc, o);
+    seq_s = cpu_seconds() - c0;
+    wall_ratio = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / wall_ratio;
+    ratio = seq_s / loop_s;
+  }
+  state.counters["sequence_over_100_loops"] = ratio;
+  state.counters["wall_ratio"] = wall_ratio;
+  state.counters["sequence_s"] = seq_s;
+  state.counters["hundred_loops_s"] = loop_s;
+  state.SetItemsProcessed(state.iterations() * kFrames * 320 * 180);
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_HundredFrameSequence)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+} // namespace
