@@ -11,13 +11,17 @@
 #   not on CMake's search path).
 # - opencolorio-tools: ociocheck, which the test suite runs on data/config.ocio.
 # - python3: tools/bench.py, tools/make_filmic_lut.py.
+# - ffmpeg: tools/frames-to-video.sh encodes frame sequences as MP4 (and its test runs it).
+# - parallel: GNU parallel, for the README's one-line farm of frame ranges (tested).
+# - fonts-dejavu-core: the frame labels of tools/frames-to-video.sh's contact sheets
+#   (oiiotool --text needs a font file; without one the sheet is unlabelled).
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libembree-dev libtbb-dev libglm-dev nlohmann-json3-dev libcli11-dev
   libopenimageio-dev openimageio-tools libopenexr-dev libopencolorio-dev opencolorio-tools
   libgtest-dev libbenchmark-dev
-  python3
+  python3 ffmpeg parallel fonts-dejavu-core
 )
 missing=()
 for p in "${packages[@]}"; do
