@@ -1,5 +1,7 @@
 #include "relray/camera/projection.h"
 
+#include "relray/camera/equirect.h"
+#include "relray/camera/fisheye.h"
 #include "relray/camera/pinhole.h"
 
 #include <functional>
@@ -17,6 +19,8 @@ struct ModelEntry {
 
 const ModelEntry kModels[] = {
     {"pinhole", [](const scene::CameraDesc& d) { return std::make_unique<const PinholeProjection>(d); }},
+    {"equirect", [](const scene::CameraDesc& d) { return std::make_unique<const EquirectProjection>(d); }},
+    {"fisheye", [](const scene::CameraDesc& d) { return std::make_unique<const FisheyeProjection>(d); }},
 };
 
 } // namespace

@@ -10,8 +10,6 @@ namespace relray::scene::detail {
 
 namespace {
 
-// Camera models in the design the renderer does not have yet.
-bool is_planned_model(const std::string& m) { return m == "equirect" || m == "fisheye"; }
 
 // "beta, gamma, rapidity, proper_velocity".
 std::string speed_key_list() {
@@ -82,18 +80,26 @@ CameraDesc parse_camera(const Context& ctx, const Json& v, const std::string& pa
   ObjectReader r(ctx, v, path);
   CameraDesc cam;
 
-  if (const Json* m = r.find("model")) {
-    const std::string model = read_string(ctx, *m, r.path_of("model"));
-    if (is_planned_model(model))
-      ctx.fail(r.path_of("model"),
-               "camera model \"" + model + "\" is not supported yet; available: \"pinhole\"");
-    if (model != "pinhole")
-      ctx.fail(r.path_of("model"), "unknown camera model \"" + model + "\"; available: \"pinhole\"");
-    cam.model = model;
+  // The projections of camera/projection.cpp (docs/conventions.md); the scene module sits
+  // below camera, so the names and their parameter rules are checked here.
+  if (const Json* m = r.find("model"))
+    cam.model = read_choice(ctx, *m, r.path_of("model"), {"pinhole", "equirect", "fisheye"});
+  if (cam.model == "equirect") {
+    // Always the full sky: a field of view would be ignored, so it is an error.
+    for (const char* k : {"fov_deg", "fov_axis"})
+      if (r.has(k))
+        ctx.fail(r.path_of(k), "the equirect camera always covers the full sky (360 x 180 deg); remove " +
+                                   std::string(k));
+  } else if (cam.model == "fisheye") {
+    // Equidistant: up to the whole sphere (360 deg) across the inscribed circle.
+    cam.fov_deg = r.number("fov_deg", Range{0.0, 360.0, true, false}, 180.0);
+    if (r.has("fov_axis"))
+      ctx.fail(r.path_of("fov_axis"), "the fisheye's fov_deg spans its inscribed circle; remove fov_axis");
+  } else {
+    cam.fov_deg = r.number("fov_deg", Range::open(0, 180), 60.0);
+    if (const Json* a = r.find("fov_axis"))
+      cam.fov_axis = read_choice(ctx, *a, r.path_of("fov_axis"), {"x", "y"})[0];
   }
-  cam.fov_deg = r.number("fov_deg", Range::open(0, 180), 60.0);
-  if (const Json* a = r.find("fov_axis"))
-    cam.fov_axis = read_choice(ctx, *a, r.path_of("fov_axis"), {"x", "y"})[0];
 
   // Both sides are bounded so that width * height (and per-pixel buffers) fit easily.
   const std::string res_p = r.path_of("resolution");

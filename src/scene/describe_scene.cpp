@@ -48,8 +48,13 @@ std::string describe_scene(const Scene& scene) {
   s << "  units: 1 scene unit = " << scene.length_m << " m\n";
 
   const CameraDesc& c = scene.camera;
-  s << "camera: " << c.model << ", " << c.width << " x " << c.height << " px, fov " << c.fov_deg << " deg ("
-    << (c.fov_axis == 'y' ? "vertical" : "horizontal") << ")\n";
+  s << "camera: " << c.model << ", " << c.width << " x " << c.height << " px, ";
+  if (c.model == "equirect")
+    s << "full sky\n";
+  else if (c.model == "fisheye")
+    s << "equidistant, fov " << c.fov_deg << " deg across the inscribed circle\n";
+  else
+    s << "fov " << c.fov_deg << " deg (" << (c.fov_axis == 'y' ? "vertical" : "horizontal") << ")\n";
   s << "  event: ct = " << c.time << ", position " << vec(c.position) << "\n";
   s << "  forward " << vec(c.forward) << ", up " << vec(c.up) << " (in the observer frame)\n";
   if (c.velocity.at_rest()) {

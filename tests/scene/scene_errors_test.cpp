@@ -126,9 +126,25 @@ TEST(SceneErrors, CameraValues) {
                      "expected a number in (0, 180), got 180");
   EXPECT_SCENE_ERROR(error_with("/camera/fov_deg", 0), "camera.fov_deg", "in (0, 180)");
   EXPECT_SCENE_ERROR(error_with("/camera/fov_axis", "z"), "camera.fov_axis", "expected one of \"x\", \"y\"");
-  EXPECT_SCENE_ERROR(error_with("/camera/model", "equirect"), "camera.model", "not supported yet");
+  // A field of view means nothing to the full-sky equirect, and a fov_axis nothing to the
+  // fisheye, whose field of view spans its circle (up to 360 degrees, not beyond).
+  Json equirect = minimal_scene();
+  equirect["camera"]["model"] = "equirect";
+  EXPECT_EQ(error_of(equirect), "");
+  equirect["camera"]["fov_deg"] = 90;
+  EXPECT_SCENE_ERROR(error_of(equirect), "camera.fov_deg",
+                     "the equirect camera always covers the full sky (360 x 180 deg); remove fov_deg");
+  Json fisheye = minimal_scene();
+  fisheye["camera"]["model"] = "fisheye";
+  fisheye["camera"]["fov_deg"] = 360;
+  EXPECT_EQ(error_of(fisheye), "");
+  fisheye["camera"]["fov_deg"] = 361;
+  EXPECT_SCENE_ERROR(error_of(fisheye), "camera.fov_deg", "expected a number in (0, 360], got 361");
+  fisheye["camera"]["fov_deg"] = 200;
+  fisheye["camera"]["fov_axis"] = "y";
+  EXPECT_SCENE_ERROR(error_of(fisheye), "camera.fov_axis", "remove fov_axis");
   EXPECT_SCENE_ERROR(error_with("/camera/model", "orthographic"), "camera.model",
-                     "unknown camera model \"orthographic\"; available: \"pinhole\"");
+                     "expected one of \"pinhole\", \"equirect\", \"fisheye\", got the string \"orthographic\"");
   EXPECT_SCENE_ERROR(error_with("/camera/resolution", Json::array({0, 10})), "camera.resolution[0]",
                      "expected an integer in [1, 65536], got 0");
   EXPECT_SCENE_ERROR(error_with("/camera/resolution", Json::array({10, -3})), "camera.resolution[1]",
