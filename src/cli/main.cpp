@@ -1,4 +1,5 @@
 // The relray command line: `relray render SCENE`, `relray info SCENE` and `relray display`.
+#include "diff_command.h"
 #include "display_command.h"
 #include "relray/camera/observer.h"
 #include "relray/camera/projection.h"
@@ -132,6 +133,8 @@ int main(int argc, char** argv) {
   CLI::App* info = app.add_subcommand("info", "Print the parsed scene and the render plan");
   add_common(info, info_opts);
   CLI::App* display = relray::cli::add_display_subcommand(app, display_args);
+  relray::cli::DiffArgs diff_args;
+  CLI::App* diff = relray::cli::add_diff_subcommand(app, diff_args);
 
   try {
     app.parse(argc, argv);
@@ -158,6 +161,7 @@ int main(int argc, char** argv) {
       return run_render(render_opts, output, threads, reproducible, verbose, render_display);
     }
     if (display->parsed()) return relray::cli::run_display(display_args);
+    if (diff->parsed()) return relray::cli::run_diff(diff_args);
     return run_info(info_opts);
   } catch (const std::exception& e) {
     std::string msg = e.what();
