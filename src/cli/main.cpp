@@ -9,6 +9,7 @@
 #include "relray/render/renderer.h"
 #include "relray/scene/scene_loader.h"
 #include "sequence.h"
+#include "trace_command.h"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -135,6 +136,8 @@ int main(int argc, char** argv) {
   CLI::App* display = relray::cli::add_display_subcommand(app, display_args);
   relray::cli::DiffArgs diff_args;
   CLI::App* diff = relray::cli::add_diff_subcommand(app, diff_args);
+  relray::cli::TraceArgs trace_args;
+  CLI::App* trace = relray::cli::add_trace_subcommand(app, trace_args);
 
   try {
     app.parse(argc, argv);
@@ -162,6 +165,7 @@ int main(int argc, char** argv) {
     }
     if (display->parsed()) return relray::cli::run_display(display_args);
     if (diff->parsed()) return relray::cli::run_diff(diff_args);
+    if (trace->parsed()) return relray::cli::run_trace(trace_args);
     return run_info(info_opts);
   } catch (const std::exception& e) {
     std::string msg = e.what();

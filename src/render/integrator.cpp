@@ -7,23 +7,28 @@
 
 namespace relray::render {
 
-glm::dvec3 Integrator::Li(const geometry::Ray& ray, double D, IntegratorCounters& c) const {
-  const ShadingModel& shading = scene_.shading();
-  const SpectralSensor& sensor = scene_.sensor();
+namespace {
+
+// The shading of a world ray (docs/physics.md section 3): calls visit(term, weight, alone)
+// for each radiance term the ray brings back; `alone` marks the single term of an
+// emitter or background, whose observation is the result as it is. One implementation
+// for Li (in the render loop, no allocation) and shade (for ray queries).
+template <class Visit>
+geometry::Hit visit_terms(const PreparedScene& scene, const geometry::Ray& ray, IntegratorCounters& c,
+                          int& material, Visit&& visit) {
+  const ShadingModel& shading = scene.shading();
   ++c.primary;
-  const geometry::Hit hit = scene_.geometry().intersect(ray);
+  const geometry::Hit hit = scene.geometry().intersect(ray);
   if (!hit.hit) {
-    if (!shading.has_background) return glm::dvec3(0.0);
-    ++c.spectral;
-    return sensor.observe(shading.background, D);
+    if (shading.has_background) visit(shading.background, 1.0, true);
+    return hit;
   }
-  const int mi = scene_.objects()[size_t(hit.object)].material_at(hit.position);
-  const PreparedMaterial& m = shading.materials[size_t(mi)];
+  material = scene.objects()[size_t(hit.object)].material_at(hit.position);
+  const PreparedMaterial& m = shading.materials[size_t(material)];
   if (m.emitter) {
-    ++c.spectral;
-    return sensor.observe(m.emission, D);
+    visit(m.emission, 1.0, true);
+    return hit;
   }
-  glm::dvec3 xyz(0.0);
   // Offset shadow-ray origins along the normal by ~64 float ulps of the largest
   // coordinate involved (hit point, ray origin, distance): the rounding of Embree's
   // single-precision hit, independent of the scene's scale.
@@ -37,11 +42,33 @@ glm::dvec3 Integrator::Li(const geometry::Ray& ray, double D, IntegratorCounters
     const geometry::Ray sray{hit.position + eps * hit.normal, shading.lights[l].to_light, 0.0,
                              std::numeric_limits<double>::infinity()};
     ++c.shadow;
-    if (scene_.geometry().occluded(sray)) continue;
-    ++c.spectral;
-    xyz += cos_theta * sensor.observe(m.per_light[l], D);
+    if (scene.geometry().occluded(sray)) continue;
+    visit(m.per_light[l], cos_theta, false);
   }
+  return hit;
+}
+
+} // namespace
+
+glm::dvec3 Integrator::Li(const geometry::Ray& ray, double D, IntegratorCounters& c) const {
+  const SpectralSensor& sensor = scene_.sensor();
+  glm::dvec3 xyz(0.0);
+  int material = -1;
+  visit_terms(scene_, ray, c, material, [&](const RadianceTerm& t, double weight, bool alone) {
+    ++c.spectral;
+    if (alone)
+      xyz = sensor.observe(t, D);
+    else
+      xyz += weight * sensor.observe(t, D);
+  });
   return xyz;
+}
+
+ShadedRay Integrator::shade(const geometry::Ray& ray, IntegratorCounters& c) const {
+  ShadedRay s;
+  s.hit = visit_terms(scene_, ray, c, s.material,
+                      [&](const RadianceTerm& t, double weight, bool) { s.terms.push_back({&t, weight}); });
+  return s;
 }
 
 geometry::Hit Integrator::first_hit(const geometry::Ray& ray, IntegratorCounters& c) const {

@@ -10,6 +10,7 @@
 #include "relray/render/prepared_scene.h"
 
 #include <cstdint>
+#include <vector>
 #include <glm/vec3.hpp>
 
 namespace relray::render {
@@ -21,12 +22,31 @@ struct IntegratorCounters {
   std::uint64_t spectral = 0; // observations of a radiance term (one per emitter hit, lit light, background)
 };
 
+// One world-frame radiance term reaching the ray, with its scalar weight (cos theta of a
+// visible light; 1 for an emitter or the background).
+struct TermContribution {
+  const RadianceTerm* term;
+  double weight;
+};
+
+// What a ray sees before observation: its first hit, the material there (-1 on a miss)
+// and every radiance term it brings back (an emitter, the visible lights of a Lambert
+// surface, or the background). Li observes exactly these terms; `relray trace` also
+// evaluates their spectra.
+struct ShadedRay {
+  geometry::Hit hit;
+  int material = -1;
+  std::vector<TermContribution> terms;
+};
+
 class Integrator {
 public:
   explicit Integrator(const PreparedScene& scene) : scene_(scene) {}
   // XYZ (Y in cd/m^2) arriving along the world ray (its origin is the observer's event,
   // its direction the viewing direction d in S) at Doppler factor D.
   glm::dvec3 Li(const geometry::Ray& ray, double D, IntegratorCounters& c) const;
+  // The terms Li(ray, D) observes, for any D (shading in S does not depend on D).
+  ShadedRay shade(const geometry::Ray& ray, IntegratorCounters& c) const;
   // The first hit of a world ray, for AOVs.
   geometry::Hit first_hit(const geometry::Ray& ray, IntegratorCounters& c) const;
 

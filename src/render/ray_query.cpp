@@ -1,0 +1,51 @@
+#include "relray/render/ray_query.h"
+
+#include "relray/spectral/observed.h"
+
+#include <cmath>
+#include <limits>
+
+namespace relray::render {
+
+RayAnswer query_ray(const PreparedScene& scene, const relativity::Velocity& velocity, double /*t*/,
+                    const glm::dvec3& position, const glm::dvec3& d_obs, const std::vector<double>& wavelengths_nm) {
+  // The scene is static: the event's time changes nothing (docs/camera.md).
+  const relativity::Effects& fx = scene.effects();
+  const relativity::Aberration ab(velocity);
+  RayAnswer a;
+  // As the renderer does (render_frame.cpp): with aberration off the world ray is the
+  // observer ray, and D is still that of the observer direction.
+  a.world = fx.aberration ? ab.to_world(d_obs) : relativity::AberratedDirection{d_obs, ab.doppler_from_observer(d_obs)};
+  const double D = a.world.doppler; // the effect switches act in the observation
+  const Integrator integrator(scene);
+  IntegratorCounters c;
+  const ShadedRay s =
+      integrator.shade({position, a.world.direction, 0.0, std::numeric_limits<double>::infinity()}, c);
+  a.hit = s.hit.hit;
+  a.distance = s.hit.hit ? s.hit.t : 0.0;
+  a.object = s.hit.hit ? s.hit.object : -1;
+  a.material = s.material;
+  a.spectral_radiance.assign(wavelengths_nm.size(), 0.0);
+  const spectral::SmoothTransform tr = spectral::smooth_transform(D, fx);
+  // log(tr.factor) without forming the factor, which can overflow (D^-5 at D = 1e-70).
+  const double log_factor = fx.searchlight ? (fx.doppler ? -5.0 : -4.0) * std::log(D) : 0.0;
+  for (const TermContribution& tc : s.terms) {
+    a.xyz += tc.weight * scene.sensor().observe(*tc.term, D);
+    if (tc.term->is_lines()) {
+      a.has_lines = true;
+      continue;
+    }
+    for (size_t i = 0; i < wavelengths_nm.size(); ++i) {
+      const double lw = wavelengths_nm[i] * 1e-9 * tr.arg_scale; // the world wavelength
+      // factor * L; in logarithms where either leaves double's range (as
+      // spectral::observed_xyz does, physics.md section 4).
+      const double v = spectral::moderate_doppler(D)
+                           ? tc.weight * tr.factor * tc.term->smooth->value(lw)
+                           : std::exp(std::log(tc.weight) + log_factor + tc.term->smooth->log_value(lw));
+      a.spectral_radiance[i] += v;
+    }
+  }
+  return a;
+}
+
+} // namespace relray::render
