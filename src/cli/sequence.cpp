@@ -4,6 +4,7 @@
 #include "relray/camera/projection.h"
 #include "relray/io/exr.h"
 #include "relray/render/renderer.h"
+#include "relray/scene/scene_loader.h"
 #include "relray/scene/worldline_file.h"
 
 #include <chrono>
@@ -83,6 +84,13 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
   // quaternions, or Fermi-Walker transport from the identity at the first row).
   const relativity::Worldline w = scene::load_worldline_file(o.worldline);
   const std::vector<relativity::WorldlineRow>& rows = w.rows();
+  // Spectrum tables with extrapolation "error" must cover the worldline's whole range of
+  // speeds; along a step the rapidity stays within its rows' (the step is a geodesic of the
+  // velocity hyperboloid, on which the distance from rest is convex).
+  double max_eta = 0.0;
+  for (const relativity::WorldlineRow& row : rows)
+    max_eta = std::max(max_eta, std::asinh(glm::length(row.u)));
+  scene::check_spectral_coverage(sc, max_eta, "the worldline " + o.worldline);
   const double span = w.tau_end() - w.tau_begin();
   const long last = o.per_row ? long(rows.size()) - 1 : long(std::floor(span * o.fps * (1.0 + 1e-12)));
   const auto [first_frame, last_frame] = parse_range(o.frames, last);

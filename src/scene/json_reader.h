@@ -14,6 +14,7 @@
 #include <initializer_list>
 #include <limits>
 #include <optional>
+#include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,10 +36,14 @@ struct AppliedOverride {
 // What every reader needs to build a message: the file name and the applied overrides.
 class Context {
 public:
-  explicit Context(std::string file, std::vector<AppliedOverride> overrides = {})
-      : file_(std::move(file)), overrides_(std::move(overrides)) {}
+  explicit Context(std::string file, std::vector<AppliedOverride> overrides = {},
+                   std::filesystem::path base_dir = {})
+      : file_(std::move(file)), overrides_(std::move(overrides)), base_dir_(std::move(base_dir)) {}
 
   const std::string& file() const { return file_; }
+  // The folder that relative file names in the scene are resolved against (the scene
+  // file's folder).
+  const std::filesystem::path& base_dir() const { return base_dir_; }
   // Throws SceneError("<file>: <path>: <what>"), adding "(set by --set ...)" when the
   // value at `path` came from an override.
   [[noreturn]] void fail(const std::string& path, const std::string& what) const;
@@ -46,6 +51,7 @@ public:
 private:
   std::string file_;
   std::vector<AppliedOverride> overrides_;
+  std::filesystem::path base_dir_;
 };
 
 // Path building: `parent.key` (or `parent["odd key"]` for keys that are not plain

@@ -6,7 +6,10 @@
 #include "relray/scene/sha256.h"
 #include "sections.h"
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <optional>
 #include <iterator>
 #include <system_error>
 
@@ -33,6 +36,29 @@ void check_format(const detail::Context& ctx, detail::ObjectReader& r) {
     ctx.fail("format", std::string("expected \"") + kFormat + "\", got " + Json(format).dump());
 }
 
+std::string g4(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+// The first table with extrapolation "error" that an observer of rapidity up to
+// `max_rapidity` would evaluate outside its range: (JSON path, what is wrong).
+std::optional<std::pair<std::string, std::string>> coverage_problem(const Scene& scene, double max_rapidity,
+                                                                     const std::string& what) {
+  // Observed 360-830 nm come from world wavelengths lambda'/D, D in [e^-eta, e^eta] over all
+  // directions (docs/physics.md section 2); without the Doppler effect lambda = lambda'.
+  const double eta = scene.render.effects.doppler ? max_rapidity : 0.0;
+  const double lo = 360.0 * std::exp(-eta), hi = 830.0 * std::exp(eta);
+  for (const CoverageRequirement& c : scene.coverage)
+    if (c.lo_nm > lo || c.hi_nm < hi)
+      return std::pair{c.path, "the table covers " + g4(c.lo_nm) + "-" + g4(c.hi_nm) +
+                                   " nm with extrapolation \"error\", but " + what + " (rapidity " +
+                                   g4(max_rapidity) + ") needs world wavelengths " + g4(lo) + "-" + g4(hi) +
+                                   " nm; extend the table or give \"extrapolation\": \"zero\" or \"clamp\""};
+  return std::nullopt;
+}
+
 Scene build_scene(const std::string& text, const std::string& name, const std::filesystem::path& base_dir,
                   const std::vector<std::string>& overrides) {
   Json root = detail::parse_json_text(text, name);
@@ -40,7 +66,7 @@ Scene build_scene(const std::string& text, const std::string& name, const std::f
   for (const std::string& o : overrides)
     applied.push_back(detail::apply_override(root, o, name));
 
-  const detail::Context ctx(name, applied);
+  const detail::Context ctx(name, applied, base_dir);
   if (!root.is_object())
     ctx.fail("", "expected a JSON object (a relray scene), got " + detail::describe_value(root));
   detail::ObjectReader r(ctx, root, "");
@@ -64,6 +90,16 @@ Scene build_scene(const std::string& text, const std::string& name, const std::f
   const Json* out = r.find("output");
   scene.output = detail::parse_output(ctx, out ? *out : Json::object(), "output", base_dir);
   r.finish();
+  auto need = [&](const SpectrumDesc& d) {
+    if (d.coverage) scene.coverage.push_back(*d.coverage);
+  };
+  for (const LightDesc& l : scene.lights)
+    need(l.spectrum);
+  for (const MaterialDesc& m : scene.materials)
+    need(m.spectrum);
+  if (scene.background.spectrum) need(*scene.background.spectrum);
+  if (const auto p = coverage_problem(scene, scene.camera.velocity.rapidity(), "the camera's velocity"))
+    ctx.fail(p->first, p->second);
   return scene;
 }
 
@@ -83,6 +119,12 @@ template <class F> Scene guarded(const std::string& name, F&& f) {
 }
 
 } // namespace
+
+void check_spectral_coverage(const Scene& scene, double max_rapidity, const std::string& what) {
+  if (const auto p = coverage_problem(scene, max_rapidity, what))
+    throw SceneError((scene.file.empty() ? std::string("scene") : scene.file.string()) + ": " + p->first + ": " +
+                     p->second);
+}
 
 Scene load_scene_string(const std::string& json_text, const std::string& name,
                         const std::filesystem::path& base_dir, const std::vector<std::string>& overrides) {

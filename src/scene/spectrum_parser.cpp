@@ -7,7 +7,13 @@
 #include "sections.h"
 
 #include "relray/scene/limits.h"
+#include "relray/scene/spectrum_table.h"
+#include "relray/spectral/data_path.h"
 #include "relray/spectral/spectrum.h"
+#include "relray/spectral/tabulated.h"
+
+#include <filesystem>
+#include <limits>
 
 #include <memory>
 #include <vector>
@@ -81,6 +87,93 @@ SpectrumDesc parse_lines(const Context& ctx, const Json& v, const std::string& p
   return out;
 }
 
+spectral::Extrapolation read_extrapolation(ObjectReader& r) {
+  const Json* e = r.require("extrapolation", "\"zero\", \"clamp\" or \"error\" (how the spectrum continues "
+                                             "beyond its table: lambda'/D leaves any finite range)");
+  const std::string v = read_choice(r.ctx(), *e, r.path_of("extrapolation"), {"zero", "clamp", "error"});
+  return v == "zero" ? spectral::Extrapolation::Zero
+                     : v == "clamp" ? spectral::Extrapolation::Clamp : spectral::Extrapolation::Error;
+}
+
+SpectrumDesc tabulated(const Context& ctx, const std::string& path, const SpectrumTable& t,
+                       spectral::Extrapolation e, const std::string& label) {
+  std::vector<double> lambda;
+  for (double nm : t.nm)
+    lambda.push_back(nm * 1e-9);
+  SpectrumDesc d = smooth(std::make_shared<spectral::TabulatedSpectrum>(lambda, t.values, e, label));
+  if (e == spectral::Extrapolation::Error) d.coverage = CoverageRequirement{path, t.nm.front(), t.nm.back()};
+  (void)ctx;
+  return d;
+}
+
+// {"table": {"file": "x.csv" | "values": [[nm, value], ...], "extrapolation": ...}}; a file
+// is relative to the scene file's folder.
+SpectrumDesc parse_table(const Context& ctx, const Json& v, const std::string& path, SpectrumUse use) {
+  ObjectReader r(ctx, v, path);
+  const double max_value = use == SpectrumUse::Reflectance ? 1.0 : std::numeric_limits<double>::infinity();
+  const spectral::Extrapolation e = read_extrapolation(r);
+  const Json* file = r.find("file");
+  const Json* values = r.find("values");
+  if ((file != nullptr) == (values != nullptr))
+    ctx.fail(path, "expected exactly one of \"file\" (a CSV of wavelength_nm,value) or \"values\" "
+                   "([[nm, value], ...])");
+  SpectrumTable t;
+  std::string label;
+  if (file) {
+    const std::string name = read_string(ctx, *file, r.path_of("file"));
+    const std::filesystem::path resolved = ctx.base_dir() / name;
+    try {
+      t = load_spectrum_table_file(resolved, max_value);
+    } catch (const SpectrumTableError& err) {
+      ctx.fail(r.path_of("file"), err.what());
+    }
+    label = "table " + name;
+  } else {
+    const std::string vp = r.path_of("values");
+    read_array(ctx, *values, vp, "[nm, value] rows");
+    for (size_t i = 0; i < values->size(); ++i) {
+      const Json& row = (*values)[i];
+      const std::string p = index_path(vp, i);
+      if (!row.is_array() || row.size() != 2) ctx.fail(p, "expected a row [nm, value], got " + describe_value(row));
+      const double nm = read_number(ctx, row[0], index_path(p, 0), Range::greater(0));
+      if (!t.nm.empty() && !(nm > t.nm.back()))
+        ctx.fail(index_path(p, 0), "expected wavelengths strictly increasing, got " + format_double(nm) + " after " +
+                                       format_double(t.nm.back()));
+      t.nm.push_back(nm);
+      t.values.push_back(read_number(ctx, row[1], index_path(p, 1), Range::closed(0, max_value)));
+    }
+    if (t.nm.size() < 2) ctx.fail(vp, "expected at least two rows [nm, value], got " + std::to_string(t.nm.size()));
+    label = "table " + path;
+  }
+  r.finish();
+  return tabulated(ctx, path, t, e, label);
+}
+
+// {"illuminant": {"name": "D65", "extrapolation": ...}} (the CIE table, 300-780 nm at 5 nm)
+// or {"illuminant": {"name": "A"}} (CIE 015 eq. 4.1, defined at every wavelength).
+SpectrumDesc parse_illuminant(const Context& ctx, const Json& v, const std::string& path, SpectrumUse) {
+  ObjectReader r(ctx, v, path);
+  const Json* n = r.require("name", "\"D65\" or \"A\"");
+  const std::string name = read_choice(ctx, *n, r.path_of("name"), {"D65", "A"});
+  if (name == "A") {
+    if (r.has("extrapolation"))
+      ctx.fail(r.path_of("extrapolation"),
+               "illuminant A is defined by its formula at every wavelength; remove extrapolation");
+    r.finish();
+    return smooth(std::make_shared<spectral::CieIlluminantA>());
+  }
+  const spectral::Extrapolation e = read_extrapolation(r);
+  r.finish();
+  SpectrumTable t;
+  try {
+    t = load_spectrum_table_file(spectral::find_data_file("cie_d65_5nm.csv"),
+                                 std::numeric_limits<double>::infinity());
+  } catch (const std::exception& err) {
+    ctx.fail(path, std::string("cannot load the CIE D65 table: ") + err.what());
+  }
+  return tabulated(ctx, path, t, e, "CIE D65 (table)");
+}
+
 // The forms, in the order messages list them.
 constexpr SpectrumForm kForms[] = {
     {nullptr, kEmission | kReflectance, "a number >= 0", "a number in [0, 1]", parse_grey},
@@ -89,8 +182,11 @@ constexpr SpectrumForm kForms[] = {
      parse_rayleigh_jeans},
     {"lines_nm", kEmission | kReflectance, "{\"lines_nm\": [[nm, weight], ...]}",
      "{\"lines_nm\": [[nm, equivalent width in nm >= 0], ...]}", parse_lines},
+    {"table", kEmission | kReflectance | kLight,
+     "{\"table\": {\"file\" or \"values\", \"extrapolation\"}}", nullptr, parse_table},
+    {"illuminant", kEmission | kLight, "{\"illuminant\": {\"name\": \"D65\" or \"A\"}}", nullptr,
+     parse_illuminant},
     {"rgb", 0, nullptr, nullptr, nullptr},
-    {"table", 0, nullptr, nullptr, nullptr},
 };
 
 bool accepts(const SpectrumForm& f, SpectrumUse use) { return (f.uses & bit(use)) != 0; }

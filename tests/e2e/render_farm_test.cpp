@@ -37,16 +37,17 @@ std::string frame(int k) {
   return b;
 }
 
-// The reference: frames 0:6 in one run.
-std::filesystem::path one_run() {
-  const auto dir = test_dir("farm_one");
+// The reference: frames 0:6 in one run, in a folder of the calling test's own (ctest runs
+// tests in parallel).
+std::filesystem::path one_run(const std::string& name) {
+  const auto dir = test_dir(name + "_one");
   const RunResult r = run_relray("render " + kArgs + " --frames 0:6 --reproducible -o " + (dir / "f.%04d.exr").string());
   if (r.exit_code != 0) throw std::runtime_error(r.output);
   return dir;
 }
 
 TEST(RenderFarm, SlurmArrayTasksEqualOneRun) {
-  const auto ref = one_run();
+  const auto ref = one_run("farm_slurm");
   const auto dir = test_dir("farm_slurm");
   // Three tasks of an array 4-6 (not starting at 0), as Slurm would run them, 7 frames.
   for (int id = 4; id <= 6; ++id) {
@@ -82,7 +83,7 @@ TEST(RenderFarm, FrameRangesSplitsContiguously) {
 // The README's GNU parallel line, with this test's scene arguments.
 TEST(RenderFarm, GnuParallelChunksEqualOneRun) {
   if (!have("parallel")) GTEST_SKIP() << "GNU parallel is not installed (tools/install-deps.sh installs it)";
-  const auto ref = one_run();
+  const auto ref = one_run("farm_parallel");
   const auto dir = test_dir("farm_parallel");
   const RunResult r =
       run_shell("cd " + dir.string() + " && bash " + kSource + "/tools/frame-ranges.sh 0:6 3 | parallel -q -j 2 " +
@@ -94,7 +95,7 @@ TEST(RenderFarm, GnuParallelChunksEqualOneRun) {
 
 TEST(FramesToVideo, WritesAnMp4WithEveryFrameAndAContactSheet) {
   if (!have("ffmpeg")) GTEST_SKIP() << "ffmpeg is not installed (tools/install-deps.sh installs it)";
-  const auto ref = one_run();
+  const auto ref = one_run("farm_video");
   const auto dir = test_dir("farm_video");
   const std::string tool = "bash " + kSource + "/tools/frames-to-video.sh --relray " + RELRAY_CLI;
   const RunResult r = run_shell(tool + " --fps 12 -o " + (dir / "v.mp4").string() + " --sheet " +

@@ -23,11 +23,19 @@ namespace relray::scene {
 // one of the forms of docs/scene-format.md (a grey number, {"planck": {...}},
 // {"rayleigh_jeans": {...}} or {"lines_nm": [[nm, weight], ...]}; the table in
 // src/scene/spectrum_parser.cpp); a scene built in C++ may hold any SmoothSpectrum.
+// A spectrum table with extrapolation "error" must cover every world wavelength a render
+// evaluates (check_spectral_coverage): lambda_observed / D for observed 360-830 nm.
+struct CoverageRequirement {
+  std::string path; // JSON path of the table, for the message
+  double lo_nm = 0.0, hi_nm = 0.0;
+};
+
 struct SpectrumDesc {
   // The smooth spectrum at unit scale (emitters, lights and the background apply their
   // own scale): a radiance or irradiance shape, or a reflectance in [0, 1]. Null for lines.
   spectral::SpectrumPtr smooth;
   spectral::LineSpectrum lines; // when `smooth` is null: wavelengths in metres (> 0), weights >= 0
+  std::optional<CoverageRequirement> coverage; // a table with extrapolation "error"
 
   bool is_lines() const { return !smooth; }
   std::string describe() const { return smooth ? smooth->describe() : lines.describe(); }
@@ -117,6 +125,7 @@ struct Scene {
   BackgroundDesc background;
   RenderOptions render;
   OutputDesc output;
+  std::vector<CoverageRequirement> coverage; // tables with extrapolation "error"
 };
 
 } // namespace relray::scene

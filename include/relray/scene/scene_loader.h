@@ -29,4 +29,11 @@ Scene load_scene_string(const std::string& json_text, const std::string& name,
 // Human-readable multi-line summary of the parsed scene (for `relray info`).
 std::string describe_scene(const Scene& scene);
 
+// Throws SceneError naming the table when a spectrum table with extrapolation "error"
+// does not cover every world wavelength an observer of rapidity up to `max_rapidity` can
+// evaluate (360 e^-eta to 830 e^eta nm with the Doppler effect on); `what` says whose
+// rapidity it is ("the camera's velocity", "the worldline"). The loader checks the
+// camera; a frame sequence checks its worldline.
+void check_spectral_coverage(const Scene& scene, double max_rapidity, const std::string& what);
+
 } // namespace relray::scene

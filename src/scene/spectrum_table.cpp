@@ -1,0 +1,89 @@
+#include "relray/scene/spectrum_table.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace relray::scene {
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+// At most 40 bytes, printable ASCII only: an error stays one readable line.
+std::string shown(const std::string& s) {
+  std::string out;
+  for (char c : s.substr(0, 40))
+    out += (c >= 32 && c < 127) ? c : '?';
+  return "'" + out + (s.size() > 40 ? "...'" : "'");
+}
+
+bool number(const std::string& text, double& v) {
+  const std::string c = trim(text);
+  const auto r = std::from_chars(c.data(), c.data() + c.size(), v);
+  return !c.empty() && r.ec == std::errc() && r.ptr == c.data() + c.size();
+}
+
+} // namespace
+
+SpectrumTable parse_spectrum_table(const std::string& text, const std::string& name, double max_value) {
+  SpectrumTable t;
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  bool first = true;
+  auto fail = [&](const std::string& what) {
+    throw SpectrumTableError(name + ":" + std::to_string(n) + ": " + what);
+  };
+  constexpr size_t kMaxRows = 100000;
+  while (std::getline(in, line)) {
+    ++n;
+    const std::string l = trim(line);
+    if (l.empty() || l[0] == '#') continue;
+    const size_t comma = l.find(',');
+    double a = 0.0, b = 0.0;
+    const bool two = comma != std::string::npos && l.find(',', comma + 1) == std::string::npos;
+    const bool numeric = two && number(l.substr(0, comma), a) && number(l.substr(comma + 1), b);
+    if (first && !numeric) { // the column names
+      first = false;
+      continue;
+    }
+    first = false;
+    if (!two) fail("expected two values, wavelength_nm,value; got " + shown(l));
+    if (!numeric) fail("expected two numbers, wavelength_nm,value; got " + shown(l));
+    if (!std::isfinite(a) || !(a > 0.0)) fail("expected a finite wavelength > 0 nm, got " + shown(trim(l.substr(0, comma))));
+    if (!t.nm.empty() && !(a > t.nm.back()))
+      fail("expected wavelengths strictly increasing, got " + shown(trim(l.substr(0, comma))) + " after " +
+           shown(std::to_string(t.nm.back())));
+    if (!std::isfinite(b) || !(b >= 0.0) || b > max_value)
+      fail(std::string("expected a finite value ") + (max_value == 1.0 ? "in [0, 1] (a reflectance)" : ">= 0") +
+           ", got " + shown(trim(l.substr(comma + 1))));
+    if (t.nm.size() == kMaxRows) fail("expected at most 100000 rows");
+    t.nm.push_back(a);
+    t.values.push_back(b);
+  }
+  if (t.nm.size() < 2) {
+    n = std::max(n, 1);
+    fail("expected at least two rows of wavelength_nm,value; got " + std::to_string(t.nm.size()));
+  }
+  return t;
+}
+
+SpectrumTable load_spectrum_table_file(const std::filesystem::path& file, double max_value) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw SpectrumTableError(file.string() + ": cannot read the spectrum table (missing, or not a regular file)");
+  if (std::filesystem::file_size(file, ec) > (64u << 20))
+    throw SpectrumTableError(file.string() + ": a spectrum table must be at most 64 MiB");
+  std::ifstream f(file, std::ios::binary);
+  if (!f) throw SpectrumTableError(file.string() + ": cannot open the spectrum table");
+  std::ostringstream s;
+  s << f.rdbuf();
+  return parse_spectrum_table(s.str(), file.string(), max_value);
+}
+
+} // namespace relray::scene
