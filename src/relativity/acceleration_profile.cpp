@@ -1,0 +1,272 @@
+// The driver of generate_worldline: rows, exact and integrated segments, the error
+// estimate (acceleration_profile.h; docs/worldlines.md, "Generating a worldline").
+#include "relray/relativity/acceleration_profile.h"
+
+#include "fermi_walker_ode.h"
+#include "hyperbolic_step.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <sstream>
+
+namespace relray::relativity {
+
+namespace {
+
+using detail::ErrorBudget;
+using detail::MotionState;
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+// The second run, whose difference from the first estimates the first one's global error.
+constexpr double kCheckRunFactor = 1.0 / 32.0;
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+double norm(const glm::dvec3& v) {
+  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  if (m == 0.0 || !std::isfinite(m)) return m;
+  return m * glm::length(v / m);
+}
+
+double max_abs(const glm::dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+
+struct Run {
+  std::vector<WorldlineRow> rows;
+  std::vector<ErrorBudget> errors;
+  std::vector<int> segment;
+  long steps = 0, exact = 0, integrated = 0;
+};
+
+void check_state(const MotionState& m, int j) {
+  const bool finite = std::isfinite(m.X.t) && std::isfinite(m.X.x.x) && std::isfinite(m.X.x.y) &&
+                      std::isfinite(m.X.x.z) && std::isfinite(m.u.x) && std::isfinite(m.u.y) &&
+                      std::isfinite(m.u.z);
+  const double eta = std::asinh(norm(m.u));
+  if (!(eta <= kMaxProfileRapidity))
+    throw AccelerationProfileError(j, "the four-velocity reaches rapidity " + fmt(eta) + " at tau = " +
+                                          fmt(m.tau) + ", beyond relray's cap of 700 (cosh overflows "
+                                                       "double above ~710)");
+  if (!finite)
+    throw AccelerationProfileError(j, "the event at tau = " + fmt(m.tau) +
+                                          " is beyond the range of a double (the path goes too far)");
+  try {
+    (void)Velocity::from_proper_velocity_vector(m.u);
+  } catch (const VelocityError& e) {
+    throw AccelerationProfileError(j, std::string("four-velocity at tau = ") + fmt(m.tau) + ": " + e.what());
+  }
+}
+
+// Rows of one exact (hyperbolic) segment, every one from the segment's start. A segment
+// whose rapidity change a * duration exceeds 700 is cut into pieces of at most 700 so
+// that sinh and cosh of the change stay finite; above 1400 the rapidity must pass 700
+// (the end is at rapidity >= a * duration - eta0 by the triangle inequality on the
+// velocity hyperboloid), which is refused.
+void exact_segment(const AccelerationSegment& seg, int j, MotionState& st, ErrorBudget& eb,
+                   const std::vector<double>& taus, Run& run) {
+  const bool ship = seg.frame == AccelerationFrame::Ship;
+  auto a_prime = [&](const MotionState& m) { return ship ? m.q * seg.from : seg.from; };
+  const double a = norm(seg.from);
+  const double phi_total = a * seg.duration;
+  if (!(phi_total <= 2.0 * kMaxProfileRapidity))
+    throw AccelerationProfileError(j, "the velocity changes by rapidity |a| * duration = " + fmt(phi_total) +
+                                          " in this segment, so it passes relray's cap of 700");
+  const int pieces = std::max(1, int(std::ceil(phi_total / kMaxProfileRapidity)));
+  const double piece = seg.duration / pieces;
+  const double tb = st.tau;
+  MotionState s0 = st;
+  ErrorBudget e0 = eb;
+  double s_begin = 0.0;
+  int k = 0;
+  detail::HyperbolicStep step(s0, a_prime(s0));
+  auto evaluate = [&](double s, double tau) {
+    MotionState m = step.at(s - s_begin);
+    m.tau = tau;
+    const double phi = a * (s - s_begin);
+    ErrorBudget e;
+    const FourVector dX{m.X.t - s0.X.t, m.X.x - s0.X.x};
+    // Inherited: a velocity error moves the event by itself times dt; an orientation error
+    // tilts a ship-frame acceleration, moving the event by up to that angle times the
+    // displacement and the velocity by up to twice the angle; a velocity error changes
+    // the Wigner rotation by up to itself times phi. Plus the rounding of the closed form.
+    e.event = e0.event + e0.velocity * std::abs(dX.t) + (ship ? e0.orientation * detail::event_size(dX) : 0.0) +
+              8.0 * kEps * (detail::event_size(s0.X) + detail::event_size(dX));
+    e.velocity = e0.velocity + (ship && phi > 0.0 ? 2.0 * e0.orientation : 0.0) + 8.0 * kEps;
+    e.orientation = e0.orientation + e0.velocity * phi + 8.0 * kEps;
+    return std::make_pair(m, e);
+  };
+  for (size_t i = 0; i < taus.size(); ++i) {
+    const bool last = i + 1 == taus.size();
+    const double s = last ? seg.duration : taus[i] - tb;
+    while (k + 1 < pieces && s > piece * (k + 1)) {
+      const double s_end = piece * (k + 1);
+      auto [m, e] = evaluate(s_end, tb + s_end);
+      check_state(m, j);
+      s0 = m;
+      e0 = e;
+      s_begin = s_end;
+      step = detail::HyperbolicStep(s0, a_prime(s0));
+      ++k;
+    }
+    auto [m, e] = evaluate(s, taus[i]);
+    check_state(m, j);
+    run.rows.push_back({m.tau, m.X, m.u, m.q});
+    run.errors.push_back(e);
+    run.segment.push_back(j);
+    if (last) {
+      st = m;
+      eb = e;
+    }
+  }
+}
+
+Run run_profile(const AccelerationProfile& p, double tol, const std::vector<double>* forced) {
+  Run run;
+  MotionState st;
+  st.tau = p.tau0;
+  st.X = FourVector{p.t0, p.x0};
+  st.u = p.u0;
+  st.q = glm::normalize(p.q0);
+  ErrorBudget eb;
+  run.rows.push_back({st.tau, st.X, st.u, st.q});
+  run.errors.push_back(eb);
+  run.segment.push_back(-1);
+  size_t fi = 1;
+  long grid_k = 1;
+  const double step = p.row_step;
+  double tb = p.tau0;
+  for (size_t js = 0; js < p.segments.size(); ++js) {
+    const int j = int(js);
+    const AccelerationSegment& seg = p.segments[js];
+    const double te = tb + seg.duration;
+    if (!(te > tb))
+      throw AccelerationProfileError(j, "the duration " + fmt(seg.duration) +
+                                            " is too small to advance tau = " + fmt(tb) + " in double precision");
+    std::vector<double> taus;
+    if (forced) {
+      while (fi < forced->size() && (*forced)[fi] <= te)
+        taus.push_back((*forced)[fi++]);
+    } else {
+      // The row grid tau0 + k step; a grid point within 1e-9 step of a segment end is that end.
+      while (step > 0.0) {
+        const double g = p.tau0 + double(grid_k) * step;
+        if (g > te + 1e-9 * step) break;
+        ++grid_k;
+        if (g > tb + 1e-9 * step && g < te - 1e-9 * step) taus.push_back(g);
+      }
+      taus.push_back(te);
+    }
+    const glm::dvec3 a_start = seg.frame == AccelerationFrame::Ship ? st.q * seg.from : seg.from;
+    // A world-frame acceleration along the velocity (or from rest) keeps the two parallel:
+    // no Thomas rotation, so the motion is hyperbolic as in the ship frame.
+    const bool exact =
+        !seg.linear && (seg.frame == AccelerationFrame::Ship || glm::cross(st.u, a_start) == glm::dvec3(0.0));
+    if (exact) {
+      ++run.exact;
+      exact_segment(seg, j, st, eb, taus, run);
+    } else {
+      ++run.integrated;
+      const auto points = detail::integrate_segment(seg, j, st, eb, tol, taus, forced == nullptr, run.steps);
+      for (const auto& pt : points) {
+        check_state(pt.state, j);
+        run.rows.push_back({pt.state.tau, pt.state.X, pt.state.u, pt.state.q});
+        run.errors.push_back(pt.error);
+        run.segment.push_back(j);
+      }
+      st = points.back().state;
+      st.tau = te;
+      eb = points.back().error;
+    }
+    if (long(run.rows.size()) > kMaxProfileRows)
+      throw AccelerationProfileError(j, "more than " + std::to_string(kMaxProfileRows) + " rows");
+    tb = te;
+  }
+  return run;
+}
+
+} // namespace
+
+GeneratedWorldline generate_worldline(const AccelerationProfile& p) {
+  if (p.segments.empty()) throw AccelerationProfileError(-1, "expected at least one segment");
+  if (!(p.tolerance >= 1e-13 && p.tolerance <= 1e-3))
+    throw AccelerationProfileError(-1, "expected a tolerance in [1e-13, 1e-3], got " + fmt(p.tolerance));
+  if (!(std::isfinite(p.tau0) && std::isfinite(p.t0) && std::isfinite(max_abs(p.x0))))
+    throw AccelerationProfileError(-1, "expected a finite start event and tau");
+  try {
+    (void)Velocity::from_proper_velocity_vector(p.u0);
+  } catch (const VelocityError& e) {
+    throw AccelerationProfileError(-1, std::string("start velocity: ") + e.what());
+  }
+  const double qlen = std::sqrt(glm::dot(p.q0, p.q0));
+  if (!(std::abs(qlen - 1.0) <= 1e-6))
+    throw AccelerationProfileError(-1, "expected a unit start orientation (|q| = 1 within 1e-6), got |q| = " +
+                                           fmt(qlen));
+  double span = 0.0;
+  for (size_t j = 0; j < p.segments.size(); ++j) {
+    const AccelerationSegment& s = p.segments[j];
+    if (!(s.duration > 0.0 && std::isfinite(s.duration)))
+      throw AccelerationProfileError(int(j), "expected a finite duration > 0, got " + fmt(s.duration));
+    if (!std::isfinite(max_abs(s.from)) || !std::isfinite(max_abs(s.to)))
+      throw AccelerationProfileError(int(j), "expected a finite acceleration");
+    span += s.duration;
+  }
+  if (!(p.row_step >= 0.0 && std::isfinite(p.row_step)))
+    throw AccelerationProfileError(-1, "expected a row step >= 0, got " + fmt(p.row_step));
+  if (p.row_step > 0.0 && span / p.row_step > double(kMaxProfileRows))
+    throw AccelerationProfileError(-1, "the row step " + fmt(p.row_step) + " gives more than " +
+                                           std::to_string(kMaxProfileRows) + " rows over tau " + fmt(span));
+
+  Run r1 = run_profile(p, p.tolerance, nullptr);
+  std::optional<Run> r2;
+  if (r1.integrated > 0) {
+    std::vector<double> taus;
+    for (const auto& r : r1.rows)
+      taus.push_back(r.tau);
+    r2 = run_profile(p, p.tolerance * kCheckRunFactor, &taus);
+  }
+
+  GeneratedWorldline g;
+  g.exact_segments = r1.exact;
+  g.integrated_segments = r1.integrated;
+  g.steps = r1.steps;
+  for (size_t i = 0; i < r1.rows.size(); ++i) {
+    const WorldlineRow& a = r1.rows[i];
+    ErrorBudget e = r1.errors[i];
+    if (r2) {
+      const WorldlineRow& b = r2->rows.at(i);
+      const double dx = std::max(std::abs(a.event.t - b.event.t), max_abs(a.event.x - b.event.x));
+      e.event = std::max(e.event, 2.0 * dx);
+      e.velocity = std::max(e.velocity, 2.0 * max_abs(a.u - b.u) / detail::gamma_of(a.u));
+      glm::dquat qb = *b.orientation;
+      if (glm::dot(*a.orientation, qb) < 0.0) qb = -qb;
+      const glm::dquat dq = *a.orientation - qb;
+      const double dqm = std::max({std::abs(dq.w), std::abs(dq.x), std::abs(dq.y), std::abs(dq.z)});
+      e.orientation = std::max(e.orientation, 2.0 * 2.0 * dqm);
+    }
+    const double size = detail::event_size(a.event);
+    RowError re;
+    re.event = e.event == 0.0 ? 0.0 : e.event / size;
+    re.velocity = e.velocity;
+    re.orientation = e.orientation;
+    g.max_error.event = std::max(g.max_error.event, re.event);
+    g.max_error.velocity = std::max(g.max_error.velocity, re.velocity);
+    g.max_error.orientation = std::max(g.max_error.orientation, re.orientation);
+    g.errors.push_back(re);
+    if (i > 0)
+      if (auto problem = worldline_step_problem(r1.rows[i - 1], a))
+        throw AccelerationProfileError(r1.segment[i], "the rows at tau = " + fmt(r1.rows[i - 1].tau) + " and " +
+                                                          fmt(a.tau) + " do not make a worldline step: " +
+                                                          *problem);
+  }
+  g.rows = std::move(r1.rows);
+  g.segment_of_row = std::move(r1.segment);
+  return g;
+}
+
+} // namespace relray::relativity
