@@ -1,4 +1,5 @@
-// The relray command line: `relray render SCENE`, `relray info SCENE` and `relray display`.
+// The relray command line: `relray render SCENE`, `relray info SCENE`, `relray display` and
+// `relray worldline`.
 #include "display_command.h"
 #include "relray/camera/observer.h"
 #include "relray/camera/projection.h"
@@ -8,6 +9,7 @@
 #include "relray/render/renderer.h"
 #include "relray/scene/scene_loader.h"
 #include "sequence.h"
+#include "worldline_command.h"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -132,6 +134,8 @@ int main(int argc, char** argv) {
   CLI::App* info = app.add_subcommand("info", "Print the parsed scene and the render plan");
   add_common(info, info_opts);
   CLI::App* display = relray::cli::add_display_subcommand(app, display_args);
+  relray::cli::WorldlineArgs worldline_args;
+  CLI::App* worldline = relray::cli::add_worldline_subcommand(app, worldline_args);
 
   try {
     app.parse(argc, argv);
@@ -158,6 +162,7 @@ int main(int argc, char** argv) {
       return run_render(render_opts, output, threads, reproducible, verbose, render_display);
     }
     if (display->parsed()) return relray::cli::run_display(display_args);
+    if (worldline->parsed()) return relray::cli::run_worldline(worldline_args);
     return run_info(info_opts);
   } catch (const std::exception& e) {
     std::string msg = e.what();

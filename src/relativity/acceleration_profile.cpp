@@ -50,9 +50,10 @@ void check_state(const MotionState& m, int j) {
                       std::isfinite(m.u.z);
   const double eta = std::asinh(norm(m.u));
   if (!(eta <= kMaxProfileRapidity))
-    throw AccelerationProfileError(j, "the four-velocity reaches rapidity " + fmt(eta) + " at tau = " +
-                                          fmt(m.tau) + ", beyond relray's cap of 700 (cosh overflows "
-                                                       "double above ~710)");
+    throw AccelerationProfileError(j, "the four-velocity reaches rapidity " + fmt(eta) +
+                                          " at tau = " + fmt(m.tau) +
+                                          ", beyond relray's cap of 700 (cosh overflows "
+                                          "double above ~710)");
   if (!finite)
     throw AccelerationProfileError(j, "the event at tau = " + fmt(m.tau) +
                                           " is beyond the range of a double (the path goes too far)");
@@ -95,7 +96,8 @@ void exact_segment(const AccelerationSegment& seg, int j, MotionState& st, Error
     // tilts a ship-frame acceleration, moving the event by up to that angle times the
     // displacement and the velocity by up to twice the angle; a velocity error changes
     // the Wigner rotation by up to itself times phi. Plus the rounding of the closed form.
-    e.event = e0.event + e0.velocity * std::abs(dX.t) + (ship ? e0.orientation * detail::event_size(dX) : 0.0) +
+    e.event = e0.event + e0.velocity * std::abs(dX.t) +
+              (ship ? e0.orientation * detail::event_size(dX) : 0.0) +
               8.0 * kEps * (detail::event_size(s0.X) + detail::event_size(dX));
     e.velocity = e0.velocity + (ship && phi > 0.0 ? 2.0 * e0.orientation : 0.0) + 8.0 * kEps;
     e.orientation = e0.orientation + e0.velocity * phi + 8.0 * kEps;
@@ -147,7 +149,8 @@ Run run_profile(const AccelerationProfile& p, double tol, const std::vector<doub
     const double te = tb + seg.duration;
     if (!(te > tb))
       throw AccelerationProfileError(j, "the duration " + fmt(seg.duration) +
-                                            " is too small to advance tau = " + fmt(tb) + " in double precision");
+                                            " is too small to advance tau = " + fmt(tb) +
+                                            " in double precision");
     std::vector<double> taus;
     if (forced) {
       while (fi < forced->size() && (*forced)[fi] <= te)
@@ -260,9 +263,9 @@ GeneratedWorldline generate_worldline(const AccelerationProfile& p) {
     g.errors.push_back(re);
     if (i > 0)
       if (auto problem = worldline_step_problem(r1.rows[i - 1], a))
-        throw AccelerationProfileError(r1.segment[i], "the rows at tau = " + fmt(r1.rows[i - 1].tau) + " and " +
-                                                          fmt(a.tau) + " do not make a worldline step: " +
-                                                          *problem);
+        throw AccelerationProfileError(r1.segment[i], "the rows at tau = " + fmt(r1.rows[i - 1].tau) +
+                                                          " and " + fmt(a.tau) +
+                                                          " do not make a worldline step: " + *problem);
   }
   g.rows = std::move(r1.rows);
   g.segment_of_row = std::move(r1.segment);

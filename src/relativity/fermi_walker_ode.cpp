@@ -32,7 +32,8 @@ MotionState unpack(const Y& y, double tau) {
 }
 
 // y + h * sum_i c_i k_i over the stages given.
-template <size_t N> Y combine(const Y& y, double h, const std::array<double, N>& c, const std::array<const Y*, N>& k) {
+template <size_t N>
+Y combine(const Y& y, double h, const std::array<double, N>& c, const std::array<const Y*, N>& k) {
   Y out = y;
   for (size_t j = 0; j < 11; ++j) {
     double acc = 0.0;
@@ -86,7 +87,7 @@ constexpr std::array<double, 5> A6 = {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247
                                       -5103.0 / 18656};
 constexpr std::array<double, 6> B5 = {35.0 / 384, 0.0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84};
 // b - b* (the 5th- minus the 4th-order weights), for the error estimate.
-constexpr std::array<double, 7> E = {71.0 / 57600,      0.0,         -71.0 / 16695, 71.0 / 1920,
+constexpr std::array<double, 7> E = {71.0 / 57600,      0.0,        -71.0 / 16695, 71.0 / 1920,
                                      -17253.0 / 339200, 22.0 / 525, -1.0 / 40};
 
 } // namespace
@@ -105,7 +106,9 @@ std::vector<IntegratedPoint> integrate_segment(const AccelerationSegment& seg, i
   std::vector<IntegratedPoint> out;
   const double tb = start.tau, dur = seg.duration;
   // |a| over [s, dur] is at most its larger end value (linear in s, and a norm is convex).
-  auto a_rest = [&](double s) { return std::max(norm(acceleration_at(seg, s)), norm(acceleration_at(seg, dur))); };
+  auto a_rest = [&](double s) {
+    return std::max(norm(acceleration_at(seg, s)), norm(acceleration_at(seg, dur)));
+  };
   const double a0 = a_rest(0.0);
   double h = a0 > 0.0 ? std::min(dur, 0.05 / a0) : dur;
   Y y = pack(start);
@@ -148,9 +151,9 @@ std::vector<IntegratedPoint> integrate_segment(const AccelerationSegment& seg, i
     // Error relative to the event's size (at least the step's own displacement), to gamma
     // for u, absolute for the unit quaternion.
     const double g0 = k1[0], g1 = k7[0];
-    const double size_e = std::max({std::abs(y[0]), std::abs(y[1]), std::abs(y[2]), std::abs(y[3]),
-                                    std::abs(y5[0]), std::abs(y5[1]), std::abs(y5[2]), std::abs(y5[3]),
-                                    hh * g0});
+    const double size_e =
+        std::max({std::abs(y[0]), std::abs(y[1]), std::abs(y[2]), std::abs(y[3]), std::abs(y5[0]),
+                  std::abs(y5[1]), std::abs(y5[2]), std::abs(y5[3]), hh * g0});
     const double size_u = std::max(g0, g1);
     double ev = 0.0, eu = 0.0, eq = 0.0;
     for (int j = 0; j < 4; ++j)
@@ -182,7 +185,8 @@ std::vector<IntegratedPoint> integrate_segment(const AccelerationSegment& seg, i
     const double turn = seg.frame == AccelerationFrame::Ship ? 2.0 * err.orientation * amax * dtau : 0.0;
     const double dq_from_u = err.velocity * amax * dtau;
     err.velocity += eu / g1 + turn + 4.0 * kEps;
-    err.orientation += 2.0 * eq + dq_from_u + 4.0 * kEps;
+    // A quaternion error dq turns by 2 |dq|_2 <= 4 max |dq_i|.
+    err.orientation += 4.0 * eq + dq_from_u + 4.0 * kEps;
     arc += amax * dtau;
     s = s_new;
     y = y5;

@@ -32,12 +32,12 @@ public:
 
 private:
   MotionState start_;
-  double a_ = 0.0;              // |a'|
-  double eta0_ = 0.0;           // rapidity of u0
+  double a_ = 0.0;               // |a'|
+  double eta0_ = 0.0;            // rapidity of u0
   glm::dvec3 n0_{0.0, 0.0, 1.0}; // direction of u0 (of a' at rest)
   glm::dvec3 ahat_{0.0, 0.0, 1.0};
-  glm::dvec3 perp_{0.0};        // ahat - (n0.ahat) n0: across the motion, length sin(angle)
-  double wp_ = 1.0, wm_ = 0.0;  // (1 + cos angle) / 2, (1 - cos angle) / 2
+  glm::dvec3 perp_{0.0};       // ahat - (n0.ahat) n0: across the motion, length sin(angle)
+  double wp_ = 1.0, wm_ = 0.0; // (1 + cos angle) / 2, (1 - cos angle) / 2
 };
 
 } // namespace relray::relativity::detail

@@ -38,21 +38,21 @@ namespace relray::relativity {
 enum class AccelerationFrame { Ship, World };
 
 struct AccelerationSegment {
-  double duration = 0.0;    // proper time, > 0 (scene units / c)
-  glm::dvec3 from{0.0};     // proper acceleration at the segment's start (1 / scene unit; c = 1)
-  glm::dvec3 to{0.0};       // ... at its end; used only when linear
-  bool linear = false;      // false: constant `from`
+  double duration = 0.0; // proper time, > 0 (scene units / c)
+  glm::dvec3 from{0.0};  // proper acceleration at the segment's start (1 / scene unit; c = 1)
+  glm::dvec3 to{0.0};    // ... at its end; used only when linear
+  bool linear = false;   // false: constant `from`
   AccelerationFrame frame = AccelerationFrame::Ship;
 };
 
 struct AccelerationProfile {
   double tau0 = 0.0, t0 = 0.0;
   glm::dvec3 x0{0.0};
-  glm::dvec3 u0{0.0};                     // spatial four-velocity at the start, gamma beta
-  glm::dquat q0{1.0, 0.0, 0.0, 0.0};      // body axes -> S' axes at the start, unit
+  glm::dvec3 u0{0.0};                // spatial four-velocity at the start, gamma beta
+  glm::dquat q0{1.0, 0.0, 0.0, 0.0}; // body axes -> S' axes at the start, unit
   std::vector<AccelerationSegment> segments;
-  double row_step = 0.0;                  // proper time between rows; 0: rows at segment ends only
-  double tolerance = 1e-10;               // relative error tolerance of the integrator
+  double row_step = 0.0;    // proper time between rows; 0: rows at segment ends only
+  double tolerance = 1e-10; // relative error tolerance of the integrator
 };
 
 // The estimated error of one row: the event relative to max(|t|, |x|_inf), the spatial
@@ -62,19 +62,20 @@ struct RowError {
 };
 
 struct GeneratedWorldline {
-  std::vector<WorldlineRow> rows;     // every row has an orientation
-  std::vector<RowError> errors;       // one per row
-  std::vector<int> segment_of_row;    // the segment whose end (or inside) the row is; -1 for the start
-  RowError max_error;                 // the maximum of `errors` per component
+  std::vector<WorldlineRow> rows;  // every row has an orientation
+  std::vector<RowError> errors;    // one per row
+  std::vector<int> segment_of_row; // the segment whose end (or inside) the row is; -1 for the start
+  RowError max_error;              // the maximum of `errors` per component
   long exact_segments = 0, integrated_segments = 0;
-  long steps = 0;                     // accepted integrator steps (the first run)
+  long steps = 0; // accepted integrator steps (the first run)
 };
 
 // A profile that cannot be integrated: `segment` (0-based, or -1 for the profile as a
 // whole) and what went wrong (rapidity beyond 700, overflow, too many steps, ...).
 class AccelerationProfileError : public std::invalid_argument {
 public:
-  AccelerationProfileError(int segment, const std::string& what) : std::invalid_argument(what), segment(segment) {}
+  AccelerationProfileError(int segment, const std::string& what)
+      : std::invalid_argument(what), segment(segment) {}
   int segment;
 };
 

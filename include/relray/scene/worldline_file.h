@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace relray::scene {
 
@@ -32,5 +33,19 @@ relativity::Worldline load_worldline_file(const std::filesystem::path& file,
 relativity::Worldline load_worldline_string(const std::string& text, const std::string& name,
                                             const glm::dquat& initial_orientation = glm::dquat(1.0, 0.0, 0.0,
                                                                                                0.0));
+
+// The text of a worldline file: the header, `comments` (each line written as "# ..."),
+// the column line tau,t,x,y,z,ux,uy,uz (plus qw,qx,qy,qz when every row has an
+// orientation) and one line per row, every value in its shortest round-trip form
+// (std::to_chars), so that reading the file gives back the same doubles.
+std::string format_worldline_file(const std::vector<relativity::WorldlineRow>& rows,
+                                  const std::vector<std::string>& comments = {});
+// Writes that text to `file` atomically: to a temporary name in the same folder, read back
+// with load_worldline_string (so no file the reader refuses is ever written), then renamed
+// over `file`. Throws WorldlineFileError naming the file; on any error neither `file` nor
+// the temporary name is left behind (an existing `file` is untouched).
+void write_worldline_file(const std::filesystem::path& file,
+                          const std::vector<relativity::WorldlineRow>& rows,
+                          const std::vector<std::string>& comments = {});
 
 } // namespace relray::scene
