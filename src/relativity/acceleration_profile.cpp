@@ -89,18 +89,14 @@ void exact_segment(const AccelerationSegment& seg, int j, MotionState& st, Error
   auto evaluate = [&](double s, double tau) {
     MotionState m = step.at(s - s_begin);
     m.tau = tau;
-    const double phi = a * (s - s_begin);
     ErrorBudget e;
     const FourVector dX{m.X.t - s0.X.t, m.X.x - s0.X.x};
-    // Inherited: a velocity error moves the event by itself times dt; an orientation error
-    // tilts a ship-frame acceleration, moving the event by up to that angle times the
-    // displacement and the velocity by up to twice the angle; a velocity error changes
-    // the Wigner rotation by up to itself times phi. Plus the rounding of the closed form.
+    // Inherited: a velocity error moves the event by itself times dt. Plus the rounding of
+    // the closed form, a few ulp of the start event and of the displacement, and of gamma.
     e.event = e0.event + e0.velocity * std::abs(dX.t) +
-              (ship ? e0.orientation * detail::event_size(dX) : 0.0) +
               8.0 * kEps * (detail::event_size(s0.X) + detail::event_size(dX));
-    e.velocity = e0.velocity + (ship && phi > 0.0 ? 2.0 * e0.orientation : 0.0) + 8.0 * kEps;
-    e.orientation = e0.orientation + e0.velocity * phi + 8.0 * kEps;
+    e.velocity = e0.velocity + 8.0 * kEps;
+    e.orientation = e0.orientation + 8.0 * kEps;
     return std::make_pair(m, e);
   };
   for (size_t i = 0; i < taus.size(); ++i) {

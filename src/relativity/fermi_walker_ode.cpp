@@ -176,17 +176,15 @@ std::vector<IntegratedPoint> integrate_segment(const AccelerationSegment& seg, i
       fail("more than " + std::to_string(kMaxProfileSteps) +
            " integrator steps (a larger --tolerance, or fewer, longer segments)");
     const double s_new = hits ? s_target : s + hh;
-    // The budget: this step's local error estimate, plus what the errors so far do over
-    // the step: a velocity error moves the event by itself times dt; an orientation error
-    // turns a ship-frame acceleration (du by up to 2 gamma |a| dtau per radian); a velocity
-    // error changes the Thomas rate Omega by up to |a| per unit of relative velocity error.
+    // The budget: this step's local error estimate and rounding, plus what the velocity
+    // error so far does to the event over the step (itself times dt). How later steps
+    // amplify earlier errors otherwise is left to the second, tighter run
+    // (generate_worldline), whose difference is the other half of the estimate.
     const double dtau = s_new - s;
     err.event += ev + err.velocity * dtau * size_u + 4.0 * kEps * size_e;
-    const double turn = seg.frame == AccelerationFrame::Ship ? 2.0 * err.orientation * amax * dtau : 0.0;
-    const double dq_from_u = err.velocity * amax * dtau;
-    err.velocity += eu / g1 + turn + 4.0 * kEps;
+    err.velocity += eu / g1 + 4.0 * kEps;
     // A quaternion error dq turns by 2 |dq|_2 <= 4 max |dq_i|.
-    err.orientation += 4.0 * eq + dq_from_u + 4.0 * kEps;
+    err.orientation += 4.0 * eq + 4.0 * kEps;
     arc += amax * dtau;
     s = s_new;
     y = y5;

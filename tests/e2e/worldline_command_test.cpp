@@ -52,7 +52,7 @@ TEST(WorldlineCommand, HyperbolicProfileGivesTheClosedFormAndRenders) {
   std::string columns;
   const auto rows = read_rows(dir / "w.csv", columns);
   EXPECT_EQ(columns, "tau,t,x,y,z,ux,uy,uz,qw,qx,qy,qz");
-  ASSERT_EQ(rows.size(), 13u); // tau 0, 2, ..., 24 and the end at 25
+  ASSERT_EQ(rows.size(), 14u); // tau 0, 2, ..., 24 and the end at 25
   for (const auto& v : rows) {
     const double tau = v[0], a = 0.05;
     const double e = a * std::min(tau, 20.0), sh = std::sinh(0.5 * e);

@@ -102,7 +102,7 @@ TEST(WorldlineProfile, ErrorsNameTheFileAndTheJsonPath) {
     EXPECT_EQ(e.rfind(c.expect, 0), 0u) << c.body << "\n -> " << e;
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   }
-  EXPECT_EQ(error_of(R"(})").rfind("bad.json: segments: missing required key", 0), 0u);
+  EXPECT_EQ(error_of(R"("units": "c=1" })").rfind("bad.json: segments: missing required key", 0), 0u);
   try {
     (void)load_worldline_profile_string(R"({ "format": "relray-scene/1" })", "x.json");
     FAIL();
