@@ -52,12 +52,16 @@ int run_worldline(const WorldlineArgs& a) {
 
   const relativity::WorldlineRow& end = g.rows.back();
   const relativity::Velocity v = relativity::Velocity::from_proper_velocity_vector(end.u);
-  std::printf(
-      "worldline: %zu rows to tau %.9g: gamma %.9g, rapidity %.9g, t %.9g, position [%.9g, %.9g, %.9g]; "
-      "estimated error %.2g (event, relative), %.2g (four-velocity, of gamma), %.2g rad (orientation) "
-      "-> %s\n",
-      g.rows.size(), end.tau, v.gamma(), v.rapidity(), end.event.t, end.event.x.x, end.event.x.y,
-      end.event.x.z, err.event, err.velocity, err.orientation, a.output.c_str());
+  char si[256] = "";
+  if (wp.si)
+    std::snprintf(si, sizeof si, " (SI: tau %.9g s, t %.9g s, position [%.9g, %.9g, %.9g] m)",
+                  end.tau / wp.time_unit, end.event.t / wp.time_unit, end.event.x.x * wp.length_m,
+                  end.event.x.y * wp.length_m, end.event.x.z * wp.length_m);
+  std::printf("worldline: %zu rows to tau %.9g: gamma %.9g, rapidity %.9g, t %.9g, position [%.9g, %.9g, "
+              "%.9g]%s; estimated error %.2g (event, relative), %.2g (four-velocity, of gamma), %.2g rad "
+              "(orientation) -> %s\n",
+              g.rows.size(), end.tau, v.gamma(), v.rapidity(), end.event.t, end.event.x.x, end.event.x.y,
+              end.event.x.z, si, err.event, err.velocity, err.orientation, a.output.c_str());
   double far = 0.0;
   for (const auto& r : g.rows)
     far = std::max({far, std::abs(r.event.x.x), std::abs(r.event.x.y), std::abs(r.event.x.z)});

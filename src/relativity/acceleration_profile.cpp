@@ -45,22 +45,24 @@ struct Run {
 };
 
 void check_state(const MotionState& m, int j) {
-  const bool finite = std::isfinite(m.X.t) && std::isfinite(m.X.x.x) && std::isfinite(m.X.x.y) &&
-                      std::isfinite(m.X.x.z) && std::isfinite(m.u.x) && std::isfinite(m.u.y) &&
-                      std::isfinite(m.u.z);
-  const double eta = std::asinh(norm(m.u));
-  if (!(eta <= kMaxProfileRapidity))
-    throw AccelerationProfileError(j, "the four-velocity reaches rapidity " + fmt(eta) +
-                                          " at tau = " + fmt(m.tau) +
-                                          ", beyond relray's cap of 700 (cosh overflows "
-                                          "double above ~710)");
+  const bool u_finite = std::isfinite(m.u.x) && std::isfinite(m.u.y) && std::isfinite(m.u.z);
+  const double eta = u_finite ? std::asinh(norm(m.u)) : INFINITY;
+  if (!(eta <= kMaxProfileRapidity)) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "the four-velocity exceeds relray's cap of rapidity 700 (cosh overflows double above ~710): "
+      << (u_finite ? "rapidity " + fmt(eta) : std::string("it overflows")) << " at tau = " << m.tau;
+    throw AccelerationProfileError(j, s.str());
+  }
+  const bool finite =
+      std::isfinite(m.X.t) && std::isfinite(m.X.x.x) && std::isfinite(m.X.x.y) && std::isfinite(m.X.x.z);
   if (!finite)
     throw AccelerationProfileError(j, "the event at tau = " + fmt(m.tau) +
                                           " is beyond the range of a double (the path goes too far)");
   try {
     (void)Velocity::from_proper_velocity_vector(m.u);
   } catch (const VelocityError& e) {
-    throw AccelerationProfileError(j, std::string("four-velocity at tau = ") + fmt(m.tau) + ": " + e.what());
+    throw AccelerationProfileError(j, std::string("the four-velocity at tau = ") + fmt(m.tau) + ": " + e.what());
   }
 }
 

@@ -197,8 +197,11 @@ std::vector<IntegratedPoint> integrate_segment(const AccelerationSegment& seg, i
     try {
       (void)Velocity::from_proper_velocity_vector(u);
     } catch (const VelocityError&) {
-      fail("the four-velocity reaches rapidity " + fmt(std::asinh(norm(u))) + " at tau = " + fmt(tb + s) +
-           ", beyond relray's cap of " + fmt(kMaxProfileRapidity) + " (cosh overflows double above ~710)");
+      std::ostringstream m;
+      m.precision(17);
+      m << "the four-velocity exceeds relray's cap of rapidity 700 (cosh overflows double above ~710): rapidity "
+        << std::asinh(norm(u)) << " at tau = " << tb + s;
+      fail(m.str());
     }
     if (hits || arc_hit) {
       const double tau = hits ? taus[next] : tb + s;

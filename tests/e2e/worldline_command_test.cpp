@@ -74,6 +74,22 @@ TEST(WorldlineCommand, HyperbolicProfileGivesTheClosedFormAndRenders) {
   EXPECT_EQ(read_exr(dir / "f.01.exr").width, 32);
 }
 
+TEST(WorldlineCommand, TheExampleProfileReproducesTheHandWrittenHyperbolicFile) {
+  // scenes/worldline_hyperbolic.csv was written from the closed form (its comment says
+  // how); the profile describes the same motion.
+  const auto dir = test_dir("wl_cmd_example");
+  const RunResult r = run_relray("worldline " + std::string(RELRAY_SOURCE_DIR) +
+                                 "/scenes/worldline_hyperbolic_profile.json -o " + (dir / "w.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::string c1, c2;
+  const auto got = read_rows(dir / "w.csv", c1);
+  const auto want = read_rows(std::string(RELRAY_SOURCE_DIR) + "/scenes/worldline_hyperbolic.csv", c2);
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < got.size(); ++i)
+    for (size_t k = 0; k < 8; ++k)
+      EXPECT_NEAR(got[i][k], want[i][k], 1e-13 * std::max(1.0, std::abs(want[i][k]))) << "row " << i << " column " << k;
+}
+
 TEST(WorldlineCommand, BadProfilesAreOneLineErrorsAndWriteNothing) {
   const auto dir = test_dir("wl_cmd_bad");
   const std::string head = R"({ "format": "relray-worldline-profile/1", )";
@@ -94,7 +110,7 @@ TEST(WorldlineCommand, BadProfilesAreOneLineErrorsAndWriteNothing) {
       {"fast",
        head +
            R"("segments": [ { "duration": 1, "acceleration": [0, 0, 1] }, { "duration": 720, "acceleration": [0, 0, 1] } ] })",
-       "fast.json: segments[1]: the four-velocity reaches rapidity"},
+       "fast.json: segments[1]: the four-velocity exceeds relray's cap of rapidity 700"},
   };
   for (const auto& c : cases) {
     const auto p = write_text(dir / (c.name + ".json"), c.body);
