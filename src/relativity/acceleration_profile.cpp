@@ -62,7 +62,8 @@ void check_state(const MotionState& m, int j) {
   try {
     (void)Velocity::from_proper_velocity_vector(m.u);
   } catch (const VelocityError& e) {
-    throw AccelerationProfileError(j, std::string("the four-velocity at tau = ") + fmt(m.tau) + ": " + e.what());
+    throw AccelerationProfileError(j,
+                                   std::string("the four-velocity at tau = ") + fmt(m.tau) + ": " + e.what());
   }
 }
 

@@ -199,7 +199,8 @@ std::vector<IntegratedPoint> integrate_segment(const AccelerationSegment& seg, i
     } catch (const VelocityError&) {
       std::ostringstream m;
       m.precision(17);
-      m << "the four-velocity exceeds relray's cap of rapidity 700 (cosh overflows double above ~710): rapidity "
+      m << "the four-velocity exceeds relray's cap of rapidity 700 (cosh overflows double above ~710): "
+           "rapidity "
         << std::asinh(norm(u)) << " at tau = " << tb + s;
       fail(m.str());
     }

@@ -87,7 +87,8 @@ TEST(WorldlineCommand, TheExampleProfileReproducesTheHandWrittenHyperbolicFile) 
   ASSERT_EQ(got.size(), want.size());
   for (size_t i = 0; i < got.size(); ++i)
     for (size_t k = 0; k < 8; ++k)
-      EXPECT_NEAR(got[i][k], want[i][k], 1e-13 * std::max(1.0, std::abs(want[i][k]))) << "row " << i << " column " << k;
+      EXPECT_NEAR(got[i][k], want[i][k], 1e-13 * std::max(1.0, std::abs(want[i][k])))
+          << "row " << i << " column " << k;
 }
 
 TEST(WorldlineCommand, BadProfilesAreOneLineErrorsAndWriteNothing) {
@@ -129,6 +130,26 @@ TEST(WorldlineCommand, BadProfilesAreOneLineErrorsAndWriteNothing) {
   for (const auto& e : std::filesystem::directory_iterator(dir))
     csv += e.path().extension() != ".json";
   EXPECT_EQ(csv, 0u) << "no output or temporary file";
+}
+
+TEST(WorldlineCommand, BeyondTheRendersRangeIsWrittenWithAWarningAndRefusedByRender) {
+  // Coasting at rapidity 30 for tau 1e3 goes 5e15 scene units: a valid worldline file,
+  // but no frame can be traced there.
+  const auto dir = test_dir("wl_cmd_far");
+  const auto p = write_text(dir / "far.json", R"({ "format": "relray-worldline-profile/1",
+    "start": { "velocity": { "rapidity": 30, "direction": [1, 0, 0] } },
+    "segments": [ { "duration": 1000, "acceleration": [0, 0, 0] } ] })");
+  const RunResult r = run_relray("worldline " + p.string() + " -o " + (dir / "far.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: the worldline goes beyond 1e12 scene units"), std::string::npos)
+      << r.output;
+  const RunResult render = run_relray("render " + kScene + " --worldline " + (dir / "far.csv").string() +
+                                      " --per-row --frames 1:1 --spp 1 --set 'camera.resolution=[8,8]' -o " +
+                                      (dir / "f.%d.exr").string());
+  EXPECT_EQ(render.exit_code, 1) << render.output;
+  EXPECT_NE(render.output.find("frame 1: the observer is beyond 1e12 scene units"), std::string::npos)
+      << render.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "f.1.exr"));
 }
 
 } // namespace
