@@ -67,56 +67,35 @@ void check_state(const MotionState& m, int j) {
   }
 }
 
-// Rows of one exact (hyperbolic) segment, every one from the segment's start. A segment
-// whose rapidity change a * duration exceeds 700 is cut into pieces of at most 700 so
-// that sinh and cosh of the change stay finite; above 1400 the rapidity must pass 700
-// (the end is at rapidity >= a * duration - eta0 by the triangle inequality on the
-// velocity hyperboloid), which is refused.
+// Rows of one exact (hyperbolic) segment, every one from the segment's start. The
+// rapidity change a * duration of one segment is at most 700, relray's cap for one step
+// as in worldline files: sinh and cosh of it stay finite, and a longer segment could only
+// pass rapidity 700 or, slowing down from beyond it, leave coordinate time stuck in double.
 void exact_segment(const AccelerationSegment& seg, int j, MotionState& st, ErrorBudget& eb,
                    const std::vector<double>& taus, Run& run) {
-  const bool ship = seg.frame == AccelerationFrame::Ship;
-  auto a_prime = [&](const MotionState& m) { return ship ? m.q * seg.from : seg.from; };
-  const double a = norm(seg.from);
-  const double phi_total = a * seg.duration;
-  if (!(phi_total <= 2.0 * kMaxProfileRapidity))
-    throw AccelerationProfileError(j, "the velocity changes by rapidity |a| * duration = " + fmt(phi_total) +
-                                          " in this segment, so it passes relray's cap of 700");
-  const int pieces = std::max(1, int(std::ceil(phi_total / kMaxProfileRapidity)));
-  const double piece = seg.duration / pieces;
+  const glm::dvec3 a_prime = seg.frame == AccelerationFrame::Ship ? st.q * seg.from : seg.from;
+  const double phi_total = norm(seg.from) * seg.duration;
+  if (!(phi_total <= kMaxProfileRapidity))
+    throw AccelerationProfileError(j,
+                                   "the velocity changes by rapidity |a| * duration = " + fmt(phi_total) +
+                                       " in this segment, above relray's cap of 700 for one step; split it");
   const double tb = st.tau;
-  MotionState s0 = st;
-  ErrorBudget e0 = eb;
-  double s_begin = 0.0;
-  int k = 0;
-  detail::HyperbolicStep step(s0, a_prime(s0));
-  auto evaluate = [&](double s, double tau) {
-    MotionState m = step.at(s - s_begin);
-    m.tau = tau;
-    ErrorBudget e;
+  const MotionState s0 = st;
+  const ErrorBudget e0 = eb;
+  const detail::HyperbolicStep step(s0, a_prime);
+  for (size_t i = 0; i < taus.size(); ++i) {
+    const bool last = i + 1 == taus.size();
+    MotionState m = step.at(last ? seg.duration : taus[i] - tb);
+    m.tau = taus[i];
+    check_state(m, j);
     const FourVector dX{m.X.t - s0.X.t, m.X.x - s0.X.x};
     // Inherited: a velocity error moves the event by itself times dt. Plus the rounding of
-    // the closed form, a few ulp of the start event and of the displacement, and of gamma.
+    // the closed form: a few ulp of the start event and of the displacement, and of gamma.
+    ErrorBudget e;
     e.event = e0.event + e0.velocity * std::abs(dX.t) +
               8.0 * kEps * (detail::event_size(s0.X) + detail::event_size(dX));
     e.velocity = e0.velocity + 8.0 * kEps;
     e.orientation = e0.orientation + 8.0 * kEps;
-    return std::make_pair(m, e);
-  };
-  for (size_t i = 0; i < taus.size(); ++i) {
-    const bool last = i + 1 == taus.size();
-    const double s = last ? seg.duration : taus[i] - tb;
-    while (k + 1 < pieces && s > piece * (k + 1)) {
-      const double s_end = piece * (k + 1);
-      auto [m, e] = evaluate(s_end, tb + s_end);
-      check_state(m, j);
-      s0 = m;
-      e0 = e;
-      s_begin = s_end;
-      step = detail::HyperbolicStep(s0, a_prime(s0));
-      ++k;
-    }
-    auto [m, e] = evaluate(s, taus[i]);
-    check_state(m, j);
     run.rows.push_back({m.tau, m.X, m.u, m.q});
     run.errors.push_back(e);
     run.segment.push_back(j);

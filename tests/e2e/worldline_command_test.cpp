@@ -110,8 +110,8 @@ TEST(WorldlineCommand, BadProfilesAreOneLineErrorsAndWriteNothing) {
        "frame.json: segments[0].frame:"},
       {"fast",
        head +
-           R"("segments": [ { "duration": 1, "acceleration": [0, 0, 1] }, { "duration": 720, "acceleration": [0, 0, 1] } ] })",
-       "fast.json: segments[1]: the four-velocity exceeds relray's cap of rapidity 700"},
+           R"("segments": [ { "duration": 1, "acceleration": [0, 0, 1] }, { "duration": 360, "acceleration": [0, 0, 1] }, { "duration": 360, "acceleration": [0, 0, 1] } ] })",
+       "fast.json: segments[2]: the four-velocity exceeds relray's cap of rapidity 700"},
   };
   for (const auto& c : cases) {
     const auto p = write_text(dir / (c.name + ".json"), c.body);

@@ -251,7 +251,19 @@ TEST(ProfileExtreme, Rapidity700IsFiniteAnd720IsRefusedNamingTheSegment) {
     EXPECT_EQ(e.segment, 1);
     EXPECT_NE(std::string(e.what()).find("700"), std::string::npos) << e.what();
   }
+  // In two segments: the second passes rapidity 700.
+  p.segments = {constant(100.0, {0.0, 0.0, 0.0}), constant(360.0, {1.0, 0.0, 0.0}),
+                constant(360.0, {1.0, 0.0, 0.0})};
+  try {
+    (void)generate_worldline(p);
+    FAIL() << "expected an AccelerationProfileError";
+  } catch (const AccelerationProfileError& e) {
+    EXPECT_EQ(e.segment, 2);
+    EXPECT_NE(std::string(e.what()).find("exceeds relray's cap of rapidity 700"), std::string::npos)
+        << e.what();
+  }
   // Integrated (linear) too.
+  p.segments = {constant(100.0, {0.0, 0.0, 0.0}), constant(720.0, {1.0, 0.0, 0.0})};
   p.segments[1].linear = true;
   try {
     (void)generate_worldline(p);
@@ -260,6 +272,50 @@ TEST(ProfileExtreme, Rapidity700IsFiniteAnd720IsRefusedNamingTheSegment) {
     EXPECT_EQ(e.segment, 1);
     EXPECT_NE(std::string(e.what()).find("rapidity"), std::string::npos) << e.what();
   }
+}
+
+TEST(ProfileExtreme, DecelerationThroughRestFromRapidity30IsOneExactSegment) {
+  // From rapidity 30 along +z, a = 1 along -z for tau 50: eta(tau) = 30 - tau,
+  // t = sinh(30) - sinh(30 - tau), z = cosh(30) - cosh(30 - tau), in long double. The
+  // closed form has no cancellation when slowing down (physics.md section 5).
+  AccelerationProfile p;
+  p.u0 = {0.0, 0.0, std::sinh(30.0)};
+  p.segments = {constant(50.0, {0.0, 0.0, -1.0})};
+  p.row_step = 1.0;
+  const GeneratedWorldline g = generate_worldline(p);
+  ASSERT_EQ(g.rows.size(), 51u);
+  for (size_t i = 1; i < g.rows.size(); ++i) {
+    const WorldlineRow& r = g.rows[i];
+    ASSERT_TRUE(finite_row(r)) << "row " << i;
+    const long double e = 30.0L - r.tau;
+    const FourVector X{double(sinhl(30.0L) - sinhl(e)), {0.0, 0.0, double(coshl(30.0L) - coshl(e))}};
+    const glm::dvec3 u(0.0, 0.0, double(sinhl(e)));
+    EXPECT_LE(event_error(r, X), 1e-14) << "row " << i;
+    EXPECT_LE(velocity_error(r, u), 1e-14) << "row " << i;
+    EXPECT_LE(event_error(r, X), g.errors[i].event) << "row " << i;
+    EXPECT_LE(velocity_error(r, u), g.errors[i].velocity) << "row " << i;
+  }
+  EXPECT_NO_THROW(Worldline w(g.rows));
+  // A rapidity change above 700 in one segment is refused, naming it.
+  p.segments = {constant(1.0, {0.0, 0.0, 0.0}), constant(701.0, {0.0, 0.0, -1.0})};
+  try {
+    (void)generate_worldline(p);
+    FAIL();
+  } catch (const AccelerationProfileError& e) {
+    EXPECT_EQ(e.segment, 1);
+    EXPECT_NE(std::string(e.what()).find("above relray's cap of 700"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ProfileRows, ACoarseOrbitGetsRowsTheReaderAccepts) {
+  // Eight world-frame segments per orbit at beta 0.8 and no row grid: the velocity turns
+  // by 45 degrees per segment, which one constant-acceleration step between rows could not
+  // follow; the generator adds rows every 0.2 of rapidity along the path.
+  const GeneratedWorldline g = generate_worldline(orbit(0.8, 3.0, 8));
+  EXPECT_GT(g.rows.size(), 40u);
+  for (size_t i = 1; i < g.rows.size(); ++i)
+    EXPECT_FALSE(worldline_step_problem(g.rows[i - 1], g.rows[i]).has_value()) << "row " << i;
+  EXPECT_NO_THROW(Worldline w(g.rows));
 }
 
 // Composite 8-point Gauss-Legendre of f over [0, T] in long double.
