@@ -63,9 +63,13 @@ MotionState HyperbolicStep::at(double s) const {
   //   u_perp = sinh(phi) (ahat - c n0)
   // with wp = (1 + c) / 2, wm = (1 - c) / 2: sums of terms each at most gamma, so the
   // rounding stays a few ulp of gamma (no cancellation when decelerating); gamma itself
-  // follows from u (the file stores u). The event is
-  // their integral, with sinh(A) - sinh(B) = 2 cosh((A + B) / 2) sinh((A - B) / 2) and
-  // cosh(phi) - 1 = 2 sinh^2(phi / 2) (never cosh - 1), which is s at a -> 0.
+  // follows from u (the file stores u). The event is their integral, from
+  // sinh(A) - sinh(B) = 2 cosh((A + B) / 2) sinh((A - B) / 2) and cosh(phi) - 1 =
+  // 2 sinh^2(phi / 2) (never cosh - 1):
+  //   dt     = (2 sinh(phi/2) / a) [wp cosh(eta0 + phi/2) + wm cosh(eta0 - phi/2)]
+  //   dx.n0  = (2 sinh(phi/2) / a) [wp sinh(eta0 + phi/2) + wm sinh(eta0 - phi/2)]
+  //   dx_perp = (2 sinh(phi/2) / a) sinh(phi/2) (ahat - c n0)
+  // where 2 sinh(phi/2) / a = s sinhc(phi/2) is s at a -> 0 (inertial motion).
   const double phi = a_ * s;
   const double h = 0.5 * phi;
   const double ss = s * sinhc(h); // 2 sinh(phi / 2) / a
