@@ -5,6 +5,7 @@
 #include "e2e_util.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 namespace relray::e2e {
 namespace {
@@ -120,7 +121,13 @@ TEST(WorldlineCommand, BadProfilesAreOneLineErrorsAndWriteNothing) {
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.name << "\n" << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << c.name << "\n" << r.output;
   }
-  for (const std::string& missing : {(dir / "nope.json").string(), dir.string()}) {
+  std::vector<std::string> unreadable = {(dir / "nope.json").string(), dir.string()};
+  if (::geteuid() != 0) { // root reads a file of mode 000 anyway
+    const auto locked = write_text(dir / "locked.json", head + seg + "}");
+    std::filesystem::permissions(locked, std::filesystem::perms::none);
+    unreadable.push_back(locked.string());
+  }
+  for (const std::string& missing : unreadable) {
     const RunResult r = run_relray("worldline " + missing + " -o " + (dir / "out.csv").string());
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find(missing + ": cannot open the worldline profile"), std::string::npos) << r.output;

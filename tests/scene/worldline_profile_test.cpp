@@ -57,6 +57,14 @@ TEST(WorldlineProfile, SIUnitsAndGConvertToSceneUnits) {
   EXPECT_DOUBLE_EQ(a.segments[0].from.x * a.segments[0].duration, 9.80665 * 31557600.0 / c);
   EXPECT_DOUBLE_EQ(a.segments[1].from.y, a.segments[0].from.x);
   EXPECT_DOUBLE_EQ(a.row_step, 86400.0 * c / 1000.0);
+  // Generated: after the year at 1 g the rapidity is g tau / c = 1.0323 (hyperbolic motion
+  // from rest), and the coordinate time sinh of it in years.
+  const relativity::GeneratedWorldline g = relativity::generate_worldline(a);
+  const relativity::WorldlineRow& year = g.rows[g.rows.size() - 2];
+  EXPECT_EQ(year.tau, a.tau0 + a.segments[0].duration);
+  const double eta = 9.80665 * 31557600.0 / c;
+  EXPECT_NEAR(std::asinh(year.u.x), eta, 1e-14);
+  EXPECT_NEAR((year.event.t - a.t0) / p.time_unit, std::sinh(eta) / eta * 31557600.0, 1e-6);
 }
 
 std::string error_of(const std::string& body) {
