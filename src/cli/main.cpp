@@ -1,5 +1,6 @@
-// The relray command line: `relray render SCENE`, `relray info SCENE`, `relray display` and
-// `relray worldline`.
+// The relray command line: `relray render SCENE`, `relray info SCENE`, `relray display`,
+// `relray diff`, `relray trace` and `relray worldline`.
+#include "diff_command.h"
 #include "display_command.h"
 #include "relray/camera/observer.h"
 #include "relray/camera/projection.h"
@@ -9,6 +10,7 @@
 #include "relray/render/renderer.h"
 #include "relray/scene/scene_loader.h"
 #include "sequence.h"
+#include "trace_command.h"
 #include "worldline_command.h"
 
 #include <CLI/CLI.hpp>
@@ -134,6 +136,10 @@ int main(int argc, char** argv) {
   CLI::App* info = app.add_subcommand("info", "Print the parsed scene and the render plan");
   add_common(info, info_opts);
   CLI::App* display = relray::cli::add_display_subcommand(app, display_args);
+  relray::cli::DiffArgs diff_args;
+  CLI::App* diff = relray::cli::add_diff_subcommand(app, diff_args);
+  relray::cli::TraceArgs trace_args;
+  CLI::App* trace = relray::cli::add_trace_subcommand(app, trace_args);
   relray::cli::WorldlineArgs worldline_args;
   CLI::App* worldline = relray::cli::add_worldline_subcommand(app, worldline_args);
 
@@ -162,6 +168,8 @@ int main(int argc, char** argv) {
       return run_render(render_opts, output, threads, reproducible, verbose, render_display);
     }
     if (display->parsed()) return relray::cli::run_display(display_args);
+    if (diff->parsed()) return relray::cli::run_diff(diff_args);
+    if (trace->parsed()) return relray::cli::run_trace(trace_args);
     if (worldline->parsed()) return relray::cli::run_worldline(worldline_args);
     return run_info(info_opts);
   } catch (const std::exception& e) {
