@@ -1,4 +1,5 @@
-// The relray command line: `relray render SCENE`, `relray info SCENE` and `relray display`.
+// The relray command line: `relray render SCENE`, `relray info SCENE`, `relray display`,
+// `relray diff`, `relray trace` and `relray worldline`.
 #include "diff_command.h"
 #include "display_command.h"
 #include "relray/camera/observer.h"
@@ -10,6 +11,7 @@
 #include "relray/scene/scene_loader.h"
 #include "sequence.h"
 #include "trace_command.h"
+#include "worldline_command.h"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -138,6 +140,8 @@ int main(int argc, char** argv) {
   CLI::App* diff = relray::cli::add_diff_subcommand(app, diff_args);
   relray::cli::TraceArgs trace_args;
   CLI::App* trace = relray::cli::add_trace_subcommand(app, trace_args);
+  relray::cli::WorldlineArgs worldline_args;
+  CLI::App* worldline = relray::cli::add_worldline_subcommand(app, worldline_args);
 
   try {
     app.parse(argc, argv);
@@ -166,6 +170,7 @@ int main(int argc, char** argv) {
     if (display->parsed()) return relray::cli::run_display(display_args);
     if (diff->parsed()) return relray::cli::run_diff(diff_args);
     if (trace->parsed()) return relray::cli::run_trace(trace_args);
+    if (worldline->parsed()) return relray::cli::run_worldline(worldline_args);
     return run_info(info_opts);
   } catch (const std::exception& e) {
     std::string msg = e.what();
