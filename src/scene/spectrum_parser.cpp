@@ -90,6 +90,10 @@ SpectrumDesc parse_lines(const Context& ctx, const Json& v, const std::string& p
 spectral::Extrapolation read_extrapolation(ObjectReader& r) {
   const Json* e = r.require("extrapolation", "\"zero\", \"clamp\" or \"error\" (how the spectrum continues "
                                              "beyond its table: lambda'/D leaves any finite range)");
+  if (!e) {
+    r.finish(); // throws: the missing key
+    throw std::logic_error("unreachable: a missing key is an error");
+  }
   const std::string v = read_choice(r.ctx(), *e, r.path_of("extrapolation"), {"zero", "clamp", "error"});
   return v == "zero" ? spectral::Extrapolation::Zero
                      : v == "clamp" ? spectral::Extrapolation::Clamp : spectral::Extrapolation::Error;
@@ -111,7 +115,6 @@ SpectrumDesc tabulated(const Context& ctx, const std::string& path, const Spectr
 SpectrumDesc parse_table(const Context& ctx, const Json& v, const std::string& path, SpectrumUse use) {
   ObjectReader r(ctx, v, path);
   const double max_value = use == SpectrumUse::Reflectance ? 1.0 : std::numeric_limits<double>::infinity();
-  const spectral::Extrapolation e = read_extrapolation(r);
   const Json* file = r.find("file");
   const Json* values = r.find("values");
   if ((file != nullptr) == (values != nullptr))
@@ -145,6 +148,7 @@ SpectrumDesc parse_table(const Context& ctx, const Json& v, const std::string& p
     if (t.nm.size() < 2) ctx.fail(vp, "expected at least two rows [nm, value], got " + std::to_string(t.nm.size()));
     label = "table " + path;
   }
+  const spectral::Extrapolation e = read_extrapolation(r); // after the other keys: finish() reports them first
   r.finish();
   return tabulated(ctx, path, t, e, label);
 }
@@ -154,6 +158,10 @@ SpectrumDesc parse_table(const Context& ctx, const Json& v, const std::string& p
 SpectrumDesc parse_illuminant(const Context& ctx, const Json& v, const std::string& path, SpectrumUse) {
   ObjectReader r(ctx, v, path);
   const Json* n = r.require("name", "\"D65\" or \"A\"");
+  if (!n) {
+    r.finish(); // throws: the missing key
+    throw std::logic_error("unreachable: a missing key is an error");
+  }
   const std::string name = read_choice(ctx, *n, r.path_of("name"), {"D65", "A"});
   if (name == "A") {
     if (r.has("extrapolation"))

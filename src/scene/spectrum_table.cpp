@@ -1,7 +1,10 @@
 #include "relray/scene/spectrum_table.h"
 
 #include <charconv>
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -20,6 +23,12 @@ std::string shown(const std::string& s) {
   for (char c : s.substr(0, 40))
     out += (c >= 32 && c < 127) ? c : '?';
   return "'" + out + (s.size() > 40 ? "...'" : "'");
+}
+
+std::string g10(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
 }
 
 bool number(const std::string& text, double& v) {
@@ -48,7 +57,9 @@ SpectrumTable parse_spectrum_table(const std::string& text, const std::string& n
     double a = 0.0, b = 0.0;
     const bool two = comma != std::string::npos && l.find(',', comma + 1) == std::string::npos;
     const bool numeric = two && number(l.substr(0, comma), a) && number(l.substr(comma + 1), b);
-    if (first && !numeric) { // the column names
+    // The first line is the column names when it has a letter (not a row of numbers).
+    const bool letters = std::any_of(l.begin(), l.end(), [](char c) { return std::isalpha((unsigned char)c); });
+    if (first && !numeric && letters) {
       first = false;
       continue;
     }
@@ -58,7 +69,7 @@ SpectrumTable parse_spectrum_table(const std::string& text, const std::string& n
     if (!std::isfinite(a) || !(a > 0.0)) fail("expected a finite wavelength > 0 nm, got " + shown(trim(l.substr(0, comma))));
     if (!t.nm.empty() && !(a > t.nm.back()))
       fail("expected wavelengths strictly increasing, got " + shown(trim(l.substr(0, comma))) + " after " +
-           shown(std::to_string(t.nm.back())));
+           shown(g10(t.nm.back())));
     if (!std::isfinite(b) || !(b >= 0.0) || b > max_value)
       fail(std::string("expected a finite value ") + (max_value == 1.0 ? "in [0, 1] (a reflectance)" : ">= 0") +
            ", got " + shown(trim(l.substr(comma + 1))));

@@ -203,9 +203,10 @@ TEST(SceneErrors, Spectra) {
                      "expected a number in [0, 1], got 1.2");
   EXPECT_SCENE_ERROR(error_with("/materials/white/reflectance", Json::parse(R"({"rgb": [1, 0, 0]})")),
                      "materials.white.reflectance.rgb", "not supported yet");
+  // A table file that does not exist is named by its path (relative to the scene's folder).
   EXPECT_SCENE_ERROR(
-      error_with("/materials/white/reflectance", Json::parse(R"({"table": {"file": "a.csv"}})")),
-      "materials.white.reflectance.table", "not supported yet");
+      error_with("/materials/white/reflectance", Json::parse(R"({"table": {"file": "a.csv", "extrapolation": "zero"}})")),
+      "materials.white.reflectance.table.file", "a.csv: cannot read the spectrum table");
   EXPECT_SCENE_ERROR(
       error_with("/materials/white/reflectance", Json::parse(R"({"lines_nm": [[500, -0.5]]})")),
       "materials.white.reflectance.lines_nm[0][1]", "expected a number in [0, 1e+30], got -0.5");
