@@ -75,9 +75,14 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
   if (st.nonfinite_samples > 0)
     std::fprintf(
         stderr,
-        "relray: warning: %llu samples were NaN or infinite (beyond double range, e.g. D^-5 overflow) "
-        "and were left out of their pixels; see relray:nonfinite_samples in the metadata\n",
+        "relray: warning: %llu samples were NaN and were left out of their pixels; see "
+        "relray:nonfinite_samples in the metadata\n",
         (unsigned long long)st.nonfinite_samples);
+  if (st.clamped_samples > 0)
+    std::fprintf(stderr,
+                 "relray: warning: %llu samples overflowed double (beyond ~1.8e308, e.g. T/D at eta ~ 700) "
+                 "and were clamped to the float maximum 3.4e38; see relray:clamped_samples in the metadata\n",
+                 (unsigned long long)st.clamped_samples);
   if (st.clamped_values > 0)
     std::fprintf(
         stderr,

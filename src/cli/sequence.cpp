@@ -6,6 +6,7 @@
 #include "relray/render/renderer.h"
 #include "relray/scene/worldline_file.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -102,7 +103,12 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
   for (const Frame& f : frames)
     io::check_writable(f.file);
 
-  const render::PreparedScene prepared(sc);
+  // The spectral error bound covers every frame's D (the rapidity along a row-to-row step
+  // is at most its ends': distance along a hyperbolic geodesic is convex).
+  double max_rapidity = sc.camera.velocity.rapidity();
+  for (const relativity::WorldlineRow& row : rows)
+    max_rapidity = std::max(max_rapidity, std::asinh(glm::length(row.u)));
+  const render::PreparedScene prepared(sc, max_rapidity);
   const auto projection = camera::make_projection(sc.camera);
   const render::FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, o.threads};
   const auto t0 = std::chrono::steady_clock::now();

@@ -1,5 +1,7 @@
 #include "relray/geometry/embree_scene.h"
 
+#include "relray/geometry/fp_mode.h"
+
 #include <cmath>
 #include <embree3/rtcore.h>
 #include <glm/geometric.hpp>
@@ -147,9 +149,16 @@ SceneGeometry::SceneGeometry(const Device& device, const scene::Scene& sc) : dev
 SceneGeometry::PlaneHit SceneGeometry::nearest_plane(const Ray& ray) const {
   PlaneHit best{ray.tfar, nullptr};
   // (Origins beyond float's range, on far plane hits, stay in double.)
+  // (Directions with a component below float's normal range, such as the ~e^-eta downward
+  // component of a world ray looking against the motion at eta > 87, stay in double too:
+  // rounded to float they would be 0 or lose their precision, and the plane be missed.)
   const bool in_float = glm::length(ray.origin) < 1e30;
   const glm::dvec3 o = in_float ? glm::dvec3(glm::vec3(ray.origin)) : ray.origin;
-  const glm::dvec3 d(glm::vec3(ray.direction));
+  bool dir_in_float = true;
+  for (int i = 0; i < 3; ++i)
+    dir_in_float = dir_in_float && !(ray.direction[i] != 0.0 &&
+                                     std::abs(ray.direction[i]) < double(std::numeric_limits<float>::min()));
+  const glm::dvec3 d = dir_in_float ? glm::dvec3(glm::vec3(ray.direction)) : ray.direction;
   for (const Plane& p : planes_) {
     const double denom = glm::dot(p.normal, d);
     if (denom == 0.0) continue;
@@ -215,7 +224,11 @@ Hit SceneGeometry::intersect(const Ray& ray) const {
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(static_cast<RTCScene>(scene_), &ctx, &rh);
+  {
+    // FTZ/DAZ only around Embree's own work (fp_mode.h): shading keeps IEEE subnormals.
+    const ScopedTraceFpMode fp;
+    rtcIntersect1(static_cast<RTCScene>(scene_), &ctx, &rh);
+  }
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
   h.hit = true;
   h.t = double(rh.ray.tfar) + (r.origin == ray.origin ? 0.0 : glm::length(r.origin - ray.origin));
@@ -239,7 +252,10 @@ bool SceneGeometry::occluded(const Ray& ray) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay r = to_embree(t);
-  rtcOccluded1(static_cast<RTCScene>(scene_), &ctx, &r);
+  {
+    const ScopedTraceFpMode fp;
+    rtcOccluded1(static_cast<RTCScene>(scene_), &ctx, &r);
+  }
   return r.tfar < 0.0f;
 }
 

@@ -3,6 +3,8 @@
 #include "relray/spectral/colour.h"
 
 #include <algorithm>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -39,6 +41,16 @@ const std::vector<AovSpec>& aov_table() {
        false,
        false,
        [](const CentreSample& c, const PixelEstimate&, int) { return c.doppler; }},
+      // D itself leaves float32 past |ln D| ~ 87 (subnormal, then 0, forward; clamped
+      // backward); its logarithm, taken in double, is exact over the whole accepted range
+      // (|ln D| <= 700.7 at the loader's eta cap).
+      {scene::Aov::LogDoppler,
+       {"lnD"},
+       "1",
+       "natural logarithm of the centre ray's Doppler factor, exact where D leaves float32",
+       false,
+       false,
+       [](const CentreSample& c, const PixelEstimate&, int) { return c.has_ray ? std::log(c.doppler) : 0.0; }},
       {scene::Aov::Depth,
        {"Z"},
        "scene units",
@@ -97,6 +109,10 @@ glm::dvec3 PixelEstimate::standard_error() const {
   return n > 1 ? glm::sqrt(m2 / (double(n) * double(n - 1))) : glm::dvec3(0.0);
 }
 
+double PixelEstimate::luminance_variance() const {
+  return n > 1 ? m2_y / (double(n) * double(n - 1)) : 0.0;
+}
+
 Film::Film(int width, int height, const std::vector<scene::Aov>& keys)
     : width_(width), height_(height), xyz_to_rgb_(spectral::xyz_to_rec709_matrix()) {
   if (width <= 0 || height <= 0) throw std::invalid_argument("film: width and height must be >= 1");
@@ -119,14 +135,31 @@ Film::Film(int width, int height, const std::vector<scene::Aov>& keys)
   samples_.assign(npix, 0);
 }
 
-bool Film::add_sample(PixelEstimate& e, const glm::dvec3& xyz) const {
-  const glm::dvec3 rgb = xyz_to_rgb_ * xyz;
-  if (!std::isfinite(rgb.x) || !std::isfinite(rgb.y) || !std::isfinite(rgb.z)) return false;
+SampleFate Film::add_sample(PixelEstimate& e, const glm::dvec3& xyz_in) const {
+  if (std::isnan(xyz_in.x) || std::isnan(xyz_in.y) || std::isnan(xyz_in.z)) return SampleFate::Dropped;
+  SampleFate fate = SampleFate::Added;
+  glm::dvec3 xyz = xyz_in;
+  glm::dvec3 rgb = xyz_to_rgb_ * xyz;
+  if (!std::isfinite(xyz.x) || !std::isfinite(xyz.y) || !std::isfinite(xyz.z)) {
+    // Overflow of double (e.g. T/D beyond double at eta ~ 700 looking forward): the value
+    // is larger than anything float32 can hold, so it is clamped, not dropped; the float
+    // maximum per XYZ component keeps the mean and variance finite in double.
+    constexpr double fmax = double(std::numeric_limits<float>::max());
+    xyz = glm::clamp(xyz, glm::dvec3(-fmax), glm::dvec3(fmax));
+    rgb = glm::clamp(xyz_to_rgb_ * xyz, glm::dvec3(-fmax), glm::dvec3(fmax));
+    fate = SampleFate::Clamped;
+  }
+  if (!std::isfinite(rgb.x) || !std::isfinite(rgb.y) || !std::isfinite(rgb.z)) return SampleFate::Dropped;
   ++e.n;
   const glm::dvec3 delta = rgb - e.mean;
   e.mean += delta / double(e.n);
   e.m2 += delta * (rgb - e.mean);
-  return true;
+  // The luminance of this very sample: its variance includes the channels' covariances.
+  const double y = glm::dot(kLuminanceRow, rgb);
+  const double dy = y - e.mean_y;
+  e.mean_y += dy / double(e.n);
+  e.m2_y += dy * (y - e.mean_y);
+  return fate;
 }
 
 std::uint64_t Film::commit(int x, int y, const PixelEstimate& e, const CentreSample& c) {
@@ -134,11 +167,10 @@ std::uint64_t Film::commit(int x, int y, const PixelEstimate& e, const CentreSam
   std::uint64_t clamped = 0;
   for (int k = 0; k < 3; ++k)
     image_.channels[size_t(k)].data[p] = to_float(e.mean[k], clamped);
-  // Luminance and the variance of its pixel mean, for the image's noise estimate; both are
-  // exact functions of this pixel's samples.
+  // Luminance and the variance of its pixel mean (from the per-sample luminances), for the
+  // image's noise estimate; both are exact functions of this pixel's samples.
   luminance_[p] = glm::dot(kLuminanceRow, e.mean);
-  variance_[p] =
-      e.n > 1 ? glm::dot(kLuminanceRow * kLuminanceRow, e.m2) / (double(e.n) * double(e.n - 1)) : 0.0;
+  variance_[p] = e.luminance_variance();
   samples_[p] = e.n;
   for (size_t i = 0; i < aovs_.size(); ++i) {
     const AovSpec& a = *aovs_[i];

@@ -69,10 +69,13 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
   a.push_back(Attribute::integer("relray:spectral_samples", plan.spectral_samples));
   a.push_back(Attribute::str(
       "relray:spectral_error",
-      "smooth spectra: piecewise-linear interpolant on " + std::to_string(plan.spectral_samples) +
-          " observer wavelengths, " + g17(plan.spectral_spacing_nm) +
-          " nm apart, error O(h^2 max|L''|) (method auto evaluates the same sum in closed form where "
-          "exact); line spectra exact"));
+      "smooth spectra: piecewise-linear interpolant on observer wavelengths (" +
+          std::to_string(plan.spectral_samples) + " at least, raised per term until the bound is within " +
+          g17(plan.spectral_tolerance) +
+          "); bound per term = max over D of max_c |Q_N - Q_(N+1)/2|_c / max_c Q_N,c, D in [" +
+          g17(plan.doppler_min) + ", " + g17(plan.doppler_max) + "]: " + plan.spectral_error_summary() +
+          "; line spectra exact"));
+  a.push_back(Attribute::real("relray:spectral_error_max", plan.spectral_error_max()));
   a.push_back(Attribute::integer("relray:spp", options.spp));
   a.push_back(Attribute::str("relray:seed", std::to_string(options.seed)));
   a.push_back(
@@ -85,6 +88,7 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
                      "-1 when there is no estimate (spp < 2, black image)"));
   // Counts as doubles: exact up to 2^53, where EXR's int attributes stop at 2^31.
   a.push_back(Attribute::real("relray:nonfinite_samples", double(st.nonfinite_samples)));
+  a.push_back(Attribute::real("relray:clamped_samples", double(st.clamped_samples)));
   a.push_back(Attribute::real("relray:clamped_values", double(st.clamped_values)));
   if (reproducible) {
     // OpenImageIO stamps EXR files with the current time unless DateTime is given; a

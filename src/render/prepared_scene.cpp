@@ -51,7 +51,7 @@ int ObjectShading::material_at(const glm::dvec3& p) const {
   return a != b ? checker_material : material;
 }
 
-PreparedScene::PreparedScene(const scene::Scene& sc)
+PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity)
     : info_{sc.file,
             sc.file_sha256,
             sc.source_json,
@@ -61,14 +61,20 @@ PreparedScene::PreparedScene(const scene::Scene& sc)
       effects_(sc.render.effects) {
   cmf_ = std::make_unique<const spectral::ColorMatchingFunctions>(
       spectral::ColorMatchingFunctions::load_cie1931());
-  sensor_ = std::make_unique<const SpectralSensor>(*cmf_, sc.render.spectral.samples, sc.render.effects,
+  // The terms' node counts are chosen for every D an observer at this rapidity can see.
+  SpectralPolicy policy;
+  policy.samples = sc.render.spectral.samples;
+  policy.rapidity = max_rapidity >= 0.0 ? max_rapidity : sc.camera.velocity.rapidity();
+  sensor_ = std::make_unique<const SpectralSensor>(*cmf_, policy, sc.render.effects,
                                                    sc.render.spectral.method == scene::SpectralMethod::Auto);
   try {
-    shading_ = prepare_shading(sc, *cmf_);
+    shading_ = prepare_shading(sc, *sensor_);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(scene_name(sc) + ": " + e.what());
   }
   sensor_->bind(shading_);
+  for (const scene::MaterialDesc& m : sc.materials)
+    material_names_.push_back(m.name);
   device_ = std::make_unique<const geometry::Device>();
   geometry_ = std::make_unique<const geometry::SceneGeometry>(*device_, sc);
   objects_ = prepare_objects(sc);

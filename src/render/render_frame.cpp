@@ -1,6 +1,5 @@
 #include "relray/render/render_frame.h"
 
-#include "relray/geometry/fp_mode.h"
 #include "relray/render/integrator.h"
 #include "relray/render/sampler.h"
 
@@ -21,7 +20,7 @@ constexpr int kTile = 16;
 
 struct Counters {
   IntegratorCounters in;
-  std::uint64_t nonfinite = 0, aberrations = 0, dopplers = 0;
+  std::uint64_t nonfinite = 0, clamped = 0, aberrations = 0, dopplers = 0;
 };
 
 // The per-frame constants of the loop: what the plan decided, read once.
@@ -62,8 +61,11 @@ struct FrameContext {
       const std::optional<glm::dvec3> d = projection.direction(x + u.x, y + u.y);
       if (!d) continue; // no ray through this film point: the sample adds nothing
       const relativity::AberratedDirection w = to_world(observer.to_frame(*d), c);
-      if (!film.add_sample(e, integrator.Li(world_ray(w.direction), w.doppler, c.in)))
-        ++c.nonfinite; // dropped from the mean and reported, never written
+      switch (film.add_sample(e, integrator.Li(world_ray(w.direction), w.doppler, c.in))) {
+      case SampleFate::Added: break;
+      case SampleFate::Clamped: ++c.clamped; break;  // overflowed double: at the float maximum, reported
+      case SampleFate::Dropped: ++c.nonfinite; break; // NaN: left out of the mean, reported
+      }
     }
     CentreSample cs;
     if (film.needs_centre_ray()) centre(x, y, cs, c);
@@ -114,14 +116,13 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   // More threads than cores only oversubscribe; TBB would refuse the extra workers anyway.
   const int cores = tbb::this_task_arena::max_concurrency();
   const int threads = opt.threads > 0 ? std::min(opt.threads, cores) : cores;
-  std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, aberrations{0}, dopplers{0},
+  std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, clamped{0}, aberrations{0}, dopplers{0},
       spectral{0};
 
   const auto t0 = std::chrono::steady_clock::now();
   tbb::task_arena arena(threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
-      const geometry::ScopedTraceFpMode fp;
       Counters c;
       for (int tile = r.begin(); tile != r.end(); ++tile) {
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
@@ -135,6 +136,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
       aov += c.in.aov;
       spectral += c.in.spectral;
       nonfinite += c.nonfinite;
+      clamped += c.clamped;
       aberrations += c.aberrations;
       dopplers += c.dopplers;
     });
@@ -146,6 +148,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   st.shadow_rays = shadow;
   st.aov_rays = aov;
   st.nonfinite_samples = nonfinite;
+  st.clamped_samples = clamped;
   st.aberrations = aberrations;
   st.doppler_evaluations = dopplers;
   st.spectral_evaluations = spectral;

@@ -1,5 +1,6 @@
 #include "relray/render/render_plan.h"
 
+#include <algorithm>
 #include <sstream>
 
 namespace relray::render {
@@ -21,7 +22,49 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
   p.spectral_spacing_nm = q.spacing_nm();
   for (const AovSpec* a : aov_specs(aovs))
     p.aovs.push_back(a->aov);
+
+  const SpectralSensor& sensor = scene.sensor();
+  p.spectral_tolerance = sensor.policy().tolerance;
+  const std::vector<double>& probes = sensor.probes();
+  p.doppler_min = *std::min_element(probes.begin(), probes.end());
+  p.doppler_max = *std::max_element(probes.begin(), probes.end());
+  const ShadingModel& m = scene.shading();
+  for (size_t l = 0; l < m.lights.size(); ++l) {
+    const PreparedLight& pl = m.lights[l];
+    p.spectral_terms.push_back({"light " + std::to_string(l) + " normalisation (D = 1)", pl.nodes,
+                                pl.error.relative, pl.error.at_doppler, pl.within_tolerance});
+  }
+  auto add = [&](const RadianceTerm& t, const std::string& what) {
+    if (t.smooth) p.spectral_terms.push_back({what, t.nodes, t.error.relative, t.error.at_doppler, t.within_tolerance});
+  };
+  for (size_t i = 0; i < m.materials.size(); ++i) {
+    const std::string name =
+        "material '" + (i < scene.material_names().size() ? scene.material_names()[i] : std::to_string(i)) + "'";
+    const PreparedMaterial& pm = m.materials[i];
+    if (pm.emitter) add(pm.emission, name + " emission");
+    for (size_t l = 0; l < pm.per_light.size(); ++l)
+      add(pm.per_light[l], name + " x light " + std::to_string(l));
+  }
+  if (m.has_background) add(m.background, "background");
   return p;
+}
+
+double RenderPlan::spectral_error_max() const {
+  double e = 0.0;
+  for (const SpectralTermPlan& t : spectral_terms)
+    e = std::max(e, t.error);
+  return e;
+}
+
+std::string RenderPlan::spectral_error_summary() const {
+  std::ostringstream s;
+  s.precision(3);
+  for (size_t i = 0; i < spectral_terms.size(); ++i) {
+    const SpectralTermPlan& t = spectral_terms[i];
+    s << (i ? "; " : "") << t.what << ": " << t.nodes << " nodes, error <= " << t.error << " (at D = " << t.at_doppler
+      << ")" << (t.within_tolerance ? "" : " ABOVE TOLERANCE at the node cap");
+  }
+  return s.str();
 }
 
 std::string RenderPlan::describe() const {
@@ -41,6 +84,17 @@ std::string RenderPlan::describe() const {
          "  other smooth terms: direct quadrature D^-5 L(lambda'/D); lines: exact sums\n";
   else
     s << "  every smooth term: direct quadrature D^-5 L(lambda'/D); lines: exact sums\n";
+  s.precision(3);
+  s << "spectral error bound (tolerance " << spectral_tolerance << " relative, over D in [" << doppler_min << ", "
+    << doppler_max << "]; |Q_N - Q_(N+1)/2|, docs/physics.md section 4):\n";
+  if (spectral_terms.empty()) s << "  no smooth spectra (lines are exact sums)\n";
+  for (const SpectralTermPlan& t : spectral_terms) {
+    s << "  " << t.what << ": " << t.nodes << " nodes" << (t.nodes > spectral_samples ? " (raised)" : "")
+      << ", error <= " << t.error << " at D = " << t.at_doppler;
+    if (!t.within_tolerance) s << "  ABOVE TOLERANCE: the node cap is reached";
+    s << "\n";
+  }
+  s.precision(6);
   s << "AOVs:";
   for (scene::Aov a : aovs)
     s << " " << scene::to_string(a);

@@ -3,6 +3,7 @@
 #include "relray/spectral/constants.h"
 #include "relray/spectral/observed.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -36,42 +37,88 @@ std::string RadianceTerm::describe() const {
   return s + " x " + std::to_string(line_scale);
 }
 
-SpectralSensor::SpectralSensor(const spectral::ColorMatchingFunctions& cmf, int samples,
+SpectralSensor::SpectralSensor(const spectral::ColorMatchingFunctions& cmf, const SpectralPolicy& policy,
                                const relativity::Effects& fx, bool closed_forms)
-    : cmf_(cmf), quadrature_(cmf, samples), effects_(fx), closed_forms_(closed_forms) {}
+    : cmf_(cmf), policy_(policy), effects_(fx), closed_forms_(closed_forms),
+      probes_(spectral::doppler_probes(policy.rapidity, fx)) {
+  policy_.max_samples = std::max(policy_.max_samples, policy_.samples);
+  quadrature(policy_.samples);
+}
+
+const spectral::SpectralQuadrature& SpectralSensor::quadrature(int nodes) const {
+  std::unique_ptr<const spectral::SpectralQuadrature>& q = quadratures_[nodes];
+  if (!q) q = std::make_unique<const spectral::SpectralQuadrature>(cmf_, nodes);
+  return *q;
+}
+
+SpectralSensor::Choice SpectralSensor::choose(const spectral::SmoothSpectrum& s, const std::vector<double>& probes,
+                                              int min_nodes) const {
+  Choice c;
+  int n = std::max(policy_.samples, min_nodes);
+  for (;;) {
+    // The half-node partner of N nodes is (N + 1) / 2: for N = 2M - 1 the same nodes
+    // every other one, so the ladder re-uses every quadrature it builds.
+    c.nodes = n;
+    c.error = spectral::quadrature_error(s, quadrature(n), quadrature(std::max(2, (n + 1) / 2)), probes, effects_);
+    c.within_tolerance = c.error.relative <= policy_.tolerance;
+    if (c.within_tolerance || 2 * n - 1 > policy_.max_samples) return c;
+    n = 2 * n - 1;
+  }
+}
+
+double SpectralSensor::luminous(const spectral::SmoothSpectrum& s, int nodes) const {
+  const spectral::SpectralQuadrature& q = quadrature(nodes);
+  double sum = 0.0; // the weights carry K_m and d lambda
+  for (size_t j = 0; j < q.wavelengths_m().size(); ++j)
+    sum += q.weights()[j].y * s.value(q.wavelengths_m()[j]);
+  return sum;
+}
 
 void SpectralSensor::bind(ShadingModel& m) const {
-  auto bind_term = [&](RadianceTerm& t) {
-    if (t.smooth) t.observation = spectral::make_observation(t.smooth, quadrature_, effects_, closed_forms_);
+  auto bind_term = [&](RadianceTerm& t, int min_nodes) {
+    if (!t.smooth) return;
+    const Choice c = choose(*t.smooth, probes_, min_nodes);
+    t.nodes = c.nodes;
+    t.error = c.error;
+    t.within_tolerance = c.within_tolerance;
+    t.observation = spectral::make_observation(t.smooth, quadrature(c.nodes), effects_, closed_forms_);
   };
   for (PreparedMaterial& pm : m.materials) {
-    bind_term(pm.emission);
-    for (RadianceTerm& t : pm.per_light)
-      bind_term(t);
+    bind_term(pm.emission, 0);
+    // A lit term has at least its light's nodes, so that at rest it reproduces the light's
+    // normalisation (grey rho facing E lux gives Y = rho E / pi).
+    for (size_t l = 0; l < pm.per_light.size(); ++l)
+      bind_term(pm.per_light[l], l < m.lights.size() ? m.lights[l].nodes : 0);
   }
-  if (m.has_background) bind_term(m.background);
+  if (m.has_background) bind_term(m.background, 0);
 }
 
 glm::dvec3 SpectralSensor::observe(const RadianceTerm& t, double D) const {
   if (t.observation) return t.observation->xyz(D);
-  if (t.smooth) return spectral::observed_xyz(*t.smooth, D, effects_, quadrature_);
+  if (t.smooth) return spectral::observed_xyz(*t.smooth, D, effects_, quadrature());
   return t.line_scale * spectral::observed_xyz(t.lines, t.modulation.get(), D, effects_, cmf_);
 }
 
-ShadingModel prepare_shading(const scene::Scene& sc, const spectral::ColorMatchingFunctions& cmf) {
+ShadingModel prepare_shading(const scene::Scene& sc, const SpectralSensor& sensor) {
   ShadingModel m;
   for (size_t i = 0; i < sc.lights.size(); ++i) {
     const scene::LightDesc& l = sc.lights[i];
     const SpectrumPtr& shape = l.spectrum.smooth; // at unit scale
     if (!shape)
       throw std::invalid_argument("lights[" + std::to_string(i) + "]: a light needs a smooth spectrum");
-    const double lum = spectral::luminous_integral(*shape, cmf);
+    // The light's spectral irradiance is at rest in S: its normalisation is decided at
+    // D = 1, with the quadrature that will render it there (docs/physics.md section 3).
+    const SpectralSensor::Choice c = sensor.choose(*shape, {1.0});
+    const double lum = sensor.luminous(*shape, c.nodes);
     if (!(lum > 0.0) || !std::isfinite(lum))
       throw std::invalid_argument("lights[" + std::to_string(i) +
                                   "].spectrum: emits no visible light, cannot normalise to illuminance_lux");
     PreparedLight pl;
     pl.to_light = l.direction_to_light;
     pl.scale = l.illuminance_lux / lum;
+    pl.nodes = c.nodes;
+    pl.error = c.error;
+    pl.within_tolerance = c.within_tolerance;
     pl.irradiance = shape->scaled(pl.scale);
     m.lights.push_back(pl);
   }

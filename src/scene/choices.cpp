@@ -5,8 +5,8 @@ namespace relray::scene {
 const char* to_string(SpectralMethod m) { return m == SpectralMethod::Auto ? "auto" : "exact"; }
 
 const std::vector<Aov>& all_aovs() {
-  static const std::vector<Aov> all = {Aov::Doppler, Aov::Depth,    Aov::WorldDirection,
-                                       Aov::Normal,  Aov::ObjectId, Aov::Stderr};
+  static const std::vector<Aov> all = {Aov::Doppler, Aov::LogDoppler, Aov::Depth, Aov::WorldDirection,
+                                       Aov::Normal,  Aov::ObjectId,   Aov::Stderr};
   return all;
 }
 
@@ -14,6 +14,8 @@ const char* to_string(Aov a) {
   switch (a) {
   case Aov::Doppler:
     return "doppler";
+  case Aov::LogDoppler:
+    return "log_doppler";
   case Aov::Depth:
     return "depth";
   case Aov::WorldDirection:

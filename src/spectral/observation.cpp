@@ -55,42 +55,55 @@ public:
     power_ = fx.doppler ? (fx.searchlight ? 0 : 5) : (fx.searchlight ? -4 : 0);
     const std::vector<double>& l = q.wavelengths_m();
     for (size_t j = 0; j < l.size(); ++j) {
-      const double l2 = l[j] * l[j];
-      const double radiance_numerator = 2.0 * kPlanck * kLightSpeed * kLightSpeed / (l2 * l2 * l[j]);
-      a_.push_back(q.weights()[j] * (s.scale() * radiance_numerator));
+      // log(s 2hc^2 lambda^-5): a cold light normalised to its illuminance has a scale
+      // s ~ exp(690) (25 K at 1000 lux), so s 2hc^2 lambda^-5 alone can overflow double
+      // although every A_j / expm1(c_j D) it produces is an ordinary number.
+      lg_.push_back(std::log(s.scale()) + std::log(2.0 * kPlanck * kLightSpeed * kLightSpeed) -
+                    5.0 * std::log(l[j]));
+      const glm::dvec3& w = q.weights()[j];
+      a_.push_back(w * std::exp(lg_.back()));
+      lw_.push_back(glm::dvec3(w.x > 0.0 ? std::log(w.x) : -kInf, w.y > 0.0 ? std::log(w.y) : -kInf,
+                               w.z > 0.0 ? std::log(w.z) : -kInf));
       c_.push_back(kPlanck * kLightSpeed / (l[j] * kBoltzmann * s.temperature()));
+      for (int c = 0; c < 3; ++c)
+        products_finite_ = products_finite_ && std::isfinite(a_.back()[c]);
     }
   }
   glm::dvec3 xyz(double D) const override {
     const double k = doppler_ ? D : 1.0; // x_j = c_j / (T'/T) = c_j D
-    if (power_ == 0 || moderate_doppler(D)) {
+    if (products_finite_ && (power_ == 0 || moderate_doppler(D))) {
       glm::dvec3 sum(0.0);
       for (size_t j = 0; j < a_.size(); ++j) {
         const double x = c_[j] * k;
-        if (x > 700.0) continue; // exp(-700) relative to the peak: nothing left
+        // A_j / expm1(x) < exp(lg_j - x): below the smallest double, nothing left. (Beyond
+        // x ~ 709.8 expm1 is inf and the quotient 0, never NaN.)
+        if (x - lg_[j] > 745.0) continue;
         sum += a_[j] / std::expm1(x);
       }
       return scaled(sum, D, power_);
     }
-    // Extreme D with a power of D left over (Doppler-only or searchlight-only switches):
-    // combine per node in logarithms, log(expm1(x)) = x + log(1 - exp(-x)) for x > 1.
-    const double lp = double(power_) * std::log(D);
+    // Extreme D with a power of D left over (Doppler-only or searchlight-only switches),
+    // or a scale whose products A_j overflow: combine per node in logarithms,
+    // log(expm1(x)) = x + log(1 - exp(-x)) for x > 1.
+    const double lp = power_ == 0 ? 0.0 : double(power_) * std::log(D);
     glm::dvec3 sum(0.0);
     for (size_t j = 0; j < a_.size(); ++j) {
       const double x = c_[j] * k;
       const double lx = x > 1.0 ? x + std::log(-std::expm1(-x)) : std::log(std::expm1(x));
       for (int c = 0; c < 3; ++c)
-        if (a_[j][c] > 0.0) sum[c] += std::exp(std::log(a_[j][c]) - lx + lp);
+        if (lw_[j][c] > -kInf) sum[c] += std::exp(lw_[j][c] + lg_[j] - lx + lp);
     }
     return sum;
   }
   std::string method() const override { return "planck closed form B(lambda', T/D)"; }
 
 private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
   bool doppler_;
   int power_ = 0;
-  std::vector<glm::dvec3> a_;
-  std::vector<double> c_;
+  bool products_finite_ = true;
+  std::vector<glm::dvec3> a_, lw_; // A_j = W_j exp(lg_j), and log W_j per component
+  std::vector<double> lg_, c_;
 };
 
 // L = s lambda^-q (Rayleigh-Jeans: q = 4) or a constant (q = 0): every switch setting

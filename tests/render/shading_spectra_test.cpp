@@ -61,9 +61,10 @@ scene::Scene toy_scene() {
   return sc;
 }
 
-// The light's irradiance scale, independently: lux / (K_m * trapezoid of ybar B on 1 nm).
+// The light's irradiance scale, independently: lux / (K_m * integral of ybar B), the integral
+// the sensor's node quadrature (which normalises the light) converges to.
 long double light_scale() {
-  const auto xyz = o::CieTable::get().trapezoid_xyz([](long double l) { return o::planck(l, kT); });
+  const auto xyz = o::CieTable::get().fine_xyz([](long double l) { return o::planck(l, kT); }, 8);
   return kLux / (o::kKm * xyz[1]);
 }
 
@@ -81,9 +82,9 @@ void expect_rel(const glm::dvec3& got, const glm::dvec3& want, double rel, const
 }
 
 TEST(ShadingSpectra, ToyKindsAreObservedAsTheIndependentIntegrals) {
-  ShadingModel m = prepare_shading(toy_scene(), o::cmf());
   const relativity::Effects fx = o::fx(true, true);
   const SpectralSensor sensor(o::cmf(), 1024, fx, true);
+  ShadingModel m = prepare_shading(toy_scene(), sensor);
   sensor.bind(m);
   ASSERT_EQ(m.materials.size(), 3u);
   const RadianceTerm& ramp_t = m.materials[0].per_light.at(0);
@@ -100,7 +101,7 @@ TEST(ShadingSpectra, ToyKindsAreObservedAsTheIndependentIntegrals) {
     const std::string at = "D " + std::to_string(D);
     // 1024 nodes (0.46 nm apart): the interpolant's error O(h^2 L'') measured <= 6.2e-5 (in Z
     // of the red-shifted bump, a far tail; <= 2.7e-5 elsewhere), falling 4x per doubling
-    // of the nodes; the light's normalisation agrees with the oracle's to ~1e-12.
+    // of the nodes; the light is normalised with the same 1024-node quadrature.
     expect_rel(sensor.observe(ramp_t, D),
                oracle(D, [&](long double l) { return ramp(l) * s * o::planck(l, kT) * inv_pi; }), 2e-4,
                "ramp x planck, " + at);
@@ -117,7 +118,8 @@ TEST(ShadingSpectra, LightsNeedASmoothSpectrum) {
   sc.lights[0].spectrum.smooth = nullptr;
   sc.lights[0].spectrum.lines.lines = {{550e-9, 1.0}};
   try {
-    prepare_shading(sc, o::cmf());
+    const SpectralSensor sensor(o::cmf(), 128, o::fx(true, true), true);
+    prepare_shading(sc, sensor);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "lights[0]: a light needs a smooth spectrum");

@@ -78,3 +78,27 @@ TEST(Observation, OtherSpectraUseDirectQuadrature) {
 }
 
 } // namespace
+
+namespace {
+
+// Issue 13: a 25 K light normalised to 1000 lux has a scale ~1e300, so s 2hc^2 lambda^-5
+// alone overflows double although the observed values are ordinary: the closed form must
+// still agree with direct quadrature (it combines that product in logarithms).
+TEST(Observation, ColdPlanckWithAHugeScaleStaysExact) {
+  for (double scale : {1e250, 1e300, 1e306}) {
+    const SpectrumPtr s = std::make_shared<PlanckSpectrum>(25.0, scale);
+    for (const Effects& fx : kSwitches) {
+      const auto fast = make_observation(s, q128(), fx, true);
+      for (double D : {0.5, 0.9, 1.0, 1.02, 1e-40, 1e40}) {
+        const glm::dvec3 want = observed_xyz(*s, D, fx, q128());
+        expect_same(fast->xyz(D), want, D, "planck 25 K x " + std::to_string(scale));
+      }
+    }
+  }
+  // At rest the reddest node carries a normal, non-zero value.
+  const auto at_rest = make_observation(std::make_shared<PlanckSpectrum>(25.0, 1e300), q128(), kSwitches[0], true);
+  EXPECT_GT(at_rest->xyz(1.0).x, 0.0);
+  EXPECT_TRUE(std::isfinite(at_rest->xyz(1.0).x));
+}
+
+} // namespace

@@ -1,7 +1,9 @@
 // Embree wants flush-to-zero and denormals-are-zero set on every thread that traces
 // (Embree 3 documentation, "Performance recommendations"). This guard sets both for a
-// scope and restores the caller's MXCSR afterwards, so that code outside the render
-// loop (tests, loaders) keeps IEEE behaviour.
+// scope and restores the caller's MXCSR afterwards. SceneGeometry puts it around each
+// rtcIntersect1 / rtcOccluded1 call only, so that everything else, shading and the
+// spectral sums in particular, keeps IEEE subnormals and gives the library's values
+// (at eta ~ 700 intermediate values pass through the subnormal range).
 #pragma once
 
 #include <xmmintrin.h>

@@ -50,12 +50,25 @@ const AovSpec& aov_spec(scene::Aov aov);
 // plan's AOV list.
 std::vector<const AovSpec*> aov_specs(const std::vector<scene::Aov>& keys);
 
-// Welford's running mean and variance of one pixel's RGB samples.
+// Welford's running mean and variance of one pixel's RGB samples, and of their luminance
+// (the channels are correlated, so the luminance's variance is not the weighted sum of
+// the channels' variances: docs/outputs.md, "Error estimate").
 struct PixelEstimate {
   glm::dvec3 mean{0.0}, m2{0.0};
+  double mean_y = 0.0, m2_y = 0.0;
   std::uint32_t n = 0;
   // Standard error of the mean per channel (0 for fewer than two samples).
   glm::dvec3 standard_error() const;
+  // Variance of the pixel's mean luminance, sample variance / n (0 for fewer than two).
+  double luminance_variance() const;
+};
+
+// What Film::add_sample did with a sample.
+enum class SampleFate {
+  Added,   // finite, added as it is
+  Clamped, // overflowed double (some XYZ component infinite, none NaN): added clamped to
+           // the float32 maximum, and counted
+  Dropped  // NaN: left out of the mean, and counted
 };
 
 struct FilmOutput {
@@ -77,9 +90,11 @@ public:
   bool needs_centre_ray() const { return needs_centre_ray_; }
   bool needs_centre_trace() const { return needs_centre_trace_; }
 
-  // Adds one XYZ sample to a pixel's estimate, in the output colour space. Samples that are
-  // not finite are dropped and counted (never written); returns false for them.
-  bool add_sample(PixelEstimate& e, const glm::dvec3& xyz) const;
+  // Adds one XYZ sample to a pixel's estimate, in the output colour space. A sample that
+  // overflowed double (+-inf components) is clamped to +-3.4e38 per component before the
+  // colour matrix, so the brightest pixels come out at the float maximum, not black; a
+  // NaN sample is dropped. The caller counts both (SampleFate).
+  SampleFate add_sample(PixelEstimate& e, const glm::dvec3& xyz) const;
   // Writes pixel (x, y): its estimate and, where the film has AOVs, its centre sample.
   // Values beyond the float32 range are clamped and counted; returns how many this pixel had.
   std::uint64_t commit(int x, int y, const PixelEstimate& e, const CentreSample& c);

@@ -41,8 +41,10 @@ struct SceneInfo {
 class PreparedScene {
 public:
   // Throws std::runtime_error naming the scene file for what the loader could not know
-  // (a light without visible power), GeometryError for Embree failures.
-  explicit PreparedScene(const scene::Scene& scene);
+  // (a light without visible power), GeometryError for Embree failures. `max_rapidity`:
+  // the largest rapidity any frame's observer has (the spectral error bound covers D in
+  // [e^-eta, e^eta]); negative means the scene camera's.
+  explicit PreparedScene(const scene::Scene& scene, double max_rapidity = -1.0);
   PreparedScene(const PreparedScene&) = delete;
   PreparedScene& operator=(const PreparedScene&) = delete;
 
@@ -53,6 +55,8 @@ public:
   const std::vector<ObjectShading>& objects() const { return objects_; }
   const relativity::Effects& effects() const { return effects_; }
   const SceneInfo& info() const { return info_; }
+  // Material names, in the order of shading().materials (for the plan's spectral lines).
+  const std::vector<std::string>& material_names() const { return material_names_; }
 
   // What was built, for the render plan: a Lambert material lit by some light is used
   // by some object (shadow rays are cast), and how many (material, light) terms exist.
@@ -71,6 +75,7 @@ private:
   std::vector<ObjectShading> objects_;
   bool shadow_rays_ = false;
   int lambert_light_pairs_ = 0;
+  std::vector<std::string> material_names_;
 };
 
 } // namespace relray::render

@@ -26,7 +26,8 @@ struct RenderStats {
   std::uint64_t primary_rays = 0;
   std::uint64_t shadow_rays = 0;
   std::uint64_t aov_rays = 0;          // pixel-centre rays for AOVs
-  std::uint64_t nonfinite_samples = 0; // samples whose value was NaN or inf (dropped, reported)
+  std::uint64_t nonfinite_samples = 0; // samples whose value was NaN (dropped, reported)
+  std::uint64_t clamped_samples = 0;   // samples that overflowed double (clamped to float max, reported)
   std::uint64_t clamped_values = 0;    // pixel values beyond float32 range (clamped, reported)
   // Work the render plan may skip, counted so that tests can check it was skipped.
   std::uint64_t aberrations = 0;          // inverse aberrations of a direction

@@ -16,6 +16,15 @@
 
 namespace relray::render {
 
+// One prepared spectral term (or a light's normalisation) and its quadrature.
+struct SpectralTermPlan {
+  std::string what;        // "light 0 normalisation", "material 'floor' x light 0", ...
+  int nodes = 0;           // observer wavelength nodes it uses
+  double error = 0.0;      // its computed relative error bound (spectral/quadrature_error.h)
+  double at_doppler = 1.0; // where over the checked D range the bound is largest
+  bool within_tolerance = true;
+};
+
 struct RenderPlan {
   bool at_rest = true;         // beta = 0: no relativistic work at all
   bool aberrate = false;       // inverse-aberrate primary rays
@@ -27,6 +36,13 @@ struct RenderPlan {
   double spectral_spacing_nm = 0.0;
   int lambert_light_pairs = 0;  // (material, light) radiance terms prepared
   std::vector<scene::Aov> aovs; // the film's AOVs, in channel order
+  // The spectral error bound: the tolerance, the D range it covers, and every term.
+  double spectral_tolerance = 0.0;
+  double doppler_min = 1.0, doppler_max = 1.0;
+  std::vector<SpectralTermPlan> spectral_terms;
+  double spectral_error_max() const; // the largest term bound (0 without smooth terms)
+  // "term: N nodes, error <= E (at D = d)" for each term, joined by "; ".
+  std::string spectral_error_summary() const;
 
   // One line per decision, e.g. "aberration of primary rays: on".
   std::string describe() const;

@@ -14,9 +14,12 @@
 #include "relray/spectral/line_spectrum.h"
 #include "relray/spectral/observation.h"
 #include "relray/spectral/quadrature.h"
+#include "relray/spectral/quadrature_error.h"
 #include "relray/spectral/spectrum.h"
 
 #include <glm/vec3.hpp>
+#include <map>
+#include <memory>
 #include <vector>
 
 namespace relray::render {
@@ -31,39 +34,83 @@ struct RadianceTerm {
   // The smooth spectrum bound to the render's quadrature (SpectralSensor::bind): its exact
   // closed form where one exists, else direct quadrature.
   std::shared_ptr<const spectral::Observation> observation;
+  // The wavelength nodes its observation uses and their estimated relative error over the
+  // render's Doppler range (SpectralSensor::choose; 0 nodes for lines, which are exact).
+  int nodes = 0;
+  spectral::QuadratureError error;
+  bool within_tolerance = true;
   bool is_lines() const { return !smooth; }
   std::string describe() const;
 };
 
+// How the sensor chooses wavelength nodes per term (docs/physics.md section 4).
+struct SpectralPolicy {
+  int samples = 128;         // render.spectral.samples: the least node count of every term
+  double tolerance = 1e-3;   // relative quadrature error allowed per term
+  int max_samples = 16384;   // node counts are raised (N -> 2N - 1) up to this
+  double rapidity = 0.0;     // the observer's: the Doppler range checked is [e^-eta, e^eta]
+};
+
 // The spectral sensor: CIE colour-matching functions and the observer-frame wavelength
-// quadrature, giving observed tristimulus values (Y in cd/m^2) of a term at Doppler
-// factor D. (Not the moving observer: that is camera::Observer.)
+// quadratures, giving observed tristimulus values (Y in cd/m^2) of a term at Doppler
+// factor D. (Not the moving observer: that is camera::Observer.) Each smooth term gets the
+// least node count, from render.spectral.samples up, whose computed error bound
+// (spectral/quadrature_error.h) over the render's Doppler range is within the tolerance.
 class SpectralSensor {
 public:
   // `closed_forms`: spectral method "auto" (exact closed forms per spectrum where they
   // exist) rather than "exact" (direct quadrature of every smooth spectrum).
-  SpectralSensor(const spectral::ColorMatchingFunctions& cmf, int spectral_samples,
+  SpectralSensor(const spectral::ColorMatchingFunctions& cmf, const SpectralPolicy& policy,
                  const relativity::Effects& fx, bool closed_forms);
-  // Bound observations refer to this object's quadrature: not copyable or movable.
+  SpectralSensor(const spectral::ColorMatchingFunctions& cmf, int spectral_samples,
+                 const relativity::Effects& fx, bool closed_forms)
+      : SpectralSensor(cmf, SpectralPolicy{spectral_samples}, fx, closed_forms) {}
+  // Bound observations refer to this object's quadratures: not copyable or movable.
   SpectralSensor(const SpectralSensor&) = delete;
   SpectralSensor& operator=(const SpectralSensor&) = delete;
-  // Binds every smooth term of the model to this observer's quadrature, once per render.
+  // Binds every smooth term of the model to its quadrature, once per render (set-up only,
+  // not thread-safe: it may build quadratures).
   void bind(struct ShadingModel& model) const;
   glm::dvec3 observe(const RadianceTerm& t, double D) const;
-  const spectral::SpectralQuadrature& quadrature() const { return quadrature_; }
+  // The base quadrature (render.spectral.samples nodes).
+  const spectral::SpectralQuadrature& quadrature() const { return *quadratures_.at(policy_.samples); }
+  // The quadrature of `nodes` nodes, built on first use (set-up only).
+  const spectral::SpectralQuadrature& quadrature(int nodes) const;
   const spectral::ColorMatchingFunctions& cmf() const { return cmf_; }
+  const SpectralPolicy& policy() const { return policy_; }
+
+  struct Choice {
+    int nodes = 0;
+    spectral::QuadratureError error;
+    bool within_tolerance = true;
+  };
+  // The least node count >= max(samples, min_nodes) on the ladder N -> 2N - 1 whose bound
+  // over `probes` is within the tolerance (or the largest one, marked not within it).
+  Choice choose(const spectral::SmoothSpectrum& s, const std::vector<double>& probes, int min_nodes = 0) const;
+  // The Doppler factors the render's terms are checked at (spectral::doppler_probes).
+  const std::vector<double>& probes() const { return probes_; }
+  // K_m sum_j W_j.y s(lambda_j) with the `nodes`-node quadrature: illuminance in lux of an
+  // irradiance spectrum, as this sensor would render it.
+  double luminous(const spectral::SmoothSpectrum& s, int nodes) const;
 
 private:
   const spectral::ColorMatchingFunctions& cmf_;
-  spectral::SpectralQuadrature quadrature_;
+  SpectralPolicy policy_;
+  mutable std::map<int, std::unique_ptr<const spectral::SpectralQuadrature>> quadratures_;
   relativity::Effects effects_;
   bool closed_forms_;
+  std::vector<double> probes_;
 };
 
 struct PreparedLight {
   glm::dvec3 to_light;              // unit, in S
   spectral::SpectrumPtr irradiance; // spectral irradiance normal to the light, W m^-3
   double scale = 1.0;               // irradiance = scale * (the light's unit-scale shape)
+  // Its normalisation: the nodes of the quadrature it was normalised with (the one that
+  // renders it at rest) and that quadrature's bound on the shape at D = 1.
+  int nodes = 0;
+  spectral::QuadratureError error;
+  bool within_tolerance = true;
 };
 
 struct PreparedMaterial {
@@ -79,9 +126,11 @@ struct ShadingModel {
   RadianceTerm background;
 };
 
-// Normalises each light to its illuminance in lux (K_m integral ybar E = lux) and builds
-// the radiance terms. Throws std::invalid_argument for a light whose spectrum has no
+// Normalises each light to its illuminance in lux (K_m integral ybar E = lux) with the
+// sensor's quadrature, the same sum that renders it, at the node count that keeps the
+// light's shape within the tolerance, and builds the radiance terms (not yet bound:
+// SpectralSensor::bind). Throws std::invalid_argument for a light whose spectrum has no
 // luminous power (for example a Planck light far too cold to be seen).
-ShadingModel prepare_shading(const scene::Scene& scene, const spectral::ColorMatchingFunctions& cmf);
+ShadingModel prepare_shading(const scene::Scene& scene, const SpectralSensor& sensor);
 
 } // namespace relray::render
