@@ -5,6 +5,7 @@
 #include "relray/io/exr.h"
 #include "relray/render/prepared_scene.h"
 #include "relray/render/render_plan.h"
+#include "relray/render/render_target.h"
 #include "relray/render/renderer.h"
 #include "relray/scene/scene_loader.h"
 #include "sequence.h"
@@ -42,7 +43,8 @@ relray::scene::Scene load(const CommonOptions& o) {
 }
 
 int run_render(const CommonOptions& o, const std::string& output, int threads, bool reproducible,
-               bool verbose, const relray::cli::DisplayArgs& display_args) {
+               bool verbose, const relray::cli::DisplayArgs& display_args,
+               const relray::render::TargetOptions& target) {
   relray::scene::Scene sc = load(o);
   if (!output.empty()) {
     // Not recorded in the metadata: where a file goes does not change what is in it, and
@@ -60,8 +62,26 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
   if (verbose) {
     std::cout << relray::render::make_plan(prepared, observer, sc.output.aovs).describe();
   }
-  const relray::render::RenderResult r =
-      relray::render::render_observer(prepared, observer, *projection, sc.output.aovs, options, reproducible);
+  relray::render::RenderResult r;
+  if (target.target_noise > 0.0 || target.time_limit_s > 0.0) {
+    // Passes of doubling spp (docs/outputs.md, "Rendering to a target").
+    relray::render::TargetResult t = relray::render::render_to_target(prepared, observer, *projection,
+                                                                      sc.output.aovs, options, reproducible, target);
+    for (const relray::render::PassReport& p : t.passes)
+      std::printf("pass: %u spp, noise %.3g %%, %.3f s\n", p.spp, 100.0 * p.relative_noise, p.seconds);
+    std::printf("target: %s after %zu passes, %u spp\n", t.stop_reason.c_str(), t.passes.size(),
+                t.passes.back().spp);
+    r = std::move(t.result);
+    sc.render.spp = int(t.passes.back().spp);
+    std::string passes;
+    for (const relray::render::PassReport& p : t.passes)
+      passes += (passes.empty() ? "" : ", ") + std::to_string(p.spp) + " spp: " + std::to_string(p.relative_noise);
+    r.image.attributes.push_back(relray::render::Attribute::str(
+        "relray:target", "target noise " + std::to_string(target.target_noise) + ", time limit " +
+                             std::to_string(target.time_limit_s) + " s: " + t.stop_reason + "; passes " + passes));
+  } else {
+    r = relray::render::render_observer(prepared, observer, *projection, sc.output.aovs, options, reproducible);
+  }
   relray::io::write_exr(r.image, sc.output.exr);
   const auto& st = r.stats;
   const double mrays = st.seconds > 0.0 ? double(st.rays()) / st.seconds * 1e-6 : 0.0;
@@ -123,6 +143,13 @@ int main(int argc, char** argv) {
   render->add_flag("--reproducible", reproducible,
                    "Leave wall time and thread count out of the metadata (byte-identical files)");
   render->add_flag("-v,--verbose", verbose, "Print the render plan before rendering");
+  relray::render::TargetOptions target;
+  render->add_option("--target-noise", target.target_noise,
+                     "Render passes of doubling spp until the estimated relative noise is at most P")
+      ->check(CLI::Range(1e-9, 10.0));
+  render->add_option("--time-limit", target.time_limit_s,
+                     "Render passes of doubling spp while the next one fits in S seconds")
+      ->check(CLI::Range(1e-6, 1e9));
   relray::cli::SequenceOptions seq;
   render->add_option("--worldline", seq.worldline,
                      "Render a frame sequence along this camera worldline CSV (docs/worldlines.md)");
@@ -152,6 +179,8 @@ int main(int argc, char** argv) {
       if (!render_display.output.empty())
         throw std::runtime_error(
             "--display makes one image: with --worldline, run `relray display` on the frames");
+      if (target.target_noise > 0.0 || target.time_limit_s > 0.0)
+        throw std::runtime_error("--target-noise and --time-limit render one image, not a --worldline sequence");
       seq.output = output;
       seq.threads = threads;
       seq.reproducible = reproducible;
@@ -160,7 +189,7 @@ int main(int argc, char** argv) {
     if (render->parsed()) {
       if (!seq.frames.empty() || seq.fps != 0.0 || seq.per_row || seq.resume)
         throw std::runtime_error("--frames, --fps, --per-row and --resume go with --worldline");
-      return run_render(render_opts, output, threads, reproducible, verbose, render_display);
+      return run_render(render_opts, output, threads, reproducible, verbose, render_display, target);
     }
     if (display->parsed()) return relray::cli::run_display(display_args);
     return run_info(info_opts);

@@ -62,6 +62,7 @@ public:
                     5.0 * std::log(l[j]));
       const glm::dvec3& w = q.weights()[j];
       a_.push_back(w * std::exp(lg_.back()));
+      w_.push_back(w);
       lw_.push_back(glm::dvec3(w.x > 0.0 ? std::log(w.x) : -kInf, w.y > 0.0 ? std::log(w.y) : -kInf,
                                w.z > 0.0 ? std::log(w.z) : -kInf));
       c_.push_back(kPlanck * kLightSpeed / (l[j] * kBoltzmann * s.temperature()));
@@ -78,7 +79,9 @@ public:
         // A_j / expm1(x) < exp(lg_j - x): below the smallest double, nothing left. (Beyond
         // x ~ 709.8 expm1 is inf and the quotient 0, never NaN.)
         if (x - lg_[j] > 745.0) continue;
-        sum += a_[j] / std::expm1(x);
+        // Beyond x = 700 expm1(x) = e^x to double precision, and it overflows past 709.8
+        // while A_j e^-x may still be an ordinary number (huge scales): take it in logs.
+        sum += x > 700.0 ? w_[j] * std::exp(lg_[j] - x) : a_[j] / std::expm1(x);
       }
       return scaled(sum, D, power_);
     }
@@ -102,7 +105,7 @@ private:
   bool doppler_;
   int power_ = 0;
   bool products_finite_ = true;
-  std::vector<glm::dvec3> a_, lw_; // A_j = W_j exp(lg_j), and log W_j per component
+  std::vector<glm::dvec3> a_, w_, lw_; // A_j = W_j exp(lg_j), W_j, and log W_j per component
   std::vector<double> lg_, c_;
 };
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -61,10 +62,21 @@ void ConstantSpectrum::sample(std::span<const double> lambda_m, std::span<double
 std::string ConstantSpectrum::describe() const { return "constant " + num(v_); }
 SpectrumPtr ConstantSpectrum::scaled(double k) const { return std::make_shared<ConstantSpectrum>(v_ * k); }
 
-double PlanckSpectrum::value(double lambda_m) const { return scale_ * planck_radiance(lambda_m, t_); }
+double PlanckSpectrum::value(double lambda_m) const {
+  const double b = planck_radiance(lambda_m, t_);
+  // planck_radiance is 0 beyond x = 700 (and subnormal near the end of double's range),
+  // although B itself is a normal number up to x ~ 745 and a large scale (a cold light
+  // normalised to its illuminance: ~1e300 at 25 K) can make the product an ordinary number
+  // far beyond: combine them in logarithms there (docs/physics.md section 3), so that the
+  // direct quadrature, the closed form and the light's normalisation all sum the same
+  // nodes.
+  if (b < std::numeric_limits<double>::min() && lambda_m > 0.0 && t_ > 0.0)
+    return std::exp(log_value(lambda_m));
+  return scale_ * b;
+}
 void PlanckSpectrum::sample(std::span<const double> lambda_m, std::span<double> out) const {
   for (std::size_t i = 0; i < lambda_m.size(); ++i)
-    out[i] = scale_ * planck_radiance(lambda_m[i], t_);
+    out[i] = value(lambda_m[i]);
 }
 double PlanckSpectrum::log_value(double lambda_m) const {
   return std::log(scale_) + log_planck_radiance(lambda_m, t_);

@@ -107,7 +107,9 @@ TEST_P(AgainstTheMotion, EveryRowBelowTheHorizonHitsTheFloorWithItsTOverDColour)
         EXPECT_NEAR(e.at(std::string(1, "RGB"[k]), i, j) / wy, want[size_t(k)] / wy, 5e-3) << k;
       ++checked_colours;
     }
-  if (fc.eta <= 100) EXPECT_EQ(checked_colours, kW * (kH / 2)) << fc.eta;
+  if (fc.eta <= 100) {
+    EXPECT_EQ(checked_colours, kW * (kH / 2)) << fc.eta;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Rapidities, AgainstTheMotion,
@@ -120,14 +122,14 @@ INSTANTIATE_TEST_SUITE_P(Rapidities, AgainstTheMotion,
 // luminance (~1e310 cd/m^2) overflows double. The samples are clamped to the float
 // maximum and counted, not dropped: the pixels are at the float maximum, not black. (A
 // field of view of 1e-300 degrees keeps every sample inside the blueshifted cone, which
-// at eta = 700 is ~1e-152 rad wide.)
+// at eta = 700 is ~1e-152 rad wide; that cone sees the whole world sphere, so the scene has
+// no object that could hide the background.)
 TEST(Overflow, SamplesBeyondDoubleAreClampedToTheFloatMaximumAndCounted) {
   const auto dir = test_dir("overflow_700");
   const auto s = write_text(dir / "s.json", R"({ "format": "relray-scene/1",
   "camera": { "fov_deg": 1e-300, "resolution": [3, 3], "position": [0, 0, 0], "forward": [0, 0, 1],
               "velocity": { "rapidity": 700, "direction": [0, 0, 1] } },
-  "materials": { "g": { "type": "lambert", "reflectance": 0.5 } },
-  "objects": [ { "type": "sphere", "center": [0, 0, -10], "radius": 1, "material": "g" } ],
+  "objects": [],
   "background": { "spectrum": { "planck": { "temperature_K": 2800 } } },
   "render": { "spp": 4 },
   "output": { "exr": "out.exr" } })");
@@ -175,9 +177,13 @@ TEST(ColdLight, Planck25KAtRestRendersUnderAutoAsUnderExact) {
       ASSERT_TRUE(std::isfinite(a)) << ch;
       EXPECT_NEAR(a, x, 1e-9 * std::abs(x) + 1e-30) << ch;
     }
-  // Grey 0.8 facing a 1000 lux light: Y = 0.8 * 1000 / pi (a deep-red light, so G > 0 at
-  // least; the luminance is checked by Normalisation tests elsewhere).
-  EXPECT_GT(img[0].at("G", 2, 2), 0.0f);
+  // Grey 0.8 facing a 1000 lux light: Y = 0.8 * 1000 / pi, the light being normalised with
+  // the quadrature that renders it (docs/physics.md section 4). Y from linear Rec.709 with
+  // the exact luminance row of the sRGB primaries (the colour is far out of gamut, so the
+  // rounded 0.2126/0.7152/0.0722 row would be off by ~3e-4 here).
+  const double y = 0.21263901 * img[0].at("R", 2, 2) + 0.71516868 * img[0].at("G", 2, 2) +
+                   0.07219232 * img[0].at("B", 2, 2);
+  EXPECT_NEAR(y / (800.0 / M_PI), 1.0, 1e-3);
 }
 
 } // namespace

@@ -20,7 +20,7 @@ inline constexpr long long kMaxSpp = 1LL << 24;
 inline constexpr long long kMaxSpectralSamples = 4096;
 // Temperatures in kelvin: a sanity bound (hotter than any physical blackbody source a
 // scene would hold). Radiance beyond double's range at extreme Doppler factors is
-// handled at render time: such samples are dropped and counted, never written.
+// handled at render time: such samples are clamped to the float maximum and counted.
 inline constexpr double kMaxTemperature = 1e12;
 // Illuminance (lux), emitter and background scales: a sanity bound that keeps the
 // spectral weights' products finite.

@@ -1,0 +1,103 @@
+// Issue 9 item 1: the reported Monte Carlo error (relray:relative_noise, Film::relative_noise)
+// against the actual error of the same render, measured against a 4096-spp reference of
+// the same scene with another seed (docs/outputs.md, "Error estimate"). The estimate is
+// built from each sample's luminance, so correlated channels (grey scenes: R, G and B
+// move together) are counted with their covariance. Stratified sampling converges faster
+// than independent samples, so the estimate overstates the actual error where the
+// integrand is smooth in a pixel; where texture is finer than a pixel it is close to it.
+// Stated: averaged over seeds, reported / actual lies in [0.85, 6] for every texture
+// scale and spp here, and is never below 0.85 (the estimate does not understate the error
+// by more than 15 %).
+#include "relray/render/renderer.h"
+#include "relray/scene/scene_loader.h"
+
+#include <cmath>
+#include <cstdio>
+#include <gtest/gtest.h>
+#include <sstream>
+
+namespace relray::render {
+namespace {
+
+// A checkered floor of grey 0.2 and 0.8 squares of side `size`, lit from above and seen
+// at a slant, so that the squares' size in pixels changes across the image (from finer
+// than a pixel to several pixels for the smallest size).
+scene::Scene floor_scene(double size, int spp, std::uint64_t seed) {
+  std::ostringstream s;
+  s.precision(17);
+  s << R"({ "format": "relray-scene/1",
+    "camera": { "fov_deg": 50, "resolution": [12, 12], "position": [0, 2, 0], "forward": [0, -0.6, 1] },
+    "lights": [ { "type": "directional", "direction_to_light": [0.3, 1, -0.2],
+                  "spectrum": { "planck": { "temperature_K": 5000 } }, "illuminance_lux": 1000 } ],
+    "materials": { "a": { "type": "lambert", "reflectance": 0.8 }, "b": { "type": "lambert", "reflectance": 0.2 } },
+    "objects": [ { "type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "a",
+                   "checker": { "size": )"
+    << size << R"(, "material": "b" } },
+                 { "type": "sphere", "center": [0.5, 0.7, 4], "radius": 0.7, "material": "b" } ],
+    "render": { "spp": )"
+    << spp << R"(, "seed": )" << seed << R"( } })";
+  return scene::load_scene_string(s.str(), "noise.json", ".");
+}
+
+std::vector<double> luminance(const Image& im) {
+  const auto& r = im.find("R")->data;
+  const auto& g = im.find("G")->data;
+  const auto& b = im.find("B")->data;
+  std::vector<double> y(r.size());
+  for (size_t i = 0; i < y.size(); ++i)
+    y[i] = 0.2126 * r[i] + 0.7152 * g[i] + 0.0722 * b[i];
+  return y;
+}
+
+TEST(NoiseEstimate, ReportedErrorTracksTheActualErrorAcrossSppAndTextureScales) {
+  for (double size : {0.01, 0.1, 1.0}) {
+    const std::vector<double> ref = luminance(render(floor_scene(size, 4096, 999), RenderSettings{}).image);
+    double mean_ref = 0.0;
+    for (double v : ref)
+      mean_ref += v / double(ref.size());
+    for (int spp : {4, 16, 64}) {
+      double actual2 = 0.0, reported2 = 0.0;
+      const int seeds = 4;
+      for (int seed = 1; seed <= seeds; ++seed) {
+        const RenderResult r = render(floor_scene(size, spp, std::uint64_t(seed)), RenderSettings{});
+        const std::vector<double> y = luminance(r.image);
+        double e2 = 0.0;
+        for (size_t i = 0; i < y.size(); ++i)
+          e2 += (y[i] - ref[i]) * (y[i] - ref[i]) / double(y.size());
+        // The reference's own error (1/64 of the variance at 64 spp) is left in: it only
+        // makes the actual error look larger, by <= 1 %.
+        actual2 += e2 / (mean_ref * mean_ref) / seeds;
+        ASSERT_GT(r.stats.relative_noise, 0.0);
+        reported2 += r.stats.relative_noise * r.stats.relative_noise / seeds;
+      }
+      const double ratio = std::sqrt(reported2 / actual2);
+      std::printf("checker %g, %d spp: reported %.4g, actual %.4g, ratio %.3g\n", size, spp, std::sqrt(reported2),
+                  std::sqrt(actual2), ratio);
+      EXPECT_GE(ratio, 0.85) << "checker " << size << " spp " << spp;
+      EXPECT_LE(ratio, 6.0) << "checker " << size << " spp " << spp;
+    }
+  }
+}
+
+// A grey scene, where R, G and B of each sample move together: the variance of the
+// luminance is then (sum_k w_k sigma_k)^2, not sum_k w_k^2 sigma_k^2 (which leaves out the
+// covariances and reads ~25 % low for grey). The per-sample luminance gets it right:
+// check it against the same pixel's RGB standard errors, which for perfectly correlated
+// channels (a grey reflectance under one light) give sigma_Y = sum_k w_k sigma_k.
+TEST(NoiseEstimate, CorrelatedChannelsAreCountedWithTheirCovariance) {
+  Film film(1, 1, {scene::Aov::Stderr});
+  PixelEstimate e;
+  for (int s = 0; s < 64; ++s) {
+    const double k = 1.0 + 0.5 * std::sin(0.7 * s); // one brightness for every channel
+    ASSERT_EQ(film.add_sample(e, glm::dvec3(0.9505, 1.0, 1.089) * k), SampleFate::Added);
+  }
+  const glm::dvec3 se = e.standard_error();
+  const double correlated = 0.2126 * se.x + 0.7152 * se.y + 0.0722 * se.z;
+  const double independent = std::sqrt(0.2126 * 0.2126 * se.x * se.x + 0.7152 * 0.7152 * se.y * se.y +
+                                       0.0722 * 0.0722 * se.z * se.z);
+  EXPECT_NEAR(std::sqrt(e.luminance_variance()) / correlated, 1.0, 1e-9);
+  EXPECT_GT(correlated / independent, 1.2); // the old sum of variances read this much low
+}
+
+} // namespace
+} // namespace relray::render
