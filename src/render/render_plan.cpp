@@ -28,6 +28,8 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
   const std::vector<double>& probes = sensor.probes();
   p.doppler_min = *std::min_element(probes.begin(), probes.end());
   p.doppler_max = *std::max_element(probes.begin(), probes.end());
+  p.spectral_bound_covers_observer = !fx.doppler || p.at_rest ||
+                                     observer.velocity().rapidity() <= sensor.policy().rapidity * (1.0 + 1e-12);
   const ShadingModel& m = scene.shading();
   for (size_t l = 0; l < m.lights.size(); ++l) {
     const PreparedLight& pl = m.lights[l];
@@ -87,6 +89,9 @@ std::string RenderPlan::describe() const {
   s.precision(3);
   s << "spectral error bound (tolerance " << spectral_tolerance << " relative, over D in [" << doppler_min << ", "
     << doppler_max << "]; |Q_N - Q_(N+1)/2|, docs/physics.md section 4):\n";
+  if (!spectral_bound_covers_observer)
+    s << "  NOT COVERING this observer: its D range is wider than the one checked (the scene was prepared for "
+         "slower observers)\n";
   if (spectral_terms.empty()) s << "  no smooth spectra (lines are exact sums)\n";
   for (const SpectralTermPlan& t : spectral_terms) {
     s << "  " << t.what << ": " << t.nodes << " nodes" << (t.nodes > spectral_samples ? " (raised)" : "")

@@ -42,17 +42,20 @@ void set_observer(scene::CameraDesc& c, int i) {
 
 TEST(Frames, TenObserversOfOnePreparedSceneEqualSingleFrameRenders) {
   const scene::Scene base = load();
-  const PreparedScene prepared(base); // built once for all ten frames
+  // Built once for all ten frames; the spectral error bound covers the fastest observer
+  // (rapidity 0.3 * 9), as a sequence's does (docs/physics.md section 4).
+  const double max_rapidity = 2.7;
+  const PreparedScene prepared(base, max_rapidity);
   const auto projection = camera::make_projection(base.camera);
   const FrameOptions options{3, 11, 2};
   for (int i = 0; i < 10; ++i) {
     scene::Scene single = base;
     set_observer(single.camera, i);
-    const RenderResult frame = render_observer(prepared, camera::Observer::from_camera(single.camera),
-                                               *projection, base.output.aovs, options, true);
-    RenderSettings settings;
-    settings.reproducible = true;
-    const RenderResult alone = render(single, settings); // prepares everything again
+    const camera::Observer observer = camera::Observer::from_camera(single.camera);
+    const RenderResult frame = render_observer(prepared, observer, *projection, base.output.aovs, options, true);
+    const PreparedScene again(single, max_rapidity); // prepares everything again
+    const RenderResult alone =
+        render_observer(again, observer, *camera::make_projection(single.camera), single.output.aovs, options, true);
     relray_test::expect_same_bytes(frame.image, alone.image, "frame " + std::to_string(i));
     EXPECT_GT(frame.stats.primary_rays, 0u);
   }

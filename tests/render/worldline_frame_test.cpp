@@ -1,13 +1,16 @@
 // A frame of a worldline camera: an Observer built from a worldline sample and rendered
 // with render_observer on one PreparedScene equals, byte for byte, the single-frame
-// render() of a scene whose camera has that sample's event, velocity and orientation.
+// render of a scene whose camera has that sample's event, velocity and orientation,
+// prepared again (with the same rapidity bound for the spectral error bound).
 #include "relray/camera/observer.h"
 #include "relray/render/renderer.h"
 #include "relray/scene/scene_loader.h"
 #include "relray/scene/worldline_file.h"
 #include "support/image_compare.h"
 
+#include <algorithm>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <numbers>
@@ -47,10 +50,15 @@ std::string orbit_file() {
 
 TEST(WorldlineFrame, ObserverFromASampleEqualsTheSingleFrameRenderOfThatCamera) {
   const scene::Scene base = scene::load_scene_string(kScene, "wl_frame.json", ".");
-  const PreparedScene prepared(base);
+  const relativity::Worldline w = scene::load_worldline_string(orbit_file(), "orbit.csv");
+  // The spectral error bound covers the worldline's fastest row, as `relray render
+  // --worldline` prepares it (docs/physics.md section 4).
+  double max_rapidity = 0.0;
+  for (const relativity::WorldlineRow& row : w.rows())
+    max_rapidity = std::max(max_rapidity, std::asinh(glm::length(row.u)));
+  const PreparedScene prepared(base, max_rapidity);
   const auto projection = camera::make_projection(base.camera);
   const FrameOptions options{std::uint32_t(base.render.spp), base.render.seed, 2};
-  const relativity::Worldline w = scene::load_worldline_string(orbit_file(), "orbit.csv");
   bool turned = false;
   for (double f : {0.0, 0.37, 0.81, 1.0}) {
     const double tau = w.tau_begin() + f * (w.tau_end() - w.tau_begin());
@@ -67,9 +75,10 @@ TEST(WorldlineFrame, ObserverFromASampleEqualsTheSingleFrameRenderOfThatCamera) 
     single.camera.velocity = s.velocity;
     single.camera.forward = forward;
     single.camera.up = up;
-    RenderSettings settings;
-    settings.reproducible = true;
-    const RenderResult alone = render(single, settings);
+    const PreparedScene again(single, max_rapidity); // prepares everything again
+    const RenderResult alone = render_observer(again, camera::Observer::from_camera(single.camera),
+                                               *camera::make_projection(single.camera), single.output.aovs,
+                                               options, true);
     relray_test::expect_same_bytes(frame.image, alone.image, "tau " + std::to_string(tau));
     EXPECT_GT(frame.stats.primary_rays, 0u);
     EXPECT_NEAR(s.velocity.beta(), 0.6, 1e-3); // a geodesic step dips a little below the circle's speed

@@ -255,7 +255,7 @@ TEST(SceneErrors, RenderAndOutput) {
   EXPECT_SCENE_ERROR(error_with("/output", Json::parse(R"({"aovs": ["depth", "normal", "depth"]})")),
                      "output.aovs[2]", "duplicate AOV \"depth\"");
   EXPECT_SCENE_ERROR(error_with("/output", Json::parse(R"({"aovs": ["albedo"]})")), "output.aovs[0]",
-                     "expected one of \"doppler\", \"depth\"");
+                     "expected one of \"doppler\", \"log_doppler\", \"depth\"");
   EXPECT_SCENE_ERROR(error_with("/output", Json::parse(R"({"exr": ""})")), "output.exr", "non-empty");
   EXPECT_SCENE_ERROR(error_with("/output", Json::parse(R"({"exr": 3})")), "output.exr",
                      "expected a string, got 3");

@@ -39,6 +39,9 @@ struct RenderPlan {
   // The spectral error bound: the tolerance, the D range it covers, and every term.
   double spectral_tolerance = 0.0;
   double doppler_min = 1.0, doppler_max = 1.0;
+  // The frame's observer is within the rapidity the bound was computed for (a PreparedScene
+  // made for slower observers does not cover it; the plan says so).
+  bool spectral_bound_covers_observer = true;
   std::vector<SpectralTermPlan> spectral_terms;
   double spectral_error_max() const; // the largest term bound (0 without smooth terms)
   // "term: N nodes, error <= E (at D = d)" for each term, joined by "; ".
