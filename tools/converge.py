@@ -62,7 +62,8 @@ def relative_error(y_path, ref_y_path):
 
 def write_png(path, series, width=640, height=420):
     """A log-log plot without text: each series is (points [(x, y)], (r, g, b))."""
-    pts = [p for s, _ in series for p in s if p[0] > 0 and p[1] > 0]
+    series = [([p for p in s if p[0] > 0 and p[1] > 0], c) for s, c in series]  # drops NaN too
+    pts = [p for s, _ in series for p in s]
     lx = [math.log10(p[0]) for p in pts]
     ly = [math.log10(p[1]) for p in pts]
     x0, x1 = math.floor(min(lx)), math.ceil(max(lx))
@@ -140,7 +141,8 @@ def main():
             luminance(out, y)
             noise = attribute(out, "relray:relative_noise")
             spectral = attribute(out, "relray:spectral_error_max")
-            est = math.hypot(max(noise, 0.0), spectral)
+            # No Monte Carlo estimate at 1 spp (relray:relative_noise = -1): none combined.
+            est = math.hypot(noise, spectral) if noise >= 0.0 else float("nan")
             err = relative_error(y, ref_y)
             rows.append([name, samples, spp, secs, err, noise, spectral, est])
             print(f"{name}: {samples} nodes, {spp} spp, {secs:.3f} s, actual {err:.4g}, estimated {est:.4g} "

@@ -65,8 +65,8 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
   relray::render::RenderResult r;
   if (target.target_noise > 0.0 || target.time_limit_s > 0.0) {
     // Passes of doubling spp (docs/outputs.md, "Rendering to a target").
-    relray::render::TargetResult t = relray::render::render_to_target(prepared, observer, *projection,
-                                                                      sc.output.aovs, options, reproducible, target);
+    relray::render::TargetResult t = relray::render::render_to_target(
+        prepared, observer, *projection, sc.output.aovs, options, reproducible, target);
     for (const relray::render::PassReport& p : t.passes)
       std::printf("pass: %u spp, noise %.3g %%, %.3f s\n", p.spp, 100.0 * p.relative_noise, p.seconds);
     std::printf("target: %s after %zu passes, %u spp\n", t.stop_reason.c_str(), t.passes.size(),
@@ -75,12 +75,15 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
     sc.render.spp = int(t.passes.back().spp);
     std::string passes;
     for (const relray::render::PassReport& p : t.passes)
-      passes += (passes.empty() ? "" : ", ") + std::to_string(p.spp) + " spp: " + std::to_string(p.relative_noise);
+      passes +=
+          (passes.empty() ? "" : ", ") + std::to_string(p.spp) + " spp: " + std::to_string(p.relative_noise);
     r.image.attributes.push_back(relray::render::Attribute::str(
         "relray:target", "target noise " + std::to_string(target.target_noise) + ", time limit " +
-                             std::to_string(target.time_limit_s) + " s: " + t.stop_reason + "; passes " + passes));
+                             std::to_string(target.time_limit_s) + " s: " + t.stop_reason + "; passes " +
+                             passes));
   } else {
-    r = relray::render::render_observer(prepared, observer, *projection, sc.output.aovs, options, reproducible);
+    r = relray::render::render_observer(prepared, observer, *projection, sc.output.aovs, options,
+                                        reproducible);
   }
   relray::io::write_exr(r.image, sc.output.exr);
   const auto& st = r.stats;
@@ -93,11 +96,10 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
       r.image.width, r.image.height, sc.render.spp, st.seconds, mrays, (unsigned long long)st.primary_rays,
       (unsigned long long)st.shadow_rays, st.threads, noise, sc.output.exr.string().c_str());
   if (st.nonfinite_samples > 0)
-    std::fprintf(
-        stderr,
-        "relray: warning: %llu samples were NaN and were left out of their pixels; see "
-        "relray:nonfinite_samples in the metadata\n",
-        (unsigned long long)st.nonfinite_samples);
+    std::fprintf(stderr,
+                 "relray: warning: %llu samples were NaN and were left out of their pixels; see "
+                 "relray:nonfinite_samples in the metadata\n",
+                 (unsigned long long)st.nonfinite_samples);
   if (st.clamped_samples > 0)
     std::fprintf(stderr,
                  "relray: warning: %llu samples overflowed double (beyond ~1.8e308, e.g. T/D at eta ~ 700) "
@@ -144,11 +146,13 @@ int main(int argc, char** argv) {
                    "Leave wall time and thread count out of the metadata (byte-identical files)");
   render->add_flag("-v,--verbose", verbose, "Print the render plan before rendering");
   relray::render::TargetOptions target;
-  render->add_option("--target-noise", target.target_noise,
-                     "Render passes of doubling spp until the estimated relative noise is at most P")
+  render
+      ->add_option("--target-noise", target.target_noise,
+                   "Render passes of doubling spp until the estimated relative noise is at most P")
       ->check(CLI::Range(1e-9, 10.0));
-  render->add_option("--time-limit", target.time_limit_s,
-                     "Render passes of doubling spp while the next one fits in S seconds")
+  render
+      ->add_option("--time-limit", target.time_limit_s,
+                   "Render passes of doubling spp while the next one fits in S seconds")
       ->check(CLI::Range(1e-6, 1e9));
   relray::cli::SequenceOptions seq;
   render->add_option("--worldline", seq.worldline,
@@ -180,7 +184,8 @@ int main(int argc, char** argv) {
         throw std::runtime_error(
             "--display makes one image: with --worldline, run `relray display` on the frames");
       if (target.target_noise > 0.0 || target.time_limit_s > 0.0)
-        throw std::runtime_error("--target-noise and --time-limit render one image, not a --worldline sequence");
+        throw std::runtime_error(
+            "--target-noise and --time-limit render one image, not a --worldline sequence");
       seq.output = output;
       seq.threads = threads;
       seq.reproducible = reproducible;

@@ -3,9 +3,9 @@
 #include "relray/spectral/colour.h"
 
 #include <algorithm>
+#include <cmath>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
-#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -50,7 +50,9 @@ const std::vector<AovSpec>& aov_table() {
        "natural logarithm of the centre ray's Doppler factor, exact where D leaves float32",
        false,
        false,
-       [](const CentreSample& c, const PixelEstimate&, int) { return c.has_ray ? std::log(c.doppler) : 0.0; }},
+       [](const CentreSample& c, const PixelEstimate&, int) {
+         return c.has_ray ? std::log(c.doppler) : 0.0;
+       }},
       {scene::Aov::Depth,
        {"Z"},
        "scene units",
@@ -109,9 +111,7 @@ glm::dvec3 PixelEstimate::standard_error() const {
   return n > 1 ? glm::sqrt(m2 / (double(n) * double(n - 1))) : glm::dvec3(0.0);
 }
 
-double PixelEstimate::luminance_variance() const {
-  return n > 1 ? m2_y / (double(n) * double(n - 1)) : 0.0;
-}
+double PixelEstimate::luminance_variance() const { return n > 1 ? m2_y / (double(n) * double(n - 1)) : 0.0; }
 
 Film::Film(int width, int height, const std::vector<scene::Aov>& keys)
     : width_(width), height_(height), xyz_to_rgb_(spectral::xyz_to_rec709_matrix()) {

@@ -62,9 +62,14 @@ struct FrameContext {
       if (!d) continue; // no ray through this film point: the sample adds nothing
       const relativity::AberratedDirection w = to_world(observer.to_frame(*d), c);
       switch (film.add_sample(e, integrator.Li(world_ray(w.direction), w.doppler, c.in))) {
-      case SampleFate::Added: break;
-      case SampleFate::Clamped: ++c.clamped; break;  // overflowed double: at the float maximum, reported
-      case SampleFate::Dropped: ++c.nonfinite; break; // NaN: left out of the mean, reported
+      case SampleFate::Added:
+        break;
+      case SampleFate::Clamped:
+        ++c.clamped;
+        break; // overflowed double: at the float maximum, reported
+      case SampleFate::Dropped:
+        ++c.nonfinite;
+        break; // NaN: left out of the mean, reported
       }
     }
     CentreSample cs;
@@ -116,8 +121,8 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   // More threads than cores only oversubscribe; TBB would refuse the extra workers anyway.
   const int cores = tbb::this_task_arena::max_concurrency();
   const int threads = opt.threads > 0 ? std::min(opt.threads, cores) : cores;
-  std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, clamped{0}, aberrations{0}, dopplers{0},
-      spectral{0};
+  std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, clamped{0}, aberrations{0},
+      dopplers{0}, spectral{0};
 
   const auto t0 = std::chrono::steady_clock::now();
   tbb::task_arena arena(threads);

@@ -28,8 +28,8 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
   const std::vector<double>& probes = sensor.probes();
   p.doppler_min = *std::min_element(probes.begin(), probes.end());
   p.doppler_max = *std::max_element(probes.begin(), probes.end());
-  p.spectral_bound_covers_observer = !fx.doppler || p.at_rest ||
-                                     observer.velocity().rapidity() <= sensor.policy().rapidity * (1.0 + 1e-12);
+  p.spectral_bound_covers_observer =
+      !fx.doppler || p.at_rest || observer.velocity().rapidity() <= sensor.policy().rapidity * (1.0 + 1e-12);
   const ShadingModel& m = scene.shading();
   for (size_t l = 0; l < m.lights.size(); ++l) {
     const PreparedLight& pl = m.lights[l];
@@ -37,11 +37,13 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
                                 pl.error.relative, pl.error.at_doppler, pl.within_tolerance});
   }
   auto add = [&](const RadianceTerm& t, const std::string& what) {
-    if (t.smooth) p.spectral_terms.push_back({what, t.nodes, t.error.relative, t.error.at_doppler, t.within_tolerance});
+    if (t.smooth)
+      p.spectral_terms.push_back({what, t.nodes, t.error.relative, t.error.at_doppler, t.within_tolerance});
   };
   for (size_t i = 0; i < m.materials.size(); ++i) {
     const std::string name =
-        "material '" + (i < scene.material_names().size() ? scene.material_names()[i] : std::to_string(i)) + "'";
+        "material '" + (i < scene.material_names().size() ? scene.material_names()[i] : std::to_string(i)) +
+        "'";
     const PreparedMaterial& pm = m.materials[i];
     if (pm.emitter) add(pm.emission, name + " emission");
     for (size_t l = 0; l < pm.per_light.size(); ++l)
@@ -63,8 +65,8 @@ std::string RenderPlan::spectral_error_summary() const {
   s.precision(3);
   for (size_t i = 0; i < spectral_terms.size(); ++i) {
     const SpectralTermPlan& t = spectral_terms[i];
-    s << (i ? "; " : "") << t.what << ": " << t.nodes << " nodes, error <= " << t.error << " (at D = " << t.at_doppler
-      << ")" << (t.within_tolerance ? "" : " ABOVE TOLERANCE at the node cap");
+    s << (i ? "; " : "") << t.what << ": " << t.nodes << " nodes, error <= " << t.error
+      << " (at D = " << t.at_doppler << ")" << (t.within_tolerance ? "" : " ABOVE TOLERANCE at the node cap");
   }
   return s.str();
 }
@@ -87,10 +89,11 @@ std::string RenderPlan::describe() const {
   else
     s << "  every smooth term: direct quadrature D^-5 L(lambda'/D); lines: exact sums\n";
   s.precision(3);
-  s << "spectral error bound (tolerance " << spectral_tolerance << " relative, over D in [" << doppler_min << ", "
-    << doppler_max << "]; |Q_N - Q_(N+1)/2|, docs/physics.md section 4):\n";
+  s << "spectral error bound (tolerance " << spectral_tolerance << " relative, over D in [" << doppler_min
+    << ", " << doppler_max << "]; |Q_N - Q_(N+1)/2|, docs/physics.md section 4):\n";
   if (!spectral_bound_covers_observer)
-    s << "  NOT COVERING this observer: its D range is wider than the one checked (the scene was prepared for "
+    s << "  NOT COVERING this observer: its D range is wider than the one checked (the scene was prepared "
+         "for "
          "slower observers)\n";
   if (spectral_terms.empty()) s << "  no smooth spectra (lines are exact sums)\n";
   for (const SpectralTermPlan& t : spectral_terms) {

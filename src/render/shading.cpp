@@ -51,15 +51,16 @@ const spectral::SpectralQuadrature& SpectralSensor::quadrature(int nodes) const 
   return *q;
 }
 
-SpectralSensor::Choice SpectralSensor::choose(const spectral::SmoothSpectrum& s, const std::vector<double>& probes,
-                                              int min_nodes) const {
+SpectralSensor::Choice SpectralSensor::choose(const spectral::SmoothSpectrum& s,
+                                              const std::vector<double>& probes, int min_nodes) const {
   Choice c;
   int n = std::max(policy_.samples, min_nodes);
   for (;;) {
     // The half-node partner of N nodes is (N + 1) / 2: for N = 2M - 1 the same nodes
     // every other one, so the ladder re-uses every quadrature it builds.
     c.nodes = n;
-    c.error = spectral::quadrature_error(s, quadrature(n), quadrature(std::max(2, (n + 1) / 2)), probes, effects_);
+    c.error =
+        spectral::quadrature_error(s, quadrature(n), quadrature(std::max(2, (n + 1) / 2)), probes, effects_);
     c.within_tolerance = c.error.relative <= policy_.tolerance;
     if (c.within_tolerance || 2 * n - 1 > policy_.max_samples) return c;
     n = 2 * n - 1;

@@ -71,8 +71,8 @@ TEST_P(AgainstTheMotion, EveryRowBelowTheHorizonHitsTheFloorWithItsTOverDColour)
   const double T = fc.planck ? 6000.0 * std::exp(fc.eta) : 1e12;
   std::ostringstream spec;
   spec.precision(17);
-  spec << (fc.planck ? R"({ "planck": { "temperature_K": )" : R"({ "rayleigh_jeans": { "temperature_K": )") << T
-       << " } }";
+  spec << (fc.planck ? R"({ "planck": { "temperature_K": )" : R"({ "rayleigh_jeans": { "temperature_K": )")
+       << T << " } }";
   const auto dir = test_dir("floor_eta_" + std::to_string(int(fc.eta)));
   const auto s = write_text(dir / "s.json", floor_scene(fc.eta, spec.str(), fc.scale));
   const RunResult r = run_relray("render " + s.string());
@@ -91,8 +91,9 @@ TEST_P(AgainstTheMotion, EveryRowBelowTheHorizonHitsTheFloorWithItsTOverDColour)
       // (docs/physics.md section 3); beyond eta ~ 100 it is too dim for float32 (0).
       const long double Tp = (long double)T / D;
       const std::array<long double, 3> xyz =
-          fc.planck ? oracle::blackbody_xyz(Tp)
-                    : oracle::CieTable::get().trapezoid_xyz([Tp](long double l) { return oracle::rayleigh_jeans(l, Tp); });
+          fc.planck ? oracle::blackbody_xyz(Tp) : oracle::CieTable::get().trapezoid_xyz([Tp](long double l) {
+            return oracle::rayleigh_jeans(l, Tp);
+          });
       const std::array<double, 3> want = to_rgb(xyz, 683.0 * fc.scale);
       const double wy = 0.2126 * want[0] + 0.7152 * want[1] + 0.0722 * want[2];
       const double gy = 0.2126 * e.at("R", i, j) + 0.7152 * e.at("G", i, j) + 0.0722 * e.at("B", i, j);
@@ -113,10 +114,10 @@ TEST_P(AgainstTheMotion, EveryRowBelowTheHorizonHitsTheFloorWithItsTOverDColour)
 }
 
 INSTANTIATE_TEST_SUITE_P(Rapidities, AgainstTheMotion,
-                         ::testing::Values(FloorCase{8, true, 1}, FloorCase{10, true, 1}, FloorCase{12, true, 1},
-                                           FloorCase{14, true, 1}, FloorCase{30, false, 1},
-                                           FloorCase{100, false, 1e29}, FloorCase{300, false, 1},
-                                           FloorCase{700, false, 1}));
+                         ::testing::Values(FloorCase{8, true, 1}, FloorCase{10, true, 1},
+                                           FloorCase{12, true, 1}, FloorCase{14, true, 1},
+                                           FloorCase{30, false, 1}, FloorCase{100, false, 1e29},
+                                           FloorCase{300, false, 1}, FloorCase{700, false, 1}));
 
 // eta = 700 looking along the motion at a 2800 K background: T/D ~ 5e305 K, whose
 // luminance (~1e310 cd/m^2) overflows double. The samples are clamped to the float

@@ -29,7 +29,8 @@ std::array<double, 3> xyz_of(const Exr& e, int x, int y) {
 
 // Within the light's bound plus the term's (each <= 1e-3 of the largest component) and
 // float rounding.
-void expect_xyz_near(const std::array<double, 3>& got, const std::array<double, 3>& want, const std::string& what) {
+void expect_xyz_near(const std::array<double, 3>& got, const std::array<double, 3>& want,
+                     const std::string& what) {
   const double scale = std::max({std::abs(want[0]), std::abs(want[1]), std::abs(want[2])});
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(got[size_t(k)], want[size_t(k)], 2e-3 * scale) << what << " component " << k;

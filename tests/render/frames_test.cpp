@@ -52,10 +52,11 @@ TEST(Frames, TenObserversOfOnePreparedSceneEqualSingleFrameRenders) {
     scene::Scene single = base;
     set_observer(single.camera, i);
     const camera::Observer observer = camera::Observer::from_camera(single.camera);
-    const RenderResult frame = render_observer(prepared, observer, *projection, base.output.aovs, options, true);
+    const RenderResult frame =
+        render_observer(prepared, observer, *projection, base.output.aovs, options, true);
     const PreparedScene again(single, max_rapidity); // prepares everything again
-    const RenderResult alone =
-        render_observer(again, observer, *camera::make_projection(single.camera), single.output.aovs, options, true);
+    const RenderResult alone = render_observer(again, observer, *camera::make_projection(single.camera),
+                                               single.output.aovs, options, true);
     relray_test::expect_same_bytes(frame.image, alone.image, "frame " + std::to_string(i));
     EXPECT_GT(frame.stats.primary_rays, 0u);
   }

@@ -71,8 +71,8 @@ TEST(NoiseEstimate, ReportedErrorTracksTheActualErrorAcrossSppAndTextureScales) 
         reported2 += r.stats.relative_noise * r.stats.relative_noise / seeds;
       }
       const double ratio = std::sqrt(reported2 / actual2);
-      std::printf("checker %g, %d spp: reported %.4g, actual %.4g, ratio %.3g\n", size, spp, std::sqrt(reported2),
-                  std::sqrt(actual2), ratio);
+      std::printf("checker %g, %d spp: reported %.4g, actual %.4g, ratio %.3g\n", size, spp,
+                  std::sqrt(reported2), std::sqrt(actual2), ratio);
       EXPECT_GE(ratio, 0.85) << "checker " << size << " spp " << spp;
       EXPECT_LE(ratio, 6.0) << "checker " << size << " spp " << spp;
     }

@@ -10,8 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <glm/geometric.hpp>
 #include <cstdio>
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <numbers>
 
@@ -76,9 +76,9 @@ TEST(WorldlineFrame, ObserverFromASampleEqualsTheSingleFrameRenderOfThatCamera) 
     single.camera.forward = forward;
     single.camera.up = up;
     const PreparedScene again(single, max_rapidity); // prepares everything again
-    const RenderResult alone = render_observer(again, camera::Observer::from_camera(single.camera),
-                                               *camera::make_projection(single.camera), single.output.aovs,
-                                               options, true);
+    const RenderResult alone =
+        render_observer(again, camera::Observer::from_camera(single.camera),
+                        *camera::make_projection(single.camera), single.output.aovs, options, true);
     relray_test::expect_same_bytes(frame.image, alone.image, "tau " + std::to_string(tau));
     EXPECT_GT(frame.stats.primary_rays, 0u);
     EXPECT_NEAR(s.velocity.beta(), 0.6, 1e-3); // a geodesic step dips a little below the circle's speed

@@ -96,7 +96,8 @@ TEST(Observation, ColdPlanckWithAHugeScaleStaysExact) {
     }
   }
   // At rest the reddest node carries a normal, non-zero value.
-  const auto at_rest = make_observation(std::make_shared<PlanckSpectrum>(25.0, 1e300), q128(), kSwitches[0], true);
+  const auto at_rest =
+      make_observation(std::make_shared<PlanckSpectrum>(25.0, 1e300), q128(), kSwitches[0], true);
   EXPECT_GT(at_rest->xyz(1.0).x, 0.0);
   EXPECT_TRUE(std::isfinite(at_rest->xyz(1.0).x));
 }

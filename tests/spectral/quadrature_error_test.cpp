@@ -92,3 +92,46 @@ TEST(QuadratureError, ProbesSpanTheObserversDopplerRange) {
 }
 
 } // namespace
+
+namespace {
+
+// The other kinds a render binds: a reflectance times a light (a product, by direct
+// quadrature) and Rayleigh-Jeans. The bound holds for them too.
+class Ramp final : public SmoothSpectrum {
+public:
+  double value(double l) const override { return std::clamp((l - 400e-9) / 300e-9, 0.05, 0.95); }
+  std::string describe() const override { return "ramp (test)"; }
+};
+
+TEST(QuadratureError, BoundsProductsAndRayleighJeans) {
+  const auto& cmf = relray_test::spectral::cmf();
+  const relray::relativity::Effects fx = relray_test::spectral::fx(true, true);
+  const auto ramp = std::make_shared<Ramp>();
+  for (double T : {100.0, 2800.0}) {
+    const ProductSpectrum lit(ramp, std::make_shared<PlanckSpectrum>(T, 1.0), 1.0);
+    const RayleighJeansSpectrum rj(T, 1.0);
+    for (double D : {0.5, 1.0, 2.0}) {
+      const long double Dl = D;
+      auto ref_lit = o::CieTable::get().fine_xyz(
+          [&](long double l) {
+            return std::pow(Dl, -5.0L) * ramp->value(double(l / Dl)) * o::planck(l / Dl, T);
+          },
+          64);
+      auto ref_rj = o::CieTable::get().fine_xyz(
+          [&](long double l) { return std::pow(Dl, -5.0L) * o::rayleigh_jeans(l / Dl, T); }, 64);
+      for (auto* r : {&ref_lit, &ref_rj})
+        for (long double& v : *r)
+          v *= o::kKm;
+      for (int n : {128, 509}) {
+        const SpectralQuadrature q(cmf, n), half(cmf, (n + 1) / 2);
+        const double a_lit = actual_error(observed_xyz(lit, D, fx, q), ref_lit);
+        const double a_rj = actual_error(observed_xyz(rj, D, fx, q), ref_rj);
+        EXPECT_GE(quadrature_error(lit, q, half, {D}, fx).relative, a_lit) << T << " " << D << " " << n;
+        // Rayleigh-Jeans is smooth: its error is ~1e-6 and the oracle's own ~1e-9.
+        EXPECT_GE(quadrature_error(rj, q, half, {D}, fx).relative, a_rj) << T << " " << D << " " << n;
+      }
+    }
+  }
+}
+
+} // namespace

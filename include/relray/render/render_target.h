@@ -15,8 +15,8 @@
 namespace relray::render {
 
 struct TargetOptions {
-  double target_noise = 0.0;       // relative (relray:relative_noise); 0: no target
-  double time_limit_s = 0.0;       // wall-clock budget for all passes; 0: none
+  double target_noise = 0.0;        // relative (relray:relative_noise); 0: no target
+  double time_limit_s = 0.0;        // wall-clock budget for all passes; 0: none
   std::uint32_t max_spp = 1u << 20; // the ladder stops here
 };
 

@@ -45,10 +45,10 @@ struct RadianceTerm {
 
 // How the sensor chooses wavelength nodes per term (docs/physics.md section 4).
 struct SpectralPolicy {
-  int samples = 128;         // render.spectral.samples: the least node count of every term
-  double tolerance = 1e-3;   // relative quadrature error allowed per term
-  int max_samples = 16384;   // node counts are raised (N -> 2N - 1) up to this
-  double rapidity = 0.0;     // the observer's: the Doppler range checked is [e^-eta, e^eta]
+  int samples = 128;       // render.spectral.samples: the least node count of every term
+  double tolerance = 1e-3; // relative quadrature error allowed per term
+  int max_samples = 16384; // node counts are raised (N -> 2N - 1) up to this
+  double rapidity = 0.0;   // the observer's: the Doppler range checked is [e^-eta, e^eta]
 };
 
 // The spectral sensor: CIE colour-matching functions and the observer-frame wavelength
@@ -86,7 +86,8 @@ public:
   };
   // The least node count >= max(samples, min_nodes) on the ladder N -> 2N - 1 whose bound
   // over `probes` is within the tolerance (or the largest one, marked not within it).
-  Choice choose(const spectral::SmoothSpectrum& s, const std::vector<double>& probes, int min_nodes = 0) const;
+  Choice choose(const spectral::SmoothSpectrum& s, const std::vector<double>& probes,
+                int min_nodes = 0) const;
   // The Doppler factors the render's terms are checked at (spectral::doppler_probes).
   const std::vector<double>& probes() const { return probes_; }
   // K_m sum_j W_j.y s(lambda_j) with the `nodes`-node quadrature: illuminance in lux of an
