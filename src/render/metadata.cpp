@@ -84,7 +84,9 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
   a.push_back(Attribute::real("relray:relative_noise", st.relative_noise));
   a.push_back(
       Attribute::str("relray:relative_noise_definition",
-                     "rms over pixels of the standard error of pixel luminance / mean pixel luminance; "
+                     "rms over pixels of the standard error of pixel luminance (from each sample's "
+                     "luminance, so the channels' covariances are in it) / mean pixel luminance; treats the "
+                     "stratified samples as independent, so it overstates smooth pixels' error (docs/outputs.md); "
                      "-1 when there is no estimate (spp < 2, black image)"));
   // Counts as doubles: exact up to 2^53, where EXR's int attributes stop at 2^31.
   a.push_back(Attribute::real("relray:nonfinite_samples", double(st.nonfinite_samples)));
