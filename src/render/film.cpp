@@ -81,13 +81,17 @@ const std::vector<AovSpec>& aov_table() {
        true,
        false,
        [](const CentreSample& c, const PixelEstimate&, int) { return double(c.object); }},
+      // stderr.Y from each sample's luminance (channel covariances included): the per-pixel
+      // term of the image's relative_noise.
       {scene::Aov::Stderr,
-       {"stderr.R", "stderr.G", "stderr.B"},
-       "as R, G, B",
-       "standard error of the pixel mean",
+       {"stderr.R", "stderr.G", "stderr.B", "stderr.Y"},
+       "as R, G, B; Y in cd/m^2",
+       "standard error of the pixel mean per channel, and of its luminance",
        false,
        true,
-       [](const CentreSample&, const PixelEstimate& e, int k) { return e.standard_error()[k]; }},
+       [](const CentreSample&, const PixelEstimate& e, int k) {
+         return k < 3 ? e.standard_error()[k] : std::sqrt(e.luminance_variance());
+       }},
   };
   return table;
 }

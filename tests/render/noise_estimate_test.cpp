@@ -99,5 +99,20 @@ TEST(NoiseEstimate, CorrelatedChannelsAreCountedWithTheirCovariance) {
   EXPECT_GT(correlated / independent, 1.2); // the old sum of variances read this much low
 }
 
+// The per-pixel figure behind the image's: relative_noise = sqrt(mean stderr.Y^2) / mean Y.
+TEST(NoiseEstimate, TheImageFigureIsMadeOfThePerPixelLuminanceErrors) {
+  scene::Scene sc = floor_scene(0.1, 8, 3);
+  sc.output.aovs = {scene::Aov::Stderr};
+  const RenderResult r = render(sc, RenderSettings{});
+  const std::vector<double> y = luminance(r.image);
+  const auto& se = r.image.find("stderr.Y")->data;
+  double mean = 0.0, v = 0.0;
+  for (size_t i = 0; i < y.size(); ++i) {
+    mean += y[i] / double(y.size());
+    v += double(se[i]) * double(se[i]) / double(y.size());
+  }
+  EXPECT_NEAR(std::sqrt(v) / mean / r.stats.relative_noise, 1.0, 1e-5);
+}
+
 } // namespace
 } // namespace relray::render
