@@ -111,12 +111,9 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
   for (const Frame& f : frames)
     io::check_writable(f.file);
 
-  // The spectral error bound covers every frame's D (the rapidity along a row-to-row step
-  // is at most its ends': distance along a hyperbolic geodesic is convex).
-  double max_rapidity = sc.camera.velocity.rapidity();
-  for (const relativity::WorldlineRow& row : rows)
-    max_rapidity = std::max(max_rapidity, std::asinh(glm::length(row.u)));
-  const render::PreparedScene prepared(sc, max_rapidity);
+  // The spectral error bound covers every frame's D: the worldline's fastest row (above).
+  // The scene camera's own velocity is not used in a sequence, so it does not widen it.
+  const render::PreparedScene prepared(sc, max_eta);
   const auto projection = camera::make_projection(sc.camera);
   const render::FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, o.threads};
   const auto t0 = std::chrono::steady_clock::now();
