@@ -1,5 +1,9 @@
 #include "relray/render/prepared_scene.h"
 
+#include "relray/camera/observer.h"
+#include "relray/camera/projection.h"
+
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <stdexcept>
@@ -41,6 +45,50 @@ std::string scene_name(const scene::Scene& sc) {
 
 } // namespace
 
+static std::pair<double, double> camera_view_doppler_range(const scene::CameraDesc& cam) {
+  if (cam.velocity.at_rest()) return {1.0, 1.0};
+  const auto projection = camera::make_projection(cam);
+  const camera::Observer observer = camera::Observer::from_camera(cam);
+  // D on a 65 x 65 grid of film points, edges included. D = gamma (1 - beta d'.n) is smooth
+  // in the direction, so between grid points it moves by at most about the largest step
+  // seen between neighbours: the range is widened by that step in ln D on both sides.
+  constexpr int kGrid = 64;
+  double lo = INFINITY, hi = 0.0, step = 0.0;
+  std::vector<double> prev(kGrid + 1, 0.0);
+  for (int j = 0; j <= kGrid; ++j)
+    for (int i = 0; i <= kGrid; ++i) {
+      const double x = projection->width() * double(i) / kGrid, y = projection->height() * double(j) / kGrid;
+      const std::optional<glm::dvec3> d = projection->direction(x, y);
+      double ln = NAN;
+      if (d) {
+        const double D = observer.aberration().doppler_from_observer(observer.to_frame(*d));
+        lo = std::min(lo, D);
+        hi = std::max(hi, D);
+        ln = std::log(D);
+        if (i > 0 && std::isfinite(prev[size_t(i - 1)])) step = std::max(step, std::abs(ln - prev[size_t(i - 1)]));
+        if (j > 0 && std::isfinite(prev[size_t(i)])) step = std::max(step, std::abs(ln - prev[size_t(i)]));
+      }
+      prev[size_t(i)] = ln;
+    }
+  // The grid's rows overwrite prev as they go: prev[i - 1] is this row's left neighbour,
+  // prev[i] (before the write) the row above. A view with no ray at all: the whole sphere.
+  if (!(hi > 0.0)) return {0.0, 0.0};
+  return {lo * std::exp(-step), hi * std::exp(step)};
+}
+
+bool PreparedScene::spectral_bound_covers(const relativity::Velocity& v, const glm::dvec3& forward,
+                                          const glm::dvec3& up) const {
+  if (!effects_.doppler || v.at_rest()) return true;
+  if (view_) { // the camera's own observer, up to rounding
+    const glm::dvec3 f = glm::normalize(forward), u = glm::normalize(up - glm::dot(up, f) * f);
+    constexpr double kSame = 1e-12;
+    return std::abs(v.rapidity() - view_->rapidity) <= kSame * std::max(1.0, view_->rapidity) &&
+           glm::dot(v.direction(), view_->direction) > 1.0 - kSame && glm::dot(f, view_->forward) > 1.0 - kSame &&
+           glm::dot(u, view_->up) > 1.0 - kSame;
+  }
+  return v.rapidity() <= sensor_->policy().rapidity * (1.0 + 1e-12);
+}
+
 int ObjectShading::material_at(const glm::dvec3& p) const {
   if (checker_material < 0) return material;
   const glm::dvec3 q = p - origin;
@@ -65,6 +113,14 @@ PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity)
   SpectralPolicy policy;
   policy.samples = sc.render.spectral.samples;
   policy.rapidity = max_rapidity >= 0.0 ? max_rapidity : sc.camera.velocity.rapidity();
+  if (max_rapidity < 0.0) {
+    // A single frame of the scene camera: only the D its pixels see need the bound (a
+    // narrow forward view does not pay for the redshift behind it).
+    const auto [lo, hi] = camera_view_doppler_range(sc.camera);
+    policy.view_d_lo = lo;
+    policy.view_d_hi = hi;
+    if (hi > 0.0) view_ = View{sc.camera.velocity.rapidity(), sc.camera.velocity.direction(), sc.camera.forward, sc.camera.up};
+  }
   sensor_ = std::make_unique<const SpectralSensor>(*cmf_, policy, sc.render.effects,
                                                    sc.render.spectral.method == scene::SpectralMethod::Auto);
   try {

@@ -29,7 +29,7 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
   p.doppler_min = *std::min_element(probes.begin(), probes.end());
   p.doppler_max = *std::max_element(probes.begin(), probes.end());
   p.spectral_bound_covers_observer =
-      !fx.doppler || p.at_rest || observer.velocity().rapidity() <= sensor.policy().rapidity * (1.0 + 1e-12);
+      p.at_rest || scene.spectral_bound_covers(observer.velocity(), observer.forward(), observer.up());
   const ShadingModel& m = scene.shading();
   for (size_t l = 0; l < m.lights.size(); ++l) {
     const PreparedLight& pl = m.lights[l];

@@ -40,7 +40,8 @@ std::string RadianceTerm::describe() const {
 SpectralSensor::SpectralSensor(const spectral::ColorMatchingFunctions& cmf, const SpectralPolicy& policy,
                                const relativity::Effects& fx, bool closed_forms)
     : cmf_(cmf), policy_(policy), effects_(fx), closed_forms_(closed_forms),
-      probes_(spectral::doppler_probes(policy.rapidity, fx)) {
+      probes_(policy.view_d_hi > 0.0 ? spectral::doppler_probes(policy.view_d_lo, policy.view_d_hi, fx)
+                                     : spectral::doppler_probes(policy.rapidity, fx)) {
   policy_.max_samples = std::max(policy_.max_samples, policy_.samples);
   quadrature(policy_.samples);
 }

@@ -15,6 +15,15 @@ std::vector<double> doppler_probes(double rapidity, const relativity::Effects& f
   return d;
 }
 
+std::vector<double> doppler_probes(double d_lo, double d_hi, const relativity::Effects& fx, int count) {
+  std::vector<double> d{1.0};
+  if (!fx.doppler || !(d_lo > 0.0) || !(d_hi >= d_lo) || count < 2) return d;
+  const double a = std::log(d_lo), b = std::log(d_hi);
+  for (int i = 0; i < count; ++i)
+    d.push_back(std::exp(a + (b - a) * double(i) / double(count - 1)));
+  return d;
+}
+
 QuadratureError quadrature_error(const SmoothSpectrum& s, const SpectralQuadrature& q,
                                  const SpectralQuadrature& half, const std::vector<double>& probes,
                                  const relativity::Effects& fx) {

@@ -13,6 +13,7 @@
 
 #include <glm/vec3.hpp>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,8 +64,19 @@ public:
   bool casts_shadow_rays() const { return shadow_rays_; }
   int lambert_light_pairs() const { return lambert_light_pairs_; }
   bool has_background() const { return shading_.has_background; }
+  // Whether the spectral bound was checked over exactly what an observer sees: every
+  // direction of its velocity (a sequence's bound, or an observer no faster than it), or
+  // the scene camera's own view (a single frame, the default), which only that camera's
+  // observer and projection see.
+  bool spectral_bound_covers(const relativity::Velocity& v, const glm::dvec3& forward, const glm::dvec3& up) const;
 
 private:
+  // The scene camera's velocity and orientation when the bound covers only its view.
+  struct View {
+    double rapidity;
+    glm::dvec3 direction, forward, up;
+  };
+  std::optional<View> view_;
   SceneInfo info_;
   relativity::Effects effects_;
   std::unique_ptr<const spectral::ColorMatchingFunctions> cmf_;

@@ -49,6 +49,10 @@ struct SpectralPolicy {
   double tolerance = 1e-3; // relative quadrature error allowed per term
   int max_samples = 16384; // node counts are raised (N -> 2N - 1) up to this
   double rapidity = 0.0;   // the observer's: the Doppler range checked is [e^-eta, e^eta]
+  // When view_d_hi > 0: the Doppler range the camera's own view can see (all its pixels'
+  // directions), checked instead of the whole sphere [e^-eta, e^eta]; a render of another
+  // observer (other orientation or velocity) falls outside it (render_plan reports that).
+  double view_d_lo = 0.0, view_d_hi = 0.0;
 };
 
 // The spectral sensor: CIE colour-matching functions and the observer-frame wavelength

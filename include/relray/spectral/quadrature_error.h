@@ -25,6 +25,8 @@ namespace relray::spectral {
 // (docs/physics.md section 2). Without the Doppler switch the spectrum's shape never
 // changes (only a power of D scales it), so D = 1 alone decides the relative error.
 std::vector<double> doppler_probes(double rapidity, const relativity::Effects& fx, int count = 33);
+// The same over [d_lo, d_hi] (0 < d_lo <= d_hi), spaced in ln D, with D = 1 included.
+std::vector<double> doppler_probes(double d_lo, double d_hi, const relativity::Effects& fx, int count = 33);
 
 struct QuadratureError {
   // max over the probes of max_c |Q_N - Q_M|_c / max_c |Q_N|_c (c = X, Y, Z): relative to
