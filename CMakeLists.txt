@@ -12,6 +12,25 @@ option(RELRAY_WERROR "Treat warnings as errors" ON)
 option(RELRAY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RELRAY_BUILD_BENCHMARKS "Build the Google Benchmark target" ON)
 
+# Sanitizers (README "Development"): AddressSanitizer and UndefinedBehaviorSanitizer on
+# everything relray builds, with no recovery, so that any report ends the process with an
+# error and fails the test that ran it. Meant for clang (the CI uses Debian's clang 14);
+# GCC works too.
+option(RELRAY_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (any report fails)" OFF)
+# libFuzzer targets in fuzz/ (clang only): every library gets coverage instrumentation.
+option(RELRAY_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies RELRAY_SANITIZE)" OFF)
+if(RELRAY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RELRAY_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(RELRAY_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(RELRAY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
 add_compile_options(-Wall -Wextra)
 if(RELRAY_WERROR)
   add_compile_options(-Werror)
@@ -89,4 +108,7 @@ if(RELRAY_BUILD_TESTS)
 endif()
 if(RELRAY_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(RELRAY_FUZZ)
+  add_subdirectory(fuzz)
 endif()

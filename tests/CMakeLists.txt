@@ -12,7 +12,12 @@ target_compile_definitions(relray_tests PRIVATE
   RELRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   RELRAY_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(relray_tests relray)
-gtest_discover_tests(relray_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# Every test requires the fixture whose cleanup scans the images they wrote for NaN/inf
+# (output_scan_test.cpp), so ctest runs the scan after all of them.
+gtest_discover_tests(relray_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED relray_outputs)
+add_test(NAME OutputScan.AfterAllTests COMMAND relray_tests --gtest_filter=OutputScan.*)
+set_tests_properties(OutputScan.AfterAllTests PROPERTIES FIXTURES_CLEANUP relray_outputs
+  ENVIRONMENT RELRAY_SCAN_OUTPUTS=1 TIMEOUT 300)
 
 # The module order of the include graph (relativity -> ... -> cli), as a test of its own.
 add_test(NAME ModuleOrder.HeadersPointDownOnly

@@ -2,7 +2,7 @@
 # Runs the README's two commands inside a freshly bootstrapped Debian bookworm root, so
 # that nothing installed by hand on this machine can hide a missing set-up step.
 #
-#   sudo bash tools/fresh-root-check.sh [--keep] [--source REF]
+#   sudo bash tools/fresh-root-check.sh [--keep] [--source REF] [--no-sanitize]
 #
 # What it does (README "Development"):
 #   1. A bare bookworm root (mmdebstrap --variant=minbase, this machine's apt sources) is
@@ -14,6 +14,8 @@
 #   3. The README's render command and then its test command are taken from README.md
 #      (the two fenced lines that start with `bash tools/install-deps.sh`) and run there
 #      as written, with a clean environment; the render must write out/default.exr.
+#   4. Then, in the same root, tools/sanitize-check.sh: a clang 14 build with ASan + UBSan,
+#      the whole test suite under it, and each fuzz target for 45 s (--no-sanitize skips it).
 # Downloaded .deb files are kept in the cache folder between runs (they save the download,
 # not the install: every package is still installed into the fresh root each time).
 # Needs root (mmdebstrap, mount, chroot). Exits non-zero on the first failure.
@@ -21,11 +23,13 @@ set -euo pipefail
 
 keep=0
 ref=HEAD
+sanitize=1
 while [ $# -gt 0 ]; do
   case "$1" in
   --keep) keep=1 ;;
   --source) ref="$2"; shift ;;
-  -h | --help) sed -n '2,20p' "$0"; exit 0 ;;
+  --no-sanitize) sanitize=0 ;;
+  -h | --help) sed -n '2,22p' "$0"; exit 0 ;;
   *) echo "fresh-root-check: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -109,3 +113,9 @@ say "out/default.exr written ($(stat -c %s "$root/relray/out/default.exr") bytes
 say "README test command: $test_cmd"
 in_root "$test_cmd"
 say "passed: both README commands work on a fresh bookworm root"
+
+if [ "$sanitize" -eq 1 ]; then
+  say "sanitizer check: bash tools/sanitize-check.sh"
+  in_root "bash tools/sanitize-check.sh"
+  say "passed: clang + ASan + UBSan build, its test suite and the fuzz targets"
+fi

@@ -11,6 +11,10 @@
 #   not on CMake's search path).
 # - opencolorio-tools: ociocheck, which the test suite runs on data/config.ocio.
 # - python3: tools/bench.py, tools/make_filmic_lut.py.
+# - clang: the second compiler (clang++ 14), used by tools/sanitize-check.sh and
+#   tools/fuzz.sh; the project must build warning-free with it as with GCC.
+# - libclang-rt-14-dev: clang 14's AddressSanitizer, UndefinedBehaviorSanitizer and
+#   libFuzzer runtimes (-DRELRAY_SANITIZE=ON, -DRELRAY_FUZZ=ON).
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -18,6 +22,7 @@ packages=(
   libopenimageio-dev openimageio-tools libopenexr-dev libopencolorio-dev opencolorio-tools
   libgtest-dev libbenchmark-dev
   python3
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

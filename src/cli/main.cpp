@@ -1,18 +1,24 @@
 // The relray command line: `relray render SCENE`, `relray info SCENE` and `relray display`.
+#include "arguments.h"
 #include "display_command.h"
+#include "interrupt.h"
+#include "progress.h"
 #include "relray/camera/observer.h"
 #include "relray/camera/projection.h"
 #include "relray/io/exr.h"
 #include "relray/render/prepared_scene.h"
 #include "relray/render/render_plan.h"
 #include "relray/render/renderer.h"
+#include "relray/scene/message_text.h"
 #include "relray/scene/scene_loader.h"
 #include "sequence.h"
+#include "work_bounds.h"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -26,12 +32,15 @@ struct CommonOptions {
 };
 
 void add_common(CLI::App* cmd, CommonOptions& o) {
-  cmd->add_option("scene", o.scene, "Scene file (relray-scene/1 JSON)")->required();
+  cmd->add_option("scene", o.scene, "Scene file (relray-scene/1 JSON)")
+      ->required()
+      ->check(relray::cli::non_empty("a scene file name"));
   cmd->add_option("--set", o.sets,
                   "Override a scene key: path=value (e.g. camera.velocity.beta=0.9); repeatable")
       ->take_all();
   cmd->add_option("--spp", o.spp, "Samples per pixel (overrides render.spp)")->check(CLI::Range(1, 1 << 24));
-  cmd->add_option("--seed", o.seed, "Sampler seed, 0 to 2^64-1 (overrides render.seed)");
+  cmd->add_option("--seed", o.seed, "Sampler seed, 0 to 2^64-1 (overrides render.seed)")
+      ->check(relray::cli::seed_value());
 }
 
 relray::scene::Scene load(const CommonOptions& o) {
@@ -41,8 +50,16 @@ relray::scene::Scene load(const CommonOptions& o) {
   return relray::scene::load_scene_file(o.scene, overrides);
 }
 
+// What a render does when Ctrl-C or SIGTERM stops it, and whether it draws progress.
+struct RunControl {
+  bool quiet = false;
+  std::string on_interrupt = "write"; // or "discard"
+};
+
 int run_render(const CommonOptions& o, const std::string& output, int threads, bool reproducible,
-               bool verbose, const relray::cli::DisplayArgs& display_args) {
+               bool verbose, const relray::cli::DisplayArgs& display_args, const RunControl& run) {
+  relray::render::FrameControl control;
+  relray::cli::watch_interrupts(&control);
   relray::scene::Scene sc = load(o);
   if (!output.empty()) {
     // Not recorded in the metadata: where a file goes does not change what is in it, and
@@ -51,17 +68,23 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
   }
   relray::io::check_writable(sc.output.exr);
   const std::optional<relray::cli::DisplayJob> display = relray::cli::prepare_display(display_args);
+  relray::cli::check_memory(sc, display.has_value()); // before anything large is allocated
   // Prepared once; each frame is one render_observer call on it (one frame today).
   const relray::render::PreparedScene prepared(sc);
   const relray::camera::Observer observer = relray::camera::Observer::from_camera(sc.camera);
   const std::unique_ptr<const relray::camera::Projection> projection =
       relray::camera::make_projection(sc.camera);
-  const relray::render::FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, threads};
+  const relray::render::FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, threads, &control};
   if (verbose) {
-    std::cout << relray::render::make_plan(prepared, observer, sc.output.aovs).describe();
+    std::cout << relray::render::make_plan(prepared, observer, sc.output.aovs).describe() << std::flush;
   }
-  const relray::render::RenderResult r =
-      relray::render::render_observer(prepared, observer, *projection, sc.output.aovs, options, reproducible);
+  relray::render::RenderResult r = [&] {
+    const relray::cli::ProgressBar bar(control, std::uint64_t(projection->width()) * std::uint64_t(projection->height()),
+                                       relray::cli::progress_wanted(run.quiet));
+    return relray::render::render_observer(prepared, observer, *projection, sc.output.aovs, options, reproducible);
+  }();
+  if (relray::cli::interrupt_signal() != 0)
+    return relray::cli::finish_interrupted(r, sc.output.exr, run.on_interrupt == "discard");
   relray::io::write_exr(r.image, sc.output.exr);
   const auto& st = r.stats;
   const double mrays = st.seconds > 0.0 ? double(st.rays()) / st.seconds * 1e-6 : 0.0;
@@ -110,10 +133,16 @@ int main(int argc, char** argv) {
   std::string output;
   int threads = 0;
   bool reproducible = false, verbose = false;
+  RunControl run;
   CLI::App* render = app.add_subcommand("render", "Render a scene to a scene-linear EXR");
   add_common(render, render_opts);
-  render->add_option("-o,--output", output,
-                     "Output EXR (overrides output.exr; relative to the current folder)");
+  render->add_option("-o,--output", output, "Output EXR (overrides output.exr; relative to the current folder)")
+      ->check(relray::cli::non_empty("an output file name"));
+  render->add_flag("-q,--quiet", run.quiet, "No progress bar (it is drawn only when stderr is a terminal)");
+  render->add_option("--on-interrupt", run.on_interrupt,
+                     "On Ctrl-C or SIGTERM: write the finished tiles as an EXR marked partial (write, the "
+                     "default) or write nothing (discard)")
+      ->check(CLI::IsMember({"write", "discard"}));
   render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
   render->add_flag("--reproducible", reproducible,
                    "Leave wall time and thread count out of the metadata (byte-identical files)");
@@ -133,13 +162,18 @@ int main(int argc, char** argv) {
   add_common(info, info_opts);
   CLI::App* display = relray::cli::add_display_subcommand(app, display_args);
 
+  // CLI11 would say "A subcommand is required" for a misspelt one.
+  if (const std::string bad = relray::cli::unknown_subcommand(app, argc, argv); !bad.empty()) {
+    std::fprintf(stderr, "relray: error: %s (see relray --help)\n", relray::scene::message_line(bad).c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) { // --help, --version
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line, like every other relray error; --help explains the options.
-    std::fprintf(stderr, "relray: error: %s (see relray --help)\n", e.what());
+    std::fprintf(stderr, "relray: error: %s (see relray --help)\n", relray::scene::message_line(e.what()).c_str());
     return 2;
   }
   try {
@@ -150,20 +184,23 @@ int main(int argc, char** argv) {
       seq.output = output;
       seq.threads = threads;
       seq.reproducible = reproducible;
+      seq.quiet = run.quiet;
       return relray::cli::run_sequence(load(render_opts), seq);
     }
     if (render->parsed()) {
       if (!seq.frames.empty() || seq.fps != 0.0 || seq.per_row || seq.resume)
         throw std::runtime_error("--frames, --fps, --per-row and --resume go with --worldline");
-      return run_render(render_opts, output, threads, reproducible, verbose, render_display);
+      return run_render(render_opts, output, threads, reproducible, verbose, render_display, run);
     }
     if (display->parsed()) return relray::cli::run_display(display_args);
     return run_info(info_opts);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "relray: error: out of memory: the scene needs more memory than this process could get "
+                         "(lower camera.resolution, the AOVs or the mesh sizes)\n");
+    return 1;
   } catch (const std::exception& e) {
-    std::string msg = e.what();
-    for (char& c : msg)
-      if (c == '\n') c = ' ';
-    std::fprintf(stderr, "relray: error: %s\n", msg.c_str());
+    // One printable line, whatever the message quotes from the input (message_line).
+    std::fprintf(stderr, "relray: error: %s\n", relray::scene::message_line(e.what()).c_str());
     return 1;
   }
 }

@@ -1,5 +1,9 @@
 #include "sequence.h"
 
+#include "interrupt.h"
+#include "progress.h"
+#include "work_bounds.h"
+
 #include "relray/camera/observer.h"
 #include "relray/camera/projection.h"
 #include "relray/io/exr.h"
@@ -102,9 +106,10 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
   for (const Frame& f : frames)
     io::check_writable(f.file);
 
+  check_memory(sc, false); // one frame's film at a time
   const render::PreparedScene prepared(sc);
   const auto projection = camera::make_projection(sc.camera);
-  const render::FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, o.threads};
+  render::FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, o.threads};
   const auto t0 = std::chrono::steady_clock::now();
   size_t done = 0;
   for (const Frame& f : frames) {
@@ -121,8 +126,24 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
                                  "has no precision left");
     const camera::Observer observer(s.event.t, s.event.x, s.velocity, s.orientation * sc.camera.forward,
                                     s.orientation * sc.camera.up);
-    render::RenderResult r =
-        render::render_observer(prepared, observer, *projection, sc.output.aovs, options, o.reproducible);
+    // A frame stopped by Ctrl-C or SIGTERM is not written: every frame file that exists is
+    // complete, so --resume continues the sequence where it stopped.
+    render::FrameControl control;
+    options.control = &control;
+    watch_interrupts(&control);
+    render::RenderResult r = [&] {
+      const ProgressBar bar(control, std::uint64_t(projection->width()) * std::uint64_t(projection->height()),
+                            progress_wanted(o.quiet), "frame " + std::to_string(f.number) + " ");
+      return render::render_observer(prepared, observer, *projection, sc.output.aovs, options, o.reproducible);
+    }();
+    watch_interrupts(nullptr);
+    if (const int sig = interrupt_signal(); sig != 0) {
+      std::fprintf(stderr,
+                   "relray: interrupted (%s): %zu of %zu frames were written, frame %ld was not (render again "
+                   "with --resume to continue)\n",
+                   signal_name(sig).c_str(), done, frames.size(), f.number);
+      return 128 + sig;
+    }
     auto& a = r.image.attributes;
     a.push_back(render::Attribute::integer("relray:frame", f.number));
     a.push_back(render::Attribute::real("relray:tau", s.tau));

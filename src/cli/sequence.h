@@ -18,6 +18,7 @@ struct SequenceOptions {
   std::string output;    // file name pattern with one %d or %0Nd; empty: from output.exr
   int threads = 0;
   bool reproducible = false;
+  bool quiet = false; // no progress bar
 };
 
 // Renders the frames; throws std::runtime_error with a one-line message for bad options,

@@ -13,10 +13,14 @@
 namespace relray::io {
 
 // A name beside `path` that no other writer uses: ".<name>.tmp<pid>-<n><ext>" (the real
-// extension, by which OpenImageIO picks the format, kept).
+// extension, by which OpenImageIO picks the format, kept), with <name> shortened when the
+// whole would pass the folder's file name limit (255 bytes).
 std::filesystem::path temp_path_for(const std::filesystem::path& path);
 
-// Creates missing parent folders, writes `data` (interleaved, of `type`) with `spec` in
+// Throws IoError when the file name of `path` is longer than its folder allows.
+void check_file_name_length(const std::filesystem::path& path);
+
+// Creates missing parent folders (and removes them again if the write fails), writes `data` (interleaved, of `type`) with `spec` in
 // the format named `format` (an OpenImageIO format name, or "" to choose by extension)
 // and renames it into place. Throws IoError naming `path`.
 void write_image_atomically(const std::filesystem::path& path, const OIIO::ImageSpec& spec,

@@ -238,6 +238,7 @@ void check_display_name(const std::filesystem::path& path) {
                   (ext.empty() ? std::string("no extension given") : "'" + ext + "' is none of them") + ")");
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected a file name");
+  check_file_name_length(path);
   fs::path a = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   // The nearest existing ancestor must be a folder we may write in; write_display creates
   // the missing folders (nothing is created now, so a failed render leaves nothing).

@@ -77,6 +77,7 @@ void check_writable(const std::filesystem::path& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected a file name");
   check_exr_extension(path);
+  check_file_name_length(path);
   const fs::path parent = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   if (fs::is_directory(parent, ec)) {
     // Probe with a real file: permissions, read-only mounts and quotas all show up here.

@@ -78,6 +78,14 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
   a.push_back(
       Attribute::str("relray:sampler", "correlated multi-jittered (Kensler 2013), counter-based hash"));
   a.push_back(Attribute::str("relray:plan", plan.describe()));
+  if (st.partial())
+    // Written only for a frame stopped early (FrameControl::stop): a reader must not take
+    // it for a finished render. Tiles are rendered whole, with all their samples.
+    a.push_back(Attribute::str("relray:partial",
+                               "stopped early: " + std::to_string(st.pixels_rendered) + " of " +
+                                   std::to_string(st.pixels_total) +
+                                   " pixels rendered, in whole 16x16 tiles with all their samples; the "
+                                   "other pixels are 0 (object_id -1), and relative_noise counts them"));
   a.push_back(Attribute::real("relray:relative_noise", st.relative_noise));
   a.push_back(
       Attribute::str("relray:relative_noise_definition",

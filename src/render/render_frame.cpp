@@ -115,7 +115,8 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   const int cores = tbb::this_task_arena::max_concurrency();
   const int threads = opt.threads > 0 ? std::min(opt.threads, cores) : cores;
   std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, aberrations{0}, dopplers{0},
-      spectral{0};
+      spectral{0}, rendered{0};
+  FrameControl* control = opt.control;
 
   const auto t0 = std::chrono::steady_clock::now();
   tbb::task_arena arena(threads);
@@ -125,9 +126,20 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
       Counters c;
       for (int tile = r.begin(); tile != r.end(); ++tile) {
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-        for (int y = y0; y < std::min(y0 + kTile, H); ++y)
-          for (int x = x0; x < std::min(x0 + kTile, W); ++x)
+        const int x1 = std::min(x0 + kTile, W), y1 = std::min(y0 + kTile, H);
+        if (control && control->stop.load(std::memory_order_relaxed)) {
+          // Stopped: the tile is committed empty, so that its pixels are defined (0).
+          for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x)
+              film.commit(x, y, PixelEstimate{}, CentreSample{});
+          continue;
+        }
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x)
             ctx.pixel(x, y, opt.seed, opt.spp, c);
+        const std::uint64_t n = std::uint64_t(x1 - x0) * std::uint64_t(y1 - y0);
+        rendered += n;
+        if (control) control->pixels_done.fetch_add(n, std::memory_order_relaxed);
       }
       // Integer sums: the totals do not depend on how TBB split the work.
       primary += c.in.primary;
@@ -151,6 +163,8 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   st.spectral_evaluations = spectral;
   st.seconds = std::chrono::duration<double>(t1 - t0).count();
   st.threads = threads;
+  st.pixels_rendered = rendered;
+  st.pixels_total = std::uint64_t(W) * std::uint64_t(H);
   return st;
 }
 

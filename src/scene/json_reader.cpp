@@ -1,6 +1,7 @@
 #include "json_reader.h"
 
 #include "relray/scene/limits.h"
+#include "relray/scene/message_text.h"
 
 #include "relray/relativity/velocity.h"
 
@@ -84,7 +85,8 @@ void Context::fail(const std::string& path, const std::string& what) const {
 }
 
 std::string key_path(const std::string& parent, const std::string& key) {
-  if (!is_identifier(key)) return parent + "[" + Json(key).dump() + "]";
+  // Replacing invalid UTF-8 (only a --set value can hold it) keeps dump() from throwing.
+  if (!is_identifier(key)) return parent + "[" + Json(key).dump(-1, ' ', false, Json::error_handler_t::replace) + "]";
   return parent.empty() ? key : parent + "." + key;
 }
 
@@ -112,9 +114,10 @@ std::string describe_value(const Json& value) {
   case Json::value_t::number_unsigned:
     return value.dump();
   case Json::value_t::string: {
-    std::string s = value.dump(); // quoted and escaped
-    if (s.size() > 60) s = s.substr(0, 56) + "...\"";
-    return "the string " + s;
+    // Quoted and escaped; long strings cut at a character boundary, never inside UTF-8.
+    const std::string s = value.dump(-1, ' ', false, Json::error_handler_t::replace);
+    if (s.size() <= 60) return "the string " + s;
+    return "the string " + clip_utf8(std::string_view(s).substr(0, s.size() - 1), 56) + "\"";
   }
   case Json::value_t::object:
     return value.empty() ? "an empty object" : "an object";
@@ -240,7 +243,7 @@ glm::dvec3 read_direction(const Context& ctx, const Json& v, const std::string& 
     // The relativity helper normalises without under/overflow for tiny or huge inputs.
     return relativity::unit_direction(d, "direction");
   } catch (const relativity::VelocityError&) {
-    ctx.fail(path, "expected a non-zero direction [x, y, z], got " + v.dump());
+    ctx.fail(path, "expected a non-zero direction [x, y, z], got " + v.dump(-1, ' ', false, Json::error_handler_t::replace));
   }
 }
 

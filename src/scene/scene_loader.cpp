@@ -3,12 +3,11 @@
 #include "relray/scene/scene_loader.h"
 
 #include "json_text.h"
+#include "relray/scene/limits.h"
 #include "relray/scene/sha256.h"
 #include "sections.h"
+#include "text_file.h"
 
-#include <fstream>
-#include <iterator>
-#include <system_error>
 
 namespace relray::scene {
 
@@ -30,7 +29,7 @@ void check_format(const detail::Context& ctx, detail::ObjectReader& r) {
     ctx.fail("format",
              "unsupported format version \"" + format + "\"; this relray reads \"" + kFormat + "\"");
   if (format != kFormat)
-    ctx.fail("format", std::string("expected \"") + kFormat + "\", got " + Json(format).dump());
+    ctx.fail("format", std::string("expected \"") + kFormat + "\", got " + Json(format).dump(-1, ' ', false, Json::error_handler_t::replace));
 }
 
 Scene build_scene(const std::string& text, const std::string& name, const std::filesystem::path& base_dir,
@@ -92,17 +91,10 @@ Scene load_scene_string(const std::string& json_text, const std::string& name,
 Scene load_scene_file(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   const std::string name = file.string();
   return guarded(name, [&] {
-    std::error_code ec;
-    const auto status = std::filesystem::status(file, ec);
-    if (!std::filesystem::exists(status))
-      throw SceneError(name + ": cannot open the scene file: " +
-                       (ec ? ec.message() : std::string("no such file or directory")));
-    if (std::filesystem::is_directory(status))
-      throw SceneError(name + ": cannot open the scene file: it is a directory");
-    std::ifstream in(file, std::ios::binary);
-    if (!in.is_open()) throw SceneError(name + ": cannot open the scene file (permission denied?)");
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) throw SceneError(name + ": cannot read the scene file");
+    if (name.empty()) throw SceneError("cannot open the scene file: the file name is empty");
+    std::string bytes;
+    const std::string err = detail::read_text_file(file, kMaxInputFileBytes, bytes);
+    if (!err.empty()) throw SceneError(name + ": cannot open the scene file: " + err);
 
     Scene scene = build_scene(bytes, name, file.parent_path(), overrides);
     scene.file = file;

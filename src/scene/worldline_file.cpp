@@ -1,5 +1,8 @@
 #include "relray/scene/worldline_file.h"
 
+#include "relray/scene/limits.h"
+#include "text_file.h"
+
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -177,14 +180,11 @@ relativity::Worldline load_worldline_string(const std::string& text, const std::
 relativity::Worldline load_worldline_file(const std::filesystem::path& file,
                                           const glm::dquat& initial_orientation) {
   const std::string name = file.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec))
-    throw WorldlineFileError(name + ": cannot open the worldline file: it is a directory");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw WorldlineFileError(name + ": cannot open the worldline file: " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return load_worldline_string(ss.str(), name, initial_orientation);
+  if (name.empty()) throw WorldlineFileError("cannot open the worldline file: the file name is empty");
+  std::string bytes;
+  const std::string err = detail::read_text_file(file, kMaxInputFileBytes, bytes);
+  if (!err.empty()) throw WorldlineFileError(name + ": cannot open the worldline file: " + err);
+  return load_worldline_string(bytes, name, initial_orientation);
 }
 
 } // namespace relray::scene

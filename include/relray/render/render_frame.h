@@ -12,14 +12,25 @@
 #include "relray/render/film.h"
 #include "relray/render/prepared_scene.h"
 
+#include <atomic>
 #include <cstdint>
 
 namespace relray::render {
 
+// Lets a caller watch a frame and stop it early (the CLI's progress bar and Ctrl-C).
+// Both members are lock-free atomics, so a signal handler may set `stop`.
+struct FrameControl {
+  // Once set, no further tile starts; tiles under way finish. Pixels of tiles that never
+  // started are committed empty (like pixels without a ray: 0, object_id -1).
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> pixels_done{0}; // pixels whose samples are all in the film
+};
+
 struct FrameOptions {
   std::uint32_t spp = 1; // >= 1
   std::uint64_t seed = 1;
-  int threads = 0; // 0: all hardware threads
+  int threads = 0;                 // 0: all hardware threads
+  FrameControl* control = nullptr; // optional
 };
 
 struct RenderStats {
@@ -33,6 +44,11 @@ struct RenderStats {
   std::uint64_t doppler_evaluations = 0;  // D computed without aberration
   std::uint64_t spectral_evaluations = 0; // observations of a radiance term
   double seconds = 0.0;                   // wall time of the tile loop
+  // Pixels rendered with all their samples: every pixel, unless FrameControl::stop ended
+  // the frame early (then the image is partial).
+  std::uint64_t pixels_rendered = 0;
+  std::uint64_t pixels_total = 0;
+  bool partial() const { return pixels_rendered < pixels_total; }
   // Estimated Monte Carlo error (Film::relative_noise); negative when there is none.
   double relative_noise = -1.0;
   int threads = 0;

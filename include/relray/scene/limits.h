@@ -27,3 +27,8 @@ inline constexpr double kMaxTemperature = 1e12;
 inline constexpr double kMaxScale = 1e30;
 
 } // namespace relray::scene
+
+// Bytes of a scene or worldline file. Reading stops here instead of running out of memory
+// (a scene named /dev/zero, or a wrong file); the parsed JSON needs several times its text,
+// so 256 MiB of text (some 5 million inline mesh triangles) is already a large machine.
+inline constexpr std::uint64_t kMaxInputFileBytes = 256ull << 20;

@@ -1,13 +1,18 @@
 // The loader's error: its message names the file, the JSON path and what was expected.
 #pragma once
 
+#include "relray/scene/message_text.h"
+
 #include <stdexcept>
+#include <string>
 
 namespace relray::scene {
 
 class SceneError : public std::runtime_error {
 public:
-  using std::runtime_error::runtime_error;
+  // The message is made one printable line of bounded length (message_line): it can hold
+  // strings from the scene file and the command line.
+  explicit SceneError(const std::string& message) : std::runtime_error(message_line(message)) {}
 };
 
 } // namespace relray::scene

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "relray/relativity/worldline.h"
+#include "relray/scene/message_text.h"
 
 #include <filesystem>
 #include <stdexcept>
@@ -16,7 +17,8 @@ namespace relray::scene {
 
 class WorldlineFileError : public std::runtime_error {
 public:
-  using std::runtime_error::runtime_error;
+  // One printable line of bounded length (message_line): the file's text is echoed.
+  explicit WorldlineFileError(const std::string& message) : std::runtime_error(message_line(message)) {}
 };
 
 // The first line of every worldline file, exactly (trailing spaces aside).

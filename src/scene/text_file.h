@@ -1,0 +1,16 @@
+// Internal to the scene module: reading a whole input file (scene, worldline) safely.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace relray::scene::detail {
+
+// Reads `file` into `bytes`. Only a regular file (or a symlink to one) is read: a FIFO, a
+// device such as /dev/zero, a socket or a folder is refused before reading, so that
+// nothing blocks for ever or reads without end, and so is a file larger than `max_bytes`.
+// Returns "" on success, else the reason (for "<file>: cannot read the <what>: <reason>").
+std::string read_text_file(const std::filesystem::path& file, std::uint64_t max_bytes, std::string& bytes);
+
+} // namespace relray::scene::detail
