@@ -13,7 +13,8 @@ inline void check_message(const std::string& m) {
   for (unsigned char c : m)
     ok = ok && c >= 0x20 && c != 0x7F;
   if (!ok) {
-    std::fprintf(stderr, "fuzz: error message is not one printable line of <= 1200 bytes (%zu bytes): %.300s\n",
+    std::fprintf(stderr,
+                 "fuzz: error message is not one printable line of <= 1200 bytes (%zu bytes): %.300s\n",
                  m.size(), m.c_str());
     std::abort();
   }

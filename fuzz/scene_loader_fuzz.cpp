@@ -21,7 +21,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     text = nl == std::string::npos ? std::string() : text.substr(nl + 1);
   }
   try {
-    const relray::scene::Scene sc = relray::scene::load_scene_string(text, "fuzz.json", "/nonexistent", overrides);
+    const relray::scene::Scene sc =
+        relray::scene::load_scene_string(text, "fuzz.json", "/nonexistent", overrides);
     const std::string d = relray::scene::describe_scene(sc);
     if (d.empty()) std::abort();
   } catch (const relray::scene::SceneError& e) {

@@ -51,7 +51,7 @@ for t in "${targets[@]}"; do
   # -max_len 65536: whole scene files, not only their first 4 KB. -rss_limit_mb: a parser
   # that needs more than 2 GB for a 64 KB input is a finding. Leaks are findings too.
   if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$build/fuzz_$t" "$corpus" "fuzz/corpus/$kind" -dict="fuzz/$kind.dict" -max_total_time="$seconds" \
+    "$build/fuzz/fuzz_$t" "$corpus" "fuzz/corpus/$kind" -dict="fuzz/$kind.dict" -max_total_time="$seconds" \
     -max_len=65536 -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 -artifact_prefix="$build/" \
     >"$log" 2>&1; then
     runs=$(grep -E '^stat::number_of_executed_units' "$log" | awk '{print $2}')

@@ -9,15 +9,18 @@ namespace relray::cli {
 
 CLI::Validator non_empty(const std::string& what) {
   return CLI::Validator(
-      [what](std::string& s) { return s.empty() ? "expected " + what + ", got an empty string" : std::string(); },
+      [what](std::string& s) {
+        return s.empty() ? "expected " + what + ", got an empty string" : std::string();
+      },
       "", "non-empty");
 }
 
 CLI::Validator seed_value() {
   return CLI::Validator(
       [](std::string& s) {
-        const std::string expected = "expected a whole number from 0 to 2^64 - 1 (18446744073709551615), got '" +
-                                     scene::clip_utf8(s, 40) + "'";
+        const std::string expected =
+            "expected a whole number from 0 to 2^64 - 1 (18446744073709551615), got '" +
+            scene::clip_utf8(s, 40) + "'";
         if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) return expected;
         errno = 0;
         (void)std::strtoull(s.c_str(), nullptr, 10);

@@ -65,19 +65,22 @@ int finish_interrupted(render::RenderResult& r, const std::filesystem::path& exr
   const int sig = interrupt_signal();
   const std::string name = signal_name(sig);
   const render::RenderStats& st = r.stats;
-  const std::string counts = std::to_string(st.pixels_rendered) + " of " + std::to_string(st.pixels_total) + " pixels";
+  const std::string counts =
+      std::to_string(st.pixels_rendered) + " of " + std::to_string(st.pixels_total) + " pixels";
   if (!st.partial()) {
     // The signal came after the last tile: the image is complete, and so is its file.
     io::write_exr(r.image, exr);
-    std::fprintf(stderr, "relray: interrupted (%s) after the render had finished: wrote the complete image -> %s\n",
+    std::fprintf(stderr,
+                 "relray: interrupted (%s) after the render had finished: wrote the complete image -> %s\n",
                  name.c_str(), exr.string().c_str());
   } else if (discard || st.pixels_rendered == 0) {
-    std::fprintf(stderr, "relray: interrupted (%s): %s rendered, nothing written%s\n", name.c_str(), counts.c_str(),
-                 discard ? " (--on-interrupt discard)" : "");
+    std::fprintf(stderr, "relray: interrupted (%s): %s rendered, nothing written%s\n", name.c_str(),
+                 counts.c_str(), discard ? " (--on-interrupt discard)" : "");
   } else {
     r.image.attributes.push_back(render::Attribute::str("relray:interrupted_by", name));
     io::write_exr(r.image, exr);
-    std::fprintf(stderr, "relray: interrupted (%s): wrote the %s finished, marked partial (relray:partial) -> %s\n",
+    std::fprintf(stderr,
+                 "relray: interrupted (%s): wrote the %s finished, marked partial (relray:partial) -> %s\n",
                  name.c_str(), counts.c_str(), exr.string().c_str());
   }
   return 128 + sig;

@@ -113,9 +113,11 @@ int run_render(const CommonOptions& o, const std::string& output, int threads, b
 
 int run_info(const CommonOptions& o) {
   const relray::scene::Scene sc = load(o);
-  std::cout << relray::scene::describe_scene(sc);
   // The plan is read from what is built for the render (the BVH and shading included).
+  // Prepared before anything is printed, so that a scene the render would refuse (a light
+  // without visible power) is one error line here too.
   const relray::render::PreparedScene prepared(sc);
+  std::cout << relray::scene::describe_scene(sc);
   const relray::camera::Observer observer = relray::camera::Observer::from_camera(sc.camera);
   std::cout << "\nrender plan (what will be computed):\n"
             << relray::render::make_plan(prepared, observer, sc.output.aovs).describe();

@@ -31,12 +31,14 @@ std::string progress_line(std::uint64_t done, std::uint64_t total, double elapse
   char pct[16];
   std::snprintf(pct, sizeof pct, " %5.1f %%", 100.0 * f);
   // The rate so far predicts the rest: tiles cost about the same on average.
-  const std::string left = done == 0 ? "time left unknown"
-                                     : "about " + duration(elapsed / double(done) * double(total - done)) + " left";
+  const std::string left = done == 0
+                               ? "time left unknown"
+                               : "about " + duration(elapsed / double(done) * double(total - done)) + " left";
   return bar + pct + "  " + duration(elapsed) + " elapsed, " + left;
 }
 
-ProgressBar::ProgressBar(const render::FrameControl& control, std::uint64_t total, bool enabled, std::string label)
+ProgressBar::ProgressBar(const render::FrameControl& control, std::uint64_t total, bool enabled,
+                         std::string label)
     : control_(control), total_(total), label_(std::move(label)), enabled_(enabled) {
   if (enabled_) thread_ = std::thread([this] { run(); });
 }
@@ -60,7 +62,8 @@ void ProgressBar::run() {
     const std::string line = label_ + progress_line(control_.pixels_done.load(), total_, elapsed);
     // Pad over a longer previous line; \r returns to the start (no terminal escapes, so a
     // dumb terminal shows it too).
-    std::fprintf(stderr, "\r%s%s", line.c_str(), std::string(last > line.size() ? last - line.size() : 0, ' ').c_str());
+    std::fprintf(stderr, "\r%s%s", line.c_str(),
+                 std::string(last > line.size() ? last - line.size() : 0, ' ').c_str());
     std::fflush(stderr);
     last = line.size();
     if (wake_.wait_for(lock, std::chrono::milliseconds(250), [this] { return done_; })) break;

@@ -38,7 +38,8 @@ std::uint64_t proc_kb(const char* file, const std::string& key) {
   std::ifstream in(file);
   std::string line;
   while (std::getline(in, line))
-    if (line.rfind(key + ":", 0) == 0) return std::strtoull(line.c_str() + key.size() + 1, nullptr, 10) * 1024;
+    if (line.rfind(key + ":", 0) == 0)
+      return std::strtoull(line.c_str() + key.size() + 1, nullptr, 10) * 1024;
   return 0;
 }
 
@@ -95,10 +96,12 @@ MemoryLimit available_memory() {
   const std::uint64_t mapped = proc_kb("/proc/self/status", "VmSize");
   rlimit r{};
   if (getrlimit(RLIMIT_AS, &r) == 0 && r.rlim_cur != RLIM_INFINITY)
-    take(m, std::uint64_t(r.rlim_cur) > mapped ? std::uint64_t(r.rlim_cur) - mapped : 1, "RLIMIT_AS (ulimit -v)");
+    take(m, std::uint64_t(r.rlim_cur) > mapped ? std::uint64_t(r.rlim_cur) - mapped : 1,
+         "RLIMIT_AS (ulimit -v)");
   const std::uint64_t data = proc_kb("/proc/self/status", "VmData");
   if (getrlimit(RLIMIT_DATA, &r) == 0 && r.rlim_cur != RLIM_INFINITY)
-    take(m, std::uint64_t(r.rlim_cur) > data ? std::uint64_t(r.rlim_cur) - data : 1, "RLIMIT_DATA (ulimit -d)");
+    take(m, std::uint64_t(r.rlim_cur) > data ? std::uint64_t(r.rlim_cur) - data : 1,
+         "RLIMIT_DATA (ulimit -d)");
   return m;
 }
 
@@ -107,8 +110,8 @@ void check_memory(const scene::Scene& sc, bool display) {
   const MemoryLimit m = available_memory();
   if (m.bytes == 0 || e.total() <= m.bytes) return;
   const std::string name = sc.file.empty() ? std::string("scene") : sc.file.string();
-  throw std::runtime_error(name + ": the render needs about " + e.describe() + ", more than the " + gib(m.bytes) +
-                           " available (" + m.source +
+  throw std::runtime_error(name + ": the render needs about " + e.describe() + ", more than the " +
+                           gib(m.bytes) + " available (" + m.source +
                            "); lower camera.resolution, drop AOVs from output.aovs or simplify the meshes");
 }
 

@@ -34,7 +34,8 @@ public:
     if (s.size() >= PATH_MAX) return;
     for (std::size_t i = 0; i < kSlots; ++i) {
       bool expected = false;
-      if (!g_slots[i].used.load(std::memory_order_acquire) && claim_[i].compare_exchange_strong(expected, true)) {
+      if (!g_slots[i].used.load(std::memory_order_acquire) &&
+          claim_[i].compare_exchange_strong(expected, true)) {
         std::memcpy(g_slots[i].path, s.c_str(), s.size() + 1);
         g_slots[i].used.store(true, std::memory_order_release);
         slot_ = int(i);
@@ -67,8 +68,8 @@ std::size_t name_max(const std::filesystem::path& folder) {
 std::vector<std::filesystem::path> missing_folders(const std::filesystem::path& folder) {
   std::vector<std::filesystem::path> out;
   std::error_code ec;
-  for (std::filesystem::path p = folder; !p.empty() && !std::filesystem::exists(p, ec) && p != p.parent_path();
-       p = p.parent_path())
+  for (std::filesystem::path p = folder;
+       !p.empty() && !std::filesystem::exists(p, ec) && p != p.parent_path(); p = p.parent_path())
     out.insert(out.begin(), p);
   return out;
 }
@@ -89,8 +90,8 @@ void remove_unfinished_files() noexcept {
 
 std::filesystem::path temp_path_for(const std::filesystem::path& path) {
   static std::atomic<unsigned> counter{0};
-  const std::string tail =
-      ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1)) + path.extension().string();
+  const std::string tail = ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1)) +
+                           path.extension().string();
   // The temporary name must fit the folder's name limit wherever the final name does: a
   // long stem is shortened (at a UTF-8 character boundary), never the unique tail.
   std::string stem = path.stem().string();

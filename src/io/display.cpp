@@ -265,7 +265,10 @@ void write_display(const DisplayImage& img, const std::filesystem::path& path, c
   if (source)
     for (const render::Attribute& a : source->attributes)
       if (a.type == render::Attribute::Type::String &&
-          (a.name == "relray:version" || a.name == "relray:scene_file" || a.name == "relray:scene_sha256"))
+          (a.name == "relray:version" || a.name == "relray:scene_file" || a.name == "relray:scene_sha256" ||
+           // A --reproducible EXR's fixed DateTime keeps the TIFF (which OpenImageIO
+           // stamps with the time otherwise) byte-identical too.
+           a.name == "DateTime"))
         spec.attribute(a.name, a.s);
 
   write_image_atomically(path, spec, OIIO::TypeDesc::UINT8, img.rgb.data(), "");

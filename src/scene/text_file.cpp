@@ -30,11 +30,12 @@ struct Fd {
 } // namespace
 
 std::string read_text_file(const std::filesystem::path& file, std::uint64_t max_bytes, std::string& bytes) {
-  struct stat st{};
+  struct stat st {};
   if (::stat(file.c_str(), &st) != 0) return std::strerror(errno);
   if (!S_ISREG(st.st_mode)) return describe_mode(st.st_mode);
   if (std::uint64_t(st.st_size) > max_bytes)
-    return "it is " + mib(std::uint64_t(st.st_size)) + ", larger than the " + mib(max_bytes) + " relray reads";
+    return "it is " + mib(std::uint64_t(st.st_size)) + ", larger than the " + mib(max_bytes) +
+           " relray reads";
   // O_NONBLOCK: if the name was swapped for a FIFO after stat, open() does not wait for a
   // writer; fstat below then refuses it.
   Fd f{::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};

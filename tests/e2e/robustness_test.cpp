@@ -10,7 +10,8 @@
 namespace relray::e2e {
 namespace {
 
-std::string scene_text(const std::string& exr, int w = 24, int h = 16, int spp = 2, const std::string& extra = "") {
+std::string scene_text(const std::string& exr, int w = 24, int h = 16, int spp = 2,
+                       const std::string& extra = "") {
   return R"({
   "format": "relray-scene/1",
   "camera": { "fov_deg": 70, "resolution": [)" +
@@ -23,7 +24,8 @@ std::string scene_text(const std::string& exr, int w = 24, int h = 16, int spp =
                { "type": "sphere", "center": [0, 1, 3], "radius": 1, "material": "a" } ],
   "render": { "spp": )" +
          std::to_string(spp) + R"(, "seed": 7, "spectral": { "samples": 40 } }, )" + extra + R"(
-  "output": { "exr": ")" + exr +
+  "output": { "exr": ")" +
+         exr +
          R"(", "aovs": ["doppler", "depth", "object_id"] }
 })";
 }
@@ -78,13 +80,15 @@ TEST(Robustness, EmptyNamesAndUnknownSubcommand) {
   const auto scene = write_text(dir / "s.json", scene_text("o.exr"));
   const RunResult o = run_relray("render " + scene.string() + " -o ''");
   EXPECT_EQ(o.exit_code, 2) << o.output;
-  EXPECT_NE(o.output.find("expected an output file name, got an empty string"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("expected an output file name, got an empty string"), std::string::npos)
+      << o.output;
   EXPECT_EQ(lines(o.output), 1u) << o.output;
   EXPECT_TRUE(outputs_in(dir).empty()) << "-o '' must not fall back to output.exr";
   for (const char* cmd : {"render ''", "info ''"}) {
     const RunResult r = run_relray(cmd);
     EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.output;
-    EXPECT_NE(r.output.find("expected a scene file name, got an empty string"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("expected a scene file name, got an empty string"), std::string::npos)
+        << r.output;
     EXPECT_EQ(lines(r.output), 1u) << r.output;
   }
   const RunResult u = run_relray("frobnicate x.json");
@@ -101,13 +105,15 @@ TEST(Robustness, SpecialAndHugeSceneFilesAreRefusedBeforeReading) {
   // from their type (`timeout` turns a regression into a failure instead of a hang).
   const RunResult z = run_relray("info /dev/zero");
   EXPECT_EQ(z.exit_code, 1) << z.output;
-  EXPECT_NE(z.output.find("/dev/zero: cannot open the scene file: it is a device"), std::string::npos) << z.output;
+  EXPECT_NE(z.output.find("/dev/zero: cannot open the scene file: it is a device"), std::string::npos)
+      << z.output;
   const auto fifo = dir / "pipe.json";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
   const RunResult f =
       run_relray("--version >/dev/null; timeout 20 " + std::string(RELRAY_CLI) + " info " + fifo.string());
   EXPECT_EQ(f.exit_code, 1) << f.output;
-  EXPECT_NE(f.output.find("pipe.json: cannot open the scene file: it is a FIFO"), std::string::npos) << f.output;
+  EXPECT_NE(f.output.find("pipe.json: cannot open the scene file: it is a FIFO"), std::string::npos)
+      << f.output;
   // Larger than 256 MiB (sparse: no disk space is used).
   const auto big = dir / "big.json";
   write_text(big, "{");
@@ -131,7 +137,8 @@ TEST(Robustness, ErrorMessagesArePrintableBoundedUtf8) {
   const auto dir = test_dir("rob_messages");
   // Carriage return, a terminal escape (clear screen) and a bell in a material name.
   std::string t = scene_text("o.exr");
-  t.replace(t.find("\"material\": \"a\" },"), 17, "\"material\": \"x\\r\\u001b[2J\\u0007\\u009b\" },");
+  const std::string mat = "\"material\": \"a\" },";
+  t.replace(t.find(mat), mat.size(), "\"material\": \"x\\r\\u001b[2J\\u0007\\u009b\" },");
   const RunResult c = run_relray("info " + write_text(dir / "ctrl.json", t).string());
   EXPECT_EQ(c.exit_code, 1) << c.output;
   EXPECT_EQ(lines(c.output), 1u) << c.output;
@@ -150,7 +157,7 @@ TEST(Robustness, ErrorMessagesArePrintableBoundedUtf8) {
   // A 1 MB material name gives a line of bounded length that still names the file, the
   // path and what was expected.
   std::string l = scene_text("o.exr");
-  l.replace(l.find("\"material\": \"a\" },"), 17, "\"material\": \"" + std::string(1 << 20, 'q') + "\" },");
+  l.replace(l.find(mat), mat.size(), "\"material\": \"" + std::string(1 << 20, 'q') + "\" },");
   const RunResult g = run_relray("info " + write_text(dir / "long.json", l).string());
   EXPECT_EQ(g.exit_code, 1);
   EXPECT_EQ(lines(g.output), 1u);
@@ -158,7 +165,8 @@ TEST(Robustness, ErrorMessagesArePrintableBoundedUtf8) {
   EXPECT_NE(g.output.find("long.json: objects[0].material: unknown material \"qqqq"), std::string::npos)
       << g.output.substr(0, 2000);
   // --set text is quoted back the same way.
-  const RunResult s = run_relray("info " + (dir / "utf8.json").string() + " --set $'objects[0].radius=\\x1b]0;x\\x07'");
+  const RunResult s =
+      run_relray("info " + (dir / "utf8.json").string() + " --set $'objects[0].radius=\\x1b]0;x\\x07'");
   EXPECT_EQ(s.exit_code, 1) << s.output;
   EXPECT_TRUE(valid_utf8_printable(s.output)) << s.output;
 }
@@ -179,7 +187,8 @@ TEST(Robustness, LongAndFolderOutputNames) {
   EXPECT_EQ(ok2.exit_code, 0) << ok2.output;
   EXPECT_EQ(outputs_in(dir).size(), 2u);
   // Too long: one line saying so, before rendering.
-  const RunResult bad = run_relray("render " + scene.string() + " -o " + (dir / (std::string(252, 'n') + ".exr")).string());
+  const RunResult bad =
+      run_relray("render " + scene.string() + " -o " + (dir / (std::string(252, 'n') + ".exr")).string());
   EXPECT_EQ(bad.exit_code, 1) << bad.output;
   EXPECT_NE(bad.output.find("the file name is 256 bytes long; the file system allows at most 255"),
             std::string::npos)
@@ -201,7 +210,8 @@ TEST(Robustness, ColdPlanckLightIsAnErrorNamingTheFile) {
   for (const char* cmd : {"info ", "render "}) {
     const RunResult r = run_relray(cmd + scene.string());
     EXPECT_EQ(r.exit_code, 1) << r.output;
-    EXPECT_NE(r.output.find(scene.string() + ": lights[0].spectrum: emits no visible light"), std::string::npos)
+    EXPECT_NE(r.output.find(scene.string() + ": lights[0].spectrum: emits no visible light"),
+              std::string::npos)
         << r.output;
     EXPECT_EQ(lines(r.output), 1u) << r.output;
   }
@@ -212,7 +222,7 @@ TEST(Robustness, ColdPlanckLightIsAnErrorNamingTheFile) {
 
 // A render long enough to be interrupted in the middle (seconds, not milliseconds).
 std::filesystem::path slow_scene(const std::filesystem::path& dir) {
-  return write_text(dir / "slow.json", scene_text("slow.exr", 800, 600, 64));
+  return write_text(dir / "slow.json", scene_text("slow.exr", 400, 300, 64));
 }
 
 void expect_no_temporary_files(const std::filesystem::path& dir) {
@@ -224,7 +234,7 @@ TEST(Interrupt, CtrlCWritesTheFinishedTilesMarkedPartial) {
   const auto dir = test_dir("int_partial");
   const auto scene = slow_scene(dir);
   Child c({"render", scene.string(), "-v"});
-  ASSERT_TRUE(c.wait_for_output("render plan")) << c.output();
+  ASSERT_TRUE(c.wait_for_output("AOVs:")) << c.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
   c.signal(SIGINT);
   const int code = c.wait();
@@ -233,7 +243,7 @@ TEST(Interrupt, CtrlCWritesTheFinishedTilesMarkedPartial) {
   EXPECT_NE(c.output().find("relray: interrupted (SIGINT)"), std::string::npos) << c.output();
   if (std::filesystem::exists(dir / "slow.exr")) {
     const Exr e = read_exr(dir / "slow.exr");
-    EXPECT_EQ(e.width, 800);
+    EXPECT_EQ(e.width, 400);
     const std::string partial = e.spec.get_string_attribute("relray:partial");
     EXPECT_NE(partial.find("pixels rendered"), std::string::npos) << partial;
     EXPECT_EQ(e.spec.get_string_attribute("relray:interrupted_by"), "SIGINT");
@@ -255,7 +265,7 @@ TEST(Interrupt, DiscardWritesNothingAndSigtermIsHandledAlike) {
   const auto dir = test_dir("int_discard");
   const auto scene = slow_scene(dir);
   Child c({"render", scene.string(), "-v", "--on-interrupt", "discard"});
-  ASSERT_TRUE(c.wait_for_output("render plan")) << c.output();
+  ASSERT_TRUE(c.wait_for_output("AOVs:")) << c.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   c.signal(SIGTERM);
   EXPECT_EQ(c.wait(), 143) << c.output();
@@ -271,13 +281,14 @@ TEST(Interrupt, SignalsAtAnyMomentLeaveNoTemporaryOrTruncatedFile) {
   // complete (it reads back) and, unless the render had finished, marked partial.
   const auto dir = test_dir("int_sweep");
   std::string t = scene_text("big.exr", 1024, 1024, 1);
-  t.replace(t.find("\"aovs\": [\"doppler\", \"depth\", \"object_id\"]"), 39,
+  const std::string aovs = "\"aovs\": [\"doppler\", \"depth\", \"object_id\"]";
+  t.replace(t.find(aovs), aovs.size(),
             "\"aovs\": [\"doppler\", \"depth\", \"normal\", \"object_id\", \"world_direction\"]");
   const auto scene = write_text(dir / "big.json", t);
   for (int k = 0; k < 8; ++k) {
     std::filesystem::remove(dir / "big.exr");
     Child c({"render", scene.string(), "-v"});
-    ASSERT_TRUE(c.wait_for_output("render plan")) << c.output();
+    ASSERT_TRUE(c.wait_for_output("AOVs:")) << c.output();
     std::this_thread::sleep_for(std::chrono::milliseconds(150 * k));
     c.signal(SIGINT);
     if (k % 2 == 1) c.signal(SIGTERM);
@@ -287,8 +298,9 @@ TEST(Interrupt, SignalsAtAnyMomentLeaveNoTemporaryOrTruncatedFile) {
     if (std::filesystem::exists(dir / "big.exr")) {
       const Exr e = read_exr(dir / "big.exr");
       EXPECT_EQ(e.width, 1024) << k;
-      if (code != 0 && c.output().find("complete image") == std::string::npos)
+      if (code != 0 && c.output().find("complete image") == std::string::npos) {
         EXPECT_NE(e.spec.find_attribute("relray:partial"), nullptr) << k << ": " << c.output();
+      }
     }
   }
 }
@@ -312,7 +324,8 @@ TEST(Progress, DrawnOnATerminalOnlyAndSilencedByQuiet) {
   EXPECT_NE(tty.output.find("% "), std::string::npos) << tty.output;
   EXPECT_NE(tty.output.find("elapsed"), std::string::npos) << tty.output;
   EXPECT_NE(tty.output.find("rendered 200x120"), std::string::npos) << tty.output;
-  const RunResult quiet = run_relray("--version >/dev/null; script -qec '" + cmd + " -q' /dev/null; echo exit=$?");
+  const RunResult quiet =
+      run_relray("--version >/dev/null; script -qec '" + cmd + " -q' /dev/null; echo exit=$?");
   EXPECT_NE(quiet.output.find("exit=0"), std::string::npos) << quiet.output;
   EXPECT_EQ(quiet.output.find("elapsed"), std::string::npos) << quiet.output;
   EXPECT_NE(quiet.output.find("rendered 200x120"), std::string::npos) << quiet.output;
