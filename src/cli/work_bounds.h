@@ -5,6 +5,7 @@
 // the BVH makes a ray's cost logarithmic in the number of objects).
 #pragma once
 
+#include "relray/scene/memory_limit.h"
 #include "relray/scene/scene.h"
 
 #include <cstdint>
@@ -23,16 +24,7 @@ struct MemoryEstimate {
   std::string describe() const;
 };
 
-struct MemoryLimit {
-  std::uint64_t bytes = 0; // 0: unknown
-  std::string source;      // "MemAvailable in /proc/meminfo", "RLIMIT_AS", ...
-};
-
 MemoryEstimate estimate_memory(const scene::Scene& scene, bool display);
-// The least of: RELRAY_MEMORY_LIMIT (bytes, from the environment), MemAvailable, the
-// cgroup's memory.max less memory.current, and RLIMIT_AS / RLIMIT_DATA less what the
-// process already maps.
-MemoryLimit available_memory();
 // Throws std::runtime_error naming `scene.file` with both numbers when the estimate
 // exceeds the limit.
 void check_memory(const scene::Scene& scene, bool display);

@@ -4,10 +4,10 @@
 
 #include "json_text.h"
 #include "relray/scene/limits.h"
+#include "relray/scene/memory_limit.h"
 #include "relray/scene/sha256.h"
 #include "sections.h"
 #include "text_file.h"
-
 
 namespace relray::scene {
 
@@ -29,11 +29,31 @@ void check_format(const detail::Context& ctx, detail::ObjectReader& r) {
     ctx.fail("format",
              "unsupported format version \"" + format + "\"; this relray reads \"" + kFormat + "\"");
   if (format != kFormat)
-    ctx.fail("format", std::string("expected \"") + kFormat + "\", got " + Json(format).dump(-1, ' ', false, Json::error_handler_t::replace));
+    ctx.fail("format", std::string("expected \"") + kFormat + "\", got " +
+                           Json(format).dump(-1, ' ', false, Json::error_handler_t::replace));
+}
+
+// The JSON document costs far more memory than its text: each value is a 16-byte node,
+// and arrays and objects add their element storage and the allocator's overhead (about 100
+// bytes per value measured for a mesh's index arrays, relray info under /usr/bin/time).
+// nlohmann's destructor allocates while it frees a document, so running out of memory half
+// way through parsing would abort the process: a text that cannot fit is refused up front.
+void check_parse_memory(const std::string& text, const std::string& name) {
+  std::uint64_t values = 1;
+  for (char c : text)
+    values += (c == ',' || c == '[' || c == '{');
+  const std::uint64_t need = text.size() + 100 * values;
+  if (need < (64ull << 20)) return; // any machine relray runs on has that (and fuzzing stays fast)
+  const MemoryLimit m = available_memory();
+  if (m.bytes > 0 && need > m.bytes)
+    throw SceneError(name + ": reading the scene needs about " + format_bytes(need) + " (" +
+                     std::to_string(values) + " JSON values), more than the " + format_bytes(m.bytes) +
+                     " available (" + m.source + ")");
 }
 
 Scene build_scene(const std::string& text, const std::string& name, const std::filesystem::path& base_dir,
                   const std::vector<std::string>& overrides) {
+  check_parse_memory(text, name);
   Json root = detail::parse_json_text(text, name);
   std::vector<detail::AppliedOverride> applied;
   for (const std::string& o : overrides)

@@ -11,7 +11,7 @@ namespace relray::scene::detail {
 namespace {
 
 std::string describe_mode(mode_t m) {
-  if (S_ISDIR(m)) return "it is a folder";
+  if (S_ISDIR(m)) return "it is a directory";
   if (S_ISFIFO(m)) return "it is a FIFO (named pipe), not a regular file";
   if (S_ISCHR(m) || S_ISBLK(m)) return "it is a device, not a regular file";
   if (S_ISSOCK(m)) return "it is a socket, not a regular file";

@@ -218,6 +218,44 @@ TEST(Robustness, ColdPlanckLightIsAnErrorNamingTheFile) {
   EXPECT_TRUE(outputs_in(dir).empty());
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAsan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAsan = true;
+#else
+constexpr bool kAsan = false;
+#endif
+#else
+constexpr bool kAsan = false;
+#endif
+
+TEST(Robustness, SceneTooLargeForMemoryIsOneLineNotAnAbort) {
+  // Under `ulimit -v`, a 24 MB scene of 3 million mesh triangles (some 12 million JSON
+  // values, about 1 GB as a document) once ran out of memory half way through parsing,
+  // and nlohmann's destructor, which allocates, then aborted the process. It is now
+  // refused before parsing, with the estimate.
+  if (kAsan) GTEST_SKIP() << "AddressSanitizer cannot run under ulimit -v";
+  const auto dir = test_dir("rob_oom");
+  std::string tris;
+  tris.reserve(3000000 * 8);
+  for (int i = 0; i < 3000000; ++i)
+    tris += i ? ",[0,1,2]" : "[0,1,2]";
+  std::string t = scene_text("o.exr");
+  const std::string objects = "\"objects\": [ ";
+  t.replace(t.find(objects), objects.size(),
+            objects + "{ \"type\": \"mesh\", \"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"triangles\": [" +
+                tris + "], \"material\": \"a\" }, ");
+  const auto scene = write_text(dir / "huge.json", t);
+  const RunResult r = run_relray("--version >/dev/null; ulimit -v 750000; " + std::string(RELRAY_CLI) +
+                                 " info " + scene.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(lines(r.output), 1u) << r.output;
+  EXPECT_NE(r.output.find("huge.json: reading the scene needs about 1.14 GiB (12000"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("available (RLIMIT_AS (ulimit -v))"), std::string::npos) << r.output;
+}
+
 // ---- Ctrl-C and SIGTERM (issue 9 item 6) ----
 
 // A render long enough to be interrupted in the middle (seconds, not milliseconds).

@@ -76,7 +76,8 @@ private:
   // Embree's part of a query, for rays whose origin may lie beyond what Embree traces.
   Ray traceable(const Ray& ray, bool& misses_bvh) const;
 
-  const Device& device_;
+  // Not read: held so that the device visibly outlives the scene built on it.
+  [[maybe_unused]] const Device& device_;
   void* scene_ = nullptr;                 // RTCScene
   std::vector<int> object_of_geom_;       // geomID -> object index
   std::vector<glm::dvec3> sphere_center_; // per geomID (spheres only)
