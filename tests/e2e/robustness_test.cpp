@@ -343,6 +343,30 @@ TEST(Interrupt, SignalsAtAnyMomentLeaveNoTemporaryOrTruncatedFile) {
   }
 }
 
+TEST(Interrupt, SequenceStopsWithoutWritingTheFrameUnderWay) {
+  const auto dir = test_dir("int_sequence");
+  const std::string src = RELRAY_SOURCE_DIR;
+  Child c({"render", src + "/scenes/default.json", "--worldline", src + "/scenes/worldline_hyperbolic.csv",
+           "--per-row", "--frames", "0:30", "--spp", "16", "--set", "camera.resolution=[320,180]", "-o",
+           (dir / "f.%02d.exr").string()});
+  ASSERT_TRUE(c.wait_for_output("frame 0 (")) << c.output();
+  c.signal(SIGINT);
+  EXPECT_EQ(c.wait(), 130) << c.output();
+  EXPECT_NE(c.output().find("relray: interrupted (SIGINT): "), std::string::npos) << c.output();
+  EXPECT_NE(c.output().find("render again with --resume to continue"), std::string::npos) << c.output();
+  expect_no_temporary_files(dir);
+  // Every frame file there is complete; the last frames were never started.
+  size_t frames = 0;
+  for (const std::string& f : outputs_in(dir)) {
+    const Exr e = read_exr(dir / f);
+    EXPECT_EQ(e.width, 320) << f;
+    EXPECT_EQ(e.spec.find_attribute("relray:partial"), nullptr) << f;
+    ++frames;
+  }
+  EXPECT_GE(frames, 1u);
+  EXPECT_LT(frames, 31u);
+}
+
 // ---- Progress bar ----
 
 TEST(Progress, DrawnOnATerminalOnlyAndSilencedByQuiet) {
