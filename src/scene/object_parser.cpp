@@ -142,6 +142,7 @@ std::vector<ObjectDesc> parse_objects(const Context& ctx, const Json& v, const s
                                       const std::vector<MaterialDesc>& materials) {
   read_array(ctx, v, path, "objects");
   std::vector<ObjectDesc> out;
+  std::size_t planes = 0;
   for (std::size_t i = 0; i < v.size(); ++i) {
     const std::string p = index_path(path, i);
     ObjectReader r(ctx, v[i], p);
@@ -161,9 +162,14 @@ std::vector<ObjectDesc> parse_objects(const Context& ctx, const Json& v, const s
     read_common(r, obj, materials);
     if (type == "sphere")
       read_sphere(r, obj);
-    else if (type == "plane")
+    else if (type == "plane") {
+      // Planes are intersected by every ray outside the BVH, so their number multiplies
+      // the cost of a render: bounded, to keep render time linear in pixels x spp x lights.
+      if (++planes > std::size_t(kMaxPlanes))
+        ctx.fail(type_p, "too many planes: at most " + std::to_string(kMaxPlanes) +
+                             " per scene (every ray tests every plane; use boxes or meshes for more)");
       read_plane(r, obj, materials);
-    else if (type == "box")
+    } else if (type == "box")
       read_box(r, obj);
     else
       read_mesh(r, obj);

@@ -323,6 +323,15 @@ TEST(SceneLimits, SinglePrecisionAndMemoryBounds) {
       "materials.white.spectrum.planck.temperature_K", "temperature <= 1e+12");
   // A sphere that is small but well resolved at its position is fine.
   EXPECT_EQ(with("/objects/0/radius", 1e-5), "");
+  // Planes multiply the cost of every ray: 64 are accepted, a 65th is refused.
+  Json planes = minimal_scene();
+  const Json plane =
+      Json::parse(R"({"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "white"})");
+  for (int i = 0; i < 64; ++i)
+    planes["objects"].push_back(plane);
+  EXPECT_EQ(error_of(planes), "");
+  planes["objects"].push_back(plane);
+  EXPECT_SCENE_ERROR(error_of(planes), "objects[65].type", "too many planes: at most 64 per scene");
 }
 
 TEST(SceneLimits, DeepOverrideValuesAreRejected) {
