@@ -148,7 +148,10 @@ TEST(ToySpectrumKind, ClosedFormsAreChosenByTheSpectrum) {
   EXPECT_EQ(make_observation(rj->scaled(7.0), q, fx, true)->method().rfind("rayleigh-jeans", 0), 0u);
   EXPECT_EQ(make_observation(grey->scaled(7.0), q, fx, true)->method().rfind("constant", 0), 0u);
   const double k = 0.1234567;
-  const auto* p = dynamic_cast<const PlanckSpectrum*>(planck->scaled(k).get());
+  // Held: the pointer below must not outlive the scaled spectrum (ASan found a
+  // use-after-free when the temporary shared_ptr died at the end of the statement).
+  const SpectrumPtr scaled = planck->scaled(k);
+  const auto* p = dynamic_cast<const PlanckSpectrum*>(scaled.get());
   ASSERT_NE(p, nullptr);
   EXPECT_EQ(p->scale(), k); // 1 * k exactly: the scale a light's prepared form always had
   EXPECT_EQ(p->temperature(), 3000.0);
