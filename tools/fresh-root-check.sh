@@ -75,7 +75,7 @@ fi
 
 root=$(mktemp -d /var/tmp/relray-fresh-root.XXXXXX)
 cleanup() {
-  for m in var/cache/apt/archives dev proc; do
+  for m in var/cache/apt/archives dev/pts dev proc; do
     mountpoint -q "$root/$m" 2>/dev/null && umount -l "$root/$m"
   done
   if [ "$keep" -eq 1 ]; then
@@ -89,6 +89,8 @@ trap cleanup EXIT
 tar -xf "$tarball" -C "$root"
 mount -t proc proc "$root/proc"
 mount --bind /dev "$root/dev"
+# Pseudo-terminals (the progress-bar test runs relray under script(1)).
+mount --bind /dev/pts "$root/dev/pts"
 mount --bind "$cache/archives" "$root/var/cache/apt/archives"
 cp /etc/resolv.conf "$root/etc/resolv.conf" 2>/dev/null || true
 # The committed tree only, as a new user gets it (no build folder, no local files).

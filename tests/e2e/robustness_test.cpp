@@ -380,6 +380,9 @@ TEST(Progress, DrawnOnATerminalOnlyAndSilencedByQuiet) {
   // On a terminal (script(1) gives the command a pseudo-terminal): the bar is drawn, and
   // the summary line still comes.
   if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "script(1) not installed";
+  // A chroot without /dev/pts has no pseudo-terminals (tools/fresh-root-check.sh mounts it).
+  if (std::system("script -qec true /dev/null >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "script(1) cannot create a pseudo-terminal here (is /dev/pts mounted?)";
   const std::string cmd = std::string(RELRAY_CLI) + " render " + scene.string();
   const RunResult tty = run_relray("--version >/dev/null; script -qec '" + cmd + "' /dev/null; echo exit=$?");
   EXPECT_NE(tty.output.find("exit=0"), std::string::npos) << tty.output;
