@@ -15,6 +15,10 @@
 # - parallel: GNU parallel, for the README's one-line farm of frame ranges (tested).
 # - fonts-dejavu-core: the frame labels of tools/frames-to-video.sh's contact sheets
 #   (oiiotool --text needs a font file; without one the sheet is unlabelled).
+# - clang: the second compiler (clang++ 14), used by tools/sanitize-check.sh and
+#   tools/fuzz.sh; the project must build warning-free with it as with GCC.
+# - libclang-rt-14-dev: clang 14's AddressSanitizer, UndefinedBehaviorSanitizer and
+#   libFuzzer runtimes (-DRELRAY_SANITIZE=ON, -DRELRAY_FUZZ=ON).
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -22,6 +26,7 @@ packages=(
   libopenimageio-dev openimageio-tools libopenexr-dev libopencolorio-dev opencolorio-tools
   libgtest-dev libbenchmark-dev
   python3 ffmpeg parallel fonts-dejavu-core
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -238,6 +238,7 @@ void check_display_name(const std::filesystem::path& path) {
                   (ext.empty() ? std::string("no extension given") : "'" + ext + "' is none of them") + ")");
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected a file name");
+  check_file_name_length(path);
   fs::path a = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   // The nearest existing ancestor must be a folder we may write in; write_display creates
   // the missing folders (nothing is created now, so a failed render leaves nothing).
@@ -264,7 +265,10 @@ void write_display(const DisplayImage& img, const std::filesystem::path& path, c
   if (source)
     for (const render::Attribute& a : source->attributes)
       if (a.type == render::Attribute::Type::String &&
-          (a.name == "relray:version" || a.name == "relray:scene_file" || a.name == "relray:scene_sha256"))
+          (a.name == "relray:version" || a.name == "relray:scene_file" || a.name == "relray:scene_sha256" ||
+           // A --reproducible EXR's fixed DateTime keeps the TIFF (which OpenImageIO
+           // stamps with the time otherwise) byte-identical too.
+           a.name == "DateTime"))
         spec.attribute(a.name, a.s);
 
   write_image_atomically(path, spec, OIIO::TypeDesc::UINT8, img.rgb.data(), "");

@@ -18,7 +18,21 @@ TargetResult render_to_target(const PreparedScene& scene, const camera::Observer
   const std::uint32_t max_spp = std::max(pass.spp, target.max_spp);
   const auto t0 = std::chrono::steady_clock::now();
   for (;;) {
+    if (pass.control) pass.control->pixels_done = 0; // progress counts each pass afresh
     RenderResult r = render_observer(scene, observer, projection, aovs, pass, reproducible);
+    if (pass.control && pass.control->stop.load()) {
+      // Ctrl-C or SIGTERM: keep the last complete pass (docs/outputs.md); only a first pass
+      // cut short leaves its unfinished tiles empty.
+      if (out.passes.empty()) {
+        out.passes.push_back({pass.spp, r.stats.relative_noise, r.stats.seconds});
+        out.result = std::move(r);
+        out.stop_reason = "interrupted during the first pass";
+      } else {
+        out.stop_reason = "interrupted: the last complete pass (" + std::to_string(out.passes.back().spp) +
+                          " spp) is kept";
+      }
+      break;
+    }
     out.passes.push_back({pass.spp, r.stats.relative_noise, r.stats.seconds});
     out.result = std::move(r);
     const double noise = out.result.stats.relative_noise;

@@ -3,14 +3,17 @@
 #include "relray/scene/scene_loader.h"
 
 #include "json_text.h"
+#include "relray/scene/limits.h"
+#include "relray/scene/memory_limit.h"
 #include "relray/scene/sha256.h"
 #include "sections.h"
+#include "text_file.h"
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <optional>
 #include <iterator>
+#include <optional>
 #include <system_error>
 
 namespace relray::scene {
@@ -33,7 +36,26 @@ void check_format(const detail::Context& ctx, detail::ObjectReader& r) {
     ctx.fail("format",
              "unsupported format version \"" + format + "\"; this relray reads \"" + kFormat + "\"");
   if (format != kFormat)
-    ctx.fail("format", std::string("expected \"") + kFormat + "\", got " + Json(format).dump());
+    ctx.fail("format", std::string("expected \"") + kFormat + "\", got " +
+                           Json(format).dump(-1, ' ', false, Json::error_handler_t::replace));
+}
+
+// The JSON document costs far more memory than its text: each value is a 16-byte node,
+// and arrays and objects add their element storage and the allocator's overhead (about 100
+// bytes per value measured for a mesh's index arrays, relray info under /usr/bin/time).
+// nlohmann's destructor allocates while it frees a document, so running out of memory half
+// way through parsing would abort the process: a text that cannot fit is refused up front.
+void check_parse_memory(const std::string& text, const std::string& name) {
+  std::uint64_t values = 1;
+  for (char c : text)
+    values += (c == ',' || c == '[' || c == '{');
+  const std::uint64_t need = text.size() + 100 * values;
+  if (need < (64ull << 20)) return; // any machine relray runs on has that (and fuzzing stays fast)
+  const MemoryLimit m = available_memory();
+  if (m.bytes > 0 && need > m.bytes)
+    throw SceneError(name + ": reading the scene needs about " + format_bytes(need) + " (" +
+                     std::to_string(values) + " JSON values), more than the " + format_bytes(m.bytes) +
+                     " available (" + m.source + ")");
 }
 
 std::string g4(double v) {
@@ -61,6 +83,7 @@ std::optional<std::pair<std::string, std::string>> coverage_problem(const Scene&
 
 Scene build_scene(const std::string& text, const std::string& name, const std::filesystem::path& base_dir,
                   const std::vector<std::string>& overrides) {
+  check_parse_memory(text, name);
   Json root = detail::parse_json_text(text, name);
   std::vector<detail::AppliedOverride> applied;
   for (const std::string& o : overrides)
@@ -134,17 +157,10 @@ Scene load_scene_string(const std::string& json_text, const std::string& name,
 Scene load_scene_file(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   const std::string name = file.string();
   return guarded(name, [&] {
-    std::error_code ec;
-    const auto status = std::filesystem::status(file, ec);
-    if (!std::filesystem::exists(status))
-      throw SceneError(name + ": cannot open the scene file: " +
-                       (ec ? ec.message() : std::string("no such file or directory")));
-    if (std::filesystem::is_directory(status))
-      throw SceneError(name + ": cannot open the scene file: it is a directory");
-    std::ifstream in(file, std::ios::binary);
-    if (!in.is_open()) throw SceneError(name + ": cannot open the scene file (permission denied?)");
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) throw SceneError(name + ": cannot read the scene file");
+    if (name.empty()) throw SceneError("cannot open the scene file: the file name is empty");
+    std::string bytes;
+    const std::string err = detail::read_text_file(file, kMaxInputFileBytes, bytes);
+    if (!err.empty()) throw SceneError(name + ": cannot open the scene file: " + err);
 
     Scene scene = build_scene(bytes, name, file.parent_path(), overrides);
     scene.file = file;
