@@ -4,7 +4,8 @@
 #
 #   bash tools/fuzz.sh [--seconds N] [--build DIR] [--jobs J] [TARGET...]
 #
-# TARGET is scene_loader or worldline_reader (default: both). Each target starts from its
+# TARGET is scene_loader, worldline_reader, worldline_profile, ray_list_reader or
+# spectrum_table (default: all five). Each target starts from its
 # seed corpus fuzz/corpus/<target-kind>/ (copied, never written) plus what earlier runs
 # found in DIR/corpus/<target>/, with the dictionary fuzz/<kind>.dict. A crash, a leak, a
 # sanitizer report or a failed check (fuzz/fuzz_check.h) stops the run, leaves the input
@@ -22,12 +23,12 @@ while [ $# -gt 0 ]; do
   --build) build="$2"; shift ;;
   --jobs) jobs="$2"; shift ;;
   -h | --help) sed -n '2,14p' "$0"; exit 0 ;;
-  scene_loader | worldline_reader) targets+=("$1") ;;
+  scene_loader | worldline_reader | worldline_profile | ray_list_reader | spectrum_table) targets+=("$1") ;;
   *) echo "fuzz.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
 done
-[ ${#targets[@]} -gt 0 ] || targets=(scene_loader worldline_reader)
+[ ${#targets[@]} -gt 0 ] || targets=(scene_loader worldline_reader worldline_profile ray_list_reader spectrum_table)
 
 if ! command -v clang++ >/dev/null 2>&1; then
   echo "fuzz.sh: clang++ not found (bash tools/install-deps.sh installs it)" >&2
@@ -43,6 +44,9 @@ for t in "${targets[@]}"; do
   case "$t" in
   scene_loader) kind=scene ;;
   worldline_reader) kind=worldline ;;
+  worldline_profile) kind=worldline_profile ;;
+  ray_list_reader) kind=ray_list ;;
+  spectrum_table) kind=spectrum_table ;;
   esac
   corpus="$build/corpus/$t"
   mkdir -p "$corpus"
