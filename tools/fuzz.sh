@@ -2,7 +2,10 @@
 # Builds relray's libFuzzer targets with clang (ASan + UBSan + coverage) and runs each for a
 # fixed time (README "Development"; issue 13 item 3).
 #
-#   bash tools/fuzz.sh [--seconds N] [--build DIR] [--jobs J] [TARGET...]
+#   bash tools/fuzz.sh [--seconds N] [--build DIR] [--jobs J] [--no-build] [TARGET...]
+#
+# --no-build runs the targets already built in DIR (tools/sanitize-check.sh builds them
+# with its test build).
 #
 # TARGET is scene_loader, worldline_reader, worldline_profile, ray_list_reader or
 # spectrum_table (default: all five). Each target starts from its
@@ -16,12 +19,14 @@ cd "$(dirname "$0")/.."
 seconds=60
 build=build-fuzz
 jobs=2
+build_it=1
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
   --seconds) seconds="$2"; shift ;;
   --build) build="$2"; shift ;;
   --jobs) jobs="$2"; shift ;;
+  --no-build) build_it=0 ;;
   -h | --help) sed -n '2,14p' "$0"; exit 0 ;;
   scene_loader | worldline_reader | worldline_profile | ray_list_reader | spectrum_table) targets+=("$1") ;;
   *) echo "fuzz.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
@@ -34,10 +39,12 @@ if ! command -v clang++ >/dev/null 2>&1; then
   echo "fuzz.sh: clang++ not found (bash tools/install-deps.sh installs it)" >&2
   exit 2
 fi
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DRELRAY_FUZZ=ON \
-  -DRELRAY_BUILD_TESTS=OFF -DRELRAY_BUILD_BENCHMARKS=OFF >"$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log" >&2; exit 1; }
-cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}"
+if [ "$build_it" = 1 ]; then
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DRELRAY_FUZZ=ON \
+    -DRELRAY_BUILD_TESTS=OFF -DRELRAY_BUILD_BENCHMARKS=OFF >"$build.configure.log" 2>&1 ||
+    { cat "$build.configure.log" >&2; exit 1; }
+  cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}"
+fi
 
 status=0
 for t in "${targets[@]}"; do

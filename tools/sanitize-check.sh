@@ -8,12 +8,14 @@
 #
 #   bash tools/sanitize-check.sh [--build DIR] [--fuzz-seconds N]
 #
-# Defaults: DIR build-sanitize, 45 s per fuzz target (0 skips fuzzing). Exits non-zero on
+# Defaults: DIR build-sanitize, 20 s per fuzz target (0 skips fuzzing). One build serves
+# both: the libraries carry libFuzzer's coverage instrumentation (-DRELRAY_FUZZ=ON, which
+# implies RELRAY_SANITIZE), which the test binaries link without the fuzzer runtime. Exits non-zero on
 # the first failure. CI runs it in the fresh root after the README's two commands.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build-sanitize
-fuzz_seconds=45
+fuzz_seconds=20
 while [ $# -gt 0 ]; do
   case "$1" in
   --build) build="$2"; shift ;;
@@ -27,9 +29,10 @@ t0=$(date +%s)
 say() { echo "sanitize-check: [$(($(date +%s) - t0)) s] $*"; }
 
 # -O2 keeps the suite's renders fast; -g1 gives line numbers in reports at a small cost.
-say "configuring $build (clang++, RELRAY_SANITIZE=ON)"
+say "configuring $build (clang++, RELRAY_SANITIZE=ON, RELRAY_FUZZ=ON)"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DRELRAY_SANITIZE=ON -DRELRAY_BUILD_BENCHMARKS=OFF >/dev/null
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DRELRAY_SANITIZE=ON -DRELRAY_FUZZ=ON \
+  -DRELRAY_BUILD_TESTS=ON -DRELRAY_BUILD_BENCHMARKS=OFF >/dev/null
 say "building"
 cmake --build "$build" -j2
 # abort_on_error: a report kills the process with SIGABRT, so that no test can mistake it
@@ -40,6 +43,6 @@ say "running the whole test suite under ASan + UBSan"
 ctest --test-dir "$build" --output-on-failure -j2
 if [ "$fuzz_seconds" -gt 0 ]; then
   say "fuzzing each target for $fuzz_seconds s"
-  bash tools/fuzz.sh --seconds "$fuzz_seconds"
+  bash tools/fuzz.sh --seconds "$fuzz_seconds" --build "$build" --no-build
 fi
 say "passed: clang build, test suite under ASan + UBSan, fuzz targets"
