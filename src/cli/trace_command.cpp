@@ -5,6 +5,7 @@
 #include "relray/scene/limits.h"
 #include "relray/scene/ray_list_file.h"
 #include "relray/scene/scene_loader.h"
+#include "relray/scene/text_output.h"
 
 #include <charconv>
 #include <cmath>
@@ -26,9 +27,10 @@ std::vector<double> parse_wavelengths(const std::string& s) {
     const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
     if (w.empty() || r.ec != std::errc() || r.ptr != w.data() + w.size() || !(v > 0.0) || !std::isfinite(v) ||
         v > 1e9)
-      throw std::runtime_error("--wavelengths: expected observer wavelengths in nm, > 0, comma-separated (such as "
-                               "450,550,650), got '" +
-                               w + "'");
+      throw std::runtime_error(
+          "--wavelengths: expected observer wavelengths in nm, > 0, comma-separated (such as "
+          "450,550,650), got '" +
+          w + "'");
     out.push_back(v);
   }
   return out;
@@ -54,7 +56,8 @@ std::string quoted(const std::string& s) {
 
 CLI::App* add_trace_subcommand(CLI::App& app, TraceArgs& a) {
   CLI::App* cmd = app.add_subcommand(
-      "trace", "Answer a list of observer-frame rays exactly: world direction, D, hit, observed XYZ and spectra");
+      "trace",
+      "Answer a list of observer-frame rays exactly: world direction, D, hit, observed XYZ and spectra");
   cmd->add_option("scene", a.scene, "Scene file (relray-scene/1 JSON)")->required();
   cmd->add_option("--rays", a.rays, "Ray list CSV (relray-rays/1, docs/trace.md)")->required();
   cmd->add_option("-o,--output", a.output, "Output CSV")->required();
@@ -75,18 +78,16 @@ int run_trace(const TraceArgs& args) {
   const scene::Scene sc = scene::load_scene_file(args.scene, sets);
   const std::vector<scene::ObserverRay> rays = scene::load_ray_list_file(args.rays);
   const std::filesystem::path out = std::filesystem::absolute(args.output);
-  const std::filesystem::path part = out.parent_path() / ("." + out.filename().string() + ".part" +
-                                                          std::to_string(::getpid()));
   const render::PreparedScene prepared(sc);
   {
-    std::ofstream f(part, std::ios::binary);
-    if (!f) throw std::runtime_error(args.output + ": cannot write here");
+    std::ostringstream f;
     f << "# relray-trace/1 scene " << args.scene << "; observer velocity: rapidity "
       << g17(sc.camera.velocity.rapidity()) << " along [" << g17(sc.camera.velocity.direction().x) << ", "
       << g17(sc.camera.velocity.direction().y) << ", " << g17(sc.camera.velocity.direction().z)
       << "]; spectral: exact, " << scene::kMaxSpectralSamples << " nodes; effects "
       << sc.render.effects.to_string() << "\n";
-    f << "line,t,x,y,z,dx,dy,dz,world_dx,world_dy,world_dz,D,hit,distance,object,object_name,material,material_"
+    f << "line,t,x,y,z,dx,dy,dz,world_dx,world_dy,world_dz,D,hit,distance,object,object_name,material,"
+         "material_"
          "name,X,Y,Z";
     for (double w : wavelengths)
       f << ",L_" << g17(w) << "nm";
@@ -95,9 +96,10 @@ int run_trace(const TraceArgs& args) {
       const render::RayAnswer a =
           render::query_ray(prepared, sc.camera.velocity, r.t, r.position, r.direction, wavelengths);
       f << r.line << "," << g17(r.t) << "," << g17(r.position.x) << "," << g17(r.position.y) << ","
-        << g17(r.position.z) << "," << g17(r.direction.x) << "," << g17(r.direction.y) << "," << g17(r.direction.z)
-        << "," << g17(a.world.direction.x) << "," << g17(a.world.direction.y) << "," << g17(a.world.direction.z)
-        << "," << g17(a.world.doppler) << "," << (a.hit ? 1 : 0) << "," << g17(a.distance) << "," << a.object << ","
+        << g17(r.position.z) << "," << g17(r.direction.x) << "," << g17(r.direction.y) << ","
+        << g17(r.direction.z) << "," << g17(a.world.direction.x) << "," << g17(a.world.direction.y) << ","
+        << g17(a.world.direction.z) << "," << g17(a.world.doppler) << "," << (a.hit ? 1 : 0) << ","
+        << g17(a.distance) << "," << a.object << ","
         << quoted(a.object >= 0 ? sc.objects[size_t(a.object)].name : "") << "," << a.material << ","
         << quoted(a.material >= 0 ? sc.materials[size_t(a.material)].name : "") << "," << g17(a.xyz.x) << ","
         << g17(a.xyz.y) << "," << g17(a.xyz.z);
@@ -105,17 +107,8 @@ int run_trace(const TraceArgs& args) {
         f << "," << g17(v);
       f << "\n";
     }
-    f.flush();
-    if (!f) {
-      std::filesystem::remove(part);
-      throw std::runtime_error(args.output + ": write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(part, out, ec);
-  if (ec) {
-    std::filesystem::remove(part);
-    throw std::runtime_error(args.output + ": cannot rename into place: " + ec.message());
+    const std::string err = scene::write_text_file_atomically(out, f.str());
+    if (!err.empty()) throw std::runtime_error(args.output + ": cannot write the answers: " + err);
   }
   std::printf("traced %zu rays (exact, %lld spectral nodes%s) -> %s\n", rays.size(),
               (long long)scene::kMaxSpectralSamples, wavelengths.empty() ? "" : ", with spectral radiance",

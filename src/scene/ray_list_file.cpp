@@ -2,6 +2,9 @@
 
 #include "relray/scene/limits.h"
 
+#include "csv_text.h"
+#include "text_file.h"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -14,43 +17,33 @@ namespace {
 
 constexpr const char* kColumns = "t,x,y,z,dx,dy,dz";
 
-std::string trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
-  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
-}
-
-// At most 40 bytes of what was found, printable ASCII only, so that an error stays one
-// readable line whatever the file holds.
-std::string shown(const std::string& s) {
-  std::string out;
-  for (char c : s.substr(0, 40))
-    out += (c >= 32 && c < 127) ? c : '?';
-  return "'" + out + (s.size() > 40 ? "...'" : "'");
-}
-
 } // namespace
 
 std::vector<ObserverRay> load_ray_list_string(const std::string& text, const std::string& name) {
   std::istringstream in(text);
   std::string line;
   int n = 0;
-  auto fail = [&](const std::string& what) { throw RayListError(name + ":" + std::to_string(n) + ": " + what); };
-  if (!std::getline(in, line) || trim(line) != kRayListHeader) {
+  auto fail = [&](const std::string& what) {
+    throw RayListError(name + ":" + std::to_string(n) + ": " + what);
+  };
+  if (!std::getline(in, line) || detail::trim_csv(line) != kRayListHeader) {
     n = 1;
-    fail(std::string("expected the header line \"") + kRayListHeader + "\", got " + shown(trim(line)));
+    fail(std::string("expected the header line \"") + kRayListHeader + "\", got " +
+         detail::shown_csv(detail::trim_csv(line)));
   }
   n = 1;
   bool columns = false;
   std::vector<ObserverRay> rays;
   while (std::getline(in, line)) {
     ++n;
-    const std::string l = trim(line);
+    const std::string l = detail::trim_csv(line);
     if (l.empty() || l[0] == '#') continue;
     if (!columns) {
       std::string compact;
       for (char c : l)
         if (c != ' ' && c != '\t') compact += c;
-      if (compact != kColumns) fail(std::string("expected the column line \"") + kColumns + "\", got " + shown(l));
+      if (compact != kColumns)
+        fail(std::string("expected the column line \"") + kColumns + "\", got " + detail::shown_csv(l));
       columns = true;
       continue;
     }
@@ -60,10 +53,10 @@ std::vector<ObserverRay> load_ray_list_string(const std::string& text, const std
     int k = 0;
     while (std::getline(cells, cell, ',')) {
       if (k == 7) fail("expected 7 values (t,x,y,z,dx,dy,dz), got more");
-      const std::string c = trim(cell);
+      const std::string c = detail::trim_csv(cell);
       const auto r = std::from_chars(c.data(), c.data() + c.size(), v[k]);
       if (c.empty() || r.ec != std::errc() || r.ptr != c.data() + c.size() || !std::isfinite(v[k]))
-        fail("expected a finite number in column " + std::to_string(k + 1) + ", got " + shown(c));
+        fail("expected a finite number in column " + std::to_string(k + 1) + ", got " + detail::shown_csv(c));
       ++k;
     }
     if (k != 7) fail("expected 7 values (t,x,y,z,dx,dy,dz), got " + std::to_string(k));
@@ -73,7 +66,7 @@ std::vector<ObserverRay> load_ray_list_string(const std::string& text, const std
     ray.position = {v[1], v[2], v[3]};
     for (int i = 0; i < 3; ++i)
       if (!(std::abs(ray.position[i]) <= kMaxCoordinate))
-        fail("expected a position within 1e12 scene units, got " + shown(cell));
+        fail("expected a position within 1e12 scene units, got " + detail::shown_csv(cell));
     const glm::dvec3 d(v[4], v[5], v[6]);
     const double len = glm::length(d);
     if (!(len > 0.0) || !std::isfinite(len)) fail("expected a non-zero direction (dx, dy, dz)");
@@ -86,14 +79,10 @@ std::vector<ObserverRay> load_ray_list_string(const std::string& text, const std
 }
 
 std::vector<ObserverRay> load_ray_list_file(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    throw RayListError(file.string() + ": cannot read the ray list (not a regular file, or missing)");
-  std::ifstream f(file, std::ios::binary);
-  if (!f) throw RayListError(file.string() + ": cannot open the ray list");
-  std::ostringstream s;
-  s << f.rdbuf();
-  return load_ray_list_string(s.str(), file.string());
+  std::string bytes;
+  const std::string err = detail::read_text_file(file, kMaxInputFileBytes, bytes);
+  if (!err.empty()) throw RayListError(file.string() + ": cannot read the ray list: " + err);
+  return load_ray_list_string(bytes, file.string());
 }
 
 } // namespace relray::scene

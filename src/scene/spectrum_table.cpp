@@ -1,8 +1,11 @@
 #include "relray/scene/spectrum_table.h"
 
-#include <charconv>
+#include "csv_text.h"
+#include "text_file.h"
+
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,19 +15,6 @@ namespace relray::scene {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
-  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
-}
-
-// At most 40 bytes, printable ASCII only: an error stays one readable line.
-std::string shown(const std::string& s) {
-  std::string out;
-  for (char c : s.substr(0, 40))
-    out += (c >= 32 && c < 127) ? c : '?';
-  return "'" + out + (s.size() > 40 ? "...'" : "'");
-}
-
 std::string g10(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.10g", v);
@@ -32,7 +22,7 @@ std::string g10(double v) {
 }
 
 bool number(const std::string& text, double& v) {
-  const std::string c = trim(text);
+  const std::string c = detail::trim_csv(text);
   const auto r = std::from_chars(c.data(), c.data() + c.size(), v);
   return !c.empty() && r.ec == std::errc() && r.ptr == c.data() + c.size();
 }
@@ -51,28 +41,33 @@ SpectrumTable parse_spectrum_table(const std::string& text, const std::string& n
   constexpr size_t kMaxRows = 100000;
   while (std::getline(in, line)) {
     ++n;
-    const std::string l = trim(line);
+    const std::string l = detail::trim_csv(line);
     if (l.empty() || l[0] == '#') continue;
     const size_t comma = l.find(',');
     double a = 0.0, b = 0.0;
     const bool two = comma != std::string::npos && l.find(',', comma + 1) == std::string::npos;
     const bool numeric = two && number(l.substr(0, comma), a) && number(l.substr(comma + 1), b);
     // The first line is the column names when it has a letter (not a row of numbers).
-    const bool letters = std::any_of(l.begin(), l.end(), [](char c) { return std::isalpha((unsigned char)c); });
+    const bool letters =
+        std::any_of(l.begin(), l.end(), [](char c) { return std::isalpha((unsigned char)c); });
     if (first && !numeric && letters) {
       first = false;
       continue;
     }
     first = false;
-    if (!two) fail("expected two values, wavelength_nm,value; got " + shown(l));
-    if (!numeric) fail("expected two numbers, wavelength_nm,value; got " + shown(l));
-    if (!std::isfinite(a) || !(a > 0.0)) fail("expected a finite wavelength > 0 nm, got " + shown(trim(l.substr(0, comma))));
+    if (!two) fail("expected two values, wavelength_nm,value; got " + detail::shown_csv(l));
+    if (!numeric) fail("expected two numbers, wavelength_nm,value; got " + detail::shown_csv(l));
+    if (!std::isfinite(a) || !(a > 0.0))
+      fail("expected a finite wavelength > 0 nm, got " +
+           detail::shown_csv(detail::trim_csv(l.substr(0, comma))));
     if (!t.nm.empty() && !(a > t.nm.back()))
-      fail("expected wavelengths strictly increasing, got " + shown(trim(l.substr(0, comma))) + " after " +
-           shown(g10(t.nm.back())));
+      fail("expected wavelengths strictly increasing, got " +
+           detail::shown_csv(detail::trim_csv(l.substr(0, comma))) + " after " +
+           detail::shown_csv(g10(t.nm.back())));
     if (!std::isfinite(b) || !(b >= 0.0) || b > max_value)
-      fail(std::string("expected a finite value ") + (max_value == 1.0 ? "in [0, 1] (a reflectance)" : ">= 0") +
-           ", got " + shown(trim(l.substr(comma + 1))));
+      fail(std::string("expected a finite value ") +
+           (max_value == 1.0 ? "in [0, 1] (a reflectance)" : ">= 0") + ", got " +
+           detail::shown_csv(detail::trim_csv(l.substr(comma + 1))));
     if (t.nm.size() == kMaxRows) fail("expected at most 100000 rows");
     t.nm.push_back(a);
     t.values.push_back(b);
@@ -85,16 +80,10 @@ SpectrumTable parse_spectrum_table(const std::string& text, const std::string& n
 }
 
 SpectrumTable load_spectrum_table_file(const std::filesystem::path& file, double max_value) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    throw SpectrumTableError(file.string() + ": cannot read the spectrum table (missing, or not a regular file)");
-  if (std::filesystem::file_size(file, ec) > (64u << 20))
-    throw SpectrumTableError(file.string() + ": a spectrum table must be at most 64 MiB");
-  std::ifstream f(file, std::ios::binary);
-  if (!f) throw SpectrumTableError(file.string() + ": cannot open the spectrum table");
-  std::ostringstream s;
-  s << f.rdbuf();
-  return parse_spectrum_table(s.str(), file.string(), max_value);
+  std::string bytes;
+  const std::string err = detail::read_text_file(file, 64u << 20, bytes);
+  if (!err.empty()) throw SpectrumTableError(file.string() + ": cannot read the spectrum table: " + err);
+  return parse_spectrum_table(bytes, file.string(), max_value);
 }
 
 } // namespace relray::scene

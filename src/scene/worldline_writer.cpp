@@ -1,4 +1,5 @@
 // Writing `relray-worldline/1` CSV files (worldline_file.h; docs/worldlines.md).
+#include "relray/scene/text_output.h"
 #include "relray/scene/worldline_file.h"
 
 #include <charconv>
@@ -64,31 +65,8 @@ void write_worldline_file(const std::filesystem::path& file,
     throw WorldlineFileError(std::string("refusing to write a worldline file the reader rejects: ") +
                              e.what());
   }
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec))
-    throw WorldlineFileError(name + ": cannot write the worldline file: it is a directory");
-  const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
-  const std::filesystem::path tmp =
-      dir / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()));
-  auto cleanup = [&] {
-    std::error_code ec2;
-    std::filesystem::remove(tmp, ec2);
-  };
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw WorldlineFileError(name + ": cannot write the worldline file: " + std::strerror(errno));
-    out << text;
-    out.flush();
-    if (!out) {
-      cleanup();
-      throw WorldlineFileError(name + ": cannot write the worldline file (disk full?)");
-    }
-  }
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    cleanup();
-    throw WorldlineFileError(name + ": cannot write the worldline file: " + ec.message());
-  }
+  const std::string err = write_text_file_atomically(file, text);
+  if (!err.empty()) throw WorldlineFileError(name + ": cannot write the worldline file: " + err);
 }
 
 } // namespace relray::scene

@@ -23,9 +23,9 @@ struct RunResult {
   std::string output; // stdout and stderr together
 };
 
-// Runs `relray <args>` through the shell, capturing its output.
-inline RunResult run_relray(const std::string& args) {
-  const std::string cmd = std::string(RELRAY_CLI) + " " + args + " 2>&1";
+// Runs a shell command line, capturing its stdout and stderr together.
+inline RunResult run_command(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   RunResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) throw std::runtime_error("popen failed: " + cmd);
@@ -36,6 +36,11 @@ inline RunResult run_relray(const std::string& args) {
   const int status = pclose(p);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+// Runs `relray <args>` through the shell, capturing its output.
+inline RunResult run_relray(const std::string& args) {
+  return run_command(std::string(RELRAY_CLI) + " " + args);
 }
 
 // A fresh folder for one test under the build tree.

@@ -13,23 +13,11 @@ namespace {
 const std::string kSource = RELRAY_SOURCE_DIR;
 const std::string kScene = kSource + "/scenes/default.json";
 const std::string kWorldline = kSource + "/scenes/worldline_hyperbolic.csv";
-const std::string kArgs = kScene + " --worldline " + kWorldline +
-                          " --fps 0.25 --spp 2 --set 'camera.resolution=[40,24]' --set 'output.aovs=[\"doppler\"]'";
+const std::string kArgs =
+    kScene + " --worldline " + kWorldline +
+    " --fps 0.25 --spp 2 --set 'camera.resolution=[40,24]' --set 'output.aovs=[\"doppler\"]'";
 
-RunResult run_shell(const std::string& cmd) {
-  RunResult r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) throw std::runtime_error("popen failed: " + cmd);
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0)
-    r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-bool have(const std::string& program) { return run_shell("command -v " + program).exit_code == 0; }
+bool have(const std::string& program) { return run_command("command -v " + program).exit_code == 0; }
 
 std::string frame(int k) {
   char b[32];
@@ -41,7 +29,8 @@ std::string frame(int k) {
 // tests in parallel).
 std::filesystem::path one_run(const std::string& name) {
   const auto dir = test_dir(name + "_one");
-  const RunResult r = run_relray("render " + kArgs + " --frames 0:6 --reproducible -o " + (dir / "f.%04d.exr").string());
+  const RunResult r =
+      run_relray("render " + kArgs + " --frames 0:6 --reproducible -o " + (dir / "f.%04d.exr").string());
   if (r.exit_code != 0) throw std::runtime_error(r.output);
   return dir;
 }
@@ -51,33 +40,34 @@ TEST(RenderFarm, SlurmArrayTasksEqualOneRun) {
   const auto dir = test_dir("farm_slurm");
   // Three tasks of an array 4-6 (not starting at 0), as Slurm would run them, 7 frames.
   for (int id = 4; id <= 6; ++id) {
-    const RunResult r = run_shell("cd " + dir.string() + " && RELRAY=" + RELRAY_CLI + " SLURM_ARRAY_TASK_ID=" +
-                                  std::to_string(id) + " SLURM_ARRAY_TASK_MIN=4 SLURM_ARRAY_TASK_COUNT=3 " +
-                                  "SLURM_CPUS_PER_TASK=" + std::to_string(id - 3) + " bash " + kSource +
-                                  "/tools/slurm-frames.sh --frames 0:6 " + kArgs + " -o f.%04d.exr");
+    const RunResult r = run_command("cd " + dir.string() + " && RELRAY=" + RELRAY_CLI +
+                                    " SLURM_ARRAY_TASK_ID=" + std::to_string(id) +
+                                    " SLURM_ARRAY_TASK_MIN=4 SLURM_ARRAY_TASK_COUNT=3 " +
+                                    "SLURM_CPUS_PER_TASK=" + std::to_string(id - 3) + " bash " + kSource +
+                                    "/tools/slurm-frames.sh --frames 0:6 " + kArgs + " -o f.%04d.exr");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("task " + std::to_string(id) + " of 3"), std::string::npos) << r.output;
   }
   for (int k = 0; k <= 6; ++k)
     EXPECT_EQ(read_bytes(ref / frame(k)), read_bytes(dir / frame(k))) << frame(k);
   // A re-submitted task skips what is complete.
-  const RunResult again = run_shell("cd " + dir.string() + " && RELRAY=" + RELRAY_CLI +
-                                    " SLURM_ARRAY_TASK_ID=0 SLURM_ARRAY_TASK_COUNT=3 bash " + kSource +
-                                    "/tools/slurm-frames.sh --frames 0:6 " + kArgs + " -o f.%04d.exr");
+  const RunResult again = run_command("cd " + dir.string() + " && RELRAY=" + RELRAY_CLI +
+                                      " SLURM_ARRAY_TASK_ID=0 SLURM_ARRAY_TASK_COUNT=3 bash " + kSource +
+                                      "/tools/slurm-frames.sh --frames 0:6 " + kArgs + " -o f.%04d.exr");
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_NE(again.output.find("skipped (--resume)"), std::string::npos) << again.output;
   // Outside an array it says so, in one line.
-  const RunResult bare = run_shell("bash " + kSource + "/tools/slurm-frames.sh --frames 0:6 " + kArgs);
+  const RunResult bare = run_command("bash " + kSource + "/tools/slurm-frames.sh --frames 0:6 " + kArgs);
   EXPECT_EQ(bare.exit_code, 1);
   EXPECT_NE(bare.output.find("not a Slurm array task"), std::string::npos) << bare.output;
 }
 
 TEST(RenderFarm, FrameRangesSplitsContiguously) {
-  const RunResult r = run_shell("bash " + kSource + "/tools/frame-ranges.sh 3:12 4");
+  const RunResult r = run_command("bash " + kSource + "/tools/frame-ranges.sh 3:12 4");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output, "3:6\n7:10\n11:12\n");
   for (const char* bad : {"12:3 4", "0:9 0", "a:b 2", "0:9"})
-    EXPECT_EQ(run_shell("bash " + kSource + "/tools/frame-ranges.sh " + bad).exit_code, 1) << bad;
+    EXPECT_EQ(run_command("bash " + kSource + "/tools/frame-ranges.sh " + bad).exit_code, 1) << bad;
 }
 
 // The README's GNU parallel line, with this test's scene arguments.
@@ -85,9 +75,9 @@ TEST(RenderFarm, GnuParallelChunksEqualOneRun) {
   if (!have("parallel")) GTEST_SKIP() << "GNU parallel is not installed (tools/install-deps.sh installs it)";
   const auto ref = one_run("farm_parallel");
   const auto dir = test_dir("farm_parallel");
-  const RunResult r =
-      run_shell("cd " + dir.string() + " && bash " + kSource + "/tools/frame-ranges.sh 0:6 3 | parallel -q -j 2 " +
-                RELRAY_CLI + " render " + kArgs + " --reproducible --threads 1 -o 'f.%04d.exr' --frames {}");
+  const RunResult r = run_command(
+      "cd " + dir.string() + " && bash " + kSource + "/tools/frame-ranges.sh 0:6 3 | parallel -q -j 2 " +
+      RELRAY_CLI + " render " + kArgs + " --reproducible --threads 1 -o 'f.%04d.exr' --frames {}");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (int k = 0; k <= 6; ++k)
     EXPECT_EQ(read_bytes(ref / frame(k)), read_bytes(dir / frame(k))) << frame(k);
@@ -98,16 +88,16 @@ TEST(FramesToVideo, WritesAnMp4WithEveryFrameAndAContactSheet) {
   const auto ref = one_run("farm_video");
   const auto dir = test_dir("farm_video");
   const std::string tool = "bash " + kSource + "/tools/frames-to-video.sh --relray " + RELRAY_CLI;
-  const RunResult r = run_shell(tool + " --fps 12 -o " + (dir / "v.mp4").string() + " --sheet " +
-                                (dir / "sheet.png").string() + " --sheet-count 4 --sheet-columns 2 " +
-                                (ref / "f.*.exr").string());
+  const RunResult r = run_command(tool + " --fps 12 -o " + (dir / "v.mp4").string() + " --sheet " +
+                                  (dir / "sheet.png").string() + " --sheet-count 4 --sheet-columns 2 " +
+                                  (ref / "f.*.exr").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // One exposure for all frames, chosen on the middle frame and printed for reuse.
   EXPECT_NE(r.output.find("automatic on key frame 3"), std::string::npos) << r.output;
   // ffprobe counts the decoded frames: all seven, at the frame size padded to even.
-  const RunResult probe = run_shell("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                                    "stream=nb_read_frames,width,height,r_frame_rate -of csv=p=0 " +
-                                    (dir / "v.mp4").string());
+  const RunResult probe = run_command("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                                      "stream=nb_read_frames,width,height,r_frame_rate -of csv=p=0 " +
+                                      (dir / "v.mp4").string());
   ASSERT_EQ(probe.exit_code, 0) << probe.output;
   EXPECT_EQ(probe.output, "40,24,12/1,7\n");
   // The sheet: 2 x 2 tiles of 40 x 24 with 4 pixels between them.
@@ -119,10 +109,11 @@ TEST(FramesToVideo, WritesAnMp4WithEveryFrameAndAContactSheet) {
   for (const char* f : {"f.0000.exr", "f.0002.exr", "f.0004.exr", "f.0006.exr"})
     EXPECT_NE(r.output.find(f), std::string::npos) << r.output;
   // Bad input: one line, exit 1, nothing written.
-  for (const std::string& bad : {" -o " + (dir / "w.mp4").string() + " " + (dir / "missing.exr").string(),
-                                 " -o " + (dir / "w.avi").string() + " " + (ref / "f.0000.exr").string(),
-                                 " --fps 0 -o " + (dir / "w.mp4").string() + " " + (ref / "f.0000.exr").string()}) {
-    const RunResult b = run_shell(tool + bad);
+  for (const std::string& bad :
+       {" -o " + (dir / "w.mp4").string() + " " + (dir / "missing.exr").string(),
+        " -o " + (dir / "w.avi").string() + " " + (ref / "f.0000.exr").string(),
+        " --fps 0 -o " + (dir / "w.mp4").string() + " " + (ref / "f.0000.exr").string()}) {
+    const RunResult b = run_command(tool + bad);
     EXPECT_EQ(b.exit_code, 1) << bad << ": " << b.output;
     EXPECT_EQ(std::count(b.output.begin(), b.output.end(), '\n'), 1) << b.output;
     EXPECT_FALSE(std::filesystem::exists(dir / "w.mp4"));
