@@ -5,8 +5,9 @@
 //       packets of the widest native width (rtcIntersectN / rtcOccludedN);
 //   (b) relray's tile loop with the relativistic effects off;
 //   (c) relray's tile loop in full;
-// each timed over its loop only, in process CPU time (manual time), and counted in rays
-// (primary + shadow); the loop's wall time is the counter wall_s.
+// each timed over its loop only (manual time: process CPU time for the baselines, the
+// loop thread's CPU time for relray on one thread, wall time on two) and counted in rays
+// (primary + shadow).
 // The baseline's rays are generated before timing by relray's own camera, sampler,
 // aberration and hit (SceneGeometry::intersect), with the integrator's shadow-ray rule, and
 // their number is checked against relray's statistics (counter `same_rays` = 1).
@@ -51,7 +52,8 @@ double cpu_seconds(bool process = true) {
   if (process) {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
   }
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
@@ -286,9 +288,13 @@ void relray_loop(benchmark::State& state, bool effects) {
   render::RenderStats st;
   for (auto _ : state) {
     render::Film film(kW, kH, p.scene.output.aovs);
+    const double t0 = cpu_seconds(false);
     st = render::render_frame(*p.prepared, *p.observer, *p.projection, film,
                               {1, p.scene.render.seed, threads});
-    state.SetIterationTime(st.seconds);
+    // One thread: the loop runs on this thread (the arena's slot reserved for its caller),
+    // so this thread's CPU time is the loop's, unaffected by other work on the machine;
+    // more threads: the loop's wall time (what scaling is about).
+    state.SetIterationTime(threads == 1 ? cpu_seconds(false) - t0 : st.seconds);
   }
   state.counters["primary"] = double(st.primary_rays);
   state.counters["shadow"] = double(st.shadow_rays);

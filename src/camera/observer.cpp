@@ -17,10 +17,4 @@ Observer Observer::from_camera(const scene::CameraDesc& c) {
   return Observer(c.time, c.position, c.velocity, c.forward, c.up);
 }
 
-glm::dvec3 Observer::to_frame(const glm::dvec3& d) const {
-  // The columns (right, up, forward) applied in this order, so that a pinhole's (sx, sy, 1)
-  // becomes forward + sx right + sy up with one rounding per operation.
-  return glm::normalize(forward_ * d.z + right_ * d.x + up_ * d.y);
-}
-
 } // namespace relray::camera

@@ -217,7 +217,8 @@ void SceneGeometry::add_instances(const scene::Scene& sc, int oi) {
     object_of_geom_[id] = oi;
     // Normals transform with the inverse transpose; it also keeps a mirrored node's faces
     // facing out (a negative determinant flips the winding, glTF 2.0 section 3.7.4).
-    instance_of_geom_[id] = Instance{meshes_[mi].get(), glm::transpose(glm::inverse(glm::dmat3(in.transform)))};
+    instance_of_geom_[id] =
+        Instance{meshes_[mi].get(), glm::transpose(glm::inverse(glm::dmat3(in.transform)))};
     ++stats_.instances;
     stats_.instanced_triangles += (long long)meshes_[mi]->triangle_count();
   }
@@ -232,12 +233,12 @@ SceneGeometry::PlaneHit SceneGeometry::nearest_plane(const Ray& ray) const {
   // (Directions with a component below float's normal range, such as the ~e^-eta downward
   // component of a world ray looking against the motion at eta > 87, stay in double too:
   // rounded to float they would be 0 or lose their precision, and the plane be missed.)
-  const bool in_float = glm::length(ray.origin) < 1e30;
+  // (|o| < 1e30 as |o|^2 < 1e60: the same test without the square root.)
+  const bool in_float = glm::dot(ray.origin, ray.origin) < 1e60;
   const glm::dvec3 o = in_float ? glm::dvec3(glm::vec3(ray.origin)) : ray.origin;
-  bool dir_in_float = true;
-  for (int i = 0; i < 3; ++i)
-    dir_in_float = dir_in_float && !(ray.direction[i] != 0.0 &&
-                                     std::abs(ray.direction[i]) < double(std::numeric_limits<float>::min()));
+  constexpr double fmin = double(std::numeric_limits<float>::min());
+  const auto tiny = [](double c) { return c != 0.0 && std::abs(c) < fmin; };
+  const bool dir_in_float = !(tiny(ray.direction.x) | tiny(ray.direction.y) | tiny(ray.direction.z));
   const glm::dvec3 d = dir_in_float ? glm::dvec3(glm::vec3(ray.direction)) : ray.direction;
   for (const Plane& p : planes_) {
     const double denom = glm::dot(p.normal, d);
@@ -281,35 +282,39 @@ SceneGeometry::~SceneGeometry() {
     if (m) rtcReleaseScene(static_cast<RTCScene>(m));
 }
 
-SceneGeometry::Pending SceneGeometry::begin_intersect(const Ray& ray) const {
-  Pending p;
+bool SceneGeometry::begin_intersect(const Ray& ray, Hit& h, Ray& traced, double& shift) const {
+  h = Hit{};
+  traced = ray;
   // Planes first, in double; their distance is reported at Embree's single precision like
   // every other hit, so that one shadow-ray offset (64 float ulps) fits all geometry.
-  const PlaneHit ph = nearest_plane(ray);
-  Ray bounded = ray;
-  if (ph.plane) {
-    const double tf = ph.t < double(std::numeric_limits<float>::max()) ? double(float(ph.t)) : ph.t;
-    bounded.tfar = tf;
-    p.hit.hit = true;
-    p.hit.t = tf;
-    p.hit.position = ray.origin + p.hit.t * ray.direction;
-    p.hit.object = ph.plane->object;
-    p.hit.normal = glm::dot(ph.plane->normal, ray.direction) > 0.0 ? -ph.plane->normal : ph.plane->normal;
-    p.hit.shading_normal = p.hit.normal;
+  if (!planes_.empty()) {
+    const PlaneHit ph = nearest_plane(ray);
+    if (ph.plane) traced.tfar = plane_hit(ray.origin, ray.direction, ph, h);
   }
   bool misses_bvh = false;
-  p.traced = traceable(bounded, misses_bvh);
-  p.embree = !misses_bvh;
-  return p;
+  traced = traceable(traced, misses_bvh);
+  shift = traced.origin == ray.origin ? 0.0 : glm::length(traced.origin - ray.origin);
+  return !misses_bvh;
 }
 
-void SceneGeometry::end_intersect(const Ray& ray, const Pending& p, const EmbreeHit& e, Hit& h) const {
-  h = p.hit;
-  if (e.geom_id == RTC_INVALID_GEOMETRY_ID) return;
-  const Ray& r = p.traced;
+double SceneGeometry::plane_hit(const glm::dvec3& origin, const glm::dvec3& direction, const PlaneHit& ph,
+                                Hit& h) const {
+  const double tf = ph.t < double(std::numeric_limits<float>::max()) ? double(float(ph.t)) : ph.t;
   h.hit = true;
-  h.t = double(e.tfar) + (r.origin == ray.origin ? 0.0 : glm::length(r.origin - ray.origin));
-  h.position = ray.origin + h.t * ray.direction;
+  h.t = tf;
+  h.position = origin + h.t * direction;
+  h.object = ph.plane->object;
+  h.normal = glm::dot(ph.plane->normal, direction) > 0.0 ? -ph.plane->normal : ph.plane->normal;
+  h.shading_normal = h.normal;
+  return tf;
+}
+
+void SceneGeometry::end_intersect(const glm::dvec3& origin, const glm::dvec3& direction, double shift,
+                                  const EmbreeHit& e, Hit& h) const {
+  if (e.geom_id == RTC_INVALID_GEOMETRY_ID) return;
+  h.hit = true;
+  h.t = double(e.tfar) + shift;
+  h.position = origin + h.t * direction;
   const unsigned top = e.inst_id != RTC_INVALID_GEOMETRY_ID ? e.inst_id : e.geom_id;
   h.object = object_of_geom_[top];
   // Spheres: the exact normal in double from the centre; others: Embree's Ng (in the
@@ -319,8 +324,8 @@ void SceneGeometry::end_intersect(const Ray& ray, const Pending& p, const Embree
       top < instance_of_geom_.size() && instance_of_geom_[top].mesh ? &instance_of_geom_[top] : nullptr;
   if (inst) n = inst->normal_matrix * n;
   const double len = glm::length(n);
-  n = len > 0.0 ? n / len : -ray.direction;
-  if (glm::dot(n, ray.direction) > 0.0) n = -n; // face the viewer: surfaces are two-sided
+  n = len > 0.0 ? n / len : -direction;
+  if (glm::dot(n, direction) > 0.0) n = -n; // face the viewer: surfaces are two-sided
   h.normal = n;
   h.shading_normal = n;
   if (inst) {
@@ -344,12 +349,14 @@ void SceneGeometry::end_intersect(const Ray& ray, const Pending& p, const Embree
 }
 
 Hit SceneGeometry::intersect(const Ray& ray) const {
-  const Pending p = begin_intersect(ray);
-  if (!p.embree) return p.hit;
+  Hit h;
+  Ray traced;
+  double shift = 0.0;
+  if (!begin_intersect(ray, h, traced, shift)) return h;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
-  rh.ray = to_embree(p.traced);
+  rh.ray = to_embree(traced);
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -358,16 +365,20 @@ Hit SceneGeometry::intersect(const Ray& ray) const {
     const ScopedTraceFpMode fp;
     rtcIntersect1(static_cast<RTCScene>(scene_), &ctx, &rh);
   }
-  Hit h;
-  end_intersect(ray, p,
-                EmbreeHit{rh.hit.geomID, rh.hit.instID[0], rh.hit.primID, rh.ray.tfar, rh.hit.u, rh.hit.v,
+  end_intersect(ray.origin, ray.direction, shift,
+                EmbreeHit{rh.hit.geomID,
+                          rh.hit.instID[0],
+                          rh.hit.primID,
+                          rh.ray.tfar,
+                          rh.hit.u,
+                          rh.hit.v,
                           {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}},
                 h);
   return h;
 }
 
 bool SceneGeometry::occluded(const Ray& ray) const {
-  if (nearest_plane(ray).plane) return true;
+  if (!planes_.empty() && nearest_plane(ray).plane) return true;
   bool misses_bvh = false;
   const Ray t = traceable(ray, misses_bvh);
   if (misses_bvh) return false;
@@ -422,35 +433,139 @@ template <int N> void SceneGeometry::intersect_packets(std::span<const Ray> rays
     const int m = int(std::min<size_t>(N, rays.size() - base));
     alignas(64) RTCRayHitNt<N> rh;
     alignas(64) int valid[N];
-    Pending pend[N];
+    Ray traced;
+    double shift[N];
     bool any = false;
     for (int k = 0; k < N; ++k) {
       valid[k] = 0;
       rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-      set_lane(rh.ray, k, RTCRay{0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0});
-      if (k >= m) continue;
-      pend[k] = begin_intersect(rays[base + size_t(k)]);
-      if (!pend[k].embree) continue;
-      set_lane(rh.ray, k, to_embree(pend[k].traced));
+      if (k >= m || !begin_intersect(rays[base + size_t(k)], hits[base + size_t(k)], traced, shift[k])) {
+        set_lane(rh.ray, k, RTCRay{0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0});
+        continue;
+      }
+      set_lane(rh.ray, k, to_embree(traced));
       valid[k] = -1;
       any = true;
     }
-    if (any) {
+    if (!any) continue;
+    {
       const ScopedTraceFpMode fp;
       embree_intersect<N>(valid, static_cast<RTCScene>(scene_), &ctx, &rh);
     }
-    for (int k = 0; k < m; ++k) {
-      Hit& h = hits[base + size_t(k)];
+    for (int k = 0; k < m; ++k)
       if (valid[k])
-        end_intersect(rays[base + size_t(k)], pend[k],
-                      EmbreeHit{rh.hit.geomID[k], rh.hit.instID[0][k], rh.hit.primID[k], rh.ray.tfar[k], rh.hit.u[k],
-                                rh.hit.v[k], {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}},
-                      h);
-      else
-        h = pend[k].hit;
+        end_intersect(rays[base + size_t(k)].origin, rays[base + size_t(k)].direction, shift[k],
+                      EmbreeHit{rh.hit.geomID[k],
+                                rh.hit.instID[0][k],
+                                rh.hit.primID[k],
+                                rh.ray.tfar[k],
+                                rh.hit.u[k],
+                                rh.hit.v[k],
+                                {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}},
+                      hits[base + size_t(k)]);
+  }
+}
+
+// intersect_packets for rays from one origin: the same lanes, with the origin's rounding,
+// range checks and each plane's numerator (nearest_plane's) computed once per call.
+template <int N>
+void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm::dvec3> dirs,
+                                   std::span<Hit> hits) const {
+  constexpr double kNear = 1e12; // traceable(): origins within it are traced as they are
+  constexpr size_t kPlanes = 16; // numerators kept on the stack
+  const bool general =
+      !(std::abs(origin.x) <= kNear && std::abs(origin.y) <= kNear && std::abs(origin.z) <= kNear) ||
+      planes_.size() > kPlanes;
+  if (general) { // (a far origin moved by traceable(), or many planes): the general path
+    Ray rs[N];
+    for (size_t base = 0; base < dirs.size(); base += N) {
+      const size_t m = std::min<size_t>(N, dirs.size() - base);
+      for (size_t k = 0; k < m; ++k)
+        rs[k] = Ray{origin, dirs[base + k], 0.0, std::numeric_limits<double>::infinity()};
+      intersect_packets<N>(std::span<const Ray>(rs, m), hits.subspan(base, m));
     }
+    return;
+  }
+  // nearest_plane()'s origin, and its numerators dot(point - o, normal).
+  const bool in_float = glm::dot(origin, origin) < 1e60;
+  const glm::dvec3 o = in_float ? glm::dvec3(glm::vec3(origin)) : origin;
+  double num[kPlanes];
+  for (size_t j = 0; j < planes_.size(); ++j)
+    num[j] = glm::dot(planes_[j].point - o, planes_[j].normal);
+  constexpr double fmin = double(std::numeric_limits<float>::min());
+  const auto tiny = [](double c) { return c != 0.0 && std::abs(c) < fmin; };
+  const float ox = float(origin.x), oy = float(origin.y), oz = float(origin.z); // to_embree's
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  for (size_t base = 0; base < dirs.size(); base += N) {
+    const int m = int(std::min<size_t>(N, dirs.size() - base));
+    alignas(64) RTCRayHitNt<N> rh;
+    alignas(64) int valid[N];
+    bool any = false;
+    for (int k = 0; k < N; ++k) {
+      valid[k] = 0;
+      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      rh.ray.org_x[k] = ox;
+      rh.ray.org_y[k] = oy;
+      rh.ray.org_z[k] = oz;
+      rh.ray.tnear[k] = 0.0f;
+      rh.ray.time[k] = 0.0f;
+      rh.ray.mask[k] = 0xFFFFFFFFu;
+      rh.ray.id[k] = 0;
+      rh.ray.flags[k] = 0;
+      rh.ray.dir_x[k] = 0.0f;
+      rh.ray.dir_y[k] = 0.0f;
+      rh.ray.dir_z[k] = 1.0f;
+      rh.ray.tfar[k] = 0.0f;
+      if (k >= m) continue;
+      const glm::dvec3& dir = dirs[base + size_t(k)];
+      Hit& h = hits[base + size_t(k)];
+      h = Hit{};
+      double tfar = std::numeric_limits<double>::infinity();
+      if (!planes_.empty()) { // nearest_plane() with tnear 0, tfar infinite
+        const bool dir_in_float = !(tiny(dir.x) | tiny(dir.y) | tiny(dir.z));
+        const glm::dvec3 d = dir_in_float ? glm::dvec3(glm::vec3(dir)) : dir;
+        PlaneHit best{tfar, nullptr};
+        for (size_t j = 0; j < planes_.size(); ++j) {
+          const double denom = glm::dot(planes_[j].normal, d);
+          if (denom == 0.0) continue;
+          const double t = num[j] / denom;
+          if (t >= 0.0 && t <= best.t) best = {t, &planes_[j]};
+        }
+        if (best.plane) tfar = plane_hit(origin, dir, best, h);
+      }
+      if (bvh_empty_) continue; // h is the answer
+      if (!std::isfinite(dir.x) || !std::isfinite(dir.y) || !std::isfinite(dir.z))
+        check_ray(Ray{origin, dir}); // throws, with check_ray's message
+      rh.ray.dir_x[k] = float(dir.x);
+      rh.ray.dir_y[k] = float(dir.y);
+      rh.ray.dir_z[k] = float(dir.z);
+      rh.ray.tfar[k] = tfar >= double(std::numeric_limits<float>::max())
+                           ? std::numeric_limits<float>::infinity()
+                           : float(tfar);
+      valid[k] = -1;
+      any = true;
+    }
+    if (!any) continue;
+    {
+      const ScopedTraceFpMode fp;
+      embree_intersect<N>(valid, static_cast<RTCScene>(scene_), &ctx, &rh);
+    }
+    for (int k = 0; k < m; ++k)
+      if (valid[k])
+        end_intersect(origin, dirs[base + size_t(k)], 0.0,
+                      EmbreeHit{rh.hit.geomID[k],
+                                rh.hit.instID[0][k],
+                                rh.hit.primID[k],
+                                rh.ray.tfar[k],
+                                rh.hit.u[k],
+                                rh.hit.v[k],
+                                {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}},
+                      hits[base + size_t(k)]);
   }
 }
 
@@ -469,7 +584,7 @@ void SceneGeometry::occluded_packets(std::span<const Ray> rays, std::span<char> 
       if (k >= m) continue;
       const Ray& ray = rays[base + size_t(k)];
       char& out = blocked[base + size_t(k)];
-      if (nearest_plane(ray).plane) {
+      if (!planes_.empty() && nearest_plane(ray).plane) {
         out = 1;
         continue;
       }
@@ -502,6 +617,21 @@ void SceneGeometry::intersect(std::span<const Ray> rays, std::span<Hit> hits) co
   default:
     for (size_t i = 0; i < rays.size(); ++i)
       hits[i] = intersect(rays[i]);
+  }
+}
+
+void SceneGeometry::intersect(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
+                              std::span<Hit> hits) const {
+  switch (packet_width_) {
+  case 16:
+    return intersect_from<16>(origin, directions, hits);
+  case 8:
+    return intersect_from<8>(origin, directions, hits);
+  case 4:
+    return intersect_from<4>(origin, directions, hits);
+  default:
+    for (size_t i = 0; i < directions.size(); ++i)
+      hits[i] = intersect(Ray{origin, directions[i], 0.0, std::numeric_limits<double>::infinity()});
   }
 }
 

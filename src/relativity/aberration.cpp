@@ -70,6 +70,48 @@ AberratedDirection Aberration::to_world(const glm::dvec3& d_observer) const {
   return {r.direction, r.k};
 }
 
+void Aberration::to_world(std::span<const glm::dvec3> d_observer, std::span<glm::dvec3> direction,
+                          std::span<double> doppler) const {
+  const size_t n = d_observer.size();
+  if (rest_) {
+    for (size_t i = 0; i < n; ++i) {
+      direction[i] = d_observer[i];
+      doppler[i] = 1.0;
+    }
+    return;
+  }
+  // aberrate() with scaled_norm's common branch (scale 1) and k > 1e-300, in the same
+  // operations in the same order, so the results are its own; lanes outside that range
+  // are redone by aberrate() itself below.
+  const glm::dvec3 nv = n_;
+  const double e = e_, sqsh = sqrt_sinh_, sqch = sqrt_cosh_;
+  bool all_fast = true;
+  for (size_t i = 0; i < n; ++i) {
+    const glm::dvec3 d = d_observer[i];
+    const double mu = d.x * nv.x + d.y * nv.y + d.z * nv.z;
+    const glm::dvec3 perp = d - mu * nv;
+    const glm::dvec3 dn = d - nv;
+    const double sdn = std::max({std::abs(dn.x), std::abs(dn.y), std::abs(dn.z)});
+    const double a = std::sqrt(dn.x * dn.x + dn.y * dn.y + dn.z * dn.z);
+    const double qs = sqsh * a, qc = sqch * a;
+    const double k = e + 0.5 * qs * qs;
+    const double par = e - 0.5 * qc * qc;
+    glm::dvec3 out = (perp + par * nv) * (1.0 / k);
+    const double so = std::max({std::abs(out.x), std::abs(out.y), std::abs(out.z)});
+    const double lo = std::sqrt(out.x * out.x + out.y * out.y + out.z * out.z);
+    direction[i] = out * (1.0 / lo);
+    doppler[i] = k;
+    const bool fast = sdn > 1e-100 && sdn < 1e100 && k > 1e-300 && so > 1e-100 && so < 1e100;
+    all_fast = all_fast && fast;
+  }
+  if (all_fast) return;
+  for (size_t i = 0; i < n; ++i) {
+    const Kernel r = aberrate(e_, sqrt_sinh_, sqrt_cosh_, n_, d_observer[i]);
+    direction[i] = r.direction;
+    doppler[i] = r.k;
+  }
+}
+
 AberratedDirection Aberration::to_observer(const glm::dvec3& d_world) const {
   if (rest_) return {d_world, 1.0};
   const Kernel r = aberrate(e_, sqrt_sinh_, sqrt_cosh_, -n_, d_world);

@@ -140,7 +140,7 @@ double PixelEstimate::luminance_variance() const { return n > 1 ? m2_y / (double
 Film::Film(int width, int height, const std::vector<scene::Aov>& keys, scene::OutputColourSpace colorspace)
     : width_(width), height_(height),
       xyz_to_rgb_(colorspace == scene::OutputColourSpace::AcesCg ? spectral::xyz_to_acescg_matrix()
-                                                                  : spectral::xyz_to_rec709_matrix()),
+                                                                 : spectral::xyz_to_rec709_matrix()),
       luminance_row_(kLuminanceRow) {
   // The luminance of an RGB sample: the Y row of RGB -> XYZ (for ACEScg the inverse undoes
   // the Bradford adaptation, so this is the render's own Y); Rec.709 keeps the BT.709 luma
@@ -170,13 +170,13 @@ Film::Film(int width, int height, const std::vector<scene::Aov>& keys, scene::Ou
   samples_.assign(npix, 0);
 }
 
-SampleFate Film::add_sample(PixelEstimate& e, const glm::dvec3& xyz_in) const {
-  ++e.taken;
+SampleFate Film::add_unusual(PixelEstimate& e, const glm::dvec3& xyz_in) const {
+  // (e.taken is counted by add_sample.)
   if (std::isnan(xyz_in.x) || std::isnan(xyz_in.y) || std::isnan(xyz_in.z)) return SampleFate::Dropped;
   SampleFate fate = SampleFate::Added;
   glm::dvec3 xyz = xyz_in;
   glm::dvec3 rgb = xyz_to_rgb_ * xyz;
-  if (!std::isfinite(xyz.x) || !std::isfinite(xyz.y) || !std::isfinite(xyz.z)) {
+  if (!finite(xyz)) {
     // Overflow of double (e.g. T/D beyond double at eta ~ 700 looking forward): the value
     // is larger than anything float32 can hold, so it is clamped, not dropped; the float
     // maximum per XYZ component keeps the mean and variance finite in double.
@@ -185,17 +185,8 @@ SampleFate Film::add_sample(PixelEstimate& e, const glm::dvec3& xyz_in) const {
     rgb = glm::clamp(xyz_to_rgb_ * xyz, glm::dvec3(-fmax), glm::dvec3(fmax));
     fate = SampleFate::Clamped;
   }
-  if (!std::isfinite(rgb.x) || !std::isfinite(rgb.y) || !std::isfinite(rgb.z)) return SampleFate::Dropped;
-  ++e.n;
-  const glm::dvec3 delta = rgb - e.mean;
-  const double inv_n = 1.0 / double(e.n); // one division for the four means
-  e.mean += delta * inv_n;
-  e.m2 += delta * (rgb - e.mean);
-  // The luminance of this very sample: its variance includes the channels' covariances.
-  const double y = glm::dot(luminance_row_, rgb);
-  const double dy = y - e.mean_y;
-  e.mean_y += dy * inv_n;
-  e.m2_y += dy * (y - e.mean_y);
+  if (!finite(rgb)) return SampleFate::Dropped;
+  accumulate(e, rgb);
   return fate;
 }
 

@@ -14,10 +14,9 @@ namespace {
 // Shadow rays leave the hit offset along the normal by ~64 float ulps of the largest
 // coordinate involved (hit point, ray origin, distance): the rounding of Embree's
 // single-precision hit, independent of the scene's scale.
-double shadow_offset(const geometry::Ray& ray, const geometry::Hit& hit) {
-  const double mag =
-      std::max({std::abs(hit.position.x), std::abs(hit.position.y), std::abs(hit.position.z),
-                std::abs(ray.origin.x), std::abs(ray.origin.y), std::abs(ray.origin.z), hit.t});
+double shadow_offset(const glm::dvec3& origin, const geometry::Hit& hit) {
+  const double mag = std::max({std::abs(hit.position.x), std::abs(hit.position.y), std::abs(hit.position.z),
+                               std::abs(origin.x), std::abs(origin.y), std::abs(origin.z), hit.t});
   return 64.0 * 0x1.0p-24 * std::max(mag, 1e-30);
 }
 
@@ -57,7 +56,7 @@ geometry::Hit visit_terms(const PreparedScene& scene, const geometry::Ray& ray, 
   spectral::SigmoidPolynomial rho;
   if (m.per_hit_reflectance)
     rho = spectral::RgbToSpectrumTable::shared().lookup(m.factor * sample_bilinear(*m.texture, hit_uv0(hit)));
-  const double eps = shadow_offset(ray, hit);
+  const double eps = shadow_offset(ray.origin, hit);
   for (size_t l = 0; l < shading.lights.size(); ++l) {
     const double cos_theta = glm::dot(hit.shading_normal, shading.lights[l].to_light);
     if (cos_theta <= 0.0) continue;
@@ -87,14 +86,15 @@ glm::dvec3 Integrator::Li(const geometry::Ray& ray, double D, IntegratorCounters
   return xyz;
 }
 
-void Integrator::Li(std::span<const geometry::Ray> rays, std::span<const double> D, std::span<glm::dvec3> xyz,
-                    IntegratorCounters& c, BatchScratch& b) const {
+void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
+                    std::span<const double> D, std::span<glm::dvec3> xyz, IntegratorCounters& c,
+                    BatchScratch& b) const {
   const SpectralSensor& sensor = scene_.sensor();
   const ShadingModel& shading = scene_.shading();
-  const size_t n = rays.size();
+  const size_t n = directions.size();
   b.hits.resize(n);
   c.primary += n;
-  scene_.geometry().intersect(rays, std::span<geometry::Hit>(b.hits.data(), n));
+  scene_.geometry().intersect(origin, directions, std::span<geometry::Hit>(b.hits.data(), n));
   b.shadow.clear();
   b.lit.clear();
   // As visit_terms does per ray: the emitter or background alone, or the lit lights in
@@ -121,9 +121,10 @@ void Integrator::Li(std::span<const geometry::Ray> rays, std::span<const double>
     BatchScratch::Lit lit{std::uint32_t(i), nullptr, 0.0, false, {}};
     if (m.per_hit_reflectance) {
       lit.textured = true;
-      lit.rho = spectral::RgbToSpectrumTable::shared().lookup(m.factor * sample_bilinear(*m.texture, hit_uv0(hit)));
+      lit.rho =
+          spectral::RgbToSpectrumTable::shared().lookup(m.factor * sample_bilinear(*m.texture, hit_uv0(hit)));
     }
-    const double eps = shadow_offset(rays[i], hit);
+    const double eps = shadow_offset(origin, hit);
     for (size_t l = 0; l < shading.lights.size(); ++l) {
       const double cos_theta = glm::dot(hit.shading_normal, shading.lights[l].to_light);
       if (cos_theta <= 0.0) continue;

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -47,32 +48,48 @@ struct FrameContext {
     return {d_obs, observer.aberration().doppler_from_observer(d_obs)};
   }
 
+  // The same for a batch (Aberration's batch form: the same numbers as to_world).
+  void to_world(std::span<const glm::dvec3> d_obs, std::span<glm::dvec3> dir, std::span<double> D,
+                Counters& c) const {
+    const size_t n = d_obs.size();
+    if (aberrate) {
+      c.aberrations += n;
+      observer.aberration().to_world(d_obs, dir, D);
+      return;
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const relativity::AberratedDirection w = to_world(d_obs[i], c);
+      dir[i] = w.direction;
+      D[i] = w.doppler;
+    }
+  }
+
   geometry::Ray world_ray(const glm::dvec3& d) const {
     return {observer.position(), d, 0.0, std::numeric_limits<double>::infinity()};
   }
 
   // Counts what Film::add_sample did with a sample.
   static void tally(SampleFate fate, Counters& c) {
-    if (fate == SampleFate::Clamped) ++c.clamped;  // overflowed double: at the float maximum, reported
+    if (fate == SampleFate::Clamped) ++c.clamped;   // overflowed double: at the float maximum, reported
     if (fate == SampleFate::Dropped) ++c.nonfinite; // NaN: left out of the mean, reported
   }
 
   // Per-thread buffers of the tile loop.
   struct Batch {
     struct Entry {
-      std::uint32_t pixel; // index into the tile's pixels
-      std::int32_t ray;    // index into rays, or -1: no ray through this film point
-      bool last;           // the pixel's last sample
+      std::uint32_t x, y; // the pixel
+      std::int32_t ray;   // index into rays, or -1: no ray through this film point
+      bool last;          // the pixel's last sample
     };
     std::vector<Entry> entries;
-    std::vector<geometry::Ray> rays;
+    std::vector<glm::dvec3> observed, world; // unit directions in S' and in S
     std::vector<double> doppler;
     std::vector<glm::dvec3> xyz;
     BatchScratch scratch;
   };
   // Samples per batch: enough rays for Embree's packets and the shadow-ray batch, few
   // enough to stay in cache. A pixel with more samples than this spans batches.
-  static constexpr std::size_t kBatch = 512;
+  static constexpr std::size_t kBatch = 128;
 
   // One tile: every pixel's box-filtered mean of spp samples, its standard error and its
   // pixel-centre AOVs. The samples go to the integrator in batches (primary and shadow
@@ -83,42 +100,49 @@ struct FrameContext {
     const int tw = x1 - x0;
     const std::uint32_t npix = std::uint32_t(tw * (y1 - y0));
     std::uint32_t next_pixel = 0, next_sample = 0; // where the next batch starts
+    int px = x0, py = y0;                          // next_pixel's coordinates
     PixelEstimate e;                               // of the pixel being added to
     std::uint32_t pattern = 0;
+    const CmjPattern cmj(spp);
     while (next_pixel < npix) {
       b.entries.clear();
-      b.rays.clear();
-      b.doppler.clear();
+      b.observed.clear();
       while (next_pixel < npix && b.entries.size() < kBatch) {
-        const int x = x0 + int(next_pixel) % tw, y = y0 + int(next_pixel) / tw;
         if (next_sample == 0) {
-          const size_t p = size_t(y) * size_t(film.width()) + size_t(x);
+          const size_t p = size_t(py) * size_t(film.width()) + size_t(px);
           pattern = std::uint32_t(mix64(seed ^ mix64(p)));
         }
-        const glm::dvec2 u = cmj_sample(next_sample, spp, pattern);
-        const std::optional<glm::dvec3> d = projection.direction(x + u.x, y + u.y);
-        Batch::Entry en{next_pixel, -1, next_sample + 1 == spp};
+        const glm::dvec2 u = cmj.sample(next_sample, pattern);
+        const std::optional<glm::dvec3> d = projection.direction(px + u.x, py + u.y);
+        Batch::Entry en{std::uint32_t(px), std::uint32_t(py), -1, next_sample + 1 == spp};
         if (d) { // else no ray through this film point: black, counted out of the coverage
-          const relativity::AberratedDirection w = to_world(observer.to_frame(*d), c);
-          en.ray = std::int32_t(b.rays.size());
-          b.rays.push_back(world_ray(w.direction));
-          b.doppler.push_back(w.doppler);
+          en.ray = std::int32_t(b.observed.size());
+          b.observed.push_back(observer.to_frame(*d));
         }
         b.entries.push_back(en);
         if (++next_sample == spp) {
           next_sample = 0;
           ++next_pixel;
+          if (++px == x1) {
+            px = x0;
+            ++py;
+          }
         }
       }
-      b.xyz.resize(b.rays.size());
-      integrator.Li(b.rays, b.doppler, b.xyz, c.in, b.scratch);
+      // The batch's world directions and Doppler factors, then its rays.
+      const size_t nr = b.observed.size();
+      b.world.resize(nr);
+      b.doppler.resize(nr);
+      to_world(b.observed, b.world, b.doppler, c);
+      b.xyz.resize(nr);
+      integrator.Li(observer.position(), b.world, b.doppler, b.xyz, c.in, b.scratch);
       for (const Batch::Entry& en : b.entries) {
         if (en.ray < 0)
           film.add_no_ray(e);
         else
           tally(film.add_sample(e, b.xyz[size_t(en.ray)]), c);
         if (!en.last) continue;
-        const int x = x0 + int(en.pixel) % tw, y = y0 + int(en.pixel) / tw;
+        const int x = int(en.x), y = int(en.y);
         CentreSample cs;
         if (film.needs_centre_ray()) centre(x, y, cs, c);
         film.commit(x, y, e, cs);
@@ -182,7 +206,8 @@ struct FrameContext {
     cs.normal = h.normal;
     cs.object = h.object;
     if (h.hit)
-      cs.material = h.surface ? h.surface->material : scene.objects()[size_t(h.object)].material_at(h.position);
+      cs.material =
+          h.surface ? h.surface->material : scene.objects()[size_t(h.object)].material_at(h.position);
   }
 };
 

@@ -1,15 +1,9 @@
 #include "relray/render/sampler.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace relray::render {
-
-std::uint64_t mix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 double uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
   const std::uint64_t h = mix64(mix64(mix64(mix64(seed) ^ a) ^ b) ^ c);
@@ -55,15 +49,22 @@ double jitter(std::uint32_t s, std::uint32_t p) {
 }
 } // namespace
 
-glm::dvec2 cmj_sample(std::uint32_t s, std::uint32_t n, std::uint32_t p) {
-  const std::uint32_t m = std::max<std::uint32_t>(1, std::uint32_t(std::sqrt(double(n))));
-  const std::uint32_t k = (n + m - 1) / m; // rows
-  s = permute(s, n, p * 0x51633e2du);
-  const std::uint32_t sx = permute(s % m, m, p * 0x68bc21ebu);
-  const std::uint32_t sy = permute(s / m, k, p * 0x02e5be93u);
+CmjPattern::CmjPattern(std::uint32_t n)
+    : n_(n), m_(std::max<std::uint32_t>(1, std::uint32_t(std::sqrt(double(n))))), k_((n + m_ - 1) / m_) {}
+
+glm::dvec2 CmjPattern::sample(std::uint32_t s, std::uint32_t p) const {
+  // permute(i, l, .) is 0 for l <= 1: one sample per pixel skips the hashing and the
+  // integer divisions, with the same result.
+  s = n_ > 1 ? permute(s, n_, p * 0x51633e2du) : 0;
+  const std::uint32_t sx = m_ > 1 ? permute(s % m_, m_, p * 0x68bc21ebu) : 0;
+  const std::uint32_t sy = k_ > 1 ? permute(m_ > 1 ? s / m_ : s, k_, p * 0x02e5be93u) : 0;
   const double jx = jitter(s, p * 0x967a889bu);
   const double jy = jitter(s, p * 0x368cc8b7u);
-  return {(double(sx) + (double(sy) + jx) / double(k)) / double(m), (double(s) + jy) / double(n)};
+  return {(double(sx) + (double(sy) + jx) / double(k_)) / double(m_), (double(s) + jy) / double(n_)};
+}
+
+glm::dvec2 cmj_sample(std::uint32_t s, std::uint32_t n, std::uint32_t p) {
+  return CmjPattern(n).sample(s, p);
 }
 
 } // namespace relray::render

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -241,6 +242,38 @@ TEST(AberrationStability, AtRestIsIdentity) {
   const auto o = world_to_observer(Velocity::from_beta(0.0, glm::dvec3(1, 0, 0)), d);
   EXPECT_EQ(o.direction, d);
   EXPECT_EQ(o.doppler, 1.0);
+}
+
+} // namespace
+
+namespace {
+
+// The batch form (the render loop's) gives to_world's numbers bit for bit, in the fast
+// lanes and where a lane falls back: directions within 1e-100 of n, and rapidities where
+// 1/D overflows (eta ~ 700 looking along the motion).
+TEST(AberrationBatch, EqualsOneDirectionAtATime) {
+  std::mt19937_64 rng(7);
+  for (const double eta : kEtas)
+    for (const bool slow_lane : {false, true}) {
+      const glm::dvec3 n = glm::normalize(glm::dvec3(0.3, -0.2, 1.0));
+      const relray::relativity::Aberration ab(Velocity::from_rapidity(eta, n));
+      std::vector<glm::dvec3> d;
+      for (int i = 0; i < 257; ++i)
+        d.push_back(random_unit(rng));
+      d.push_back(-n);
+      if (slow_lane) {
+        d.push_back(n);
+        d.push_back(glm::normalize(n + glm::dvec3(1e-120, 0.0, 0.0)));
+      }
+      std::vector<glm::dvec3> dir(d.size());
+      std::vector<double> D(d.size());
+      ab.to_world(d, dir, D);
+      for (size_t i = 0; i < d.size(); ++i) {
+        const relray::relativity::AberratedDirection one = ab.to_world(d[i]);
+        EXPECT_EQ(std::memcmp(&one.direction, &dir[i], sizeof dir[i]), 0) << "eta " << eta << " lane " << i;
+        EXPECT_EQ(std::memcmp(&one.doppler, &D[i], sizeof D[i]), 0) << "eta " << eta << " lane " << i;
+      }
+    }
 }
 
 } // namespace

@@ -16,6 +16,7 @@
 #include "relray/relativity/velocity.h"
 #include "relray/scene/scene.h"
 
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
 namespace relray::camera {
@@ -37,8 +38,13 @@ public:
   const glm::dvec3& right() const { return right_; }
   const glm::dvec3& up() const { return up_; }
 
-  // A camera-axes direction (any length) as a unit direction in S'.
-  glm::dvec3 to_frame(const glm::dvec3& d_camera) const;
+  // A camera-axes direction (any length) as a unit direction in S'. Inline: the render
+  // loop calls it once per sample. The columns (right, up, forward) are applied in this
+  // order, so that a pinhole's (sx, sy, 1) becomes forward + sx right + sy up with one
+  // rounding per operation.
+  glm::dvec3 to_frame(const glm::dvec3& d) const {
+    return glm::normalize(forward_ * d.z + right_ * d.x + up_ * d.y);
+  }
 
 private:
   double time_;

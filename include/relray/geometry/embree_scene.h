@@ -72,6 +72,10 @@ public:
   // the same size. Packet and single-ray traversal give the same hits on the scenes the
   // tests render (tests/e2e/packets_test.cpp).
   void intersect(std::span<const Ray> rays, std::span<Hit> hits) const;
+  // Primary rays: hits[i] = intersect(Ray{origin, directions[i]}) (tnear 0, tfar infinite),
+  // the same hits, with what depends only on the shared origin (its rounding to float, each
+  // plane's numerator, its range checks) worked out once.
+  void intersect(const glm::dvec3& origin, std::span<const glm::dvec3> directions, std::span<Hit> hits) const;
   void occluded(std::span<const Ray> rays, std::span<char> blocked) const;
   // The widest packet Embree reports native support for (rtcGetDeviceProperty
   // RTC_DEVICE_PROPERTY_NATIVE_RAY16/8/4_SUPPORTED), or 1 when RELRAY_SINGLE_RAYS is set
@@ -99,21 +103,27 @@ private:
   void add_instances(const scene::Scene& scene, int object);
   // Embree's part of a query, for rays whose origin may lie beyond what Embree traces.
   Ray traceable(const Ray& ray, bool& misses_bvh) const;
-  // The two halves of intersect() around Embree's query, shared by single rays and packets.
-  struct Pending {
-    Hit hit;         // the plane hit, if any
-    Ray traced;      // what Embree traces (tfar bounded by the plane hit)
-    bool embree;     // false: the ray misses the BVH, `hit` is the answer
-  };
-  Pending begin_intersect(const Ray& ray) const;
+  // The two halves of intersect() around Embree's query, shared by single rays and packets,
+  // working in place on the caller's Hit (no per-lane copies of it in the packet loop).
+  // begin_intersect writes the plane hit (or no hit) into `h` and what Embree traces into
+  // `traced` (tfar bounded by the plane hit), and `shift`, how far traceable() moved its
+  // origin along the ray; false: the ray misses the BVH and `h` is the answer.
+  bool begin_intersect(const Ray& ray, Hit& h, Ray& traced, double& shift) const;
   // Embree's answer for one ray (a single query or one lane of a packet).
   struct EmbreeHit {
     unsigned geom_id, inst_id, prim_id;
     float tfar, u, v;
     float ng[3];
   };
-  void end_intersect(const Ray& ray, const Pending& p, const EmbreeHit& e, Hit& out) const;
+  // Replaces `h` (the plane hit begin_intersect wrote) where Embree found a nearer hit.
+  void end_intersect(const glm::dvec3& origin, const glm::dvec3& direction, double shift, const EmbreeHit& e,
+                     Hit& h) const;
+  // Writes a plane hit at t (nearest_plane's) into h; returns the tfar left to Embree.
+  double plane_hit(const glm::dvec3& origin, const glm::dvec3& direction, const PlaneHit& ph, Hit& h) const;
   template <int N> void intersect_packets(std::span<const Ray> rays, std::span<Hit> hits) const;
+  template <int N>
+  void intersect_from(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
+                      std::span<Hit> hits) const;
   template <int N> void occluded_packets(std::span<const Ray> rays, std::span<char> blocked) const;
 
   // Not read: held so that the device visibly outlives the scene built on it.
@@ -129,8 +139,8 @@ private:
     glm::dmat3 normal_matrix{1.0}; // inverse transpose of the linear part
   };
   std::vector<Instance> instance_of_geom_;
-  std::vector<scene::MeshPtr> meshes_; // shared with Embree's buffers: kept alive here
-  std::vector<void*> mesh_scenes_;     // RTCScene per scene mesh (nullptr: unused)
+  std::vector<scene::MeshPtr> meshes_;         // shared with Embree's buffers: kept alive here
+  std::vector<void*> mesh_scenes_;             // RTCScene per scene mesh (nullptr: unused)
   glm::dvec3 bvh_lower_{0.0}, bvh_upper_{0.0}; // bounds of the BVH's geometry
   bool bvh_empty_ = true;
   int packet_width_ = 1;

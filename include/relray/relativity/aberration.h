@@ -10,6 +10,7 @@
 #include "relray/relativity/velocity.h"
 
 #include <glm/vec3.hpp>
+#include <span>
 
 namespace relray::relativity {
 
@@ -25,6 +26,13 @@ public:
   explicit Aberration(const Velocity& v);
   // Inverse aberration, observer -> world (the primary-ray step); see observer_to_world.
   AberratedDirection to_world(const glm::dvec3& d_observer) const;
+  // The same for many directions: direction[i], doppler[i] = to_world(d_observer[i]), bit
+  // for bit (the render loop's batches). A tight loop over the batch, so that the rays'
+  // square roots and divisions overlap; a direction outside the fast path's range (within
+  // 1e-100 of n, or at rapidities where 1/D overflows) takes to_world's own branch.
+  // The spans have the same size.
+  void to_world(std::span<const glm::dvec3> d_observer, std::span<glm::dvec3> direction,
+                std::span<double> doppler) const;
   // Forward aberration, world -> observer; see world_to_observer.
   AberratedDirection to_observer(const glm::dvec3& d_world) const;
   double doppler_from_observer(const glm::dvec3& d_observer) const;

@@ -14,7 +14,9 @@
 #include "relray/scene/choices.h"
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
+#include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 #include <memory>
@@ -67,7 +69,10 @@ struct PixelEstimate {
   std::uint32_t no_ray = 0; // of those, points where the projection has no ray
   // The alpha channel: the fraction of the pixel's film points that have a ray (0 for a
   // pixel never sampled, such as an unfinished tile's).
-  double coverage() const { return taken > 0 ? double(taken - no_ray) / double(taken) : 0.0; }
+  // (Every point with a ray, the common case: 1 without the division, which gives 1 too.)
+  double coverage() const {
+    return no_ray == 0 ? (taken > 0 ? 1.0 : 0.0) : double(taken - no_ray) / double(taken);
+  }
   // Standard error of the mean per channel (0 for fewer than two samples).
   glm::dvec3 standard_error() const;
   // Variance of the pixel's mean luminance, sample variance / n (0 for fewer than two).
@@ -112,7 +117,15 @@ public:
   // overflowed double (+-inf components) is clamped to +-3.4e38 per component before the
   // colour matrix, so the brightest pixels come out at the float maximum, not black; a
   // NaN sample is dropped. The caller counts both (SampleFate).
-  SampleFate add_sample(PixelEstimate& e, const glm::dvec3& xyz) const;
+  // Inline: the render loop adds every sample; finite samples (the common case) are added
+  // here, the rest by add_unusual.
+  SampleFate add_sample(PixelEstimate& e, const glm::dvec3& xyz) const {
+    ++e.taken;
+    const glm::dvec3 rgb = xyz_to_rgb_ * xyz;
+    if (!(finite(xyz) && finite(rgb))) return add_unusual(e, xyz);
+    accumulate(e, rgb);
+    return SampleFate::Added;
+  }
   // A film point with no ray (outside a fisheye's circle): a black sample, so that the
   // colour is the footprint average premultiplied by coverage, as OpenEXR's RGBA is.
   void add_no_ray(PixelEstimate& e) const;
@@ -132,6 +145,25 @@ public:
   double relative_noise() const;
 
 private:
+  static bool finite(const glm::dvec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  }
+  // Welford's update of the pixel's means and sums of squares with one more sample.
+  void accumulate(PixelEstimate& e, const glm::dvec3& rgb) const {
+    ++e.n;
+    const glm::dvec3 delta = rgb - e.mean;
+    const double inv_n = e.n == 1 ? 1.0 : 1.0 / double(e.n); // one division for the four means
+    e.mean += delta * inv_n;
+    e.m2 += delta * (rgb - e.mean);
+    // The luminance of this very sample: its variance includes the channels' covariances.
+    const double y = glm::dot(luminance_row_, rgb);
+    const double dy = y - e.mean_y;
+    e.mean_y += dy * inv_n;
+    e.m2_y += dy * (y - e.mean_y);
+  }
+  // add_sample for a sample with a NaN or infinite component (xyz or its RGB).
+  SampleFate add_unusual(PixelEstimate& e, const glm::dvec3& xyz) const;
+
   int width_, height_;
   glm::dmat3 xyz_to_rgb_;
   glm::dvec3 luminance_row_; // Y of an RGB sample (film.cpp)

@@ -11,9 +11,9 @@
 #include "relray/spectral/rgb_upsampling.h"
 
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <span>
 #include <vector>
-#include <glm/vec3.hpp>
 
 namespace relray::render {
 
@@ -54,8 +54,8 @@ struct BatchScratch {
   struct Lit {
     std::uint32_t sample;
     const RadianceTerm* term;
-    double weight;                // texture weight x cos(theta), as visit_terms gives it
-    bool textured;                // a per-hit reflectance: observe_reflected with rho
+    double weight; // texture weight x cos(theta), as visit_terms gives it
+    bool textured; // a per-hit reflectance: observe_reflected with rho
     spectral::SigmoidPolynomial rho;
   };
   std::vector<Lit> lit;
@@ -67,11 +67,12 @@ public:
   // XYZ (Y in cd/m^2) arriving along the world ray (its origin is the observer's event,
   // its direction the viewing direction d in S) at Doppler factor D.
   glm::dvec3 Li(const geometry::Ray& ray, double D, IntegratorCounters& c) const;
-  // xyz[i] = Li(rays[i], D[i]) for every i, the same sums in the same order, with the
-  // primary rays and then the shadow rays traced in Embree packets
-  // (geometry::SceneGeometry::intersect/occluded over spans).
-  void Li(std::span<const geometry::Ray> rays, std::span<const double> D, std::span<glm::dvec3> xyz,
-          IntegratorCounters& c, BatchScratch& scratch) const;
+  // xyz[i] = Li(Ray{origin, directions[i]}, D[i]) for every i (primary rays: one origin,
+  // the observer's event), the same sums in the same order, with the primary rays and then
+  // the shadow rays traced in Embree packets (geometry::SceneGeometry::intersect/occluded
+  // over spans).
+  void Li(const glm::dvec3& origin, std::span<const glm::dvec3> directions, std::span<const double> D,
+          std::span<glm::dvec3> xyz, IntegratorCounters& c, BatchScratch& scratch) const;
   // The terms Li(ray, D) observes, for any D (shading in S does not depend on D).
   ShadedRay shade(const geometry::Ray& ray, IntegratorCounters& c) const;
   // The first hit of a world ray, for AOVs.

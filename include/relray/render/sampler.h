@@ -8,8 +8,14 @@
 
 namespace relray::render {
 
-// 64-bit mixing hash of a key (the SplitMix64 / MurmurHash3 finaliser).
-std::uint64_t mix64(std::uint64_t x);
+// 64-bit mixing hash of a key (the SplitMix64 / MurmurHash3 finaliser). Inline: the
+// render loop hashes every pixel and sample.
+inline std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
 // Uniform double in [0, 1) from (seed, a, b, c).
 double uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c);
 
@@ -17,5 +23,16 @@ double uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64
 // "Correlated Multi-Jittered Sampling"): stratified in x and y jointly and in each
 // dimension on its own, for any n. `pattern` selects an independent scramble.
 glm::dvec2 cmj_sample(std::uint32_t s, std::uint32_t n, std::uint32_t pattern);
+
+// The same pattern with its grid (m columns, k rows, from n) worked out once, for the
+// render loop: sample(s, pattern) == cmj_sample(s, n, pattern), bit for bit.
+class CmjPattern {
+public:
+  explicit CmjPattern(std::uint32_t n);
+  glm::dvec2 sample(std::uint32_t s, std::uint32_t pattern) const;
+
+private:
+  std::uint32_t n_, m_, k_; // samples, columns, rows
+};
 
 } // namespace relray::render

@@ -1,0 +1,110 @@
+// The primary-ray batch (SceneGeometry::intersect from one origin) gives the hits of the
+// ray-span form (the same packets of the same rays), field for field: the fast path computes the origin's
+// rounding and each plane's numerator once, and must not change a bit. Cases: planes hit, missed and grazed,
+// spheres, boxes and a mesh, directions with components below float's normal range, an
+// origin beyond 1e12 (the general path, traceable()) and more planes than the fast path
+// keeps (the general path again).
+#include "relray/geometry/embree_scene.h"
+#include "relray/scene/scene_loader.h"
+
+#include <cmath>
+#include <cstring>
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace relray::geometry {
+namespace {
+
+scene::Scene load(const std::string& objects) {
+  return scene::load_scene_string(R"({ "format": "relray-scene/1", "camera": { "resolution": [4, 4] },
+    "materials": { "m": { "type": "lambert", "reflectance": 0.5 } }, "objects": )" +
+                                      objects + " }",
+                                  "shared_origin_test.json", ".");
+}
+
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same(const glm::dvec3& a, const glm::dvec3& b) {
+  return same(a.x, b.x) && same(a.y, b.y) && same(a.z, b.z);
+}
+
+void expect_same_hit(const Hit& a, const Hit& b, size_t i) {
+  EXPECT_EQ(a.hit, b.hit) << "ray " << i;
+  EXPECT_TRUE(same(a.t, b.t)) << "ray " << i << ": " << a.t << " vs " << b.t;
+  EXPECT_TRUE(same(a.position, b.position)) << "ray " << i;
+  EXPECT_TRUE(same(a.normal, b.normal)) << "ray " << i;
+  EXPECT_TRUE(same(a.shading_normal, b.shading_normal)) << "ray " << i;
+  EXPECT_EQ(a.object, b.object) << "ray " << i;
+  EXPECT_EQ(a.surface, b.surface) << "ray " << i;
+  EXPECT_EQ(a.primitive, b.primitive) << "ray " << i;
+  EXPECT_TRUE(same(a.u, b.u) && same(a.v, b.v)) << "ray " << i;
+}
+
+std::vector<glm::dvec3> directions(unsigned seed, size_t n) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  std::vector<glm::dvec3> d;
+  for (size_t i = 0; i < n; ++i)
+    d.push_back(glm::normalize(glm::dvec3(g(rng), g(rng), g(rng))));
+  // Parallel to the floor, straight down, and with components far below float's range
+  // (a world ray at rapidity > 87 looking against the motion).
+  d.push_back({1, 0, 0});
+  d.push_back({0, -1, 0});
+  d.push_back(glm::normalize(glm::dvec3(0.0, -1e-45, 1.0)));
+  d.push_back(glm::normalize(glm::dvec3(1e-300, -1e-39, 1.0)));
+  return d;
+}
+
+void check(const SceneGeometry& g, const glm::dvec3& origin, const std::vector<glm::dvec3>& dirs) {
+  std::vector<Hit> batch(dirs.size()), packets(dirs.size());
+  g.intersect(origin, dirs, batch);
+  std::vector<Ray> rays;
+  for (const glm::dvec3& d : dirs)
+    rays.push_back(Ray{origin, d, 0.0, std::numeric_limits<double>::infinity()});
+  g.intersect(rays, packets);
+  size_t hits = 0;
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    expect_same_hit(batch[i], packets[i], i);
+    hits += packets[i].hit ? 1 : 0;
+  }
+  // The cases are not all misses (or all hits): both branches are compared.
+  EXPECT_GT(hits, 0u);
+  EXPECT_LT(hits, dirs.size());
+}
+
+constexpr const char* kObjects = R"([
+  { "type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "m" },
+  { "type": "plane", "point": [0, 0, 30], "normal": [0.1, 0, -1], "material": "m" },
+  { "type": "sphere", "center": [0, 1, 7], "radius": 1, "material": "m" },
+  { "type": "box", "min": [2, 0, 5], "max": [4, 2, 7], "material": "m" },
+  { "type": "mesh", "vertices": [[-4, 0, 3], [-2, 0, 3], [-3, 3, 4]], "triangles": [[0, 1, 2]], "material": "m" }
+])";
+
+TEST(SharedOrigin, BatchEqualsOneRayAtATime) {
+  const Device dev;
+  const SceneGeometry g(dev, load(kObjects));
+  ASSERT_GT(g.packet_width(), 0);
+  check(g, {0.1, 1.2, -0.3}, directions(1, 1000));
+  check(g, {0.0, 0.0, 0.0}, directions(2, 300)); // on the floor plane itself
+  // Beyond 1e12 along x, looking back (traceable() moves the origin): the general path.
+  std::vector<glm::dvec3> back = directions(3, 300);
+  for (int i = 0; i < 64; ++i)
+    back.push_back(glm::normalize(glm::dvec3(-1.0, -1e-12 * i, 1e-13 * i)));
+  check(g, {2e12, 0.5, 0.0}, back);
+}
+
+TEST(SharedOrigin, ManyPlanesTakeTheGeneralPath) {
+  std::string objects = "[";
+  for (int i = 0; i < 20; ++i)
+    objects += R"({ "type": "plane", "point": [0, 0, )" + std::to_string(10 + i) + R"(], "normal": [0, )" +
+               std::to_string(0.05 * i) + R"(, -1], "material": "m" }, )";
+  objects += R"({ "type": "sphere", "center": [0, 1, 7], "radius": 1, "material": "m" }])";
+  const Device dev;
+  const SceneGeometry g(dev, load(objects));
+  check(g, {0.1, 1.2, -0.3}, directions(4, 500));
+}
+
+} // namespace
+} // namespace relray::geometry
