@@ -65,7 +65,8 @@ static std::pair<double, double> camera_view_doppler_range(const scene::CameraDe
         lo = std::min(lo, D);
         hi = std::max(hi, D);
         ln = std::log(D);
-        if (i > 0 && std::isfinite(prev[size_t(i - 1)])) step = std::max(step, std::abs(ln - prev[size_t(i - 1)]));
+        if (i > 0 && std::isfinite(prev[size_t(i - 1)]))
+          step = std::max(step, std::abs(ln - prev[size_t(i - 1)]));
         if (j > 0 && std::isfinite(prev[size_t(i)])) step = std::max(step, std::abs(ln - prev[size_t(i)]));
       }
       prev[size_t(i)] = ln;
@@ -83,8 +84,8 @@ bool PreparedScene::spectral_bound_covers(const relativity::Velocity& v, const g
     const glm::dvec3 f = glm::normalize(forward), u = glm::normalize(up - glm::dot(up, f) * f);
     constexpr double kSame = 1e-12;
     return std::abs(v.rapidity() - view_->rapidity) <= kSame * std::max(1.0, view_->rapidity) &&
-           glm::dot(v.direction(), view_->direction) > 1.0 - kSame && glm::dot(f, view_->forward) > 1.0 - kSame &&
-           glm::dot(u, view_->up) > 1.0 - kSame;
+           glm::dot(v.direction(), view_->direction) > 1.0 - kSame &&
+           glm::dot(f, view_->forward) > 1.0 - kSame && glm::dot(u, view_->up) > 1.0 - kSame;
   }
   return v.rapidity() <= sensor_->policy().rapidity * (1.0 + 1e-12);
 }
@@ -92,9 +93,14 @@ bool PreparedScene::spectral_bound_covers(const relativity::Velocity& v, const g
 int ObjectShading::material_at(const glm::dvec3& p) const {
   if (checker_material < 0) return material;
   const glm::dvec3 q = p - origin;
-  // Parity of floor(u) + floor(v) computed on doubles (fmod is exact), so that no cast
-  // can overflow for far hits or tiny squares; non-finite cells count as even.
-  auto odd = [](double x) { return std::isfinite(x) && std::fmod(std::floor(x), 2.0) != 0.0; };
+  // Parity of floor(u) + floor(v) computed on doubles, so that no cast can overflow for
+  // far hits or tiny squares; non-finite cells count as even. f = floor(x) is odd iff
+  // f != 2 floor(f / 2): every step is exact (halving, floor, doubling), so this is
+  // fmod(f, 2) != 0 without the library call (doubles beyond 2^53 are even integers).
+  auto odd = [](double x) {
+    const double f = std::floor(x);
+    return std::isfinite(x) && f != 2.0 * std::floor(0.5 * f);
+  };
   const bool a = odd(glm::dot(q, u) / checker_size), b = odd(glm::dot(q, v) / checker_size);
   return a != b ? checker_material : material;
 }
@@ -110,8 +116,9 @@ PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity)
             sc.output.colorspace},
       effects_(sc.render.effects) {
   cmf_ = std::make_unique<const spectral::ColorMatchingFunctions>(
-      sc.render.observer == scene::ColourObserver::Cie1964_10deg ? spectral::ColorMatchingFunctions::load_cie1964()
-                                                                 : spectral::ColorMatchingFunctions::load_cie1931());
+      sc.render.observer == scene::ColourObserver::Cie1964_10deg
+          ? spectral::ColorMatchingFunctions::load_cie1964()
+          : spectral::ColorMatchingFunctions::load_cie1931());
   // The terms' node counts are chosen for every D an observer at this rapidity can see.
   SpectralPolicy policy;
   policy.samples = sc.render.spectral.samples;
@@ -122,7 +129,9 @@ PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity)
     const auto [lo, hi] = camera_view_doppler_range(sc.camera);
     policy.view_d_lo = lo;
     policy.view_d_hi = hi;
-    if (hi > 0.0) view_ = View{sc.camera.velocity.rapidity(), sc.camera.velocity.direction(), sc.camera.forward, sc.camera.up};
+    if (hi > 0.0)
+      view_ = View{sc.camera.velocity.rapidity(), sc.camera.velocity.direction(), sc.camera.forward,
+                   sc.camera.up};
   }
   sensor_ = std::make_unique<const SpectralSensor>(*cmf_, policy, sc.render.effects,
                                                    sc.render.spectral.method == scene::SpectralMethod::Auto);
@@ -143,7 +152,8 @@ PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity)
   for (const PreparedMaterial& m : shading_.materials)
     if (!m.emitter) lambert_light_pairs_ += int(m.per_light.size());
   auto lit = [&](int mi) {
-    if (mi >= 0 && !shading_.materials[size_t(mi)].emitter && !shading_.materials[size_t(mi)].per_light.empty())
+    if (mi >= 0 && !shading_.materials[size_t(mi)].emitter &&
+        !shading_.materials[size_t(mi)].per_light.empty())
       shadow_rays_ = true;
   };
   for (const ObjectShading& o : objects_)

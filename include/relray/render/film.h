@@ -150,14 +150,26 @@ private:
   }
   // Welford's update of the pixel's means and sums of squares with one more sample.
   void accumulate(PixelEstimate& e, const glm::dvec3& rgb) const {
-    ++e.n;
-    const glm::dvec3 delta = rgb - e.mean;
-    const double inv_n = e.n == 1 ? 1.0 : 1.0 / double(e.n); // one division for the four means
-    e.mean += delta * inv_n;
-    e.m2 += delta * (rgb - e.mean);
     // The luminance of this very sample: its variance includes the channels' covariances.
     const double y = glm::dot(luminance_row_, rgb);
+    if (++e.n == 1) {
+      // The first sample: the sums are still the +0 they started at (nothing else writes
+      // them) and 1/n = 1, so the update below reduces to this, bit for bit, without
+      // reading them back (the render loop resets the estimate per pixel, and loads
+      // straight after that reset stall on store forwarding) and without the division.
+      const glm::dvec3 zero(0.0), delta = rgb - zero;
+      e.mean = zero + delta;
+      e.m2 = zero + delta * (rgb - e.mean);
+      const double dy0 = y - 0.0;
+      e.mean_y = 0.0 + dy0;
+      e.m2_y = 0.0 + dy0 * (y - e.mean_y);
+      return;
+    }
+    const glm::dvec3 delta = rgb - e.mean;
     const double dy = y - e.mean_y;
+    const double inv_n = 1.0 / double(e.n); // one division for the four means
+    e.mean += delta * inv_n;
+    e.m2 += delta * (rgb - e.mean);
     e.mean_y += dy * inv_n;
     e.m2_y += dy * (y - e.mean_y);
   }
