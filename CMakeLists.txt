@@ -32,6 +32,10 @@ if(RELRAY_SANITIZE)
 endif()
 
 add_compile_options(-Wall -Wextra)
+# No errno from the math library: relray never reads it, and without it std::sqrt is the
+# sqrt instruction, so the render loop's batch loops run in SIMD lanes. (IEEE results are
+# unchanged: this is not -ffast-math.)
+add_compile_options(-fno-math-errno)
 if(RELRAY_WERROR)
   add_compile_options(-Werror)
 endif()

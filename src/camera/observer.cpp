@@ -1,5 +1,8 @@
 #include "relray/camera/observer.h"
 
+#include <algorithm>
+
+#include <cmath>
 #include <glm/geometric.hpp>
 
 namespace relray::camera {
@@ -15,6 +18,33 @@ Observer::Observer(double time, const glm::dvec3& position, const relativity::Ve
 
 Observer Observer::from_camera(const scene::CameraDesc& c) {
   return Observer(c.time, c.position, c.velocity, c.forward, c.up);
+}
+
+void Observer::to_frame(std::span<glm::dvec3> d) const {
+  const glm::dvec3 f = forward_, r = right_, u = up_;
+  // In chunks of plain arrays, so that the loop runs in SIMD lanes.
+  constexpr size_t kChunk = 64;
+  for (size_t base = 0; base < d.size(); base += kChunk) {
+    const size_t m = std::min(kChunk, d.size() - base);
+    double x[kChunk], y[kChunk], z[kChunk];
+    for (size_t i = 0; i < m; ++i) {
+      x[i] = d[base + i].x;
+      y[i] = d[base + i].y;
+      z[i] = d[base + i].z;
+    }
+    for (size_t i = 0; i < m; ++i) {
+      // (f z + r x) + u y per component, as the vector expression associates.
+      const double a = (f.x * z[i] + r.x * x[i]) + u.x * y[i];
+      const double b = (f.y * z[i] + r.y * x[i]) + u.y * y[i];
+      const double c = (f.z * z[i] + r.z * x[i]) + u.z * y[i];
+      const double inv = 1.0 / std::sqrt((a * a + b * b) + c * c);
+      x[i] = a * inv;
+      y[i] = b * inv;
+      z[i] = c * inv;
+    }
+    for (size_t i = 0; i < m; ++i)
+      d[base + i] = glm::dvec3(x[i], y[i], z[i]);
+  }
 }
 
 } // namespace relray::camera

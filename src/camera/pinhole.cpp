@@ -25,6 +25,18 @@ std::optional<glm::dvec3> PinholeProjection::direction(double x, double y) const
   return glm::dvec3(sx, sy, 1.0);
 }
 
+void PinholeProjection::directions(std::span<const double> x, std::span<const double> y,
+                                   std::span<glm::dvec3> out, std::span<char> has_ray) const {
+  // direction()'s arithmetic, in one loop over the batch.
+  const double w = double(width()), h = double(height());
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double sx = (2.0 * x[i] / w - 1.0) * tan_half_x_;
+    const double sy = (1.0 - 2.0 * y[i] / h) * tan_half_y_;
+    out[i] = glm::dvec3(sx, sy, 1.0);
+    has_ray[i] = 1;
+  }
+}
+
 std::string PinholeProjection::describe() const {
   std::ostringstream s;
   s << "pinhole " << width() << "x" << height() << ", fov " << fov_deg_ << " deg (" << fov_axis_ << " axis)";

@@ -9,6 +9,15 @@
 
 namespace relray::camera {
 
+void Projection::directions(std::span<const double> x, std::span<const double> y, std::span<glm::dvec3> out,
+                            std::span<char> has_ray) const {
+  for (size_t i = 0; i < x.size(); ++i) {
+    const std::optional<glm::dvec3> d = direction(x[i], y[i]);
+    has_ray[i] = d ? 1 : 0;
+    if (d) out[i] = *d;
+  }
+}
+
 namespace {
 
 // The one table of projection models: a new projection adds its line here.

@@ -82,27 +82,49 @@ void Aberration::to_world(std::span<const glm::dvec3> d_observer, std::span<glm:
   }
   // aberrate() with scaled_norm's common branch (scale 1) and k > 1e-300, in the same
   // operations in the same order, so the results are its own; lanes outside that range
-  // are redone by aberrate() itself below.
-  const glm::dvec3 nv = n_;
+  // are redone by aberrate() itself below. In chunks of plain arrays, so that the loop
+  // runs in SIMD lanes (square roots and divisions included).
+  const double nx = n_.x, ny = n_.y, nz = n_.z;
   const double e = e_, sqsh = sqrt_sinh_, sqch = sqrt_cosh_;
+  constexpr size_t kChunk = 64;
+  // (The range test is kept per lane in doubles, 1 or 0: mixing int lanes into the
+  // double loop keeps GCC from vectorising it.)
   bool all_fast = true;
-  for (size_t i = 0; i < n; ++i) {
-    const glm::dvec3 d = d_observer[i];
-    const double mu = d.x * nv.x + d.y * nv.y + d.z * nv.z;
-    const glm::dvec3 perp = d - mu * nv;
-    const glm::dvec3 dn = d - nv;
-    const double sdn = std::max({std::abs(dn.x), std::abs(dn.y), std::abs(dn.z)});
-    const double a = std::sqrt(dn.x * dn.x + dn.y * dn.y + dn.z * dn.z);
-    const double qs = sqsh * a, qc = sqch * a;
-    const double k = e + 0.5 * qs * qs;
-    const double par = e - 0.5 * qc * qc;
-    glm::dvec3 out = (perp + par * nv) * (1.0 / k);
-    const double so = std::max({std::abs(out.x), std::abs(out.y), std::abs(out.z)});
-    const double lo = std::sqrt(out.x * out.x + out.y * out.y + out.z * out.z);
-    direction[i] = out * (1.0 / lo);
-    doppler[i] = k;
-    const bool fast = sdn > 1e-100 && sdn < 1e100 && k > 1e-300 && so > 1e-100 && so < 1e100;
-    all_fast = all_fast && fast;
+  for (size_t base = 0; base < n; base += kChunk) {
+    const size_t m = std::min(kChunk, n - base);
+    double dx[kChunk], dy[kChunk], dz[kChunk], ox[kChunk], oy[kChunk], oz[kChunk], kk[kChunk], fast[kChunk];
+    for (size_t i = 0; i < m; ++i) {
+      dx[i] = d_observer[base + i].x;
+      dy[i] = d_observer[base + i].y;
+      dz[i] = d_observer[base + i].z;
+    }
+    for (size_t i = 0; i < m; ++i) {
+      const double x = dx[i], y = dy[i], z = dz[i];
+      const double mu = (x * nx + y * ny) + z * nz;
+      const double px = x - mu * nx, py = y - mu * ny, pz = z - mu * nz;
+      const double ax = x - nx, ay = y - ny, az = z - nz;
+      const double sdn = std::max(std::max(std::abs(ax), std::abs(ay)), std::abs(az));
+      const double len = std::sqrt(ax * ax + ay * ay + az * az);
+      const double qs = sqsh * len, qc = sqch * len;
+      const double k = e + 0.5 * qs * qs;
+      const double par = e - 0.5 * qc * qc;
+      const double inv_k = 1.0 / k;
+      const double wx = (px + par * nx) * inv_k, wy = (py + par * ny) * inv_k, wz = (pz + par * nz) * inv_k;
+      const double so = std::max(std::max(std::abs(wx), std::abs(wy)), std::abs(wz));
+      const double inv_lo = 1.0 / std::sqrt(wx * wx + wy * wy + wz * wz);
+      ox[i] = wx * inv_lo;
+      oy[i] = wy * inv_lo;
+      oz[i] = wz * inv_lo;
+      kk[i] = k;
+      fast[i] = (sdn > 1e-100 && sdn < 1e100 && k > 1e-300 && so > 1e-100 && so < 1e100) ? 1.0 : 0.0;
+    }
+    double ok = 1.0;
+    for (size_t i = 0; i < m; ++i) {
+      direction[base + i] = glm::dvec3(ox[i], oy[i], oz[i]);
+      doppler[base + i] = kk[i];
+      ok = std::min(ok, fast[i]);
+    }
+    all_fast = all_fast && ok == 1.0;
   }
   if (all_fast) return;
   for (size_t i = 0; i < n; ++i) {

@@ -82,7 +82,9 @@ struct FrameContext {
       bool last;          // the pixel's last sample
     };
     std::vector<Entry> entries;
-    std::vector<glm::dvec3> observed, world; // unit directions in S' and in S
+    std::vector<double> fx, fy;                      // film points
+    std::vector<glm::dvec3> camera, observed, world; // directions in camera axes, S' (unit), S (unit)
+    std::vector<char> has_ray;
     std::vector<double> doppler;
     std::vector<glm::dvec3> xyz;
     BatchScratch scratch;
@@ -106,20 +108,17 @@ struct FrameContext {
     const CmjPattern cmj(spp);
     while (next_pixel < npix) {
       b.entries.clear();
-      b.observed.clear();
+      b.fx.clear();
+      b.fy.clear();
       while (next_pixel < npix && b.entries.size() < kBatch) {
         if (next_sample == 0) {
           const size_t p = size_t(py) * size_t(film.width()) + size_t(px);
           pattern = std::uint32_t(mix64(seed ^ mix64(p)));
         }
         const glm::dvec2 u = cmj.sample(next_sample, pattern);
-        const std::optional<glm::dvec3> d = projection.direction(px + u.x, py + u.y);
-        Batch::Entry en{std::uint32_t(px), std::uint32_t(py), -1, next_sample + 1 == spp};
-        if (d) { // else no ray through this film point: black, counted out of the coverage
-          en.ray = std::int32_t(b.observed.size());
-          b.observed.push_back(observer.to_frame(*d));
-        }
-        b.entries.push_back(en);
+        b.fx.push_back(px + u.x);
+        b.fy.push_back(py + u.y);
+        b.entries.push_back({std::uint32_t(px), std::uint32_t(py), -1, next_sample + 1 == spp});
         if (++next_sample == spp) {
           next_sample = 0;
           ++next_pixel;
@@ -129,8 +128,22 @@ struct FrameContext {
           }
         }
       }
-      // The batch's world directions and Doppler factors, then its rays.
-      const size_t nr = b.observed.size();
+      // The film points' directions (one call for the batch), those with a ray in S'
+      // (no ray through a film point: black, counted out of the coverage), then in S
+      // with their Doppler factors.
+      const size_t ns = b.entries.size();
+      b.camera.resize(ns);
+      b.has_ray.resize(ns);
+      projection.directions(b.fx, b.fy, b.camera, b.has_ray);
+      b.observed.resize(ns);
+      size_t nr = 0;
+      for (size_t i = 0; i < ns; ++i)
+        if (b.has_ray[i]) {
+          b.entries[i].ray = std::int32_t(nr);
+          b.observed[nr++] = b.camera[i];
+        }
+      b.observed.resize(nr);
+      observer.to_frame(b.observed);
       b.world.resize(nr);
       b.doppler.resize(nr);
       to_world(b.observed, b.world, b.doppler, c);

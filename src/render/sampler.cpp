@@ -53,6 +53,9 @@ CmjPattern::CmjPattern(std::uint32_t n)
     : n_(n), m_(std::max<std::uint32_t>(1, std::uint32_t(std::sqrt(double(n))))), k_((n + m_ - 1) / m_) {}
 
 glm::dvec2 CmjPattern::sample(std::uint32_t s, std::uint32_t p) const {
+  // One sample per pixel: s = sx = sy = 0 and the divisions are by 1, so the point is
+  // (0 + (0 + jx)) and (0 + jy): the jitters themselves (in [0, 1), where 0 + j is j).
+  if (n_ == 1) return {jitter(0, p * 0x967a889bu), jitter(0, p * 0x368cc8b7u)};
   // permute(i, l, .) is 0 for l <= 1: one sample per pixel skips the hashing and the
   // integer divisions, with the same result.
   s = n_ > 1 ? permute(s, n_, p * 0x51633e2du) : 0;

@@ -18,6 +18,7 @@
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
+#include <span>
 
 namespace relray::camera {
 
@@ -45,6 +46,9 @@ public:
   glm::dvec3 to_frame(const glm::dvec3& d) const {
     return glm::normalize(forward_ * d.z + right_ * d.x + up_ * d.y);
   }
+  // The same in place over a batch, in one loop (bit for bit: glm's normalize is
+  // v * (1 / sqrt(dot(v, v)))).
+  void to_frame(std::span<glm::dvec3> d) const;
 
 private:
   double time_;

@@ -11,6 +11,8 @@ public:
   explicit PinholeProjection(const scene::CameraDesc& desc);
   // (sx, sy, 1) with sx, sy the film point's offsets on the plane at unit distance.
   std::optional<glm::dvec3> direction(double x, double y) const override;
+  void directions(std::span<const double> x, std::span<const double> y, std::span<glm::dvec3> out,
+                  std::span<char> has_ray) const override;
   std::string describe() const override;
   std::string model() const override { return "pinhole"; }
   std::vector<ProjectionParameter> parameters() const override;

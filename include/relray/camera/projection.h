@@ -17,6 +17,7 @@
 #include <glm/vec3.hpp>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <variant>
 #include <vector>
@@ -36,6 +37,12 @@ public:
   // in camera axes. Need not be unit: Observer::to_frame normalises after rotating, so that
   // the direction is rounded once. std::nullopt: no ray through this point.
   virtual std::optional<glm::dvec3> direction(double x, double y) const = 0;
+  // The same for many film points (the render loop's batches): has_ray[i] = 1 and
+  // out[i] = *direction(x[i], y[i]) where there is a ray, has_ray[i] = 0 where not; the
+  // same numbers. One virtual call per batch: the default loops over direction(), a
+  // projection may override it with one loop the compiler can vectorise. Equal sizes.
+  virtual void directions(std::span<const double> x, std::span<const double> y, std::span<glm::dvec3> out,
+                          std::span<char> has_ray) const;
   // "pinhole 640x360, fov 100 deg (x axis)".
   virtual std::string describe() const = 0;
   virtual std::string model() const = 0;
