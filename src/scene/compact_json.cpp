@@ -27,6 +27,10 @@ long long numeric_count(const Json& j) {
   return n;
 }
 
+Json summary(std::size_t length, long long numbers, const std::string& sha256) {
+  return Json{{"elided", "numeric array"}, {"length", length}, {"numbers", numbers}, {"sha256", sha256}};
+}
+
 Json summarise(const Json& j) {
   if (j.is_object()) {
     Json out = Json::object();
@@ -37,11 +41,7 @@ Json summarise(const Json& j) {
   if (!j.is_array()) return j;
   const long long numbers = numeric_count(j);
   if (numbers > kMaxInlineNumbers) {
-    const std::string text = j.dump();
-    return Json{{"elided", "numeric array"},
-                {"length", j.size()},
-                {"numbers", numbers},
-                {"sha256", sha256_hex(text)}};
+    return summary(j.size(), numbers, sha256_hex(j.dump()));
   }
   Json out = Json::array();
   for (const Json& e : j)
@@ -51,9 +51,14 @@ Json summarise(const Json& j) {
 
 } // namespace
 
-std::string compact_scene_json(const Json& root) {
+std::string compact_scene_json(const Json& root, const InlineMeshes* fast) {
+  Json out = summarise(root);
+  if (fast)
+    for (const MeshArray& a : fast->arrays) // each a list of triples (3 numbers an element)
+      out["objects"][a.span.object][a.span.vertices ? "vertices" : "triangles"] =
+          summary(a.span.length, 3 * static_cast<long long>(a.span.length), a.sha256);
   // Invalid UTF-8 can only come from a --set string; replace it rather than fail on it.
-  return summarise(root).dump(-1, ' ', false, Json::error_handler_t::replace);
+  return out.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 } // namespace relray::scene::detail

@@ -33,6 +33,8 @@ struct AppliedOverride {
   std::string text;
 };
 
+struct InlineMeshes; // inline_mesh_text.h
+
 // What every reader needs to build a message: the file name and the applied overrides.
 class Context {
 public:
@@ -47,11 +49,17 @@ public:
   // Throws SceneError("<file>: <path>: <what>"), adding "(set by --set ...)" when the
   // value at `path` came from an override.
   [[noreturn]] void fail(const std::string& path, const std::string& what) const;
+  // The mesh arrays the loader's fast path read from the text (inline_mesh_text.h), which
+  // the document holds as [] placeholders; nullptr when there are none. The object parser
+  // moves them into the scene.
+  InlineMeshes* inline_meshes() const { return inline_meshes_; }
+  void set_inline_meshes(InlineMeshes* m) { inline_meshes_ = m; }
 
 private:
   std::string file_;
   std::vector<AppliedOverride> overrides_;
   std::filesystem::path base_dir_;
+  InlineMeshes* inline_meshes_ = nullptr;
 };
 
 // Path building: `parent.key` (or `parent["odd key"]` for keys that are not plain

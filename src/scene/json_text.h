@@ -1,6 +1,7 @@
 // Internal to the scene module: from text to a JSON document, and --set overrides.
 #pragma once
 
+#include "inline_mesh_text.h"
 #include "json_reader.h"
 
 #include <string>
@@ -27,6 +28,8 @@ inline constexpr long long kMaxInlineNumbers = 64;
 // vertices or triangles) of more than kMaxInlineNumbers numbers is replaced by
 // {"elided": "numeric array", "length": L, "numbers": N, "sha256": H}, H the SHA-256 of
 // the array's own compact JSON text as this function would print it unsummarised.
-std::string compact_scene_json(const Json& root);
+// `fast` holds the mesh arrays the fast path read (inline_mesh_text.h), which `root` has as
+// [] placeholders: each is summarised from the length and digest taken while reading it.
+std::string compact_scene_json(const Json& root, const InlineMeshes* fast = nullptr);
 
 } // namespace relray::scene::detail

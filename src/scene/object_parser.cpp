@@ -1,5 +1,6 @@
 // Scene objects: analytic shapes and triangle meshes.
 #include "gltf_loader.h"
+#include "inline_mesh_text.h"
 #include "sections.h"
 
 #include "relray/scene/limits.h"
@@ -96,6 +97,15 @@ void read_box(ObjectReader& r, ObjectDesc& obj) {
                        glm::max(glm::abs(obj.box_min), glm::abs(obj.box_max)));
 }
 
+// Zero area (repeated or collinear vertices): no normal, and Embree would drop it
+// silently. The test is relative (sine of the corner angle), so scale does not matter.
+bool zero_area(const std::vector<glm::dvec3>& v, const glm::ivec3& tri) {
+  const glm::dvec3 e1 = v[std::size_t(tri[1])] - v[std::size_t(tri[0])];
+  const glm::dvec3 e2 = v[std::size_t(tri[2])] - v[std::size_t(tri[0])];
+  const double l1 = glm::length(e1), l2 = glm::length(e2);
+  return l1 == 0.0 || l2 == 0.0 || glm::length(glm::cross(e1 / l1, e2 / l2)) < 1e-12;
+}
+
 void read_mesh(ObjectReader& r, ObjectDesc& obj) {
   obj.type = ObjectDesc::Type::Mesh;
   const Context& ctx = r.ctx();
@@ -105,15 +115,37 @@ void read_mesh(ObjectReader& r, ObjectDesc& obj) {
   const Json* tris_json = r.require("triangles", "an array of [i, j, k] vertex indices");
   r.finish();
 
-  const Json& verts = read_array(ctx, *verts_json, vp, "[x, y, z] vertices");
-  if (verts.empty()) ctx.fail(vp, "expected a non-empty array of [x, y, z] vertices, got an empty array");
-  for (std::size_t i = 0; i < verts.size(); ++i)
-    obj.vertices.push_back(read_position(ctx, verts[i], index_path(vp, i)));
+  // Arrays the loader's fast path read (inline_mesh_text.h) are in the document as []:
+  // their numbers were read exactly as below and their coordinates bounded; the checks that
+  // need both arrays follow, and a failed one has the file read again the generic way,
+  // which reports it.
+  InlineMeshes* fast = ctx.inline_meshes();
+  MeshArray* fast_verts = fast ? fast->find(vp) : nullptr;
+  MeshArray* fast_tris = fast ? fast->find(tp) : nullptr;
 
+  if (fast_verts) {
+    obj.vertices = std::move(fast_verts->vertices);
+    fast_verts->taken = true;
+  } else {
+    const Json& verts = read_array(ctx, *verts_json, vp, "[x, y, z] vertices");
+    if (verts.empty()) ctx.fail(vp, "expected a non-empty array of [x, y, z] vertices, got an empty array");
+    obj.vertices.reserve(verts.size());
+    for (std::size_t i = 0; i < verts.size(); ++i)
+      obj.vertices.push_back(read_position(ctx, verts[i], index_path(vp, i)));
+  }
+
+  const long long last = static_cast<long long>(obj.vertices.size()) - 1;
+  if (fast_tris) {
+    for (const glm::ivec3& tri : fast_tris->triangles)
+      if (tri[0] > last || tri[1] > last || tri[2] > last || zero_area(obj.vertices, tri)) throw FastPathRetry{};
+    obj.triangles = std::move(fast_tris->triangles);
+    fast_tris->taken = true;
+    return;
+  }
   const Json& tris = read_array(ctx, *tris_json, tp, "[i, j, k] vertex indices");
   if (tris.empty())
     ctx.fail(tp, "expected a non-empty array of [i, j, k] vertex indices, got an empty array");
-  const long long last = static_cast<long long>(obj.vertices.size()) - 1;
+  obj.triangles.reserve(tris.size());
   for (std::size_t t = 0; t < tris.size(); ++t) {
     const std::string p = index_path(tp, t);
     if (!tris[t].is_array() || tris[t].size() != 3)
@@ -127,12 +159,7 @@ void read_mesh(ObjectReader& r, ObjectDesc& obj) {
                          describe_value(idx));
       tri[k] = int(read_integer(ctx, idx, ip, 0, last));
     }
-    // Zero area (repeated or collinear vertices): no normal, and Embree would drop it
-    // silently. The test is relative (sine of the corner angle), so scale does not matter.
-    const glm::dvec3 e1 = obj.vertices[std::size_t(tri[1])] - obj.vertices[std::size_t(tri[0])];
-    const glm::dvec3 e2 = obj.vertices[std::size_t(tri[2])] - obj.vertices[std::size_t(tri[0])];
-    const double l1 = glm::length(e1), l2 = glm::length(e2);
-    if (l1 == 0.0 || l2 == 0.0 || glm::length(glm::cross(e1 / l1, e2 / l2)) < 1e-12)
+    if (zero_area(obj.vertices, tri))
       ctx.fail(p, "degenerate triangle [" + std::to_string(tri[0]) + ", " + std::to_string(tri[1]) + ", " +
                       std::to_string(tri[2]) + "]: its vertices are repeated or collinear (zero area)");
     obj.triangles.push_back(tri);

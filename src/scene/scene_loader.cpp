@@ -2,6 +2,7 @@
 // `relray-scene/1` document. The sections are parsed in their own files (sections.h).
 #include "relray/scene/scene_loader.h"
 
+#include "inline_mesh_text.h"
 #include "json_text.h"
 #include "relray/scene/limits.h"
 #include "relray/scene/memory_limit.h"
@@ -45,17 +46,53 @@ void check_format(const detail::Context& ctx, detail::ObjectReader& r) {
 // bytes per value measured for a mesh's index arrays, relray info under /usr/bin/time).
 // nlohmann's destructor allocates while it frees a document, so running out of memory half
 // way through parsing would abort the process: a text that cannot fit is refused up front.
-void check_parse_memory(const std::string& text, const std::string& name) {
-  std::uint64_t values = 1;
-  for (char c : text)
-    values += (c == ',' || c == '[' || c == '{');
-  const std::uint64_t need = text.size() + 100 * values;
+// The mesh arrays the fast path reads (`fast`) cost their vectors instead: 24 bytes per
+// vertex, 12 per triangle.
+void check_parse_memory(const std::string& text, const std::string& name,
+                        const std::vector<detail::MeshArraySpan>& fast) {
+  std::uint64_t in_document = 1, in_vectors = 0, vector_bytes = 0; // JSON values; bytes
+  std::size_t at = 0;
+  auto count = [&](std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; ++i) {
+      const char c = text[i];
+      in_document += (c == ',' || c == '[' || c == '{');
+    }
+  };
+  for (const detail::MeshArraySpan& a : fast) {
+    count(at, a.begin);
+    in_vectors += 4 * a.length; // a triple and its three numbers
+    vector_bytes += a.length * (a.vertices ? sizeof(glm::dvec3) : sizeof(glm::ivec3));
+    at = a.end;
+  }
+  count(at, text.size());
+  const std::uint64_t values = in_document + in_vectors;
+  const std::uint64_t need = text.size() + 100 * in_document + vector_bytes;
   if (need < (64ull << 20)) return; // any machine relray runs on has that (and fuzzing stays fast)
   const MemoryLimit m = available_memory();
   if (m.bytes > 0 && need > m.bytes)
     throw SceneError(name + ": reading the scene needs about " + format_bytes(need) + " (" +
                      std::to_string(values) + " JSON values), more than the " + format_bytes(m.bytes) +
                      " available (" + m.source + ")");
+}
+
+// Whether an override may reach into the objects array (its path starts with the key
+// "objects"): the fast path then stays off, and the override sees the whole document.
+bool overrides_objects(const std::vector<std::string>& overrides) {
+  for (const std::string& o : overrides)
+    if (o.substr(0, o.find('=')).find("objects") != std::string::npos) return true;
+  return false;
+}
+
+// The fast path's arrays are [] in the document, where the text had them.
+bool placeholders_in_place(const Json& root, const detail::InlineMeshes& fast) {
+  for (const detail::MeshArray& a : fast.arrays) {
+    const auto objects = root.find("objects");
+    if (objects == root.end() || !objects->is_array() || a.span.object >= objects->size()) return false;
+    const Json& o = (*objects)[a.span.object];
+    const auto v = o.is_object() ? o.find(a.span.vertices ? "vertices" : "triangles") : o.end();
+    if (v == o.end() || !v->is_array() || !v->empty()) return false;
+  }
+  return true;
 }
 
 std::string g4(double v) {
@@ -81,22 +118,46 @@ std::optional<std::pair<std::string, std::string>> coverage_problem(const Scene&
   return std::nullopt;
 }
 
+// With `fast`, large inline mesh arrays are read by the fast path (inline_mesh_text.h); it
+// throws FastPathRetry where only the generic path can say what is wrong.
 Scene build_scene(const std::string& text, const std::string& name, const std::filesystem::path& base_dir,
-                  const std::vector<std::string>& overrides) {
-  check_parse_memory(text, name);
-  Json root = detail::parse_json_text(text, name);
+                  const std::vector<std::string>& overrides, bool fast) {
+  const std::vector<detail::MeshArraySpan> spans =
+      fast && !overrides_objects(overrides) ? detail::locate_mesh_arrays(text) : std::vector<detail::MeshArraySpan>();
+  check_parse_memory(text, name, spans);
+  detail::InlineMeshes meshes = spans.empty() ? detail::InlineMeshes() : detail::read_mesh_arrays(text, spans);
+  const bool packed = !meshes.arrays.empty();
+  if (meshes.arrays.size() < spans.size()) { // some were left in the document after all
+    std::vector<detail::MeshArraySpan> read;
+    for (const detail::MeshArray& a : meshes.arrays)
+      read.push_back(a.span);
+    check_parse_memory(text, name, read);
+  }
+  Json root;
+  try {
+    root = detail::parse_json_text(packed ? meshes.rest : text, name);
+  } catch (const SceneError&) {
+    if (packed) throw detail::FastPathRetry{}; // the message must give the original text's line and column
+    throw;
+  }
+  if (packed) {
+    // A text without the arrays frees their memory now.
+    std::string().swap(meshes.rest);
+    if (!placeholders_in_place(root, meshes)) throw detail::FastPathRetry{};
+  }
   std::vector<detail::AppliedOverride> applied;
   for (const std::string& o : overrides)
     applied.push_back(detail::apply_override(root, o, name));
 
-  const detail::Context ctx(name, applied, base_dir);
+  detail::Context ctx(name, applied, base_dir);
+  if (packed) ctx.set_inline_meshes(&meshes);
   if (!root.is_object())
     ctx.fail("", "expected a JSON object (a relray scene), got " + detail::describe_value(root));
   detail::ObjectReader r(ctx, root, "");
   check_format(ctx, r);
   Scene scene;
   scene.overrides = overrides;
-  scene.source_json = detail::compact_scene_json(root);
+  scene.source_json = detail::compact_scene_json(root, packed ? &meshes : nullptr);
 
   if (const Json* u = r.find("units")) scene.length_m = detail::parse_units(ctx, *u, "units");
   if (const Json* c = r.require("camera", "the camera object"))
@@ -123,6 +184,16 @@ Scene build_scene(const std::string& text, const std::string& name, const std::f
   if (const auto p = coverage_problem(scene, scene.camera.velocity.rapidity(), "the camera's velocity"))
     ctx.fail(p->first, p->second);
   return scene;
+}
+
+// The fast path first; the generic path where it cannot tell what is wrong.
+Scene build_scene(const std::string& text, const std::string& name, const std::filesystem::path& base_dir,
+                  const std::vector<std::string>& overrides) {
+  try {
+    return build_scene(text, name, base_dir, overrides, true);
+  } catch (const detail::FastPathRetry&) {
+    return build_scene(text, name, base_dir, overrides, false);
+  }
 }
 
 // The loader's contract is that only SceneError escapes. Our code checks types before

@@ -1,6 +1,9 @@
 // SHA-256 against the FIPS 180-2 appendix B test vectors.
 #include "relray/scene/sha256.h"
 
+#include <algorithm>
+#include <cstdint>
+#include <random>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -36,6 +39,46 @@ TEST(Sha256, PaddingBoundaries) {
             "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
   EXPECT_EQ(sha256_hex(std::string(64, 'a')),
             "ffe054fe7ae0cb6dc65c3af9b61d5209f439851db43d0ba5997337df154668eb");
+}
+
+// Pseudo-random bytes (a fixed seed), so that every byte value and alignment occurs.
+std::string random_bytes(std::size_t n, std::uint32_t seed) {
+  std::mt19937 gen(seed);
+  std::string s(n, '\0');
+  for (char& c : s)
+    c = static_cast<char>(gen() & 0xff);
+  return s;
+}
+
+TEST(Sha256, CpuInstructionsAgreeWithThePortableBlockFunction) {
+  // Where the CPU has the SHA extensions, sha256_hex uses them: its digests must be the
+  // portable function's at every length around the block and padding boundaries.
+  if (!sha256_uses_cpu_instructions()) GTEST_SKIP() << "this CPU has no SHA instructions";
+  for (std::size_t n = 0; n < 300; ++n) {
+    const std::string s = random_bytes(n, std::uint32_t(n));
+    ASSERT_EQ(sha256_hex(s), sha256_hex_portable(s)) << "length " << n;
+  }
+  const std::string big = random_bytes(1 << 20, 7);
+  EXPECT_EQ(sha256_hex(big), sha256_hex_portable(big));
+  EXPECT_EQ(sha256_hex_portable("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+TEST(Sha256, PiecewiseUpdatesGiveTheOneShotDigest) {
+  const std::string s = random_bytes(5000, 3);
+  std::mt19937 gen(11);
+  for (int trial = 0; trial < 50; ++trial) {
+    Sha256 h;
+    std::size_t at = 0;
+    while (at < s.size()) {
+      // Pieces of 0 to 200 bytes, so that partial blocks are filled in several steps.
+      const std::size_t n = std::min<std::size_t>(gen() % 201, s.size() - at);
+      h.update(std::string_view(s).substr(at, n));
+      at += n;
+    }
+    ASSERT_EQ(h.hex(), sha256_hex(s)) << "trial " << trial;
+  }
+  Sha256 empty;
+  EXPECT_EQ(empty.hex(), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
 }
 
 } // namespace
