@@ -3,10 +3,16 @@
 #include "relray/scene/limits.h"
 #include "relray/scene/sha256.h"
 
+#include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <mutex>
 #include <string_view>
+#include <system_error>
+#include <thread>
 
 namespace relray::scene::detail {
 
@@ -391,18 +397,48 @@ MeshArray* InlineMeshes::find(const std::string& path) {
 }
 
 InlineMeshes read_mesh_arrays(const std::string& text, const std::vector<MeshArraySpan>& spans) {
-  InlineMeshes out;
-  for (const MeshArraySpan& s : spans) {
-    MeshArray a;
-    a.span = s;
-    a.path = key_path(index_path("objects", s.object), s.vertices ? "vertices" : "triangles");
-    if (s.vertices)
-      a.vertices.reserve(s.length);
-    else
-      a.triangles.reserve(s.length);
-    if (ArrayReader(text.data() + s.begin, text.data() + s.end).read(a)) out.arrays.push_back(std::move(a));
-    // else it is left to nlohmann
+  // The arrays are independent (a mesh has two of similar cost: 3 doubles a vertex, 3
+  // integers a triangle, twice as many triangles), so they are read on up to as many threads
+  // as the machine has; each result depends only on its own text.
+  std::vector<MeshArray> read(spans.size());
+  std::vector<char> ok(spans.size(), 0);
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::exception_ptr error;
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < spans.size();) {
+      try {
+        MeshArray& a = read[i];
+        a.span = spans[i];
+        a.path = key_path(index_path("objects", a.span.object), a.span.vertices ? "vertices" : "triangles");
+        if (a.span.vertices)
+          a.vertices.reserve(a.span.length);
+        else
+          a.triangles.reserve(a.span.length);
+        ok[i] = ArrayReader(text.data() + a.span.begin, text.data() + a.span.end).read(a);
+      } catch (...) { // out of memory: reported once all threads are done
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  const std::size_t workers = std::min<std::size_t>(spans.size(), std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> threads;
+  for (std::size_t k = 1; k < workers; ++k) {
+    try {
+      threads.emplace_back(work);
+    } catch (const std::system_error&) {
+      break; // no more threads: the others do the work
+    }
   }
+  work();
+  for (std::thread& t : threads)
+    t.join();
+  if (error) std::rethrow_exception(error);
+
+  InlineMeshes out;
+  for (std::size_t i = 0; i < spans.size(); ++i)
+    if (ok[i]) out.arrays.push_back(std::move(read[i])); // the others are left to nlohmann
   if (out.arrays.empty()) return out;
   std::size_t at = 0; // the text before `at` is in out.rest
   for (const MeshArray& a : out.arrays) {

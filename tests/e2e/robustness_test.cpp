@@ -230,13 +230,8 @@ constexpr bool kAsan = false;
 constexpr bool kAsan = false;
 #endif
 
-TEST(Robustness, SceneTooLargeForMemoryIsOneLineNotAnAbort) {
-  // Under `ulimit -v`, a 24 MB scene of 3 million mesh triangles (some 12 million JSON
-  // values, about 1 GB as a document) once ran out of memory half way through parsing,
-  // and nlohmann's destructor, which allocates, then aborted the process. It is now
-  // refused before parsing, with the estimate.
-  if (kAsan) GTEST_SKIP() << "AddressSanitizer cannot run under ulimit -v";
-  const auto dir = test_dir("rob_oom");
+// A scene of 3 million mesh triangles [0,1,2] (24 MB), the triangles key spelt as given.
+std::string three_million_triangles(const std::string& key) {
   std::string tris;
   tris.reserve(3000000 * 8);
   for (int i = 0; i < 3000000; ++i)
@@ -244,9 +239,21 @@ TEST(Robustness, SceneTooLargeForMemoryIsOneLineNotAnAbort) {
   std::string t = scene_text("o.exr");
   const std::string objects = "\"objects\": [ ";
   t.replace(t.find(objects), objects.size(),
-            objects + "{ \"type\": \"mesh\", \"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"triangles\": [" +
+            objects + "{ \"type\": \"mesh\", \"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"" + key + "\": [" +
                 tris + "], \"material\": \"a\" }, ");
-  const auto scene = write_text(dir / "huge.json", t);
+  return t;
+}
+
+TEST(Robustness, SceneTooLargeForMemoryIsOneLineNotAnAbort) {
+  // Under `ulimit -v`, a 24 MB scene of 3 million mesh triangles (some 12 million JSON
+  // values, about 1 GB as a document) once ran out of memory half way through parsing,
+  // and nlohmann's destructor, which allocates, then aborted the process. A document that
+  // large is now refused before parsing, with the estimate. (Inline mesh arrays are read
+  // into vectors instead, src/scene/inline_mesh_text.h; the key spelt with a JSON escape,
+  // which the fast path does not take, keeps this array in the document.)
+  if (kAsan) GTEST_SKIP() << "AddressSanitizer cannot run under ulimit -v";
+  const auto dir = test_dir("rob_oom");
+  const auto scene = write_text(dir / "huge.json", three_million_triangles("triangl\\u0065s"));
   const RunResult r = run_relray("--version >/dev/null; ulimit -v 750000; " + std::string(RELRAY_CLI) +
                                  " info " + scene.string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
@@ -254,6 +261,19 @@ TEST(Robustness, SceneTooLargeForMemoryIsOneLineNotAnAbort) {
   EXPECT_NE(r.output.find("huge.json: reading the scene needs about 1.14 GiB (12000"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("available (RLIMIT_AS (ulimit -v))"), std::string::npos) << r.output;
+}
+
+TEST(Robustness, InlineMeshArraysLoadWithoutTheirDocument) {
+  // Issue 10 point 5: the same 3 million triangles under the plain key are read straight
+  // into the scene's vectors (36 MB), so the scene loads and its BVH is built in the 730 MB
+  // that the document alone would have exceeded.
+  if (kAsan) GTEST_SKIP() << "AddressSanitizer cannot run under ulimit -v";
+  const auto dir = test_dir("rob_fast_mesh");
+  const auto scene = write_text(dir / "huge.json", three_million_triangles("triangles"));
+  const RunResult r = run_relray("--version >/dev/null; ulimit -v 750000; " + std::string(RELRAY_CLI) +
+                                 " info " + scene.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("3 vertices, 3000000 triangles"), std::string::npos) << r.output;
 }
 
 // ---- Ctrl-C and SIGTERM (issue 9 item 6) ----
