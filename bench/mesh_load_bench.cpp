@@ -9,11 +9,13 @@
 // Items are triangles, so items_per_second is triangles per second (target >= 1e6). The
 // counters: embree_MiB, what Embree's memory monitor reports it holds after the build (the
 // BVH and its copies of the buffers); mesh_MiB, the scene's arrays (double vertices, int
-// triangles); text_MiB, the scene text.
+// triangles); text_MiB, the scene text; wall_ms, the wall time of an iteration (the arrays
+// are read on two threads, and Embree builds on all).
 #include "relray/geometry/embree_scene.h"
 #include "relray/scene/scene_loader.h"
 
 #include <benchmark/benchmark.h>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -29,7 +31,8 @@ using namespace relray;
 double process_cpu_seconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 // The text tools/make_mesh_scene.py writes for 1,000,000 triangles (nx = 1000, ny = 500).
@@ -38,8 +41,11 @@ const std::string& mesh_scene_text() {
     std::ifstream in(std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json");
     nlohmann::json scene = nlohmann::json::parse(std::string(std::istreambuf_iterator<char>(in), {}));
     scene["output"]["exr"] = "mesh_scene.exr";
-    scene["objects"].push_back(
-        {{"type", "mesh"}, {"name", "sheet"}, {"material", "white"}, {"vertices", "@V"}, {"triangles", "@T"}});
+    scene["objects"].push_back({{"type", "mesh"},
+                                {"name", "sheet"},
+                                {"material", "white"},
+                                {"vertices", "@V"},
+                                {"triangles", "@T"}});
     const int nx = 1000, ny = 500;
     char buf[128];
     std::string verts = "[\n", tris = "[\n";
@@ -72,9 +78,14 @@ void BM_InlineMeshLoad(benchmark::State& state) {
   const std::string& text = mesh_scene_text();
   const geometry::Device device;
   std::size_t triangles = 0, vertices = 0;
-  double embree_bytes = 0.0;
+  double embree_bytes = 0.0, wall = 0.0;
   for (auto _ : state) {
     const double t0 = process_cpu_seconds();
+    const auto w0 = std::chrono::steady_clock::now();
+    auto stop = [&] {
+      state.SetIterationTime(process_cpu_seconds() - t0);
+      wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    };
     {
       const scene::Scene sc = scene::load_scene_string(text, "mesh_scene.json", RELRAY_SOURCE_DIR);
       triangles = sc.objects.back().triangles.size();
@@ -82,16 +93,18 @@ void BM_InlineMeshLoad(benchmark::State& state) {
       if (build) {
         const geometry::SceneGeometry g(device, sc);
         embree_bytes = double(device.embree_bytes());
-        state.SetIterationTime(process_cpu_seconds() - t0);
+        stop();
       } else {
-        state.SetIterationTime(process_cpu_seconds() - t0);
+        stop();
       }
     } // freeing the scene (and the BVH) is not timed
   }
+  state.counters["wall_ms"] = 1e3 * wall / double(state.iterations());
   state.SetItemsProcessed(state.iterations() * int64_t(triangles));
   state.counters["triangles"] = double(triangles);
   state.counters["text_MiB"] = double(text.size()) / double(1 << 20);
-  state.counters["mesh_MiB"] = double(vertices * sizeof(glm::dvec3) + triangles * sizeof(glm::ivec3)) / double(1 << 20);
+  state.counters["mesh_MiB"] =
+      double(vertices * sizeof(glm::dvec3) + triangles * sizeof(glm::ivec3)) / double(1 << 20);
   if (build) state.counters["embree_MiB"] = embree_bytes / double(1 << 20);
 }
 

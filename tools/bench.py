@@ -6,7 +6,8 @@ rays). Usage: tools/bench.py [build/bench/relray_bench] [repetitions]
 tools/bench.py --speed [build/bench/relray_bench] [repetitions] [build/relray]: issue 10's
 table instead: raw Embree on relray's own primary and shadow rays (single rays and
 packets) against relray with effects off and in full, default scene and a 1M-triangle
-scene at 1920x1080, 1 spp; medians of interleaved repetitions; thread scaling; start-up."""
+scene at 1920x1080, 1 spp; medians of interleaved repetitions; thread scaling; start-up;
+the load rate of a 1M-triangle inline mesh."""
 import json
 import os
 import resource
@@ -66,6 +67,23 @@ def report(med, extra):
               f"time c/b = {b / c:.3f} (target <= 1.15)")
 
 
+def mesh_load(exe, reps):
+    # Issue 10 point 5: loading the 1M-triangle inline mesh scene (bench/mesh_load_bench.cpp).
+    out = subprocess.run([exe, "--benchmark_filter=BM_InlineMeshLoad", "--benchmark_format=json",
+                          f"--benchmark_repetitions={reps}"], check=True, capture_output=True, text=True).stdout
+    runs = {}
+    for b in json.loads(out)["benchmarks"]:
+        if b.get("run_type") == "iteration":
+            runs.setdefault(b["run_name"].split("/")[1], []).append(b)
+    med = lambda k, f: statistics.median(f(b) for b in runs[k])
+    print(f"inline mesh load, 1M triangles ({med('0', lambda b: b['text_MiB']):.1f} MiB of text): "
+          f"{med('0', lambda b: b['items_per_second']) / 1e6:.2f} M triangles/s parsed and checked, "
+          f"{med('1', lambda b: b['items_per_second']) / 1e6:.2f} M/s with the Embree BVH (process CPU; "
+          f"wall {med('0', lambda b: b['wall_ms']):.0f} / {med('1', lambda b: b['wall_ms']):.0f} ms); "
+          f"Embree holds {med('1', lambda b: b['embree_MiB']):.0f} MiB, the mesh "
+          f"{med('1', lambda b: b['mesh_MiB']):.0f} MiB (medians of {reps}; target >= 1 M/s)")
+
+
 def startup(reps, cli):
     # Start-up: CPU time (user + sys of the child) and wall time, medians of `reps` runs.
     def child(cmd):
@@ -93,11 +111,12 @@ if len(sys.argv) > 1 and sys.argv[1] == "--speed":
     speed(a[0] if len(a) > 0 else "build/bench/relray_bench", a[1] if len(a) > 1 else "5",
           a[2] if len(a) > 2 else "build/relray")
     startup(a[1] if len(a) > 1 else "5", a[2] if len(a) > 2 else "build/relray")
+    mesh_load(a[0] if len(a) > 0 else "build/bench/relray_bench", a[1] if len(a) > 1 else "5")
     sys.exit(0)
 
 exe = sys.argv[1] if len(sys.argv) > 1 else "build/bench/relray_bench"
 reps = sys.argv[2] if len(sys.argv) > 2 else "5"
-out = subprocess.run([exe, "--benchmark_filter=-BM_Speed", "--benchmark_format=json", f"--benchmark_repetitions={reps}",
+out = subprocess.run([exe, "--benchmark_filter=-BM_Speed|BM_InlineMeshLoad", "--benchmark_format=json", f"--benchmark_repetitions={reps}",
                       "--benchmark_report_aggregates_only=true"],
                      check=True, capture_output=True, text=True).stdout
 rows = {}

@@ -25,7 +25,8 @@ bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; 
 // (ok = false) and the fast path is not used.
 class Structure {
 public:
-  explicit Structure(const std::string& text) : s_(text.data()), p_(text.data()), end_(text.data() + text.size()) {}
+  explicit Structure(const std::string& text)
+      : s_(text.data()), p_(text.data()), end_(text.data() + text.size()) {}
 
   std::vector<MeshArraySpan> run() {
     std::vector<MeshArraySpan> out;
@@ -201,7 +202,7 @@ struct Token {
   const char* end;
   bool negative;
   bool integer;
-  int digits;         // of the integer part
+  int digits;              // of the integer part
   std::uint64_t magnitude; // of an integer token of at most 18 digits
 };
 
@@ -422,7 +423,8 @@ InlineMeshes read_mesh_arrays(const std::string& text, const std::vector<MeshArr
       }
     }
   };
-  const std::size_t workers = std::min<std::size_t>(spans.size(), std::max(1u, std::thread::hardware_concurrency()));
+  const std::size_t workers =
+      std::min<std::size_t>(spans.size(), std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::thread> threads;
   for (std::size_t k = 1; k < workers; ++k) {
     try {

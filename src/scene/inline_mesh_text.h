@@ -36,8 +36,8 @@ inline constexpr std::size_t kMinFastArrayLength = 22;
 
 // Where a candidate array is in the text.
 struct MeshArraySpan {
-  std::size_t object = 0; // index in the top-level "objects" array
-  bool vertices = true;   // "vertices" (else "triangles")
+  std::size_t object = 0;         // index in the top-level "objects" array
+  bool vertices = true;           // "vertices" (else "triangles")
   std::size_t begin = 0, end = 0; // [begin, end): from '[' to one past the matching ']'
   std::size_t length = 0;         // its elements (the '[' one level down)
 };

@@ -137,7 +137,8 @@ void read_mesh(ObjectReader& r, ObjectDesc& obj) {
   const long long last = static_cast<long long>(obj.vertices.size()) - 1;
   if (fast_tris) {
     for (const glm::ivec3& tri : fast_tris->triangles)
-      if (tri[0] > last || tri[1] > last || tri[2] > last || zero_area(obj.vertices, tri)) throw FastPathRetry{};
+      if (tri[0] > last || tri[1] > last || tri[2] > last || zero_area(obj.vertices, tri))
+        throw FastPathRetry{};
     obj.triangles = std::move(fast_tris->triangles);
     fast_tris->taken = true;
     return;

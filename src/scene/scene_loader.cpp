@@ -122,10 +122,12 @@ std::optional<std::pair<std::string, std::string>> coverage_problem(const Scene&
 // throws FastPathRetry where only the generic path can say what is wrong.
 Scene build_scene(const std::string& text, const std::string& name, const std::filesystem::path& base_dir,
                   const std::vector<std::string>& overrides, bool fast) {
-  const std::vector<detail::MeshArraySpan> spans =
-      fast && !overrides_objects(overrides) ? detail::locate_mesh_arrays(text) : std::vector<detail::MeshArraySpan>();
+  const std::vector<detail::MeshArraySpan> spans = fast && !overrides_objects(overrides)
+                                                       ? detail::locate_mesh_arrays(text)
+                                                       : std::vector<detail::MeshArraySpan>();
   check_parse_memory(text, name, spans);
-  detail::InlineMeshes meshes = spans.empty() ? detail::InlineMeshes() : detail::read_mesh_arrays(text, spans);
+  detail::InlineMeshes meshes =
+      spans.empty() ? detail::InlineMeshes() : detail::read_mesh_arrays(text, spans);
   const bool packed = !meshes.arrays.empty();
   if (meshes.arrays.size() < spans.size()) { // some were left in the document after all
     std::vector<detail::MeshArraySpan> read;

@@ -80,14 +80,14 @@ void blocks_portable(State& h, const unsigned char* data, std::size_t blocks) {
 // rounds on the state held as ABEF and CDGH, sha256msg1/msg2 the message schedule, four
 // words (one group of four rounds) per 128-bit register.
 __attribute__((target("sha,ssse3,sse4.1"))) void blocks_x86(State& h, const unsigned char* data,
-                                                             std::size_t blocks) {
+                                                            std::size_t blocks) {
   const __m128i kSwap = _mm_set_epi64x(0x0c0d0e0f08090a0bULL, 0x0405060700010203ULL); // big-endian words
   __m128i tmp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&h[0]));
   __m128i state1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&h[4]));
-  tmp = _mm_shuffle_epi32(tmp, 0xB1);            // CDAB
-  state1 = _mm_shuffle_epi32(state1, 0x1B);      // EFGH
+  tmp = _mm_shuffle_epi32(tmp, 0xB1);               // CDAB
+  state1 = _mm_shuffle_epi32(state1, 0x1B);         // EFGH
   __m128i state0 = _mm_alignr_epi8(tmp, state1, 8); // ABEF
-  state1 = _mm_blend_epi16(state1, tmp, 0xF0);   // CDGH
+  state1 = _mm_blend_epi16(state1, tmp, 0xF0);      // CDGH
   for (std::size_t b = 0; b < blocks; ++b, data += 64) {
     const __m128i abef = state0, cdgh = state1;
     __m128i w[4];
@@ -109,10 +109,10 @@ __attribute__((target("sha,ssse3,sse4.1"))) void blocks_x86(State& h, const unsi
     state0 = _mm_add_epi32(state0, abef);
     state1 = _mm_add_epi32(state1, cdgh);
   }
-  tmp = _mm_shuffle_epi32(state0, 0x1B);      // FEBA
-  state1 = _mm_shuffle_epi32(state1, 0xB1);   // DCHG
+  tmp = _mm_shuffle_epi32(state0, 0x1B);       // FEBA
+  state1 = _mm_shuffle_epi32(state1, 0xB1);    // DCHG
   state0 = _mm_blend_epi16(tmp, state1, 0xF0); // DCBA
-  state1 = _mm_alignr_epi8(state1, tmp, 8);   // HGFE
+  state1 = _mm_alignr_epi8(state1, tmp, 8);    // HGFE
   _mm_storeu_si128(reinterpret_cast<__m128i*>(&h[0]), state0);
   _mm_storeu_si128(reinterpret_cast<__m128i*>(&h[4]), state1);
 }

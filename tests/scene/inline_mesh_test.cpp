@@ -83,8 +83,8 @@ std::string mesh_object_text(std::mt19937& gen) {
   std::string v = "[" + ws();
   for (int j = 0; j < 9; ++j)
     for (int i = 0; i < 9; ++i) {
-      v += (j || i ? "," + ws() : "") + "[" + ws() + spell_grid(i, gen) + ws() + "," + ws() + spell_grid(j, gen) +
-           ws() + "," + ws() + spell_height(gen) + ws() + "]" + ws();
+      v += (j || i ? "," + ws() : "") + "[" + ws() + spell_grid(i, gen) + ws() + "," + ws() +
+           spell_grid(j, gen) + ws() + "," + ws() + spell_height(gen) + ws() + "]" + ws();
     }
   v += "]";
   std::string t = "[" + ws();
@@ -93,8 +93,9 @@ std::string mesh_object_text(std::mt19937& gen) {
     for (int i = 0; i < 8; ++i) {
       const int a = 9 * j + i, b = a + 1, c = a + 9, d = c + 1;
       for (const auto& tri : {std::array{a, b, d}, std::array{a, d, c}}) {
-        t += std::string(first ? "" : ",") + ws() + "[" + ws() + index_spelling(tri[0], gen) + ws() + "," + ws() +
-             index_spelling(tri[1], gen) + ws() + "," + ws() + index_spelling(tri[2], gen) + ws() + "]";
+        t += std::string(first ? "" : ",") + ws() + "[" + ws() + index_spelling(tri[0], gen) + ws() + "," +
+             ws() + index_spelling(tri[1], gen) + ws() + "," + ws() + index_spelling(tri[2], gen) + ws() +
+             "]";
         first = false;
       }
     }
@@ -193,7 +194,8 @@ std::string mesh_with(char what, int i, int k, const std::string& with) {
       const int n = 9 * j + x;
       std::string c[3] = {std::to_string(x), std::to_string(j), "5.25"};
       if (what == 'v' && n == i && k >= 0) c[k] = with;
-      const std::string e = what == 'v' && n == i && k < 0 ? with : "[" + c[0] + ", " + c[1] + ", " + c[2] + "]";
+      const std::string e =
+          what == 'v' && n == i && k < 0 ? with : "[" + c[0] + ", " + c[1] + ", " + c[2] + "]";
       v += (n ? ", " : "") + e;
     }
   int n = 0;
@@ -203,7 +205,8 @@ std::string mesh_with(char what, int i, int k, const std::string& with) {
       for (const auto& tri : {std::array{a, b, d}, std::array{a, d, c}}) {
         std::string s[3] = {std::to_string(tri[0]), std::to_string(tri[1]), std::to_string(tri[2])};
         if (what == 't' && n == i && k >= 0) s[k] = with;
-        const std::string e = what == 't' && n == i && k < 0 ? with : "[" + s[0] + ", " + s[1] + ", " + s[2] + "]";
+        const std::string e =
+            what == 't' && n == i && k < 0 ? with : "[" + s[0] + ", " + s[1] + ", " + s[2] + "]";
         t += (n ? ",\n" : "") + e;
         ++n;
       }
@@ -269,7 +272,8 @@ TEST(InlineMeshFastPath, SyntaxErrorsInsideAnArrayGiveTheirLineAndColumn) {
     EXPECT_EQ(got, message(text, {"objects[0].material=white"})) << bad;
     // The line is the vertices' line (they are all on one line here).
     const std::size_t line =
-        1 + std::size_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(text.find("\"vertices\"")), '\n'));
+        1 +
+        std::size_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(text.find("\"vertices\"")), '\n'));
     EXPECT_NE(got.find("line " + std::to_string(line) + ","), std::string::npos) << bad << ": " << got;
   }
   const std::string whole = mesh_with('x', 0, 0, "");
