@@ -22,7 +22,7 @@ bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; 
 
 // A structural walk over the top of a scene document: enough of JSON to find the values of
 // objects[i].vertices and objects[i].triangles, nothing more. Any surprise ends the walk
-// (ok = false) and the fast path is not used.
+// with no arrays found, and the fast path is not used.
 class Structure {
 public:
   explicit Structure(const std::string& text)
