@@ -4,6 +4,7 @@
 #include "relray/scene/sha256.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <charconv>
 #include <cmath>
@@ -168,17 +169,30 @@ private:
   }
 
   // An array of arrays of number characters, at its '[': its extent and its element count.
-  // Leaves p_ where it was when it is not one.
+  // Leaves p_ where it was when it is not one. (This loop sees every byte of a mesh, hence
+  // the table.)
   bool numeric_array(MeshArraySpan& span) {
+    enum : unsigned char { kOther, kNumber, kOpen, kClose };
+    static const auto kClass = [] {
+      std::array<unsigned char, 256> c{};
+      for (const char* q = "0123456789-+.eE, \t\n\r"; *q; ++q)
+        c[static_cast<unsigned char>(*q)] = kNumber;
+      c['['] = kOpen;
+      c[']'] = kClose;
+      return c;
+    }();
     const char* b = p_;
     int depth = 0;
     std::size_t length = 0;
     for (const char* q = p_; q < end_; ++q) {
-      const char c = *q;
-      if (c == '[') {
+      switch (kClass[static_cast<unsigned char>(*q)]) {
+      case kNumber:
+        continue;
+      case kOpen:
         if (++depth > 2) return false;
         length += depth == 2;
-      } else if (c == ']') {
+        continue;
+      case kClose:
         if (--depth == 0) {
           span.begin = std::size_t(b - s_);
           span.end = std::size_t(q + 1 - s_);
@@ -186,8 +200,8 @@ private:
           p_ = q + 1;
           return true;
         }
-      } else if (!((c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E' ||
-                   c == ',' || is_space(c))) {
+        continue;
+      default:
         return false;
       }
     }
