@@ -19,6 +19,8 @@
 #   built in; the headers of libstb-dev are not needed).
 # - zlib1g-dev: zlib, which compresses a large scene's JSON in the EXR header (OpenEXR
 #   links it too, but relray uses it directly).
+# - libssl-dev: OpenSSL's libcrypto, for the SHA-256 of scene files and of long arrays in
+#   the header's compact scene.
 # - clang: the second compiler (clang++ 14), used by tools/sanitize-check.sh and
 #   tools/fuzz.sh; the project must build warning-free with it as with GCC.
 # - libclang-rt-14-dev: clang 14's AddressSanitizer, UndefinedBehaviorSanitizer and
@@ -27,7 +29,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libembree-dev libtbb-dev libglm-dev nlohmann-json3-dev libcli11-dev libtinygltf-dev
-  libopenimageio-dev openimageio-tools libopenexr-dev zlib1g-dev libopencolorio-dev opencolorio-tools
+  libopenimageio-dev openimageio-tools libopenexr-dev zlib1g-dev libssl-dev libopencolorio-dev opencolorio-tools
   libgtest-dev libbenchmark-dev
   python3 ffmpeg parallel fonts-dejavu-core
   clang libclang-rt-14-dev

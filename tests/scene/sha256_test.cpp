@@ -50,19 +50,6 @@ std::string random_bytes(std::size_t n, std::uint32_t seed) {
   return s;
 }
 
-TEST(Sha256, CpuInstructionsAgreeWithThePortableBlockFunction) {
-  // Where the CPU has the SHA extensions, sha256_hex uses them: its digests must be the
-  // portable function's at every length around the block and padding boundaries.
-  if (!sha256_uses_cpu_instructions()) GTEST_SKIP() << "this CPU has no SHA instructions";
-  for (std::size_t n = 0; n < 300; ++n) {
-    const std::string s = random_bytes(n, std::uint32_t(n));
-    ASSERT_EQ(sha256_hex(s), sha256_hex_portable(s)) << "length " << n;
-  }
-  const std::string big = random_bytes(1 << 20, 7);
-  EXPECT_EQ(sha256_hex(big), sha256_hex_portable(big));
-  EXPECT_EQ(sha256_hex_portable("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-}
-
 TEST(Sha256, PiecewiseUpdatesGiveTheOneShotDigest) {
   const std::string s = random_bytes(5000, 3);
   std::mt19937 gen(11);

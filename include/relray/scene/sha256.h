@@ -1,12 +1,9 @@
 // SHA-256 (FIPS 180-4) of a byte string, for the scene file hash stored in the output
-// metadata and the digests of long arrays in the header's compact scene. Self-contained so
-// that the scene module needs no crypto library; on x86 CPUs with the SHA extensions the
-// block function uses them (about 5x faster: a 40 MB scene file costs 25 ms, not 150 ms).
+// metadata and the digests of long arrays in the header's compact scene. Computed by
+// OpenSSL's libcrypto (EVP), which uses the CPU's SHA instructions where there are any.
 #pragma once
 
-#include <array>
-#include <cstddef>
-#include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -16,23 +13,19 @@ namespace relray::scene {
 std::string sha256_hex(std::string_view bytes);
 
 // The same digest computed piecewise: update() with consecutive parts of the message, then
-// hex() once.
+// hex() once. Movable, not copyable.
 class Sha256 {
 public:
+  Sha256();
+  ~Sha256();
+  Sha256(Sha256&&) noexcept;
+  Sha256& operator=(Sha256&&) noexcept;
   void update(std::string_view bytes);
-  std::string hex(); // pads the message; the object is finished afterwards
+  std::string hex(); // the object is finished afterwards
 
 private:
-  std::array<std::uint32_t, 8> h_ = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                     0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  std::array<unsigned char, 64> block_{}; // a partial block
-  std::size_t fill_ = 0;                  // bytes in block_
-  std::uint64_t length_ = 0;              // message bytes so far
+  struct Context;
+  std::unique_ptr<Context> ctx_;
 };
-
-// For tests: whether the CPU's SHA instructions are used, and the digest of `bytes` by the
-// portable block function alone.
-bool sha256_uses_cpu_instructions();
-std::string sha256_hex_portable(std::string_view bytes);
 
 } // namespace relray::scene
