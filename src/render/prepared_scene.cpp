@@ -115,6 +115,7 @@ PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity)
   // The terms' node counts are chosen for every D an observer at this rapidity can see.
   SpectralPolicy policy;
   policy.samples = sc.render.spectral.samples;
+  policy.expected_samples = double(sc.camera.width) * double(sc.camera.height) * double(sc.render.spp);
   policy.rapidity = max_rapidity >= 0.0 ? max_rapidity : sc.camera.velocity.rapidity();
   if (max_rapidity < 0.0) {
     // A single frame of the scene camera: only the D its pixels see need the bound (a

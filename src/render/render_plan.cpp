@@ -38,7 +38,8 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
   }
   auto add = [&](const RadianceTerm& t, const std::string& what) {
     if (t.smooth)
-      p.spectral_terms.push_back({what, t.nodes, t.error.relative, t.error.at_doppler, t.within_tolerance});
+      p.spectral_terms.push_back({what, t.nodes, t.error.relative, t.error.at_doppler, t.within_tolerance,
+                                  t.observation ? t.observation->method() : std::string()});
   };
   for (size_t i = 0; i < m.materials.size(); ++i) {
     const std::string name =
@@ -83,9 +84,9 @@ std::string RenderPlan::describe() const {
     << " observer wavelengths over 360-830 nm (" << spectral_spacing_nm
     << " nm apart, piecewise-linear interpolant)\n";
   if (spectral_method == scene::SpectralMethod::Auto)
-    s << "  Planck terms: B(lambda', T/D) per node; Rayleigh-Jeans and constant terms: D^p x a constant "
-         "XYZ;\n"
-         "  other smooth terms: direct quadrature D^-5 L(lambda'/D); lines: exact sums\n";
+    s << "  Planck terms: a table of F(T/D); Rayleigh-Jeans and constant terms: D^p x a constant XYZ;\n"
+         "  other smooth terms: a table over ln D for the render's D range where it pays, else direct\n"
+         "  quadrature D^-5 L(lambda'/D); lines: exact sums (each term's method below)\n";
   else
     s << "  every smooth term: direct quadrature D^-5 L(lambda'/D); lines: exact sums\n";
   s.precision(3);
@@ -99,6 +100,7 @@ std::string RenderPlan::describe() const {
   for (const SpectralTermPlan& t : spectral_terms) {
     s << "  " << t.what << ": " << t.nodes << " nodes" << (t.nodes > spectral_samples ? " (raised)" : "")
       << ", error <= " << t.error << " at D = " << t.at_doppler;
+    if (!t.method.empty()) s << ", " << t.method;
     if (!t.within_tolerance) s << "  ABOVE TOLERANCE: the node cap is reached";
     s << "\n";
   }

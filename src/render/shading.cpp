@@ -116,7 +116,17 @@ void SpectralSensor::bind(ShadingModel& m) const {
     t.nodes = c.nodes;
     t.error = c.error;
     t.within_tolerance = c.within_tolerance;
-    t.observation = spectral::make_observation(t.smooth, quadrature(c.nodes), effects_, closed_forms_);
+    // The D range its bound covers: the camera's view, else the whole sphere at the rapidity.
+    spectral::ObservationRange range;
+    if (policy_.view_d_hi > 0.0) {
+      range.d_lo = policy_.view_d_lo;
+      range.d_hi = policy_.view_d_hi;
+    } else {
+      range.d_lo = std::exp(-policy_.rapidity);
+      range.d_hi = std::exp(policy_.rapidity);
+    }
+    range.expected_samples = policy_.expected_samples;
+    t.observation = spectral::make_observation(t.smooth, quadrature(c.nodes), effects_, closed_forms_, range);
     // A fast path's own bound against direct quadrature adds to the quadrature's.
     t.error.relative += t.observation->error_bound();
     t.within_tolerance = t.error.relative <= policy_.tolerance;

@@ -1,6 +1,7 @@
 #include "relray/spectral/observation.h"
 
 #include "relray/spectral/constants.h"
+#include "relray/spectral/log_doppler_table.h"
 #include "relray/spectral/observed.h"
 #include "relray/spectral/planck_table.h"
 
@@ -193,6 +194,19 @@ std::unique_ptr<const Observation> make_observation(const SpectrumPtr& spectrum,
                                                     const relativity::Effects& fx, bool closed_forms) {
   if (closed_forms)
     if (std::unique_ptr<const Observation> exact = spectrum->closed_form(q, fx)) return exact;
+  return std::make_unique<DirectQuadrature>(spectrum, q, fx);
+}
+
+std::unique_ptr<const Observation> make_observation(const SpectrumPtr& spectrum, const SpectralQuadrature& q,
+                                                    const relativity::Effects& fx, bool closed_forms,
+                                                    const ObservationRange& range) {
+  if (closed_forms) {
+    if (std::unique_ptr<const Observation> exact = spectrum->closed_form(q, fx)) return exact;
+    if (range.d_hi > 0.0 && q.size() >= kMinTableNodes && range.expected_samples > 0.0)
+      if (std::unique_ptr<const Observation> table =
+              LogDopplerTable::build(spectrum, q, fx, range.d_lo, range.d_hi, 0.25 * range.expected_samples))
+        return table;
+  }
   return std::make_unique<DirectQuadrature>(spectrum, q, fx);
 }
 

@@ -1,14 +1,15 @@
 // The fast paths against the slow ones on every scene in scenes/, through the real CLI:
 // - Embree packets (the default) against single rays (RELRAY_SINGLE_RAYS=1): the same
 //   image to the float tolerance of Embree's packet kernels (below);
-// - spectral method "auto" (the Planck table, the power laws, premodulated lines) against
-//   "exact" (direct quadrature everywhere): within the Planck table's stated bound.
+// - spectral method "auto" (the Planck table, the power laws, the ln D table, premodulated
+//   lines) against "exact" (direct quadrature everywhere): within the tables' stated bounds.
 //   RGB = M XYZ with M the XYZ -> Rec.709 matrix, so |dRGB|_inf <= |M|_inf |dXYZ|_inf <=
 //   |M|_inf B |XYZ|_inf <= |M|_inf |M^-1|_inf B |RGB|_inf ~ 5.8 B |RGB|_inf, for B the
 //   largest relative error of one term (every term is positive, so a pixel's sum keeps it),
 //   plus float32 rounding of both images.
 #include "e2e_util.h"
 #include "relray/spectral/cmf.h"
+#include "relray/spectral/log_doppler_table.h"
 #include "relray/spectral/planck_table.h"
 #include "relray/spectral/quadrature.h"
 
@@ -98,6 +99,8 @@ TEST(FastPaths, SpectralAutoAgreesWithExactWithinTheTableBoundOnEveryScene) {
   double bound = 0.0;
   for (int n : {96, 191, 381, 128, 255, 509, 1017})
     bound = std::max(bound, spectral::SpectralQuadrature(cmf, n).planck_table().relative_error_bound());
+  // The ln D table's bound (coloured terms) is at most 2 kTarget + kRounding by construction.
+  bound = std::max(bound, 2.0 * spectral::LogDopplerTable::kTarget + spectral::LogDopplerTable::kRounding);
   ASSERT_LE(bound, 1e-5);
   const double tol = 5.8 * bound + 4.0 * 0x1.0p-24;
   const auto dir = test_dir("spectral_fast");

@@ -59,6 +59,9 @@ struct SpectralPolicy {
   // directions), checked instead of the whole sphere [e^-eta, e^eta]; a render of another
   // observer (other orientation or velocity) falls outside it (render_plan reports that).
   double view_d_lo = 0.0, view_d_hi = 0.0;
+  // Pixels x spp of a frame: how many samples a term may take, for the choice of a ln D
+  // table (spectral::make_observation); 0 (unknown) keeps direct quadrature.
+  double expected_samples = 0.0;
 };
 
 // The spectral sensor: CIE colour-matching functions and the observer-frame wavelength

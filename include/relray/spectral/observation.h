@@ -33,11 +33,12 @@ public:
   virtual ~Observation() = default;
   // XYZ (Y in cd/m^2) seen at Doppler factor D under the effect switches.
   virtual glm::dvec3 xyz(double D) const = 0;
-  // "planck table", "rayleigh-jeans constant", "constant", "direct quadrature".
+  // "planck table F(T/D)", "rayleigh-jeans: ...", "constant: ...", "ln D table (...)",
+  // "direct quadrature".
   virtual std::string method() const = 0;
   // A bound on |xyz_c / direct_c - 1| per component against direct quadrature over the
   // same nodes: 0 for the exact rearrangements (to rounding), the table's stated bound
-  // for the Planck table (planck_table.h).
+  // for the Planck table (planck_table.h) and the ln D table (log_doppler_table.h).
   virtual double error_bound() const { return 0.0; }
 };
 
@@ -46,5 +47,22 @@ public:
 // The quadrature must outlive the observation.
 std::unique_ptr<const Observation> make_observation(const SpectrumPtr& spectrum, const SpectralQuadrature& q,
                                                     const relativity::Effects& fx, bool closed_forms);
+
+// What the render will ask of a term: the Doppler factors it can produce and how many
+// samples it is expected to take (pixels x spp of a frame; 0: unknown).
+struct ObservationRange {
+  double d_lo = 0.0, d_hi = 0.0; // 0 < d_lo <= d_hi, or d_hi = 0 for unknown
+  double expected_samples = 0.0;
+};
+
+// As above; a smooth term without a closed form (method "auto") is tabulated over ln D
+// for [d_lo, d_hi] (log_doppler_table.h) where that pays: the quadrature has at least
+// kMinTableNodes nodes (fewer, and a table lookup is not cheaper than the sum) and the
+// build takes at most a quarter of the direct quadratures the render is expected to
+// take (expected_samples), so that build plus lookups stay below direct quadrature.
+inline constexpr int kMinTableNodes = 16;
+std::unique_ptr<const Observation> make_observation(const SpectrumPtr& spectrum, const SpectralQuadrature& q,
+                                                    const relativity::Effects& fx, bool closed_forms,
+                                                    const ObservationRange& range);
 
 } // namespace relray::spectral
