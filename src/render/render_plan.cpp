@@ -34,7 +34,7 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
   for (size_t l = 0; l < m.lights.size(); ++l) {
     const PreparedLight& pl = m.lights[l];
     p.spectral_terms.push_back({"light " + std::to_string(l) + " normalisation (D = 1)", pl.nodes,
-                                pl.error.relative, pl.error.at_doppler, pl.within_tolerance});
+                                pl.error.relative, pl.error.at_doppler, pl.within_tolerance, std::string()});
   }
   auto add = [&](const RadianceTerm& t, const std::string& what) {
     if (t.smooth)

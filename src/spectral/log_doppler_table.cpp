@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace relray::spectral {
 
@@ -119,17 +120,52 @@ std::unique_ptr<const LogDopplerTable> LogDopplerTable::build(const SpectrumPtr&
   t->d_a_ = best_lo == 0 ? d_lo : std::exp(t->u_a_);
   t->d_b_ = best_hi == n_scan ? d_hi : std::exp(t->u_b_);
 
-  // 2. Each piece gets its quarter points and midpoint; a piece whose check points miss
+  // 2. The first pieces: the scan steps of that run, cut at every D that brings a
+  // quadrature node onto a breakpoint of the spectrum (lambda_j / D = kappa, with the
+  // Doppler switch; without it the spectrum's argument does not move), so that every
+  // piece is smooth inside and its check points can see its error.
+  const std::optional<std::vector<double>> kinks = s->breakpoints_m();
+  if (!kinks) return nullptr; // a kink between check points would go unseen
+  std::vector<double> cuts;
+  for (int i = best_lo; i <= best_hi; ++i)
+    cuts.push_back(scan_u(i));
+  if (fx.doppler)
+    for (double lj : q.wavelengths_m())
+      for (double kappa : *kinks) {
+        const double u = std::log(lj / kappa);
+        if (u > t->u_a_ && u < t->u_b_) cuts.push_back(u);
+      }
+  std::sort(cuts.begin(), cuts.end());
+  // Cuts closer than 1e-9 in ln D are one: a kink that near a piece's end moves the
+  // values inside by ~1e-9 of its slope jump, far below the target.
+  std::vector<double> bounds{cuts.front()};
+  for (size_t i = 1; i < cuts.size(); ++i)
+    if (cuts[i] - bounds.back() > 1e-9) bounds.push_back(cuts[i]);
+  if (bounds.back() != t->u_b_) {
+    if (bounds.size() > 1 && t->u_b_ - bounds.back() <= 1e-9)
+      bounds.back() = t->u_b_;
+    else
+      bounds.push_back(t->u_b_);
+  }
+  if (int(bounds.size()) > kMaxNodes) return nullptr;
+  // 3. Each piece gets its quarter points and midpoint; a piece whose check points miss
   // by more than kTarget is halved (its quarter points become the halves' midpoints, so a
   // split costs 4 evaluations), until every piece passes, the cap or the budget is hit.
-  const int first = best_hi - best_lo;
-  if (!within_budget(3L * first)) return nullptr;
+  const long pieces = long(bounds.size()) - 1;
+  if (!within_budget(3 * pieces + (long(bounds.size()) - best_len))) return nullptr;
+  std::vector<glm::dvec3> bf(bounds.size());
+  for (size_t i = 0, k = size_t(best_lo); i < bounds.size(); ++i) {
+    while (k <= size_t(best_hi) && scan_u(int(k)) < bounds[i])
+      ++k;
+    bf[i] = k <= size_t(best_hi) && scan_u(int(k)) == bounds[i] ? scan[k] : eval(bounds[i]);
+  }
+  if (!ok) return nullptr;
   std::vector<Piece> stack; // pieces still to check, the leftmost last
-  for (int i = best_hi - 1; i >= best_lo; --i) {
-    Piece p{scan_u(i), scan_u(i + 1), {}};
+  for (long i = pieces - 1; i >= 0; --i) {
+    Piece p{bounds[size_t(i)], bounds[size_t(i + 1)], {}};
     const double h = p.ub - p.ua;
-    p.f[0] = scan[size_t(i)];
-    p.f[4] = scan[size_t(i + 1)];
+    p.f[0] = bf[size_t(i)];
+    p.f[4] = bf[size_t(i + 1)];
     for (int m = 1; m <= 3; ++m)
       p.f[size_t(m)] = eval(p.ua + 0.25 * m * h);
     if (!ok) return nullptr;

@@ -35,6 +35,7 @@ public:
   double log_value(double lambda_m) const override { return std::log(k_) + s_->log_value(lambda_m); }
   std::string describe() const override { return num(k_) + " * (" + s_->describe() + ")"; }
   SpectrumPtr scaled(double k) const override { return std::make_shared<ScaledSpectrum>(s_, k_ * k); }
+  std::optional<std::vector<double>> breakpoints_m() const override { return s_->breakpoints_m(); }
 
 private:
   SpectrumPtr s_;
@@ -121,6 +122,15 @@ std::string ProductSpectrum::describe() const {
 }
 SpectrumPtr ProductSpectrum::scaled(double k) const {
   return std::make_shared<ProductSpectrum>(a_, b_, scale_ * k);
+}
+
+std::optional<std::vector<double>> ProductSpectrum::breakpoints_m() const {
+  std::optional<std::vector<double>> a = a_->breakpoints_m(), b = b_->breakpoints_m();
+  if (!a || !b) return std::nullopt;
+  a->insert(a->end(), b->begin(), b->end());
+  std::sort(a->begin(), a->end());
+  a->erase(std::unique(a->begin(), a->end()), a->end());
+  return a;
 }
 
 } // namespace relray::spectral

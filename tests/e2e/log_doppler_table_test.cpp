@@ -11,6 +11,7 @@
 #include "e2e_util.h"
 #include "relray/spectral/cmf.h"
 #include "relray/spectral/log_doppler_table.h"
+#include "relray/spectral/planck_table.h"
 #include "relray/spectral/quadrature.h"
 
 #include <cmath>

@@ -15,10 +15,13 @@
 // (u-u_0)^2 (u-u_1)^2, so the build evaluates direct quadrature at every piece's
 // midpoint and quarter points and halves each piece that misses by more than kTarget
 // (1e-6 relative per component), until all pass. Halving is per piece, not global,
-// because the hard parts are local: a tabulated reflectance is linear between its rows,
-// and its kinks make the node sum wiggle only for the D that bring lambda'/D over the
-// table (outside it the clamped ends are flat). The stated bound is twice the largest
-// measured error plus a rounding allowance: <= 2e-6 + 1e-12 <= 1e-5, the default
+// because the hard parts are local. A tabulated spectrum is linear between its rows: the
+// node sum has a kink wherever a node's lambda'/D crosses a row, which check points
+// between kinks cannot see (measured: a 10 nm table under Planck light misses its bound
+// 5x without them). So pieces start at every such D (SmoothSpectrum::breakpoints_m), and
+// a spectrum that cannot name its breakpoints is not tabulated; a 128-node quadrature
+// times a 41-row table makes ~5200 pieces, hence the cap of 16384 nodes (1.8 MB). The stated bound is twice
+// the largest measured error plus a rounding allowance: <= 2e-6 + 1e-12 <= 1e-5, the default
 // (tests/spectral/log_doppler_table_test.cpp checks it against dense sweeps).
 //
 // Where the table does not apply, the term is observed by direct quadrature, bit for bit:
@@ -31,9 +34,9 @@
 //   - a degenerate range D_lo = D_hi: the one value is computed once and returned for
 //     that D exactly (the same computation, so the same bits).
 // build() returns nullptr, leaving the whole term to direct quadrature, when a component
-// is nowhere positive, when the pieces would need more than kMaxNodes nodes, or when
-// the build would cost more direct quadratures than its budget (make_observation's rule:
-// the samples the render is expected to take of the term).
+// is nowhere positive, when the spectrum's breakpoints are unknown, when the pieces would need more than
+// kMaxNodes nodes, or when the build would cost more direct quadratures than its budget (make_observation's
+// rule: the samples the render is expected to take of the term).
 #pragma once
 
 #include "relray/spectral/observation.h"
@@ -47,7 +50,7 @@ namespace relray::spectral {
 class LogDopplerTable final : public Observation {
 public:
   static constexpr double kTarget = 1e-6;    // measured interpolation error to reach
-  static constexpr int kMaxNodes = 4096;     // the table size cap
+  static constexpr int kMaxNodes = 16384;    // the table size cap
   static constexpr double kTiny = 1e-250;    // the least component value tabulated
   static constexpr double kRounding = 1e-12; // the allowance for exp of |ln X| ~ 1e3
 

@@ -121,6 +121,7 @@ public:
   double value(double lambda_m) const override { return scale_ * p_(lambda_m * 1e9); }
   double log_value(double lambda_m) const override;
   std::string describe() const override;
+  std::optional<std::vector<double>> breakpoints_m() const override { return std::vector<double>{}; }
   SpectrumPtr scaled(double k) const override;
   // A grey input is flat: shading folds it into the light's form.
   std::optional<double> constant_value() const override;

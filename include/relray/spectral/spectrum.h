@@ -15,6 +15,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <vector>
 #include <span>
 #include <string>
 
@@ -48,6 +49,12 @@ public:
   // The value when the spectrum is the same at every wavelength (a grey reflectance,
   // which shading folds into a light's own form), otherwise nullopt.
   virtual std::optional<double> constant_value() const { return std::nullopt; }
+  // The wavelengths (m) where the spectrum or a derivative may jump (a table's rows),
+  // empty for a spectrum smooth at every wavelength, nullopt (the default) for unknown.
+  // The ln D table (log_doppler_table.h) starts a piece at every D that brings a
+  // quadrature node onto one, and leaves a spectrum with unknown breakpoints to direct
+  // quadrature: a kink between its check points would go unseen.
+  virtual std::optional<std::vector<double>> breakpoints_m() const { return std::nullopt; }
   // An exact rearrangement of the direct quadrature sum over `q`'s nodes under the
   // effect switches `fx` (spectral method "auto"; observation.h), or nullptr, the
   // default, for direct quadrature. The quadrature must outlive the observation, and
@@ -64,6 +71,7 @@ public:
   void sample(std::span<const double> lambda_m, std::span<double> out) const override;
   double log_value(double) const override { return std::log(v_); }
   std::string describe() const override;
+  std::optional<std::vector<double>> breakpoints_m() const override { return std::vector<double>{}; }
   SpectrumPtr scaled(double k) const override;
   std::optional<double> constant_value() const override { return v_; }
   // D^p times a constant XYZ (observation.cpp).
@@ -82,6 +90,7 @@ public:
   void sample(std::span<const double> lambda_m, std::span<double> out) const override;
   double log_value(double lambda_m) const override;
   std::string describe() const override;
+  std::optional<std::vector<double>> breakpoints_m() const override { return std::vector<double>{}; }
   SpectrumPtr scaled(double k) const override;
   // B(lambda', T/D) per node (observation.cpp).
   std::unique_ptr<const Observation> closed_form(const SpectralQuadrature& q,
@@ -101,6 +110,7 @@ public:
   void sample(std::span<const double> lambda_m, std::span<double> out) const override;
   double log_value(double lambda_m) const override;
   std::string describe() const override;
+  std::optional<std::vector<double>> breakpoints_m() const override { return std::vector<double>{}; }
   SpectrumPtr scaled(double k) const override;
   // D^p times a constant XYZ (observation.cpp).
   std::unique_ptr<const Observation> closed_form(const SpectralQuadrature& q,
@@ -124,6 +134,8 @@ public:
     return std::log(scale_) + a_->log_value(lambda_m) + b_->log_value(lambda_m);
   }
   std::string describe() const override;
+  // The union of both factors' (unknown if either is).
+  std::optional<std::vector<double>> breakpoints_m() const override;
   SpectrumPtr scaled(double k) const override;
 
 private:

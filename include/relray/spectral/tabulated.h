@@ -28,6 +28,8 @@ public:
                     double scale = 1.0);
   double value(double lambda_m) const override;
   std::string describe() const override;
+  // Its rows (linear between them: kinks; the ends: kinks or jumps).
+  std::optional<std::vector<double>> breakpoints_m() const override { return lambda_; }
   SpectrumPtr scaled(double k) const override;
   double lambda_min() const { return lambda_.front(); }
   double lambda_max() const { return lambda_.back(); }
@@ -49,6 +51,7 @@ public:
   double value(double lambda_m) const override;
   double log_value(double lambda_m) const override;
   std::string describe() const override;
+  std::optional<std::vector<double>> breakpoints_m() const override { return std::vector<double>{}; }
   SpectrumPtr scaled(double k) const override;
 
 private:
