@@ -109,8 +109,8 @@ TEST(LogDopplerTable, WithinItsStatedBoundOverDenseSweeps) {
         if (t->error_bound() > 100.0 * LogDopplerTable::kRounding) {
           EXPECT_LE(t->error_bound(), 50.0 * actual) << what << " measured " << t->measured_error();
         }
-        std::printf("%s: %d nodes over [%.3g, %.3g], %ld evaluations, actual %.3g, bound %.3g\n", what.c_str(),
-                    t->nodes(), t->d_a(), t->d_b(), t->evaluations(), actual, t->error_bound());
+        std::printf("%s: %d nodes over [%.3g, %.3g], %ld evaluations, actual %.3g, bound %.3g\n",
+                    what.c_str(), t->nodes(), t->d_a(), t->d_b(), t->evaluations(), actual, t->error_bound());
       }
 }
 

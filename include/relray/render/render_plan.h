@@ -23,7 +23,7 @@ struct SpectralTermPlan {
   double error = 0.0;      // its computed relative error bound (spectral/quadrature_error.h)
   double at_doppler = 1.0; // where over the checked D range the bound is largest
   bool within_tolerance = true;
-  std::string method;      // its observation's (spectral::Observation::method), "" for none
+  std::string method; // its observation's (spectral::Observation::method), "" for none
 };
 
 struct RenderPlan {

@@ -15,7 +15,9 @@
 // they agree with direct quadrature to rounding; the Planck table agrees within
 // error_bound(). The tests check both. Each spectrum kind
 // offers its closed form through SmoothSpectrum::closed_form (spectrum.h); the others
-// (such as products with a line-free reflectance) use direct quadrature.
+// (such as a coloured reflectance times a light) use a table over ln D for the render's
+// Doppler range where it pays (log_doppler_table.h, within its stated bound), else
+// direct quadrature.
 #pragma once
 
 #include "relray/relativity/effects.h"

@@ -15,9 +15,9 @@
 #include <cmath>
 #include <memory>
 #include <optional>
-#include <vector>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace relray::spectral {
 
