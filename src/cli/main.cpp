@@ -94,8 +94,9 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
   }
   relray::render::RenderResult r;
   {
-    const relray::cli::ProgressBar bar(control, std::uint64_t(projection->width()) * std::uint64_t(projection->height()),
-                                       relray::cli::progress_wanted(run.quiet));
+    const relray::cli::ProgressBar bar(
+        control, std::uint64_t(projection->width()) * std::uint64_t(projection->height()),
+        relray::cli::progress_wanted(run.quiet));
     if (target.target_noise > 0.0 || target.time_limit_s > 0.0) {
       // Passes of doubling spp (docs/outputs.md, "Rendering to a target").
       relray::render::TargetResult t = relray::render::render_to_target(
@@ -108,8 +109,8 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
       sc.render.spp = int(t.passes.back().spp);
       std::string passes;
       for (const relray::render::PassReport& p : t.passes)
-        passes +=
-            (passes.empty() ? "" : ", ") + std::to_string(p.spp) + " spp: " + std::to_string(p.relative_noise);
+        passes += (passes.empty() ? "" : ", ") + std::to_string(p.spp) +
+                  " spp: " + std::to_string(p.relative_noise);
       r.image.attributes.push_back(relray::render::Attribute::str(
           "relray:target", "target noise " + std::to_string(target.target_noise) + ", time limit " +
                                std::to_string(target.time_limit_s) + " s: " + t.stop_reason + "; passes " +
@@ -123,8 +124,8 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
     return relray::cli::finish_interrupted(r, sc.output.exr, run.on_interrupt == "discard",
                                            sc.output.spectral_exr);
   // The spectral image first: the RGB file's presence then means the render was written.
-  if (r.spectral) relray::io::write_exr(*r.spectral, sc.output.spectral_exr);
-  relray::io::write_exr(r.image, sc.output.exr);
+  if (r.spectral) relray::io::write_exr(*r.spectral, sc.output.spectral_exr, r.stats.threads);
+  relray::io::write_exr(r.image, sc.output.exr, r.stats.threads);
   const auto& st = r.stats;
   const double mrays = st.seconds > 0.0 ? double(st.rays()) / st.seconds * 1e-6 : 0.0;
   char noise[64] = "noise n/a (needs spp >= 2 and a non-black image)";
@@ -185,7 +186,8 @@ int main(int argc, char** argv) {
   RunControl run;
   CLI::App* render = app.add_subcommand("render", "Render a scene to a scene-linear EXR");
   add_common(render, render_opts);
-  render->add_option("-o,--output", output, "Output EXR (overrides output.exr; relative to the current folder)")
+  render
+      ->add_option("-o,--output", output, "Output EXR (overrides output.exr; relative to the current folder)")
       ->check(relray::cli::non_empty("an output file name"));
   render
       ->add_option("--spectral-exr", spectral_output,
@@ -193,9 +195,10 @@ int main(int argc, char** argv) {
                    "Fichet et al. 2021; overrides output.spectral_exr)")
       ->check(relray::cli::non_empty("a spectral EXR file name"));
   render->add_flag("-q,--quiet", run.quiet, "No progress bar (it is drawn only when stderr is a terminal)");
-  render->add_option("--on-interrupt", run.on_interrupt,
-                     "On Ctrl-C or SIGTERM: write the finished tiles as an EXR marked partial (write, the "
-                     "default) or write nothing (discard)")
+  render
+      ->add_option("--on-interrupt", run.on_interrupt,
+                   "On Ctrl-C or SIGTERM: write the finished tiles as an EXR marked partial (write, the "
+                   "default) or write nothing (discard)")
       ->check(CLI::IsMember({"write", "discard"}));
   render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
   render->add_flag("--reproducible", reproducible,
@@ -244,7 +247,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line, like every other relray error; --help explains the options.
-    std::fprintf(stderr, "relray: error: %s (see relray --help)\n", relray::scene::message_line(e.what()).c_str());
+    std::fprintf(stderr, "relray: error: %s (see relray --help)\n",
+                 relray::scene::message_line(e.what()).c_str());
     return 2;
   }
   try {
@@ -278,8 +282,9 @@ int main(int argc, char** argv) {
     if (spectrum->parsed()) return relray::cli::run_spectrum(spectrum_args);
     return run_info(info_opts);
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "relray: error: out of memory: the scene needs more memory than this process could get "
-                         "(lower camera.resolution, the AOVs or the mesh sizes)\n");
+    std::fprintf(stderr,
+                 "relray: error: out of memory: the scene needs more memory than this process could get "
+                 "(lower camera.resolution, the AOVs or the mesh sizes)\n");
     return 1;
   } catch (const std::exception& e) {
     // One printable line, whatever the message quotes from the input (message_line).

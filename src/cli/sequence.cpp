@@ -146,14 +146,16 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
     render::RenderResult r = [&] {
       const ProgressBar bar(control, std::uint64_t(projection->width()) * std::uint64_t(projection->height()),
                             progress_wanted(o.quiet), "frame " + std::to_string(f.number) + " ");
-      return render::render_observer(prepared, observer, *projection, sc.output.aovs, options, o.reproducible);
+      return render::render_observer(prepared, observer, *projection, sc.output.aovs, options,
+                                     o.reproducible);
     }();
     watch_interrupts(nullptr);
     if (const int sig = interrupt_signal(); sig != 0) {
-      std::fprintf(stderr,
-                   "relray: interrupted (%s): %zu of %zu frames were written, frame %ld was not (render again "
-                   "with --resume to continue)\n",
-                   signal_name(sig).c_str(), done, frames.size(), f.number);
+      std::fprintf(
+          stderr,
+          "relray: interrupted (%s): %zu of %zu frames were written, frame %ld was not (render again "
+          "with --resume to continue)\n",
+          signal_name(sig).c_str(), done, frames.size(), f.number);
       return 128 + sig;
     }
     auto& a = r.image.attributes;
@@ -165,7 +167,7 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
                                            ? "worldline file quaternions (slerp between rows)"
                                            : "Fermi-Walker transport from the camera's forward/up at the "
                                              "first row"));
-    io::write_exr(r.image, f.file);
+    io::write_exr(r.image, f.file, r.stats.threads);
     ++done;
     if (o.quiet) continue;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

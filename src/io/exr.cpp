@@ -17,6 +17,7 @@
 #include <OpenEXR/ImfMatrixAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
 #include <OpenEXR/ImfVecAttribute.h>
 #include <cctype>
 #include <climits>
@@ -129,7 +130,7 @@ std::uint32_t to_uint(float v, const std::string& channel) {
 
 } // namespace
 
-void write_exr(const render::Image& img, const std::filesystem::path& path) {
+void write_exr(const render::Image& img, const std::filesystem::path& path, int threads) {
   check_exr_extension(path);
   if (img.width <= 0 || img.height <= 0 || img.channels.empty())
     throw IoError(path.string() + ": nothing to write (empty image)");
@@ -167,8 +168,12 @@ void write_exr(const render::Image& img, const std::filesystem::path& path) {
   } catch (const std::exception& e) { // an attribute name Imf refuses (empty, say)
     throw IoError(path.string() + ": " + e.what());
   }
+  // OpenEXR compresses line blocks on its global thread pool; each block is compressed on
+  // its own and the blocks are written in order, so the file does not depend on it.
+  const int nt = threads > 1 ? threads : 0;
+  if (nt > 0 && Imf::globalThreadCount() != nt) Imf::setGlobalThreadCount(nt);
   write_file_atomically(path, [&](const std::filesystem::path& tmp) {
-    Imf::OutputFile out(tmp.c_str(), header);
+    Imf::OutputFile out(tmp.c_str(), header, nt);
     out.setFrameBuffer(fb);
     out.writePixels(img.height);
   });

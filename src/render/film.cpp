@@ -1,9 +1,14 @@
 #include "relray/render/film.h"
 
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
 #include "relray/spectral/colour.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -137,6 +142,29 @@ glm::dvec3 PixelEstimate::standard_error() const {
 
 double PixelEstimate::luminance_variance() const { return n > 1 ? m2_y / (double(n) * double(n - 1)) : 0.0; }
 
+namespace {
+// A film-sized buffer of n copies of `value`. The first touch of fresh memory costs a page
+// fault per 4 KiB page, which on virtual machines such as the development machine (about
+// 13 us each) made a 1920x1080 film cost 0.2 s before the first ray; where the kernel
+// offers transparent huge pages on request (`madvise` mode), the buffer asks for them,
+// one fault per 2 MiB. Only a hint: the contents are the same either way.
+template <class T> std::vector<T> film_buffer(size_t n, T value) {
+  std::vector<T> v;
+  v.reserve(n);
+#ifdef __linux__
+  constexpr size_t kLarge = size_t(4) << 20, kPage = 4096;
+  if (n * sizeof(T) >= kLarge) {
+    const std::uintptr_t b = reinterpret_cast<std::uintptr_t>(v.data());
+    const std::uintptr_t lo = (b + kPage - 1) & ~(kPage - 1), hi = (b + n * sizeof(T)) & ~(kPage - 1);
+    if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE); // failure: 4 KiB pages
+  }
+#endif
+  v.assign(n, value);
+  return v;
+}
+
+} // namespace
+
 Film::Film(int width, int height, const std::vector<scene::Aov>& keys, scene::OutputColourSpace colorspace)
     : width_(width), height_(height),
       xyz_to_rgb_(colorspace == scene::OutputColourSpace::AcesCg ? spectral::xyz_to_acescg_matrix()
@@ -155,19 +183,19 @@ Film::Film(int width, int height, const std::vector<scene::Aov>& keys, scene::Ou
   image_.height = height;
   // R, G, B premultiplied by the coverage A (OpenEXR's convention for RGBA).
   for (const char* n : {"R", "G", "B", "A"})
-    image_.channels.push_back(Channel{n, std::vector<float>(npix, 0.0f)});
+    image_.channels.push_back(Channel{n, film_buffer(npix, 0.0f)});
   // Channels follow the table's order, whatever order the scene listed the keys in.
   aovs_ = aov_specs(keys);
   for (const AovSpec* a : aovs_) {
     first_channel_.push_back(image_.channels.size());
     for (const char* n : a->channels)
-      image_.channels.push_back(Channel{n, std::vector<float>(npix, 0.0f), a->integer});
+      image_.channels.push_back(Channel{n, film_buffer(npix, 0.0f), a->integer});
     needs_centre_ray_ = needs_centre_ray_ || !a->from_samples;
     needs_centre_trace_ = needs_centre_trace_ || a->needs_trace;
   }
-  luminance_.assign(npix, 0.0);
-  variance_.assign(npix, 0.0);
-  samples_.assign(npix, 0);
+  luminance_ = film_buffer(npix, 0.0);
+  variance_ = film_buffer(npix, 0.0);
+  samples_ = film_buffer(npix, std::uint32_t(0));
 }
 
 SampleFate Film::add_unusual(PixelEstimate& e, const glm::dvec3& xyz_in) const {

@@ -191,3 +191,39 @@ TEST(Exr, ReadingANonExrFileIsOneLineNamingIt) {
 
 } // namespace
 } // namespace relray::io
+
+namespace relray::io {
+namespace {
+
+std::string file_bytes(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+// Compression on OpenEXR's threads: the same bytes as on one, for an image of many line
+// blocks (ZIP packs 16 lines per block) with noisy values that do not compress trivially.
+TEST(Exr, ThreadedCompressionWritesTheSameBytes) {
+  render::Image img;
+  img.width = 301;
+  img.height = 257;
+  std::uint32_t x = 12345;
+  for (const char* n : {"R", "G", "B", "A"}) {
+    render::Channel c{n, {}};
+    for (int i = 0; i < img.width * img.height; ++i) {
+      x = x * 1664525u + 1013904223u;
+      c.data.push_back(float(x >> 8) * 0x1.0p-24f);
+    }
+    img.channels.push_back(c);
+  }
+  const auto d = dir("threads");
+  write_exr(img, d / "one.exr", 1);
+  write_exr(img, d / "two.exr", 2);
+  write_exr(img, d / "eight.exr", 8);
+  const std::string one = file_bytes(d / "one.exr");
+  EXPECT_GT(one.size(), 100000u);
+  EXPECT_EQ(one, file_bytes(d / "two.exr"));
+  EXPECT_EQ(one, file_bytes(d / "eight.exr"));
+}
+
+} // namespace
+} // namespace relray::io

@@ -16,7 +16,10 @@ public:
 // Writes atomically: the image goes to a temporary file beside `path`, which is renamed
 // over `path` only once it is complete, so a failed or interrupted write never leaves a
 // partial file. Creates missing parent folders. Throws IoError naming the file.
-void write_exr(const render::Image& image, const std::filesystem::path& path);
+// `threads` > 1: the ZIP compression of the line blocks runs on that many of OpenEXR's
+// threads (a 1920x1080 RGBA image takes ~0.4 s to compress on one); the bytes are the
+// same for any count.
+void write_exr(const render::Image& image, const std::filesystem::path& path, int threads = 1);
 
 // Fails early, before a long render, if `path` cannot be written: creates missing parent
 // folders and creates and removes a probe file beside it. Throws IoError naming the file.
