@@ -22,31 +22,24 @@ def speed(exe, reps, cli):
     out = subprocess.run([exe, "--benchmark_filter=BM_Speed", "--benchmark_format=json",
                           f"--benchmark_repetitions={reps}", "--benchmark_enable_random_interleaving=true"],
                          check=True, capture_output=True, text=True).stdout
+    # Each run's time is its manual time (bench/speed_bench.cpp): the process's CPU time for
+    # the Embree baselines, the loop thread's CPU time for relray on one thread (so that
+    # other work on a shared machine does not count), the loop's wall time on two threads.
     runs = {}
-    cpu = {}
     extra = {}
     for b in json.loads(out)["benchmarks"]:
         if b.get("run_type") != "iteration":
             continue
         name = b["run_name"].replace("/iterations:1", "").replace("/manual_time", "")
-        rays = b["items_per_second"] * b["real_time"] * 1e-3  # real_time: the manual time, ms
         runs.setdefault(name, []).append(b["items_per_second"] / 1e6)
-        # The same rays over the benchmark thread's own CPU time (not the process's, which
-        # counts TBB workers that wait spinning): the fairer one-thread figure here.
-        cpu.setdefault(name, []).append(rays / (b["cpu_time"] * 1e-3) / 1e6)
         extra[name] = b
     med = {k: statistics.median(v) for k, v in runs.items()}
-    medp = med
-    print(f"{'run':36s} {'Mrays/s (process CPU)':>22s} {'min':>6s} {'max':>6s} "
-          f"{'Mrays/s (thread CPU)':>21s} {'n':>3s}")
+    print(f"{'run':36s} {'Mrays/s':>8s} {'min':>6s} {'max':>6s} {'n':>3s}")
     for k in sorted(runs):
         v = runs[k]
-        print(f"{k:36s} {med[k]:22.2f} {min(v):6.2f} {max(v):6.2f} {statistics.median(cpu[k]):21.2f} {len(v):3d}")
+        print(f"{k:36s} {med[k]:8.2f} {min(v):6.2f} {max(v):6.2f} {len(v):3d}")
     print()
-    for label, table in (("process CPU", medp), ("benchmark-thread CPU", {k: statistics.median(v) for k, v in cpu.items()})):
-        print(f"== ratios over {label} ==")
-        report(table, extra)
-    return
+    report(med, extra)
 
 
 def report(med, extra):
@@ -62,7 +55,7 @@ def report(med, extra):
               f"packets of {int(e.get('packet_width', 0))}")
         print(f"  (a) Embree alone, single rays {a1:.2f} Mrays/s; best packets {a16:.2f}")
         print(f"  (b) relray effects off {b:.2f};  (c) relray full {c:.2f};  2 threads {c2:.2f} "
-              f"(x{c2 / c:.2f})")
+              f"(x{c2 / c:.2f}, wall time against 1 thread's CPU time)")
         print(f"  c/a(single) = {c / a1:.2f}   c/a(packets) = {c / a16:.2f}   "
               f"time c/b = {b / c:.3f} (target <= 1.15)")
 
