@@ -424,6 +424,16 @@ template <int N> void embree_occluded(const int* valid, RTCScene s, RTCIntersect
 
 } // namespace
 
+template <class P> SceneGeometry::EmbreeHit SceneGeometry::lane_hit(const P& rh, int k) {
+  return EmbreeHit{rh.hit.geomID[k],
+                   rh.hit.instID[0][k],
+                   rh.hit.primID[k],
+                   rh.ray.tfar[k],
+                   rh.hit.u[k],
+                   rh.hit.v[k],
+                   {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}};
+}
+
 // Each lane is prepared and finished exactly as a single ray is (begin/end_intersect);
 // only Embree's traversal runs N rays at once (invalid lanes: rays that miss the BVH).
 template <int N> void SceneGeometry::intersect_packets(std::span<const Ray> rays, std::span<Hit> hits) const {
@@ -457,14 +467,7 @@ template <int N> void SceneGeometry::intersect_packets(std::span<const Ray> rays
     for (int k = 0; k < m; ++k)
       if (valid[k])
         end_intersect(rays[base + size_t(k)].origin, rays[base + size_t(k)].direction, shift[k],
-                      EmbreeHit{rh.hit.geomID[k],
-                                rh.hit.instID[0][k],
-                                rh.hit.primID[k],
-                                rh.ray.tfar[k],
-                                rh.hit.u[k],
-                                rh.hit.v[k],
-                                {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}},
-                      hits[base + size_t(k)]);
+                      lane_hit(rh, k), hits[base + size_t(k)]);
   }
 }
 
@@ -557,15 +560,7 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
     }
     for (int k = 0; k < m; ++k)
       if (valid[k])
-        end_intersect(origin, dirs[base + size_t(k)], 0.0,
-                      EmbreeHit{rh.hit.geomID[k],
-                                rh.hit.instID[0][k],
-                                rh.hit.primID[k],
-                                rh.ray.tfar[k],
-                                rh.hit.u[k],
-                                rh.hit.v[k],
-                                {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}},
-                      hits[base + size_t(k)]);
+        end_intersect(origin, dirs[base + size_t(k)], 0.0, lane_hit(rh, k), hits[base + size_t(k)]);
   }
 }
 

@@ -115,6 +115,8 @@ private:
     float tfar, u, v;
     float ng[3];
   };
+  // Lane k of an Embree packet's answer (P: RTCRayHitNt<N>; defined where Embree is).
+  template <class P> static EmbreeHit lane_hit(const P& packet, int k);
   // Replaces `h` (the plane hit begin_intersect wrote) where Embree found a nearer hit.
   void end_intersect(const glm::dvec3& origin, const glm::dvec3& direction, double shift, const EmbreeHit& e,
                      Hit& h) const;
