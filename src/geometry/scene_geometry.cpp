@@ -238,7 +238,7 @@ SceneGeometry::PlaneHit SceneGeometry::nearest_plane(const Ray& ray) const {
   const glm::dvec3 o = in_float ? glm::dvec3(glm::vec3(ray.origin)) : ray.origin;
   constexpr double fmin = double(std::numeric_limits<float>::min());
   const auto tiny = [](double c) { return c != 0.0 && std::abs(c) < fmin; };
-  const bool dir_in_float = !(tiny(ray.direction.x) | tiny(ray.direction.y) | tiny(ray.direction.z));
+  const bool dir_in_float = !(tiny(ray.direction.x) || tiny(ray.direction.y) || tiny(ray.direction.z));
   const glm::dvec3 d = dir_in_float ? glm::dvec3(glm::vec3(ray.direction)) : ray.direction;
   for (const Plane& p : planes_) {
     const double denom = glm::dot(p.normal, d);
@@ -530,7 +530,7 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
       h = Hit{};
       double tfar = std::numeric_limits<double>::infinity();
       if (!planes_.empty()) { // nearest_plane() with tnear 0, tfar infinite
-        const bool dir_in_float = !(tiny(dir.x) | tiny(dir.y) | tiny(dir.z));
+        const bool dir_in_float = !(tiny(dir.x) || tiny(dir.y) || tiny(dir.z));
         const glm::dvec3 d = dir_in_float ? glm::dvec3(glm::vec3(dir)) : dir;
         PlaneHit best{tfar, nullptr};
         for (size_t j = 0; j < planes_.size(); ++j) {
