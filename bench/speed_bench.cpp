@@ -287,7 +287,8 @@ void relray_loop(benchmark::State& state, bool effects) {
   const Prepared& p = prepared(mesh, effects);
   render::RenderStats st;
   for (auto _ : state) {
-    render::Film film(kW, kH, p.scene.output.aovs);
+    // As render_observer makes it for 1 spp: without the noise estimate's arrays.
+    render::Film film(kW, kH, p.scene.output.aovs, scene::OutputColourSpace::Rec709, false);
     const double t0 = cpu_seconds(false);
     st = render::render_frame(*p.prepared, *p.observer, *p.projection, film,
                               {1, p.scene.render.seed, threads});

@@ -165,7 +165,8 @@ template <class T> std::vector<T> film_buffer(size_t n, T value) {
 
 } // namespace
 
-Film::Film(int width, int height, const std::vector<scene::Aov>& keys, scene::OutputColourSpace colorspace)
+Film::Film(int width, int height, const std::vector<scene::Aov>& keys, scene::OutputColourSpace colorspace,
+           bool noise_estimate)
     : width_(width), height_(height),
       xyz_to_rgb_(colorspace == scene::OutputColourSpace::AcesCg ? spectral::xyz_to_acescg_matrix()
                                                                  : spectral::xyz_to_rec709_matrix()),
@@ -193,6 +194,9 @@ Film::Film(int width, int height, const std::vector<scene::Aov>& keys, scene::Ou
     needs_centre_ray_ = needs_centre_ray_ || !a->from_samples;
     needs_centre_trace_ = needs_centre_trace_ || a->needs_trace;
   }
+  for (Channel& ch : image_.channels)
+    data_.push_back(ch.data.data()); // moving image_ out in develop() keeps the buffers
+  if (!noise_estimate) return;
   luminance_ = film_buffer(npix, 0.0);
   variance_ = film_buffer(npix, 0.0);
   samples_ = film_buffer(npix, std::uint32_t(0));
@@ -232,17 +236,19 @@ std::uint64_t Film::commit(int x, int y, const PixelEstimate& e, const CentreSam
   const size_t p = size_t(y) * size_t(width_) + size_t(x);
   std::uint64_t clamped = 0;
   for (int k = 0; k < 3; ++k)
-    image_.channels[size_t(k)].data[p] = to_float(e.mean[k], clamped);
-  image_.channels[3].data[p] = float(e.coverage());
+    data_[size_t(k)][p] = to_float(e.mean[k], clamped);
+  data_[3][p] = float(e.coverage());
   // Luminance and the variance of its pixel mean (from the per-sample luminances), for the
   // image's noise estimate; both are exact functions of this pixel's samples.
-  luminance_[p] = glm::dot(luminance_row_, e.mean);
-  variance_[p] = e.luminance_variance();
-  samples_[p] = e.n;
+  if (!luminance_.empty()) {
+    luminance_[p] = glm::dot(luminance_row_, e.mean);
+    variance_[p] = e.luminance_variance();
+    samples_[p] = e.n;
+  }
   for (size_t i = 0; i < aovs_.size(); ++i) {
     const AovSpec& a = *aovs_[i];
     for (size_t k = 0; k < a.channels.size(); ++k)
-      image_.channels[first_channel_[i] + k].data[p] = to_float(a.value(c, e, int(k)), clamped);
+      data_[first_channel_[i] + k][p] = to_float(a.value(c, e, int(k)), clamped);
   }
   if (spectral_ && spectrum)
     clamped += spectral_->commit(p, *spectrum, e.n, float(e.coverage()));

@@ -19,6 +19,7 @@ namespace relray::render {
 namespace {
 
 constexpr int kTile = 16;
+const CentreSample kNoCentre{}; // what a film without centre-ray AOVs commits
 
 struct Counters {
   IntegratorCounters in;
@@ -149,6 +150,7 @@ struct FrameContext {
       to_world(b.observed, b.world, b.doppler, c);
       b.xyz.resize(nr);
       integrator.Li(observer.position(), b.world, b.doppler, b.xyz, c.in, b.scratch);
+      const bool centre_ray = film.needs_centre_ray();
       for (const Batch::Entry& en : b.entries) {
         if (en.ray < 0)
           film.add_no_ray(e);
@@ -156,9 +158,13 @@ struct FrameContext {
           tally(film.add_sample(e, b.xyz[size_t(en.ray)]), c);
         if (!en.last) continue;
         const int x = int(en.x), y = int(en.y);
-        CentreSample cs;
-        if (film.needs_centre_ray()) centre(x, y, cs, c);
-        film.commit(x, y, e, cs);
+        if (centre_ray) {
+          CentreSample cs;
+          centre(x, y, cs, c);
+          film.commit(x, y, e, cs);
+        } else {
+          film.commit(x, y, e, kNoCentre);
+        }
         e = PixelEstimate{};
       }
     }
@@ -231,6 +237,8 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   if (film.width() != projection.width() || film.height() != projection.height())
     throw std::invalid_argument("render_frame: the film's size differs from the projection's");
   if (opt.spp < 1) throw std::invalid_argument("render_frame: spp must be >= 1");
+  if (opt.spp > 1 && !film.noise_estimate())
+    throw std::invalid_argument("render_frame: spp > 1 on a film made without the noise estimate");
   const relativity::Effects& fx = scene.effects();
   const bool moving = !observer.at_rest();
   const FrameContext ctx{scene,

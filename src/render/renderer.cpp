@@ -22,7 +22,8 @@ RenderResult render_observer(const PreparedScene& scene, const camera::Observer&
                              const camera::Projection& projection, const std::vector<scene::Aov>& aovs,
                              const FrameOptions& options, bool reproducible) {
   check_stderr_aov(aovs, options.spp, scene.info().file.empty() ? "scene" : scene.info().file.string());
-  Film film(projection.width(), projection.height(), aovs, scene.info().colorspace);
+  // One sample per pixel has no variance to estimate: the film leaves its arrays out.
+  Film film(projection.width(), projection.height(), aovs, scene.info().colorspace, options.spp > 1);
   if (!options.spectral_nm.empty()) film.add_spectral_output(options.spectral_nm, scene.cmf());
   RenderResult r;
   r.plan = make_plan(scene, observer, aovs);

@@ -8,6 +8,10 @@
 // Stated: averaged over seeds, reported / actual lies in [0.85, 6] for every texture
 // scale and spp here, and is never below 0.85 (the estimate does not understate the error
 // by more than 15 %).
+#include "relray/camera/observer.h"
+#include "relray/camera/projection.h"
+#include "relray/render/prepared_scene.h"
+#include "relray/render/render_frame.h"
 #include "relray/render/renderer.h"
 #include "relray/scene/scene_loader.h"
 
@@ -112,6 +116,34 @@ TEST(NoiseEstimate, TheImageFigureIsMadeOfThePerPixelLuminanceErrors) {
     v += double(se[i]) * double(se[i]) / double(y.size());
   }
   EXPECT_NEAR(std::sqrt(v) / mean / r.stats.relative_noise, 1.0, 1e-5);
+}
+
+// A 1-spp render leaves the noise estimate's arrays out of its film (Film's
+// noise_estimate = false): its pixels are those of a film that keeps them, bit for bit,
+// its figure is still "none" (-1), and such a film refuses a render of more samples.
+TEST(NoiseEstimate, AFilmWithoutTheEstimateHasTheSamePixelsAndRefusesMoreSamples) {
+  const scene::Scene sc = floor_scene(0.1, 1, 5);
+  const PreparedScene prepared(sc);
+  const camera::Observer observer = camera::Observer::from_camera(sc.camera);
+  const auto projection = camera::make_projection(sc.camera);
+  Film with(sc.camera.width, sc.camera.height, {}),
+      without(sc.camera.width, sc.camera.height, {}, scene::OutputColourSpace::Rec709, false);
+  EXPECT_TRUE(with.noise_estimate());
+  EXPECT_FALSE(without.noise_estimate());
+  render_frame(prepared, observer, *projection, with, {1, 5, 1});
+  render_frame(prepared, observer, *projection, without, {1, 5, 2});
+  EXPECT_THROW(render_frame(prepared, observer, *projection, without, {2, 5, 1}), std::invalid_argument);
+  const FilmOutput a = std::move(with).develop(), b = std::move(without).develop();
+  EXPECT_EQ(a.relative_noise, -1.0);
+  EXPECT_EQ(b.relative_noise, -1.0);
+  ASSERT_EQ(a.image.channels.size(), b.image.channels.size());
+  double sum = 0.0;
+  for (size_t c = 0; c < a.image.channels.size(); ++c) {
+    EXPECT_EQ(a.image.channels[c].data, b.image.channels[c].data) << a.image.channels[c].name;
+    for (float v : a.image.channels[c].data)
+      sum += v;
+  }
+  EXPECT_GT(sum, 0.0); // a lit image, not two black ones
 }
 
 } // namespace

@@ -98,8 +98,12 @@ class Film {
 public:
   // Channels follow the AOV table's order, whatever the order of `aovs`.
   // `colorspace`: the RGB space XYZ is converted to (spectral/colour.h).
+  // `noise_estimate`: keep the per-pixel luminance and variance that relative_noise()
+  // reduces. A render of one sample per pixel has no variance anywhere (relative_noise is
+  // -1 whatever the pixels), so it leaves them out: 20 of the 36 bytes per pixel that
+  // each commit writes (render_frame refuses spp > 1 on a film without them).
   Film(int width, int height, const std::vector<scene::Aov>& aovs,
-       scene::OutputColourSpace colorspace = scene::OutputColourSpace::Rec709);
+       scene::OutputColourSpace colorspace = scene::OutputColourSpace::Rec709, bool noise_estimate = true);
   Film(const Film&) = delete;
   Film& operator=(const Film&) = delete;
 
@@ -108,6 +112,7 @@ public:
   const std::vector<const AovSpec*>& aovs() const { return aovs_; }
   bool needs_centre_ray() const { return needs_centre_ray_; }
   bool needs_centre_trace() const { return needs_centre_trace_; }
+  bool noise_estimate() const { return !luminance_.empty(); }
   // Adds the spectral image (docs/outputs.md, "Spectral EXR") at these observer
   // wavelengths (nm, increasing), before rendering.
   void add_spectral_output(std::vector<double> wavelengths_nm, const spectral::ColorMatchingFunctions& cmf);
@@ -183,9 +188,11 @@ private:
   std::vector<size_t> first_channel_; // per aovs_ entry
   bool needs_centre_ray_ = false, needs_centre_trace_ = false;
   Image image_;
-  // Per-pixel luminance and variance of its mean, reduced in pixel order by develop().
+  std::vector<float*> data_; // image_'s channels' pixels, in channel order (commit writes them)
+  // Per-pixel luminance and variance of its mean, reduced in pixel order by develop()
+  // (empty without the noise estimate).
   std::vector<double> luminance_, variance_;
-  std::vector<std::uint32_t> samples_; // per pixel, the number of finite samples
+  std::vector<std::uint32_t> samples_; // per pixel, the number of finite samples (likewise)
   std::atomic<std::uint64_t> clamped_{0};
   std::unique_ptr<SpectralFilm> spectral_;
 };
