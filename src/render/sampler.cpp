@@ -43,26 +43,17 @@ std::uint32_t permute(std::uint32_t i, std::uint32_t l, std::uint32_t p) {
   } while (i >= l);
   return (i + p) % l;
 }
-
-double jitter(std::uint32_t s, std::uint32_t p) {
-  return double(mix64((std::uint64_t(p) << 32) | s) >> 11) * 0x1.0p-53;
-}
 } // namespace
 
 CmjPattern::CmjPattern(std::uint32_t n)
     : n_(n), m_(std::max<std::uint32_t>(1, std::uint32_t(std::sqrt(double(n))))), k_((n + m_ - 1) / m_) {}
 
-glm::dvec2 CmjPattern::sample(std::uint32_t s, std::uint32_t p) const {
-  // One sample per pixel: s = sx = sy = 0 and the divisions are by 1, so the point is
-  // (0 + (0 + jx)) and (0 + jy): the jitters themselves (in [0, 1), where 0 + j is j).
-  if (n_ == 1) return {jitter(0, p * 0x967a889bu), jitter(0, p * 0x368cc8b7u)};
-  // permute(i, l, .) is 0 for l <= 1: one sample per pixel skips the hashing and the
-  // integer divisions, with the same result.
-  s = n_ > 1 ? permute(s, n_, p * 0x51633e2du) : 0;
+glm::dvec2 CmjPattern::stratified(std::uint32_t s, std::uint32_t p) const {
+  s = permute(s, n_, p * 0x51633e2du);
   const std::uint32_t sx = m_ > 1 ? permute(s % m_, m_, p * 0x68bc21ebu) : 0;
   const std::uint32_t sy = k_ > 1 ? permute(m_ > 1 ? s / m_ : s, k_, p * 0x02e5be93u) : 0;
-  const double jx = jitter(s, p * 0x967a889bu);
-  const double jy = jitter(s, p * 0x368cc8b7u);
+  const double jx = cmj_jitter(s, p * 0x967a889bu);
+  const double jy = cmj_jitter(s, p * 0x368cc8b7u);
   return {(double(sx) + (double(sy) + jx) / double(k_)) / double(m_), (double(s) + jy) / double(n_)};
 }
 

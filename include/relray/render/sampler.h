@@ -26,13 +26,25 @@ glm::dvec2 cmj_sample(std::uint32_t s, std::uint32_t n, std::uint32_t pattern);
 
 // The same pattern with its grid (m columns, k rows, from n) worked out once, for the
 // render loop: sample(s, pattern) == cmj_sample(s, n, pattern), bit for bit.
+// The jitter of sample s in a pattern scrambled by p: 53 hashed bits, in [0, 1).
+inline double cmj_jitter(std::uint32_t s, std::uint32_t p) {
+  return double(mix64((std::uint64_t(p) << 32) | s) >> 11) * 0x1.0p-53;
+}
+
 class CmjPattern {
 public:
   explicit CmjPattern(std::uint32_t n);
-  glm::dvec2 sample(std::uint32_t s, std::uint32_t pattern) const;
+  glm::dvec2 sample(std::uint32_t s, std::uint32_t pattern) const {
+    // One sample per pixel: s = sx = sy = 0 and the divisions are by 1, so the point is
+    // (0 + (0 + jx)) and (0 + jy): the jitters themselves (in [0, 1), where 0 + j is j).
+    // Inline: the render loop takes one per pixel.
+    if (n_ == 1) return {cmj_jitter(0, pattern * 0x967a889bu), cmj_jitter(0, pattern * 0x368cc8b7u)};
+    return stratified(s, pattern);
+  }
 
 private:
-  std::uint32_t n_, m_, k_; // samples, columns, rows
+  glm::dvec2 stratified(std::uint32_t s, std::uint32_t pattern) const; // n > 1
+  std::uint32_t n_, m_, k_;                                            // samples, columns, rows
 };
 
 } // namespace relray::render
