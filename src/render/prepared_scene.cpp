@@ -19,7 +19,7 @@ std::vector<ObjectShading> prepare_objects(const scene::Scene& sc) {
     s.material = o.material;
     if (o.type == scene::ObjectDesc::Type::Plane && o.checker) {
       s.checker_material = o.checker->material;
-      s.checker_size = o.checker->size;
+      s.set_checker_size(o.checker->size);
       s.origin = o.point;
       const glm::dvec3 n = glm::normalize(o.normal);
       // The squares follow the two world axes other than the normal's dominant one, in
@@ -90,6 +90,17 @@ bool PreparedScene::spectral_bound_covers(const relativity::Velocity& v, const g
   return v.rapidity() <= sensor_->policy().rapidity * (1.0 + 1e-12);
 }
 
+void ObjectShading::set_checker_size(double size) {
+  checker_size = size;
+  checker_inverse = 0.0;
+  // x * 2^-k and x / 2^k are the same real number, each rounded once: the same double, so
+  // a power-of-two size multiplies instead of dividing.
+  int e = 0;
+  if (!(std::isfinite(size) && std::frexp(size, &e) == 0.5)) return;
+  const double inverse = std::ldexp(1.0, 1 - e); // size = 2^(e - 1)
+  if (std::isfinite(inverse)) checker_inverse = inverse;
+}
+
 int ObjectShading::material_at(const glm::dvec3& p) const {
   if (checker_material < 0) return material;
   const glm::dvec3 q = p - origin;
@@ -101,7 +112,9 @@ int ObjectShading::material_at(const glm::dvec3& p) const {
     const double f = std::floor(x);
     return std::isfinite(x) && f != 2.0 * std::floor(0.5 * f);
   };
-  const bool a = odd(glm::dot(q, u) / checker_size), b = odd(glm::dot(q, v) / checker_size);
+  const double qu = glm::dot(q, u), qv = glm::dot(q, v);
+  const bool a = odd(checker_inverse > 0.0 ? qu * checker_inverse : qu / checker_size);
+  const bool b = odd(checker_inverse > 0.0 ? qv * checker_inverse : qv / checker_size);
   return a != b ? checker_material : material;
 }
 

@@ -37,16 +37,18 @@ TEST(CheckerParity, MatchesFmodEverywhere) {
   points.push_back({std::numeric_limits<double>::infinity(), 0.0, 1.0});
   points.push_back({std::nan(""), 0.0, 0.0});
   int odd = 0;
-  for (const double size : {1.0, 0.3, 1e-6})
+  // Powers of two multiply by the exact inverse (checker_inverse); the others divide.
+  for (const double size : {1.0, 0.3, 1e-6, 0.25, 8.0, 0x1.0p-1000, 0x1.0p1000, 0x1.0p-1074})
     for (const glm::dvec3& p : points) {
-      o.checker_size = size;
+      o.set_checker_size(size);
+      ASSERT_EQ(o.checker_inverse > 0.0, size != 0.3 && size != 1e-6 && size != 0x1.0p-1074) << size;
       const int want = oracle(o, p);
       ASSERT_EQ(o.material_at(p), want) << "size " << size << " at " << p.x << ", " << p.z;
       odd += want == 7;
     }
   // Both parities occur (the comparison is not of one constant).
   EXPECT_GT(odd, 1000);
-  EXPECT_GT(int(3 * points.size()) - odd, 1000);
+  EXPECT_GT(int(8 * points.size()) - odd, 1000);
 }
 
 } // namespace

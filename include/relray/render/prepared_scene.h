@@ -24,6 +24,8 @@ struct ObjectShading {
   int material = -1;
   int checker_material = -1;
   double checker_size = 1.0;
+  double checker_inverse = 0.0;       // 1 / checker_size where that is exact (a power of two), else 0
+  void set_checker_size(double size); // sets both
   glm::dvec3 origin{0.0}, u{1, 0, 0}, v{0, 0, 1};
   // The material at world point p (the checker's squares: docs/scene-format.md).
   int material_at(const glm::dvec3& p) const;
@@ -70,7 +72,8 @@ public:
   // direction of its velocity (a sequence's bound, or an observer no faster than it), or
   // the scene camera's own view (a single frame, the default), which only that camera's
   // observer and projection see.
-  bool spectral_bound_covers(const relativity::Velocity& v, const glm::dvec3& forward, const glm::dvec3& up) const;
+  bool spectral_bound_covers(const relativity::Velocity& v, const glm::dvec3& forward,
+                             const glm::dvec3& up) const;
 
 private:
   // The scene camera's velocity and orientation when the bound covers only its view.
