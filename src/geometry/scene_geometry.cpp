@@ -601,6 +601,94 @@ void SceneGeometry::occluded_packets(std::span<const Ray> rays, std::span<char> 
   }
 }
 
+// occluded_packets for rays along one direction (a directional light's shadow rays), tnear
+// 0 and tfar infinite: the same answers, with the direction's rounding to float, its range
+// check and each plane's denominator (nearest_plane's) worked out once per call.
+template <int N>
+void SceneGeometry::occluded_along(const glm::dvec3& direction, std::span<const glm::dvec3> origins,
+                                   std::span<char> blocked) const {
+  constexpr double kNear = 1e12; // traceable(): origins within it are traced as they are
+  constexpr size_t kPlanes = 16; // denominators kept on the stack
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  if (planes_.size() > kPlanes) { // many planes: the general path
+    Ray rs[N];
+    for (size_t base = 0; base < origins.size(); base += N) {
+      const size_t m = std::min<size_t>(N, origins.size() - base);
+      for (size_t k = 0; k < m; ++k)
+        rs[k] = Ray{origins[base + k], direction, 0.0, inf};
+      occluded_packets<N>(std::span<const Ray>(rs, m), blocked.subspan(base, m));
+    }
+    return;
+  }
+  // nearest_plane()'s direction and its denominators dot(normal, d).
+  constexpr double fmin = double(std::numeric_limits<float>::min());
+  const auto tiny = [](double c) { return c != 0.0 && std::abs(c) < fmin; };
+  const bool dir_in_float = !(tiny(direction.x) || tiny(direction.y) || tiny(direction.z));
+  const glm::dvec3 d = dir_in_float ? glm::dvec3(glm::vec3(direction)) : direction;
+  double denom[kPlanes];
+  for (size_t j = 0; j < planes_.size(); ++j)
+    denom[j] = glm::dot(planes_[j].normal, d);
+  const bool dir_finite =
+      std::isfinite(direction.x) && std::isfinite(direction.y) && std::isfinite(direction.z);
+  const float dx = float(direction.x), dy = float(direction.y), dz = float(direction.z); // to_embree's
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  for (size_t base = 0; base < origins.size(); base += N) {
+    const int m = int(std::min<size_t>(N, origins.size() - base));
+    alignas(64) RTCRayNt<N> r;
+    alignas(64) int valid[N];
+    bool any = false;
+    for (int k = 0; k < N; ++k) {
+      valid[k] = 0;
+      set_lane(r, k, RTCRay{0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0});
+      if (k >= m) continue;
+      const glm::dvec3& org = origins[base + size_t(k)];
+      char& out = blocked[base + size_t(k)];
+      out = 0;
+      if (!planes_.empty()) { // nearest_plane() with tnear 0, tfar infinite: any plane hit blocks
+        const glm::dvec3 o = glm::dot(org, org) < 1e60 ? glm::dvec3(glm::vec3(org)) : org;
+        bool hit = false;
+        for (size_t j = 0; j < planes_.size(); ++j) {
+          if (denom[j] == 0.0) continue;
+          const double t = glm::dot(planes_[j].point - o, planes_[j].normal) / denom[j];
+          hit = hit || (t >= 0.0 && t <= inf);
+        }
+        if (hit) {
+          out = 1;
+          continue;
+        }
+      }
+      if (bvh_empty_) continue;
+      if (!(std::abs(org.x) <= kNear && std::abs(org.y) <= kNear && std::abs(org.z) <= kNear)) {
+        // (a far origin on a far plane hit: traceable() moves it, as occluded_packets does)
+        bool misses_bvh = false;
+        const Ray t = traceable(Ray{org, direction, 0.0, inf}, misses_bvh);
+        if (misses_bvh) continue;
+        set_lane(r, k, to_embree(t));
+      } else {
+        if (!dir_finite) check_ray(Ray{org, direction}); // throws, with check_ray's message
+        r.org_x[k] = float(org.x);
+        r.org_y[k] = float(org.y);
+        r.org_z[k] = float(org.z);
+        r.dir_x[k] = dx;
+        r.dir_y[k] = dy;
+        r.dir_z[k] = dz;
+        r.tfar[k] = std::numeric_limits<float>::infinity();
+        r.mask[k] = 0xFFFFFFFFu; // (the idle lane's mask is 0: it would pass through everything)
+      }
+      valid[k] = -1;
+      any = true;
+    }
+    if (!any) continue;
+    {
+      const ScopedTraceFpMode fp;
+      embree_occluded<N>(valid, static_cast<RTCScene>(scene_), &ctx, &r);
+    }
+    for (int k = 0; k < m; ++k)
+      if (valid[k]) blocked[base + size_t(k)] = r.tfar[k] < 0.0f ? 1 : 0;
+  }
+}
+
 void SceneGeometry::intersect(std::span<const Ray> rays, std::span<Hit> hits) const {
   switch (packet_width_) {
   case 16:
@@ -641,6 +729,21 @@ void SceneGeometry::occluded(std::span<const Ray> rays, std::span<char> blocked)
   default:
     for (size_t i = 0; i < rays.size(); ++i)
       blocked[i] = occluded(rays[i]) ? 1 : 0;
+  }
+}
+
+void SceneGeometry::occluded(const glm::dvec3& direction, std::span<const glm::dvec3> origins,
+                             std::span<char> blocked) const {
+  switch (packet_width_) {
+  case 16:
+    return occluded_along<16>(direction, origins, blocked);
+  case 8:
+    return occluded_along<8>(direction, origins, blocked);
+  case 4:
+    return occluded_along<4>(direction, origins, blocked);
+  default:
+    for (size_t i = 0; i < origins.size(); ++i)
+      blocked[i] = occluded(Ray{origins[i], direction, 0.0, std::numeric_limits<double>::infinity()}) ? 1 : 0;
   }
 }
 

@@ -95,7 +95,11 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
   b.hits.resize(n);
   c.primary += n;
   scene_.geometry().intersect(origin, directions, std::span<geometry::Hit>(b.hits.data(), n));
-  b.shadow.clear();
+  const size_t nl = shading.lights.size();
+  b.shadow.resize(nl);
+  b.blocked.resize(nl);
+  for (std::vector<glm::dvec3>& o : b.shadow)
+    o.clear();
   b.lit.clear();
   // As visit_terms does per ray: the emitter or background alone, or the lit lights in
   // order (their shadow rays traced together below, then summed in the same order).
@@ -118,28 +122,34 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
       xyz[i] = k * sensor.observe(m.emission, D[i]);
       continue;
     }
-    BatchScratch::Lit lit{std::uint32_t(i), nullptr, 0.0, false, {}};
+    BatchScratch::Lit lit{std::uint32_t(i), 0, 0, nullptr, 0.0, false, {}};
     if (m.per_hit_reflectance) {
       lit.textured = true;
       lit.rho =
           spectral::RgbToSpectrumTable::shared().lookup(m.factor * sample_bilinear(*m.texture, hit_uv0(hit)));
     }
     const double eps = shadow_offset(origin, hit);
-    for (size_t l = 0; l < shading.lights.size(); ++l) {
+    for (size_t l = 0; l < nl; ++l) {
       const double cos_theta = glm::dot(hit.shading_normal, shading.lights[l].to_light);
       if (cos_theta <= 0.0) continue;
-      b.shadow.push_back({hit.position + eps * hit.normal, shading.lights[l].to_light, 0.0,
-                          std::numeric_limits<double>::infinity()});
+      lit.light = std::uint32_t(l);
+      lit.ray = std::uint32_t(b.shadow[l].size());
+      b.shadow[l].push_back(hit.position + eps * hit.normal);
       lit.term = &m.per_light[l];
       lit.weight = k * cos_theta;
       b.lit.push_back(lit);
     }
   }
-  c.shadow += b.shadow.size();
-  b.blocked.resize(b.shadow.size());
-  scene_.geometry().occluded(b.shadow, std::span<char>(b.blocked.data(), b.blocked.size()));
+  // Each light's shadow rays share its direction: traced together (one packet loop per
+  // light), then summed in the lit order above.
+  for (size_t l = 0; l < nl; ++l) {
+    c.shadow += b.shadow[l].size();
+    b.blocked[l].resize(b.shadow[l].size());
+    scene_.geometry().occluded(shading.lights[l].to_light, b.shadow[l],
+                               std::span<char>(b.blocked[l].data(), b.blocked[l].size()));
+  }
   for (size_t k = 0; k < b.lit.size(); ++k) {
-    if (b.blocked[k]) continue;
+    if (b.blocked[b.lit[k].light][b.lit[k].ray]) continue;
     const BatchScratch::Lit& l = b.lit[k];
     ++c.spectral;
     xyz[l.sample] += l.weight * (l.textured ? sensor.observe_reflected(*l.term, l.rho, D[l.sample])

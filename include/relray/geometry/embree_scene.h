@@ -77,6 +77,11 @@ public:
   // plane's numerator, its range checks) worked out once.
   void intersect(const glm::dvec3& origin, std::span<const glm::dvec3> directions, std::span<Hit> hits) const;
   void occluded(std::span<const Ray> rays, std::span<char> blocked) const;
+  // Shadow rays toward a directional light: blocked[i] = occluded(Ray{origins[i], direction})
+  // (tnear 0, tfar infinite), with what depends only on the shared direction (its rounding
+  // to float, each plane's denominator, its range check) worked out once.
+  void occluded(const glm::dvec3& direction, std::span<const glm::dvec3> origins,
+                std::span<char> blocked) const;
   // The widest packet Embree reports native support for (rtcGetDeviceProperty
   // RTC_DEVICE_PROPERTY_NATIVE_RAY16/8/4_SUPPORTED), or 1 when RELRAY_SINGLE_RAYS is set
   // in the environment to a value other than 0 (to compare the two, or to rule packets out).
@@ -127,6 +132,9 @@ private:
   void intersect_from(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
                       std::span<Hit> hits) const;
   template <int N> void occluded_packets(std::span<const Ray> rays, std::span<char> blocked) const;
+  template <int N>
+  void occluded_along(const glm::dvec3& direction, std::span<const glm::dvec3> origins,
+                      std::span<char> blocked) const;
 
   // Not read: held so that the device visibly outlives the scene built on it.
   [[maybe_unused]] const Device& device_;

@@ -49,10 +49,12 @@ struct ShadedRay {
 // render loop allocates only while they grow.
 struct BatchScratch {
   std::vector<geometry::Hit> hits;
-  std::vector<geometry::Ray> shadow;
-  std::vector<char> blocked;
+  // Per light: the shadow rays' origins (all along its direction) and their answers.
+  std::vector<std::vector<glm::dvec3>> shadow;
+  std::vector<std::vector<char>> blocked;
   struct Lit {
     std::uint32_t sample;
+    std::uint32_t light, ray; // the shadow ray: shadow[light][ray]
     const RadianceTerm* term;
     double weight; // texture weight x cos(theta), as visit_terms gives it
     bool textured; // a per-hit reflectance: observe_reflected with rho
