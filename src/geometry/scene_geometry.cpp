@@ -422,6 +422,20 @@ template <int N> void embree_occluded(const int* valid, RTCScene s, RTCIntersect
   if constexpr (N == 16) rtcOccluded16(valid, s, c, reinterpret_cast<RTCRay16*>(r));
 }
 
+// Traces a shadow packet's valid lanes (none: no call) in the trace FP mode and writes
+// their answers to out (the packet's first out.size() lanes; the others are left alone).
+template <int N>
+void occlude_lanes(RTCScene s, RTCIntersectContext* c, const int* valid, bool any, RTCRayNt<N>& r,
+                   std::span<char> out) {
+  if (!any) return;
+  {
+    const ScopedTraceFpMode fp;
+    embree_occluded<N>(valid, s, c, &r);
+  }
+  for (size_t k = 0; k < out.size(); ++k)
+    if (valid[k]) out[k] = r.tfar[k] < 0.0f ? 1 : 0;
+}
+
 } // namespace
 
 template <class P> SceneGeometry::EmbreeHit SceneGeometry::lane_hit(const P& rh, int k) {
@@ -591,13 +605,7 @@ void SceneGeometry::occluded_packets(std::span<const Ray> rays, std::span<char> 
       valid[k] = -1;
       any = true;
     }
-    if (!any) continue;
-    {
-      const ScopedTraceFpMode fp;
-      embree_occluded<N>(valid, static_cast<RTCScene>(scene_), &ctx, &r);
-    }
-    for (int k = 0; k < m; ++k)
-      if (valid[k]) blocked[base + size_t(k)] = r.tfar[k] < 0.0f ? 1 : 0;
+    occlude_lanes<N>(static_cast<RTCScene>(scene_), &ctx, valid, any, r, blocked.subspan(base, size_t(m)));
   }
 }
 
@@ -679,13 +687,7 @@ void SceneGeometry::occluded_along(const glm::dvec3& direction, std::span<const 
       valid[k] = -1;
       any = true;
     }
-    if (!any) continue;
-    {
-      const ScopedTraceFpMode fp;
-      embree_occluded<N>(valid, static_cast<RTCScene>(scene_), &ctx, &r);
-    }
-    for (int k = 0; k < m; ++k)
-      if (valid[k]) blocked[base + size_t(k)] = r.tfar[k] < 0.0f ? 1 : 0;
+    occlude_lanes<N>(static_cast<RTCScene>(scene_), &ctx, valid, any, r, blocked.subspan(base, size_t(m)));
   }
 }
 

@@ -1,7 +1,7 @@
 // Real Embree scenes built from scene descriptions: hit distances, normals and object
 // ids against closed-form ray-primitive intersections, and occlusion.
 #include "relray/geometry/embree_scene.h"
-#include "relray/scene/scene_loader.h"
+#include "support/object_scene.h"
 
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -11,10 +11,7 @@ namespace relray::geometry {
 namespace {
 
 scene::Scene load(const std::string& objects) {
-  return scene::load_scene_string(R"({ "format": "relray-scene/1", "camera": { "resolution": [4, 4] },
-    "materials": { "m": { "type": "lambert", "reflectance": 0.5 } }, "objects": )" +
-                                      objects + " }",
-                                  "geometry_test.json", ".");
+  return relray_test::object_scene(objects, "geometry_test.json");
 }
 
 Ray ray(glm::dvec3 o, glm::dvec3 d) {

@@ -6,7 +6,7 @@
 // of the packet width; directions with components below float's normal range; origins
 // beyond 1e12 (traceable(), the general path); more planes than the fast path keeps.
 #include "relray/geometry/embree_scene.h"
-#include "relray/scene/scene_loader.h"
+#include "support/object_scene.h"
 
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -20,10 +20,7 @@ namespace relray::geometry {
 namespace {
 
 scene::Scene load(const std::string& objects) {
-  return scene::load_scene_string(R"({ "format": "relray-scene/1", "camera": { "resolution": [4, 4] },
-    "materials": { "m": { "type": "lambert", "reflectance": 0.5 } }, "objects": )" +
-                                      objects + " }",
-                                  "shared_direction_test.json", ".");
+  return relray_test::object_scene(objects, "shared_direction_test.json");
 }
 
 std::vector<glm::dvec3> origins(unsigned seed, size_t n) {
@@ -63,13 +60,7 @@ size_t check(const SceneGeometry& g, const glm::dvec3& direction, const std::vec
   return blocked;
 }
 
-constexpr const char* kObjects = R"([
-  { "type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "m" },
-  { "type": "plane", "point": [0, 0, 30], "normal": [0.1, 0, -1], "material": "m" },
-  { "type": "sphere", "center": [0, 1, 7], "radius": 1, "material": "m" },
-  { "type": "box", "min": [2, 0, 5], "max": [4, 2, 7], "material": "m" },
-  { "type": "mesh", "vertices": [[-4, 0, 3], [-2, 0, 3], [-3, 3, 4]], "triangles": [[0, 1, 2]], "material": "m" }
-])";
+constexpr const char* kObjects = relray_test::kMixedObjects;
 
 // Upward (the floor does not block them from above it) and with 0.1 x - z rising (away
 // from the tilted plane at z = 30): rays blocked there met the sphere, box or triangle,

@@ -5,7 +5,7 @@
 // origin beyond 1e12 (the general path, traceable()) and more planes than the fast path
 // keeps (the general path again).
 #include "relray/geometry/embree_scene.h"
-#include "relray/scene/scene_loader.h"
+#include "support/object_scene.h"
 
 #include <cmath>
 #include <cstring>
@@ -19,10 +19,7 @@ namespace relray::geometry {
 namespace {
 
 scene::Scene load(const std::string& objects) {
-  return scene::load_scene_string(R"({ "format": "relray-scene/1", "camera": { "resolution": [4, 4] },
-    "materials": { "m": { "type": "lambert", "reflectance": 0.5 } }, "objects": )" +
-                                      objects + " }",
-                                  "shared_origin_test.json", ".");
+  return relray_test::object_scene(objects, "shared_origin_test.json");
 }
 
 bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
@@ -74,13 +71,7 @@ void check(const SceneGeometry& g, const glm::dvec3& origin, const std::vector<g
   EXPECT_LT(hits, dirs.size());
 }
 
-constexpr const char* kObjects = R"([
-  { "type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "m" },
-  { "type": "plane", "point": [0, 0, 30], "normal": [0.1, 0, -1], "material": "m" },
-  { "type": "sphere", "center": [0, 1, 7], "radius": 1, "material": "m" },
-  { "type": "box", "min": [2, 0, 5], "max": [4, 2, 7], "material": "m" },
-  { "type": "mesh", "vertices": [[-4, 0, 3], [-2, 0, 3], [-3, 3, 4]], "triangles": [[0, 1, 2]], "material": "m" }
-])";
+constexpr const char* kObjects = relray_test::kMixedObjects;
 
 TEST(SharedOrigin, BatchEqualsOneRayAtATime) {
   const Device dev;
