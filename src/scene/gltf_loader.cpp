@@ -52,6 +52,34 @@ bool fs_write(std::string* err, const std::string&, const std::vector<unsigned c
   return false;
 }
 
+// Image decoding for tinygltf: its own loader (stb_image), but only on bytes that lie in
+// their buffer. tinygltf 2.7 hands an image's buffer view to the decoder without checking
+// the view against its buffer (ParseImage in tiny_gltf.h checks only the indices), so a
+// view longer than its buffer made stb_image read past it (found by fuzz/gltf_loader).
+// `model` is the model being parsed: its buffers and views are read before its images.
+bool load_checked_image(tinygltf::Image* image, const int index, std::string* err, std::string* warn,
+                        int width, int height, const unsigned char* bytes, int size, void* model) {
+  if (image->bufferView >= 0) {
+    const tinygltf::Model& m = *static_cast<const tinygltf::Model*>(model);
+    // (tinygltf has checked both indices before the call; checked again, as everything it hands over.)
+    const auto fail = [&](const std::string& what) {
+      if (err) *err += "images[" + std::to_string(index) + "]: " + what;
+      return false;
+    };
+    if (std::size_t(image->bufferView) >= m.bufferViews.size()) return fail("buffer view out of range");
+    const tinygltf::BufferView& bv = m.bufferViews[std::size_t(image->bufferView)];
+    if (bv.buffer < 0 || std::size_t(bv.buffer) >= m.buffers.size()) return fail("buffer out of range");
+    const std::size_t n = m.buffers[std::size_t(bv.buffer)].data.size();
+    if (bv.byteOffset > n || bv.byteLength > n - bv.byteOffset || size < 0 ||
+        std::size_t(size) != bv.byteLength)
+      return fail("its buffer view (offset " + std::to_string(bv.byteOffset) + ", length " +
+                  std::to_string(bv.byteLength) + ") lies beyond its buffer of " + std::to_string(n) +
+                  " bytes");
+  }
+  // tinygltf's default: no options (RGBA, as without a custom loader).
+  return tinygltf::LoadImageData(image, index, err, warn, width, height, bytes, size, nullptr);
+}
+
 // One line out of tinygltf's messages (they may hold several, and any byte).
 std::string one_line(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' '))
@@ -98,6 +126,7 @@ private:
     tinygltf::TinyGLTF gltf;
     tinygltf::FsCallbacks fs{&fs_exists, &fs_expand, &fs_read, &fs_write, nullptr};
     gltf.SetFsCallbacks(fs);
+    gltf.SetImageLoader(&load_checked_image, &model_);
     std::string err, warn;
     const std::string base = req_.file.parent_path().string();
     bool ok;

@@ -269,6 +269,19 @@ TEST(GltfLoader, MalformedFilesGiveOneLineErrorsNamingTheFile) {
   const std::filesystem::path np = write_file("nan.gltf", nan.json().dump());
   expect_one_line_error(load_error(np), np.string(), "non-finite position");
 
+  // An image in a buffer view longer than its buffer, or starting past its end: an error
+  // before any decoder reads it (tinygltf itself does not check the view).
+  for (const auto& [offset, extra] : {std::pair<std::size_t, std::size_t>{0, 100}, {8, 0}}) {
+    Json img = g.json();
+    const std::size_t n = img["buffers"][0]["byteLength"].get<std::size_t>();
+    img["bufferViews"].push_back({{"buffer", 0},
+                                  {"byteOffset", offset == 0 ? 0 : n + offset},
+                                  {"byteLength", offset == 0 ? n + extra : 4}});
+    img["images"] = Json::array({{{"bufferView", img["bufferViews"].size() - 1}, {"mimeType", "image/png"}}});
+    const std::filesystem::path ip = write_file("image_view.gltf", img.dump());
+    expect_one_line_error(load_error(ip), ip.string(), "images[0]: its buffer view");
+  }
+
   const std::filesystem::path none = temp_dir() / "does_not_exist.gltf";
   expect_one_line_error(load_error(none), none.string(), "cannot open the glTF file");
 }
