@@ -22,19 +22,6 @@ namespace {
 // The Rec.709 luminance row (Y of linear Rec.709 RGB; BT.709 luma weights).
 constexpr glm::dvec3 kLuminanceRow(0.2126, 0.7152, 0.0722);
 
-float to_float(double v, std::uint64_t& clamped) {
-  constexpr double fmax = double(std::numeric_limits<float>::max());
-  if (v > fmax) {
-    ++clamped;
-    return std::numeric_limits<float>::max();
-  }
-  if (v < -fmax) {
-    ++clamped;
-    return -std::numeric_limits<float>::max();
-  }
-  return float(v);
-}
-
 } // namespace
 
 // The AOVs, in channel order. Misses: depth 0, normal 0, ids 0.
@@ -196,6 +183,7 @@ Film::Film(int width, int height, const std::vector<scene::Aov>& keys, scene::Ou
   }
   for (Channel& ch : image_.channels)
     data_.push_back(ch.data.data()); // moving image_ out in develop() keeps the buffers
+  plain_ = aovs_.empty() && !noise_estimate;
   if (!noise_estimate) return;
   luminance_ = film_buffer(npix, 0.0);
   variance_ = film_buffer(npix, 0.0);
@@ -222,6 +210,13 @@ SampleFate Film::add_unusual(PixelEstimate& e, const glm::dvec3& xyz_in) const {
   return fate;
 }
 
+SampleFate Film::commit_general(int x, int y, const glm::dvec3& xyz) {
+  PixelEstimate e;
+  const SampleFate fate = add_sample(e, xyz);
+  commit(x, y, e, CentreSample{});
+  return fate;
+}
+
 void Film::add_no_ray(PixelEstimate& e) const {
   add_sample(e, glm::dvec3(0.0));
   ++e.no_ray;
@@ -229,6 +224,7 @@ void Film::add_no_ray(PixelEstimate& e) const {
 
 void Film::add_spectral_output(std::vector<double> nm, const spectral::ColorMatchingFunctions& cmf) {
   spectral_ = std::make_unique<SpectralFilm>(width_, height_, std::move(nm), cmf, xyz_to_rgb_);
+  plain_ = false;
 }
 
 std::uint64_t Film::commit(int x, int y, const PixelEstimate& e, const CentreSample& c,
@@ -236,7 +232,7 @@ std::uint64_t Film::commit(int x, int y, const PixelEstimate& e, const CentreSam
   const size_t p = size_t(y) * size_t(width_) + size_t(x);
   std::uint64_t clamped = 0;
   for (int k = 0; k < 3; ++k)
-    data_[size_t(k)][p] = to_float(e.mean[k], clamped);
+    data_[size_t(k)][p] = to_float32(e.mean[k], clamped);
   data_[3][p] = float(e.coverage());
   // Luminance and the variance of its pixel mean (from the per-sample luminances), for the
   // image's noise estimate; both are exact functions of this pixel's samples.
@@ -248,7 +244,7 @@ std::uint64_t Film::commit(int x, int y, const PixelEstimate& e, const CentreSam
   for (size_t i = 0; i < aovs_.size(); ++i) {
     const AovSpec& a = *aovs_[i];
     for (size_t k = 0; k < a.channels.size(); ++k)
-      data_[first_channel_[i] + k][p] = to_float(a.value(c, e, int(k)), clamped);
+      data_[first_channel_[i] + k][p] = to_float32(a.value(c, e, int(k)), clamped);
   }
   if (spectral_ && spectrum)
     clamped += spectral_->commit(p, *spectrum, e.n, float(e.coverage()));

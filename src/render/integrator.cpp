@@ -122,22 +122,25 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
       xyz[i] = k * sensor.observe(m.emission, D[i]);
       continue;
     }
-    BatchScratch::Lit lit{std::uint32_t(i), 0, 0, nullptr, 0.0, false, {}};
-    if (m.per_hit_reflectance) {
-      lit.textured = true;
-      lit.rho =
+    spectral::SigmoidPolynomial rho;
+    if (m.per_hit_reflectance)
+      rho =
           spectral::RgbToSpectrumTable::shared().lookup(m.factor * sample_bilinear(*m.texture, hit_uv0(hit)));
-    }
     const double eps = shadow_offset(origin, hit);
     for (size_t l = 0; l < nl; ++l) {
       const double cos_theta = glm::dot(hit.shading_normal, shading.lights[l].to_light);
       if (cos_theta <= 0.0) continue;
+      // Written field by field into the vector's own element: a Lit built on the stack and
+      // copied stalls on store forwarding (its 16-byte copies span the 8-byte stores).
+      BatchScratch::Lit& lit = b.lit.emplace_back();
+      lit.sample = std::uint32_t(i);
       lit.light = std::uint32_t(l);
       lit.ray = std::uint32_t(b.shadow[l].size());
-      b.shadow[l].push_back(hit.position + eps * hit.normal);
       lit.term = &m.per_light[l];
       lit.weight = k * cos_theta;
-      b.lit.push_back(lit);
+      lit.textured = m.per_hit_reflectance;
+      if (lit.textured) lit.rho = rho;
+      b.shadow[l].push_back(hit.position + eps * hit.normal);
     }
   }
   // Each light's shadow rays share its direction: traced together (one packet loop per

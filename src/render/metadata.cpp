@@ -161,16 +161,18 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
   // whiteLuminance, the luminance in cd/m^2 of that RGB; the Y row of both XYZ -> RGB
   // matrices sums to 1 at their white).
   a.push_back(Attribute::float32("whiteLuminance", 1.0f));
-  a.push_back(Attribute::str("relray:colorspace",
-                             aces ? "scene-linear ACEScg: AP1 primaries, ACES white, Bradford-adapted from D65 (ACEScg)"
-                                  : "scene-linear Rec.709 primaries, D65 white (lin_rec709)"));
+  a.push_back(Attribute::str(
+      "relray:colorspace",
+      aces ? "scene-linear ACEScg: AP1 primaries, ACES white, Bradford-adapted from D65 (ACEScg)"
+           : "scene-linear Rec.709 primaries, D65 white (lin_rec709)"));
   const bool ten = sc.observer == scene::ColourObserver::Cie1964_10deg;
   a.push_back(Attribute::str("relray:observer", ten ? "CIE 1964 10-degree" : "CIE 1931 2-degree"));
   a.push_back(Attribute::str(
-      "relray:units", std::string(ten ? "Y10 = 683 lm/W * integral ybar10(lambda) L(lambda) d lambda (10-degree "
-                                        "observer, cd/m^2 scale)"
-                                      : "Y = 683 lm/W * integral ybar(lambda) L(lambda) d lambda in cd/m^2") +
-                          (aces ? " (RGB = linear ACEScg of that XYZ)" : " (RGB = linear Rec.709 of that XYZ)")));
+      "relray:units",
+      std::string(ten ? "Y10 = 683 lm/W * integral ybar10(lambda) L(lambda) d lambda (10-degree "
+                        "observer, cd/m^2 scale)"
+                      : "Y = 683 lm/W * integral ybar(lambda) L(lambda) d lambda in cd/m^2") +
+          (aces ? " (RGB = linear ACEScg of that XYZ)" : " (RGB = linear Rec.709 of that XYZ)")));
   std::string aovs =
       "A: coverage, the fraction of the pixel's samples whose film point has a ray (R, G, B are "
       "premultiplied by it)";

@@ -34,9 +34,10 @@ bool add_observed_spectral_radiance(const PreparedScene& scene, const ShadedRay&
       // spectral::observed_xyz does, physics.md section 4). A per-hit reflectance
       // (textured glTF) multiplies the term of reflectance 1.
       const double rho = tc.has_rho ? tc.rho(lw * 1e9) : 1.0;
-      const double v = moderate ? tc.weight * rho * tr.factor * tc.term->smooth->value(lw)
-                                : std::exp(std::log(tc.weight) + std::log(rho) + log_factor +
-                                           tc.term->smooth->log_value(lw));
+      const double v =
+          moderate
+              ? tc.weight * rho * tr.factor * tc.term->smooth->value(lw)
+              : std::exp(std::log(tc.weight) + std::log(rho) + log_factor + tc.term->smooth->log_value(lw));
       out[i] += v;
     }
   }

@@ -79,11 +79,11 @@ struct FrameContext {
   struct Batch {
     struct Entry {
       std::uint32_t x, y; // the pixel
-      std::int32_t ray;   // index into rays, or -1: no ray through this film point
       bool last;          // the pixel's last sample
     };
     std::vector<Entry> entries;
     std::vector<double> fx, fy;                      // film points
+    std::vector<std::int32_t> ray;                   // per film point: index into world, or -1
     std::vector<glm::dvec3> camera, observed, world; // directions in camera axes, S' (unit), S (unit)
     std::vector<char> has_ray;
     std::vector<double> doppler;
@@ -94,12 +94,38 @@ struct FrameContext {
   // enough to stay in cache. A pixel with more samples than this spans batches.
   static constexpr std::size_t kBatch = 128;
 
+  // The XYZ of the batch's film points b.fx, b.fy: their directions (one call for the
+  // batch), those with a ray in S' (b.ray: its index, or -1 where no ray passes through
+  // the film point), then in S with their Doppler factors, then Li over the rays.
+  void shade_points(Counters& c, Batch& b) const {
+    const size_t ns = b.fx.size();
+    b.camera.resize(ns);
+    b.has_ray.resize(ns);
+    projection.directions(b.fx, b.fy, b.camera, b.has_ray);
+    b.observed.resize(ns);
+    b.ray.resize(ns);
+    size_t nr = 0;
+    for (size_t i = 0; i < ns; ++i) {
+      b.ray[i] = b.has_ray[i] ? std::int32_t(nr) : -1;
+      if (b.has_ray[i]) b.observed[nr++] = b.camera[i];
+    }
+    b.observed.resize(nr);
+    observer.to_frame(b.observed);
+    b.world.resize(nr);
+    b.doppler.resize(nr);
+    to_world(b.observed, b.world, b.doppler, c);
+    b.xyz.resize(nr);
+    integrator.Li(observer.position(), b.world, b.doppler, b.xyz, c.in, b.scratch);
+  }
+
   // One tile: every pixel's box-filtered mean of spp samples, its standard error and its
   // pixel-centre AOVs. The samples go to the integrator in batches (primary and shadow
   // rays in Embree packets) and are added to each pixel in sample order, as one ray at a
   // time would add them. Writes only the tile's pixels, so tiles can run in any order.
   void tile(int x0, int y0, int x1, int y1, std::uint64_t seed, std::uint32_t spp, Counters& c,
             Batch& b) const {
+    const bool centre_ray = film.needs_centre_ray();
+    if (spp == 1 && !centre_ray) return tile_one_sample(x0, y0, x1, y1, seed, c, b);
     const int tw = x1 - x0;
     const std::uint32_t npix = std::uint32_t(tw * (y1 - y0));
     std::uint32_t next_pixel = 0, next_sample = 0; // where the next batch starts
@@ -119,7 +145,7 @@ struct FrameContext {
         const glm::dvec2 u = cmj.sample(next_sample, pattern);
         b.fx.push_back(px + u.x);
         b.fy.push_back(py + u.y);
-        b.entries.push_back({std::uint32_t(px), std::uint32_t(py), -1, next_sample + 1 == spp});
+        b.entries.push_back({std::uint32_t(px), std::uint32_t(py), next_sample + 1 == spp});
         if (++next_sample == spp) {
           next_sample = 0;
           ++next_pixel;
@@ -129,33 +155,13 @@ struct FrameContext {
           }
         }
       }
-      // The film points' directions (one call for the batch), those with a ray in S'
-      // (no ray through a film point: black, counted out of the coverage), then in S
-      // with their Doppler factors.
-      const size_t ns = b.entries.size();
-      b.camera.resize(ns);
-      b.has_ray.resize(ns);
-      projection.directions(b.fx, b.fy, b.camera, b.has_ray);
-      b.observed.resize(ns);
-      size_t nr = 0;
-      for (size_t i = 0; i < ns; ++i)
-        if (b.has_ray[i]) {
-          b.entries[i].ray = std::int32_t(nr);
-          b.observed[nr++] = b.camera[i];
-        }
-      b.observed.resize(nr);
-      observer.to_frame(b.observed);
-      b.world.resize(nr);
-      b.doppler.resize(nr);
-      to_world(b.observed, b.world, b.doppler, c);
-      b.xyz.resize(nr);
-      integrator.Li(observer.position(), b.world, b.doppler, b.xyz, c.in, b.scratch);
-      const bool centre_ray = film.needs_centre_ray();
-      for (const Batch::Entry& en : b.entries) {
-        if (en.ray < 0)
+      shade_points(c, b);
+      for (size_t i = 0; i < b.entries.size(); ++i) {
+        const Batch::Entry& en = b.entries[i];
+        if (b.ray[i] < 0)
           film.add_no_ray(e);
         else
-          tally(film.add_sample(e, b.xyz[size_t(en.ray)]), c);
+          tally(film.add_sample(e, b.xyz[size_t(b.ray[i])]), c);
         if (!en.last) continue;
         const int x = int(en.x), y = int(en.y);
         if (centre_ray) {
@@ -167,6 +173,42 @@ struct FrameContext {
         }
         e = PixelEstimate{};
       }
+    }
+  }
+
+  // tile() at one sample per pixel without centre-ray AOVs: the same pixels, with the
+  // batch's pixels implicit (whole tile rows, kBatch / 16 at a time) and each pixel's
+  // sample added and committed at once.
+  void tile_one_sample(int x0, int y0, int x1, int y1, std::uint64_t seed, Counters& c, Batch& b) const {
+    const int tw = x1 - x0;
+    const int rows = std::max(1, int(kBatch) / tw);
+    const size_t W = size_t(film.width());
+    const CmjPattern cmj(1);
+    for (int yb = y0; yb < y1; yb += rows) {
+      const int ye = std::min(y1, yb + rows);
+      const size_t ns = size_t(tw) * size_t(ye - yb);
+      b.fx.resize(ns);
+      b.fy.resize(ns);
+      size_t i = 0;
+      for (int y = yb; y < ye; ++y)
+        for (int x = x0; x < x1; ++x, ++i) {
+          const size_t p = size_t(y) * W + size_t(x);
+          const glm::dvec2 u = cmj.sample(0, std::uint32_t(mix64(seed ^ mix64(p))));
+          b.fx[i] = x + u.x;
+          b.fy[i] = y + u.y;
+        }
+      shade_points(c, b);
+      i = 0;
+      for (int y = yb; y < ye; ++y)
+        for (int x = x0; x < x1; ++x, ++i) {
+          if (b.ray[i] >= 0) {
+            tally(film.commit_only_sample(x, y, b.xyz[size_t(b.ray[i])]), c);
+          } else {
+            PixelEstimate e;
+            film.add_no_ray(e);
+            film.commit(x, y, e, kNoCentre);
+          }
+        }
     }
   }
 

@@ -28,8 +28,8 @@ TargetResult render_to_target(const PreparedScene& scene, const camera::Observer
         out.result = std::move(r);
         out.stop_reason = "interrupted during the first pass";
       } else {
-        out.stop_reason = "interrupted: the last complete pass (" + std::to_string(out.passes.back().spp) +
-                          " spp) is kept";
+        out.stop_reason =
+            "interrupted: the last complete pass (" + std::to_string(out.passes.back().spp) + " spp) is kept";
       }
       break;
     }

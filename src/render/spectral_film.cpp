@@ -14,14 +14,6 @@ namespace {
 
 constexpr double kFloatMax = double(std::numeric_limits<float>::max());
 
-float to_float(double v, std::uint64_t& clamped) {
-  if (v > kFloatMax || v < -kFloatMax) {
-    ++clamped;
-    return v > 0.0 ? std::numeric_limits<float>::max() : -std::numeric_limits<float>::max();
-  }
-  return float(v);
-}
-
 } // namespace
 
 std::string spectral_channel_name(double nm) {
@@ -86,14 +78,14 @@ std::uint64_t SpectralFilm::commit(size_t p, const std::vector<double>& sum, std
   for (size_t i = 0; i < nm_.size(); ++i) {
     // W sr^-1 m^-3 -> W m^-2 sr^-1 nm^-1.
     const double mean = n > 0 ? sum[i] / double(n) * spectral::kNanometre : 0.0;
-    const float f = to_float(mean, clamped);
+    const float f = to_float32(mean, clamped);
     image_.channels[4 + i].data[p] = f;
     // From the stored float, so that the file's RGB is the integral of the file's spectrum.
     xyz += cmf_weight_[i] * double(f);
   }
   const glm::dvec3 rgb = xyz_to_rgb_ * xyz;
   for (int k = 0; k < 3; ++k)
-    image_.channels[size_t(k)].data[p] = to_float(rgb[k], clamped);
+    image_.channels[size_t(k)].data[p] = to_float32(rgb[k], clamped);
   image_.channels[3].data[p] = alpha;
   return clamped;
 }

@@ -131,6 +131,25 @@ public:
     accumulate(e, rgb);
     return SampleFate::Added;
   }
+  // A pixel's only sample, added and committed at once (the 1-spp render loop): the same
+  // pixel as add_sample on a fresh estimate, then commit without a centre sample. A plain
+  // film (no AOVs, noise estimate or spectral image) with a finite sample writes its
+  // colour and coverage straight from registers; everything else takes that general path.
+  SampleFate commit_only_sample(int x, int y, const glm::dvec3& xyz) {
+    const glm::dvec3 rgb = xyz_to_rgb_ * xyz;
+    if (!(plain_ && finite(xyz) && finite(rgb))) return commit_general(x, y, xyz);
+    // accumulate()'s first sample (0 + (rgb - 0): -0 becomes +0 as there) and commit()'s
+    // writes; the coverage of one film point with a ray is 1.
+    const glm::dvec3 zero(0.0), mean = zero + (rgb - zero);
+    const size_t p = size_t(y) * size_t(width_) + size_t(x);
+    std::uint64_t clamped = 0;
+    data_[0][p] = to_float32(mean.x, clamped);
+    data_[1][p] = to_float32(mean.y, clamped);
+    data_[2][p] = to_float32(mean.z, clamped);
+    data_[3][p] = 1.0f;
+    if (clamped > 0) clamped_ += clamped;
+    return SampleFate::Added;
+  }
   // A film point with no ray (outside a fisheye's circle): a black sample, so that the
   // colour is the footprint average premultiplied by coverage, as OpenEXR's RGBA is.
   void add_no_ray(PixelEstimate& e) const;
@@ -180,6 +199,8 @@ private:
   }
   // add_sample for a sample with a NaN or infinite component (xyz or its RGB).
   SampleFate add_unusual(PixelEstimate& e, const glm::dvec3& xyz) const;
+  // commit_only_sample through add_sample and commit.
+  SampleFate commit_general(int x, int y, const glm::dvec3& xyz);
 
   int width_, height_;
   glm::dmat3 xyz_to_rgb_;
@@ -187,6 +208,7 @@ private:
   std::vector<const AovSpec*> aovs_;
   std::vector<size_t> first_channel_; // per aovs_ entry
   bool needs_centre_ray_ = false, needs_centre_trace_ = false;
+  bool plain_ = false; // no AOVs, noise estimate or spectral image: commit writes R, G, B, A only
   Image image_;
   std::vector<float*> data_; // image_'s channels' pixels, in channel order (commit writes them)
   // Per-pixel luminance and variance of its mean, reduced in pixel order by develop()

@@ -8,10 +8,10 @@
 // switches (spectral::smooth_transform; physics.md section 3).
 #pragma once
 
-#include "relray/render/integrator.h"
-#include "relray/render/prepared_scene.h"
 #include "relray/relativity/aberration.h"
 #include "relray/relativity/velocity.h"
+#include "relray/render/integrator.h"
+#include "relray/render/prepared_scene.h"
 
 #include <glm/vec3.hpp>
 #include <vector>

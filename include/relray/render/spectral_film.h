@@ -14,10 +14,23 @@
 #include <atomic>
 #include <cstdint>
 #include <glm/mat3x3.hpp>
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace relray::render {
+
+// A double pixel value as float32: beyond +-3.4e38 it is clamped to the float maximum and
+// counted (NaN passes through: the films never hand one over). Inline: every commit
+// converts each channel.
+inline float to_float32(double v, std::uint64_t& clamped) {
+  constexpr double fmax = double(std::numeric_limits<float>::max());
+  if (v > fmax || v < -fmax) {
+    ++clamped;
+    return v > 0.0 ? std::numeric_limits<float>::max() : -std::numeric_limits<float>::max();
+  }
+  return float(v);
+}
 
 // The layout's channel name of an emissive, unpolarised value at `nm`: "S0." and the
 // wavelength printed with six decimals and a decimal comma, then "nm" (as the layout's
