@@ -511,30 +511,32 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
   double num[kPlanes];
   for (size_t j = 0; j < planes_.size(); ++j)
     num[j] = glm::dot(planes_[j].point - o, planes_[j].normal);
-  constexpr double fmin = double(std::numeric_limits<float>::min());
-  const auto tiny = [](double c) { return c != 0.0 && std::abs(c) < fmin; };
   const float ox = float(origin.x), oy = float(origin.y), oz = float(origin.z); // to_embree's
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
+  // The lanes' fields that are the same for every ray, set once: Embree writes only tfar
+  // and the hit.
+  alignas(64) RTCRayHitNt<N> rh;
+  alignas(64) int valid[N];
+  for (int k = 0; k < N; ++k) {
+    rh.ray.org_x[k] = ox;
+    rh.ray.org_y[k] = oy;
+    rh.ray.org_z[k] = oz;
+    rh.ray.tnear[k] = 0.0f;
+    rh.ray.time[k] = 0.0f;
+    rh.ray.mask[k] = 0xFFFFFFFFu;
+    rh.ray.id[k] = 0;
+    rh.ray.flags[k] = 0;
+  }
   for (size_t base = 0; base < dirs.size(); base += N) {
     const int m = int(std::min<size_t>(N, dirs.size() - base));
-    alignas(64) RTCRayHitNt<N> rh;
-    alignas(64) int valid[N];
     bool any = false;
     for (int k = 0; k < N; ++k) {
       valid[k] = 0;
       rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-      rh.ray.org_x[k] = ox;
-      rh.ray.org_y[k] = oy;
-      rh.ray.org_z[k] = oz;
-      rh.ray.tnear[k] = 0.0f;
-      rh.ray.time[k] = 0.0f;
-      rh.ray.mask[k] = 0xFFFFFFFFu;
-      rh.ray.id[k] = 0;
-      rh.ray.flags[k] = 0;
-      rh.ray.dir_x[k] = 0.0f;
+      rh.ray.dir_x[k] = 0.0f; // (an idle lane: a harmless ray)
       rh.ray.dir_y[k] = 0.0f;
       rh.ray.dir_z[k] = 1.0f;
       rh.ray.tfar[k] = 0.0f;
@@ -542,10 +544,15 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
       const glm::dvec3& dir = dirs[base + size_t(k)];
       Hit& h = hits[base + size_t(k)];
       h = Hit{};
+      // The direction's checks without branches: its components' magnitudes against float's
+      // normal range (nearest_plane()'s rounding rule) and double's largest value.
+      const double ax = std::abs(dir.x), ay = std::abs(dir.y), az = std::abs(dir.z);
       double tfar = std::numeric_limits<double>::infinity();
       if (!planes_.empty()) { // nearest_plane() with tnear 0, tfar infinite
-        const bool dir_in_float = !(tiny(dir.x) || tiny(dir.y) || tiny(dir.z));
-        const glm::dvec3 d = dir_in_float ? glm::dvec3(glm::vec3(dir)) : dir;
+        constexpr double fmin = double(std::numeric_limits<float>::min());
+        const bool tiny =
+            ((ax < fmin) & (ax != 0.0)) | ((ay < fmin) & (ay != 0.0)) | ((az < fmin) & (az != 0.0));
+        const glm::dvec3 d = tiny ? dir : glm::dvec3(glm::vec3(dir));
         PlaneHit best{tfar, nullptr};
         for (size_t j = 0; j < planes_.size(); ++j) {
           const double denom = glm::dot(planes_[j].normal, d);
@@ -556,8 +563,9 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
         if (best.plane) tfar = plane_hit(origin, dir, best, h);
       }
       if (bvh_empty_) continue; // h is the answer
-      if (!std::isfinite(dir.x) || !std::isfinite(dir.y) || !std::isfinite(dir.z))
-        check_ray(Ray{origin, dir}); // throws, with check_ray's message
+      constexpr double dmax = std::numeric_limits<double>::max();
+      if (!((ax <= dmax) & (ay <= dmax) & (az <= dmax))) // NaN fails the test too
+        check_ray(Ray{origin, dir});                     // throws, with check_ray's message
       rh.ray.dir_x[k] = float(dir.x);
       rh.ray.dir_y[k] = float(dir.y);
       rh.ray.dir_z[k] = float(dir.z);
@@ -641,14 +649,25 @@ void SceneGeometry::occluded_along(const glm::dvec3& direction, std::span<const 
   const float dx = float(direction.x), dy = float(direction.y), dz = float(direction.z); // to_embree's
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
+  // The fields no lane changes, set once (Embree writes only tfar); the others per packet.
+  alignas(64) RTCRayNt<N> r;
+  alignas(64) int valid[N];
+  for (int k = 0; k < N; ++k) {
+    r.time[k] = 0.0f;
+    r.id[k] = 0;
+    r.flags[k] = 0;
+  }
   for (size_t base = 0; base < origins.size(); base += N) {
     const int m = int(std::min<size_t>(N, origins.size() - base));
-    alignas(64) RTCRayNt<N> r;
-    alignas(64) int valid[N];
     bool any = false;
     for (int k = 0; k < N; ++k) {
       valid[k] = 0;
-      set_lane(r, k, RTCRay{0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0});
+      // (an idle lane: a harmless ray; its mask 0 would pass through everything)
+      r.org_x[k] = r.org_y[k] = r.org_z[k] = 0.0f;
+      r.dir_x[k] = r.dir_y[k] = 0.0f;
+      r.dir_z[k] = 1.0f;
+      r.tnear[k] = r.tfar[k] = 0.0f;
+      r.mask[k] = 0;
       if (k >= m) continue;
       const glm::dvec3& org = origins[base + size_t(k)];
       char& out = blocked[base + size_t(k)];

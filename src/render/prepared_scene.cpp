@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <glm/geometric.hpp>
 #include <stdexcept>
 
@@ -104,13 +105,15 @@ void ObjectShading::set_checker_size(double size) {
 int ObjectShading::material_at(const glm::dvec3& p) const {
   if (checker_material < 0) return material;
   const glm::dvec3 q = p - origin;
-  // Parity of floor(u) + floor(v) computed on doubles, so that no cast can overflow for
-  // far hits or tiny squares; non-finite cells count as even. f = floor(x) is odd iff
-  // f != 2 floor(f / 2): every step is exact (halving, floor, doubling), so this is
-  // fmod(f, 2) != 0 without the library call (doubles beyond 2^53 are even integers).
+  // Parity of floor(u) + floor(v), for every double: below 2^53 in magnitude x truncates
+  // exactly to a 64-bit integer t, floor(x) = t - (t > x), and its low bit is the parity
+  // (no library floor: this runs per hit); from 2^53 on doubles are even integers, and
+  // non-finite cells (NaN fails the test too) count as even.
   auto odd = [](double x) {
-    const double f = std::floor(x);
-    return std::isfinite(x) && f != 2.0 * std::floor(0.5 * f);
+    if (!(std::abs(x) < 0x1p53)) return false;
+    const std::int64_t t = std::int64_t(x);
+    const std::int64_t f = t - (double(t) > x ? 1 : 0);
+    return (f & 1) != 0;
   };
   const double qu = glm::dot(q, u), qv = glm::dot(q, v);
   const bool a = odd(checker_inverse > 0.0 ? qu * checker_inverse : qu / checker_size);

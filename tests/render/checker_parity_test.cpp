@@ -31,8 +31,27 @@ TEST(CheckerParity, MatchesFmodEverywhere) {
   for (int i = 0; i < 20000; ++i) // coordinates from 1e-30 to 1e70 cells, both signs
     points.push_back(
         glm::dvec3(unit(rng) * std::pow(10.0, expo(rng)), 0.0, unit(rng) * std::pow(10.0, expo(rng))));
-  for (double e : {-3.0, -2.0, -1.0, -0.5, -0.0, 0.0, 0.5, 1.0, 2.0, 3.0, 9007199254740991.0,
-                   9007199254740992.0, 9007199254740993.0, 18014398509481986.0, -9007199254740991.0, 1e300})
+  for (double e : {-3.0,
+                   -2.0,
+                   -1.0,
+                   -0.5,
+                   -0.0,
+                   0.0,
+                   0.5,
+                   1.0,
+                   2.0,
+                   3.0,
+                   9007199254740991.0,
+                   9007199254740992.0,
+                   9007199254740993.0,
+                   18014398509481986.0,
+                   -9007199254740991.0,
+                   1e300,
+                   4503599627370497.0,
+                   -4503599627370497.0,
+                   4503599627370495.5,
+                   -4503599627370495.5,
+                   -1e-300})
     points.push_back({e, 0.0, e + 1.0});
   points.push_back({std::numeric_limits<double>::infinity(), 0.0, 1.0});
   points.push_back({std::nan(""), 0.0, 0.0});
