@@ -131,6 +131,16 @@ glm::dvec3 PlanckTable::log_xyz(double t, double inv_t) const {
   }
   const double s2 = s * s, u = 1.0 - s, u2 = u * u;
   const double h00 = (1.0 + 2.0 * s) * u2, h10 = s * u2 * h_, h01 = s2 * (3.0 - 2.0 * s), h11 = -s2 * u * h_;
+  if (inside) { // the common case, without the asymptotes' branches: the same sums
+    const size_t a = size_t(i), b = a + 1;
+    for (int c = 0; c < 3; ++c) {
+      const Component& cp = comp_[size_t(c)];
+      r[c] = cp.zero ? -kInf
+                     : cp.log_a_m + (h00 * cp.g[a] + h10 * cp.dg[a] + h01 * cp.g[b] + h11 * cp.dg[b]) -
+                           cp.k_m * inv_t;
+    }
+    return r;
+  }
   for (int c = 0; c < 3; ++c) {
     const Component& cp = comp_[size_t(c)];
     if (cp.zero) {

@@ -137,7 +137,9 @@ public:
   // colour and coverage straight from registers; everything else takes that general path.
   SampleFate commit_only_sample(int x, int y, const glm::dvec3& xyz) {
     const glm::dvec3 rgb = xyz_to_rgb_ * xyz;
-    if (!(plain_ && finite(xyz) && finite(rgb))) return commit_general(x, y, xyz);
+    // (v - v is +0 for finite v and NaN otherwise: one test for all six components.)
+    const glm::dvec3 f = (xyz - xyz) + (rgb - rgb);
+    if (!(plain_ && f.x + f.y + f.z == 0.0)) return commit_general(x, y, xyz);
     // accumulate()'s first sample (0 + (rgb - 0): -0 becomes +0 as there) and commit()'s
     // writes; the coverage of one film point with a ray is 1.
     const glm::dvec3 zero(0.0), mean = zero + (rgb - zero);
