@@ -544,14 +544,14 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
       const glm::dvec3& dir = dirs[base + size_t(k)];
       Hit& h = hits[base + size_t(k)];
       h = Hit{};
-      // The direction's checks without branches: its components' magnitudes against float's
-      // normal range (nearest_plane()'s rounding rule) and double's largest value.
+      // The direction's checks: its components' magnitudes against float's normal range
+      // (nearest_plane()'s rounding rule) and double's largest value.
       const double ax = std::abs(dir.x), ay = std::abs(dir.y), az = std::abs(dir.z);
       double tfar = std::numeric_limits<double>::infinity();
       if (!planes_.empty()) { // nearest_plane() with tnear 0, tfar infinite
         constexpr double fmin = double(std::numeric_limits<float>::min());
-        const bool tiny =
-            ((ax < fmin) & (ax != 0.0)) | ((ay < fmin) & (ay != 0.0)) | ((az < fmin) & (az != 0.0));
+        // (|c| < fmin first: false for nearly every direction, so one test per component decides.)
+        const bool tiny = (ax < fmin && ax != 0.0) || (ay < fmin && ay != 0.0) || (az < fmin && az != 0.0);
         const glm::dvec3 d = tiny ? dir : glm::dvec3(glm::vec3(dir));
         PlaneHit best{tfar, nullptr};
         for (size_t j = 0; j < planes_.size(); ++j) {
@@ -564,8 +564,8 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
       }
       if (bvh_empty_) continue; // h is the answer
       constexpr double dmax = std::numeric_limits<double>::max();
-      if (!((ax <= dmax) & (ay <= dmax) & (az <= dmax))) // NaN fails the test too
-        check_ray(Ray{origin, dir});                     // throws, with check_ray's message
+      if (!(ax <= dmax && ay <= dmax && az <= dmax)) // NaN fails the test too
+        check_ray(Ray{origin, dir});                 // throws, with check_ray's message
       rh.ray.dir_x[k] = float(dir.x);
       rh.ray.dir_y[k] = float(dir.y);
       rh.ray.dir_z[k] = float(dir.z);
