@@ -171,33 +171,37 @@ const RaySet& rays(bool mesh) {
   return *rs;
 }
 
-// (a) one ray at a time.
+// (a) one ray at a time: one pass over the rays, its process CPU time.
+double single_baseline_pass(bool mesh) {
+  const RaySet& rs = rays(mesh);
+  RTCScene scene = static_cast<RTCScene>(prepared(mesh, true).prepared->geometry().embree_scene());
+  const double t0 = cpu_seconds();
+  {
+    const geometry::ScopedTraceFpMode fp;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    for (const RTCRay& r : rs.primary) {
+      RTCRayHit rh;
+      rh.ray = r;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene, &ctx, &rh);
+      benchmark::DoNotOptimize(rh.hit.geomID);
+    }
+    for (const RTCRay& r0 : rs.shadow) {
+      RTCRay r = r0;
+      rtcOccluded1(scene, &ctx, &r);
+      benchmark::DoNotOptimize(r.tfar);
+    }
+  }
+  return cpu_seconds() - t0;
+}
+
 void BM_SpeedBaselineSingle(benchmark::State& state) {
   const bool mesh = state.range(0) != 0;
   const RaySet& rs = rays(mesh);
-  RTCScene scene = static_cast<RTCScene>(prepared(mesh, true).prepared->geometry().embree_scene());
-  for (auto _ : state) {
-    const double t0 = cpu_seconds();
-    {
-      const geometry::ScopedTraceFpMode fp;
-      RTCIntersectContext ctx;
-      rtcInitIntersectContext(&ctx);
-      for (const RTCRay& r : rs.primary) {
-        RTCRayHit rh;
-        rh.ray = r;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(scene, &ctx, &rh);
-        benchmark::DoNotOptimize(rh.hit.geomID);
-      }
-      for (const RTCRay& r0 : rs.shadow) {
-        RTCRay r = r0;
-        rtcOccluded1(scene, &ctx, &r);
-        benchmark::DoNotOptimize(r.tfar);
-      }
-    }
-    state.SetIterationTime(cpu_seconds() - t0);
-  }
+  for (auto _ : state)
+    state.SetIterationTime(single_baseline_pass(mesh));
   state.counters["primary"] = double(rs.primary.size());
   state.counters["shadow"] = double(rs.shadow.size());
   state.SetItemsProcessed(state.iterations() * int64_t(rs.primary.size() + rs.shadow.size()));
@@ -280,23 +284,25 @@ void BM_SpeedBaselinePacket16(benchmark::State& s) { packet_baseline<16>(s); }
 void BM_SpeedBaselinePacket8(benchmark::State& s) { packet_baseline<8>(s); }
 
 // (b) and (c): relray's tile loop (render_frame) on a prepared scene, one fresh film per
-// iteration, timed by the loop's own clock; range(1) threads.
+// frame, timed by the loop's own clock; `threads` threads.
+double relray_pass(const Prepared& p, int threads, render::RenderStats& st) {
+  // As render_observer makes it for 1 spp: without the noise estimate's arrays.
+  render::Film film(kW, kH, p.scene.output.aovs, scene::OutputColourSpace::Rec709, false);
+  const double t0 = cpu_seconds(false);
+  st = render::render_frame(*p.prepared, *p.observer, *p.projection, film, {1, p.scene.render.seed, threads});
+  // One thread: the loop runs on this thread (the arena's slot reserved for its caller),
+  // so this thread's CPU time is the loop's, unaffected by other work on the machine;
+  // more threads: the loop's wall time (what scaling is about).
+  return threads == 1 ? cpu_seconds(false) - t0 : st.seconds;
+}
+
 void relray_loop(benchmark::State& state, bool effects) {
   const bool mesh = state.range(0) != 0;
   const int threads = int(state.range(1));
   const Prepared& p = prepared(mesh, effects);
   render::RenderStats st;
-  for (auto _ : state) {
-    // As render_observer makes it for 1 spp: without the noise estimate's arrays.
-    render::Film film(kW, kH, p.scene.output.aovs, scene::OutputColourSpace::Rec709, false);
-    const double t0 = cpu_seconds(false);
-    st = render::render_frame(*p.prepared, *p.observer, *p.projection, film,
-                              {1, p.scene.render.seed, threads});
-    // One thread: the loop runs on this thread (the arena's slot reserved for its caller),
-    // so this thread's CPU time is the loop's, unaffected by other work on the machine;
-    // more threads: the loop's wall time (what scaling is about).
-    state.SetIterationTime(threads == 1 ? cpu_seconds(false) - t0 : st.seconds);
-  }
+  for (auto _ : state)
+    state.SetIterationTime(relray_pass(p, threads, st));
   state.counters["primary"] = double(st.primary_rays);
   state.counters["shadow"] = double(st.shadow_rays);
   if (effects) {
@@ -308,6 +314,34 @@ void relray_loop(benchmark::State& state, bool effects) {
 }
 void BM_SpeedRelrayEffectsOff(benchmark::State& s) { relray_loop(s, false); }
 void BM_SpeedRelrayFull(benchmark::State& s) { relray_loop(s, true); }
+
+// (a), (c), (b) and (a) again, back to back, one thread: the ratios of each repetition's
+// own passes (counters c_over_a, the throughput ratio against the mean of the two (a)
+// passes around it, and time_c_over_b, b's throughput over c's). A shared machine's slow
+// and fast spells last many seconds, so they shift the medians of separately interleaved
+// runs (the rows above) but mostly cancel within one repetition of this.
+void BM_SpeedPaired(benchmark::State& state) {
+  const bool mesh = state.range(0) != 0;
+  const RaySet& rs = rays(mesh);
+  const double rays_a = double(rs.primary.size() + rs.shadow.size());
+  render::RenderStats sc, sb;
+  double ca = 0.0, cb = 0.0;
+  for (auto _ : state) {
+    const double a1 = single_baseline_pass(mesh);
+    const double c = relray_pass(prepared(mesh, true), 1, sc);
+    const double b = relray_pass(prepared(mesh, false), 1, sb);
+    const double a2 = single_baseline_pass(mesh);
+    const double rate_c = double(sc.primary_rays + sc.shadow_rays) / c;
+    const double rate_b = double(sb.primary_rays + sb.shadow_rays) / b;
+    ca = rate_c / (rays_a / (0.5 * (a1 + a2)));
+    cb = rate_b / rate_c;
+    state.SetIterationTime(c);
+  }
+  state.counters["c_over_a"] = ca;
+  state.counters["time_c_over_b"] = cb;
+  state.counters["same_rays"] = rs.primary.size() == sc.primary_rays && rs.shadow.size() == sc.shadow_rays;
+  state.SetItemsProcessed(state.iterations() * int64_t(sc.primary_rays + sc.shadow_rays));
+}
 
 // range(0): 0 = default scene, 1 = with the 1M-triangle mesh.
 BENCHMARK(BM_SpeedBaselineSingle)
@@ -334,6 +368,7 @@ BENCHMARK(BM_SpeedRelrayEffectsOff)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+BENCHMARK(BM_SpeedPaired)->Arg(0)->Arg(1)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_SpeedRelrayFull)
     ->Args({0, 1})
     ->Args({1, 1})

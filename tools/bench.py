@@ -6,8 +6,9 @@ rays). Usage: tools/bench.py [build/bench/relray_bench] [repetitions]
 tools/bench.py --speed [build/bench/relray_bench] [repetitions] [build/relray]: issue 10's
 table instead: raw Embree on relray's own primary and shadow rays (single rays and
 packets) against relray with effects off and in full, default scene and a 1M-triangle
-scene at 1920x1080, 1 spp; medians of interleaved repetitions; thread scaling; start-up;
-the load rate of a 1M-triangle inline mesh."""
+scene at 1920x1080, 1 spp; medians of interleaved repetitions, and the medians of ratios
+taken within each repetition of a, c, b, a run back to back (BM_SpeedPaired); thread
+scaling; start-up; the load rate of a 1M-triangle inline mesh."""
 import json
 import os
 import resource
@@ -27,10 +28,14 @@ def speed(exe, reps, cli):
     # other work on a shared machine does not count), the loop's wall time on two threads.
     runs = {}
     extra = {}
+    paired = {}
     for b in json.loads(out)["benchmarks"]:
         if b.get("run_type") != "iteration":
             continue
         name = b["run_name"].replace("/iterations:1", "").replace("/manual_time", "")
+        if name.startswith("BM_SpeedPaired/"):
+            paired.setdefault(int(name.split("/")[1]), []).append((b["c_over_a"], b["time_c_over_b"]))
+            continue
         runs.setdefault(name, []).append(b["items_per_second"] / 1e6)
         extra[name] = b
     med = {k: statistics.median(v) for k, v in runs.items()}
@@ -39,10 +44,10 @@ def speed(exe, reps, cli):
         v = runs[k]
         print(f"{k:36s} {med[k]:8.2f} {min(v):6.2f} {max(v):6.2f} {len(v):3d}")
     print()
-    report(med, extra)
+    report(med, extra, paired)
 
 
-def report(med, extra):
+def report(med, extra, paired):
     for mesh, label in ((0, "default scene"), (1, "1M-triangle scene")):
         a1 = med.get(f"BM_SpeedBaselineSingle/{mesh}")
         a16 = max(med.get(f"BM_SpeedBaselinePacket16/{mesh}", 0), med.get(f"BM_SpeedBaselinePacket8/{mesh}", 0))
@@ -58,6 +63,12 @@ def report(med, extra):
               f"(x{c2 / c:.2f}, wall time against 1 thread's CPU time)")
         print(f"  c/a(single) = {c / a1:.2f}   c/a(packets) = {c / a16:.2f}   "
               f"time c/b = {b / c:.3f} (target <= 1.15)")
+        if mesh in paired:
+            ca = [p[0] for p in paired[mesh]]
+            cb = [p[1] for p in paired[mesh]]
+            print(f"  paired (a, c, b, a back to back, {len(ca)} repetitions): c/a(single) median "
+                  f"{statistics.median(ca):.2f} (min {min(ca):.2f}, max {max(ca):.2f}); time c/b median "
+                  f"{statistics.median(cb):.3f} (min {min(cb):.3f}, max {max(cb):.3f})")
 
 
 def mesh_load(exe, reps):

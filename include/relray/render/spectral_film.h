@@ -12,6 +12,7 @@
 #include "relray/spectral/cmf.h"
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <glm/mat3x3.hpp>
 #include <limits>
@@ -25,7 +26,7 @@ namespace relray::render {
 // converts each channel.
 inline float to_float32(double v, std::uint64_t& clamped) {
   constexpr double fmax = double(std::numeric_limits<float>::max());
-  if (v > fmax || v < -fmax) {
+  if (std::abs(v) > fmax) {
     ++clamped;
     return v > 0.0 ? std::numeric_limits<float>::max() : -std::numeric_limits<float>::max();
   }
