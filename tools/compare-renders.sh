@@ -19,10 +19,17 @@ variants=(
   "--set render.effects={\"aberration\":true,\"doppler\":false,\"searchlight\":true}"
   "--set render.spectral.method=\"exact\""
   "--set output.aovs=[\"doppler\",\"depth\",\"world_direction\",\"normal\",\"object_id\",\"stderr\"]"
+  "--set output.aovs=[]"
 )
+# At 1 spp the stderr AOV is refused (no sample variance): the AOV variant goes without it.
+if [ "$spp" -lt 2 ]; then
+  variants[6]="--set output.aovs=[\"doppler\",\"depth\",\"world_direction\",\"normal\",\"object_id\"]"
+fi
 fail=0
 n=0
 for scene in "$repo"/scenes/*.json; do
+  # (scenes/ also holds worldline profiles: only scene files are rendered)
+  grep -q '"relray-scene/1"' "$scene" || continue
   for i in "${!variants[@]}"; do
     v=${variants[$i]}
     name=$(basename "$scene" .json)-$i
