@@ -122,17 +122,12 @@ void PlanckTable::exact(const Component& cp, int c, double t, double& g, double&
 
 glm::dvec3 PlanckTable::log_xyz(double t, double inv_t) const {
   glm::dvec3 r;
-  int i = 0;
-  double s = 0.0;
-  const bool inside = t >= t_lo_ && t <= t_hi_;
-  if (inside) {
-    i = std::min(int((t - t_lo_) * inv_h_), int(t_.size()) - 2);
-    s = (t - t_[size_t(i)]) * inv_h_;
-  }
-  const double s2 = s * s, u = 1.0 - s, u2 = u * u;
-  const double h00 = (1.0 + 2.0 * s) * u2, h10 = s * u2 * h_, h01 = s2 * (3.0 - 2.0 * s), h11 = -s2 * u * h_;
-  if (inside) { // the common case, without the asymptotes' branches: the same sums
-    const size_t a = size_t(i), b = a + 1;
+  if (t >= t_lo_ && t <= t_hi_) { // cubic Hermite between nodes a and a + 1
+    const size_t a = size_t(std::min(int((t - t_lo_) * inv_h_), int(t_.size()) - 2)), b = a + 1;
+    const double s = (t - t_[a]) * inv_h_;
+    const double s2 = s * s, u = 1.0 - s, u2 = u * u;
+    const double h00 = (1.0 + 2.0 * s) * u2, h10 = s * u2 * h_, h01 = s2 * (3.0 - 2.0 * s),
+                 h11 = -s2 * u * h_;
     for (int c = 0; c < 3; ++c) {
       const Component& cp = comp_[size_t(c)];
       r[c] = cp.zero ? -kInf
@@ -141,14 +136,11 @@ glm::dvec3 PlanckTable::log_xyz(double t, double inv_t) const {
     }
     return r;
   }
+  // Outside the table: its asymptotes.
   for (int c = 0; c < 3; ++c) {
     const Component& cp = comp_[size_t(c)];
     if (cp.zero) {
       r[c] = -kInf;
-    } else if (inside) {
-      const size_t a = size_t(i), b = a + 1;
-      const double g = h00 * cp.g[a] + h10 * cp.dg[a] + h01 * cp.g[b] + h11 * cp.dg[b];
-      r[c] = cp.log_a_m + g - cp.k_m * inv_t;
     } else if (t < t_lo_) {
       r[c] = cp.log_a_m - cp.k_m * inv_t; // Wien: the dominant node alone
     } else {
