@@ -102,14 +102,19 @@ struct FrameContext {
     b.camera.resize(ns);
     b.has_ray.resize(ns);
     projection.directions(b.fx, b.fy, b.camera, b.has_ray);
-    b.observed.resize(ns);
     b.ray.resize(ns);
     size_t nr = 0;
     for (size_t i = 0; i < ns; ++i) {
       b.ray[i] = b.has_ray[i] ? std::int32_t(nr) : -1;
-      if (b.has_ray[i]) b.observed[nr++] = b.camera[i];
+      nr += b.has_ray[i] ? 1 : 0;
     }
-    b.observed.resize(nr);
+    if (nr == ns) { // every film point has a ray (pinhole, equirect): no compaction to copy
+      std::swap(b.camera, b.observed);
+    } else {
+      b.observed.resize(nr);
+      for (size_t i = 0; i < ns; ++i)
+        if (b.ray[i] >= 0) b.observed[size_t(b.ray[i])] = b.camera[i];
+    }
     observer.to_frame(b.observed);
     b.world.resize(nr);
     b.doppler.resize(nr);
