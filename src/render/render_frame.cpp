@@ -182,7 +182,7 @@ struct FrameContext {
   }
 
   // tile() at one sample per pixel without centre-ray AOVs: the same pixels, with the
-  // batch's pixels implicit (whole tile rows, kBatch / 16 at a time) and each pixel's
+  // batch's pixels implicit (whole tile rows, kBatch / tile width at a time) and each pixel's
   // sample added and committed at once.
   void tile_one_sample(int x0, int y0, int x1, int y1, std::uint64_t seed, Counters& c, Batch& b) const {
     const int tw = x1 - x0;
