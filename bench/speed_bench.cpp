@@ -143,7 +143,7 @@ const RaySet& rays(bool mesh) {
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x) {
       const size_t px = size_t(y) * size_t(kW) + size_t(x);
-      const std::uint32_t pattern = std::uint32_t(render::mix64(seed ^ render::mix64(px)));
+      const std::uint32_t pattern = render::pixel_pattern(seed, px);
       const glm::dvec2 u = render::cmj_sample(0, 1, pattern);
       const auto d = p.projection->direction(x + u.x, y + u.y);
       if (!d) continue;

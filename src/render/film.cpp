@@ -183,7 +183,6 @@ Film::Film(int width, int height, const std::vector<scene::Aov>& keys, scene::Ou
   }
   for (Channel& ch : image_.channels)
     data_.push_back(ch.data.data()); // moving image_ out in develop() keeps the buffers
-  plain_ = aovs_.empty() && !noise_estimate;
   if (!noise_estimate) return;
   luminance_ = film_buffer(npix, 0.0);
   variance_ = film_buffer(npix, 0.0);
@@ -224,7 +223,6 @@ void Film::add_no_ray(PixelEstimate& e) const {
 
 void Film::add_spectral_output(std::vector<double> nm, const spectral::ColorMatchingFunctions& cmf) {
   spectral_ = std::make_unique<SpectralFilm>(width_, height_, std::move(nm), cmf, xyz_to_rgb_);
-  plain_ = false;
 }
 
 std::uint64_t Film::commit(int x, int y, const PixelEstimate& e, const CentreSample& c,

@@ -145,7 +145,7 @@ struct FrameContext {
       while (next_pixel < npix && b.entries.size() < kBatch) {
         if (next_sample == 0) {
           const size_t p = size_t(py) * size_t(film.width()) + size_t(px);
-          pattern = std::uint32_t(mix64(seed ^ mix64(p)));
+          pattern = pixel_pattern(seed, p);
         }
         const glm::dvec2 u = cmj.sample(next_sample, pattern);
         b.fx.push_back(px + u.x);
@@ -198,7 +198,7 @@ struct FrameContext {
       for (int y = yb; y < ye; ++y)
         for (int x = x0; x < x1; ++x, ++i) {
           const size_t p = size_t(y) * W + size_t(x);
-          const glm::dvec2 u = cmj.sample(0, std::uint32_t(mix64(seed ^ mix64(p))));
+          const glm::dvec2 u = cmj.sample(0, pixel_pattern(seed, p));
           b.fx[i] = x + u.x;
           b.fy[i] = y + u.y;
         }
@@ -222,7 +222,7 @@ struct FrameContext {
   // pixel-centre AOVs. Writes only this pixel, so tiles can run in any order.
   void pixel(int x, int y, std::uint64_t seed, std::uint32_t spp, Counters& c) const {
     const size_t p = size_t(y) * size_t(film.width()) + size_t(x);
-    const std::uint32_t pattern = std::uint32_t(mix64(seed ^ mix64(p)));
+    const std::uint32_t pattern = pixel_pattern(seed, p);
     PixelEstimate e;
     // The samples' spectral radiance, summed over the same samples.
     const SpectralFilm* sf = film.spectral();

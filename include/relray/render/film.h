@@ -139,7 +139,7 @@ public:
     const glm::dvec3 rgb = xyz_to_rgb_ * xyz;
     // (v - v is +0 for finite v and NaN otherwise: one test for all six components.)
     const glm::dvec3 f = (xyz - xyz) + (rgb - rgb);
-    if (!(plain_ && f.x + f.y + f.z == 0.0)) return commit_general(x, y, xyz);
+    if (!(plain() && f.x + f.y + f.z == 0.0)) return commit_general(x, y, xyz);
     // accumulate()'s first sample (0 + (rgb - 0): -0 becomes +0 as there) and commit()'s
     // writes; the coverage of one film point with a ray is 1.
     const glm::dvec3 zero(0.0), mean = zero + (rgb - zero);
@@ -201,6 +201,8 @@ private:
   }
   // add_sample for a sample with a NaN or infinite component (xyz or its RGB).
   SampleFate add_unusual(PixelEstimate& e, const glm::dvec3& xyz) const;
+  // No AOVs, noise estimate or spectral image: commit writes R, G, B, A only.
+  bool plain() const { return aovs_.empty() && luminance_.empty() && !spectral_; }
   // commit_only_sample through add_sample and commit.
   SampleFate commit_general(int x, int y, const glm::dvec3& xyz);
 
@@ -210,7 +212,6 @@ private:
   std::vector<const AovSpec*> aovs_;
   std::vector<size_t> first_channel_; // per aovs_ entry
   bool needs_centre_ray_ = false, needs_centre_trace_ = false;
-  bool plain_ = false; // no AOVs, noise estimate or spectral image: commit writes R, G, B, A only
   Image image_;
   std::vector<float*> data_; // image_'s channels' pixels, in channel order (commit writes them)
   // Per-pixel luminance and variance of its mean, reduced in pixel order by develop()

@@ -16,6 +16,11 @@ inline std::uint64_t mix64(std::uint64_t x) {
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   return x ^ (x >> 31);
 }
+// The scramble of pixel p's CMJ pattern (p = y * width + x) under a render seed: every
+// loop that samples pixel p takes its pattern from here.
+inline std::uint32_t pixel_pattern(std::uint64_t seed, std::uint64_t p) {
+  return std::uint32_t(mix64(seed ^ mix64(p)));
+}
 // Uniform double in [0, 1) from (seed, a, b, c).
 double uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c);
 
