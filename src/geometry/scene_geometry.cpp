@@ -550,8 +550,10 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
       double tfar = std::numeric_limits<double>::infinity();
       if (!planes_.empty()) { // nearest_plane() with tnear 0, tfar infinite
         constexpr double fmin = double(std::numeric_limits<float>::min());
-        // (|c| < fmin first: false for nearly every direction, so one test per component decides.)
-        const bool tiny = (ax < fmin && ax != 0.0) || (ay < fmin && ay != 0.0) || (az < fmin && az != 0.0);
+        // (Any |c| < fmin at all is rare: one branch-free test, and the zero checks only then.)
+        const bool small = (ax < fmin) | (ay < fmin) | (az < fmin);
+        const bool tiny =
+            small && ((ax < fmin && ax != 0.0) || (ay < fmin && ay != 0.0) || (az < fmin && az != 0.0));
         const glm::dvec3 d = tiny ? dir : glm::dvec3(glm::vec3(dir));
         PlaneHit best{tfar, nullptr};
         for (size_t j = 0; j < planes_.size(); ++j) {
@@ -564,8 +566,8 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
       }
       if (bvh_empty_) continue; // h is the answer
       constexpr double dmax = std::numeric_limits<double>::max();
-      if (!(ax <= dmax && ay <= dmax && az <= dmax)) // NaN fails the test too
-        check_ray(Ray{origin, dir});                 // throws, with check_ray's message
+      if (!((ax <= dmax) & (ay <= dmax) & (az <= dmax))) // NaN fails the test too
+        check_ray(Ray{origin, dir});                     // throws, with check_ray's message
       rh.ray.dir_x[k] = float(dir.x);
       rh.ray.dir_y[k] = float(dir.y);
       rh.ray.dir_z[k] = float(dir.z);
@@ -580,8 +582,10 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
       const ScopedTraceFpMode fp;
       embree_intersect<N>(valid, static_cast<RTCScene>(scene_), &ctx, &rh);
     }
+    // (A lane Embree found nothing on keeps its plane hit or none: end_intersect would
+    // return at once, so the lane's hit record is not even gathered.)
     for (int k = 0; k < m; ++k)
-      if (valid[k])
+      if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID)
         end_intersect(origin, dirs[base + size_t(k)], 0.0, lane_hit(rh, k), hits[base + size_t(k)]);
   }
 }
@@ -686,7 +690,7 @@ void SceneGeometry::occluded_along(const glm::dvec3& direction, std::span<const 
         }
       }
       if (bvh_empty_) continue;
-      if (!(std::abs(org.x) <= kNear && std::abs(org.y) <= kNear && std::abs(org.z) <= kNear)) {
+      if (!((std::abs(org.x) <= kNear) & (std::abs(org.y) <= kNear) & (std::abs(org.z) <= kNear))) {
         // (a far origin on a far plane hit: traceable() moves it, as occluded_packets does)
         bool misses_bvh = false;
         const Ray t = traceable(Ray{org, direction, 0.0, inf}, misses_bvh);

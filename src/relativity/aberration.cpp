@@ -24,9 +24,9 @@ double scaled_norm(const glm::dvec3& a, double& scale) {
   return glm::length(a / scale);
 }
 
-// The shared kernel. `n` is the unit direction of the boost that takes the input frame
-// to the output frame's view (n for observer->world, -n for world->observer), and `d`
-// the unit input direction. Returns the output direction and
+// The kernels. `n` is the unit direction of the boost that takes the input frame to the
+// output frame's view (n for observer->world, -n for world->observer), and `d` the unit
+// input direction. They return the output direction and
 // k = exp(-eta) + sinh(eta) (1 - mu), mu = d.n, which is D for observer->world and 1/D
 // for world->observer (docs/physics.md section 2).
 struct Kernel {
@@ -34,8 +34,37 @@ struct Kernel {
   double k;
 };
 
-// e = exp(-eta); sqsh, sqch = sqrt(sinh eta), sqrt(cosh eta), precomputed per velocity.
-Kernel aberrate(double e, double sqsh, double sqch, const glm::dvec3& n, const glm::dvec3& d) {
+// The common case, in plain doubles (the batch loop runs it in SIMD lanes):
+//   h = 1 - mu = |d - n|^2 / 2 (no cancellation as mu -> 1), k = exp(-eta) + sinh(eta) h,
+//   w = (d - mu n) + (exp(-eta) - cosh(eta) h) n, the output before its division by k
+//   (|w| = k analytically), normalised directly: one square root and one division.
+// (d - mu n is exact in its zero components along an axis-aligned n, which keeps the tiny
+// perpendicular parts at high eta accurate; forming it as (d - n) + h n would not.)
+// Valid (`fast` 1) where |d - n|^2 and |w|^2 are normal and far from overflow:
+// |d - n| > 1e-140 and 1e-150 < k < 1e150 (eta up to ~345); elsewhere aberrate_scaled.
+struct FastKernel {
+  double ox, oy, oz, k, fast;
+};
+inline FastKernel aberrate_fast(double e, double sh, double ch, double nx, double ny, double nz, double x,
+                                double y, double z) {
+  const double mu = (x * nx + y * ny) + z * nz;
+  const double px = x - mu * nx, py = y - mu * ny, pz = z - mu * nz;
+  const double ax = x - nx, ay = y - ny, az = z - nz;
+  const double len2 = (ax * ax + ay * ay) + az * az;
+  const double h = 0.5 * len2;
+  const double k = e + sh * h;
+  const double par = e - ch * h;
+  const double wx = px + par * nx, wy = py + par * ny, wz = pz + par * nz;
+  const double ww = (wx * wx + wy * wy) + wz * wz;
+  const double inv = 1.0 / std::sqrt(ww);
+  // (Comparisons are false for NaN: such lanes are left to aberrate_scaled as well.)
+  const double fast = (len2 > 1e-280 && ww > 1e-300 && ww < 1e300) ? 1.0 : 0.0;
+  return {wx * inv, wy * inv, wz * inv, k, fast};
+}
+
+// The general case: the same formulas with scaled norms, finite and accurate up to
+// eta ~ 700 (sqrt(sinh) and sqrt(cosh) keep the products from overflowing).
+Kernel aberrate_scaled(double e, double sqsh, double sqch, const glm::dvec3& n, const glm::dvec3& d) {
   const double mu = glm::dot(d, n);
   const glm::dvec3 perp = d - mu * n;
   // 1 - mu = |d - n|^2 / 2, stable as mu -> 1. Multiply by sinh / cosh through the
@@ -61,97 +90,135 @@ Kernel aberrate(double e, double sqsh, double sqch, const glm::dvec3& n, const g
 } // namespace
 
 Aberration::Aberration(const Velocity& v)
-    : rest_(v.at_rest()), n_(v.direction()), e_(std::exp(-v.rapidity())),
-      sqrt_sinh_(std::sqrt(std::sinh(v.rapidity()))), sqrt_cosh_(std::sqrt(std::cosh(v.rapidity()))) {}
+    : rest_(v.at_rest()), n_(v.direction()), e_(std::exp(-v.rapidity())), sinh_(std::sinh(v.rapidity())),
+      cosh_(std::cosh(v.rapidity())), sqrt_sinh_(std::sqrt(std::sinh(v.rapidity()))),
+      sqrt_cosh_(std::sqrt(std::cosh(v.rapidity()))) {}
 
-AberratedDirection Aberration::to_world(const glm::dvec3& d_observer) const {
-  if (rest_) return {d_observer, 1.0};
-  const Kernel r = aberrate(e_, sqrt_sinh_, sqrt_cosh_, n_, d_observer);
+AberratedDirection Aberration::kernel(const glm::dvec3& n, const glm::dvec3& d) const {
+  const FastKernel f = aberrate_fast(e_, sinh_, cosh_, n.x, n.y, n.z, d.x, d.y, d.z);
+  if (f.fast == 1.0) return {glm::dvec3(f.ox, f.oy, f.oz), f.k};
+  const Kernel r = aberrate_scaled(e_, sqrt_sinh_, sqrt_cosh_, n, d);
   return {r.direction, r.k};
 }
 
-void Aberration::to_world(std::span<const glm::dvec3> d_observer, std::span<glm::dvec3> direction,
-                          std::span<double> doppler) const {
-  const size_t n = d_observer.size();
-  if (rest_) {
-    for (size_t i = 0; i < n; ++i) {
-      direction[i] = d_observer[i];
-      doppler[i] = 1.0;
-    }
-    return;
-  }
-  // aberrate() with scaled_norm's common branch (scale 1) and k > 1e-300, in the same
-  // operations in the same order, so the results are its own; lanes outside that range
-  // are redone by aberrate() itself below. In chunks of plain arrays, so that the loop
-  // runs in SIMD lanes (square roots and divisions included).
+AberratedDirection Aberration::to_world(const glm::dvec3& d_observer) const {
+  if (rest_) return {d_observer, 1.0};
+  return kernel(n_, d_observer);
+}
+
+// The batch forms: aberrate_fast over chunks of plain arrays, so that the loop runs in SIMD
+// lanes (square roots and divisions included). `axes` null: the inputs are unit S'
+// directions; else they are in the axes' coordinates, d' = normalize((f z + r x) + u y)
+// (camera::Observer::to_frame's operations, in its order). Lanes outside the fast range
+// are redone by kernel(), which takes the same fast result where it is valid: to_world's
+// numbers, bit for bit.
+void Aberration::batch(std::span<const glm::dvec3> in, const Axes* axes, std::span<glm::dvec3> direction,
+                       std::span<double> doppler) const {
+  const size_t n = in.size();
   const double nx = n_.x, ny = n_.y, nz = n_.z;
-  const double e = e_, sqsh = sqrt_sinh_, sqch = sqrt_cosh_;
   constexpr size_t kChunk = 64;
-  // (The range test is kept per lane in doubles, 1 or 0: mixing int lanes into the
-  // double loop keeps GCC from vectorising it.)
-  bool all_fast = true;
   for (size_t base = 0; base < n; base += kChunk) {
     const size_t m = std::min(kChunk, n - base);
     double dx[kChunk], dy[kChunk], dz[kChunk], ox[kChunk], oy[kChunk], oz[kChunk], kk[kChunk], fast[kChunk];
     for (size_t i = 0; i < m; ++i) {
-      dx[i] = d_observer[base + i].x;
-      dy[i] = d_observer[base + i].y;
-      dz[i] = d_observer[base + i].z;
+      dx[i] = in[base + i].x;
+      dy[i] = in[base + i].y;
+      dz[i] = in[base + i].z;
+    }
+    if (axes) {
+      const glm::dvec3 r = axes->right, u = axes->up, f = axes->forward;
+      for (size_t i = 0; i < m; ++i) {
+        const double a = (f.x * dz[i] + r.x * dx[i]) + u.x * dy[i];
+        const double b = (f.y * dz[i] + r.y * dx[i]) + u.y * dy[i];
+        const double c = (f.z * dz[i] + r.z * dx[i]) + u.z * dy[i];
+        const double inv = 1.0 / std::sqrt((a * a + b * b) + c * c);
+        dx[i] = a * inv;
+        dy[i] = b * inv;
+        dz[i] = c * inv;
+      }
     }
     for (size_t i = 0; i < m; ++i) {
-      const double x = dx[i], y = dy[i], z = dz[i];
-      const double mu = (x * nx + y * ny) + z * nz;
-      const double px = x - mu * nx, py = y - mu * ny, pz = z - mu * nz;
-      const double ax = x - nx, ay = y - ny, az = z - nz;
-      const double sdn = std::max(std::max(std::abs(ax), std::abs(ay)), std::abs(az));
-      const double len = std::sqrt(ax * ax + ay * ay + az * az);
-      const double qs = sqsh * len, qc = sqch * len;
-      const double k = e + 0.5 * qs * qs;
-      const double par = e - 0.5 * qc * qc;
-      const double inv_k = 1.0 / k;
-      const double wx = (px + par * nx) * inv_k, wy = (py + par * ny) * inv_k, wz = (pz + par * nz) * inv_k;
-      const double so = std::max(std::max(std::abs(wx), std::abs(wy)), std::abs(wz));
-      const double inv_lo = 1.0 / std::sqrt(wx * wx + wy * wy + wz * wz);
-      ox[i] = wx * inv_lo;
-      oy[i] = wy * inv_lo;
-      oz[i] = wz * inv_lo;
-      kk[i] = k;
-      fast[i] = (sdn > 1e-100 && sdn < 1e100 && k > 1e-300 && so > 1e-100 && so < 1e100) ? 1.0 : 0.0;
+      const FastKernel f = aberrate_fast(e_, sinh_, cosh_, nx, ny, nz, dx[i], dy[i], dz[i]);
+      ox[i] = f.ox;
+      oy[i] = f.oy;
+      oz[i] = f.oz;
+      kk[i] = f.k;
+      fast[i] = f.fast;
     }
+    // (The range test is kept per lane in doubles, 1 or 0: mixing int lanes into the
+    // double loop keeps GCC from vectorising it.)
     double ok = 1.0;
     for (size_t i = 0; i < m; ++i) {
       direction[base + i] = glm::dvec3(ox[i], oy[i], oz[i]);
       doppler[base + i] = kk[i];
       ok = std::min(ok, fast[i]);
     }
-    all_fast = all_fast && ok == 1.0;
+    if (ok == 1.0) continue;
+    for (size_t i = 0; i < m; ++i) {
+      if (fast[i] == 1.0) continue;
+      const AberratedDirection w = kernel(n_, glm::dvec3(dx[i], dy[i], dz[i]));
+      direction[base + i] = w.direction;
+      doppler[base + i] = w.doppler;
+    }
   }
-  if (all_fast) return;
-  for (size_t i = 0; i < n; ++i) {
-    const Kernel r = aberrate(e_, sqrt_sinh_, sqrt_cosh_, n_, d_observer[i]);
-    direction[i] = r.direction;
-    doppler[i] = r.k;
+}
+
+void Aberration::to_world(std::span<const glm::dvec3> d_observer, std::span<glm::dvec3> direction,
+                          std::span<double> doppler) const {
+  if (rest_) {
+    for (size_t i = 0; i < d_observer.size(); ++i) {
+      direction[i] = d_observer[i];
+      doppler[i] = 1.0;
+    }
+    return;
   }
+  batch(d_observer, nullptr, direction, doppler);
+}
+
+void Aberration::to_world(std::span<const glm::dvec3> local, const Axes& axes,
+                          std::span<glm::dvec3> direction, std::span<double> doppler) const {
+  if (rest_) { // the rotation alone, as batch() computes it
+    for (size_t i = 0; i < local.size(); ++i) {
+      const glm::dvec3& l = local[i];
+      const glm::dvec3 r = axes.right, u = axes.up, f = axes.forward;
+      const double a = (f.x * l.z + r.x * l.x) + u.x * l.y;
+      const double b = (f.y * l.z + r.y * l.x) + u.y * l.y;
+      const double c = (f.z * l.z + r.z * l.x) + u.z * l.y;
+      const double inv = 1.0 / std::sqrt((a * a + b * b) + c * c);
+      direction[i] = glm::dvec3(a * inv, b * inv, c * inv);
+      doppler[i] = 1.0;
+    }
+    return;
+  }
+  batch(local, &axes, direction, doppler);
 }
 
 AberratedDirection Aberration::to_observer(const glm::dvec3& d_world) const {
   if (rest_) return {d_world, 1.0};
-  const Kernel r = aberrate(e_, sqrt_sinh_, sqrt_cosh_, -n_, d_world);
-  return {r.direction, 1.0 / r.k};
+  const AberratedDirection r = kernel(-n_, d_world);
+  return {r.direction, 1.0 / r.doppler};
+}
+
+// k of the kernel alone: e^-eta + sinh(eta) |d - m|^2 / 2 (m = n or -n), as aberrate_fast
+// computes it where that is in range, else through the scaled norm.
+double Aberration::k_only(const glm::dvec3& m, const glm::dvec3& d) const {
+  const glm::dvec3 a = d - m;
+  const double len2 = (a.x * a.x + a.y * a.y) + a.z * a.z;
+  const double k = e_ + sinh_ * (0.5 * len2);
+  if (len2 > 1e-280 && k < 1e150) return k;
+  double s = 0.0;
+  const double q = sqrt_sinh_ * scaled_norm(a, s) * s;
+  return e_ + 0.5 * q * q;
 }
 
 double Aberration::doppler_from_observer(const glm::dvec3& d_observer) const {
   if (rest_) return 1.0;
-  double s = 0.0;
-  const double q = sqrt_sinh_ * scaled_norm(d_observer - n_, s) * s;
-  return e_ + 0.5 * q * q;
+  return k_only(n_, d_observer);
 }
 
 double Aberration::doppler_from_world(const glm::dvec3& d_world) const {
   if (rest_) return 1.0;
-  double s = 0.0;
-  const double q = sqrt_sinh_ * scaled_norm(d_world + n_, s) * s;
-  return 1.0 / (e_ + 0.5 * q * q);
+  return 1.0 / k_only(-n_, d_world);
 }
 
 AberratedDirection observer_to_world(const Velocity& v, const glm::dvec3& d_observer) {

@@ -115,10 +115,15 @@ struct FrameContext {
       for (size_t i = 0; i < ns; ++i)
         if (b.ray[i] >= 0) b.observed[size_t(b.ray[i])] = b.camera[i];
     }
-    observer.to_frame(b.observed);
     b.world.resize(nr);
     b.doppler.resize(nr);
-    to_world(b.observed, b.world, b.doppler, c);
+    if (aberrate) { // camera axes to S' to S in one pass (the same numbers as the two steps)
+      c.aberrations += nr;
+      observer.to_world(b.observed, b.world, b.doppler);
+    } else {
+      observer.to_frame(b.observed);
+      to_world(b.observed, b.world, b.doppler, c);
+    }
     b.xyz.resize(nr);
     integrator.Li(observer.position(), b.world, b.doppler, b.xyz, c.in, b.scratch);
   }

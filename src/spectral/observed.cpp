@@ -105,8 +105,11 @@ glm::dvec3 observed_xyz(const LineSpectrum& lines, const SmoothSpectrum* modulat
   const bool shift = fx.doppler && D != 1.0;
   const double p = D == 1.0 ? 0.0 : line_exponent(fx);
   const bool plain = moderate_doppler(D);
-  const double factor = plain ? std::pow(D, p) : 0.0;
-  const double log_factor = p * std::log(D);
+  // D^-4 (the searchlight's, the common case) by products: within 2 ulps of pow's, at a
+  // fraction of its cost, and no under/overflow for moderate D (D^4 within 1e+-120).
+  const double d2 = D * D;
+  const double factor = !plain ? 0.0 : p == -4.0 ? 1.0 / (d2 * d2) : std::pow(D, p);
+  const double log_factor = plain ? 0.0 : p * std::log(D); // (only the extreme branch uses it)
   glm::dvec3 xyz(0.0);
   for (const SpectralLine& l : lines.lines) {
     const double lp = shift ? D * l.lambda_m : l.lambda_m;

@@ -49,6 +49,12 @@ public:
   // The same in place over a batch, in one loop (bit for bit: glm's normalize is
   // v * (1 / sqrt(dot(v, v)))).
   void to_frame(std::span<glm::dvec3> d) const;
+  // Camera-axes directions straight to world directions and their D: to_frame followed by
+  // the inverse aberration (relativity::Aberration's batch), bit for bit, in one pass.
+  void to_world(std::span<const glm::dvec3> camera_dirs, std::span<glm::dvec3> world,
+                std::span<double> doppler) const {
+    aberration_.to_world(camera_dirs, relativity::Aberration::Axes{right_, up_, forward_}, world, doppler);
+  }
 
 private:
   double time_;

@@ -19,8 +19,8 @@ struct AberratedDirection {
   double doppler;       // D of this ray (the same number whichever frame it came from)
 };
 
-// The aberration map of one velocity, with the boost's constants (exp(-eta),
-// sqrt(sinh eta), sqrt(cosh eta)) computed once: the per-ray form used by the renderer.
+// The aberration map of one velocity, with the boost's constants computed once: the
+// per-ray form used by the renderer.
 class Aberration {
 public:
   explicit Aberration(const Velocity& v);
@@ -29,9 +29,19 @@ public:
   // The same for many directions: direction[i], doppler[i] = to_world(d_observer[i]), bit
   // for bit (the render loop's batches). A tight loop over the batch, so that the rays'
   // square roots and divisions overlap; a direction outside the fast path's range (within
-  // 1e-100 of n, or at rapidities where 1/D overflows) takes to_world's own branch.
+  // 1e-140 of n, or D beyond 1e-150..1e150: eta >~ 345) takes to_world's own branch.
   // The spans have the same size.
   void to_world(std::span<const glm::dvec3> d_observer, std::span<glm::dvec3> direction,
+                std::span<double> doppler) const;
+  // Three orthonormal axes of S' (a camera's right, up and forward).
+  struct Axes {
+    glm::dvec3 right, up, forward;
+  };
+  // The same from directions in the axes' coordinates (any length, non-zero): each is
+  // first made the unit S' direction normalize((forward z + right x) + up y), with one
+  // rounding per operation in this order (camera::Observer::to_frame's), then aberrated;
+  // the same numbers as to_frame followed by the batch above, in one pass.
+  void to_world(std::span<const glm::dvec3> local, const Axes& axes, std::span<glm::dvec3> direction,
                 std::span<double> doppler) const;
   // Forward aberration, world -> observer; see world_to_observer.
   AberratedDirection to_observer(const glm::dvec3& d_world) const;
@@ -39,9 +49,16 @@ public:
   double doppler_from_world(const glm::dvec3& d_world) const;
 
 private:
+  void batch(std::span<const glm::dvec3> in, const Axes* axes, std::span<glm::dvec3> direction,
+             std::span<double> doppler) const;
+  // The aberration kernel with boost direction m (n or -n): direction and k (D or 1/D).
+  AberratedDirection kernel(const glm::dvec3& m, const glm::dvec3& d) const;
+  double k_only(const glm::dvec3& m, const glm::dvec3& d) const;
   bool rest_;
   glm::dvec3 n_;
-  double e_, sqrt_sinh_, sqrt_cosh_;
+  // exp(-eta), sinh(eta), cosh(eta), and their square roots for the scaled kernel
+  // (beyond eta ~ 345, where the fast kernel's squares leave its range).
+  double e_, sinh_, cosh_, sqrt_sinh_, sqrt_cosh_;
 };
 
 // Inverse aberration, observer -> world: the primary-ray step. `d_observer` must be unit.
