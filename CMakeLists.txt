@@ -36,6 +36,9 @@ add_compile_options(-Wall -Wextra)
 # sqrt instruction, so the render loop's batch loops run in SIMD lanes. (IEEE results are
 # unchanged: this is not -ffast-math.)
 add_compile_options(-fno-math-errno)
+# No fused multiply-adds unless written: the SIMD batch loops (some compiled for AVX2 as
+# well as the baseline, chosen at run time) must give the bits of their scalar forms.
+add_compile_options(-ffp-contract=off)
 if(RELRAY_WERROR)
   add_compile_options(-Werror)
 endif()

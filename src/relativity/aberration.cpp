@@ -112,10 +112,50 @@ AberratedDirection Aberration::to_world(const glm::dvec3& d_observer) const {
 // (camera::Observer::to_frame's operations, in its order). Lanes outside the fast range
 // are redone by kernel(), which takes the same fast result where it is valid: to_world's
 // numbers, bit for bit.
+namespace {
+
+// The SIMD part of one chunk of the batch: in place, the rotation into S' (axes non-null),
+// then aberrate_fast per lane into o*, k and fast. Compiled twice, for x86-64's baseline
+// (SSE2: two double lanes) and for AVX2 (four), the one the CPU runs chosen at load time
+// (GCC's target_clones). Both give the same bits: the same IEEE operations in the same
+// order (square roots and divisions are correctly rounded, and products are never fused
+// into FMAs: -ffp-contract=off, CMakeLists.txt), so images do not depend on the machine.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void chunk_kernel(std::size_t m, double e, double sh, double ch, const glm::dvec3& n,
+                  const Aberration::Axes* axes, double* __restrict dx, double* __restrict dy,
+                  double* __restrict dz, double* __restrict ox, double* __restrict oy, double* __restrict oz,
+                  double* __restrict kk, double* __restrict fast) {
+  // (__restrict: the arrays are distinct, which lets the loops run in SIMD lanes.)
+  const double nx = n.x, ny = n.y, nz = n.z;
+  if (axes) {
+    const glm::dvec3 r = axes->right, u = axes->up, f = axes->forward;
+    for (std::size_t i = 0; i < m; ++i) {
+      const double a = (f.x * dz[i] + r.x * dx[i]) + u.x * dy[i];
+      const double b = (f.y * dz[i] + r.y * dx[i]) + u.y * dy[i];
+      const double c = (f.z * dz[i] + r.z * dx[i]) + u.z * dy[i];
+      const double inv = 1.0 / std::sqrt((a * a + b * b) + c * c);
+      dx[i] = a * inv;
+      dy[i] = b * inv;
+      dz[i] = c * inv;
+    }
+  }
+  for (std::size_t i = 0; i < m; ++i) {
+    const FastKernel f = aberrate_fast(e, sh, ch, nx, ny, nz, dx[i], dy[i], dz[i]);
+    ox[i] = f.ox;
+    oy[i] = f.oy;
+    oz[i] = f.oz;
+    kk[i] = f.k;
+    fast[i] = f.fast;
+  }
+}
+
+} // namespace
+
 void Aberration::batch(std::span<const glm::dvec3> in, const Axes* axes, std::span<glm::dvec3> direction,
                        std::span<double> doppler) const {
   const size_t n = in.size();
-  const double nx = n_.x, ny = n_.y, nz = n_.z;
   constexpr size_t kChunk = 64;
   for (size_t base = 0; base < n; base += kChunk) {
     const size_t m = std::min(kChunk, n - base);
@@ -125,26 +165,7 @@ void Aberration::batch(std::span<const glm::dvec3> in, const Axes* axes, std::sp
       dy[i] = in[base + i].y;
       dz[i] = in[base + i].z;
     }
-    if (axes) {
-      const glm::dvec3 r = axes->right, u = axes->up, f = axes->forward;
-      for (size_t i = 0; i < m; ++i) {
-        const double a = (f.x * dz[i] + r.x * dx[i]) + u.x * dy[i];
-        const double b = (f.y * dz[i] + r.y * dx[i]) + u.y * dy[i];
-        const double c = (f.z * dz[i] + r.z * dx[i]) + u.z * dy[i];
-        const double inv = 1.0 / std::sqrt((a * a + b * b) + c * c);
-        dx[i] = a * inv;
-        dy[i] = b * inv;
-        dz[i] = c * inv;
-      }
-    }
-    for (size_t i = 0; i < m; ++i) {
-      const FastKernel f = aberrate_fast(e_, sinh_, cosh_, nx, ny, nz, dx[i], dy[i], dz[i]);
-      ox[i] = f.ox;
-      oy[i] = f.oy;
-      oz[i] = f.oz;
-      kk[i] = f.k;
-      fast[i] = f.fast;
-    }
+    chunk_kernel(m, e_, sinh_, cosh_, n_, axes, dx, dy, dz, ox, oy, oz, kk, fast);
     // (The range test is kept per lane in doubles, 1 or 0: mixing int lanes into the
     // double loop keeps GCC from vectorising it.)
     double ok = 1.0;

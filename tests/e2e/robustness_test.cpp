@@ -278,9 +278,11 @@ TEST(Robustness, InlineMeshArraysLoadWithoutTheirDocument) {
 
 // ---- Ctrl-C and SIGTERM (issue 9 item 6) ----
 
-// A render long enough to be interrupted in the middle (seconds, not milliseconds).
+// A render long enough to be interrupted in the middle (seconds, not milliseconds: about
+// 3 s on two cores of the development machine, which at 400x300 and 64 spp finished
+// within the tests' 0.7 s).
 std::filesystem::path slow_scene(const std::filesystem::path& dir) {
-  return write_text(dir / "slow.json", scene_text("slow.exr", 400, 300, 64));
+  return write_text(dir / "slow.json", scene_text("slow.exr", 640, 480, 256));
 }
 
 void expect_no_temporary_files(const std::filesystem::path& dir) {
@@ -301,7 +303,7 @@ TEST(Interrupt, CtrlCWritesTheFinishedTilesMarkedPartial) {
   EXPECT_NE(c.output().find("relray: interrupted (SIGINT)"), std::string::npos) << c.output();
   if (std::filesystem::exists(dir / "slow.exr")) {
     const Exr e = read_exr(dir / "slow.exr");
-    EXPECT_EQ(e.width, 400);
+    EXPECT_EQ(e.width, 640);
     const std::string partial = e.spec.get_string_attribute("relray:partial");
     EXPECT_NE(partial.find("pixels rendered"), std::string::npos) << partial;
     EXPECT_EQ(e.spec.get_string_attribute("relray:interrupted_by"), "SIGINT");
