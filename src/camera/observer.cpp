@@ -21,7 +21,7 @@ Observer Observer::from_camera(const scene::CameraDesc& c) {
 }
 
 void Observer::to_frame(std::span<glm::dvec3> d) const {
-  const glm::dvec3 f = forward_, r = right_, u = up_;
+  const relativity::Aberration::Axes a = axes();
   // In chunks of plain arrays, so that the loop runs in SIMD lanes.
   constexpr size_t kChunk = 64;
   for (size_t base = 0; base < d.size(); base += kChunk) {
@@ -32,16 +32,8 @@ void Observer::to_frame(std::span<glm::dvec3> d) const {
       y[i] = d[base + i].y;
       z[i] = d[base + i].z;
     }
-    for (size_t i = 0; i < m; ++i) {
-      // (f z + r x) + u y per component, as the vector expression associates.
-      const double a = (f.x * z[i] + r.x * x[i]) + u.x * y[i];
-      const double b = (f.y * z[i] + r.y * x[i]) + u.y * y[i];
-      const double c = (f.z * z[i] + r.z * x[i]) + u.z * y[i];
-      const double inv = 1.0 / std::sqrt((a * a + b * b) + c * c);
-      x[i] = a * inv;
-      y[i] = b * inv;
-      z[i] = c * inv;
-    }
+    for (size_t i = 0; i < m; ++i)
+      a.to_frame(x[i], y[i], z[i], x[i], y[i], z[i]);
     for (size_t i = 0; i < m; ++i)
       d[base + i] = glm::dvec3(x[i], y[i], z[i]);
   }

@@ -129,18 +129,9 @@ void chunk_kernel(std::size_t m, double e, double sh, double ch, const glm::dvec
                   double* __restrict kk, double* __restrict fast) {
   // (__restrict: the arrays are distinct, which lets the loops run in SIMD lanes.)
   const double nx = n.x, ny = n.y, nz = n.z;
-  if (axes) {
-    const glm::dvec3 r = axes->right, u = axes->up, f = axes->forward;
-    for (std::size_t i = 0; i < m; ++i) {
-      const double a = (f.x * dz[i] + r.x * dx[i]) + u.x * dy[i];
-      const double b = (f.y * dz[i] + r.y * dx[i]) + u.y * dy[i];
-      const double c = (f.z * dz[i] + r.z * dx[i]) + u.z * dy[i];
-      const double inv = 1.0 / std::sqrt((a * a + b * b) + c * c);
-      dx[i] = a * inv;
-      dy[i] = b * inv;
-      dz[i] = c * inv;
-    }
-  }
+  if (axes)
+    for (std::size_t i = 0; i < m; ++i)
+      axes->to_frame(dx[i], dy[i], dz[i], dx[i], dy[i], dz[i]);
   for (std::size_t i = 0; i < m; ++i) {
     const FastKernel f = aberrate_fast(e, sh, ch, nx, ny, nz, dx[i], dy[i], dz[i]);
     ox[i] = f.ox;
@@ -198,15 +189,10 @@ void Aberration::to_world(std::span<const glm::dvec3> d_observer, std::span<glm:
 
 void Aberration::to_world(std::span<const glm::dvec3> local, const Axes& axes,
                           std::span<glm::dvec3> direction, std::span<double> doppler) const {
-  if (rest_) { // the rotation alone, as batch() computes it
+  if (rest_) { // the rotation alone
     for (size_t i = 0; i < local.size(); ++i) {
-      const glm::dvec3& l = local[i];
-      const glm::dvec3 r = axes.right, u = axes.up, f = axes.forward;
-      const double a = (f.x * l.z + r.x * l.x) + u.x * l.y;
-      const double b = (f.y * l.z + r.y * l.x) + u.y * l.y;
-      const double c = (f.z * l.z + r.z * l.x) + u.z * l.y;
-      const double inv = 1.0 / std::sqrt((a * a + b * b) + c * c);
-      direction[i] = glm::dvec3(a * inv, b * inv, c * inv);
+      glm::dvec3& d = direction[i];
+      axes.to_frame(local[i].x, local[i].y, local[i].z, d.x, d.y, d.z);
       doppler[i] = 1.0;
     }
     return;

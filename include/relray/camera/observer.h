@@ -44,17 +44,19 @@ public:
   // order, so that a pinhole's (sx, sy, 1) becomes forward + sx right + sy up with one
   // rounding per operation.
   glm::dvec3 to_frame(const glm::dvec3& d) const {
-    return glm::normalize(forward_ * d.z + right_ * d.x + up_ * d.y);
+    glm::dvec3 r;
+    axes().to_frame(d.x, d.y, d.z, r.x, r.y, r.z);
+    return r;
   }
-  // The same in place over a batch, in one loop (bit for bit: glm's normalize is
-  // v * (1 / sqrt(dot(v, v)))).
+  // The same in place over a batch, in one loop (bit for bit).
   void to_frame(std::span<glm::dvec3> d) const;
   // Camera-axes directions straight to world directions and their D: to_frame followed by
   // the inverse aberration (relativity::Aberration's batch), bit for bit, in one pass.
   void to_world(std::span<const glm::dvec3> camera_dirs, std::span<glm::dvec3> world,
                 std::span<double> doppler) const {
-    aberration_.to_world(camera_dirs, relativity::Aberration::Axes{right_, up_, forward_}, world, doppler);
+    aberration_.to_world(camera_dirs, axes(), world, doppler);
   }
+  relativity::Aberration::Axes axes() const { return {right_, up_, forward_}; }
 
 private:
   double time_;

@@ -9,6 +9,7 @@
 
 #include "relray/relativity/velocity.h"
 
+#include <cmath>
 #include <glm/vec3.hpp>
 #include <span>
 
@@ -36,11 +37,22 @@ public:
   // Three orthonormal axes of S' (a camera's right, up and forward).
   struct Axes {
     glm::dvec3 right, up, forward;
+    // A direction (x, y, z) in these axes (any length, non-zero) as a unit S' direction:
+    // normalize((forward z + right x) + up y), one rounding per operation in this order
+    // (the one definition of the rotation: camera::Observer::to_frame and to_world below).
+    void to_frame(double x, double y, double z, double& ox, double& oy, double& oz) const {
+      const double a = (forward.x * z + right.x * x) + up.x * y;
+      const double b = (forward.y * z + right.y * x) + up.y * y;
+      const double c = (forward.z * z + right.z * x) + up.z * y;
+      const double inv = 1.0 / std::sqrt((a * a + b * b) + c * c);
+      ox = a * inv;
+      oy = b * inv;
+      oz = c * inv;
+    }
   };
-  // The same from directions in the axes' coordinates (any length, non-zero): each is
-  // first made the unit S' direction normalize((forward z + right x) + up y), with one
-  // rounding per operation in this order (camera::Observer::to_frame's), then aberrated;
-  // the same numbers as to_frame followed by the batch above, in one pass.
+  // The same from directions in the axes' coordinates: each is first made a unit S'
+  // direction (Axes::to_frame), then aberrated; the same numbers as Axes::to_frame followed
+  // by the batch above, in one pass.
   void to_world(std::span<const glm::dvec3> local, const Axes& axes, std::span<glm::dvec3> direction,
                 std::span<double> doppler) const;
   // Forward aberration, world -> observer; see world_to_observer.
