@@ -15,7 +15,7 @@ double scaled_norm(const glm::dvec3& a, double& scale) {
   scale = std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)});
   if (scale == 0.0) return 0.0;
   // Components within 1e-100..1e100: the squares neither under- nor overflow, so the
-  // plain length needs no scaling (and no divisions: this runs twice per primary ray).
+  // plain length needs no scaling (and no divisions).
   if (scale > 1e-100 && scale < 1e100) {
     const double len = std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
     scale = 1.0;
@@ -41,7 +41,9 @@ struct Kernel {
 // (d - mu n is exact in its zero components along an axis-aligned n, which keeps the tiny
 // perpendicular parts at high eta accurate; forming it as (d - n) + h n would not.)
 // Valid (`fast` 1) where |d - n|^2 and |w|^2 are normal and far from overflow:
-// |d - n| > 1e-140 and 1e-150 < k < 1e150 (eta up to ~345); elsewhere aberrate_scaled.
+// |d - n| > 1e-140 and k < 1e150, which is every direction up to eta ~ 345 and, beyond,
+// those with D < 1e150; elsewhere aberrate_scaled. (The lower test on |w|^2 = k^2 is
+// implied: k >= 2 sqrt(e^-eta sinh(eta) h) ~ |d - n| > 1e-140. It stays as a guard.)
 struct FastKernel {
   double ox, oy, oz, k, fast;
 };
@@ -118,8 +120,9 @@ namespace {
 // then aberrate_fast per lane into o*, k and fast. Compiled twice, for x86-64's baseline
 // (SSE2: two double lanes) and for AVX2 (four), the one the CPU runs chosen at load time
 // (GCC's target_clones). Both give the same bits: the same IEEE operations in the same
-// order (square roots and divisions are correctly rounded, and products are never fused
-// into FMAs: -ffp-contract=off, CMakeLists.txt), so images do not depend on the machine.
+// order (square roots and divisions are correctly rounded, and no product is fused into
+// an FMA: neither clone enables FMA, and -ffp-contract=off in CMakeLists.txt keeps it so
+// in builds that would), so images do not depend on the machine.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))
 #endif
@@ -214,7 +217,8 @@ double Aberration::k_only(const glm::dvec3& m, const glm::dvec3& d) const {
   const double k = e_ + sinh_ * (0.5 * len2);
   if (len2 > 1e-280 && k < 1e150) return k;
   double s = 0.0;
-  const double q = sqrt_sinh_ * scaled_norm(a, s) * s;
+  const double len = scaled_norm(a, s);
+  const double q = sqrt_sinh_ * (s * len); // as aberrate_scaled associates it: its D, bit for bit
   return e_ + 0.5 * q * q;
 }
 

@@ -82,9 +82,11 @@ struct FrameContext {
       bool last;          // the pixel's last sample
     };
     std::vector<Entry> entries;
-    std::vector<double> fx, fy;                      // film points
-    std::vector<std::int32_t> ray;                   // per film point: index into world, or -1
-    std::vector<glm::dvec3> camera, observed, world; // directions in camera axes, S' (unit), S (unit)
+    std::vector<double> fx, fy;    // film points
+    std::vector<std::int32_t> ray; // per film point: index into world, or -1
+    // Directions: in camera axes; those with a ray (still in camera axes, turned into S'
+    // in place by to_frame only when aberration is off); in S (unit).
+    std::vector<glm::dvec3> camera, observed, world;
     std::vector<char> has_ray;
     std::vector<double> doppler;
     std::vector<glm::dvec3> xyz;

@@ -24,8 +24,8 @@ TEST(ObserverBatch, ToWorldEqualsToFrameThenAberrationOneAtATime) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> g;
   const glm::dvec3 z(0, 0, 1);
-  // Rest, moderate and extreme rapidities (beyond ~345 every lane takes the scaled kernel),
-  // along the view and oblique to it.
+  // Rest, moderate and extreme rapidities (beyond ~345 the lanes with D >= 1e150 take the
+  // scaled kernel, the others stay fast), along the view and oblique to it.
   for (const double eta : {0.0, 0.3, 1.0, 5.0, 19.0, 300.0, 400.0, 700.0})
     for (const glm::dvec3& n : {z, glm::normalize(glm::dvec3(0.3, -0.2, 1.0))}) {
       const Observer obs(0.0, glm::dvec3(1, 2, 3), Velocity::from_rapidity(eta, n),

@@ -249,8 +249,10 @@ TEST(AberrationStability, AtRestIsIdentity) {
 namespace {
 
 // The batch form (the render loop's) gives to_world's numbers bit for bit, in the fast
-// lanes and where a lane falls back: directions within 1e-100 of n, and rapidities where
-// 1/D overflows (eta ~ 700 looking along the motion).
+// lanes and where a lane falls back to the scaled kernel: n itself (d - n = 0), and at
+// eta 700 the directions with D >= 1e150 (against the motion, -n among them). A direction
+// one ulp from n stays fast. (tests/camera/observer_batch_test.cpp adds a lane within
+// 1e-140 of an axis-aligned n.)
 TEST(AberrationBatch, EqualsOneDirectionAtATime) {
   std::mt19937_64 rng(7);
   for (const double eta : kEtas)
@@ -263,7 +265,7 @@ TEST(AberrationBatch, EqualsOneDirectionAtATime) {
       d.push_back(-n);
       if (slow_lane) {
         d.push_back(n);
-        d.push_back(glm::normalize(n + glm::dvec3(1e-120, 0.0, 0.0)));
+        d.push_back(glm::dvec3(std::nextafter(n.x, 2.0), n.y, n.z));
       }
       std::vector<glm::dvec3> dir(d.size());
       std::vector<double> D(d.size());

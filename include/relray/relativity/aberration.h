@@ -30,7 +30,7 @@ public:
   // The same for many directions: direction[i], doppler[i] = to_world(d_observer[i]), bit
   // for bit (the render loop's batches). A tight loop over the batch, so that the rays'
   // square roots and divisions overlap; a direction outside the fast path's range (within
-  // 1e-140 of n, or D beyond 1e-150..1e150: eta >~ 345) takes to_world's own branch.
+  // 1e-140 of n, or D of 1e150 or more, at eta >~ 345) takes to_world's own branch.
   // The spans have the same size.
   void to_world(std::span<const glm::dvec3> d_observer, std::span<glm::dvec3> direction,
                 std::span<double> doppler) const;
