@@ -16,6 +16,12 @@ namespace relray::geometry {
 
 namespace {
 
+// Any / all of three tests, every one evaluated and no branch taken (the arguments are
+// computed before the call): cheaper than || and && for the rarely true range prefilters
+// of the packet loops.
+bool any_of3(bool a, bool b, bool c) { return (int(a) | int(b) | int(c)) != 0; }
+bool all_of3(bool a, bool b, bool c) { return (int(a) & int(b) & int(c)) != 0; }
+
 RTCGeometry make_triangles(RTCDevice dev, const std::vector<glm::dvec3>& v,
                            const std::vector<glm::ivec3>& tri) {
   RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -551,7 +557,7 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
       if (!planes_.empty()) { // nearest_plane() with tnear 0, tfar infinite
         constexpr double fmin = double(std::numeric_limits<float>::min());
         // (Any |c| < fmin at all is rare: one branch-free test, and the zero checks only then.)
-        const bool small = (ax < fmin) | (ay < fmin) | (az < fmin);
+        const bool small = any_of3(ax < fmin, ay < fmin, az < fmin);
         const bool tiny =
             small && ((ax < fmin && ax != 0.0) || (ay < fmin && ay != 0.0) || (az < fmin && az != 0.0));
         const glm::dvec3 d = tiny ? dir : glm::dvec3(glm::vec3(dir));
@@ -566,8 +572,8 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
       }
       if (bvh_empty_) continue; // h is the answer
       constexpr double dmax = std::numeric_limits<double>::max();
-      if (!((ax <= dmax) & (ay <= dmax) & (az <= dmax))) // NaN fails the test too
-        check_ray(Ray{origin, dir});                     // throws, with check_ray's message
+      if (!all_of3(ax <= dmax, ay <= dmax, az <= dmax)) // NaN fails the test too
+        check_ray(Ray{origin, dir});                    // throws, with check_ray's message
       rh.ray.dir_x[k] = float(dir.x);
       rh.ray.dir_y[k] = float(dir.y);
       rh.ray.dir_z[k] = float(dir.z);
@@ -690,7 +696,7 @@ void SceneGeometry::occluded_along(const glm::dvec3& direction, std::span<const 
         }
       }
       if (bvh_empty_) continue;
-      if (!((std::abs(org.x) <= kNear) & (std::abs(org.y) <= kNear) & (std::abs(org.z) <= kNear))) {
+      if (!all_of3(std::abs(org.x) <= kNear, std::abs(org.y) <= kNear, std::abs(org.z) <= kNear)) {
         // (a far origin on a far plane hit: traceable() moves it, as occluded_packets does)
         bool misses_bvh = false;
         const Ray t = traceable(Ray{org, direction, 0.0, inf}, misses_bvh);
