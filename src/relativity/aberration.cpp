@@ -93,8 +93,7 @@ Kernel aberrate_scaled(double e, double sqsh, double sqch, const glm::dvec3& n, 
 
 Aberration::Aberration(const Velocity& v)
     : rest_(v.at_rest()), n_(v.direction()), e_(std::exp(-v.rapidity())), sinh_(std::sinh(v.rapidity())),
-      cosh_(std::cosh(v.rapidity())), sqrt_sinh_(std::sqrt(std::sinh(v.rapidity()))),
-      sqrt_cosh_(std::sqrt(std::cosh(v.rapidity()))) {}
+      cosh_(std::cosh(v.rapidity())), sqrt_sinh_(std::sqrt(sinh_)), sqrt_cosh_(std::sqrt(cosh_)) {}
 
 AberratedDirection Aberration::kernel(const glm::dvec3& n, const glm::dvec3& d) const {
   const FastKernel f = aberrate_fast(e_, sinh_, cosh_, n.x, n.y, n.z, d.x, d.y, d.z);
@@ -112,8 +111,8 @@ AberratedDirection Aberration::to_world(const glm::dvec3& d_observer) const {
 // lanes (square roots and divisions included). `axes` null: the inputs are unit S'
 // directions; else they are in the axes' coordinates, d' = normalize((f z + r x) + u y)
 // (camera::Observer::to_frame's operations, in its order). Lanes outside the fast range
-// are redone by kernel(), which takes the same fast result where it is valid: to_world's
-// numbers, bit for bit.
+// are redone by aberrate_scaled, as kernel() would redo them: to_world's numbers, bit for
+// bit.
 namespace {
 
 // The SIMD part of one chunk of the batch: in place, the rotation into S' (axes non-null),
@@ -171,9 +170,9 @@ void Aberration::batch(std::span<const glm::dvec3> in, const Axes* axes, std::sp
     if (ok == 1.0) continue;
     for (size_t i = 0; i < m; ++i) {
       if (fast[i] == 1.0) continue;
-      const AberratedDirection w = kernel(n_, glm::dvec3(dx[i], dy[i], dz[i]));
+      const Kernel w = aberrate_scaled(e_, sqrt_sinh_, sqrt_cosh_, n_, glm::dvec3(dx[i], dy[i], dz[i]));
       direction[base + i] = w.direction;
-      doppler[base + i] = w.doppler;
+      doppler[base + i] = w.k;
     }
   }
 }
