@@ -84,8 +84,14 @@ set(RELRAY_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 # One static library per module, linked one way:
 # relativity -> spectral -> scene -> geometry -> camera -> render -> io -> cli.
 function(relray_module name)
-  cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS;SUBDIRS" ${ARGN})
   file(GLOB _src CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp")
+  # A module's own sub-folders (src/scene/gltf/): named, so that src/io/oiio/ (a separate
+  # shared library) stays out of relray_io.
+  foreach(_sub IN LISTS M_SUBDIRS)
+    file(GLOB _sub_src CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/${_sub}/*.cpp")
+    list(APPEND _src ${_sub_src})
+  endforeach()
   add_library(relray_${name} STATIC ${_src})
   target_include_directories(relray_${name} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
   target_link_libraries(relray_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
@@ -97,7 +103,7 @@ endfunction()
 
 relray_module(relativity DEPS glm::glm)
 relray_module(spectral DEPS relray_relativity)
-relray_module(scene DEPS relray_spectral nlohmann_json::nlohmann_json PRIVATE_DEPS TinyGLTF::TinyGLTF ZLIB::ZLIB OpenSSL::Crypto)
+relray_module(scene SUBDIRS gltf DEPS relray_spectral nlohmann_json::nlohmann_json PRIVATE_DEPS TinyGLTF::TinyGLTF ZLIB::ZLIB OpenSSL::Crypto)
 relray_module(geometry DEPS relray_scene PRIVATE_DEPS embree)
 relray_module(camera DEPS relray_geometry)
 relray_module(render DEPS relray_camera TBB::tbb)

@@ -223,8 +223,8 @@ void SceneGeometry::add_instances(const scene::Scene& sc, int oi) {
     object_of_geom_[id] = oi;
     // Normals transform with the inverse transpose; it also keeps a mirrored node's faces
     // facing out (a negative determinant flips the winding, glTF 2.0 section 3.7.4).
-    instance_of_geom_[id] =
-        Instance{meshes_[mi].get(), glm::transpose(glm::inverse(glm::dmat3(in.transform)))};
+    instance_of_geom_[id] = Instance{meshes_[mi].get(), glm::transpose(glm::inverse(glm::dmat3(in.transform))),
+                                     glm::dmat3(in.transform)};
     ++stats_.instances;
     stats_.instanced_triangles += (long long)meshes_[mi]->triangle_count();
   }
@@ -343,13 +343,35 @@ void SceneGeometry::end_intersect(const glm::dvec3& origin, const glm::dvec3& di
     if (!prim.normals.empty()) {
       glm::dvec3 s(0.0);
       const double w[3] = {1.0 - h.u - h.v, h.u, h.v};
+      std::size_t vi[3];
       for (int k = 0; k < 3; ++k) {
-        const std::size_t vi = prim.indices[3 * std::size_t(h.primitive) + std::size_t(k)];
-        s += w[k] * glm::dvec3(prim.normals[3 * vi], prim.normals[3 * vi + 1], prim.normals[3 * vi + 2]);
+        vi[k] = prim.indices[3 * std::size_t(h.primitive) + std::size_t(k)];
+        s += w[k] * glm::dvec3(prim.normals[3 * vi[k]], prim.normals[3 * vi[k] + 1], prim.normals[3 * vi[k] + 2]);
       }
-      s = inst->normal_matrix * s;
-      const double sl = glm::length(s);
-      if (sl > 0.0 && std::isfinite(sl)) h.shading_normal = glm::dot(s, n) < 0.0 ? -s / sl : s / sl;
+      const glm::dvec3 placed = inst->normal_matrix * s;
+      const double sl = glm::length(placed);
+      if (sl > 0.0 && std::isfinite(sl)) {
+        const bool flip = glm::dot(placed, n) < 0.0;
+        h.shading_normal = flip ? -placed / sl : placed / sl;
+        // Hanika's smooth point (Hit::smooth_offset), in the mesh's own coordinates: the
+        // hit p lifted along each vertex normal n_k by the depth of p below that vertex's
+        // tangent plane, max(0, -(p - p_k).n_k), weighted by its barycentric coordinate;
+        // the normals on the viewer's side, as the shading normal is. On a flat region
+        // (normals equal to the face's) every depth is 0 and the hit stays where it is.
+        glm::dvec3 p(0.0), lift(0.0);
+        for (int k = 0; k < 3; ++k)
+          p += w[k] * glm::dvec3(prim.positions[3 * vi[k]], prim.positions[3 * vi[k] + 1],
+                                 prim.positions[3 * vi[k] + 2]);
+        for (int k = 0; k < 3; ++k) {
+          glm::dvec3 nk(prim.normals[3 * vi[k]], prim.normals[3 * vi[k] + 1], prim.normals[3 * vi[k] + 2]);
+          if (flip) nk = -nk;
+          const glm::dvec3 pk(prim.positions[3 * vi[k]], prim.positions[3 * vi[k] + 1],
+                              prim.positions[3 * vi[k] + 2]);
+          const double depth = glm::dot(p - pk, nk);
+          if (depth < 0.0) lift -= (w[k] * depth) * nk;
+        }
+        h.smooth_offset = inst->linear * lift;
+      }
     }
   }
 }

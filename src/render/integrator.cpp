@@ -20,13 +20,52 @@ double shadow_offset(const glm::dvec3& origin, const geometry::Hit& hit) {
   return 64.0 * 0x1.0p-24 * std::max(mag, 1e-30);
 }
 
-// The per-hit weight of a textured material's terms: Y of factor x texel (Rec.709 linear
-// RGB), a reflectance clamped to [0, 1]; 1 for an untextured material.
-double texture_weight(const PreparedMaterial& m, const geometry::Hit& hit) {
-  if (!m.texture || m.per_hit_reflectance) return 1.0;
-  const glm::dvec3 rgb = m.factor * sample_bilinear(*m.texture, hit_uv0(hit));
-  const double y = 0.2126729 * rgb.r + 0.7151522 * rgb.g + 0.0721750 * rgb.b;
-  return m.emitter ? std::max(0.0, y) : std::clamp(y, 0.0, 1.0);
+// Where a shadow ray toward `to_light` leaves the hit: from the point on the smooth surface
+// the shading normals describe (Hit::smooth_offset, Hanika 2021), moved off the
+// triangle's plane to the light's side of it. From the flat triangle itself, shadow rays of
+// lights grazing a coarse smooth-normal mesh hit the neighbouring triangles and leave black
+// facets along the terminator; toward a light behind the plane (the shading normal facing
+// it, the geometric normal not) a ray offset to the viewer's side would hit its own
+// triangle.
+glm::dvec3 shadow_origin(const geometry::Hit& hit, double eps, const glm::dvec3& to_light) {
+  const double side = glm::dot(hit.normal, to_light) >= 0.0 ? eps : -eps;
+  return hit.position + hit.smooth_offset + side * hit.normal;
+}
+
+// What a surface hit gives before its lights (one rule for both forms of Li and for
+// shade): the material, the per-hit reflectance of a glTF base colour, and the emission.
+struct SurfaceAtHit {
+  int material = -1;
+  const PreparedMaterial* m = nullptr;
+  spectral::SigmoidPolynomial rho; // per_hit_reflectance
+  // Emission (m->emitter alone, or m->emits on top of the reflection): its weight, and for
+  // a textured glTF emission the hit's upsampled chromaticity.
+  double emission_weight = 1.0;
+  bool emission_rho = false;
+  spectral::SigmoidPolynomial erho;
+};
+
+SurfaceAtHit surface_at(const PreparedScene& scene, const geometry::Hit& hit) {
+  SurfaceAtHit s;
+  s.material =
+      hit.surface ? hit.surface->material : scene.objects()[size_t(hit.object)].material_at(hit.position);
+  s.m = &scene.shading().materials[size_t(s.material)];
+  const PreparedMaterial& m = *s.m;
+  const spectral::RgbToSpectrumTable* table =
+      m.per_hit_reflectance || m.per_hit_emission ? &spectral::RgbToSpectrumTable::shared() : nullptr;
+  // The base colour's upsampling (linear Rec.709, clamped to [0, 1] by the lookup).
+  if (m.per_hit_reflectance) s.rho = table->lookup(m.base.at(hit));
+  if (m.per_hit_emission) {
+    // The RGB radiance of c: max(c) x (the chromaticity c / max(c) upsampled) x white's.
+    const glm::dvec3 c = m.emission_colour.at(hit);
+    const double peak = std::max({c.r, c.g, c.b});
+    s.emission_weight = peak > 0.0 && std::isfinite(peak) ? peak : 0.0;
+    if (s.emission_weight > 0.0) {
+      s.emission_rho = true;
+      s.erho = table->lookup(c / peak);
+    }
+  }
+  return s;
 }
 
 // The shading of a world ray (docs/physics.md section 3): calls visit(term, weight, alone)
@@ -43,28 +82,24 @@ geometry::Hit visit_terms(const PreparedScene& scene, const geometry::Ray& ray, 
     if (shading.has_background) visit(shading.background, 1.0, true, nullptr);
     return hit;
   }
-  material =
-      hit.surface ? hit.surface->material : scene.objects()[size_t(hit.object)].material_at(hit.position);
-  const PreparedMaterial& m = shading.materials[size_t(material)];
-  const double k = texture_weight(m, hit);
+  const SurfaceAtHit s = surface_at(scene, hit);
+  material = s.material;
+  const PreparedMaterial& m = *s.m;
   if (m.emitter) {
-    visit(m.emission, k, true, nullptr);
+    visit(m.emission, 1.0, true, nullptr);
     return hit;
   }
-  // A textured Lambert glTF surface: its reflectance spectrum at this hit, the RGB
-  // upsampling of factor x texel (linear Rec.709, clamped to [0, 1] by the lookup).
-  spectral::SigmoidPolynomial rho;
-  if (m.per_hit_reflectance)
-    rho = spectral::RgbToSpectrumTable::shared().lookup(m.factor * sample_bilinear(*m.texture, hit_uv0(hit)));
+  if (m.emits && s.emission_weight > 0.0)
+    visit(m.emission, s.emission_weight, false, s.emission_rho ? &s.erho : nullptr);
   const double eps = shadow_offset(ray.origin, hit);
   for (size_t l = 0; l < shading.lights.size(); ++l) {
     const double cos_theta = glm::dot(hit.shading_normal, shading.lights[l].to_light);
     if (cos_theta <= 0.0) continue;
-    const geometry::Ray sray{hit.position + eps * hit.normal, shading.lights[l].to_light, 0.0,
-                             std::numeric_limits<double>::infinity()};
+    const geometry::Ray sray{shadow_origin(hit, eps, shading.lights[l].to_light), shading.lights[l].to_light,
+                             0.0, std::numeric_limits<double>::infinity()};
     ++c.shadow;
     if (scene.geometry().occluded(sray)) continue;
-    visit(m.per_light[l], k * cos_theta, false, m.per_hit_reflectance ? &rho : nullptr);
+    visit(m.per_light[l], cos_theta, false, m.per_hit_reflectance ? &s.rho : nullptr);
   }
   return hit;
 }
@@ -78,7 +113,7 @@ glm::dvec3 Integrator::Li(const geometry::Ray& ray, double D, IntegratorCounters
   visit_terms(scene_, ray, c, material,
               [&](const RadianceTerm& t, double weight, bool alone, const spectral::SigmoidPolynomial* rho) {
                 ++c.spectral;
-                if (alone) // weight 1 but for textured emitters (1 * x is x, bit for bit)
+                if (alone) // weight 1 (1 * x is x, bit for bit)
                   xyz = weight * sensor.observe(t, D);
                 else
                   xyz += weight * (rho ? sensor.observe_reflected(t, *rho, D) : sensor.observe(t, D));
@@ -113,19 +148,19 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
       }
       continue;
     }
-    const int material =
-        hit.surface ? hit.surface->material : scene_.objects()[size_t(hit.object)].material_at(hit.position);
-    const PreparedMaterial& m = shading.materials[size_t(material)];
-    const double k = texture_weight(m, hit);
+    const SurfaceAtHit s = surface_at(scene_, hit);
+    const PreparedMaterial& m = *s.m;
     if (m.emitter) {
       ++c.spectral;
-      xyz[i] = k * sensor.observe(m.emission, D[i]);
+      xyz[i] = sensor.observe(m.emission, D[i]);
       continue;
     }
-    spectral::SigmoidPolynomial rho;
-    if (m.per_hit_reflectance)
-      rho =
-          spectral::RgbToSpectrumTable::shared().lookup(m.factor * sample_bilinear(*m.texture, hit_uv0(hit)));
+    // The emission first, then the lit lights: the order visit_terms sums them in.
+    if (m.emits && s.emission_weight > 0.0) {
+      ++c.spectral;
+      xyz[i] = s.emission_weight * (s.emission_rho ? sensor.observe_reflected(m.emission, s.erho, D[i])
+                                                   : sensor.observe(m.emission, D[i]));
+    }
     const double eps = shadow_offset(origin, hit);
     for (size_t l = 0; l < nl; ++l) {
       const double cos_theta = glm::dot(hit.shading_normal, shading.lights[l].to_light);
@@ -137,10 +172,10 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
       lit.light = std::uint32_t(l);
       lit.ray = std::uint32_t(b.shadow[l].size());
       lit.term = &m.per_light[l];
-      lit.weight = k * cos_theta;
+      lit.weight = cos_theta;
       lit.textured = m.per_hit_reflectance;
-      if (lit.textured) lit.rho = rho;
-      b.shadow[l].push_back(hit.position + eps * hit.normal);
+      if (lit.textured) lit.rho = s.rho;
+      b.shadow[l].push_back(shadow_origin(hit, eps, shading.lights[l].to_light));
     }
   }
   // Each light's shadow rays share its direction: traced together (one packet loop per

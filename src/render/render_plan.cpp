@@ -46,7 +46,7 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
         "material '" + (i < scene.material_names().size() ? scene.material_names()[i] : std::to_string(i)) +
         "'";
     const PreparedMaterial& pm = m.materials[i];
-    if (pm.emitter) add(pm.emission, name + " emission");
+    if (pm.emitter || pm.emits) add(pm.emission, name + " emission");
     for (size_t l = 0; l < pm.per_light.size(); ++l)
       add(pm.per_light[l], name + " x light " + std::to_string(l));
   }

@@ -173,16 +173,38 @@ ShadingModel prepare_shading(const scene::Scene& sc, const SpectralSensor& senso
     m.lights.push_back(pl);
   }
   const double inv_pi = 1.0 / std::numbers::pi;
+  // A texture's decoded texels, shared with the scene.
+  const auto bound = [&](const scene::TextureRef& ref) {
+    BoundTexture b;
+    if (ref.used()) b.texture = sc.textures[std::size_t(ref.texture)];
+    b.ref = ref;
+    return b;
+  };
   for (const scene::MaterialDesc& mat : sc.materials) {
     PreparedMaterial pm;
-    if (mat.texture >= 0) {
-      pm.texture = sc.textures[std::size_t(mat.texture)];
-      pm.factor = mat.factor;
-      pm.per_hit_reflectance = mat.type == scene::MaterialDesc::Type::Lambert;
-      // Load the upsampling table here, before any pixel, so that a missing or invalid
-      // data file stops the run with its one-line error and no output.
-      if (pm.per_hit_reflectance) spectral::RgbToSpectrumTable::shared();
+    if (mat.per_hit_colour() && mat.type == scene::MaterialDesc::Type::Lambert) {
+      pm.per_hit_reflectance = true;
+      pm.base.factor = mat.factor;
+      pm.base.texture = bound(mat.texture);
+      pm.base.vertex_colours = mat.vertex_colours;
     }
+    if (mat.emission) {
+      const scene::SurfaceEmission& e = *mat.emission;
+      pm.emits = true;
+      if (e.texture.used()) {
+        pm.per_hit_emission = true;
+        pm.emission_colour.factor = e.factor;
+        pm.emission_colour.texture = bound(e.texture);
+        // White's RGB radiance is D65 alone (its upsampling is flat 1): the per-hit
+        // chromaticity multiplies it as rho.
+        pm.emission.smooth = spectral::rgb_radiance_spectrum(glm::dvec3(e.luminance));
+      } else {
+        pm.emission = emission_term(e.spectrum, 1.0);
+      }
+    }
+    // Load the upsampling table here, before any pixel, so that a missing or invalid data
+    // file stops the run with its one-line error and no output.
+    if (pm.per_hit_reflectance || pm.per_hit_emission) spectral::RgbToSpectrumTable::shared();
     if (mat.type == scene::MaterialDesc::Type::Emitter) {
       pm.emitter = true;
       pm.emission = emission_term(mat.spectrum, mat.scale);

@@ -29,16 +29,45 @@ double bounded(double x) { return std::isfinite(x) ? std::clamp(x, -0x1p40, 0x1p
 
 } // namespace
 
-glm::dvec2 hit_uv0(const geometry::Hit& hit) {
+glm::dvec2 hit_uv(const geometry::Hit& hit, int set) {
   const scene::MeshPrimitive* p = hit.surface;
-  if (!p || p->uv0.empty()) return glm::dvec2(0.0);
+  const std::vector<float>* uvs = p ? (set == 1 ? &p->uv1 : &p->uv0) : nullptr;
+  if (!uvs || uvs->empty()) return glm::dvec2(0.0);
   const double w[3] = {1.0 - hit.u - hit.v, hit.u, hit.v};
   glm::dvec2 uv(0.0);
   for (int k = 0; k < 3; ++k) {
     const std::size_t vi = p->indices[3 * std::size_t(hit.primitive) + std::size_t(k)];
-    uv += w[k] * glm::dvec2(p->uv0[2 * vi], p->uv0[2 * vi + 1]);
+    uv += w[k] * glm::dvec2((*uvs)[2 * vi], (*uvs)[2 * vi + 1]);
   }
   return uv;
+}
+
+glm::dvec3 hit_colour(const geometry::Hit& hit) {
+  const scene::MeshPrimitive* p = hit.surface;
+  if (!p || p->colours.empty()) return glm::dvec3(1.0);
+  const double w[3] = {1.0 - hit.u - hit.v, hit.u, hit.v};
+  glm::dvec3 c(0.0);
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t vi = p->indices[3 * std::size_t(hit.primitive) + std::size_t(k)];
+    c += w[k] * glm::dvec3(p->colours[3 * vi], p->colours[3 * vi + 1], p->colours[3 * vi + 2]);
+  }
+  return glm::clamp(c, 0.0, 1.0); // barycentric rounding may step just outside [0, 1]
+}
+
+glm::dvec3 BoundTexture::at(const geometry::Hit& hit) const {
+  glm::dvec2 uv = hit_uv(hit, ref.texcoord);
+  if (ref.transformed) {
+    const double* m = ref.m;
+    uv = glm::dvec2(m[0] * uv.x + m[2] * uv.y + m[4], m[1] * uv.x + m[3] * uv.y + m[5]);
+  }
+  return sample_bilinear(*texture, uv);
+}
+
+glm::dvec3 HitColour::at(const geometry::Hit& hit) const {
+  glm::dvec3 c = factor;
+  if (texture.texture) c *= texture.at(hit);
+  if (vertex_colours) c *= hit_colour(hit);
+  return c;
 }
 
 glm::dvec3 sample_bilinear(const scene::TextureDesc& t, const glm::dvec2& uv) {

@@ -1,6 +1,9 @@
 // The human-readable scene summary printed by `relray info`.
 #include "relray/scene/scene_loader.h"
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <sstream>
 
 namespace relray::scene {
@@ -39,6 +42,16 @@ std::string material_name(const Scene& scene, int index) {
 
 } // namespace
 
+namespace {
+// "texture [2] name (UV 1, transformed)".
+std::string texture_ref(const Scene& scene, const TextureRef& t) {
+  std::string s = "texture [" + std::to_string(t.texture) + "] " + scene.textures[std::size_t(t.texture)]->name;
+  if (t.texcoord != 0 || t.transformed)
+    s += std::string(" (UV ") + std::to_string(t.texcoord) + (t.transformed ? ", KHR_texture_transform)" : ")");
+  return s;
+}
+} // namespace
+
 std::string describe_scene(const Scene& scene) {
   std::ostringstream s;
   // Enough digits to tell beta = 0.9999999985 from 0.999999999.
@@ -59,6 +72,7 @@ std::string describe_scene(const Scene& scene) {
     s << "fov " << c.fov_deg << " deg (" << (c.fov_axis == 'y' ? "vertical" : "horizontal") << ")\n";
   s << "  event: ct = " << c.time << ", position " << vec(c.position) << "\n";
   s << "  forward " << vec(c.forward) << ", up " << vec(c.up) << " (in the observer frame)\n";
+  if (!scene.camera_source.empty()) s << "  placed by the glTF camera " << scene.camera_source << "\n";
   if (c.velocity.at_rest()) {
     s << "  velocity: at rest\n";
   } else {
@@ -70,8 +84,8 @@ std::string describe_scene(const Scene& scene) {
   s << "lights: " << scene.lights.size() << "\n";
   for (std::size_t i = 0; i < scene.lights.size(); ++i) {
     const LightDesc& l = scene.lights[i];
-    s << "  [" << i << "] directional, to light " << vec(l.direction_to_light) << ", " << spectrum(l.spectrum)
-      << ", " << l.illuminance_lux << " lux\n";
+    s << "  [" << i << "] " << (l.name.empty() ? "" : l.name + ": ") << "directional, to light "
+      << vec(l.direction_to_light) << ", " << spectrum(l.spectrum) << ", " << l.illuminance_lux << " lux\n";
   }
 
   s << "materials: " << scene.materials.size() << "\n";
@@ -81,10 +95,20 @@ std::string describe_scene(const Scene& scene) {
       s << "  [" << i << "] " << m.name << ": lambert, reflectance " << spectrum(m.spectrum);
     else
       s << "  [" << i << "] " << m.name << ": emitter, " << spectrum(m.spectrum) << " x " << m.scale;
-    if (m.texture >= 0)
-      s << (m.type == MaterialDesc::Type::Lambert ? " x per hit the RGB upsampling of " : " x luminance of ")
-        << vec(m.factor) << " x texture [" << m.texture << "] "
-        << scene.textures[std::size_t(m.texture)]->name;
+    if (m.per_hit_colour()) {
+      s << " x per hit the RGB upsampling of " << vec(m.factor);
+      if (m.texture.used()) s << " x " << texture_ref(scene, m.texture);
+      if (m.vertex_colours) s << " x COLOR_0";
+    }
+    if (m.emission) {
+      const SurfaceEmission& e = *m.emission;
+      s << "; emits ";
+      if (e.texture.used())
+        s << "per hit the RGB radiance of " << vec(e.factor) << " x " << texture_ref(scene, e.texture) << " x "
+          << e.luminance << " cd/m^2";
+      else
+        s << spectrum(e.spectrum);
+    }
     s << "\n";
   }
 
@@ -114,9 +138,26 @@ std::string describe_scene(const Scene& scene) {
         tris += scene.meshes[std::size_t(in.mesh)]->triangle_count();
       s << ", " << o.gltf_file.string() << ", " << o.instances.size() << " instances, " << tris
         << " triangles placed";
-      for (const InstanceDesc& in : o.instances)
+      // The world bounds, and how far from their centre the camera frames them: the
+      // bounding sphere (radius r) fills the camera's narrower field of view 2a at
+      // distance r / sin(a) (pinhole; for other models the pinhole fov is assumed).
+      const glm::dvec3 size = o.bounds_max - o.bounds_min, centre = 0.5 * (o.bounds_min + o.bounds_max);
+      const double r = 0.5 * glm::length(size);
+      const double aspect = double(c.width) / double(c.height);
+      const double half = 0.5 * c.fov_deg * std::numbers::pi / 180.0;
+      const double t = std::tan(half);
+      const double narrow = c.fov_axis == 'x' ? std::atan(aspect >= 1 ? t / aspect : t)
+                                              : std::atan(aspect >= 1 ? t : t * aspect);
+      s << "\n      bounds " << vec(o.bounds_min) << " to " << vec(o.bounds_max) << " (size " << vec(size)
+        << ", centre " << vec(centre) << "); a camera " << r / std::sin(narrow)
+        << " units from the centre frames it at fov " << c.fov_deg << " deg";
+      const std::size_t shown = std::min<std::size_t>(o.instances.size(), 32);
+      for (std::size_t k = 0; k < shown; ++k) {
+        const InstanceDesc& in = o.instances[k];
         s << "\n      instance " << in.node << ": mesh [" << in.mesh << "] "
           << scene.meshes[std::size_t(in.mesh)]->name;
+      }
+      if (shown < o.instances.size()) s << "\n      ... and " << o.instances.size() - shown << " more instances";
       break;
     }
     }
@@ -131,7 +172,8 @@ std::string describe_scene(const Scene& scene) {
         << m.triangle_count() << " triangles";
       for (const MeshPrimitive& p : m.primitives)
         s << "; " << p.vertex_count() << " vertices" << (p.normals.empty() ? " (geometric normals)" : "")
-          << (p.uv0.empty() ? "" : " with UV 0") << ", material " << material_name(scene, p.material);
+          << (p.uv0.empty() ? "" : " with UV 0") << (p.uv1.empty() ? "" : ", UV 1")
+          << (p.colours.empty() ? "" : ", COLOR_0") << ", material " << material_name(scene, p.material);
       s << "\n";
     }
   }

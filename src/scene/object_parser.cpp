@@ -1,5 +1,5 @@
 // Scene objects: analytic shapes and triangle meshes.
-#include "gltf_loader.h"
+#include "gltf/loader.h"
 #include "inline_mesh_text.h"
 #include "sections.h"
 
@@ -223,6 +223,14 @@ void read_gltf(ObjectReader& r, ObjectDesc& obj, Scene& scene) {
   }
   req.transform = read_transform(r);
   req.emissive_luminance = r.number("emissive_luminance", Range::at_least(0), 1000.0);
+  if (const Json* l = r.find("lights")) req.import_lights = read_bool(ctx, *l, r.path_of("lights"));
+  if (const Json* c = r.find("camera")) {
+    req.camera_path = r.path_of("camera");
+    if (c->is_string())
+      req.camera_name = read_string(ctx, *c, req.camera_path);
+    else
+      req.camera_node = read_integer(ctx, *c, req.camera_path, 0);
+  }
   r.finish();
   if (file.empty()) ctx.fail(req.path, "expected a glTF file name (.gltf or .glb), got an empty string");
   req.file = ctx.base_dir() / std::filesystem::path(file);

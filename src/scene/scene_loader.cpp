@@ -169,6 +169,14 @@ Scene build_scene(const std::string& text, const std::string& name, const std::f
   if (const Json* m = r.find("materials")) scene.materials = detail::parse_materials(ctx, *m, "materials");
   if (const Json* o = r.find("objects"))
     detail::parse_objects(ctx, *o, "objects", scene);
+  // A glTF camera places the camera and sets its field of view: the camera section may not
+  // say otherwise (which of the two would win is not for the reader to guess).
+  if (!scene.camera_source.empty())
+    if (const Json* c = r.find("camera"); c && c->is_object())
+      for (const char* key : {"position", "forward", "up", "fov_deg", "fov_axis"})
+        if (c->contains(key))
+          ctx.fail(detail::key_path("camera", key),
+                   "not allowed with a glTF camera (" + scene.camera_source + " places the camera)");
   if (const Json* b = r.find("background"))
     scene.background = detail::parse_background(ctx, *b, "background");
   if (const Json* rd = r.find("render")) scene.render = detail::parse_render(ctx, *rd, "render");

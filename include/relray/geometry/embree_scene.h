@@ -147,6 +147,7 @@ private:
   struct Instance {
     const scene::MeshDesc* mesh = nullptr;
     glm::dmat3 normal_matrix{1.0}; // inverse transpose of the linear part
+    glm::dmat3 linear{1.0};        // the linear part (displacements in the mesh's coordinates)
   };
   std::vector<Instance> instance_of_geom_;
   std::vector<scene::MeshPtr> meshes_;         // shared with Embree's buffers: kept alive here

@@ -25,6 +25,11 @@ struct Hit {
   // Shading normal: NORMAL of a glTF primitive interpolated and placed (unit, on the side of
   // `normal`); equal to `normal` everywhere else.
   glm::dvec3 shading_normal{0.0};
+  // From `position` to the point of the smooth surface that the shading normals describe
+  // (zero without them): the hit lifted, per vertex, out of the tangent plane it lies
+  // below, weighted barycentrically (J. Hanika, "Hacking the Shadow Terminator", Ray
+  // Tracing Gems II, 2021, chapter 4). Shadow rays leave from there.
+  glm::dvec3 smooth_offset{0.0};
   // Triangles of glTF primitives: the primitive hit (its UV 0 and material), the triangle's
   // index in it and Embree's barycentric coordinates (p = (1 - u - v) p0 + u p1 + v p2).
   const scene::MeshPrimitive* surface = nullptr;

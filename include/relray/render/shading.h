@@ -9,6 +9,7 @@
 #pragma once
 
 #include "relray/relativity/effects.h"
+#include "relray/render/texture.h"
 #include "relray/scene/scene.h"
 #include "relray/spectral/cmf.h"
 #include "relray/spectral/line_spectrum.h"
@@ -133,17 +134,22 @@ struct PreparedLight {
 };
 
 struct PreparedMaterial {
-  bool emitter = false;
-  RadianceTerm emission;               // emitter
+  bool emitter = false;                // emission alone (a scene's emitter material)
+  RadianceTerm emission;               // emitter, or the glTF emission when `emits`
   std::vector<RadianceTerm> per_light; // Lambert: rho E_l / pi for each light l
-  // A textured glTF material: its terms are scaled per hit by the luminance of factor x
-  // texel at the hit's UV 0 (grey, so exact: the terms are linear in it; scene.h).
-  scene::TexturePtr texture;
-  glm::dvec3 factor{1.0};
-  // Lambert with a texture: the terms are of reflectance 1, and each hit's reflectance is
-  // the RGB upsampling of factor x texel (RgbToSpectrumTable::lookup), observed by
-  // SpectralSensor::observe_reflected. Emitters with a texture stay grey-weighted.
+  // A glTF base colour that changes per hit (a texture, vertex colours: scene.h): the
+  // terms are of reflectance 1, and each hit's reflectance is the RGB upsampling of
+  // base.at(hit) (RgbToSpectrumTable::lookup), observed by SpectralSensor::observe_reflected.
   bool per_hit_reflectance = false;
+  HitColour base;
+  // glTF emission on top of the reflection (glTF 2.0 section 3.9.3): `emission` added to
+  // the reflected light. With a texture (per_hit_emission) `emission` is the RGB radiance
+  // of white at the material's luminance, and a hit's colour c = emission_colour.at(hit)
+  // weights it by max(c) with the upsampled chromaticity c / max(c) as rho: the RGB
+  // emitter spectrum of c (spectral::rgb_radiance_spectrum), per hit.
+  bool emits = false;
+  bool per_hit_emission = false;
+  HitColour emission_colour;
 };
 
 struct ShadingModel {

@@ -21,6 +21,8 @@ struct MeshPrimitive {
   std::vector<float> positions;
   std::vector<float> normals;         // x, y, z per vertex (unit), or empty: geometric normals
   std::vector<float> uv0;             // u, v per vertex (TEXCOORD_0), or empty
+  std::vector<float> uv1;             // u, v per vertex (TEXCOORD_1), or empty
+  std::vector<float> colours;         // linear r, g, b per vertex (COLOR_0; alpha dropped), or empty
   std::vector<std::uint32_t> indices; // three per triangle
   int material = -1;                  // index into Scene::materials
   std::size_t vertex_count() const { return positions.size() / 3; }

@@ -54,9 +54,32 @@ struct CameraDesc {
 };
 
 struct LightDesc {
+  std::string name;                       // "" for the scene's own; "<object>/<light>" from a glTF file
   glm::dvec3 direction_to_light{0, 1, 0}; // unit, in S
   SpectrumDesc spectrum;                  // smooth (planck or rayleigh_jeans in files), unit scale
   double illuminance_lux = 1000.0;        // > 0, normal to the light direction
+};
+
+// A texture as a material uses it (glTF textureInfo): which texture, which UV set, and the
+// KHR_texture_transform applied to the UV before the lookup.
+struct TextureRef {
+  int texture = -1;  // index into Scene::textures; -1: none
+  int texcoord = 0;  // 0: TEXCOORD_0, 1: TEXCOORD_1 (a primitive without that set looks up UV (0, 0))
+  // uv' = offset + R(rotation) S(scale) uv as KHR_texture_transform defines it:
+  // u' = ox + sx u cos r + sy v sin r, v' = oy - sx u sin r + sy v cos r (columns of 2x3).
+  bool transformed = false;
+  double m[6] = {1, 0, 0, 1, 0, 0}; // u' = m0 u + m2 v + m4, v' = m1 u + m3 v + m5
+  bool used() const { return texture >= 0; }
+};
+
+// glTF emission on top of reflection (glTF 2.0 section 3.9.3: a surface reflects its base
+// colour and emits emissiveFactor x emissiveTexture): radiance = `spectrum` x scale, or,
+// with a texture, the RGB radiance of factor x texel x luminance per hit.
+struct SurfaceEmission {
+  SpectrumDesc spectrum;  // without a texture: the upsampled emissive colour, luminance included
+  double luminance = 1.0; // with a texture: cd/m^2 of a texel colour of luminance Y = 1
+  TextureRef texture;
+  glm::dvec3 factor{0.0}; // emissiveFactor (linear RGB)
 };
 
 struct MaterialDesc {
@@ -66,12 +89,16 @@ struct MaterialDesc {
   SpectrumDesc spectrum; // Lambert: reflectance (smooth in [0, 1], a grey number in files, or lines
                          // with weights in nm of equivalent width); Emitter: spectral radiance shape
   double scale = 1.0;    // Emitter: radiance multiplier (>= 0)
-  // Textured glTF materials (docs/scene-format.md, "gltf"): `texture` holds linear RGB and
-  // the colour at a hit is factor x texel at the hit's UV 0. A Lambert's reflectance there
-  // is that colour's RGB upsampling (`spectrum` is then grey 1); an emitter's radiance is
-  // `spectrum` x scale x the luminance Y of that colour.
-  int texture = -1;       // index into Scene::textures; -1: `spectrum` alone
-  glm::dvec3 factor{1.0}; // the glTF factor (linear RGB) multiplying the texel
+  // glTF Lambert materials (docs/scene-format.md, "gltf"): the base colour at a hit is
+  // factor x texel (at the texture's UV) x the primitive's COLOR_0 there (when
+  // vertex_colours), linear RGB, and the reflectance is that colour's RGB upsampling
+  // (`spectrum` is then grey 1). Without a texture or vertex colours, `spectrum` is the
+  // factor's upsampling, fitted once.
+  TextureRef texture;
+  glm::dvec3 factor{1.0};      // the glTF baseColorFactor (linear RGB)
+  bool vertex_colours = false; // the hit primitive's COLOR_0 multiplies the base colour
+  std::optional<SurfaceEmission> emission; // glTF emissive, added to the reflected light
+  bool per_hit_colour() const { return texture.used() || vertex_colours; }
 };
 
 struct CheckerDesc {
@@ -99,6 +126,7 @@ struct ObjectDesc {
   // its own material, so `material` is -1.
   std::filesystem::path gltf_file;
   std::vector<InstanceDesc> instances;
+  glm::dvec3 bounds_min{0.0}, bounds_max{0.0}; // world bounds of the placed vertices
 };
 
 struct SpectralOptions {
@@ -139,6 +167,9 @@ struct Scene {
   std::vector<std::string> overrides; // the --set arguments applied, in order
   double length_m = 1.0;              // units.length_m
   CameraDesc camera;
+  // Where the camera's placement and field of view came from when not the camera section:
+  // "objects[i].camera: <glTF file>: node ..." (a glTF camera), else "".
+  std::string camera_source;
   std::vector<LightDesc> lights;
   std::vector<MaterialDesc> materials;
   std::vector<ObjectDesc> objects;

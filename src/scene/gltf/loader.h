@@ -3,7 +3,7 @@
 // (docs/scene-format.md, "gltf").
 #pragma once
 
-#include "json_reader.h"
+#include "../json_reader.h"
 #include "relray/scene/scene.h"
 
 #include <filesystem>
@@ -22,6 +22,14 @@ struct GltfRequest {
   std::optional<std::string> scene_name;
   glm::dmat4 transform{1.0};       // the object's transform, applied after the node hierarchy
   double emissive_luminance = 1.0; // cd/m^2 of emissive (1, 1, 1) at strength 1
+  // The object's "lights": true: the chosen scene's KHR_lights_punctual directional lights
+  // are appended to the scene's lights.
+  bool import_lights = false;
+  // The object's "camera": the node (index or name) whose glTF camera becomes the scene
+  // camera (its position, orientation and field of view); `camera_path` its JSON path.
+  std::optional<long long> camera_node;
+  std::optional<std::string> camera_name;
+  std::string camera_path;
 };
 
 // Appends the file's meshes, textures and materials to `scene` and fills `obj`'s instances.

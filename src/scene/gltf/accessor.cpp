@@ -1,7 +1,8 @@
-#include "gltf_accessor.h"
+#include "accessor.h"
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -48,7 +49,7 @@ int type_components(int type) {
 // (normalized integers mapped to [0, 1] or [-1, 1] as glTF 2.0 section 3.11 says).
 class View {
 public:
-  View(const tinygltf::Model& m, int index, const std::string& where, int want_components,
+  View(const tinygltf::Model& m, int index, const std::string& where, std::initializer_list<int> want_components,
        std::initializer_list<int> component_types, const GltfFail& fail) {
     const std::string ap = "accessors[" + std::to_string(index) + "]";
     if (index < 0 || std::size_t(index) >= m.accessors.size())
@@ -60,7 +61,10 @@ public:
     for (int t : component_types)
       type_ok = type_ok || t == a.componentType;
     comps_ = type_components(a.type);
-    if (!type_ok || comps_ != want_components)
+    bool comps_ok = false;
+    for (int c : want_components)
+      comps_ok = comps_ok || c == comps_;
+    if (!type_ok || !comps_ok)
       fail(ap, "unexpected accessor type for " + where + " (component type " +
                    std::to_string(a.componentType) + ", " + std::to_string(comps_) + " components)");
     type_ = a.componentType;
@@ -94,6 +98,7 @@ public:
   }
 
   std::size_t count() const { return count_; }
+  int components() const { return comps_; }
   double get(std::size_t i, int k) const {
     const unsigned char* p = base_ + i * stride_ + std::size_t(k * component_bytes(type_));
     switch (type_) {
@@ -129,6 +134,18 @@ private:
 
 } // namespace
 
+std::vector<double> read_values(const tinygltf::Model& model, int index, const std::string& where,
+                                std::initializer_list<int> components, std::initializer_list<int> component_types,
+                                int& got, const GltfFail& fail) {
+  const View v(model, index, where, components, component_types, fail);
+  got = v.components();
+  std::vector<double> out(v.count() * std::size_t(got));
+  for (std::size_t i = 0; i < v.count(); ++i)
+    for (int k = 0; k < got; ++k)
+      out[i * std::size_t(got) + std::size_t(k)] = v.get(i, k);
+  return out;
+}
+
 bool read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& p, const std::string& where,
                     MeshPrimitive& out, const GltfFail& fail, const GltfWarn& warn) {
   const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
@@ -142,7 +159,7 @@ bool read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& p, 
     fail(where + ".mode", "unknown primitive mode " + std::to_string(mode));
   const auto pos = p.attributes.find("POSITION");
   if (pos == p.attributes.end()) fail(where + ".attributes", "missing POSITION");
-  const View vp(model, pos->second, where + ".attributes.POSITION", 3, {TINYGLTF_COMPONENT_TYPE_FLOAT}, fail);
+  const View vp(model, pos->second, where + ".attributes.POSITION", {3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}, fail);
   const std::size_t nv = vp.count();
   if (nv > std::numeric_limits<std::uint32_t>::max()) fail(where, "too many vertices");
   out.positions.resize(3 * nv + 1, 0.0f); // + 1: Embree's 16-byte load of the last vertex
@@ -155,7 +172,7 @@ bool read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& p, 
       out.positions[3 * i + std::size_t(k)] = float(x);
     }
   if (const auto n = p.attributes.find("NORMAL"); n != p.attributes.end()) {
-    const View vn(model, n->second, where + ".attributes.NORMAL", 3, {TINYGLTF_COMPONENT_TYPE_FLOAT}, fail);
+    const View vn(model, n->second, where + ".attributes.NORMAL", {3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}, fail);
     if (vn.count() != nv) fail(where + ".attributes.NORMAL", "expected as many normals as positions");
     out.normals.resize(3 * nv);
     for (std::size_t i = 0; i < nv; ++i) {
@@ -167,24 +184,47 @@ bool read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& p, 
         out.normals[3 * i + std::size_t(k)] = len > 0.0 && std::isfinite(len) ? float(v[k] / len) : 0.0f;
     }
   }
-  if (const auto t = p.attributes.find("TEXCOORD_0"); t != p.attributes.end()) {
-    const View vt(model, t->second, where + ".attributes.TEXCOORD_0", 2,
+  // Texture coordinates: float, or normalised unsigned byte or short (glTF 2.0 section
+  // 3.7.2.1); a non-finite one is looked up at 0.
+  const auto read_uv = [&](const char* name, std::vector<float>& uv) {
+    const auto t = p.attributes.find(name);
+    if (t == p.attributes.end()) return;
+    const std::string ap = where + ".attributes." + name;
+    const View vt(model, t->second, ap, {2},
                   {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
                   fail);
-    if (vt.count() != nv)
-      fail(where + ".attributes.TEXCOORD_0", "expected as many texture coordinates as positions");
-    out.uv0.resize(2 * nv);
+    if (vt.count() != nv) fail(ap, "expected as many texture coordinates as positions");
+    uv.resize(2 * nv);
     for (std::size_t i = 0; i < nv; ++i)
       for (int k = 0; k < 2; ++k) {
         const double x = vt.get(i, k);
-        out.uv0[2 * i + std::size_t(k)] = std::isfinite(x) ? float(x) : 0.0f;
+        uv[2 * i + std::size_t(k)] = std::isfinite(x) ? float(x) : 0.0f;
+      }
+  };
+  read_uv("TEXCOORD_0", out.uv0);
+  read_uv("TEXCOORD_1", out.uv1);
+  // Vertex colours: linear RGB or RGBA (alpha, like every alpha, ignored), float or
+  // normalised unsigned byte or short (section 3.7.2.1); they multiply the base colour
+  // (section 3.9.2). Clamped to [0, 1], the range the spec allows.
+  if (const auto c = p.attributes.find("COLOR_0"); c != p.attributes.end()) {
+    const std::string ap = where + ".attributes.COLOR_0";
+    const View vc(model, c->second, ap, {3, 4},
+                  {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                  fail);
+    if (vc.count() != nv) fail(ap, "expected as many colours as positions");
+    out.colours.resize(3 * nv);
+    for (std::size_t i = 0; i < nv; ++i)
+      for (int k = 0; k < 3; ++k) {
+        const double x = vc.get(i, k);
+        out.colours[3 * i + std::size_t(k)] = x >= 0.0 ? float(std::min(x, 1.0)) : 0.0f; // NaN -> 0
       }
   }
   // The vertex sequence: the indices, or 0 .. nv - 1 (section 3.7.2.1).
   std::vector<std::uint32_t> seq;
   if (p.indices >= 0) {
-    const View vi(model, p.indices, where + ".indices", 1,
+    const View vi(model, p.indices, where + ".indices", {1},
                   {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
                   fail);
