@@ -57,12 +57,18 @@ find_package(CLI11 2 CONFIG REQUIRED)
 # Debian's shared tinygltf, built with stb_image and nlohmann-json (libtinygltf-dev): link
 # the target; no TINYGLTF_IMPLEMENTATION or STB_* implementation macro anywhere.
 find_package(TinyGLTF 2.7 CONFIG REQUIRED)
+# glTF compression and images, for the scene module only: KHR_draco_mesh_compression
+# (libdraco-dev), EXT/KHR_meshopt_compression (libmeshoptimizer-dev) and stb_image's
+# header reading before decoding (libstb-dev, the library tinygltf links itself).
+find_package(draco CONFIG REQUIRED)
+find_package(meshoptimizer CONFIG REQUIRED)
 find_package(OpenImageIO 2.4 CONFIG REQUIRED)
 find_package(OpenEXR 3.1 CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # Debian's OpenImageIO target names /usr/include/opencv4, which only exists with
 # libopencv-core-dev; drop include directories that do not exist so generation works.
@@ -103,7 +109,8 @@ endfunction()
 
 relray_module(relativity DEPS glm::glm)
 relray_module(spectral DEPS relray_relativity)
-relray_module(scene SUBDIRS gltf DEPS relray_spectral nlohmann_json::nlohmann_json PRIVATE_DEPS TinyGLTF::TinyGLTF ZLIB::ZLIB OpenSSL::Crypto)
+relray_module(scene SUBDIRS gltf DEPS relray_spectral nlohmann_json::nlohmann_json PRIVATE_DEPS TinyGLTF::TinyGLTF draco::draco
+  meshoptimizer::meshoptimizer PkgConfig::STB ZLIB::ZLIB OpenSSL::Crypto)
 relray_module(geometry DEPS relray_scene PRIVATE_DEPS embree)
 relray_module(camera DEPS relray_geometry)
 relray_module(render DEPS relray_camera TBB::tbb)

@@ -15,8 +15,11 @@
 # - parallel: GNU parallel, for the README's one-line farm of frame ranges (tested).
 # - fonts-dejavu-core: the frame labels of tools/frames-to-video.sh's contact sheets
 #   (oiiotool --text needs a font file; without one the sheet is unlabelled).
-# - libtinygltf-dev: glTF 2.0 loading (a shared library with stb_image and nlohmann-json
-#   built in; the headers of libstb-dev are not needed).
+# - libtinygltf-dev: glTF 2.0 loading (a shared library built on libstb and nlohmann-json).
+# - libstb-dev: stb_image.h and libstb, to read a glTF image's size from its header and
+#   refuse it before decoding when it is too large (tinygltf links the same libstb).
+# - libdraco-dev: Draco, to decode glTF primitives compressed by KHR_draco_mesh_compression.
+# - libmeshoptimizer-dev: meshoptimizer, to decode EXT_meshopt_compression buffer views.
 # - zlib1g-dev: zlib, which compresses a large scene's JSON in the EXR header (OpenEXR
 #   links it too, but relray uses it directly).
 # - libssl-dev: OpenSSL's libcrypto, for the SHA-256 of scene files and of long arrays in
@@ -29,6 +32,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libembree-dev libtbb-dev libglm-dev nlohmann-json3-dev libcli11-dev libtinygltf-dev
+  libstb-dev libdraco-dev libmeshoptimizer-dev
   libopenimageio-dev openimageio-tools libopenexr-dev zlib1g-dev libssl-dev libopencolorio-dev opencolorio-tools
   libgtest-dev libbenchmark-dev
   python3 ffmpeg parallel fonts-dejavu-core

@@ -1,7 +1,8 @@
 # Checks the module order relativity -> spectral -> scene -> geometry -> camera -> render
 # -> io -> cli: a file of module M (include/relray/M/ or src/M/) may include relray headers
 # of M and of the modules before it only. Only geometry includes Embree; only io includes
-# OpenImageIO, OpenEXR or OpenColorIO. Run: cmake -DROOT=<repo> -P check_module_order.cmake
+# OpenImageIO, OpenEXR or OpenColorIO; only scene includes tinygltf, Draco, meshoptimizer
+# or stb_image (the glTF loader). Run: cmake -DROOT=<repo> -P check_module_order.cmake
 set(order relativity spectral scene geometry camera render io cli)
 set(violations "")
 set(nfiles 0)
@@ -21,6 +22,9 @@ foreach(m IN LISTS order)
       endif()
       if(l MATCHES "embree[34]/" AND NOT m STREQUAL "geometry")
         list(APPEND violations "${f}: only geometry may include Embree: ${l}")
+      endif()
+      if(l MATCHES "(tiny_gltf|draco/|meshoptimizer|stb_image)" AND NOT m STREQUAL "scene")
+        list(APPEND violations "${f}: only scene may include tinygltf, Draco, meshoptimizer or stb_image: ${l}")
       endif()
       if(l MATCHES "(OpenImageIO|OpenEXR|OpenColorIO|Imath)/" AND NOT m STREQUAL "io")
         list(APPEND violations "${f}: only io may include OIIO/OpenEXR/OCIO: ${l}")

@@ -1,14 +1,19 @@
 // Internal to the scene module: one glTF file as read for a `gltf` object: tinygltf's
 // model, its messages and the checks every part of the loader shares (indices against
 // their arrays, one-line failures naming the file and the glTF JSON path, warnings
-// gathered by kind). The file reading and parsing itself is document.cpp.
+// gathered by kind). document.cpp reads the file: the container and version
+// (container.h), the extensions (extensions.h), the buffers and images by URI (files.h),
+// tinygltf's parse of the JSON, meshopt views (meshopt.h) and images on use (image.h).
 #pragma once
 
+#include "image.h"
 #include "loader.h"
 
+#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
 #include <cstddef>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -30,12 +35,6 @@ private:
   };
   std::vector<std::string> order_;
   std::map<std::string, Kind> kinds_;
-};
-
-// A decoded image: 8- or 16-bit samples, 1-4 channels, row-major from the top row.
-struct DecodedImage {
-  int width = 0, height = 0, channels = 0, bits = 8;
-  std::vector<unsigned char> data; // little-endian 16-bit samples when bits == 16
 };
 
 class Document {
@@ -60,17 +59,35 @@ public:
   std::size_t checked(int index, std::size_t size, const std::string& where, const char* noun,
                       const char* plural) const;
 
-  // Image `index` decoded (on first use; only the images a used material needs are).
-  // `where` is the JSON path that asked for it, for messages.
+  // Image `index` decoded (on first use; only the images a used material needs are: an
+  // external image file is read then, too). `where` is the JSON path that asked for it.
   const DecodedImage& image(int index, const std::string& where);
+
+  // What tinygltf's callbacks reach while it parses (document.cpp).
+  struct Parsing {
+    const tinygltf::Model* model = nullptr;
+    std::vector<std::vector<unsigned char>> buffers; // by buffer index, handed over once
+    std::map<int, std::vector<unsigned char>>* encoded = nullptr;
+  };
 
 private:
   void parse();
+  GltfFail failer() const;
+  // The buffers' bytes (read, checked and trimmed to byteLength) into parsing_, and each
+  // buffer's and image's URI replaced by a name tinygltf's callbacks answer for.
+  void prepare_buffers(nlohmann::json& j, std::vector<unsigned char>& bin, bool binary);
+  void prepare_images(nlohmann::json& j);
+  std::vector<unsigned char> image_bytes(std::size_t i, const std::string& ip) const;
 
   const Context& ctx_;
   const GltfRequest& req_;
   tinygltf::Model model_;
   Warnings warnings_;
+  Parsing parsing_;
+  std::filesystem::path folder_;                       // the glTF file's folder
+  std::vector<std::string> buffer_uris_, image_uris_;  // the URIs as the file has them
+  std::vector<std::filesystem::path> image_paths_;     // external images resolved ("" otherwise)
+  std::map<int, std::vector<unsigned char>> encoded_;  // data: URI images' encoded bytes
   std::map<int, DecodedImage> images_;
 };
 

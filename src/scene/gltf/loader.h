@@ -30,6 +30,9 @@ struct GltfRequest {
   std::optional<long long> camera_node;
   std::optional<std::string> camera_name;
   std::string camera_path;
+  // The object's "allow_outside_folder": true: buffer and image URIs may name files
+  // outside the glTF file's folder (gltf/files.h); refused by name otherwise.
+  bool allow_outside_folder = false;
 };
 
 // Appends the file's meshes, textures and materials to `scene` and fills `obj`'s instances.
