@@ -67,7 +67,12 @@ private:
       ctx_.fail(key_path(parent_path(), "scene"), "no scene named \"" + *req_.scene_name + "\" in " +
                                                       req_.file.string() + "; its scenes: " + names);
     }
-    return model_.defaultScene >= 0 && model_.defaultScene < n ? model_.defaultScene : 0;
+    // The file's own "scene" (glTF 2.0 section 3.5.1: when undefined, the client chooses,
+    // here scene 0); one that names no scene is an error, not a silent fallback.
+    if (model_.defaultScene >= n || model_.defaultScene < -1)
+      fail("scene", "scene index " + std::to_string(model_.defaultScene) + " out of range (the file has " +
+                        std::to_string(n) + " scenes)");
+    return model_.defaultScene >= 0 ? model_.defaultScene : 0;
   }
   std::string parent_path() const { return req_.path.substr(0, req_.path.rfind('.')); }
 
