@@ -40,6 +40,25 @@ RTCGeometry make_triangles(RTCDevice dev, const std::vector<glm::dvec3>& v,
   return g;
 }
 
+// The light does not see the back of a single-sided glTF primitive either
+// (MeshPrimitive::double_sided): such a face shadows only what lies behind its front, as
+// seen from the light. A shadow ray runs from the surface toward the light, against the
+// light's own rays, so the face is skipped when the shadow ray meets its front
+// (d . Ng < 0). A closed mesh still shadows: a ray through it meets a back face as it leaves.
+// Embree calls this for each candidate hit of a shadow ray on such a primitive, with the ray
+// in the instanced mesh's own coordinates; there the test is the world one,
+// d_local . Ng = (M^-1 d) . Ng = d . (M^-T Ng), with the normal end_intersect places
+// (Embree's Ng faces the counter-clockwise front, as end_intersect finds it).
+void cull_back_faces(const RTCFilterFunctionNArguments* args) {
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const double d = double(RTCRayN_dir_x(args->ray, args->N, i)) * RTCHitN_Ng_x(args->hit, args->N, i) +
+                     double(RTCRayN_dir_y(args->ray, args->N, i)) * RTCHitN_Ng_y(args->hit, args->N, i) +
+                     double(RTCRayN_dir_z(args->ray, args->N, i)) * RTCHitN_Ng_z(args->hit, args->N, i);
+    if (d < 0.0) args->valid[i] = 0;
+  }
+}
+
 // One glTF mesh as an Embree scene of its own (one triangle geometry per primitive, geomID
 // = primitive index), instanced by every node that places the mesh. The vertex and index
 // arrays are shared with Embree, not copied (the positions carry the padding float its
@@ -54,6 +73,7 @@ RTCScene make_mesh_scene(RTCDevice dev, const scene::MeshDesc& mesh) {
                                3 * sizeof(float), p.vertex_count());
     rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, p.indices.data(), 0,
                                3 * sizeof(std::uint32_t), p.triangle_count());
+    if (!p.double_sided) rtcSetGeometryOccludedFilterFunction(g, &cull_back_faces);
     rtcCommitGeometry(g);
     rtcAttachGeometry(s, g);
     rtcReleaseGeometry(g);
@@ -315,9 +335,9 @@ double SceneGeometry::plane_hit(const glm::dvec3& origin, const glm::dvec3& dire
   return tf;
 }
 
-void SceneGeometry::end_intersect(const glm::dvec3& origin, const glm::dvec3& direction, double shift,
+bool SceneGeometry::end_intersect(const glm::dvec3& origin, const glm::dvec3& direction, double shift,
                                   const EmbreeHit& e, Hit& h) const {
-  if (e.geom_id == RTC_INVALID_GEOMETRY_ID) return;
+  if (e.geom_id == RTC_INVALID_GEOMETRY_ID) return false;
   h.hit = true;
   h.t = double(e.tfar) + shift;
   h.position = origin + h.t * direction;
@@ -329,6 +349,11 @@ void SceneGeometry::end_intersect(const glm::dvec3& origin, const glm::dvec3& di
   const Instance* inst =
       top < instance_of_geom_.size() && instance_of_geom_[top].mesh ? &instance_of_geom_[top] : nullptr;
   if (inst) n = inst->normal_matrix * n;
+  // A single-sided primitive's back: Embree's Ng faces the side from which the triangle
+  // is counter-clockwise, glTF's front (a test triangle seen from behind checks the sign:
+  // tests/e2e/gltf_shading_test.cpp); the normal matrix (inverse transpose) keeps the
+  // front of a mirrored instance, whose winding glTF reverses.
+  const bool culled = inst && !inst->mesh->primitives[e.geom_id].double_sided && glm::dot(n, direction) > 0.0;
   const double len = glm::length(n);
   n = len > 0.0 ? n / len : -direction;
   if (glm::dot(n, direction) > 0.0) n = -n; // face the viewer: surfaces are two-sided
@@ -374,13 +399,26 @@ void SceneGeometry::end_intersect(const glm::dvec3& origin, const glm::dvec3& di
       }
     }
   }
+  return culled;
 }
 
-Hit SceneGeometry::intersect(const Ray& ray) const {
-  Hit h;
-  Ray traced;
-  double shift = 0.0;
-  if (!begin_intersect(ray, h, traced, shift)) return h;
+Hit SceneGeometry::past_culled(Ray ray, double t) const {
+  // Each culled face is stepped over by a relative 2^-20 of its distance (float's own
+  // rounding of Embree's hit distance is 2^-24), at most 64 of them along one ray.
+  for (int n = 0; n < 64; ++n) {
+    ray.tnear = std::max(ray.tnear, t + std::max(t, 1e-30) * 0x1p-20);
+    Hit h;
+    Ray traced;
+    double shift = 0.0;
+    if (!begin_intersect(ray, h, traced, shift)) return h;
+    const EmbreeHit e = trace_one(traced);
+    if (!end_intersect(ray.origin, ray.direction, shift, e, h)) return h;
+    t = h.t;
+  }
+  return Hit{}; // a stack of more than 64 culled faces: seen through
+}
+
+SceneGeometry::EmbreeHit SceneGeometry::trace_one(const Ray& traced) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
@@ -393,15 +431,21 @@ Hit SceneGeometry::intersect(const Ray& ray) const {
     const ScopedTraceFpMode fp;
     rtcIntersect1(static_cast<RTCScene>(scene_), &ctx, &rh);
   }
-  end_intersect(ray.origin, ray.direction, shift,
-                EmbreeHit{rh.hit.geomID,
-                          rh.hit.instID[0],
-                          rh.hit.primID,
-                          rh.ray.tfar,
-                          rh.hit.u,
-                          rh.hit.v,
-                          {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}},
-                h);
+  return EmbreeHit{rh.hit.geomID,
+                   rh.hit.instID[0],
+                   rh.hit.primID,
+                   rh.ray.tfar,
+                   rh.hit.u,
+                   rh.hit.v,
+                   {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}};
+}
+
+Hit SceneGeometry::intersect(const Ray& ray) const {
+  Hit h;
+  Ray traced;
+  double shift = 0.0;
+  if (!begin_intersect(ray, h, traced, shift)) return h;
+  if (end_intersect(ray.origin, ray.direction, shift, trace_one(traced), h)) return past_culled(ray, h.t);
   return h;
 }
 
@@ -506,10 +550,12 @@ template <int N> void SceneGeometry::intersect_packets(std::span<const Ray> rays
       const ScopedTraceFpMode fp;
       embree_intersect<N>(valid, static_cast<RTCScene>(scene_), &ctx, &rh);
     }
-    for (int k = 0; k < m; ++k)
-      if (valid[k])
-        end_intersect(rays[base + size_t(k)].origin, rays[base + size_t(k)].direction, shift[k],
-                      lane_hit(rh, k), hits[base + size_t(k)]);
+    for (int k = 0; k < m; ++k) {
+      const Ray& ray = rays[base + size_t(k)];
+      Hit& h = hits[base + size_t(k)];
+      if (valid[k] && end_intersect(ray.origin, ray.direction, shift[k], lane_hit(rh, k), h))
+        h = past_culled(ray, h.t);
+    }
   }
 }
 
@@ -612,9 +658,12 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
     }
     // (A lane Embree found nothing on keeps its plane hit or none: end_intersect would
     // return at once, so the lane's hit record is not even gathered.)
-    for (int k = 0; k < m; ++k)
-      if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID)
-        end_intersect(origin, dirs[base + size_t(k)], 0.0, lane_hit(rh, k), hits[base + size_t(k)]);
+    for (int k = 0; k < m; ++k) {
+      Hit& h = hits[base + size_t(k)];
+      if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID &&
+          end_intersect(origin, dirs[base + size_t(k)], 0.0, lane_hit(rh, k), h))
+        h = past_culled(Ray{origin, dirs[base + size_t(k)], 0.0, std::numeric_limits<double>::infinity()}, h.t);
+    }
   }
 }
 

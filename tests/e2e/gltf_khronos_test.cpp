@@ -323,9 +323,8 @@ TEST(GltfKhronos, TextureSettingsTestWrapModesShowTheGreenMarks) {
   }
 }
 
-// Disabled: relray's surfaces are all two-sided (docs/scene-format.md), and glTF's doubleSided
-// false asks for back faces to be culled. Enable this test when relray culls them.
-TEST(GltfKhronos, DISABLED_TextureSettingsTestCullsTheBackOfASingleSidedFace) {
+// glTF's doubleSided false: camera rays do not see the back of a single-sided face.
+TEST(GltfKhronos, TextureSettingsTestCullsTheBackOfASingleSidedFace) {
   const KhronosRender k = render_khronos("texture_settings_test");
   ASSERT_TRUE(k.ok) << k.log;
   // Row "single-sided" (y 2.1 to 3.0): a quad at z = 0.1 that faces away from the camera,

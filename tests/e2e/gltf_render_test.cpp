@@ -32,7 +32,7 @@ TEST(GltfRender, CentrePixelDepthOfAKnownTriangleAtRestAndAtBeta09) {
   // with d'.n = 0, D = gamma: d = (-beta, 0, 1 / gamma), and the depth 5 / d.z.
   relray::test::GltfBuilder g;
   g.positions = {-100, -100, 0, 100, -100, 0, 0, 100, 0};
-  g.indices = {0, 1, 2};
+  g.indices = {0, 2, 1}; // counter-clockwise from -z: the camera sees the single-sided front
   g.nodes = {{{"mesh", 0}, {"translation", {0, 0, 5}}}};
   for (double beta : {0.0, 0.9}) {
     SCOPED_TRACE(beta);
@@ -72,7 +72,8 @@ TEST(GltfRender, TwoByTwoTextureGivesItsFourTexelsInTheFourQuadrants) {
   g.positions = {1, 1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
   g.uvs = {0, 0, 1, 0, 1, 1, 0, 1};
   g.indices = {0, 1, 2, 0, 2, 3};
-  g.material = {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0}}}};
+  g.material = {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0}}},
+                {"doubleSided", true}}; // the quad is wound to face +z, away from the camera
   nlohmann::json j = g.json();
   j["images"] = nlohmann::json::array({{{"uri", "tex.png"}}});
   j["samplers"] = nlohmann::json::array({{{"wrapS", 33071}, {"wrapT", 33071}}});

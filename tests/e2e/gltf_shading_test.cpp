@@ -271,7 +271,8 @@ TEST(GltfShading, NoShadowTerminatorFacetsOnACoarseSmoothSphere) {
   for (int i = 0; i < stacks; ++i)
     for (int j = 0; j < slices; ++j) {
       const std::uint16_t a = std::uint16_t(i * (slices + 1) + j), b = std::uint16_t(a + slices + 1);
-      idx.insert(idx.end(), {a, b, std::uint16_t(a + 1), std::uint16_t(a + 1), b, std::uint16_t(b + 1)});
+      // Counter-clockwise seen from outside: the fronts face out (the mesh is single-sided).
+      idx.insert(idx.end(), {a, std::uint16_t(a + 1), b, std::uint16_t(a + 1), std::uint16_t(b + 1), b});
     }
   json p;
   p["attributes"] = {{"POSITION", w.accessor(pos, "VEC3", 5126)}, {"NORMAL", w.accessor(nrm, "VEC3", 5126)}};

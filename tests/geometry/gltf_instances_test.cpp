@@ -28,11 +28,13 @@ scene::Scene load_with(const relray::test::GltfBuilder& g, const std::string& na
 
 Ray ray(glm::dvec3 o, glm::dvec3 d) { return Ray{o, glm::normalize(d), 0.0, INFINITY}; }
 
-relray::test::GltfBuilder triangle() {
+// Counter-clockwise seen from +z, so its front faces +z; double-sided unless `single`.
+relray::test::GltfBuilder triangle(bool single = false) {
   relray::test::GltfBuilder g;
   g.positions = {0, 0, 0, 2, 0, 0, 0, 2, 0};
   g.uvs = {0, 0, 1, 0, 0, 1};
   g.indices = {0, 1, 2};
+  if (!single) g.material = {{"doubleSided", true}};
   return g;
 }
 
@@ -106,6 +108,39 @@ TEST(GltfGeometry, ObliqueRayMatchesTheClosedFormOnARotatedMirroredInstance) {
   if (glm::dot(n, d) > 0) n = -n;
   EXPECT_NEAR(glm::dot(h.normal, n), 1.0, 1e-6);
   EXPECT_NEAR(glm::dot(h.shading_normal, n), 1.0, 1e-6); // no NORMAL: geometric
+}
+
+TEST(GltfGeometry, SingleSidedFacesAreSeenFromTheirFrontOnlyMirroredOrNot) {
+  // glTF 2.0 section 3.9.5 (doubleSided false: back faces culled) and 3.7.4 (a negative
+  // determinant reverses the winding). The triangle's front faces +z in its own
+  // coordinates; a node mirroring x keeps that side its front (the placed triangle is
+  // clockwise from +z, and reversed winding makes that the front).
+  for (const bool mirrored : {false, true}) {
+    SCOPED_TRACE(mirrored);
+    relray::test::GltfBuilder g = triangle(true);
+    g.nodes = {{{"mesh", 0}, {"translation", {mirrored ? 1 : 0, 0, 5}}, {"scale", {mirrored ? -1 : 1, 1, 1}}}};
+    const scene::Scene sc = load_with(g, mirrored ? "single_mirrored.gltf" : "single.gltf");
+    const Device dev;
+    const SceneGeometry geo(dev, sc);
+    const double x = 0.5; // inside the placed triangle either way (x in [0, 2], or [-1, 1] mirrored)
+    // From +z, looking at its front: seen.
+    const Hit front = geo.intersect(ray({x, 0.25, 10}, {0, 0, -1}));
+    ASSERT_TRUE(front.hit);
+    EXPECT_NEAR(front.t, 5.0, 1e-6);
+    // From -z, at its back: camera rays pass it, and reach the sphere of load_with behind
+    // the origin only if aimed there; this one meets nothing.
+    EXPECT_FALSE(geo.intersect(ray({x, 0.25, 0}, {0, 0, 1})).hit);
+    // The same rays as packets of the primary-ray path give the same answers.
+    std::vector<glm::dvec3> dirs = {glm::dvec3(0, 0, 1)};
+    std::vector<Hit> hits(1);
+    geo.intersect(glm::dvec3(x, 0.25, 0), dirs, hits);
+    EXPECT_FALSE(hits[0].hit);
+    // Shadow rays: toward a light at +z (the light sees the front), a point behind is
+    // shadowed; toward a light at -z (the light sees the back), a point in front is not.
+    EXPECT_TRUE(geo.occluded(ray({x, 0.25, 0}, {0, 0, 1})));
+    // (Up to z = 2: beyond lies load_with's sphere at z = -50.)
+    EXPECT_FALSE(geo.occluded(Ray{{x, 0.25, 10}, {0, 0, -1}, 0.0, 8.0}));
+  }
 }
 
 } // namespace

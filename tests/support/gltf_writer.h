@@ -142,7 +142,7 @@ inline nlohmann::json quad_primitive(GltfWriter& w, float h, float z) {
   const std::vector<float> pos = {h, h, z, -h, h, z, -h, -h, z, h, -h, z};
   const std::vector<float> nrm = {0, 0, -1, 0, 0, -1, 0, 0, -1, 0, 0, -1};
   const std::vector<float> uv = {0, 0, 1, 0, 1, 1, 0, 1};
-  const std::vector<std::uint16_t> idx = {0, 1, 2, 0, 2, 3};
+  const std::vector<std::uint16_t> idx = {0, 2, 1, 0, 3, 2}; // counter-clockwise from -z: the front faces -z
   nlohmann::json p;
   p["attributes"] = {{"POSITION", w.accessor(pos, "VEC3", 5126)},
                      {"NORMAL", w.accessor(nrm, "VEC3", 5126)},

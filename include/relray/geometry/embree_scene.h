@@ -120,11 +120,18 @@ private:
     float tfar, u, v;
     float ng[3];
   };
+  // Embree's answer for one traceable ray.
+  EmbreeHit trace_one(const Ray& traced) const;
   // Lane k of an Embree packet's answer (P: RTCRayHitNt<N>; defined where Embree is).
   template <class P> static EmbreeHit lane_hit(const P& packet, int k);
   // Replaces `h` (the plane hit begin_intersect wrote) where Embree found a nearer hit.
-  void end_intersect(const glm::dvec3& origin, const glm::dvec3& direction, double shift, const EmbreeHit& e,
+  // Returns true when that hit is the back of a single-sided glTF primitive
+  // (MeshPrimitive::double_sided), which camera rays do not see: the caller traces on
+  // beyond it (past_culled).
+  bool end_intersect(const glm::dvec3& origin, const glm::dvec3& direction, double shift, const EmbreeHit& e,
                      Hit& h) const;
+  // The hit of `ray` beyond the culled back face at distance t (ray.tnear moved past it).
+  Hit past_culled(Ray ray, double t) const;
   // Writes a plane hit at t (nearest_plane's) into h; returns the tfar left to Embree.
   double plane_hit(const glm::dvec3& origin, const glm::dvec3& direction, const PlaneHit& ph, Hit& h) const;
   template <int N> void intersect_packets(std::span<const Ray> rays, std::span<Hit> hits) const;

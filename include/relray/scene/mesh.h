@@ -25,6 +25,11 @@ struct MeshPrimitive {
   std::vector<float> colours;         // linear r, g, b per vertex (COLOR_0; alpha dropped), or empty
   std::vector<std::uint32_t> indices; // three per triangle
   int material = -1;                  // index into Scene::materials
+  // glTF's doubleSided (default false): a single-sided primitive is not seen from behind
+  // by camera rays (glTF 2.0 section 3.9.5: back faces culled; the front is the side its
+  // counter-clockwise winding faces, reversed under a mirroring transform). Shadow rays
+  // see both sides: a closed mesh still shadows itself from within.
+  bool double_sided = true;
   std::size_t vertex_count() const { return positions.size() / 3; }
   std::size_t triangle_count() const { return indices.size() / 3; }
 };

@@ -326,6 +326,8 @@ private:
               [&](const std::string& what) { warn(what, out->name); }))
         continue; // points or lines
       prim.material = materials_.material(p.material, !prim.colours.empty(), pp);
+      // The default material (no "material") is single-sided too (glTF 2.0 section 3.9.6).
+      prim.double_sided = p.material >= 0 && model_.materials[std::size_t(p.material)].doubleSided;
       out->primitives.push_back(std::move(prim));
     }
     int idx = -2;
