@@ -255,6 +255,33 @@ TEST(GltfFiles, VersionsExtensionsAndTheDefaultSceneAreChecked) {
                  "scene: scene index 3 out of range (the file has 1 scenes)");
 }
 
+TEST(GltfFiles, DecodingRefusalsNameTheExtensionOrTheAccessor) {
+  // gltfpack -ce khr's version-1 meshopt bitstreams: named, with the library's limit.
+  const auto dir = test_dir("gltf_khr_meshopt");
+  write_text(dir / "scene.json", scene_for(std::string(RELRAY_SOURCE_DIR) +
+                                           "/scenes/assets/Duck/variants/Duck_meshopt_khr.glb"));
+  const RunResult r = run_relray("render " + (dir / "scene.json").string() + " -q");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_NE(r.output.find("Duck_meshopt_khr.glb: bufferViews[1].extensions.KHR_meshopt_compression: the attribute "
+                          "bitstream is version 1 (header byte 0xa1): relray's meshoptimizer (0.18, Debian "
+                          "bookworm) decodes version 0 only"),
+            std::string::npos)
+      << r.output;
+  // A buffer without a URI in a .gltf that uses no meshopt extension.
+  nlohmann::json j = triangle().json();
+  j["buffers"][0].erase("uri");
+  expect_refusal(render_model("gltf_no_uri", j), "buffers[0]: expected a \"uri\"");
+  // A normal of unsigned shorts: not a type NORMAL allows.
+  j = triangle().json();
+  j["accessors"].push_back({{"bufferView", 0}, {"componentType", 5123}, {"normalized", true}, {"count", 3},
+                            {"type", "VEC3"}});
+  j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = j["accessors"].size() - 1;
+  expect_refusal(render_model("gltf_normal_type", j),
+                 "accessors[3].componentType: expected FLOAT, BYTE normalized, SHORT normalized for "
+                 "meshes[0].primitives[0].attributes.NORMAL, got UNSIGNED_SHORT normalized (5123)");
+}
+
 TEST(GltfFiles, GltfOneBinaryContainersAreRefusedAsSuch) {
   std::string glb = triangle().glb();
   glb[4] = 1; // container version 1: glTF 1.0's KHR_binary_glTF
