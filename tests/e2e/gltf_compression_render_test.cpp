@@ -37,7 +37,7 @@ TEST(GltfCompressionRender, EachVariantRendersLikeThePlainDuck) {
   ASSERT_GT(hits, 64u * 64u / 5);
   ASSERT_GT(mean, 0.0);
   for (const char* v : {"Duck_draco.glb", "Duck_quantized.glb", "Duck_quantized_vpn.glb", "Duck_meshopt.glb",
-                        "Duck_meshopt_cc.gltf"}) {
+                        "Duck_meshopt_cc.gltf", "Duck_meshopt_khr.glb"}) {
     SCOPED_TRACE(v);
     const Exr e = render_duck(v, assets + "variants/" + v);
     double diff = 0.0;

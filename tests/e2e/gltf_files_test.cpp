@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <zlib.h>
 
 namespace relray::e2e {
@@ -256,18 +257,35 @@ TEST(GltfFiles, VersionsExtensionsAndTheDefaultSceneAreChecked) {
 }
 
 TEST(GltfFiles, DecodingRefusalsNameTheExtensionOrTheAccessor) {
-  // gltfpack -ce khr's version-1 meshopt bitstreams: named, with the library's limit.
-  const auto dir = test_dir("gltf_khr_meshopt");
-  write_text(dir / "scene.json", scene_for(std::string(RELRAY_SOURCE_DIR) +
-                                           "/scenes/assets/Duck/variants/Duck_meshopt_khr.glb"));
-  const RunResult r = run_relray("render " + (dir / "scene.json").string() + " -q");
-  EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-  EXPECT_NE(r.output.find("Duck_meshopt_khr.glb: bufferViews[1].extensions.KHR_meshopt_compression: the attribute "
-                          "bitstream is version 1 (header byte 0xa1): relray's meshoptimizer (0.18, Debian "
-                          "bookworm) decodes version 0 only"),
-            std::string::npos)
-      << r.output;
+  // gltfpack -ce khr's meshopt file with its first stream's header byte made 0xa2 (a
+  // version that does not exist), and with that stream cut short.
+  const std::string khr = read_bytes(std::string(RELRAY_SOURCE_DIR) + "/scenes/assets/Duck/variants/Duck_meshopt_khr.glb");
+  std::uint32_t json_len = 0;
+  std::memcpy(&json_len, khr.data() + 12, 4); // the JSON chunk's length (little-endian)
+  const std::size_t bin = 20 + json_len + 8;
+  const nlohmann::json kj = nlohmann::json::parse(khr.substr(20, json_len));
+  const nlohmann::json& e = kj["bufferViews"][1]["extensions"]["KHR_meshopt_compression"];
+  ASSERT_EQ(khr[bin + e["byteOffset"].get<std::size_t>()], '\xa1');
+  for (int variant = 0; variant < 2; ++variant) {
+    std::string bad = khr;
+    if (variant == 0)
+      bad[bin + e["byteOffset"].get<std::size_t>()] = '\xa2';
+    else // the stream's last 100 bytes, its tail with them, overwritten by the next stream's start
+      bad.replace(bin + e["byteOffset"].get<std::size_t>() + e["byteLength"].get<std::size_t>() - 100, 100, 100, '\x55');
+    const auto dir = test_dir("gltf_khr_meshopt_" + std::to_string(variant));
+    std::filesystem::create_directories(dir / "model");
+    relray::test::write_bytes(dir / "model" / "model.glb", bad);
+    write_text(dir / "scene.json", scene_for("model/model.glb"));
+    const RunResult r = run_relray("render " + (dir / "scene.json").string() + " -q");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_NE(r.output.find("model.glb: bufferViews[1].extensions.KHR_meshopt_compression: " +
+                            std::string(variant == 0 ? "the attribute bitstream is version 2 (header byte 0xa2), "
+                                                       "expected version 0 or 1"
+                                                     : "the version-1 ATTRIBUTES bitstream does not decode: ")),
+              std::string::npos)
+        << r.output;
+  }
   // A buffer without a URI in a .gltf that uses no meshopt extension.
   nlohmann::json j = triangle().json();
   j["buffers"][0].erase("uri");

@@ -1,11 +1,9 @@
 // The Duck and the Box as real encoders wrote them (scenes/assets/*/variants: Draco by
-// draco_transcoder, quantised and meshopt-compressed by gltfpack) against the plain files:
+// draco_transcoder, quantised and meshopt-compressed by gltfpack, EXT and KHR) against the plain files:
 // the same triangles, and every vertex's world position, normal and (texture-transformed)
 // UV within the encoder's quantisation step of the plain file's, vertices matched by
 // nearest neighbour (the encoders reorder them).
 #include "scene_test_util.h"
-
-#include "relray/scene/scene_error.h"
 
 #include <algorithm>
 #include <array>
@@ -157,7 +155,9 @@ TEST(GltfCompression, DuckVariantsHaveTheDucksTrianglesAndVerticesWithinTheQuant
                   {"Duck_quantized.glb", 14, 12, 0.02},
                   {"Duck_quantized_vpn.glb", 14, 12, 0.02},
                   {"Duck_meshopt.glb", 14, 12, 0.02},
-                  {"Duck_meshopt_cc.gltf", 14, 12, 0.02}},
+                  {"Duck_meshopt_cc.gltf", 14, 12, 0.02},
+                  {"Duck_meshopt_khr.glb", 14, 12, 0.02},
+                  {"Duck_meshopt_khr_float.glb", 14, 12, 0.02}},
                  4212);
 }
 
@@ -165,20 +165,6 @@ TEST(GltfCompression, BoxVariantsHaveTheBoxsTrianglesAndVerticesWithinTheQuantis
   check_variants(kAssets / "Box" / "Box.gltf",
                  {{"Box_draco.glb", 11, 0, 0.02}, {"Box_quantized.glb", 14, 0, 0.02}, {"Box_meshopt.glb", 14, 0, 0.02}},
                  12);
-}
-
-TEST(GltfCompression, KhrMeshoptVersionOneBitstreamsAreRefusedByName) {
-  const std::filesystem::path f = kAssets / "Duck" / "variants" / "Duck_meshopt_khr.glb";
-  std::string msg;
-  try {
-    load_gltf_scene(f);
-  } catch (const SceneError& e) {
-    msg = e.what();
-  }
-  EXPECT_NE(msg.find(f.string()), std::string::npos) << msg;
-  EXPECT_NE(msg.find("extensions.KHR_meshopt_compression: the attribute bitstream is version 1"), std::string::npos)
-      << msg;
-  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
 }
 
 } // namespace

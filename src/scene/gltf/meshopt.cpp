@@ -1,5 +1,7 @@
 #include "meshopt.h"
 
+#include "meshopt_v1.h"
+
 #include <meshoptimizer.h>
 #include <tiny_gltf.h>
 
@@ -85,12 +87,18 @@ Decoded decode_view(const tinygltf::Model& m, std::size_t vi, const tinygltf::Va
   int rc = 0;
   if (mode == "ATTRIBUTES") {
     if (stride % 4 != 0 || stride > 256) fail(ep + ".byteStride", "expected a multiple of 4 up to 256 for ATTRIBUTES");
-    // Header 0xa0: version 0 (EXT's only); 0xa1 is KHR's version 1, newer than
-    // meshoptimizer 0.18 (Debian bookworm's), which decodes version 0 only.
-    if (length > 0 && (in[0] & 0xF0) == 0xA0 && (in[0] & 0x0F) != 0)
-      fail(ep, "the attribute bitstream is version " + std::to_string(in[0] & 0x0F) + " (header byte " +
-                   hex_byte(in[0]) + "): relray's meshoptimizer (0.18, Debian bookworm) decodes version 0 only");
-    rc = meshopt_decodeVertexBuffer(d.bytes.data(), count, stride, in, length);
+    // Header 0xa0: version 0, EXT's only one, decoded by meshoptimizer; 0xa1: KHR's
+    // version 1, newer than Debian bookworm's meshoptimizer 0.18, decoded by meshopt_v1.h.
+    const int version = length > 0 && (in[0] & 0xF0) == 0xA0 ? in[0] & 0x0F : -1;
+    if (version == 1 && khr) {
+      const std::string why = decode_meshopt_attributes_v1(d.bytes.data(), count, stride, in, length);
+      if (!why.empty()) fail(ep, "the version-1 ATTRIBUTES bitstream does not decode: " + why);
+    } else {
+      if (version > 0)
+        fail(ep, "the attribute bitstream is version " + std::to_string(version) + " (header byte " +
+                     hex_byte(in[0]) + "), expected version 0" + (khr ? " or 1" : " (EXT_meshopt_compression's only)"));
+      rc = meshopt_decodeVertexBuffer(d.bytes.data(), count, stride, in, length);
+    }
   } else if (mode == "TRIANGLES" || mode == "INDICES") {
     if (stride != 2 && stride != 4) fail(ep + ".byteStride", "expected 2 or 4 for " + mode);
     if (filter != "NONE") fail(ep + ".filter", "expected NONE (or none) for " + mode);
@@ -112,10 +120,10 @@ Decoded decode_view(const tinygltf::Model& m, std::size_t vi, const tinygltf::Va
     if (stride % 4 != 0) fail(ep + ".byteStride", "expected a multiple of 4 for the EXPONENTIAL filter");
     meshopt_decodeFilterExp(d.bytes.data(), count, stride);
   } else if (filter == "COLOR" && khr) {
-    fail(ep + ".filter", "the COLOR filter (KHR_meshopt_compression) is not implemented by relray's meshoptimizer "
-                         "(0.18, Debian bookworm)");
+    if (stride != 4 && stride != 8) fail(ep + ".byteStride", "expected 4 or 8 for the COLOR filter");
+    decode_meshopt_filter_color(d.bytes.data(), count, stride);
   } else if (filter != "NONE") {
-    fail(ep + ".filter", "expected NONE, OCTAHEDRAL, QUATERNION or EXPONENTIAL, got \"" + filter + "\"");
+    fail(ep + ".filter", std::string("expected NONE, OCTAHEDRAL, QUATERNION, EXPONENTIAL") + (khr ? " or COLOR" : " (or COLOR for KHR_meshopt_compression)") + ", got \"" + filter + "\"");
   }
   return d;
 }

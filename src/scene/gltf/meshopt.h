@@ -1,8 +1,8 @@
-// Internal to the scene module: buffer views compressed by EXT_meshopt_compression (or
-// its successor KHR_meshopt_compression, version 0 bitstreams) decoded through Debian's
-// meshoptimizer into the buffers their views name, before anything reads them (both
-// extensions' READMEs, "Specifying compressed views": the extension object names the
-// compressed bytes; the view itself describes the decoded ones).
+// Internal to the scene module: buffer views compressed by EXT_meshopt_compression or
+// its successor KHR_meshopt_compression, decoded through Debian's meshoptimizer (and
+// meshopt_v1.h for what KHR adds to it) into the buffers their views name, before
+// anything reads them (both extensions' READMEs, "Specifying compressed views": the
+// extension object names the compressed bytes; the view itself describes the decoded ones).
 #pragma once
 
 #include "accessor.h"
