@@ -27,6 +27,18 @@ std::string scene_for(const std::string& model, const std::string& extra = "") {
     "render": { "spp": 1, "spectral": { "samples": 16 } }, "output": { "exr": "out.exr" } })";
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAsan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAsan = true;
+#else
+constexpr bool kAsan = false;
+#endif
+#else
+constexpr bool kAsan = false;
+#endif
+
 relray::test::GltfBuilder triangle() {
   relray::test::GltfBuilder g;
   g.positions = {-1, -1, 0, 1, -1, 0, 0, 1, 0};
@@ -181,11 +193,12 @@ TEST(GltfFiles, ImagesAreReadAndDecodedOnlyWhenUsedAndRefusedBeforeDecodingWhenT
     relray::test::write_bytes(dir / "model" / "huge.png", big_png(12000, 12000));
     write_text(dir / "model" / "model.gltf", textured("huge.png").dump());
     write_text(dir / "scene.json", scene_for("model/model.gltf"));
-    // GNU time's peak resident set size would show no gigabytes; here it is bounded by
-    // ulimit -v: 1 GiB of address space cannot hold the 1.9 GiB the decode would need.
-    const ModelRun huge{run_command("ulimit -v 1048576; " + std::string(RELRAY_CLI) + " render " +
-                               (dir / "scene.json").string() + " -q"),
-                   dir};
+    // Under ulimit -v: 1 GiB of address space cannot hold the 1.9 GiB the decode would
+    // need, so the refusal comes before it (not under AddressSanitizer, whose shadow
+    // memory needs far more address space).
+    const ModelRun huge{run_command(std::string(kAsan ? "" : "ulimit -v 1048576; ") + RELRAY_CLI + " render " +
+                                    (dir / "scene.json").string() + " -q"),
+                        dir};
     expect_refusal(huge, "images[0]: the image is 12000x12000, more than the 8192x8192 texels");
   }
   // 2048 x 2048 under a 20 MB memory limit: its decode needs about 2048^2 x 14 bytes.
