@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <zlib.h>
 
 namespace relray::e2e {
@@ -25,6 +26,18 @@ std::string scene_for(const std::string& model, const std::string& extra = "") {
          model + "\"" + extra + R"( } ],
     "render": { "spp": 1, "spectral": { "samples": 16 } }, "output": { "exr": "out.exr" } })";
 }
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAsan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAsan = true;
+#else
+constexpr bool kAsan = false;
+#endif
+#else
+constexpr bool kAsan = false;
+#endif
 
 relray::test::GltfBuilder triangle() {
   relray::test::GltfBuilder g;
@@ -180,11 +193,12 @@ TEST(GltfFiles, ImagesAreReadAndDecodedOnlyWhenUsedAndRefusedBeforeDecodingWhenT
     relray::test::write_bytes(dir / "model" / "huge.png", big_png(12000, 12000));
     write_text(dir / "model" / "model.gltf", textured("huge.png").dump());
     write_text(dir / "scene.json", scene_for("model/model.gltf"));
-    // GNU time's peak resident set size would show no gigabytes; here it is bounded by
-    // ulimit -v: 1 GiB of address space cannot hold the 1.9 GiB the decode would need.
-    const ModelRun huge{run_command("ulimit -v 1048576; " + std::string(RELRAY_CLI) + " render " +
-                               (dir / "scene.json").string() + " -q"),
-                   dir};
+    // Under ulimit -v: 1 GiB of address space cannot hold the 1.9 GiB the decode would
+    // need, so the refusal comes before it (not under AddressSanitizer, whose shadow
+    // memory needs far more address space).
+    const ModelRun huge{run_command(std::string(kAsan ? "" : "ulimit -v 1048576; ") + RELRAY_CLI + " render " +
+                                    (dir / "scene.json").string() + " -q"),
+                        dir};
     expect_refusal(huge, "images[0]: the image is 12000x12000, more than the 8192x8192 texels");
   }
   // 2048 x 2048 under a 20 MB memory limit: its decode needs about 2048^2 x 14 bytes.
@@ -253,6 +267,50 @@ TEST(GltfFiles, VersionsExtensionsAndTheDefaultSceneAreChecked) {
   EXPECT_EQ(basisu.r.exit_code, 0) << basisu.r.output;
   expect_refusal(render_model("gltf_scene", edited([](nlohmann::json& j) { j["scene"] = 3; })),
                  "scene: scene index 3 out of range (the file has 1 scenes)");
+}
+
+TEST(GltfFiles, DecodingRefusalsNameTheExtensionOrTheAccessor) {
+  // gltfpack -ce khr's meshopt file with its first stream's header byte made 0xa2 (a
+  // version that does not exist), and with that stream cut short.
+  const std::string khr = read_bytes(std::string(RELRAY_SOURCE_DIR) + "/scenes/assets/Duck/variants/Duck_meshopt_khr.glb");
+  std::uint32_t json_len = 0;
+  std::memcpy(&json_len, khr.data() + 12, 4); // the JSON chunk's length (little-endian)
+  const std::size_t bin = 20 + json_len + 8;
+  const nlohmann::json kj = nlohmann::json::parse(khr.substr(20, json_len));
+  const nlohmann::json& e = kj["bufferViews"][1]["extensions"]["KHR_meshopt_compression"];
+  ASSERT_EQ(khr[bin + e["byteOffset"].get<std::size_t>()], '\xa1');
+  for (int variant = 0; variant < 2; ++variant) {
+    std::string bad = khr;
+    if (variant == 0)
+      bad[bin + e["byteOffset"].get<std::size_t>()] = '\xa2';
+    else // the stream's last 100 bytes, its tail with them, overwritten by the next stream's start
+      bad.replace(bin + e["byteOffset"].get<std::size_t>() + e["byteLength"].get<std::size_t>() - 100, 100, 100, '\x55');
+    const auto dir = test_dir("gltf_khr_meshopt_" + std::to_string(variant));
+    std::filesystem::create_directories(dir / "model");
+    relray::test::write_bytes(dir / "model" / "model.glb", bad);
+    write_text(dir / "scene.json", scene_for("model/model.glb"));
+    const RunResult r = run_relray("render " + (dir / "scene.json").string() + " -q");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_NE(r.output.find("model.glb: bufferViews[1].extensions.KHR_meshopt_compression: " +
+                            std::string(variant == 0 ? "the attribute bitstream is version 2 (header byte 0xa2), "
+                                                       "expected version 0 or 1"
+                                                     : "the version-1 ATTRIBUTES bitstream does not decode: ")),
+              std::string::npos)
+        << r.output;
+  }
+  // A buffer without a URI in a .gltf that uses no meshopt extension.
+  nlohmann::json j = triangle().json();
+  j["buffers"][0].erase("uri");
+  expect_refusal(render_model("gltf_no_uri", j), "buffers[0]: expected a \"uri\"");
+  // A normal of unsigned shorts: not a type NORMAL allows.
+  j = triangle().json();
+  j["accessors"].push_back({{"bufferView", 0}, {"componentType", 5123}, {"normalized", true}, {"count", 3},
+                            {"type", "VEC3"}});
+  j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = j["accessors"].size() - 1;
+  expect_refusal(render_model("gltf_normal_type", j),
+                 "accessors[3].componentType: expected FLOAT, BYTE normalized, SHORT normalized for "
+                 "meshes[0].primitives[0].attributes.NORMAL, got UNSIGNED_SHORT normalized (5123)");
 }
 
 TEST(GltfFiles, GltfOneBinaryContainersAreRefusedAsSuch) {
