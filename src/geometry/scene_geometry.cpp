@@ -243,8 +243,8 @@ void SceneGeometry::add_instances(const scene::Scene& sc, int oi) {
     object_of_geom_[id] = oi;
     // Normals transform with the inverse transpose; it also keeps a mirrored node's faces
     // facing out (a negative determinant flips the winding, glTF 2.0 section 3.7.4).
-    instance_of_geom_[id] = Instance{meshes_[mi].get(), glm::transpose(glm::inverse(glm::dmat3(in.transform))),
-                                     glm::dmat3(in.transform)};
+    instance_of_geom_[id] = Instance{
+        meshes_[mi].get(), glm::transpose(glm::inverse(glm::dmat3(in.transform))), glm::dmat3(in.transform)};
     ++stats_.instances;
     stats_.instanced_triangles += (long long)meshes_[mi]->triangle_count();
   }
@@ -371,7 +371,8 @@ bool SceneGeometry::end_intersect(const glm::dvec3& origin, const glm::dvec3& di
       std::size_t vi[3];
       for (int k = 0; k < 3; ++k) {
         vi[k] = prim.indices[3 * std::size_t(h.primitive) + std::size_t(k)];
-        s += w[k] * glm::dvec3(prim.normals[3 * vi[k]], prim.normals[3 * vi[k] + 1], prim.normals[3 * vi[k] + 2]);
+        s += w[k] *
+             glm::dvec3(prim.normals[3 * vi[k]], prim.normals[3 * vi[k] + 1], prim.normals[3 * vi[k] + 2]);
       }
       const glm::dvec3 placed = inst->normal_matrix * s;
       const double sl = glm::length(placed);
@@ -662,7 +663,8 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
       Hit& h = hits[base + size_t(k)];
       if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID &&
           end_intersect(origin, dirs[base + size_t(k)], 0.0, lane_hit(rh, k), h))
-        h = past_culled(Ray{origin, dirs[base + size_t(k)], 0.0, std::numeric_limits<double>::infinity()}, h.t);
+        h = past_culled(Ray{origin, dirs[base + size_t(k)], 0.0, std::numeric_limits<double>::infinity()},
+                        h.t);
     }
   }
 }

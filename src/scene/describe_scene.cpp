@@ -45,9 +45,11 @@ std::string material_name(const Scene& scene, int index) {
 namespace {
 // "texture [2] name (UV 1, transformed)".
 std::string texture_ref(const Scene& scene, const TextureRef& t) {
-  std::string s = "texture [" + std::to_string(t.texture) + "] " + scene.textures[std::size_t(t.texture)]->name;
+  std::string s =
+      "texture [" + std::to_string(t.texture) + "] " + scene.textures[std::size_t(t.texture)]->name;
   if (t.texcoord != 0 || t.transformed)
-    s += std::string(" (UV ") + std::to_string(t.texcoord) + (t.transformed ? ", KHR_texture_transform)" : ")");
+    s += std::string(" (UV ") + std::to_string(t.texcoord) +
+         (t.transformed ? ", KHR_texture_transform)" : ")");
   return s;
 }
 } // namespace
@@ -104,8 +106,8 @@ std::string describe_scene(const Scene& scene) {
       const SurfaceEmission& e = *m.emission;
       s << "; emits ";
       if (e.texture.used())
-        s << "per hit the RGB radiance of " << vec(e.factor) << " x " << texture_ref(scene, e.texture) << " x "
-          << e.luminance << " cd/m^2";
+        s << "per hit the RGB radiance of " << vec(e.factor) << " x " << texture_ref(scene, e.texture)
+          << " x " << e.luminance << " cd/m^2";
       else
         s << spectrum(e.spectrum);
     }
@@ -157,7 +159,8 @@ std::string describe_scene(const Scene& scene) {
         s << "\n      instance " << in.node << ": mesh [" << in.mesh << "] "
           << scene.meshes[std::size_t(in.mesh)]->name;
       }
-      if (shown < o.instances.size()) s << "\n      ... and " << o.instances.size() - shown << " more instances";
+      if (shown < o.instances.size())
+        s << "\n      ... and " << o.instances.size() - shown << " more instances";
       break;
     }
     }

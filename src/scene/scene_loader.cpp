@@ -104,7 +104,7 @@ std::string g4(double v) {
 // The first table with extrapolation "error" that an observer of rapidity up to
 // `max_rapidity` would evaluate outside its range: (JSON path, what is wrong).
 std::optional<std::pair<std::string, std::string>> coverage_problem(const Scene& scene, double max_rapidity,
-                                                                     const std::string& what) {
+                                                                    const std::string& what) {
   // Observed 360-830 nm come from world wavelengths lambda'/D, D in [e^-eta, e^eta] over all
   // directions (docs/physics.md section 2); without the Doppler effect lambda = lambda'.
   const double eta = scene.render.effects.doppler ? max_rapidity : 0.0;
@@ -167,8 +167,7 @@ Scene build_scene(const std::string& text, const std::string& name, const std::f
   if (const Json* l = r.find("lights")) scene.lights = detail::parse_lights(ctx, *l, "lights");
   // Materials before objects: objects refer to them by name.
   if (const Json* m = r.find("materials")) scene.materials = detail::parse_materials(ctx, *m, "materials");
-  if (const Json* o = r.find("objects"))
-    detail::parse_objects(ctx, *o, "objects", scene);
+  if (const Json* o = r.find("objects")) detail::parse_objects(ctx, *o, "objects", scene);
   // A glTF camera places the camera and sets its field of view: the camera section may not
   // say otherwise (which of the two would win is not for the reader to guess).
   if (!scene.camera_source.empty())
@@ -225,8 +224,8 @@ template <class F> Scene guarded(const std::string& name, F&& f) {
 
 void check_spectral_coverage(const Scene& scene, double max_rapidity, const std::string& what) {
   if (const auto p = coverage_problem(scene, max_rapidity, what))
-    throw SceneError((scene.file.empty() ? std::string("scene") : scene.file.string()) + ": " + p->first + ": " +
-                     p->second);
+    throw SceneError((scene.file.empty() ? std::string("scene") : scene.file.string()) + ": " + p->first +
+                     ": " + p->second);
 }
 
 Scene load_scene_string(const std::string& json_text, const std::string& name,

@@ -19,6 +19,20 @@
 
 namespace relray::e2e {
 
+// Whether this build runs under AddressSanitizer, whose shadow memory needs more address
+// space than a `ulimit -v` test allows.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kAsan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kAsan = true;
+#else
+inline constexpr bool kAsan = false;
+#endif
+#else
+inline constexpr bool kAsan = false;
+#endif
+
 struct RunResult {
   int exit_code = -1;
   std::string output; // stdout and stderr together

@@ -15,7 +15,8 @@ Exr render_duck(const std::string& name, const std::string& model) {
                 "forward": [0, 0, -1], "up": [0, 1, 0] },
     "lights": [ { "type": "directional", "direction_to_light": [0.3, 0.5, 1],
                   "spectrum": { "rgb": [1, 1, 1] }, "illuminance_lux": 1000 } ],
-    "objects": [ { "type": "gltf", "file": ")" + model + R"(" } ],
+    "objects": [ { "type": "gltf", "file": ")" +
+                                     model + R"(" } ],
     "render": { "spp": 4, "seed": 7, "spectral": { "samples": 32 } },
     "output": { "exr": "out.exr", "aovs": ["object_id"] } })");
   const RunResult r = run_relray("render " + (dir / "scene.json").string() + " -q");
@@ -48,7 +49,8 @@ TEST(GltfCompressionRender, EachVariantRendersLikeThePlainDuck) {
     for (std::size_t i = 0; i < e.channels.at("object_id").size(); ++i)
       id_differs += e.channels.at("object_id")[i] != plain.channels.at("object_id")[i];
     diff /= 3.0 * double(e.channels.at("G").size());
-    std::printf("[ measured ] %s: mean |difference| %.4g of a mean %.4g (%.2f%%), %zu of %zu pixels hit differently\n",
+    std::printf("[ measured ] %s: mean |difference| %.4g of a mean %.4g (%.2f%%), %zu of %zu pixels hit "
+                "differently\n",
                 v, diff, mean, 100.0 * diff / mean, id_differs, e.channels.at("G").size());
     EXPECT_LT(diff / mean, 0.02);
     EXPECT_LE(id_differs, 8u);

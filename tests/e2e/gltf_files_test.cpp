@@ -27,18 +27,6 @@ std::string scene_for(const std::string& model, const std::string& extra = "") {
     "render": { "spp": 1, "spectral": { "samples": 16 } }, "output": { "exr": "out.exr" } })";
 }
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAsan = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kAsan = true;
-#else
-constexpr bool kAsan = false;
-#endif
-#else
-constexpr bool kAsan = false;
-#endif
-
 relray::test::GltfBuilder triangle() {
   relray::test::GltfBuilder g;
   g.positions = {-1, -1, 0, 1, -1, 0, 0, 1, 0};
@@ -54,7 +42,7 @@ struct ModelRun {
 
 // Writes `json` as <dir>/model/model.gltf (with `files` beside it) and renders it.
 ModelRun render_model(const std::string& name, const nlohmann::json& json, const std::string& extra = "",
-                 const std::string& env = "") {
+                      const std::string& env = "") {
   ModelRun run;
   run.dir = test_dir(name);
   std::filesystem::create_directories(run.dir / "model");
@@ -104,8 +92,9 @@ TEST(GltfFiles, BufferUrisOutsideTheModelsFolderAreRefusedUnlessAllowed) {
   const RunResult below = run_relray("render " + (dir / "scene.json").string() + " -q");
   EXPECT_EQ(below.exit_code, 0) << below.output;
   // A URI with a scheme is never read.
-  expect_refusal(render_model("gltf_scheme", g.json("file:///etc/passwd"), R"(, "allow_outside_folder": true)"),
-                 "buffers[0].uri: \"file:///etc/passwd\": relray reads only files named relative to the model");
+  expect_refusal(
+      render_model("gltf_scheme", g.json("file:///etc/passwd"), R"(, "allow_outside_folder": true)"),
+      "buffers[0].uri: \"file:///etc/passwd\": relray reads only files named relative to the model");
 }
 
 TEST(GltfFiles, MissingShortAndLongBinFiles) {
@@ -126,9 +115,9 @@ TEST(GltfFiles, MissingShortAndLongBinFiles) {
     // Shorter: refused, naming both sizes.
     relray::test::write_bytes(dir / "model" / "b.bin", bin.substr(0, bin.size() - 4));
     const ModelRun shorter{run_relray("render " + (dir / "scene.json").string() + " -q"), dir};
-    expect_refusal(shorter, "buffers[0]: \"b.bin\" (resolved to " + (dir / "model" / "b.bin").string() + ") has " +
-                                std::to_string(bin.size() - 4) + " bytes, fewer than the buffer's byteLength " +
-                                std::to_string(bin.size()));
+    expect_refusal(shorter, "buffers[0]: \"b.bin\" (resolved to " + (dir / "model" / "b.bin").string() +
+                                ") has " + std::to_string(bin.size() - 4) +
+                                " bytes, fewer than the buffer's byteLength " + std::to_string(bin.size()));
   }
 }
 
@@ -196,8 +185,8 @@ TEST(GltfFiles, ImagesAreReadAndDecodedOnlyWhenUsedAndRefusedBeforeDecodingWhenT
     // Under ulimit -v: 1 GiB of address space cannot hold the 1.9 GiB the decode would
     // need, so the refusal comes before it (not under AddressSanitizer, whose shadow
     // memory needs far more address space).
-    const ModelRun huge{run_command(std::string(kAsan ? "" : "ulimit -v 1048576; ") + RELRAY_CLI + " render " +
-                                    (dir / "scene.json").string() + " -q"),
+    const ModelRun huge{run_command(std::string(kAsan ? "" : "ulimit -v 1048576; ") + RELRAY_CLI +
+                                    " render " + (dir / "scene.json").string() + " -q"),
                         dir};
     expect_refusal(huge, "images[0]: the image is 12000x12000, more than the 8192x8192 texels");
   }
@@ -209,8 +198,8 @@ TEST(GltfFiles, ImagesAreReadAndDecodedOnlyWhenUsedAndRefusedBeforeDecodingWhenT
     write_text(dir / "model" / "model.gltf", textured("big.png").dump());
     write_text(dir / "scene.json", scene_for("model/model.gltf"));
     const ModelRun low{run_command("RELRAY_MEMORY_LIMIT=20000000 " + std::string(RELRAY_CLI) + " render " +
-                              (dir / "scene.json").string() + " -q"),
-                  dir};
+                                   (dir / "scene.json").string() + " -q"),
+                       dir};
     expect_refusal(low, "images[0]: the 2048x2048 image needs about 56.0 MiB to decode, more than the");
     EXPECT_NE(low.r.output.find("RELRAY_MEMORY_LIMIT"), std::string::npos) << low.r.output;
     EXPECT_EQ(run_relray("render " + (dir / "scene.json").string() + " -q").exit_code, 0);
@@ -228,42 +217,48 @@ TEST(GltfFiles, VersionsExtensionsAndTheDefaultSceneAreChecked) {
                  "asset.version: glTF 1.0 is not supported: relray reads glTF 2.0");
   expect_refusal(render_model("gltf_v3", edited([](nlohmann::json& j) { j["asset"]["version"] = "3.0"; })),
                  "asset.version: glTF 3.0 is not supported: relray reads glTF 2.0");
-  expect_refusal(render_model("gltf_noversion", edited([](nlohmann::json& j) { j["asset"].erase("version"); })),
-                 "asset: expected an object with the glTF \"version\"");
+  expect_refusal(
+      render_model("gltf_noversion", edited([](nlohmann::json& j) { j["asset"].erase("version"); })),
+      "asset: expected an object with the glTF \"version\"");
   expect_refusal(render_model("gltf_minversion", edited([](nlohmann::json& j) {
-                   j["asset"] = {{"version", "2.1"}, {"minVersion", "2.1"}};
-                 })),
+                                j["asset"] = {{"version", "2.1"}, {"minVersion", "2.1"}};
+                              })),
                  "asset.minVersion: the file needs glTF 2.1 or later: relray reads glTF 2.0");
-  const ModelRun later = render_model("gltf_v21", edited([](nlohmann::json& j) { j["asset"]["version"] = "2.1"; }));
+  const ModelRun later =
+      render_model("gltf_v21", edited([](nlohmann::json& j) { j["asset"]["version"] = "2.1"; }));
   EXPECT_EQ(later.r.exit_code, 0) << later.r.output;
   EXPECT_NE(later.r.output.find("glTF 2.1 is read as glTF 2.0"), std::string::npos) << later.r.output;
-  expect_refusal(render_model("gltf_required", edited([](nlohmann::json& j) {
-                   j["extensionsUsed"] = {"KHR_materials_clearcoat", "EXT_frobnicate"};
-                   j["extensionsRequired"] = {"EXT_frobnicate"};
-                 })),
-                 "extensionsRequired[0]: the file requires the extension EXT_frobnicate, which relray does not "
-                 "implement");
-  const ModelRun used = render_model("gltf_used", edited([](nlohmann::json& j) {
-    j["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_texture_transform", "EXT_frobnicate"};
-  }));
+  expect_refusal(
+      render_model("gltf_required", edited([](nlohmann::json& j) {
+                     j["extensionsUsed"] = {"KHR_materials_clearcoat", "EXT_frobnicate"};
+                     j["extensionsRequired"] = {"EXT_frobnicate"};
+                   })),
+      "extensionsRequired[0]: the file requires the extension EXT_frobnicate, which relray does not "
+      "implement");
+  const ModelRun used = render_model(
+      "gltf_used", edited([](nlohmann::json& j) {
+        j["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_texture_transform", "EXT_frobnicate"};
+      }));
   EXPECT_EQ(used.r.exit_code, 0) << used.r.output;
   EXPECT_NE(used.r.output.find("model.gltf: extensions relray does not implement are ignored (2: "
                                "KHR_materials_clearcoat, EXT_frobnicate)"),
             std::string::npos)
       << used.r.output;
   expect_refusal(render_model("gltf_basisu", edited([](nlohmann::json& j) {
-                   j["extensionsUsed"] = j["extensionsRequired"] = {"KHR_texture_basisu"};
-                   j["images"] = nlohmann::json::array({{{"uri", "t.ktx2"}}});
-                   j["textures"] = nlohmann::json::array({{{"extensions", {{"KHR_texture_basisu", {{"source", 0}}}}}}});
-                 })),
+                                j["extensionsUsed"] = j["extensionsRequired"] = {"KHR_texture_basisu"};
+                                j["images"] = nlohmann::json::array({{{"uri", "t.ktx2"}}});
+                                j["textures"] = nlohmann::json::array(
+                                    {{{"extensions", {{"KHR_texture_basisu", {{"source", 0}}}}}}});
+                              })),
                  "textures[0]: the file requires KHR_texture_basisu and this texture has only a KTX2 image");
   // Required basisu with a fallback source on every texture: read (the fallback is used).
-  const ModelRun basisu = render_model("gltf_basisu_ok", edited([](nlohmann::json& j) {
-    j["extensionsUsed"] = j["extensionsRequired"] = {"KHR_texture_basisu"};
-    j["images"] = nlohmann::json::array({{{"uri", "t.ktx2"}}, {{"uri", "t.png"}}});
-    j["textures"] = nlohmann::json::array(
-        {{{"source", 1}, {"extensions", {{"KHR_texture_basisu", {{"source", 0}}}}}}});
-  }));
+  const ModelRun basisu =
+      render_model("gltf_basisu_ok", edited([](nlohmann::json& j) {
+                     j["extensionsUsed"] = j["extensionsRequired"] = {"KHR_texture_basisu"};
+                     j["images"] = nlohmann::json::array({{{"uri", "t.ktx2"}}, {{"uri", "t.png"}}});
+                     j["textures"] = nlohmann::json::array(
+                         {{{"source", 1}, {"extensions", {{"KHR_texture_basisu", {{"source", 0}}}}}}});
+                   }));
   EXPECT_EQ(basisu.r.exit_code, 0) << basisu.r.output;
   expect_refusal(render_model("gltf_scene", edited([](nlohmann::json& j) { j["scene"] = 3; })),
                  "scene: scene index 3 out of range (the file has 1 scenes)");
@@ -272,7 +267,8 @@ TEST(GltfFiles, VersionsExtensionsAndTheDefaultSceneAreChecked) {
 TEST(GltfFiles, DecodingRefusalsNameTheExtensionOrTheAccessor) {
   // gltfpack -ce khr's meshopt file with its first stream's header byte made 0xa2 (a
   // version that does not exist), and with that stream cut short.
-  const std::string khr = read_bytes(std::string(RELRAY_SOURCE_DIR) + "/scenes/assets/Duck/variants/Duck_meshopt_khr.glb");
+  const std::string khr =
+      read_bytes(std::string(RELRAY_SOURCE_DIR) + "/scenes/assets/Duck/variants/Duck_meshopt_khr.glb");
   std::uint32_t json_len = 0;
   std::memcpy(&json_len, khr.data() + 12, 4); // the JSON chunk's length (little-endian)
   const std::size_t bin = 20 + json_len + 8;
@@ -284,7 +280,8 @@ TEST(GltfFiles, DecodingRefusalsNameTheExtensionOrTheAccessor) {
     if (variant == 0)
       bad[bin + e["byteOffset"].get<std::size_t>()] = '\xa2';
     else // the stream's last 100 bytes, its tail with them, overwritten by the next stream's start
-      bad.replace(bin + e["byteOffset"].get<std::size_t>() + e["byteLength"].get<std::size_t>() - 100, 100, 100, '\x55');
+      bad.replace(bin + e["byteOffset"].get<std::size_t>() + e["byteLength"].get<std::size_t>() - 100, 100,
+                  100, '\x55');
     const auto dir = test_dir("gltf_khr_meshopt_" + std::to_string(variant));
     std::filesystem::create_directories(dir / "model");
     relray::test::write_bytes(dir / "model" / "model.glb", bad);
@@ -292,11 +289,12 @@ TEST(GltfFiles, DecodingRefusalsNameTheExtensionOrTheAccessor) {
     const RunResult r = run_relray("render " + (dir / "scene.json").string() + " -q");
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-    EXPECT_NE(r.output.find("model.glb: bufferViews[1].extensions.KHR_meshopt_compression: " +
-                            std::string(variant == 0 ? "the attribute bitstream is version 2 (header byte 0xa2), "
-                                                       "expected version 0 or 1"
-                                                     : "the version-1 ATTRIBUTES bitstream does not decode: ")),
-              std::string::npos)
+    EXPECT_NE(
+        r.output.find("model.glb: bufferViews[1].extensions.KHR_meshopt_compression: " +
+                      std::string(variant == 0 ? "the attribute bitstream is version 2 (header byte 0xa2), "
+                                                 "expected version 0 or 1"
+                                               : "the version-1 ATTRIBUTES bitstream does not decode: ")),
+        std::string::npos)
         << r.output;
   }
   // A buffer without a URI in a .gltf that uses no meshopt extension.
@@ -305,8 +303,8 @@ TEST(GltfFiles, DecodingRefusalsNameTheExtensionOrTheAccessor) {
   expect_refusal(render_model("gltf_no_uri", j), "buffers[0]: expected a \"uri\"");
   // A normal of unsigned shorts: not a type NORMAL allows.
   j = triangle().json();
-  j["accessors"].push_back({{"bufferView", 0}, {"componentType", 5123}, {"normalized", true}, {"count", 3},
-                            {"type", "VEC3"}});
+  j["accessors"].push_back(
+      {{"bufferView", 0}, {"componentType", 5123}, {"normalized", true}, {"count", 3}, {"type", "VEC3"}});
   j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = j["accessors"].size() - 1;
   expect_refusal(render_model("gltf_normal_type", j),
                  "accessors[3].componentType: expected FLOAT, BYTE normalized, SHORT normalized for "

@@ -10,8 +10,8 @@
 
 #include <cmath>
 #include <functional>
-#include <sstream>
 #include <gtest/gtest.h>
+#include <sstream>
 
 namespace relray::e2e {
 namespace {
@@ -27,8 +27,9 @@ std::string scene(const std::string& object_extra = "", const std::string& light
                   const std::string& camera = "") {
   return R"({ "format": "relray-scene/1",
     "camera": { )" +
-         (camera.empty() ? std::string(R"("model": "pinhole", "fov_deg": 90, "forward": [0, 0, 1], "up": [0, 1, 0], )")
-                         : camera) +
+         (camera.empty()
+              ? std::string(R"("model": "pinhole", "fov_deg": 90, "forward": [0, 0, 1], "up": [0, 1, 0], )")
+              : camera) +
          R"("resolution": [)" + std::to_string(res) + ", " + std::to_string(res) + R"(] },
     "lights": [ )" +
          (lights.empty() ? std::string(R"({ "type": "directional", "direction_to_light": [0, 0, -1],
@@ -65,7 +66,8 @@ double luminance(const Exr& e, int x, int y) {
 }
 
 TEST(GltfShading, EmissionAddsToTheReflectedBaseColour) {
-  const json base = {{"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.3, 0.1, 1}}, {"metallicFactor", 0}}}};
+  const json base = {
+      {"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.3, 0.1, 1}}, {"metallicFactor", 0}}}};
   json emit = {{"pbrMetallicRoughness", {{"baseColorFactor", {0, 0, 0, 1}}, {"metallicFactor", 0}}},
                {"emissiveFactor", {0.1, 0.6, 0.3}}};
   json both = base;
@@ -93,42 +95,54 @@ TEST(GltfShading, EmissiveTexturesEmitInColour) {
   // quadrant emits its texel's linear colour times 100 cd/m^2 (the texture's sRGB decoded),
   // to the RGB upsampling's round trip (3.8e-3, docs/physics.md section 3).
   const std::vector<std::uint8_t> texels = {230, 20, 20, 20, 200, 40, 30, 40, 220, 240, 240, 240};
-  const std::string gltf = quad_file({{"pbrMetallicRoughness", {{"baseColorFactor", {0, 0, 0, 1}}}},
-                                      {"emissiveFactor", {1, 1, 1}},
-                                      {"emissiveTexture", {{"index", 0}}}},
-                                     [&](GltfWriter& w, json&) {
-                                       w.j["images"] = json::array({{{"uri", "data:image/png;base64," +
-                                                                                 relray::test::base64(relray::test::png_rgb8(2, 2, texels))}}});
-                                       w.j["samplers"] = json::array({{{"wrapS", 33071}, {"wrapT", 33071}}});
-                                       w.j["textures"] = json::array({{{"source", 0}, {"sampler", 0}}});
-                                     });
+  const std::string gltf =
+      quad_file({{"pbrMetallicRoughness", {{"baseColorFactor", {0, 0, 0, 1}}}},
+                 {"emissiveFactor", {1, 1, 1}},
+                 {"emissiveTexture", {{"index", 0}}}},
+                [&](GltfWriter& w, json&) {
+                  w.j["images"] = json::array(
+                      {{{"uri", "data:image/png;base64," +
+                                    relray::test::base64(relray::test::png_rgb8(2, 2, texels))}}});
+                  w.j["samplers"] = json::array({{{"wrapS", 33071}, {"wrapT", 33071}}});
+                  w.j["textures"] = json::array({{{"source", 0}, {"sampler", 0}}});
+                });
   const Exr e = render(test_dir("gltf_emissive_texture"), gltf,
                        scene("", R"({ "type": "directional", "direction_to_light": [0, 0, 1],
                   "spectrum": { "rgb": [1, 1, 1] }, "illuminance_lux": 1000 })"));
-  auto decode = [](int c) { const double v = c / 255.0; return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); };
+  auto decode = [](int c) {
+    const double v = c / 255.0;
+    return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+  };
   for (int q = 0; q < 4; ++q) {
     const int px = q % 2 ? 35 : 4, py = q / 2 ? 35 : 4;
     for (int c = 0; c < 3; ++c)
-      EXPECT_NEAR(e.at(std::string(1, "RGB"[c]), px, py) / 100.0, decode(texels[std::size_t(3 * q + c)]), 6e-3)
-          << "quadrant " << q << " " << "RGB"[c];
+      EXPECT_NEAR(e.at(std::string(1, "RGB"[c]), px, py) / 100.0, decode(texels[std::size_t(3 * q + c)]),
+                  6e-3)
+          << "quadrant " << q << " "
+          << "RGB"[c];
   }
 }
 
 TEST(GltfShading, VertexColoursMultiplyTheBaseColourAsAFactorWould) {
   // COLOR_0 (0.8, 0.5, 0.25) on every vertex x base colour (1, 0.6, 1) renders as a base
   // colour of (0.8, 0.3, 0.25), to the per-hit upsampling's round trip.
-  const std::vector<float> colour = {0.8f, 0.5f, 0.25f, 0.8f, 0.5f, 0.25f, 0.8f, 0.5f, 0.25f, 0.8f, 0.5f, 0.25f};
+  const std::vector<float> colour = {0.8f, 0.5f, 0.25f, 0.8f, 0.5f, 0.25f,
+                                     0.8f, 0.5f, 0.25f, 0.8f, 0.5f, 0.25f};
   const Exr vc = render(test_dir("gltf_vertex_colours"),
                         quad_file({{"pbrMetallicRoughness", {{"baseColorFactor", {1, 0.6, 1, 1}}}}},
-                                  [&](GltfWriter& w, json& p) { p["attributes"]["COLOR_0"] = w.accessor(colour, "VEC3", 5126); }),
+                                  [&](GltfWriter& w, json& p) {
+                                    p["attributes"]["COLOR_0"] = w.accessor(colour, "VEC3", 5126);
+                                  }),
                         scene());
-  const Exr f = render(test_dir("gltf_vertex_colours_factor"),
-                       quad_file({{"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.3, 0.25, 1}}}}}), scene());
+  const Exr f =
+      render(test_dir("gltf_vertex_colours_factor"),
+             quad_file({{"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.3, 0.25, 1}}}}}), scene());
   const double white = 1000.0 / M_PI;
   for (int c = 0; c < 3; ++c) {
     const std::string ch(1, "RGB"[c]);
     EXPECT_NEAR(vc.at(ch, 20, 20) / white, f.at(ch, 20, 20) / white, 6e-3) << ch;
-    EXPECT_NEAR(vc.at(ch, 20, 20) / white, (std::array<double, 3>{0.8, 0.3, 0.25})[std::size_t(c)], 6e-3) << ch;
+    EXPECT_NEAR(vc.at(ch, 20, 20) / white, (std::array<double, 3>{0.8, 0.3, 0.25})[std::size_t(c)], 6e-3)
+        << ch;
   }
 }
 
@@ -139,7 +153,8 @@ std::string textured_quad(const json& texture_info, const std::vector<float>& uv
   return quad_file({{"pbrMetallicRoughness", {{"baseColorTexture", texture_info}, {"metallicFactor", 0}}}},
                    [&](GltfWriter& w, json& p) {
                      w.j["images"] = json::array(
-                         {{{"uri", "data:image/png;base64," + relray::test::base64(relray::test::png_rgb8(2, 2, texels))}}});
+                         {{{"uri", "data:image/png;base64," +
+                                       relray::test::base64(relray::test::png_rgb8(2, 2, texels))}}});
                      w.j["textures"] = json::array({{{"source", 0}}});
                      if (!uv1.empty()) p["attributes"]["TEXCOORD_1"] = w.accessor(uv1, "VEC2", 5126);
                    });
@@ -162,24 +177,27 @@ TEST(GltfShading, TextureTransformAndUvSetMoveTheTexture) {
   EXPECT_EQ(quadrant_colour(plain, 10, 30), 2);
   EXPECT_EQ(quadrant_colour(plain, 30, 30), 3);
   // offset (0.5, 0): u' = u + 0.5 swaps left and right (repeat wrapping).
-  const Exr shifted = render(test_dir("gltf_tt_offset"),
-                             textured_quad({{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"offset", {0.5, 0}}}}}}}),
-                             scene());
+  const Exr shifted = render(
+      test_dir("gltf_tt_offset"),
+      textured_quad({{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"offset", {0.5, 0}}}}}}}),
+      scene());
   EXPECT_EQ(quadrant_colour(shifted, 10, 10), 1);
   EXPECT_EQ(quadrant_colour(shifted, 30, 10), 0);
   EXPECT_EQ(quadrant_colour(shifted, 10, 30), 3);
   // rotation pi/2: u' = v, v' = -u (KHR_texture_transform), so UV (0.25, 0.75) -> (0.75, -0.25)
   // = texel (1, 1) wrapped: white; (0.75, 0.25) -> (0.25, -0.75): texel (0, 0): red.
-  const Exr rotated =
-      render(test_dir("gltf_tt_rotation"),
-             textured_quad({{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"rotation", M_PI / 2}}}}}}), scene());
+  const Exr rotated = render(
+      test_dir("gltf_tt_rotation"),
+      textured_quad({{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"rotation", M_PI / 2}}}}}}),
+      scene());
   EXPECT_EQ(quadrant_colour(rotated, 10, 30), 3);
   EXPECT_EQ(quadrant_colour(rotated, 30, 10), 0);
   // TEXCOORD_1, mirrored left to right, chosen by the textureInfo and by the transform's
   // texCoord override.
   const std::vector<float> mirrored = {1, 0, 0, 0, 0, 1, 1, 1};
-  for (const json& info : {json{{"index", 0}, {"texCoord", 1}},
-                           json{{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"texCoord", 1}}}}}}}) {
+  for (const json& info :
+       {json{{"index", 0}, {"texCoord", 1}},
+        json{{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"texCoord", 1}}}}}}}) {
     const Exr m = render(test_dir("gltf_uv1"), textured_quad(info, mirrored), scene());
     EXPECT_EQ(quadrant_colour(m, 10, 10), 1) << info.dump();
     EXPECT_EQ(quadrant_colour(m, 30, 10), 0) << info.dump();
@@ -196,7 +214,8 @@ TEST(GltfShading, GpuInstancesRenderAsTheSameNodesWould) {
               {{"extensions", {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", ta}}}}}}}});
   GltfWriter b;
   b.j["meshes"] = json::array({{{"primitives", json::array({quad_primitive(b, 0.5f, 3)})}}});
-  for (int i = 0; i < 3; ++i) b.add_node({{"mesh", 0}, {"translation", {t[3 * i], t[3 * i + 1], t[3 * i + 2]}}});
+  for (int i = 0; i < 3; ++i)
+    b.add_node({{"mesh", 0}, {"translation", {t[3 * i], t[3 * i + 1], t[3 * i + 2]}}});
   const Exr ea = render(test_dir("gltf_instancing_ext"), a.text(), scene());
   const Exr eb = render(test_dir("gltf_instancing_nodes"), b.text(), scene());
   int hit = 0;
@@ -208,24 +227,34 @@ TEST(GltfShading, GpuInstancesRenderAsTheSameNodesWould) {
   // All three are seen, not just one: image x = -world x / z (docs/camera.md), so the quad
   // at x = -1.2, z = 3 covers pixels 24.7-31.3 of row 20, the one at x = 0, z = 3.5 pixels
   // 17.1-22.9, and the one at x = 1.2, z = 4 pixels 11.5-16.5; pixels 5 and 35 see none.
-  for (int x : {14, 20, 28}) EXPECT_GT(ea.at("object_id", x, 20), 0.0f) << x;
-  for (int x : {5, 35}) EXPECT_EQ(ea.at("object_id", x, 20), 0.0f) << x;
+  for (int x : {14, 20, 28})
+    EXPECT_GT(ea.at("object_id", x, 20), 0.0f) << x;
+  for (int x : {5, 35})
+    EXPECT_EQ(ea.at("object_id", x, 20), 0.0f) << x;
 }
 
 TEST(GltfShading, TheFilesLightAndCameraRenderAsTheSameOnesWrittenInTheScene) {
   GltfWriter w;
   w.mesh_node(json::array({quad_primitive(w, 1, 1)}));
-  w.j["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"yfov", 1.2}, {"znear", 0.01}}}}});
+  w.j["cameras"] =
+      json::array({{{"type", "perspective"}, {"perspective", {{"yfov", 1.2}, {"znear", 0.01}}}}});
   // The camera at (0.3, -0.2, -2) turned 10 degrees about +y (its -Z toward +z, tilted);
   // the sun shining along its node's -Z, turned to come from (0.5, 0.5, -1) normalised.
   const glm::dquat qc = glm::angleAxis(glm::radians(190.0), glm::dvec3(0, 1, 0));
-  w.add_node({{"camera", 0}, {"name", "view"}, {"translation", {0.3, -0.2, -2}}, {"rotation", {qc.x, qc.y, qc.z, qc.w}}});
+  w.add_node({{"camera", 0},
+              {"name", "view"},
+              {"translation", {0.3, -0.2, -2}},
+              {"rotation", {qc.x, qc.y, qc.z, qc.w}}});
   const glm::dvec3 to_light = glm::normalize(glm::dvec3(0.5, 0.5, -1));
   // The rotation taking the node's +Z to the light: about z x L by the angle between them.
-  const glm::dquat ql = glm::angleAxis(std::acos(to_light.z), glm::normalize(glm::cross(glm::dvec3(0, 0, 1), to_light)));
-  w.add_node({{"rotation", {ql.x, ql.y, ql.z, ql.w}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
-  w.j["extensions"] = {{"KHR_lights_punctual",
-                        {{"lights", json::array({{{"type", "directional"}, {"color", {1, 0.9, 0.7}}, {"intensity", 3000}}})}}}};
+  const glm::dquat ql =
+      glm::angleAxis(std::acos(to_light.z), glm::normalize(glm::cross(glm::dvec3(0, 0, 1), to_light)));
+  w.add_node(
+      {{"rotation", {ql.x, ql.y, ql.z, ql.w}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+  w.j["extensions"] = {
+      {"KHR_lights_punctual",
+       {{"lights",
+         json::array({{{"type", "directional"}, {"color", {1, 0.9, 0.7}}, {"intensity", 3000}}})}}}};
   const Exr from_file = render(test_dir("gltf_file_camera"), w.text(),
                                scene(R"(, "lights": true, "camera": "view")", " ", 40, " "));
   const glm::dvec3 fwd = glm::dmat3(glm::mat3_cast(qc)) * glm::dvec3(0, 0, -1);
@@ -242,7 +271,8 @@ TEST(GltfShading, TheFilesLightAndCameraRenderAsTheSameOnesWrittenInTheScene) {
   double peak = 0.0;
   for (std::size_t i = 0; i < written.channels.at("G").size(); ++i) {
     peak = std::max(peak, double(written.channels.at("G")[i]));
-    EXPECT_NEAR(from_file.channels.at("G")[i], written.channels.at("G")[i], 1e-4 * (1 + written.channels.at("G")[i]))
+    EXPECT_NEAR(from_file.channels.at("G")[i], written.channels.at("G")[i],
+                1e-4 * (1 + written.channels.at("G")[i]))
         << i;
   }
   EXPECT_GT(peak, 100.0); // lit: 3000 lux on a white quad at an angle
@@ -280,8 +310,9 @@ TEST(GltfShading, NoShadowTerminatorFacetsOnACoarseSmoothSphere) {
   w.mesh_node(json::array({p}), {{"translation", {0, 0, 3}}});
   const double a = 80.0 * M_PI / 180.0;
   const glm::dvec3 L(std::sin(a), 0.0, -std::cos(a));
-  std::string s = scene("", R"({ "type": "directional", "direction_to_light": )" + vec3(L.x, L.y, L.z) +
-                                R"(, "spectrum": { "rgb": [1, 1, 1] }, "illuminance_lux": 1000 })",
+  std::string s = scene("",
+                        R"({ "type": "directional", "direction_to_light": )" + vec3(L.x, L.y, L.z) +
+                            R"(, "spectrum": { "rgb": [1, 1, 1] }, "illuminance_lux": 1000 })",
                         120, R"("model": "pinhole", "fov_deg": 45, "forward": [0, 0, 1], "up": [0, 1, 0], )");
   const std::string aovs = R"("aovs": ["object_id"])";
   s.replace(s.find(aovs), aovs.size(), R"("aovs": ["object_id", "depth"])");

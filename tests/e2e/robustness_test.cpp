@@ -218,18 +218,6 @@ TEST(Robustness, ColdPlanckLightIsAnErrorNamingTheFile) {
   EXPECT_TRUE(outputs_in(dir).empty());
 }
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAsan = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kAsan = true;
-#else
-constexpr bool kAsan = false;
-#endif
-#else
-constexpr bool kAsan = false;
-#endif
-
 // A scene of 3 million mesh triangles [0,1,2] (24 MB), the triangles key spelt as given.
 std::string three_million_triangles(const std::string& key) {
   std::string tris;

@@ -118,7 +118,8 @@ TEST(GltfGeometry, SingleSidedFacesAreSeenFromTheirFrontOnlyMirroredOrNot) {
   for (const bool mirrored : {false, true}) {
     SCOPED_TRACE(mirrored);
     relray::test::GltfBuilder g = triangle(true);
-    g.nodes = {{{"mesh", 0}, {"translation", {mirrored ? 1 : 0, 0, 5}}, {"scale", {mirrored ? -1 : 1, 1, 1}}}};
+    g.nodes = {
+        {{"mesh", 0}, {"translation", {mirrored ? 1 : 0, 0, 5}}, {"scale", {mirrored ? -1 : 1, 1, 1}}}};
     const scene::Scene sc = load_with(g, mirrored ? "single_mirrored.gltf" : "single.gltf");
     const Device dev;
     const SceneGeometry geo(dev, sc);

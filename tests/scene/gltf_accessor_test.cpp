@@ -20,12 +20,24 @@ std::string component(int type, double v) {
   std::string b;
   auto put = [&](auto x) { b.append(reinterpret_cast<const char*>(&x), sizeof x); };
   switch (type) {
-  case kByte: put(std::int8_t(v)); break;
-  case kUByte: put(std::uint8_t(v)); break;
-  case kShort: put(std::int16_t(v)); break;
-  case kUShort: put(std::uint16_t(v)); break;
-  case kUInt: put(std::uint32_t(v)); break;
-  default: put(float(v)); break;
+  case kByte:
+    put(std::int8_t(v));
+    break;
+  case kUByte:
+    put(std::uint8_t(v));
+    break;
+  case kShort:
+    put(std::int16_t(v));
+    break;
+  case kUShort:
+    put(std::uint16_t(v));
+    break;
+  case kUInt:
+    put(std::uint32_t(v));
+    break;
+  default:
+    put(float(v));
+    break;
   }
   return b;
 }
@@ -34,10 +46,14 @@ std::string component(int type, double v) {
 double decoded(int type, bool normalized, double c) {
   if (!normalized || type == kFloat) return c;
   switch (type) {
-  case kByte: return std::max(c / 127.0, -1.0);
-  case kUByte: return c / 255.0;
-  case kShort: return std::max(c / 32767.0, -1.0);
-  default: return c / 65535.0;
+  case kByte:
+    return std::max(c / 127.0, -1.0);
+  case kUByte:
+    return c / 255.0;
+  case kShort:
+    return std::max(c / 32767.0, -1.0);
+  default:
+    return c / 65535.0;
   }
 }
 
@@ -67,7 +83,8 @@ Json gltf_with(const std::vector<Attr>& attrs) {
       stride = e.size();
       buf += e;
     }
-    views.push_back({{"buffer", 0}, {"byteOffset", start}, {"byteLength", buf.size() - start}, {"byteStride", stride}});
+    views.push_back(
+        {{"buffer", 0}, {"byteOffset", start}, {"byteLength", buf.size() - start}, {"byteStride", stride}});
     Json acc = {{"bufferView", views.size() - 1},
                 {"componentType", a.type},
                 {"count", n},
@@ -86,8 +103,9 @@ Json gltf_with(const std::vector<Attr>& attrs) {
   j["meshes"] = Json::array({{{"primitives", Json::array({prim})}}});
   j["bufferViews"] = views;
   j["accessors"] = accessors;
-  j["buffers"] = Json::array(
-      {{{"byteLength", buf.size()}, {"uri", "data:application/octet-stream;base64," + relray::test::base64(buf)}}});
+  j["buffers"] =
+      Json::array({{{"byteLength", buf.size()},
+                    {"uri", "data:application/octet-stream;base64," + relray::test::base64(buf)}}});
   return j;
 }
 
@@ -119,10 +137,12 @@ TEST(GltfAccessor, QuantizedPositionsAndTexcoordsOfEveryComponentTypeDecodeAsGlt
     for (bool norm : {false, true}) {
       if (type == kFloat && norm) continue;
       SCOPED_TRACE(std::to_string(type) + (norm ? " normalized" : ""));
-      const std::vector<double> pos = type == kFloat ? std::vector<double>{0, 0, 0, 1, 0, 0, 0, 1, 0} : raw_triangle(type);
+      const std::vector<double> pos =
+          type == kFloat ? std::vector<double>{0, 0, 0, 1, 0, 0, 0, 1, 0} : raw_triangle(type);
       const std::vector<double> uv = {pos[0], pos[1], pos[3], pos[4], pos[6], pos[7]};
-      const Scene sc = load_json(gltf_with({{"POSITION", type, norm, 3, pos}, {"TEXCOORD_0", type, norm, 2, uv},
-                                             {"TEXCOORD_1", type, norm, 2, uv}}),
+      const Scene sc = load_json(gltf_with({{"POSITION", type, norm, 3, pos},
+                                            {"TEXCOORD_0", type, norm, 2, uv},
+                                            {"TEXCOORD_1", type, norm, 2, uv}}),
                                  "quantized.gltf");
       const MeshPrimitive& p = sc.meshes[0]->primitives[0];
       ASSERT_EQ(p.vertex_count(), 3u);
@@ -142,7 +162,8 @@ TEST(GltfAccessor, QuantizedNormalsAndColoursDecodeAsGltfSays) {
   for (int type : {kByte, kShort}) {
     const double top = type == kByte ? 127 : 32767;
     const std::vector<double> n = {-top - 1, 0, 0, 0, top, 0, 0, 0, -top};
-    const Scene sc = load_json(gltf_with({{"POSITION", kFloat, false, 3, pos}, {"NORMAL", type, true, 3, n}}), "qn.gltf");
+    const Scene sc =
+        load_json(gltf_with({{"POSITION", kFloat, false, 3, pos}, {"NORMAL", type, true, 3, n}}), "qn.gltf");
     const std::vector<float> want = {-1, 0, 0, 0, 1, 0, 0, 0, -1};
     EXPECT_EQ(sc.meshes[0]->primitives[0].normals, want) << type;
   }
@@ -154,13 +175,14 @@ TEST(GltfAccessor, QuantizedNormalsAndColoursDecodeAsGltfSays) {
       for (int v = 0; v < 3; ++v)
         for (int k = 0; k < comps; ++k)
           c.push_back(k == v ? top : k == 3 ? top : double(17 * (v + 1)));
-      const Scene sc =
-          load_json(gltf_with({{"POSITION", kFloat, false, 3, pos}, {"COLOR_0", type, true, comps, c}}), "qc.gltf");
+      const Scene sc = load_json(
+          gltf_with({{"POSITION", kFloat, false, 3, pos}, {"COLOR_0", type, true, comps, c}}), "qc.gltf");
       const std::vector<float>& got = sc.meshes[0]->primitives[0].colours;
       ASSERT_EQ(got.size(), 9u);
       for (int v = 0; v < 3; ++v)
         for (int k = 0; k < 3; ++k)
-          EXPECT_FLOAT_EQ(got[std::size_t(3 * v + k)], float(c[std::size_t(comps * v + k)] / top)) << type << comps;
+          EXPECT_FLOAT_EQ(got[std::size_t(3 * v + k)], float(c[std::size_t(comps * v + k)] / top))
+              << type << comps;
     }
 }
 
@@ -171,15 +193,18 @@ TEST(GltfAccessor, ComponentTypesAnAttributeDoesNotAllowAreRefusedByName) {
     const char* expect;
   };
   const Case cases[] = {
-      {{"NORMAL", kByte, false, 3, pos}, "accessors[1].componentType: expected FLOAT, BYTE normalized, SHORT normalized"},
+      {{"NORMAL", kByte, false, 3, pos},
+       "accessors[1].componentType: expected FLOAT, BYTE normalized, SHORT normalized"},
       {{"NORMAL", kUShort, true, 3, pos}, "got UNSIGNED_SHORT normalized"},
-      {{"COLOR_0", kByte, true, 3, pos}, "expected FLOAT, UNSIGNED_BYTE normalized, UNSIGNED_SHORT normalized"},
+      {{"COLOR_0", kByte, true, 3, pos},
+       "expected FLOAT, UNSIGNED_BYTE normalized, UNSIGNED_SHORT normalized"},
       {{"COLOR_0", kUByte, false, 3, pos}, "got UNSIGNED_BYTE (5121)"},
       {{"TEXCOORD_0", kUInt, false, 2, {0, 0, 1, 0, 0, 1}}, "got UNSIGNED_INT"},
       {{"TEXCOORD_0", kFloat, false, 3, pos}, "accessors[1].type: expected VEC2"},
   };
   for (const Case& c : cases) {
-    const std::string msg = error_of_gltf(gltf_with({{"POSITION", kFloat, false, 3, pos}, c.attr}), "badtype.gltf");
+    const std::string msg =
+        error_of_gltf(gltf_with({{"POSITION", kFloat, false, 3, pos}, c.attr}), "badtype.gltf");
     EXPECT_NE(msg.find("badtype.gltf: accessors[1]"), std::string::npos) << msg;
     EXPECT_NE(msg.find(c.expect), std::string::npos) << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
@@ -225,12 +250,16 @@ TEST(GltfAccessor, BadSparseDataIsRefusedInOneLine) {
     const char* expect;
   };
   const Case cases[] = {
-      {[](Json& j) { j["accessors"][0]["sparse"]["count"] = 5; }, "accessors[0].sparse.count: expected 1 to 4"},
-      {[](Json& j) { j["accessors"][0]["sparse"]["count"] = 3; }, "accessors[0].sparse.indices: bytes 0 to 6 lie beyond"},
-      {[](Json& j) { j["accessors"][0]["sparse"]["values"]["byteOffset"] = 4; }, "accessors[0].sparse.values: bytes 4 to 28"},
+      {[](Json& j) { j["accessors"][0]["sparse"]["count"] = 5; },
+       "accessors[0].sparse.count: expected 1 to 4"},
+      {[](Json& j) { j["accessors"][0]["sparse"]["count"] = 3; },
+       "accessors[0].sparse.indices: bytes 0 to 6 lie beyond"},
+      {[](Json& j) { j["accessors"][0]["sparse"]["values"]["byteOffset"] = 4; },
+       "accessors[0].sparse.values: bytes 4 to 28"},
       {[](Json& j) { j["accessors"][0]["sparse"]["indices"]["componentType"] = kFloat; },
        "sparse.indices.componentType: expected UNSIGNED_BYTE"},
-      {[](Json& j) { j["accessors"][0]["sparse"]["indices"]["bufferView"] = 9; }, "buffer view index 9 out of range"},
+      {[](Json& j) { j["accessors"][0]["sparse"]["indices"]["bufferView"] = 9; },
+       "buffer view index 9 out of range"},
   };
   for (const Case& c : cases) {
     Json j = sparse_gltf(true);

@@ -42,15 +42,18 @@ Placed placed(const Scene& sc) {
         const TextureRef* tex = p.material >= 0 ? &sc.materials[std::size_t(p.material)].texture : nullptr;
         for (std::size_t v = 0; v < p.vertex_count(); ++v) {
           Vertex x;
-          x.p = glm::dvec3(in.transform * glm::dvec4(p.positions[3 * v], p.positions[3 * v + 1], p.positions[3 * v + 2], 1));
+          x.p = glm::dvec3(in.transform *
+                           glm::dvec4(p.positions[3 * v], p.positions[3 * v + 1], p.positions[3 * v + 2], 1));
           if (!p.normals.empty()) {
-            const glm::dvec3 n = nm * glm::dvec3(p.normals[3 * v], p.normals[3 * v + 1], p.normals[3 * v + 2]);
+            const glm::dvec3 n =
+                nm * glm::dvec3(p.normals[3 * v], p.normals[3 * v + 1], p.normals[3 * v + 2]);
             x.n = glm::length(n) > 0 ? glm::normalize(n) : n;
           }
           if (!p.uv0.empty()) {
             x.uv = {p.uv0[2 * v], p.uv0[2 * v + 1]};
             if (tex && tex->transformed)
-              x.uv = {tex->m[0] * x.uv.x + tex->m[2] * x.uv.y + tex->m[4], tex->m[1] * x.uv.x + tex->m[3] * x.uv.y + tex->m[5]};
+              x.uv = {tex->m[0] * x.uv.x + tex->m[2] * x.uv.y + tex->m[4],
+                      tex->m[1] * x.uv.x + tex->m[3] * x.uv.y + tex->m[5]};
           }
           out.vertices.push_back(x);
         }
@@ -142,8 +145,8 @@ void check_variants(const std::filesystem::path& plain_file, const std::vector<V
       EXPECT_LE(e.uv, 0.5 * std::sqrt(2.0) * uv_step * 1.01) << "step " << uv_step;
     }
     EXPECT_EQ(e.unmatched_triangles, 0u);
-    std::printf("[ measured ] %s: max position error %.3g (%.3g steps of %.3g), normal %.3g, uv %.3g\n", v.file,
-                e.position, e.position / pos_step, pos_step, e.normal, e.uv);
+    std::printf("[ measured ] %s: max position error %.3g (%.3g steps of %.3g), normal %.3g, uv %.3g\n",
+                v.file, e.position, e.position / pos_step, pos_step, e.normal, e.uv);
   }
 }
 
@@ -162,9 +165,10 @@ TEST(GltfCompression, DuckVariantsHaveTheDucksTrianglesAndVerticesWithinTheQuant
 }
 
 TEST(GltfCompression, BoxVariantsHaveTheBoxsTrianglesAndVerticesWithinTheQuantisationStep) {
-  check_variants(kAssets / "Box" / "Box.gltf",
-                 {{"Box_draco.glb", 11, 0, 0.02}, {"Box_quantized.glb", 14, 0, 0.02}, {"Box_meshopt.glb", 14, 0, 0.02}},
-                 12);
+  check_variants(
+      kAssets / "Box" / "Box.gltf",
+      {{"Box_draco.glb", 11, 0, 0.02}, {"Box_quantized.glb", 14, 0, 0.02}, {"Box_meshopt.glb", 14, 0, 0.02}},
+      12);
 }
 
 } // namespace

@@ -26,8 +26,8 @@ Scene load_file(const std::string& name, const std::string& gltf_text, const Jso
   return load_scene_string(s.dump(), "features.json", "/");
 }
 
-std::string load_error(const std::string& name, const std::string& gltf_text, const Json& extra = Json::object(),
-                       const Json& camera = Json::object()) {
+std::string load_error(const std::string& name, const std::string& gltf_text,
+                       const Json& extra = Json::object(), const Json& camera = Json::object()) {
   try {
     load_file(name, gltf_text, extra, camera);
   } catch (const SceneError& e) {
@@ -44,9 +44,10 @@ TEST(GltfFeatures, EmissionIsAddedToTheReflectedBaseColour) {
   GltfWriter w;
   Json p = quad_primitive(w, 1, 2);
   p["material"] = 0;
-  w.j["materials"] = Json::array({{{"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.2, 0.1, 1}}, {"metallicFactor", 0}}},
-                                   {"emissiveFactor", {0.0, 0.5, 0.25}},
-                                   {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}}}}}});
+  w.j["materials"] = Json::array(
+      {{{"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.2, 0.1, 1}}, {"metallicFactor", 0}}},
+        {"emissiveFactor", {0.0, 0.5, 0.25}},
+        {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}}}}}});
   w.mesh_node(Json::array({p}));
   const Scene sc = load_file("emit_base.gltf", w.text(), {{"emissive_luminance", 100}});
   const MaterialDesc& m = material_of(sc);
@@ -65,7 +66,8 @@ TEST(GltfFeatures, EmissionIsAddedToTheReflectedBaseColour) {
 TEST(GltfFeatures, ZeroEmissiveFactorOrStrengthEmitsNothing) {
   for (const Json& mat :
        {Json{{"emissiveFactor", {0, 0, 0}}},
-        Json{{"emissiveFactor", {1, 1, 1}}, {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 0}}}}}}}) {
+        Json{{"emissiveFactor", {1, 1, 1}},
+             {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 0}}}}}}}) {
     GltfWriter w;
     Json p = quad_primitive(w, 1, 2);
     p["material"] = 0;
@@ -104,7 +106,8 @@ TEST(GltfFeatures, VertexColoursInEveryComponentTypeAreReadAsLinearRgb) {
   EXPECT_FLOAT_EQ(prims_out[2].colours[3], float(1 / 65535.0));
   // A primitive with colours gets a material that multiplies them in: the default material
   // (base colour 1) and the file's material, each as a vertex-colour variant.
-  for (int k = 0; k < 3; ++k) EXPECT_TRUE(material_of(sc, k).vertex_colours) << k;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_TRUE(material_of(sc, k).vertex_colours) << k;
   EXPECT_EQ(material_of(sc, 2).factor, glm::dvec3(0.5, 1, 1));
   EXPECT_EQ(material_of(sc, 0).name, "m/default (vertex colours)");
   EXPECT_EQ(kind_of(material_of(sc, 2).spectrum), "constant"); // grey 1: the colour is per hit
@@ -127,7 +130,8 @@ TEST(GltfFeatures, TextureTransformAndTexCoordOverridePerTexture) {
            {{"index", 0},
             {"texCoord", 0},
             {"extensions",
-             {{"KHR_texture_transform", {{"offset", {0.25, -0.5}}, {"rotation", r}, {"scale", {2, 3}}, {"texCoord", 1}}}}}}}}},
+             {{"KHR_texture_transform",
+               {{"offset", {0.25, -0.5}}, {"rotation", r}, {"scale", {2, 3}}, {"texCoord", 1}}}}}}}}},
         {"emissiveFactor", {1, 1, 1}},
         {"emissiveTexture", {{"index", 0}, {"texCoord", 1}}}}});
   w.mesh_node(Json::array({p}));
@@ -162,11 +166,13 @@ TEST(GltfFeatures, GpuInstancingPlacesOneInstancePerRow) {
     r.insert(r.end(), {q.x, q.y, q.z, q.w});
     s.insert(s.end(), {1.0f + float(i) * 0.01f, 1, 0.5f});
   }
-  const int ta = w.accessor(t, "VEC3", 5126), ra = w.accessor(r, "VEC4", 5126), sa = w.accessor(s, "VEC3", 5126);
+  const int ta = w.accessor(t, "VEC3", 5126), ra = w.accessor(r, "VEC4", 5126),
+            sa = w.accessor(s, "VEC3", 5126);
   w.mesh_node(Json::array({quad_primitive(w, 1, 0)}),
               {{"translation", {10, 0, 0}},
                {"extensions",
-                {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", ta}, {"ROTATION", ra}, {"SCALE", sa}}}}}}}});
+                {{"EXT_mesh_gpu_instancing",
+                  {{"attributes", {{"TRANSLATION", ta}, {"ROTATION", ra}, {"SCALE", sa}}}}}}}});
   w.j["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
   const Scene sc = load_file("instancing.gltf", w.text());
   const ObjectDesc& o = sc.objects.at(0);
@@ -174,10 +180,11 @@ TEST(GltfFeatures, GpuInstancingPlacesOneInstancePerRow) {
   EXPECT_EQ(sc.meshes.size(), 1u); // one mesh, 125 instances of it
   for (int i : {0, 7, 124}) {
     const glm::quat q = glm::angleAxis(float(i) * 0.1f, glm::normalize(glm::vec3(1, 2, 3)));
-    const glm::dmat4 expect = glm::translate(glm::dmat4(1.0), glm::dvec3(10, 0, 0)) *
-                              glm::translate(glm::dmat4(1.0), glm::dvec3(t[3 * i], t[3 * i + 1], t[3 * i + 2])) *
-                              glm::mat4_cast(glm::dquat(q.w, q.x, q.y, q.z)) *
-                              glm::scale(glm::dmat4(1.0), glm::dvec3(s[3 * i], s[3 * i + 1], s[3 * i + 2]));
+    const glm::dmat4 expect =
+        glm::translate(glm::dmat4(1.0), glm::dvec3(10, 0, 0)) *
+        glm::translate(glm::dmat4(1.0), glm::dvec3(t[3 * i], t[3 * i + 1], t[3 * i + 2])) *
+        glm::mat4_cast(glm::dquat(q.w, q.x, q.y, q.z)) *
+        glm::scale(glm::dmat4(1.0), glm::dvec3(s[3 * i], s[3 * i + 1], s[3 * i + 2]));
     for (int c = 0; c < 4; ++c)
       for (int k = 0; k < 4; ++k)
         EXPECT_NEAR(o.instances[std::size_t(i)].transform[c][k], expect[c][k], 1e-6) << i;
@@ -192,7 +199,8 @@ TEST(GltfFeatures, GpuInstancingErrorsNameTheAttribute) {
   const std::vector<float> t = {0, 0, 0, 1, 1, 1}, sc = {1, 1, 1};
   const int ta = w.accessor(t, "VEC3", 5126), sa = w.accessor(sc, "VEC3", 5126);
   w.mesh_node(Json::array({quad_primitive(w, 1, 0)}),
-              {{"extensions", {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", ta}, {"SCALE", sa}}}}}}}});
+              {{"extensions",
+                {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", ta}, {"SCALE", sa}}}}}}}});
   const std::string e = load_error("instancing_bad.gltf", w.text());
   EXPECT_NE(e.find("nodes[0].extensions.EXT_mesh_gpu_instancing.attributes.SCALE"), std::string::npos) << e;
   EXPECT_NE(e.find("expected 2 elements"), std::string::npos) << e;
@@ -207,8 +215,10 @@ Json light_file(GltfWriter& w, const Json& lights) {
 TEST(GltfFeatures, DirectionalLightsComeFromTheFileWhenAsked) {
   GltfWriter w;
   w.mesh_node(Json::array({quad_primitive(w, 1, 2)}));
-  light_file(w, Json::array({{{"type", "directional"}, {"name", "sun"}, {"color", {1, 0.5, 0.25}}, {"intensity", 2500}},
-                             {{"type", "point"}, {"name", "bulb"}, {"intensity", 10}}}));
+  light_file(
+      w,
+      Json::array({{{"type", "directional"}, {"name", "sun"}, {"color", {1, 0.5, 0.25}}, {"intensity", 2500}},
+                   {{"type", "point"}, {"name", "bulb"}, {"intensity", 10}}}));
   // The sun node turned 90 degrees about +x: its -Z (the light's direction of travel) points
   // along +y, so the direction to the light is -y.
   const glm::dquat q = glm::angleAxis(glm::radians(90.0), glm::dvec3(1, 0, 0));
@@ -231,7 +241,8 @@ TEST(GltfFeatures, DirectionalLightsComeFromTheFileWhenAsked) {
   ASSERT_TRUE(l.spectrum.smooth);
   bool point = false;
   for (const std::string& s : with.warnings)
-    point = point || (s.find("point and spot lights") != std::string::npos && s.find("bulb") != std::string::npos);
+    point = point ||
+            (s.find("point and spot lights") != std::string::npos && s.find("bulb") != std::string::npos);
   EXPECT_TRUE(point);
 }
 
@@ -242,7 +253,8 @@ TEST(GltfFeatures, AGltfCameraPlacesTheSceneCamera) {
   // Rotated 180 degrees about +y and placed at (1, 2, 8): looks along +z... turned, so -Z
   // of the node is world +z.
   const glm::dquat q = glm::angleAxis(glm::radians(180.0), glm::dvec3(0, 1, 0));
-  w.add_node({{"name", "cam"}, {"camera", 0}, {"translation", {1, 2, -8}}, {"rotation", {q.x, q.y, q.z, q.w}}});
+  w.add_node(
+      {{"name", "cam"}, {"camera", 0}, {"translation", {1, 2, -8}}, {"rotation", {q.x, q.y, q.z, q.w}}});
   const Json cam = {{"resolution", {64, 48}}};
   for (const Json& key : {Json("cam"), Json(1)}) {
     const Scene sc = load_file("camera.gltf", w.text(), {{"camera", key}}, cam);
@@ -271,7 +283,8 @@ TEST(GltfFeatures, WarningsAreOneLinePerKindWithACount) {
     Json p = quad_primitive(w, 1, 2 + float(i));
     p["material"] = i;
     prims.push_back(p);
-    w.j["materials"].push_back({{"name", "mat" + std::to_string(i)}, {"pbrMetallicRoughness", {{"roughnessFactor", 0.5}}}});
+    w.j["materials"].push_back(
+        {{"name", "mat" + std::to_string(i)}, {"pbrMetallicRoughness", {{"roughnessFactor", 0.5}}}});
   }
   w.mesh_node(prims);
   const Scene sc = load_file("warnings.gltf", w.text());

@@ -33,8 +33,9 @@ std::string encode_v0(const std::vector<std::vector<unsigned char>>& elements, s
 TEST(GltfMeshopt, TheColorFilterTurnsYCoCgIntoRgb) {
   // (Y, Co, Cg) -> RGB: (100, 50, -20) -> (170, 80, 70); (128, 0, 0) -> grey 128;
   // (60, -10, 30) -> (20, 90, 40). K = 8: the alpha component is 0x80 | 7-bit alpha.
-  const std::vector<std::vector<unsigned char>> ycocg = {
-      {100, 50, static_cast<unsigned char>(-20), 0xff}, {128, 0, 0, 0xff}, {60, static_cast<unsigned char>(-10), 30, 0xff}};
+  const std::vector<std::vector<unsigned char>> ycocg = {{100, 50, static_cast<unsigned char>(-20), 0xff},
+                                                         {128, 0, 0, 0xff},
+                                                         {60, static_cast<unsigned char>(-10), 30, 0xff}};
   const std::vector<float> want = {170, 80, 70, 128, 128, 128, 20, 90, 40};
   const std::string stream = encode_v0(ycocg, 4);
   const std::vector<float> pos = {0, 0, 0, 1, 0, 0, 0, 1, 0};
@@ -47,24 +48,30 @@ TEST(GltfMeshopt, TheColorFilterTurnsYCoCgIntoRgb) {
   j["nodes"] = Json::array({{{"mesh", 0}}});
   Json prim = {{"attributes", {{"POSITION", 0}, {"COLOR_0", 1}}}};
   j["meshes"] = Json::array({{{"primitives", Json::array({prim})}}});
-  j["buffers"] = Json::array({{{"byteLength", buf.size()},
-                               {"uri", "data:application/octet-stream;base64," + relray::test::base64(buf)}},
-                              {{"byteLength", 12}, {"extensions", {{"KHR_meshopt_compression", {{"fallback", true}}}}}}});
-  j["bufferViews"] = Json::array(
-      {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}},
-       {{"buffer", 1},
-        {"byteOffset", 0},
-        {"byteLength", 12},
-        {"byteStride", 4},
-        {"extensions",
-         {{"KHR_meshopt_compression",
-           {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", stream.size()}, {"byteStride", 4}, {"count", 3},
-            {"mode", "ATTRIBUTES"}, {"filter", "COLOR"}}}}}}});
-  j["accessors"] = Json::array({{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
-                                {{"bufferView", 1}, {"componentType", 5121}, {"normalized", true}, {"count", 3},
-                                 {"type", "VEC4"}}});
+  j["buffers"] = Json::array(
+      {{{"byteLength", buf.size()},
+        {"uri", "data:application/octet-stream;base64," + relray::test::base64(buf)}},
+       {{"byteLength", 12}, {"extensions", {{"KHR_meshopt_compression", {{"fallback", true}}}}}}});
+  j["bufferViews"] = Json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}},
+                                  {{"buffer", 1},
+                                   {"byteOffset", 0},
+                                   {"byteLength", 12},
+                                   {"byteStride", 4},
+                                   {"extensions",
+                                    {{"KHR_meshopt_compression",
+                                      {{"buffer", 0},
+                                       {"byteOffset", 36},
+                                       {"byteLength", stream.size()},
+                                       {"byteStride", 4},
+                                       {"count", 3},
+                                       {"mode", "ATTRIBUTES"},
+                                       {"filter", "COLOR"}}}}}}});
+  j["accessors"] = Json::array(
+      {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
+       {{"bufferView", 1}, {"componentType", 5121}, {"normalized", true}, {"count", 3}, {"type", "VEC4"}}});
   Json s = minimal_scene();
-  s["objects"] = Json::array({{{"type", "gltf"}, {"file", write_file("color_filter.gltf", j.dump()).string()}}});
+  s["objects"] =
+      Json::array({{{"type", "gltf"}, {"file", write_file("color_filter.gltf", j.dump()).string()}}});
   const Scene sc = load_scene_string(s.dump(), "gltf_test.json", "/");
   const std::vector<float>& got = sc.meshes[0]->primitives[0].colours;
   ASSERT_EQ(got.size(), 9u);

@@ -34,10 +34,12 @@ struct GltfWriter {
       bin += '\0';
     const std::size_t offset = bin.size();
     bin.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T)); // little-endian
-    const int comps = std::string(type) == "SCALAR" ? 1 : std::string(type) == "VEC2" ? 2
-                                                     : std::string(type) == "VEC3" ? 3
-                                                                                   : 4;
-    j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", values.size() * sizeof(T)}});
+    const int comps = std::string(type) == "SCALAR" ? 1
+                      : std::string(type) == "VEC2" ? 2
+                      : std::string(type) == "VEC3" ? 3
+                                                    : 4;
+    j["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", values.size() * sizeof(T)}});
     nlohmann::json a = {{"bufferView", j["bufferViews"].size() - 1},
                         {"componentType", component_type},
                         {"count", values.size() / std::size_t(comps)},
@@ -59,7 +61,8 @@ struct GltfWriter {
 
   // One mesh of the given primitives, one node placing it (extra node fields merged in),
   // and the node in scene 0. Returns the node index.
-  int mesh_node(const nlohmann::json& primitives, const nlohmann::json& node_fields = nlohmann::json::object()) {
+  int mesh_node(const nlohmann::json& primitives,
+                const nlohmann::json& node_fields = nlohmann::json::object()) {
     if (!j.contains("meshes")) j["meshes"] = nlohmann::json::array();
     j["meshes"].push_back({{"primitives", primitives}});
     nlohmann::json node = node_fields;
@@ -129,7 +132,8 @@ inline std::string png_rgb8(int width, int height, const std::vector<std::uint8_
     if (last) break;
   }
   z += be32((b << 16) | a);
-  const std::string ihdr = be32(std::uint32_t(width)) + be32(std::uint32_t(height)) + std::string("\x08\x02\x00\x00\x00", 5);
+  const std::string ihdr =
+      be32(std::uint32_t(width)) + be32(std::uint32_t(height)) + std::string("\x08\x02\x00\x00\x00", 5);
   return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", z) + chunk("IEND", "");
 }
 

@@ -1,5 +1,5 @@
-// Texture lookups for glTF materials: UV sets and vertex colours interpolated at a hit, and bilinear filtering
-// of a decoded texture with its sampler's wrap modes (glTF 2.0 spec, section 3.8.4).
+// Texture lookups for glTF materials: UV sets and vertex colours interpolated at a hit, and bilinear
+// filtering of a decoded texture with its sampler's wrap modes (glTF 2.0 spec, section 3.8.4).
 #pragma once
 
 #include "relray/geometry/ray.h"

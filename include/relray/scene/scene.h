@@ -63,8 +63,8 @@ struct LightDesc {
 // A texture as a material uses it (glTF textureInfo): which texture, which UV set, and the
 // KHR_texture_transform applied to the UV before the lookup.
 struct TextureRef {
-  int texture = -1;  // index into Scene::textures; -1: none
-  int texcoord = 0;  // 0: TEXCOORD_0, 1: TEXCOORD_1 (a primitive without that set looks up UV (0, 0))
+  int texture = -1; // index into Scene::textures; -1: none
+  int texcoord = 0; // 0: TEXCOORD_0, 1: TEXCOORD_1 (a primitive without that set looks up UV (0, 0))
   // uv' = offset + R(rotation) S(scale) uv as KHR_texture_transform defines it:
   // u' = ox + sx u cos r + sy v sin r, v' = oy - sx u sin r + sy v cos r (columns of 2x3).
   bool transformed = false;
@@ -95,8 +95,8 @@ struct MaterialDesc {
   // (`spectrum` is then grey 1). Without a texture or vertex colours, `spectrum` is the
   // factor's upsampling, fitted once.
   TextureRef texture;
-  glm::dvec3 factor{1.0};      // the glTF baseColorFactor (linear RGB)
-  bool vertex_colours = false; // the hit primitive's COLOR_0 multiplies the base colour
+  glm::dvec3 factor{1.0};                  // the glTF baseColorFactor (linear RGB)
+  bool vertex_colours = false;             // the hit primitive's COLOR_0 multiplies the base colour
   std::optional<SurfaceEmission> emission; // glTF emissive, added to the reflected light
   bool per_hit_colour() const { return texture.used() || vertex_colours; }
 };
@@ -159,8 +159,8 @@ struct BackgroundDesc {
 };
 
 struct Scene {
-  std::filesystem::path file;         // the scene file as given ("" for a scene from a string)
-  std::string file_sha256;            // hex SHA-256 of the file's bytes ("" for a string scene)
+  std::filesystem::path file; // the scene file as given ("" for a scene from a string)
+  std::string file_sha256;    // hex SHA-256 of the file's bytes ("" for a string scene)
   // The effective JSON after --set overrides, compact, long numeric arrays summarised
   // (for metadata; detail::compact_scene_json).
   std::string source_json;

@@ -24,9 +24,9 @@ constexpr int kByte = TINYGLTF_COMPONENT_TYPE_BYTE, kUByte = TINYGLTF_COMPONENT_
 // The component types each attribute allows: core glTF 2.0 (section 3.7.2.1) plus
 // KHR_mesh_quantization's table (integer positions and texture coordinates, normalised or
 // not, and normalised signed normals); COLOR_0 is core only (the extension adds none).
-const std::vector<ComponentType> kPositionTypes = {
-    {kFloat, false}, {kByte, false}, {kByte, true},    {kUByte, false},  {kUByte, true},
-    {kShort, false}, {kShort, true}, {kUShort, false}, {kUShort, true}};
+const std::vector<ComponentType> kPositionTypes = {{kFloat, false}, {kByte, false},   {kByte, true},
+                                                   {kUByte, false}, {kUByte, true},   {kShort, false},
+                                                   {kShort, true},  {kUShort, false}, {kUShort, true}};
 const std::vector<ComponentType> kNormalTypes = {{kFloat, false}, {kByte, true}, {kShort, true}};
 const std::vector<ComponentType> kTexcoordTypes = kPositionTypes;
 const std::vector<ComponentType> kColourTypes = {{kFloat, false}, {kUByte, true}, {kUShort, true}};
@@ -36,8 +36,8 @@ const std::vector<ComponentType> kIndexTypes = {{kUByte, false}, {kUShort, false
 // `comps` of the accessor's), or nothing when the primitive has no such attribute.
 void read_attribute(const tinygltf::Model& model, const tinygltf::Primitive& p, const char* name,
                     const std::string& where, std::initializer_list<int> components,
-                    const std::vector<ComponentType>& types, int comps, std::size_t nv, std::vector<float>& out,
-                    const GltfFail& fail) {
+                    const std::vector<ComponentType>& types, int comps, std::size_t nv,
+                    std::vector<float>& out, const GltfFail& fail) {
   const auto a = p.attributes.find(name);
   if (a == p.attributes.end()) return;
   const std::string ap = where + ".attributes." + name;
@@ -53,8 +53,8 @@ void read_attribute(const tinygltf::Model& model, const tinygltf::Primitive& p, 
 } // namespace
 
 std::vector<double> read_values(const tinygltf::Model& model, int index, const std::string& where,
-                                std::initializer_list<int> components, std::initializer_list<int> component_types,
-                                int& got, const GltfFail& fail) {
+                                std::initializer_list<int> components,
+                                std::initializer_list<int> component_types, int& got, const GltfFail& fail) {
   // Integer types here are the normalised ones (EXT_mesh_gpu_instancing's rotations).
   std::vector<ComponentType> types;
   for (int t : component_types)
@@ -90,12 +90,14 @@ bool read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& p, 
     // to triangles for both modes the extension allows.
     if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP)
       fail(where + ".mode", "expected TRIANGLES (4) or TRIANGLE_STRIP (5) for a KHR_draco_mesh_compression "
-                            "primitive, got " + std::to_string(mode));
+                            "primitive, got " +
+                                std::to_string(mode));
     draco = std::make_unique<DracoPrimitive>(model, p, d->second, where, fail);
     mode = TINYGLTF_MODE_TRIANGLES;
   }
   const auto attribute = [&](const char* name, std::initializer_list<int> components,
-                             const std::vector<ComponentType>& types, int comps, std::size_t n, std::vector<float>& v) {
+                             const std::vector<ComponentType>& types, int comps, std::size_t n,
+                             std::vector<float>& v) {
     if (draco && draco->has(name))
       v = draco->attribute(name, comps);
     else

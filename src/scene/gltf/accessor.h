@@ -6,8 +6,8 @@
 
 #include <functional>
 #include <initializer_list>
-#include <vector>
 #include <string>
+#include <vector>
 
 namespace tinygltf {
 class Model;
@@ -33,7 +33,7 @@ bool read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& p, 
 // The integer types of `component_types` must be normalised (as EXT_mesh_gpu_instancing's
 // rotations are). `where` is the JSON path that names the accessor.
 std::vector<double> read_values(const tinygltf::Model& model, int index, const std::string& where,
-                                std::initializer_list<int> components, std::initializer_list<int> component_types,
-                                int& got, const GltfFail& fail);
+                                std::initializer_list<int> components,
+                                std::initializer_list<int> component_types, int& got, const GltfFail& fail);
 
 } // namespace relray::scene::detail

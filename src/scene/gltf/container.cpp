@@ -61,7 +61,8 @@ Container open_container(const std::string& bytes, bool glb_name, const GltfFail
   if (bytes.size() < 12) fail("", "cannot read the glTF: the binary glTF is truncated in its 12-byte header");
   const std::uint32_t version = u32(bytes, 4), length = u32(bytes, 8);
   // glTF 1.0's binary extension (KHR_binary_glTF) wrote container version 1.
-  if (version == 1) fail("", "glTF 1.0 is not supported: relray reads glTF 2.0 (the binary container is version 1)");
+  if (version == 1)
+    fail("", "glTF 1.0 is not supported: relray reads glTF 2.0 (the binary container is version 1)");
   if (version != 2)
     fail("", "cannot read the glTF: unknown binary glTF container version " + std::to_string(version) +
                  " (expected 2)");
@@ -75,8 +76,8 @@ Container open_container(const std::string& bytes, bool glb_name, const GltfFail
     if (length - at < 8) fail("", "cannot read the glTF: the binary glTF ends inside a chunk header");
     const std::uint32_t n = u32(bytes, at), type = u32(bytes, at + 4);
     if (n > length - at - 8)
-      fail("", "cannot read the glTF: a chunk of " + std::to_string(n) + " bytes at byte " + std::to_string(at) +
-                   " runs past the binary glTF's " + std::to_string(length) + " bytes");
+      fail("", "cannot read the glTF: a chunk of " + std::to_string(n) + " bytes at byte " +
+                   std::to_string(at) + " runs past the binary glTF's " + std::to_string(length) + " bytes");
     const std::size_t data = at + 8;
     if (!have_json) {
       if (type != 0x4E4F534Au) fail("", "cannot read the glTF: the binary glTF's first chunk is not JSON");
@@ -115,8 +116,8 @@ void check_version(const nlohmann::json& j, const GltfFail& fail, const GltfWarn
       fail("asset.minVersion", "the minimum version " + mv->get<std::string>() + " is above the version " +
                                    (*a)["version"].get<std::string>());
     if (mmaj != 2 || mmin > 0)
-      fail("asset.minVersion", "the file needs glTF " + mv->get<std::string>() +
-                                   " or later: relray reads glTF 2.0");
+      fail("asset.minVersion",
+           "the file needs glTF " + mv->get<std::string>() + " or later: relray reads glTF 2.0");
   }
   if (minor > 0)
     warn("glTF " + std::to_string(major) + "." + std::to_string(minor) +

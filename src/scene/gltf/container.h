@@ -15,7 +15,7 @@ namespace relray::scene::detail::gltf {
 
 struct Container {
   nlohmann::json json;
-  bool binary = false;             // a .glb
+  bool binary = false;            // a .glb
   std::vector<unsigned char> bin; // the .glb's BIN chunk (empty when it has none)
 };
 

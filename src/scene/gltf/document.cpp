@@ -58,7 +58,8 @@ const std::string kImageName = "relray-image-";
 long buffer_of(const std::string& name, const Document::Parsing& p) {
   if (name.rfind(kBufferName, 0) != 0) return -1;
   const std::string digits = name.substr(kBufferName.size());
-  if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return -1;
+  if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+    return -1;
   const long i = std::stol(digits);
   return std::size_t(i) < p.buffers.size() ? i : -1;
 }
@@ -106,9 +107,11 @@ bool keep_image(tinygltf::Image* image, const int index, std::string* err, std::
   const tinygltf::BufferView& bv = m.bufferViews[std::size_t(image->bufferView)];
   if (bv.buffer < 0 || std::size_t(bv.buffer) >= m.buffers.size()) return fail("buffer out of range");
   const std::size_t n = m.buffers[std::size_t(bv.buffer)].data.size();
-  if (bv.byteOffset > n || bv.byteLength > n - bv.byteOffset || size < 0 || std::size_t(size) != bv.byteLength)
+  if (bv.byteOffset > n || bv.byteLength > n - bv.byteOffset || size < 0 ||
+      std::size_t(size) != bv.byteLength)
     return fail("its buffer view (offset " + std::to_string(bv.byteOffset) + ", length " +
-                std::to_string(bv.byteLength) + ") lies beyond its buffer of " + std::to_string(n) + " bytes");
+                std::to_string(bv.byteLength) + ") lies beyond its buffer of " + std::to_string(n) +
+                " bytes");
   return true;
 }
 
@@ -131,7 +134,8 @@ struct MovedIndices {
 };
 std::vector<MovedIndices> hide_bufferless_indices(nlohmann::json& j) {
   std::vector<MovedIndices> out;
-  if (!j.contains("meshes") || !j["meshes"].is_array() || !j.contains("accessors") || !j["accessors"].is_array())
+  if (!j.contains("meshes") || !j["meshes"].is_array() || !j.contains("accessors") ||
+      !j["accessors"].is_array())
     return out;
   const nlohmann::json& acc = j["accessors"];
   for (std::size_t m = 0; m < j["meshes"].size(); ++m) {
@@ -151,7 +155,9 @@ std::vector<MovedIndices> hide_bufferless_indices(nlohmann::json& j) {
   return out;
 }
 
-std::string index_of(const char* array, std::size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
+std::string index_of(const char* array, std::size_t i) {
+  return std::string(array) + "[" + std::to_string(i) + "]";
+}
 
 } // namespace
 
@@ -213,7 +219,8 @@ void Document::parse() {
   std::string err, warn_text;
   // No base folder: every file name tinygltf sees is one of the callbacks' names.
   const bool ok = gltf.LoadASCIIFromString(&model_, &err, &warn_text, text.data(), unsigned(text.size()), "");
-  if (!ok) fail("", "cannot read the glTF: " + (err.empty() ? std::string("tinygltf failed") : one_line(err)));
+  if (!ok)
+    fail("", "cannot read the glTF: " + (err.empty() ? std::string("tinygltf failed") : one_line(err)));
   parsing_ = Parsing();
   // The URIs as the file has them (texture names, relray info).
   for (std::size_t i = 0; i < model_.buffers.size() && i < buffer_uris_.size(); ++i)
@@ -266,16 +273,19 @@ void Document::prepare_buffers(nlohmann::json& j, std::vector<unsigned char>& bi
       data.swap(bin);
     } else if (uri == b.end()) {
       if (!meshopt && !meshopt_fallback(b))
-        fail(bp, binary ? "expected a \"uri\" (only buffer 0 of a .glb may have none)" : "expected a \"uri\"");
+        fail(bp,
+             binary ? "expected a \"uri\" (only buffer 0 of a .glb may have none)" : "expected a \"uri\"");
       // Bounded like any decoded data: by memory, and by 4 GiB where memory is unknown.
       const MemoryLimit lim = available_memory();
       if (length > (lim.bytes != 0 ? lim.bytes : 4ull << 30))
-        fail(bp + ".byteLength", "the placeholder buffer of " + format_bytes(length) + " is more than the " +
-                                     (lim.bytes != 0 ? format_bytes(lim.bytes) + " available (" + lim.source + ")"
-                                                     : std::string("4 GiB relray allocates without a known memory limit")));
+        fail(bp + ".byteLength",
+             "the placeholder buffer of " + format_bytes(length) + " is more than the " +
+                 (lim.bytes != 0 ? format_bytes(lim.bytes) + " available (" + lim.source + ")"
+                                 : std::string("4 GiB relray allocates without a known memory limit")));
       data.assign(std::size_t(length), 0);
     } else {
-      const std::filesystem::path path = resolve_uri(u, folder_, req_.allow_outside_folder, bp + ".uri", failer());
+      const std::filesystem::path path =
+          resolve_uri(u, folder_, req_.allow_outside_folder, bp + ".uri", failer());
       data = read_uri_file(path, u, bp + ".uri", failer());
       // A file longer than byteLength is allowed (section 3.6.1.1: the buffer is its
       // first byteLength bytes); a shorter one is not.

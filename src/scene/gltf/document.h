@@ -84,10 +84,10 @@ private:
   tinygltf::Model model_;
   Warnings warnings_;
   Parsing parsing_;
-  std::filesystem::path folder_;                       // the glTF file's folder
-  std::vector<std::string> buffer_uris_, image_uris_;  // the URIs as the file has them
-  std::vector<std::filesystem::path> image_paths_;     // external images resolved ("" otherwise)
-  std::map<int, std::vector<unsigned char>> encoded_;  // data: URI images' encoded bytes
+  std::filesystem::path folder_;                      // the glTF file's folder
+  std::vector<std::string> buffer_uris_, image_uris_; // the URIs as the file has them
+  std::vector<std::filesystem::path> image_paths_;    // external images resolved ("" otherwise)
+  std::map<int, std::vector<unsigned char>> encoded_; // data: URI images' encoded bytes
   std::map<int, DecodedImage> images_;
 };
 

@@ -33,8 +33,8 @@ double normalise(double c, draco::DataType t) {
 
 } // namespace
 
-DracoPrimitive::DracoPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& p, const tinygltf::Value& ext,
-                               const std::string& where, const GltfFail& fail)
+DracoPrimitive::DracoPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& p,
+                               const tinygltf::Value& ext, const std::string& where, const GltfFail& fail)
     : model_(model), p_(p), where_(where), fail_(fail) {
   const std::string ep = where + ".extensions.KHR_draco_mesh_compression";
   if (!ext.IsObject() || !ext.Has("bufferView") || !ext.Get("bufferView").IsInt() || !ext.Has("attributes") ||
@@ -58,19 +58,20 @@ DracoPrimitive::DracoPrimitive(const tinygltf::Model& model, const tinygltf::Pri
   const tinygltf::BufferView& bv = model.bufferViews[std::size_t(bvi)];
   if (bv.buffer < 0 || std::size_t(bv.buffer) >= model.buffers.size())
     fail("bufferViews[" + std::to_string(bvi) + "].buffer", "buffer index " + std::to_string(bv.buffer) +
-                                                                 " out of range (the file has " +
-                                                                 num(model.buffers.size()) + " buffers)");
+                                                                " out of range (the file has " +
+                                                                num(model.buffers.size()) + " buffers)");
   const std::vector<unsigned char>& buf = model.buffers[std::size_t(bv.buffer)].data;
   if (bv.byteOffset > buf.size() || bv.byteLength > buf.size() - bv.byteOffset)
-    fail("bufferViews[" + std::to_string(bvi) + "]", "the buffer view (offset " + num(bv.byteOffset) + ", length " +
-                                                         num(bv.byteLength) + ") lies beyond its buffer of " +
-                                                         num(buf.size()) + " bytes");
+    fail("bufferViews[" + std::to_string(bvi) + "]",
+         "the buffer view (offset " + num(bv.byteOffset) + ", length " + num(bv.byteLength) +
+             ") lies beyond its buffer of " + num(buf.size()) + " bytes");
   draco::DecoderBuffer in;
   in.Init(reinterpret_cast<const char*>(buf.data() + bv.byteOffset), bv.byteLength);
   draco::Decoder decoder;
   try {
     auto decoded = decoder.DecodeMeshFromBuffer(&in);
-    if (!decoded.ok()) fail(bp, "the Draco bitstream does not decode: " + decoded.status().error_msg_string());
+    if (!decoded.ok())
+      fail(bp, "the Draco bitstream does not decode: " + decoded.status().error_msg_string());
     mesh_ = std::move(decoded).value();
   } catch (const std::bad_alloc&) {
     // A corrupt bitstream can claim any number of points.
@@ -82,8 +83,9 @@ DracoPrimitive::DracoPrimitive(const tinygltf::Model& model, const tinygltf::Pri
     fail(bp, "the Draco bitstream holds no triangle mesh");
   if (p.indices >= 0) {
     if (std::size_t(p.indices) >= model.accessors.size())
-      fail(where + ".indices", "accessor index " + std::to_string(p.indices) + " out of range (the file has " +
-                                   num(model.accessors.size()) + " accessors)");
+      fail(where + ".indices", "accessor index " + std::to_string(p.indices) +
+                                   " out of range (the file has " + num(model.accessors.size()) +
+                                   " accessors)");
     const std::size_t n = model.accessors[std::size_t(p.indices)].count;
     if (n != 3 * std::size_t(mesh_->num_faces()))
       fail("accessors[" + std::to_string(p.indices) + "].count",
@@ -112,13 +114,14 @@ std::vector<float> DracoPrimitive::attribute(const std::string& semantic, int co
   const int acc = p_.attributes.at(semantic);
   if (acc < 0 || std::size_t(acc) >= model_.accessors.size())
     fail_(where_ + ".attributes." + semantic, "accessor index " + std::to_string(acc) +
-                                                  " out of range (the file has " + num(model_.accessors.size()) +
-                                                  " accessors)");
+                                                  " out of range (the file has " +
+                                                  num(model_.accessors.size()) + " accessors)");
   const tinygltf::Accessor& gacc = model_.accessors[std::size_t(acc)];
   const std::size_t nv = mesh_->num_points();
   if (gacc.count != nv)
-    fail_("accessors[" + std::to_string(acc) + "].count",
-          "expected " + num(nv) + " (the Draco mesh's vertices for " + semantic + "), got " + num(gacc.count));
+    fail_("accessors[" + std::to_string(acc) + "].count", "expected " + num(nv) +
+                                                              " (the Draco mesh's vertices for " + semantic +
+                                                              "), got " + num(gacc.count));
   // Raw values from Draco, normalised here by glTF's rule when the accessor (or the
   // bitstream) says the integers are normalised.
   const bool normalized = gacc.normalized || a->normalized();

@@ -12,9 +12,9 @@ namespace {
 // What relray reads (each extension's section in docs/scene-format.md). KHR_texture_basisu
 // only through the fallback `source` PNG or JPEG of each texture (materials.cpp).
 constexpr std::array<std::string_view, 9> kImplemented = {
-    "KHR_mesh_quantization",   "KHR_draco_mesh_compression",      "EXT_meshopt_compression",
-    "KHR_meshopt_compression", "KHR_texture_transform",           "KHR_materials_emissive_strength",
-    "EXT_mesh_gpu_instancing", "KHR_lights_punctual",             "KHR_texture_basisu"};
+    "KHR_mesh_quantization",   "KHR_draco_mesh_compression", "EXT_meshopt_compression",
+    "KHR_meshopt_compression", "KHR_texture_transform",      "KHR_materials_emissive_strength",
+    "EXT_mesh_gpu_instancing", "KHR_lights_punctual",        "KHR_texture_basisu"};
 
 // The names of array `key` of `j`, each checked to be a string.
 std::vector<std::string> names(const nlohmann::json& j, const char* key, const GltfFail& fail) {

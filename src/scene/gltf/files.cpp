@@ -23,7 +23,8 @@ int hex(char c) {
 // before any "/", "?" or "#".
 bool has_scheme(const std::string& uri) {
   const std::size_t colon = uri.find(':');
-  if (colon == std::string::npos || colon == 0 || !std::isalpha(static_cast<unsigned char>(uri[0]))) return false;
+  if (colon == std::string::npos || colon == 0 || !std::isalpha(static_cast<unsigned char>(uri[0])))
+    return false;
   for (std::size_t i = 1; i < colon; ++i) {
     const unsigned char c = static_cast<unsigned char>(uri[i]);
     if (!std::isalnum(c) && c != '+' && c != '-' && c != '.') return false;
@@ -45,8 +46,8 @@ bool inside(const std::filesystem::path& p, const std::filesystem::path& folder)
 
 bool is_data_uri(const std::string& uri) { return uri.rfind("data:", 0) == 0; }
 
-std::filesystem::path resolve_uri(const std::string& uri, const std::filesystem::path& folder, bool allow_outside,
-                                  const std::string& where, const GltfFail& fail) {
+std::filesystem::path resolve_uri(const std::string& uri, const std::filesystem::path& folder,
+                                  bool allow_outside, const std::string& where, const GltfFail& fail) {
   if (uri.empty()) fail(where, "expected a file name or a data: URI, got an empty string");
   if (has_scheme(uri))
     fail(where, quoted(uri) + ": relray reads only files named relative to the model (and data: URIs), not " +
@@ -66,15 +67,18 @@ std::filesystem::path resolve_uri(const std::string& uri, const std::filesystem:
   }
   if (name.find('\0') != std::string::npos) fail(where, quoted(uri) + ": the name holds a NUL byte (%00)");
   std::error_code ec;
-  const std::filesystem::path base = std::filesystem::weakly_canonical(std::filesystem::absolute(folder, ec), ec);
+  const std::filesystem::path base =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(folder, ec), ec);
   // `base / name` is `name` itself when `name` is absolute; weakly_canonical follows every
   // symbolic link that exists and removes "." and "..", so the test below sees where the
   // bytes really are.
-  const std::filesystem::path path = std::filesystem::weakly_canonical(base / std::filesystem::path(name), ec);
+  const std::filesystem::path path =
+      std::filesystem::weakly_canonical(base / std::filesystem::path(name), ec);
   if (ec) fail(where, quoted(uri) + ": cannot resolve the name (" + ec.message() + ")");
   if (!allow_outside && !inside(path, base))
-    fail(where, quoted(uri) + " lies outside the model's folder " + printable(base.string()) + " (resolved to " +
-                    printable(path.string()) + "); the gltf object's \"allow_outside_folder\": true allows it");
+    fail(where, quoted(uri) + " lies outside the model's folder " + printable(base.string()) +
+                    " (resolved to " + printable(path.string()) +
+                    "); the gltf object's \"allow_outside_folder\": true allows it");
   return path;
 }
 

@@ -20,8 +20,8 @@ bool is_data_uri(const std::string& uri);
 // folder or below it once symbolic links are followed: "../x.bin", an absolute path or a
 // link that leads out is refused by name. URIs with a scheme (http:, file:, ...) are
 // refused always: relray reads local files only.
-std::filesystem::path resolve_uri(const std::string& uri, const std::filesystem::path& folder, bool allow_outside,
-                                  const std::string& where, const GltfFail& fail);
+std::filesystem::path resolve_uri(const std::string& uri, const std::filesystem::path& folder,
+                                  bool allow_outside, const std::string& where, const GltfFail& fail);
 
 // The bytes of `path` (a regular file of at most 256 MiB, like the scene file), named
 // `uri` at `where` in messages ("... \"tex.png\" not found (resolved to /x/tex.png)").

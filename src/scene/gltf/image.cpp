@@ -20,7 +20,8 @@ DecodedImage decode_image(const unsigned char* bytes, std::size_t size, const st
   if (size > std::size_t(INT_MAX)) fail(where, "the image is larger than 2 GiB");
   int w = 0, h = 0, comp = 0;
   if (!stbi_info_from_memory(bytes, int(size), &w, &h, &comp))
-    fail(where, std::string("not an image relray can decode (PNG or JPEG expected): ") + stbi_failure_reason());
+    fail(where,
+         std::string("not an image relray can decode (PNG or JPEG expected): ") + stbi_failure_reason());
   const bool wide = stbi_is_16_bit_from_memory(bytes, int(size)) != 0;
   const int bits = wide ? 16 : 8;
   const std::string dims = std::to_string(w) + "x" + std::to_string(h);

@@ -67,11 +67,8 @@ private:
       ctx_.fail(key_path(parent_path(), "scene"), "no scene named \"" + *req_.scene_name + "\" in " +
                                                       req_.file.string() + "; its scenes: " + names);
     }
-    // The file's own "scene" (glTF 2.0 section 3.5.1: when undefined, the client chooses,
-    // here scene 0); one that names no scene is an error, not a silent fallback.
-    if (model_.defaultScene >= n || model_.defaultScene < -1)
-      fail("scene", "scene index " + std::to_string(model_.defaultScene) + " out of range (the file has " +
-                        std::to_string(n) + " scenes)");
+    // The file's own "scene" (checked against `scenes` by Document), or scene 0 when it
+    // has none (glTF 2.0 section 3.5.1 leaves the choice to the client).
     return model_.defaultScene >= 0 ? model_.defaultScene : 0;
   }
   std::string parent_path() const { return req_.path.substr(0, req_.path.rfind('.')); }
@@ -110,14 +107,16 @@ private:
         if (inst == n.extensions.end()) {
           place(mi, world, label, np);
         } else {
-          const std::vector<glm::dmat4> rows = instance_rows(inst->second, np + ".extensions.EXT_mesh_gpu_instancing");
+          const std::vector<glm::dmat4> rows =
+              instance_rows(inst->second, np + ".extensions.EXT_mesh_gpu_instancing");
           for (std::size_t r = 0; r < rows.size(); ++r)
             place(mi, world * rows[r], label + " #" + std::to_string(r), np);
         }
       }
     }
     if (n.camera >= 0) cameras_.push_back({ni, world});
-    if (auto l = n.extensions.find("KHR_lights_punctual"); l != n.extensions.end()) light(l->second, world, np);
+    if (auto l = n.extensions.find("KHR_lights_punctual"); l != n.extensions.end())
+      light(l->second, world, np);
     for (std::size_t c = 0; c < n.children.size(); ++c)
       visit(n.children[c], world, on_path, np + ".children[" + std::to_string(c) + "]");
     on_path.erase(ni);
@@ -127,8 +126,8 @@ private:
   void place(int mi, const glm::dmat4& world, const std::string& label, const std::string& np) {
     const double det = glm::determinant(glm::dmat3(world));
     if (!(std::abs(det) > 0.0) || !std::isfinite(det))
-      fail(np, "the world transform of " + label + " is singular or not finite (determinant " + format_double(det) +
-                   ")");
+      fail(np, "the world transform of " + label + " is singular or not finite (determinant " +
+                   format_double(det) + ")");
     InstanceDesc in;
     in.mesh = mi;
     in.transform = world;
@@ -153,14 +152,15 @@ private:
       const std::string ap = ep + ".attributes." + names[a];
       if (!at.Get(names[a]).IsInt()) fail(ap, "expected an accessor index");
       int got = 0;
-      cols[a] = read_values(
-          model_, at.Get(names[a]).GetNumberAsInt(), ap, {a == 1 ? 4 : 3},
-          a == 1 ? std::initializer_list<int>{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
-                                              TINYGLTF_COMPONENT_TYPE_SHORT}
-                 : std::initializer_list<int>{TINYGLTF_COMPONENT_TYPE_FLOAT},
-          got, [&](const std::string& w, const std::string& what) { fail(w, what); });
+      cols[a] = read_values(model_, at.Get(names[a]).GetNumberAsInt(), ap, {a == 1 ? 4 : 3},
+                            a == 1 ? std::initializer_list<int>{TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                                                TINYGLTF_COMPONENT_TYPE_BYTE,
+                                                                TINYGLTF_COMPONENT_TYPE_SHORT}
+                                   : std::initializer_list<int>{TINYGLTF_COMPONENT_TYPE_FLOAT},
+                            got, [&](const std::string& w, const std::string& what) { fail(w, what); });
       const std::size_t c = cols[a].size() / std::size_t(got);
-      if (any && c != count) fail(ap, "expected " + std::to_string(count) + " elements, as the other attributes");
+      if (any && c != count)
+        fail(ap, "expected " + std::to_string(count) + " elements, as the other attributes");
       count = c;
       any = true;
       for (double x : cols[a])
@@ -170,16 +170,19 @@ private:
     std::vector<glm::dmat4> rows(count, glm::dmat4(1.0));
     for (std::size_t i = 0; i < count; ++i) {
       glm::dmat4& m = rows[i];
-      if (!cols[0].empty()) m = glm::translate(m, glm::dvec3(cols[0][3 * i], cols[0][3 * i + 1], cols[0][3 * i + 2]));
+      if (!cols[0].empty())
+        m = glm::translate(m, glm::dvec3(cols[0][3 * i], cols[0][3 * i + 1], cols[0][3 * i + 2]));
       if (!cols[1].empty()) {
         const glm::dquat q(cols[1][4 * i + 3], cols[1][4 * i], cols[1][4 * i + 1], cols[1][4 * i + 2]);
         const double len = glm::length(q);
         if (!(std::abs(len - 1.0) < 1e-2)) // normalised integers carry ~1e-4 of rounding
-          fail(ep + ".attributes.ROTATION", "element " + std::to_string(i) + " is not a unit quaternion (length " +
-                                               format_double(len) + ")");
+          fail(ep + ".attributes.ROTATION", "element " + std::to_string(i) +
+                                                " is not a unit quaternion (length " + format_double(len) +
+                                                ")");
         m = m * glm::mat4_cast(q / len);
       }
-      if (!cols[2].empty()) m = glm::scale(m, glm::dvec3(cols[2][3 * i], cols[2][3 * i + 1], cols[2][3 * i + 2]));
+      if (!cols[2].empty())
+        m = glm::scale(m, glm::dvec3(cols[2][3 * i], cols[2][3 * i + 1], cols[2][3 * i + 2]));
     }
     return rows;
   }
@@ -194,7 +197,8 @@ private:
       return;
     }
     const std::string ep = np + ".extensions.KHR_lights_punctual";
-    if (!ext.IsObject() || !ext.Has("light") || !ext.Get("light").IsInt()) fail(ep, "expected {\"light\": index}");
+    if (!ext.IsObject() || !ext.Has("light") || !ext.Get("light").IsInt())
+      fail(ep, "expected {\"light\": index}");
     const int li = ext.Get("light").GetNumberAsInt();
     const auto top = model_.extensions.find("KHR_lights_punctual");
     if (top == model_.extensions.end() || !top->second.IsObject() || !top->second.Has("lights") ||
@@ -204,11 +208,13 @@ private:
     const std::size_t idx = doc_.checked(li, lights.ArrayLen(), ep + ".light", "light", "lights");
     const tinygltf::Value& l = lights.Get(int(idx));
     const std::string lp = "extensions.KHR_lights_punctual.lights[" + std::to_string(li) + "]";
-    const std::string type = l.Has("type") && l.Get("type").IsString() ? l.Get("type").Get<std::string>() : "";
-    const std::string name = l.Has("name") && l.Get("name").IsString() ? printable(l.Get("name").Get<std::string>())
-                                                                      : lp;
+    const std::string type =
+        l.Has("type") && l.Get("type").IsString() ? l.Get("type").Get<std::string>() : "";
+    const std::string name =
+        l.Has("name") && l.Get("name").IsString() ? printable(l.Get("name").Get<std::string>()) : lp;
     if (type != "directional") {
-      warn("point and spot lights are not imported (relray has directional lights only)", name + " (" + type + ")");
+      warn("point and spot lights are not imported (relray has directional lights only)",
+           name + " (" + type + ")");
       return;
     }
     glm::dvec3 colour(1.0);
@@ -223,7 +229,8 @@ private:
     double lux = 1.0;
     if (l.Has("intensity")) {
       lux = l.Get("intensity").IsNumber() ? l.Get("intensity").GetNumberAsDouble() : -1.0;
-      if (!(lux >= 0.0) || !(lux <= kMaxScale)) fail(lp + ".intensity", "expected a number in [0, 1e30] (lux)");
+      if (!(lux >= 0.0) || !(lux <= kMaxScale))
+        fail(lp + ".intensity", "expected a number in [0, 1e30] (lux)");
     }
     if (lux == 0.0 || colour == glm::dvec3(0.0)) {
       warn("lights of zero intensity are not imported", name);
@@ -231,7 +238,8 @@ private:
     }
     const glm::dvec3 to_light = glm::dmat3(world) * glm::dvec3(0, 0, 1); // against the light's -Z
     const double len = glm::length(to_light);
-    if (!(len > 0.0) || !std::isfinite(len)) fail(np, "the light's direction is degenerate (singular transform)");
+    if (!(len > 0.0) || !std::isfinite(len))
+      fail(np, "the light's direction is degenerate (singular transform)");
     LightDesc d;
     d.name = req_.object_name + "/" + name;
     d.direction_to_light = to_light / len;
@@ -247,35 +255,41 @@ private:
     if (!req_.camera_node && !req_.camera_name) return;
     if (!scene_.camera_source.empty())
       ctx_.fail(req_.camera_path, "the scene camera is already the glTF camera of " + scene_.camera_source);
-    const std::string want = req_.camera_node ? "node " + std::to_string(*req_.camera_node)
-                                              : "node \"" + *req_.camera_name + "\"";
+    const std::string want =
+        req_.camera_node ? "node " + std::to_string(*req_.camera_node) : "node \"" + *req_.camera_name + "\"";
     const CameraNode* found = nullptr;
     std::string have;
     for (const CameraNode& c : cameras_) {
       const tinygltf::Node& n = model_.nodes[std::size_t(c.node)];
-      if ((req_.camera_node && c.node == *req_.camera_node) || (req_.camera_name && n.name == *req_.camera_name))
+      if ((req_.camera_node && c.node == *req_.camera_node) ||
+          (req_.camera_name && n.name == *req_.camera_name))
         found = &c;
-      have += (have.empty() ? "" : ", ") + std::to_string(c.node) + (n.name.empty() ? "" : " \"" + printable(n.name) + "\"");
+      have += (have.empty() ? "" : ", ") + std::to_string(c.node) +
+              (n.name.empty() ? "" : " \"" + printable(n.name) + "\"");
     }
     if (!found)
-      ctx_.fail(req_.camera_path, "expected a node with a camera in the placed scene of " + req_.file.string() +
-                                      ", got " + want + (have.empty() ? " (the scene has no camera)" : "; its camera nodes: " + have));
+      ctx_.fail(req_.camera_path,
+                "expected a node with a camera in the placed scene of " + req_.file.string() + ", got " +
+                    want + (have.empty() ? " (the scene has no camera)" : "; its camera nodes: " + have));
     const tinygltf::Node& n = model_.nodes[std::size_t(found->node)];
-    const std::size_t ci = doc_.checked(n.camera, model_.cameras.size(),
-                                        "nodes[" + std::to_string(found->node) + "].camera", "camera", "cameras");
+    const std::size_t ci =
+        doc_.checked(n.camera, model_.cameras.size(), "nodes[" + std::to_string(found->node) + "].camera",
+                     "camera", "cameras");
     const tinygltf::Camera& gc = model_.cameras[ci];
     const std::string cp = "cameras[" + std::to_string(ci) + "]";
     if (gc.type != "perspective")
       fail(cp, "only perspective cameras can be the scene camera (got \"" + printable(gc.type) + "\")");
     const double yfov = gc.perspective.yfov;
-    if (!(yfov > 0.0 && yfov < 3.14159265358979)) fail(cp + ".perspective.yfov", "expected radians in (0, pi)");
+    if (!(yfov > 0.0 && yfov < 3.14159265358979))
+      fail(cp + ".perspective.yfov", "expected radians in (0, pi)");
     const glm::dmat3 lin(found->world);
     const glm::dvec3 fwd = lin * glm::dvec3(0, 0, -1), up = lin * glm::dvec3(0, 1, 0);
     const glm::dvec3 pos(found->world[3]);
     if (!(glm::length(fwd) > 0.0) || !(glm::length(glm::cross(fwd, up)) > 0.0))
       fail("nodes[" + std::to_string(found->node) + "]", "the camera's orientation is degenerate");
     for (int k = 0; k < 3; ++k)
-      if (!(std::abs(pos[k]) <= kMaxCoordinate)) fail("nodes[" + std::to_string(found->node) + "]", "the camera lies beyond 1e12 scene units");
+      if (!(std::abs(pos[k]) <= kMaxCoordinate))
+        fail("nodes[" + std::to_string(found->node) + "]", "the camera lies beyond 1e12 scene units");
     CameraDesc& cam = scene_.camera;
     cam.position = pos;
     cam.forward = glm::normalize(fwd);
@@ -283,11 +297,13 @@ private:
     cam.fov_deg = yfov * 180.0 / 3.14159265358979323846;
     cam.fov_axis = 'y';
     if (gc.perspective.aspectRatio > 0.0 &&
-        std::abs(gc.perspective.aspectRatio - double(cam.width) / double(cam.height)) > 1e-3 * gc.perspective.aspectRatio)
+        std::abs(gc.perspective.aspectRatio - double(cam.width) / double(cam.height)) >
+            1e-3 * gc.perspective.aspectRatio)
       warn("the camera's aspectRatio differs from camera.resolution's: the vertical field of view is kept",
            format_double(gc.perspective.aspectRatio));
-    scene_.camera_source = req_.camera_path + ": " + req_.file.string() + ": nodes[" + std::to_string(found->node) +
-                           "]" + (n.name.empty() ? "" : " \"" + printable(n.name) + "\"") + ", " + cp;
+    scene_.camera_source = req_.camera_path + ": " + req_.file.string() + ": nodes[" +
+                           std::to_string(found->node) + "]" +
+                           (n.name.empty() ? "" : " \"" + printable(n.name) + "\"") + ", " + cp;
   }
 
   // Rays are traced in single precision: placed vertices must stay within kMaxCoordinate.
@@ -295,11 +311,13 @@ private:
   void add_bounds(const MeshDesc& m, const glm::dmat4& world, const std::string& np) {
     for (const MeshPrimitive& p : m.primitives)
       for (std::size_t v = 0; v < p.vertex_count(); ++v) {
-        const glm::dvec3 w(world * glm::dvec4(p.positions[3 * v], p.positions[3 * v + 1], p.positions[3 * v + 2], 1));
+        const glm::dvec3 w(world *
+                           glm::dvec4(p.positions[3 * v], p.positions[3 * v + 1], p.positions[3 * v + 2], 1));
         for (int k = 0; k < 3; ++k)
           if (!(std::abs(w[k]) <= kMaxCoordinate))
             fail(np, "a vertex placed by this node lies at " + format_double(w[k]) + ", beyond " +
-                         format_double(kMaxCoordinate) + " scene units (rays are traced in single precision)");
+                         format_double(kMaxCoordinate) +
+                         " scene units (rays are traced in single precision)");
         if (!bounded_) {
           obj_.bounds_min = obj_.bounds_max = w;
           bounded_ = true;
@@ -312,7 +330,8 @@ private:
   // The scene's mesh index of glTF mesh `gi` (made on first use), or -1 when it has no
   // triangles.
   int mesh(int gi) {
-    if (mesh_of_[std::size_t(gi)] != -1) return mesh_of_[std::size_t(gi)] < 0 ? -1 : mesh_of_[std::size_t(gi)];
+    if (mesh_of_[std::size_t(gi)] != -1)
+      return mesh_of_[std::size_t(gi)] < 0 ? -1 : mesh_of_[std::size_t(gi)];
     const tinygltf::Mesh& gm = model_.meshes[std::size_t(gi)];
     auto out = std::make_shared<MeshDesc>();
     out->name = gm.name.empty() ? "meshes[" + std::to_string(gi) + "]" : gm.name;

@@ -4,6 +4,7 @@
 #include "relray/spectral/rgb_upsampling.h"
 #include "relray/spectral/spectrum.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace relray::scene::detail::gltf {
@@ -40,7 +41,8 @@ bool ext_pair(const tinygltf::Value& v, const char* key, double out[2]) {
 } // namespace
 
 int Materials::material(int index, bool vertex_colours, const std::string& where) {
-  if (index >= 0) doc_.checked(index, doc_.model().materials.size(), where + ".material", "material", "materials");
+  if (index >= 0)
+    doc_.checked(index, doc_.model().materials.size(), where + ".material", "material", "materials");
   const auto key = std::make_pair(index, vertex_colours);
   if (auto it = material_of_.find(key); it != material_of_.end()) return it->second;
   MaterialDesc m = make(index, vertex_colours, where);
@@ -75,8 +77,11 @@ MaterialDesc Materials::make(int index, bool vertex_colours, const std::string& 
   if (gm.occlusionTexture.index >= 0) doc_.warn("occlusion maps are ignored", name);
   if (gm.alphaMode != "OPAQUE" && !gm.alphaMode.empty())
     doc_.warn("alpha modes are ignored: rendered opaque", name + " (" + gm.alphaMode + ")");
+  // (An extension the file lists in extensionsUsed has its own warning line already.)
+  const std::vector<std::string>& used = doc_.model().extensionsUsed;
   for (const auto& [ext, value] : gm.extensions)
-    if (ext != "KHR_materials_emissive_strength") doc_.warn("material extensions are ignored", ext);
+    if (ext != "KHR_materials_emissive_strength" && std::find(used.begin(), used.end(), ext) == used.end())
+      doc_.warn("material extensions are ignored", ext);
 
   // Base colour: factor x texture x COLOR_0 (glTF 2.0 section 3.9.2).
   glm::dvec3 base(1.0);
@@ -107,7 +112,8 @@ MaterialDesc Materials::make(int index, bool vertex_colours, const std::string& 
   double strength = 1.0;
   if (auto it = gm.extensions.find("KHR_materials_emissive_strength"); it != gm.extensions.end())
     if (!it->second.IsObject() || !ext_number(it->second, "emissiveStrength", strength) || !(strength >= 0.0))
-      doc_.fail(mp + ".extensions.KHR_materials_emissive_strength.emissiveStrength", "expected a number >= 0");
+      doc_.fail(mp + ".extensions.KHR_materials_emissive_strength.emissiveStrength",
+                "expected a number >= 0");
   const double luminance = doc_.request().emissive_luminance * strength;
   if (emissive != glm::dvec3(0.0) && luminance > 0.0) {
     SurfaceEmission e;
@@ -164,7 +170,8 @@ TextureRef Materials::texture(const tinygltf::TextureInfo& info, const std::stri
 int Materials::decoded_texture(int index, const std::string& where) {
   if (auto it = texture_of_.find(index); it != texture_of_.end()) return it->second;
   const tinygltf::Model& model = doc_.model();
-  const tinygltf::Texture& t = model.textures[doc_.checked(index, model.textures.size(), where, "texture", "textures")];
+  const tinygltf::Texture& t =
+      model.textures[doc_.checked(index, model.textures.size(), where, "texture", "textures")];
   const std::string xp = "textures[" + std::to_string(index) + "]";
   // The texture's image: `source`, the PNG or JPEG every loader reads. Texture-source
   // extensions (KHR_texture_basisu, EXT_texture_webp, ...) name other images that relray
@@ -199,8 +206,9 @@ int Materials::decoded_texture(int index, const std::string& where) {
       tex->rgb[3 * i + std::size_t(k)] = srgb_to_linear(v / full);
     }
   if (t.sampler >= 0) {
-    const tinygltf::Sampler& s = model.samplers[doc_.checked(t.sampler, model.samplers.size(), xp + ".sampler",
-                                                             "sampler", "samplers")];
+    const tinygltf::Sampler& s =
+        model
+            .samplers[doc_.checked(t.sampler, model.samplers.size(), xp + ".sampler", "sampler", "samplers")];
     auto wrap = [](int w) {
       return w == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE     ? TextureDesc::Wrap::ClampToEdge
              : w == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? TextureDesc::Wrap::MirroredRepeat

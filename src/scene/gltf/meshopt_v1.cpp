@@ -10,7 +10,7 @@ namespace relray::scene::detail::gltf {
 
 namespace {
 
-constexpr std::size_t kGroup = 16;    // elements per delta group
+constexpr std::size_t kGroup = 16;     // elements per delta group
 constexpr std::size_t kMaxBlock = 256; // elements per attribute block at most
 constexpr std::size_t kTailMin = 24;   // version 1's minimum tail (padding included)
 
@@ -71,8 +71,8 @@ std::uint32_t rotl(std::uint32_t v, unsigned r) { return r == 0 ? v : (v << r) |
 // One attribute block of `n` elements: per 4-byte channel, its control byte's four modes
 // and then the deltas from the previous element (`last` before the first), undone by the
 // channel's mode from the tail.
-const char* decode_block(Reader& r, unsigned char* out, std::size_t n, std::size_t stride, unsigned char* last,
-                         const unsigned char* channels) {
+const char* decode_block(Reader& r, unsigned char* out, std::size_t n, std::size_t stride,
+                         unsigned char* last, const unsigned char* channels) {
   const std::size_t aligned = (n + kGroup - 1) / kGroup * kGroup;
   const unsigned char* control = nullptr;
   if (!r.take(stride / 4, control)) return "the stream ends inside a block's control header";
@@ -112,11 +112,11 @@ const char* decode_block(Reader& r, unsigned char* out, std::size_t n, std::size
         }
       }
     } else { // 4-byte XOR deltas, rotated left by `high` when encoded
-      std::uint32_t p = std::uint32_t(last[k]) | std::uint32_t(last[k + 1]) << 8 | std::uint32_t(last[k + 2]) << 16 |
-                        std::uint32_t(last[k + 3]) << 24;
+      std::uint32_t p = std::uint32_t(last[k]) | std::uint32_t(last[k + 1]) << 8 |
+                        std::uint32_t(last[k + 2]) << 16 | std::uint32_t(last[k + 3]) << 24;
       for (std::size_t i = 0; i < n; ++i) {
-        const std::uint32_t e = std::uint32_t(b[0][i]) | std::uint32_t(b[1][i]) << 8 | std::uint32_t(b[2][i]) << 16 |
-                                std::uint32_t(b[3][i]) << 24;
+        const std::uint32_t e = std::uint32_t(b[0][i]) | std::uint32_t(b[1][i]) << 8 |
+                                std::uint32_t(b[2][i]) << 16 | std::uint32_t(b[3][i]) << 24;
         p ^= rotl(e, (32 - high) & 31);
         for (std::size_t j = 0; j < 4; ++j)
           out[i * stride + k + j] = static_cast<unsigned char>(p >> (8 * j));
@@ -143,7 +143,8 @@ std::string decode_meshopt_attributes_v1(unsigned char* out, std::size_t count, 
   Reader r{in + 1, in + size - tail_pad};
   const std::size_t block = std::min<std::size_t>((8192 / stride) & ~(kGroup - 1), kMaxBlock);
   for (std::size_t at = 0; at < count; at += block)
-    if (const char* why = decode_block(r, out + at * stride, std::min(block, count - at), stride, last, channels))
+    if (const char* why =
+            decode_block(r, out + at * stride, std::min(block, count - at), stride, last, channels))
       return why;
   if (r.p != r.end) return "bytes remain between the last block and the tail";
   return "";

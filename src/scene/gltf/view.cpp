@@ -71,13 +71,15 @@ std::string type_label(int components) {
 }
 
 std::string describe(int type, bool normalized) {
-  return std::string(type_name(type)) + (normalized && type != TINYGLTF_COMPONENT_TYPE_FLOAT ? " normalized" : "");
+  return std::string(type_name(type)) +
+         (normalized && type != TINYGLTF_COMPONENT_TYPE_FLOAT ? " normalized" : "");
 }
 
 } // namespace
 
-View::View(const tinygltf::Model& m, int index, const std::string& where, std::initializer_list<int> want_components,
-           const std::vector<ComponentType>& types, const GltfFail& fail) {
+View::View(const tinygltf::Model& m, int index, const std::string& where,
+           std::initializer_list<int> want_components, const std::vector<ComponentType>& types,
+           const GltfFail& fail) {
   const std::string ap = "accessors[" + std::to_string(index) + "]";
   if (index < 0 || std::size_t(index) >= m.accessors.size())
     fail(where, "accessor index " + std::to_string(index) + " out of range (the file has " +
@@ -99,19 +101,21 @@ View::View(const tinygltf::Model& m, int index, const std::string& where, std::i
     std::string want;
     for (int c : want_components)
       want += (want.empty() ? "" : " or ") + type_label(c);
-    fail(ap + ".type", "expected " + want + " for " + where + ", got " + (comps_ ? type_label(comps_) : "type " + std::to_string(a.type)));
+    fail(ap + ".type", "expected " + want + " for " + where + ", got " +
+                           (comps_ ? type_label(comps_) : "type " + std::to_string(a.type)));
   }
   if (!type_ok)
-    fail(ap + ".componentType", "expected " + allowed + " for " + where + ", got " + describe(type_, normalized_) +
-                                    " (" + std::to_string(type_) + ")");
+    fail(ap + ".componentType", "expected " + allowed + " for " + where + ", got " +
+                                    describe(type_, normalized_) + " (" + std::to_string(type_) + ")");
   bytes_ = component_bytes(type_);
   count_ = a.count;
   if (count_ == 0) fail(ap + ".count", "expected at least one element");
   const std::size_t elem = std::size_t(bytes_) * std::size_t(comps_);
   if (a.bufferView >= 0) {
     if (std::size_t(a.bufferView) >= m.bufferViews.size())
-      fail(ap + ".bufferView", "buffer view index " + std::to_string(a.bufferView) + " out of range (the file has " +
-                                   num(m.bufferViews.size()) + " buffer views)");
+      fail(ap + ".bufferView", "buffer view index " + std::to_string(a.bufferView) +
+                                   " out of range (the file has " + num(m.bufferViews.size()) +
+                                   " buffer views)");
     const tinygltf::BufferView& bv = m.bufferViews[std::size_t(a.bufferView)];
     const std::string bp = "bufferViews[" + std::to_string(a.bufferView) + "]";
     stride_ = bv.byteStride == 0 ? elem : bv.byteStride;
@@ -120,8 +124,9 @@ View::View(const tinygltf::Model& m, int index, const std::string& where, std::i
     const std::size_t len = bv.byteLength;
     if (a.byteOffset > len || count_ - 1 > (len - a.byteOffset) / stride_ ||
         a.byteOffset + stride_ * (count_ - 1) + elem > len)
-      fail(ap, "the accessor (offset " + num(a.byteOffset) + ", " + num(count_) + " elements of " + num(elem) +
-                   " bytes, stride " + num(stride_) + ") reaches beyond its buffer view of " + num(len) + " bytes");
+      fail(ap, "the accessor (offset " + num(a.byteOffset) + ", " + num(count_) + " elements of " +
+                   num(elem) + " bytes, stride " + num(stride_) + ") reaches beyond its buffer view of " +
+                   num(len) + " bytes");
     base_ = view_bytes(m, a.bufferView, 0, len, bp, fail) + a.byteOffset;
   }
   // Sparse accessors, and those without a buffer view (every element zero, section
@@ -131,13 +136,16 @@ View::View(const tinygltf::Model& m, int index, const std::string& where, std::i
     const std::uint64_t need = std::uint64_t(count_) * std::uint64_t(comps_) * sizeof(double);
     const MemoryLimit lim = available_memory();
     if (count_ > std::numeric_limits<std::uint32_t>::max() || (lim.bytes != 0 && need > lim.bytes))
-      fail(ap + ".count", num(count_) + " elements need " + format_bytes(need) + (lim.bytes ? ", more than the " +
-                                                                                                format_bytes(lim.bytes) + " available (" + lim.source + ")" : ""));
+      fail(ap + ".count",
+           num(count_) + " elements need " + format_bytes(need) +
+               (lim.bytes ? ", more than the " + format_bytes(lim.bytes) + " available (" + lim.source + ")"
+                          : ""));
     dense_.assign(count_ * std::size_t(comps_), 0.0);
     if (base_)
       for (std::size_t i = 0; i < count_; ++i)
         for (int k = 0; k < comps_; ++k)
-          dense_[i * std::size_t(comps_) + std::size_t(k)] = decode(base_ + i * stride_ + std::size_t(k) * std::size_t(bytes_));
+          dense_[i * std::size_t(comps_) + std::size_t(k)] =
+              decode(base_ + i * stride_ + std::size_t(k) * std::size_t(bytes_));
     if (a.sparse.isSparse) read_sparse(m, a.sparse, ap, fail);
   }
 }
@@ -180,11 +188,12 @@ double View::decode(const unsigned char* p) const {
   }
 }
 
-const unsigned char* View::view_bytes(const tinygltf::Model& m, int bvi, std::size_t offset, std::size_t length,
-                                      const std::string& what, const GltfFail& fail) const {
+const unsigned char* View::view_bytes(const tinygltf::Model& m, int bvi, std::size_t offset,
+                                      std::size_t length, const std::string& what,
+                                      const GltfFail& fail) const {
   if (bvi < 0 || std::size_t(bvi) >= m.bufferViews.size())
-    fail(what, "buffer view index " + std::to_string(bvi) + " out of range (the file has " + num(m.bufferViews.size()) +
-                   " buffer views)");
+    fail(what, "buffer view index " + std::to_string(bvi) + " out of range (the file has " +
+                   num(m.bufferViews.size()) + " buffer views)");
   const tinygltf::BufferView& bv = m.bufferViews[std::size_t(bvi)];
   const std::string bp = "bufferViews[" + std::to_string(bvi) + "]";
   if (bv.buffer < 0 || std::size_t(bv.buffer) >= m.buffers.size())
@@ -202,24 +211,26 @@ const unsigned char* View::view_bytes(const tinygltf::Model& m, int bvi, std::si
 
 // Sparse substitution (glTF 2.0 section 3.6.2.3): `count` strictly increasing indices of
 // the elements to replace, and as many tightly packed values of the accessor's type.
-void View::read_sparse(const tinygltf::Model& m, const Sparse& s, const std::string& ap, const GltfFail& fail) {
+void View::read_sparse(const tinygltf::Model& m, const Sparse& s, const std::string& ap,
+                       const GltfFail& fail) {
   const std::string sp = ap + ".sparse";
   if (s.count < 1 || std::size_t(s.count) > count_)
-    fail(sp + ".count", "expected 1 to " + num(count_) + " (the accessor's count), got " + std::to_string(s.count));
+    fail(sp + ".count",
+         "expected 1 to " + num(count_) + " (the accessor's count), got " + std::to_string(s.count));
   const std::size_t n = std::size_t(s.count);
   const int it = s.indices.componentType;
   if (it != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && it != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
       it != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-    fail(sp + ".indices.componentType", "expected UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT, got " +
-                                            std::to_string(it));
+    fail(sp + ".indices.componentType",
+         "expected UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT, got " + std::to_string(it));
   if (s.indices.byteOffset < 0) fail(sp + ".indices.byteOffset", "expected an offset >= 0");
   if (s.values.byteOffset < 0) fail(sp + ".values.byteOffset", "expected an offset >= 0");
   const std::size_t ib = std::size_t(component_bytes(it));
   const std::size_t elem = std::size_t(bytes_) * std::size_t(comps_);
-  const unsigned char* idx = view_bytes(m, s.indices.bufferView, std::size_t(s.indices.byteOffset), n * ib,
-                                        sp + ".indices", fail);
-  const unsigned char* val = view_bytes(m, s.values.bufferView, std::size_t(s.values.byteOffset), n * elem,
-                                        sp + ".values", fail);
+  const unsigned char* idx =
+      view_bytes(m, s.indices.bufferView, std::size_t(s.indices.byteOffset), n * ib, sp + ".indices", fail);
+  const unsigned char* val =
+      view_bytes(m, s.values.bufferView, std::size_t(s.values.byteOffset), n * elem, sp + ".values", fail);
   std::uint64_t prev = 0;
   for (std::size_t j = 0; j < n; ++j) {
     std::uint32_t i = 0;
@@ -233,8 +244,8 @@ void View::read_sparse(const tinygltf::Model& m, const Sparse& s, const std::str
       std::memcpy(&i, idx + 4 * j, 4);
     }
     if (i >= count_)
-      fail(sp + ".indices", "index " + std::to_string(i) + " (element " + num(j) + ") out of range: the accessor has " +
-                                num(count_) + " elements");
+      fail(sp + ".indices", "index " + std::to_string(i) + " (element " + num(j) +
+                                ") out of range: the accessor has " + num(count_) + " elements");
     if (j > 0 && i <= prev)
       fail(sp + ".indices", "expected strictly increasing indices, got " + std::to_string(i) + " after " +
                                 std::to_string(prev) + " (element " + num(j) + ")");

@@ -27,8 +27,9 @@ public:
   // Accessor `index` (named by `where`, the JSON path that refers to it), of one of
   // `want_components` components per element and one of `types`; `fail` (which throws)
   // otherwise, or when any element lies outside its buffer view or buffer.
-  View(const tinygltf::Model& m, int index, const std::string& where, std::initializer_list<int> want_components,
-       const std::vector<ComponentType>& types, const GltfFail& fail);
+  View(const tinygltf::Model& m, int index, const std::string& where,
+       std::initializer_list<int> want_components, const std::vector<ComponentType>& types,
+       const GltfFail& fail);
 
   std::size_t count() const { return count_; }
   int components() const { return comps_; }
