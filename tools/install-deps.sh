@@ -11,6 +11,10 @@
 #   not on CMake's search path).
 # - opencolorio-tools: ociocheck, which the test suite runs on data/config.ocio.
 # - python3: tools/bench.py, tools/make_filmic_lut.py.
+# - python3-openimageio: OIIO's Python binding, a third-party reader the EXR tests check
+#   relray's id channels with (read_image("float") must give the integers).
+# - python3-numpy: that binding returns pixels as numpy arrays, but Debian's package does
+#   not depend on numpy.
 # - ffmpeg: tools/frames-to-video.sh encodes frame sequences as MP4 (and its test runs it).
 # - parallel: GNU parallel, for the README's one-line farm of frame ranges (tested).
 # - fonts-dejavu-core: the frame labels of tools/frames-to-video.sh's contact sheets
@@ -35,7 +39,7 @@ packages=(
   libstb-dev libdraco-dev libmeshoptimizer-dev
   libopenimageio-dev openimageio-tools libopenexr-dev zlib1g-dev libssl-dev libopencolorio-dev opencolorio-tools
   libgtest-dev libbenchmark-dev
-  python3 ffmpeg parallel fonts-dejavu-core
+  python3 python3-openimageio python3-numpy ffmpeg parallel fonts-dejavu-core
   clang libclang-rt-14-dev
 )
 missing=()

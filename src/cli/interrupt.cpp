@@ -62,7 +62,7 @@ std::string signal_name(int sig) {
 namespace relray::cli {
 
 int finish_interrupted(render::RenderResult& r, const std::filesystem::path& exr, bool discard,
-                       const std::filesystem::path& spectral_exr) {
+                       const io::WriteOptions& write, const std::filesystem::path& spectral_exr) {
   const int sig = interrupt_signal();
   const std::string name = signal_name(sig);
   const render::RenderStats& st = r.stats;
@@ -70,8 +70,8 @@ int finish_interrupted(render::RenderResult& r, const std::filesystem::path& exr
       std::to_string(st.pixels_rendered) + " of " + std::to_string(st.pixels_total) + " pixels";
   if (!st.partial()) {
     // The signal came after the last tile: the image is complete, and so is its file.
-    if (r.spectral) io::write_exr(*r.spectral, spectral_exr, r.stats.threads);
-    io::write_exr(r.image, exr, r.stats.threads);
+    if (r.spectral) io::write_exr(*r.spectral, spectral_exr, write);
+    io::write_exr(r.image, exr, write);
     std::fprintf(stderr,
                  "relray: interrupted (%s) after the render had finished: wrote the complete image -> %s\n",
                  name.c_str(), exr.string().c_str());
@@ -82,9 +82,9 @@ int finish_interrupted(render::RenderResult& r, const std::filesystem::path& exr
     r.image.attributes.push_back(render::Attribute::str("relray:interrupted_by", name));
     if (r.spectral) {
       r.spectral->attributes.push_back(render::Attribute::str("relray:interrupted_by", name));
-      io::write_exr(*r.spectral, spectral_exr, r.stats.threads);
+      io::write_exr(*r.spectral, spectral_exr, write);
     }
-    io::write_exr(r.image, exr, r.stats.threads);
+    io::write_exr(r.image, exr, write);
     std::fprintf(stderr,
                  "relray: interrupted (%s): wrote the %s finished, marked partial (relray:partial) -> %s\n",
                  name.c_str(), counts.c_str(), exr.string().c_str());

@@ -6,6 +6,7 @@
 // temporary file left behind.
 #pragma once
 
+#include "relray/io/exr.h"
 #include "relray/render/render_frame.h"
 
 #include <filesystem>
@@ -34,6 +35,6 @@ namespace relray::cli {
 // saying what was done and returns the exit code, 128 + the signal. The spectral image,
 // where the render has one, goes to `spectral_exr` the same way.
 int finish_interrupted(render::RenderResult& result, const std::filesystem::path& exr, bool discard,
-                       const std::filesystem::path& spectral_exr = {});
+                       const io::WriteOptions& write, const std::filesystem::path& spectral_exr = {});
 
 } // namespace relray::cli

@@ -78,6 +78,9 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
     sc.output.exr = std::filesystem::absolute(output);
   }
   if (!spectral_output.empty()) sc.output.spectral_exr = std::filesystem::absolute(spectral_output);
+  // The loader checked output.compression against the scene; --spectral-exr came after.
+  if (const std::string why = relray::scene::lossy_refusal(sc.output); !why.empty())
+    throw std::runtime_error("output.compression: " + why);
   relray::io::check_writable(sc.output.exr);
   if (!sc.output.spectral_exr.empty()) relray::io::check_writable(sc.output.spectral_exr);
   const std::optional<relray::cli::DisplayJob> display = relray::cli::prepare_display(display_args);
@@ -122,10 +125,12 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
   }
   if (relray::cli::interrupt_signal() != 0)
     return relray::cli::finish_interrupted(r, sc.output.exr, run.on_interrupt == "discard",
+                                           relray::io::write_options(sc.output, r.stats.threads),
                                            sc.output.spectral_exr);
   // The spectral image first: the RGB file's presence then means the render was written.
-  if (r.spectral) relray::io::write_exr(*r.spectral, sc.output.spectral_exr, r.stats.threads);
-  relray::io::write_exr(r.image, sc.output.exr, r.stats.threads);
+  const relray::io::WriteOptions wo = relray::io::write_options(sc.output, r.stats.threads);
+  if (r.spectral) relray::io::write_exr(*r.spectral, sc.output.spectral_exr, wo);
+  relray::io::write_exr(r.image, sc.output.exr, wo);
   const auto& st = r.stats;
   const double mrays = st.seconds > 0.0 ? double(st.rays()) / st.seconds * 1e-6 : 0.0;
   char noise[64] = "noise n/a (needs spp >= 2 and a non-black image)";
@@ -194,6 +199,12 @@ int main(int argc, char** argv) {
                    "Also write the observed spectral radiance per pixel to this EXR (spectral layout of "
                    "Fichet et al. 2021; overrides output.spectral_exr)")
       ->check(relray::cli::non_empty("a spectral EXR file name"));
+  std::string compression;
+  render
+      ->add_option("--compression", compression,
+                   "EXR compression: none, rle, zips, zip (default), piz; dwaa or dwab (lossy) only with "
+                   "--set output.lossy=true and no AOVs (overrides output.compression)")
+      ->check(CLI::IsMember({"none", "rle", "zips", "zip", "piz", "dwaa", "dwab"}));
   render->add_flag("-q,--quiet", run.quiet, "No progress bar (it is drawn only when stderr is a terminal)");
   render
       ->add_option("--on-interrupt", run.on_interrupt,
@@ -251,6 +262,8 @@ int main(int argc, char** argv) {
                  relray::scene::message_line(e.what()).c_str());
     return 2;
   }
+  // Through the loader, which checks it with the rest of the output section.
+  if (!compression.empty()) render_opts.sets.push_back("output.compression=" + compression);
   try {
     if (render->parsed() && !seq.worldline.empty()) {
       if (!render_display.output.empty())

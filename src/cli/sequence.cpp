@@ -167,7 +167,7 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
                                            ? "worldline file quaternions (slerp between rows)"
                                            : "Fermi-Walker transport from the camera's forward/up at the "
                                              "first row"));
-    io::write_exr(r.image, f.file, r.stats.threads);
+    io::write_exr(r.image, f.file, io::write_options(sc.output, r.stats.threads));
     ++done;
     if (o.quiet) continue;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

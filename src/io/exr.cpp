@@ -1,13 +1,17 @@
-// OpenEXR output and input through the OpenEXR C++ library (Imf): one part, scanlines,
-// ZIP compression; float channels as FLOAT, id channels (Channel::integer) as UINT; typed
-// attributes (docs/outputs.md, "EXR conventions").
+// OpenEXR output and input through the OpenEXR C++ library (Imf): one part, scanlines, the
+// compression output.compression names (ZIP by default); every channel FLOAT, ids included
+// (exact integers up to 2^24: every reader, OIIO's float conversion and oiiotool included,
+// takes a FLOAT as the number it holds, where OIIO 2.4 normalises UINT by 2^32 - 1), unit
+// vectors HALF where asked; typed attributes (docs/outputs.md, "EXR conventions").
 #include "relray/io/exr.h"
 
 #include "atomic_image.h"
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfChromaticitiesAttribute.h>
+#include <Imath/half.h>
 #include <OpenEXR/ImfDoubleAttribute.h>
+#include <OpenEXR/ImfEnvmapAttribute.h>
 #include <OpenEXR/ImfFloatAttribute.h>
 #include <OpenEXR/ImfFloatVectorAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -60,6 +64,13 @@ void add_attribute(Imf::Header& h, const render::Attribute& a) {
     h.insert(a.name, Imf::StringAttribute(a.s));
     break;
   case T::Int:
+    if (a.name == "envmap") {
+      // The standard attribute (ImfStandardAttributes.h: ENVMAP_LATLONG or ENVMAP_CUBE).
+      if (a.i != Imf::ENVMAP_LATLONG && a.i != Imf::ENVMAP_CUBE)
+        throw IoError("attribute envmap = " + std::to_string(a.i) + " is neither latlong (0) nor cube (1)");
+      h.insert(a.name, Imf::EnvmapAttribute(Imf::Envmap(a.i)));
+      break;
+    }
     // EXR int attributes are 32-bit; counts that may pass 2^31 are written as Double.
     if (a.i < INT_MIN || a.i > INT_MAX)
       throw IoError("attribute " + a.name + " = " + std::to_string(a.i) + " does not fit a 32-bit EXR int");
@@ -84,7 +95,12 @@ void add_attribute(Imf::Header& h, const render::Attribute& a) {
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j)
         m[i][j] = a.dv[size_t(4 * i + j)];
-    h.insert(a.name, Imf::M44dAttribute(m));
+    // OpenEXR's standard camera matrices are M44f (ImfStandardAttributes.h), which is the
+    // type readers (Imf::hasWorldToNDC, OIIO's "worldtondc") look for.
+    if (a.name == "worldToCamera" || a.name == "worldToNDC")
+      h.insert(a.name, Imf::M44fAttribute(Imath::M44f(m)));
+    else
+      h.insert(a.name, Imf::M44dAttribute(m));
     break;
   }
   }
@@ -112,6 +128,14 @@ void read_attribute(render::Image& img, const std::string& name, const Imf::Attr
       for (int c = 0; c < 4; ++c)
         dv[size_t(4 * r + c)] = m->value()[r][c];
     img.attributes.push_back(Attribute::m44d(name, std::move(dv)));
+  } else if (const auto* mf = dynamic_cast<const Imf::M44fAttribute*>(&attr)) {
+    std::vector<double> dv(16);
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c)
+        dv[size_t(4 * r + c)] = double(mf->value()[r][c]);
+    img.attributes.push_back(Attribute::m44d(name, std::move(dv)));
+  } else if (const auto* ev = dynamic_cast<const Imf::EnvmapAttribute*>(&attr)) {
+    img.attributes.push_back(Attribute::integer(name, ev->value()));
   } else if (const auto* ch = dynamic_cast<const Imf::ChromaticitiesAttribute*>(&attr)) {
     const Imf::Chromaticities& c = ch->value();
     img.attributes.push_back(Attribute::floats(
@@ -119,27 +143,54 @@ void read_attribute(render::Image& img, const std::string& name, const Imf::Attr
   }
 }
 
-// The whole-number value of an id channel sample as UINT; refuses what UINT cannot hold
-// (ids are non-negative by convention, docs/outputs.md).
-std::uint32_t to_uint(float v, const std::string& channel) {
-  if (!(v >= 0.0f && v <= 4294967295.0f) || std::floor(v) != v)
+// Ids are whole numbers in [0, 2^24], the range where float32 holds every integer (the
+// film's kMaxExactId); anything else in an id channel is a bug upstream, refused here.
+void check_id(float v, const std::string& channel) {
+  if (!(v >= 0.0f && v <= 16777216.0f) || std::floor(v) != v)
     throw IoError("channel " + channel + " is marked integer but holds " + std::to_string(v) +
-                  ", not a whole number in [0, 2^32 - 1]");
-  return std::uint32_t(v);
+                  ", not a whole number in [0, 2^24]");
+}
+
+Imf::Compression to_imf(scene::ExrCompression c) {
+  using C = scene::ExrCompression;
+  switch (c) {
+  case C::None:
+    return Imf::NO_COMPRESSION;
+  case C::Rle:
+    return Imf::RLE_COMPRESSION;
+  case C::Zips:
+    return Imf::ZIPS_COMPRESSION;
+  case C::Zip:
+    return Imf::ZIP_COMPRESSION;
+  case C::Piz:
+    return Imf::PIZ_COMPRESSION;
+  case C::Dwaa:
+    return Imf::DWAA_COMPRESSION;
+  case C::Dwab:
+    return Imf::DWAB_COMPRESSION;
+  }
+  return Imf::ZIP_COMPRESSION;
+}
+
+// The channels a lossy (DWA) file may hold: colour and coverage. OpenEXR's DWA compresses
+// R, G, B (and any channel named *.R, *.Y, ...) with a lossy DCT and A losslessly
+// (ImfDwaCompressor's channel rules), so AOVs would be damaged by name: they are refused.
+bool lossy_allowed(const render::Channel& c) {
+  return !c.integer && (c.name == "R" || c.name == "G" || c.name == "B" || c.name == "A");
 }
 
 } // namespace
 
-void write_exr(const render::Image& img, const std::filesystem::path& path, int threads) {
+void write_exr(const render::Image& img, const std::filesystem::path& path, const WriteOptions& options) {
   check_exr_extension(path);
   if (img.width <= 0 || img.height <= 0 || img.channels.empty())
     throw IoError(path.string() + ": nothing to write (empty image)");
   const std::size_t npix = std::size_t(img.width) * std::size_t(img.height);
   Imf::Header header(img.width, img.height);
-  header.compression() = Imf::ZIP_COMPRESSION;
-  // The UINT copies of the id channels; float channels are written from their own storage
-  // (planar, so a slice is the channel's vector with a stride of one float).
-  std::vector<std::vector<std::uint32_t>> ids;
+  header.compression() = to_imf(options.compression);
+  // The HALF copies of the half_ok channels where asked; float channels are written from
+  // their own storage (planar, so a slice is the channel's vector with a stride of one float).
+  std::vector<std::vector<half>> halves;
   Imf::FrameBuffer fb;
   try {
     for (const render::Attribute& a : img.attributes)
@@ -149,13 +200,19 @@ void write_exr(const render::Image& img, const std::filesystem::path& path, int 
         throw IoError("channel " + c.name + " has " + std::to_string(c.data.size()) + " values, expected " +
                       std::to_string(npix));
       if (header.channels().findChannel(c.name)) throw IoError("channel " + c.name + " appears twice");
-      if (c.integer) {
-        std::vector<std::uint32_t>& u = ids.emplace_back(npix);
+      if (scene::is_lossy(options.compression) && !lossy_allowed(c))
+        throw IoError(std::string(scene::to_string(options.compression)) + " is lossy, for colour only: refused for channel " +
+                      c.name + " (AOVs and ids are written losslessly)");
+      if (c.integer)
+        for (float v : c.data)
+          check_id(v, c.name);
+      if (options.half_aovs && c.half_ok && !c.integer) {
+        std::vector<half>& hv = halves.emplace_back(npix);
         for (std::size_t p = 0; p < npix; ++p)
-          u[p] = to_uint(c.data[p], c.name);
-        header.channels().insert(c.name, Imf::Channel(Imf::UINT));
-        fb.insert(c.name, Imf::Slice(Imf::UINT, reinterpret_cast<char*>(u.data()), sizeof(std::uint32_t),
-                                     sizeof(std::uint32_t) * std::size_t(img.width)));
+          hv[p] = half(c.data[p]);
+        header.channels().insert(c.name, Imf::Channel(Imf::HALF));
+        fb.insert(c.name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(hv.data()), sizeof(half),
+                                     sizeof(half) * std::size_t(img.width)));
       } else {
         header.channels().insert(c.name, Imf::Channel(Imf::FLOAT));
         fb.insert(c.name,
@@ -170,7 +227,7 @@ void write_exr(const render::Image& img, const std::filesystem::path& path, int 
   }
   // OpenEXR compresses line blocks on its global thread pool; each block is compressed on
   // its own and the blocks are written in order, so the file does not depend on it.
-  const int nt = threads > 1 ? threads : 0;
+  const int nt = options.threads > 1 ? options.threads : 0;
   if (nt > 0 && Imf::globalThreadCount() != nt) Imf::setGlobalThreadCount(nt);
   write_file_atomically(path, [&](const std::filesystem::path& tmp) {
     Imf::OutputFile out(tmp.c_str(), header, nt);
@@ -233,6 +290,8 @@ render::Image read_exr(const std::filesystem::path& path) {
       render::Channel& c = img.channels.emplace_back();
       c.name = it.name();
       c.data.resize(npix);
+      // The id AOVs are FLOAT channels of whole numbers (UINT in files written before).
+      c.integer = c.name == "object_id" || c.name == "material_id";
       if (it.channel().type == Imf::UINT) {
         c.integer = true;
         std::vector<std::uint32_t>& u = ids.emplace_back(npix);

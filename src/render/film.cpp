@@ -24,13 +24,17 @@ constexpr glm::dvec3 kLuminanceRow(0.2126, 0.7152, 0.0722);
 
 } // namespace
 
-// The AOVs, in channel order. Misses: depth 0, normal 0, ids 0.
+// The AOVs, in channel order. Misses: depth +infinity, normal 0, ids 0. The column after
+// `integer` is half_ok: only the unit vectors may be written as HALF (output.half_aovs):
+// D reaches 1e38 and stderr is in cd/m^2 (1e11 in the paper scenes), both beyond half's
+// 65504; depth and ids need float32's exactness.
 const std::vector<AovSpec>& aov_table() {
   static const std::vector<AovSpec> table = {
       {scene::Aov::Doppler,
        {"doppler.D"},
        "1",
        "Doppler factor of the pixel-centre ray (lambda_obs = D lambda_world)",
+       false,
        false,
        false,
        false,
@@ -45,17 +49,23 @@ const std::vector<AovSpec>& aov_table() {
        false,
        false,
        false,
+       false,
        [](const CentreSample& c, const PixelEstimate&, int) {
          return c.has_ray ? std::log(c.doppler) : 0.0;
        }},
       {scene::Aov::Depth,
        {"Z"},
        "scene units",
-       "world-frame distance to the first hit along the centre ray (0 = no hit)",
+       "world-frame distance to the first hit along the centre ray (+inf = no hit)",
        true,
        false,
        false,
-       [](const CentreSample& c, const PixelEstimate&, int) { return c.hit ? c.depth : 0.0; }},
+       false,
+       // +infinity where nothing is hit, so that a depth composite puts the sky behind
+       // everything (the convention of OpenEXR's deep and Z compositing: larger is farther).
+       [](const CentreSample& c, const PixelEstimate&, int) {
+         return c.hit ? c.depth : std::numeric_limits<double>::infinity();
+       }},
       {scene::Aov::WorldDirection,
        {"world_dir.X", "world_dir.Y", "world_dir.Z"},
        "unit vector",
@@ -63,6 +73,7 @@ const std::vector<AovSpec>& aov_table() {
        false,
        false,
        false,
+       true,
        [](const CentreSample& c, const PixelEstimate&, int k) { return c.world_direction[k]; }},
       {scene::Aov::Normal,
        {"N.X", "N.Y", "N.Z"},
@@ -71,9 +82,11 @@ const std::vector<AovSpec>& aov_table() {
        true,
        false,
        false,
+       true,
        [](const CentreSample& c, const PixelEstimate&, int k) { return c.hit ? c.normal[k] : 0.0; }},
-      // Ids are unsigned integers (EXR UINT channels): 0 = no hit, otherwise 1 + the index,
-      // so that a compositor's 0 is the background. Below 2^24, so exact in the float film.
+      // Ids are whole numbers in FLOAT channels: 0 = no hit, otherwise 1 + the index, so that
+      // a compositor's 0 is the background. At most 2^24 (kMaxExactId), where every integer is
+      // a float32; the render plan refuses scenes with more objects or materials.
       {scene::Aov::ObjectId,
        {"object_id"},
        "1 + index",
@@ -81,6 +94,7 @@ const std::vector<AovSpec>& aov_table() {
        true,
        false,
        true,
+       false,
        [](const CentreSample& c, const PixelEstimate&, int) { return c.hit ? double(c.object) + 1.0 : 0.0; }},
       {scene::Aov::MaterialId,
        {"material_id"},
@@ -89,6 +103,7 @@ const std::vector<AovSpec>& aov_table() {
        true,
        false,
        true,
+       false,
        [](const CentreSample& c, const PixelEstimate&, int) {
          return c.hit && c.material >= 0 ? double(c.material) + 1.0 : 0.0;
        }},
@@ -101,6 +116,7 @@ const std::vector<AovSpec>& aov_table() {
        false,
        true,
        false,
+       false,
        [](const CentreSample&, const PixelEstimate& e, int k) {
          return k < 3 ? e.standard_error()[k] : std::sqrt(e.luminance_variance());
        }},
@@ -112,6 +128,16 @@ const AovSpec& aov_spec(scene::Aov aov) {
   for (const AovSpec& a : aov_table())
     if (a.aov == aov) return a;
   throw std::logic_error("film: the AOV table has no row for " + std::string(scene::to_string(aov)));
+}
+
+void check_id_count(scene::Aov aov, std::size_t count) {
+  if (count <= kMaxExactId) return;
+  const bool obj = aov == scene::Aov::ObjectId;
+  throw std::invalid_argument(std::string("output.aovs: ") + scene::to_string(aov) + ": the scene has " +
+                              std::to_string(count) + (obj ? " objects" : " materials") +
+                              ", but ids are float32 channels, exact only up to 2^24 = 16777216 (id = 1 + index); "
+                              "leave " +
+                              scene::to_string(aov) + " out of output.aovs");
 }
 
 std::vector<const AovSpec*> aov_specs(const std::vector<scene::Aov>& keys) {
@@ -176,8 +202,11 @@ Film::Film(int width, int height, const std::vector<scene::Aov>& keys, scene::Ou
   aovs_ = aov_specs(keys);
   for (const AovSpec* a : aovs_) {
     first_channel_.push_back(image_.channels.size());
+    // Depth starts at +inf, its no-hit value, so that pixels an interrupt left unrendered
+    // (A = 0) lie behind everything too.
+    const float initial = a->aov == scene::Aov::Depth ? std::numeric_limits<float>::infinity() : 0.0f;
     for (const char* n : a->channels)
-      image_.channels.push_back(Channel{n, film_buffer(npix, 0.0f), a->integer});
+      image_.channels.push_back(Channel{n, film_buffer(npix, initial), a->integer, a->half_ok});
     needs_centre_ray_ = needs_centre_ray_ || !a->from_samples;
     needs_centre_trace_ = needs_centre_trace_ || a->needs_trace;
   }
@@ -241,8 +270,13 @@ std::uint64_t Film::commit(int x, int y, const PixelEstimate& e, const CentreSam
   }
   for (size_t i = 0; i < aovs_.size(); ++i) {
     const AovSpec& a = *aovs_[i];
-    for (size_t k = 0; k < a.channels.size(); ++k)
-      data_[first_channel_[i] + k][p] = to_float32(a.value(c, e, int(k)), clamped);
+    for (size_t k = 0; k < a.channels.size(); ++k) {
+      const double v = a.value(c, e, int(k));
+      // Depth's no-hit +inf is a value, not an overflow: written as it is, not clamped.
+      data_[first_channel_[i] + k][p] = v == std::numeric_limits<double>::infinity() && a.aov == scene::Aov::Depth
+                                            ? std::numeric_limits<float>::infinity()
+                                            : to_float32(v, clamped);
+    }
   }
   if (spectral_ && spectrum)
     clamped += spectral_->commit(p, *spectrum, e.n, float(e.coverage()));

@@ -5,6 +5,7 @@
 #include "relray/spectral/colour.h"
 
 #include <algorithm>
+#include <glm/geometric.hpp>
 #include <cstdio>
 #include <ctime>
 #include <sstream>
@@ -43,6 +44,37 @@ std::vector<double> boost_matrix(const relativity::Velocity& v) {
 std::vector<double> camera_to_frame(const camera::Observer& o) {
   const glm::dvec3 r = o.right(), u = o.up(), f = o.forward();
   return {r.x, r.y, r.z, 0.0, u.x, u.y, u.z, 0.0, f.x, f.y, f.z, 0.0, 0.0, 0.0, 0.0, 1.0};
+}
+
+// OpenEXR's worldToCamera and worldToNDC (ImfStandardAttributes.h) of a pinhole, in
+// Imath's row-vector convention (p' = p * M, as Imath's multVecMatrix, which divides by
+// w). Camera space as OpenEXR defines it: left-handed, +x right, +y up, +z the viewing
+// direction, origin at the camera; relray's camera axes (right = forward x up, up,
+// forward; docs/conventions.md) are exactly that. NDC: (0, 0) the top-left and (1, 1) the
+// bottom-right corner of the display window, x right, y down; z is discarded (relray
+// writes 1 / camera z there). tx, ty: tan of the half fields of view.
+void add_camera_matrices(std::vector<Attribute>& a, const camera::Observer& o, double tx, double ty) {
+  const glm::dvec3 r = o.right(), u = o.up(), f = o.forward(), c = o.position();
+  double w2c[4][4] = {{r.x, u.x, f.x, 0.0},
+                      {r.y, u.y, f.y, 0.0},
+                      {r.z, u.z, f.z, 0.0},
+                      {-glm::dot(c, r), -glm::dot(c, u), -glm::dot(c, f), 1.0}};
+  // Camera -> homogeneous NDC: x' = x / (2 tx) + z / 2, y' = -y / (2 ty) + z / 2, z' = 1,
+  // w' = z, so x' / w' = (x / (z tx) + 1) / 2 (docs/conventions.md's sx, from -1 to 1
+  // across the width) and y' / w' = (1 - y / (z ty)) / 2.
+  const double proj[4][4] = {{0.5 / tx, 0.0, 0.0, 0.0},
+                             {0.0, -0.5 / ty, 0.0, 0.0},
+                             {0.5, 0.5, 0.0, 1.0},
+                             {0.0, 0.0, 1.0, 0.0}};
+  std::vector<double> cam(16), ndc(16, 0.0);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      cam[size_t(4 * i + j)] = w2c[i][j];
+      for (int k = 0; k < 4; ++k)
+        ndc[size_t(4 * i + j)] += w2c[i][k] * proj[k][j];
+    }
+  a.push_back(Attribute::m44d("worldToCamera", std::move(cam)));
+  a.push_back(Attribute::m44d("worldToNDC", std::move(ndc)));
 }
 
 // OpenEXR's capDate ("YYYY:MM:DD HH:MM:SS", local time) and utcOffset (seconds, UTC =
@@ -103,6 +135,17 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
   a.push_back(v3d("relray:camera_up", observer.up()));
   a.push_back(Attribute::m44d("relray:camera_to_frame", camera_to_frame(observer)));
   a.push_back(Attribute::str("relray:pixel_convention", projection.pixel_convention()));
+  // The standard camera matrices, for the pinhole when a world point's pixel is a linear
+  // projection: without aberration (at rest, or effects.aberration false) the world ray is
+  // the camera's own direction. A moving camera's aberrated image has no such matrix.
+  if (projection.model() == "pinhole" && !plan.aberrate) {
+    const double w = projection.width(), h = projection.height();
+    const auto right = projection.direction(w, 0.5 * h), top = projection.direction(0.5 * w, 0.0);
+    if (right && top) add_camera_matrices(a, observer, right->x / right->z, top->y / top->z);
+  }
+  // OpenEXR's envmap attribute: the equirect is a latitude-longitude map (docs/outputs.md
+  // states its pixel-centre convention against OpenEXR's LatLongMap).
+  if (projection.model() == "equirect") a.push_back(Attribute::integer("envmap", 0));
 
   const relativity::Velocity& v = observer.velocity();
   a.push_back(v3d("relray:beta", v.beta_vector()));
@@ -161,6 +204,9 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
   // whiteLuminance, the luminance in cd/m^2 of that RGB; the Y row of both XYZ -> RGB
   // matrices sums to 1 at their white).
   a.push_back(Attribute::float32("whiteLuminance", 1.0f));
+  // OIIO's colour-space tag, which OIIO readers take over OpenEXR's default "Linear": the
+  // names of these spaces in relray's data/config.ocio (and OCIO's ACES configs).
+  a.push_back(Attribute::str("oiio:ColorSpace", aces ? "ACEScg" : "lin_rec709"));
   a.push_back(Attribute::str(
       "relray:colorspace",
       aces ? "scene-linear ACEScg: AP1 primaries, ACES white, Bradford-adapted from D65 (ACEScg)"

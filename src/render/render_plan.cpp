@@ -20,8 +20,12 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
   const spectral::SpectralQuadrature& q = scene.sensor().quadrature();
   p.spectral_samples = q.size();
   p.spectral_spacing_nm = q.spacing_nm();
-  for (const AovSpec* a : aov_specs(aovs))
+  for (const AovSpec* a : aov_specs(aovs)) {
+    // Ids are exact in float32 only up to 2^24 (film.h, kMaxExactId).
+    if (a->aov == scene::Aov::ObjectId) check_id_count(a->aov, scene.objects().size());
+    if (a->aov == scene::Aov::MaterialId) check_id_count(a->aov, scene.material_names().size());
     p.aovs.push_back(a->aov);
+  }
 
   const SpectralSensor& sensor = scene.sensor();
   p.spectral_tolerance = sensor.policy().tolerance;

@@ -10,6 +10,39 @@ const char* to_string(ColourObserver o) {
 
 const char* to_string(OutputColourSpace c) { return c == OutputColourSpace::Rec709 ? "rec709" : "acescg"; }
 
+const std::vector<ExrCompression>& all_compressions() {
+  static const std::vector<ExrCompression> all = {ExrCompression::None, ExrCompression::Rle,  ExrCompression::Zips,
+                                                  ExrCompression::Zip,  ExrCompression::Piz,  ExrCompression::Dwaa,
+                                                  ExrCompression::Dwab};
+  return all;
+}
+
+const char* to_string(ExrCompression c) {
+  switch (c) {
+  case ExrCompression::None:
+    return "none";
+  case ExrCompression::Rle:
+    return "rle";
+  case ExrCompression::Zips:
+    return "zips";
+  case ExrCompression::Zip:
+    return "zip";
+  case ExrCompression::Piz:
+    return "piz";
+  case ExrCompression::Dwaa:
+    return "dwaa";
+  case ExrCompression::Dwab:
+    return "dwab";
+  }
+  return "?";
+}
+
+std::optional<ExrCompression> compression_from_string(const std::string& name) {
+  for (ExrCompression c : all_compressions())
+    if (name == to_string(c)) return c;
+  return std::nullopt;
+}
+
 const std::vector<Aov>& all_aovs() {
   static const std::vector<Aov> all = {Aov::Doppler, Aov::LogDoppler, Aov::Depth,      Aov::WorldDirection,
                                        Aov::Normal,  Aov::ObjectId,   Aov::MaterialId, Aov::Stderr};

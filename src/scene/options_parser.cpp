@@ -124,6 +124,14 @@ OutputDesc parse_output(const Context& ctx, const Json& v, const std::string& pa
       out.aovs.push_back(aov);
     }
   }
+  if (const Json* c = r.find("compression")) {
+    std::vector<const char*> names;
+    for (ExrCompression k : all_compressions())
+      names.push_back(to_string(k));
+    out.compression = *compression_from_string(read_choice(ctx, *c, r.path_of("compression"), names));
+  }
+  if (r.find("lossy")) out.lossy = r.boolean("lossy");
+  if (r.find("half_aovs")) out.half_aovs = r.boolean("half_aovs");
   if (const Json* e = r.find("spectral_exr")) {
     const std::string se = read_string(ctx, *e, r.path_of("spectral_exr"));
     if (se.empty())
@@ -136,8 +144,26 @@ OutputDesc parse_output(const Context& ctx, const Json& v, const std::string& pa
   else
     for (int nm = 360; nm <= 830; nm += 10)
       out.spectral_wavelengths_nm.push_back(nm);
+  if (const std::string why = lossy_refusal(out); !why.empty()) ctx.fail(r.path_of("compression"), why);
   r.finish();
   return out;
 }
 
 } // namespace relray::scene::detail
+
+namespace relray::scene {
+
+std::string lossy_refusal(const OutputDesc& out) {
+  if (!is_lossy(out.compression)) return {};
+  const std::string name = to_string(out.compression);
+  if (!out.lossy)
+    return name + " is lossy, for preview files only: set output.lossy: true to ask for it (or use a lossless "
+                  "compression: none, rle, zips, zip, piz)";
+  if (!out.aovs.empty())
+    return name + " is lossy, for preview files of colour only: not with output.aovs (ids, depth and the other "
+                  "AOVs are data, written losslessly)";
+  if (!out.spectral_exr.empty()) return name + " is lossy, for preview files of colour only: not with a spectral EXR";
+  return {};
+}
+
+} // namespace relray::scene

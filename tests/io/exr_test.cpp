@@ -1,5 +1,5 @@
 // EXR output through OpenEXR: every channel and typed attribute read back with the
-// OpenEXR library itself (not our reader), ids as UINT channels, the atomic write (no
+// OpenEXR library itself (not our reader), ids as FLOAT channels, the atomic write (no
 // temporary left behind, an existing file untouched on failure), and our reader.
 #include "relray/io/exr.h"
 
@@ -43,7 +43,7 @@ render::Image sample_image() {
   render::Channel id{"object_id", {}, true};
   for (int i = 0; i < 15; ++i)
     id.data.push_back(float(i % 4)); // 0 = no hit, k + 1 = object k
-  id.data[7] = 16777215.0f;          // 2^24 - 1: the largest id float holds exactly
+  id.data[7] = 16777216.0f;          // 2^24: the largest id a float32 channel holds exactly
   img.channels.push_back(id);
   img.attributes.push_back(render::Attribute::str("relray:effects", "doppler"));
   img.attributes.push_back(render::Attribute::integer("relray:spp", 17));
@@ -68,7 +68,7 @@ TEST(Exr, ChannelsAndTypedAttributesReadBackWithOpenExr) {
   for (const render::Channel& c : img.channels) {
     const Imf::Channel* ch = h.channels().findChannel(c.name);
     ASSERT_NE(ch, nullptr) << c.name;
-    EXPECT_EQ(ch->type, c.integer ? Imf::UINT : Imf::FLOAT) << c.name;
+    EXPECT_EQ(ch->type, Imf::FLOAT) << c.name; // ids too: FLOAT, read as numbers by every tool
   }
   EXPECT_EQ(h.typedAttribute<Imf::StringAttribute>("relray:effects").value(), "doppler");
   EXPECT_EQ(h.typedAttribute<Imf::IntAttribute>("relray:spp").value(), 17);
@@ -87,19 +87,19 @@ TEST(Exr, ChannelsAndTypedAttributesReadBackWithOpenExr) {
 
   // Pixels, read by OpenEXR into our own buffers.
   std::vector<float> z(15);
-  std::vector<std::uint32_t> ids(15);
+  std::vector<float> ids(15);
   Imf::FrameBuffer fb;
   fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), sizeof(float), 5 * sizeof(float)));
-  fb.insert("object_id", Imf::Slice(Imf::UINT, reinterpret_cast<char*>(ids.data()), sizeof(std::uint32_t),
-                                    5 * sizeof(std::uint32_t)));
+  fb.insert("object_id",
+            Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(ids.data()), sizeof(float), 5 * sizeof(float)));
   in.setFrameBuffer(fb);
   in.readPixels(0, 2);
   EXPECT_EQ(z, img.find("Z")->data);
   for (size_t p = 0; p < 15; ++p)
-    EXPECT_EQ(ids[p], std::uint32_t(img.find("object_id")->data[p])) << p;
-  EXPECT_EQ(ids[7], 16777215u);
+    EXPECT_EQ(ids[p], img.find("object_id")->data[p]) << p;
+  EXPECT_EQ(ids[7], 16777216.0f);
 
-  // Our reader: every channel (the UINT one as float, marked integer) and attribute.
+  // Our reader: every channel (the id one marked integer by its name) and attribute.
   const render::Image back = read_exr(d / "a.exr");
   EXPECT_EQ(back.width, 5);
   EXPECT_EQ(back.height, 3);
@@ -122,9 +122,9 @@ TEST(Exr, ChannelsAndTypedAttributesReadBackWithOpenExr) {
   }
 }
 
-TEST(Exr, AnIdChannelThatUintCannotHoldIsRefusedAndNothingIsWritten) {
+TEST(Exr, AnIdChannelThatFloatCannotHoldExactlyIsRefusedAndNothingIsWritten) {
   const auto d = dir("badid");
-  for (const float bad : {-1.0f, 2.5f, 5e9f}) {
+  for (const float bad : {-1.0f, 2.5f, 16777218.0f, 5e9f}) {
     render::Image img = sample_image();
     img.channels.back().data[3] = bad;
     try {

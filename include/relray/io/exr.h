@@ -1,7 +1,10 @@
-// OpenEXR output (and input) through OpenImageIO: float32, scene-linear, with metadata.
+// OpenEXR output (and input) through the OpenEXR library: float32 (HALF where asked),
+// scene-linear, with metadata.
 #pragma once
 
 #include "relray/render/image.h"
+#include "relray/scene/choices.h"
+#include "relray/scene/scene.h"
 
 #include <filesystem>
 #include <stdexcept>
@@ -13,19 +16,36 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+struct WriteOptions {
+  scene::ExrCompression compression = scene::ExrCompression::Zip; // output.compression
+  // Channels marked half_ok (unit vectors) as HALF (output.half_aovs); others stay FLOAT.
+  bool half_aovs = false;
+  // > 1: the line blocks are compressed on that many of OpenEXR's threads; the bytes are
+  // the same for any count.
+  int threads = 1;
+};
+
+// The options the scene's output section asks for.
+inline WriteOptions write_options(const scene::OutputDesc& out, int threads) {
+  return WriteOptions{out.compression, out.half_aovs, threads};
+}
+
 // Writes atomically: the image goes to a temporary file beside `path`, which is renamed
 // over `path` only once it is complete, so a failed or interrupted write never leaves a
-// partial file. Creates missing parent folders. Throws IoError naming the file.
-// `threads` > 1: the ZIP compression of the line blocks runs on that many of OpenEXR's
-// threads (a 1920x1080 RGBA image takes ~0.4 s to compress on one); the bytes are the
-// same for any count.
-void write_exr(const render::Image& image, const std::filesystem::path& path, int threads = 1);
+// partial file. Creates missing parent folders. Throws IoError naming the file, also for a
+// lossy compression with any channel other than R, G, B, A (AOVs and ids stay lossless).
+void write_exr(const render::Image& image, const std::filesystem::path& path, const WriteOptions& options);
+inline void write_exr(const render::Image& image, const std::filesystem::path& path, int threads = 1) {
+  write_exr(image, path, WriteOptions{scene::ExrCompression::Zip, false, threads});
+}
 
 // Fails early, before a long render, if `path` cannot be written: creates missing parent
 // folders and creates and removes a probe file beside it. Throws IoError naming the file.
 void check_writable(const std::filesystem::path& path);
 
-// Reads every channel of an EXR as float, with its string, int and float attributes.
+// Reads every channel of an EXR as float, with its string, int and float attributes. A
+// channel is marked integer when it is UINT (files before ids were FLOAT) or named
+// object_id or material_id.
 render::Image read_exr(const std::filesystem::path& path);
 
 } // namespace relray::io

@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -49,10 +50,18 @@ struct AovSpec {
   const char* doc;                   // meaning, as written into the metadata
   bool needs_trace;                  // needs the centre ray's first hit
   bool from_samples;                 // filled from the samples, not the centre ray
-  bool integer;                      // an id: whole numbers, written as an unsigned-int channel
+  bool integer;                      // an id: whole numbers < 2^24, exact in a float32 channel
+  bool half_ok;                      // output.half_aovs may write it as HALF (|v| <= 1, unit vectors)
   double (*value)(const CentreSample&, const PixelEstimate&, int k); // channel k's value
 };
 const std::vector<AovSpec>& aov_table();
+
+// The largest id an id channel holds exactly: 2^24, past which float32 skips odd integers
+// (ids are float channels, docs/outputs.md). An id is 1 + an index, so `count` objects or
+// materials fit when count <= 2^24.
+inline constexpr std::size_t kMaxExactId = std::size_t(1) << 24;
+// Throws std::invalid_argument naming the AOV when `count` ids do not fit (kMaxExactId).
+void check_id_count(scene::Aov aov, std::size_t count);
 const AovSpec& aov_spec(scene::Aov aov);
 // The rows of `keys` in the table's (channel) order: the film's channel order, and the
 // plan's AOV list.

@@ -10,16 +10,22 @@ namespace relray::render {
 struct Channel {
   std::string name;        // e.g. "R", "A", "doppler.D", "Z", "N.X"
   std::vector<float> data; // width * height values, row-major from the top-left pixel
-  // Ids (object, material) are whole numbers held exactly in float (< 2^24); io writes a
-  // channel marked integer as an unsigned-int EXR channel.
+  // Ids (object, material) are whole numbers held exactly in float32 (<= 2^24, the
+  // largest range where every integer is a float32); io writes them as FLOAT channels,
+  // which every reader takes as the numbers they hold (docs/outputs.md), and refuses
+  // lossy compression or HALF for them.
   bool integer = false;
+  // The values fit half float without losing what they mean (unit vectors): io writes it
+  // as HALF when asked (output.half_aovs); otherwise FLOAT.
+  bool half_ok = false;
 };
 
 // A metadata attribute, typed as it is written to the EXR header (io/exr.h):
 // String, Int (32-bit in EXR), Double, Float, FloatVector, V3d (3 doubles) and M44d (16
 // doubles, row-major as Imath's M44d: m[i][j] = dv[4 i + j]). A FloatVector named
 // "chromaticities" with 8 entries (red, green, blue, white x and y) is written as the
-// standard chromaticities attribute.
+// standard chromaticities attribute, and an Int named "envmap" as the standard envmap
+// attribute (0 = latlong, 1 = cube: the values of OpenEXR's Imf::Envmap).
 struct Attribute {
   enum class Type { String, Int, Double, Float, FloatVector, V3d, M44d };
   std::string name;

@@ -23,6 +23,14 @@ const char* to_string(ColourObserver o);
 enum class OutputColourSpace { Rec709, AcesCg };
 const char* to_string(OutputColourSpace c);
 
+// output.compression: the EXR's compression (OpenEXR's methods of the same names).
+// Dwaa and Dwab are lossy (preview outputs only, docs/outputs.md); the rest are lossless.
+enum class ExrCompression { None, Rle, Zips, Zip, Piz, Dwaa, Dwab };
+const std::vector<ExrCompression>& all_compressions();
+const char* to_string(ExrCompression c);
+std::optional<ExrCompression> compression_from_string(const std::string& name);
+inline bool is_lossy(ExrCompression c) { return c == ExrCompression::Dwaa || c == ExrCompression::Dwab; }
+
 // output.aovs keys, in the order of their EXR channels (render/film.cpp has the table of
 // channels, units and meanings per AOV).
 enum class Aov { Doppler, LogDoppler, Depth, WorldDirection, Normal, ObjectId, MaterialId, Stderr };

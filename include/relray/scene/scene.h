@@ -146,12 +146,23 @@ struct OutputDesc {
   std::filesystem::path exr = "out.exr"; // resolved against the scene file's folder
   std::vector<Aov> aovs;                 // each at most once, in the order the scene lists them
   OutputColourSpace colorspace = OutputColourSpace::Rec709; // output.colorspace
+  // output.compression (lossless ZIP by default); a lossy one needs output.lossy: true
+  // and a file of colour only (lossy_refusal).
+  ExrCompression compression = ExrCompression::Zip;
+  bool lossy = false;      // output.lossy: the user asks for a lossy preview file
+  bool half_aovs = false;  // output.half_aovs: unit-vector AOVs as HALF
   // The spectral EXR (docs/outputs.md): empty for none; resolved like exr.
   std::filesystem::path spectral_exr;
   // Its observer-frame wavelengths in nm, increasing (output.spectral_wavelengths;
   // 360, 370, ..., 830 when not given).
   std::vector<double> spectral_wavelengths_nm;
 };
+
+// Why output.compression cannot be used with the rest of `out` ("" when it can): a lossy
+// compression (dwaa, dwab) needs output.lossy: true, and is for preview files of colour
+// only, so not with AOVs (ids, depth) or a spectral EXR. The loader and the CLI (after its
+// flags) both ask.
+std::string lossy_refusal(const OutputDesc& out);
 
 struct BackgroundDesc {
   std::optional<SpectrumDesc> spectrum; // none: black
