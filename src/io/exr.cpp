@@ -7,9 +7,9 @@
 
 #include "atomic_image.h"
 
+#include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfChromaticitiesAttribute.h>
-#include <Imath/half.h>
 #include <OpenEXR/ImfDoubleAttribute.h>
 #include <OpenEXR/ImfEnvmapAttribute.h>
 #include <OpenEXR/ImfFloatAttribute.h>
@@ -201,8 +201,9 @@ void write_exr(const render::Image& img, const std::filesystem::path& path, cons
                       std::to_string(npix));
       if (header.channels().findChannel(c.name)) throw IoError("channel " + c.name + " appears twice");
       if (scene::is_lossy(options.compression) && !lossy_allowed(c))
-        throw IoError(std::string(scene::to_string(options.compression)) + " is lossy, for colour only: refused for channel " +
-                      c.name + " (AOVs and ids are written losslessly)");
+        throw IoError(std::string(scene::to_string(options.compression)) +
+                      " is lossy, for colour only: refused for channel " + c.name +
+                      " (AOVs and ids are written losslessly)");
       if (c.integer)
         for (float v : c.data)
           check_id(v, c.name);

@@ -133,11 +133,12 @@ const AovSpec& aov_spec(scene::Aov aov) {
 void check_id_count(scene::Aov aov, std::size_t count) {
   if (count <= kMaxExactId) return;
   const bool obj = aov == scene::Aov::ObjectId;
-  throw std::invalid_argument(std::string("output.aovs: ") + scene::to_string(aov) + ": the scene has " +
-                              std::to_string(count) + (obj ? " objects" : " materials") +
-                              ", but ids are float32 channels, exact only up to 2^24 = 16777216 (id = 1 + index); "
-                              "leave " +
-                              scene::to_string(aov) + " out of output.aovs");
+  throw std::invalid_argument(
+      std::string("output.aovs: ") + scene::to_string(aov) + ": the scene has " + std::to_string(count) +
+      (obj ? " objects" : " materials") +
+      ", but ids are float32 channels, exact only up to 2^24 = 16777216 (id = 1 + index); "
+      "leave " +
+      scene::to_string(aov) + " out of output.aovs");
 }
 
 std::vector<const AovSpec*> aov_specs(const std::vector<scene::Aov>& keys) {
@@ -273,9 +274,10 @@ std::uint64_t Film::commit(int x, int y, const PixelEstimate& e, const CentreSam
     for (size_t k = 0; k < a.channels.size(); ++k) {
       const double v = a.value(c, e, int(k));
       // Depth's no-hit +inf is a value, not an overflow: written as it is, not clamped.
-      data_[first_channel_[i] + k][p] = v == std::numeric_limits<double>::infinity() && a.aov == scene::Aov::Depth
-                                            ? std::numeric_limits<float>::infinity()
-                                            : to_float32(v, clamped);
+      data_[first_channel_[i] + k][p] =
+          v == std::numeric_limits<double>::infinity() && a.aov == scene::Aov::Depth
+              ? std::numeric_limits<float>::infinity()
+              : to_float32(v, clamped);
     }
   }
   if (spectral_ && spectrum)

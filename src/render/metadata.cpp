@@ -5,9 +5,9 @@
 #include "relray/spectral/colour.h"
 
 #include <algorithm>
-#include <glm/geometric.hpp>
 #include <cstdio>
 #include <ctime>
+#include <glm/geometric.hpp>
 #include <sstream>
 #include <variant>
 
@@ -62,10 +62,8 @@ void add_camera_matrices(std::vector<Attribute>& a, const camera::Observer& o, d
   // Camera -> homogeneous NDC: x' = x / (2 tx) + z / 2, y' = -y / (2 ty) + z / 2, z' = 1,
   // w' = z, so x' / w' = (x / (z tx) + 1) / 2 (docs/conventions.md's sx, from -1 to 1
   // across the width) and y' / w' = (1 - y / (z ty)) / 2.
-  const double proj[4][4] = {{0.5 / tx, 0.0, 0.0, 0.0},
-                             {0.0, -0.5 / ty, 0.0, 0.0},
-                             {0.5, 0.5, 0.0, 1.0},
-                             {0.0, 0.0, 1.0, 0.0}};
+  const double proj[4][4] = {
+      {0.5 / tx, 0.0, 0.0, 0.0}, {0.0, -0.5 / ty, 0.0, 0.0}, {0.5, 0.5, 0.0, 1.0}, {0.0, 0.0, 1.0, 0.0}};
   std::vector<double> cam(16), ndc(16, 0.0);
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) {

@@ -11,9 +11,9 @@ const char* to_string(ColourObserver o) {
 const char* to_string(OutputColourSpace c) { return c == OutputColourSpace::Rec709 ? "rec709" : "acescg"; }
 
 const std::vector<ExrCompression>& all_compressions() {
-  static const std::vector<ExrCompression> all = {ExrCompression::None, ExrCompression::Rle,  ExrCompression::Zips,
-                                                  ExrCompression::Zip,  ExrCompression::Piz,  ExrCompression::Dwaa,
-                                                  ExrCompression::Dwab};
+  static const std::vector<ExrCompression> all = {
+      ExrCompression::None, ExrCompression::Rle,  ExrCompression::Zips, ExrCompression::Zip,
+      ExrCompression::Piz,  ExrCompression::Dwaa, ExrCompression::Dwab};
   return all;
 }
 

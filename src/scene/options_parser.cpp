@@ -40,9 +40,10 @@ RenderOptions parse_render(const Context& ctx, const Json& v, const std::string&
     sr.finish();
   }
   if (const Json* o = r.find("observer"))
-    opt.observer = read_choice(ctx, *o, r.path_of("observer"), {"cie1931_2deg", "cie1964_10deg"}) == "cie1931_2deg"
-                       ? ColourObserver::Cie1931_2deg
-                       : ColourObserver::Cie1964_10deg;
+    opt.observer =
+        read_choice(ctx, *o, r.path_of("observer"), {"cie1931_2deg", "cie1964_10deg"}) == "cie1931_2deg"
+            ? ColourObserver::Cie1931_2deg
+            : ColourObserver::Cie1964_10deg;
   r.finish();
   return opt;
 }
@@ -157,12 +158,15 @@ std::string lossy_refusal(const OutputDesc& out) {
   if (!is_lossy(out.compression)) return {};
   const std::string name = to_string(out.compression);
   if (!out.lossy)
-    return name + " is lossy, for preview files only: set output.lossy: true to ask for it (or use a lossless "
-                  "compression: none, rle, zips, zip, piz)";
+    return name +
+           " is lossy, for preview files only: set output.lossy: true to ask for it (or use a lossless "
+           "compression: none, rle, zips, zip, piz)";
   if (!out.aovs.empty())
-    return name + " is lossy, for preview files of colour only: not with output.aovs (ids, depth and the other "
-                  "AOVs are data, written losslessly)";
-  if (!out.spectral_exr.empty()) return name + " is lossy, for preview files of colour only: not with a spectral EXR";
+    return name +
+           " is lossy, for preview files of colour only: not with output.aovs (ids, depth and the other "
+           "AOVs are data, written losslessly)";
+  if (!out.spectral_exr.empty())
+    return name + " is lossy, for preview files of colour only: not with a spectral EXR";
   return {};
 }
 

@@ -39,7 +39,8 @@ const std::string kScene = R"({ "format": "relray-scene/1",
   "output": { "exr": "out.exr", "aovs": ["depth", "normal", "object_id", "material_id"] } })";
 
 // One FLOAT channel as the OpenEXR library reads it.
-std::vector<float> imf_channel(const std::filesystem::path& p, const std::string& name, Imf::PixelType* type) {
+std::vector<float> imf_channel(const std::filesystem::path& p, const std::string& name,
+                               Imf::PixelType* type) {
   Imf::InputFile in(p.c_str());
   const Imath::Box2i dw = in.header().dataWindow();
   const int w = dw.max.x + 1, h = dw.max.y + 1;
@@ -48,7 +49,8 @@ std::vector<float> imf_channel(const std::filesystem::path& p, const std::string
   *type = c->type;
   std::vector<float> v(size_t(w) * size_t(h));
   Imf::FrameBuffer fb;
-  fb.insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(v.data()), sizeof(float), sizeof(float) * size_t(w)));
+  fb.insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(v.data()), sizeof(float),
+                             sizeof(float) * size_t(w)));
   in.setFrameBuffer(fb);
   in.readPixels(0, h - 1);
   return v;
@@ -57,7 +59,8 @@ std::vector<float> imf_channel(const std::filesystem::path& p, const std::string
 std::filesystem::path render(const std::string& name, const std::string& args = "",
                              const std::string& scene = kScene) {
   const auto dir = test_dir(name);
-  const RunResult r = run_relray("render " + write_text(dir / "s.json", scene).string() + " --reproducible " + args);
+  const RunResult r =
+      run_relray("render " + write_text(dir / "s.json", scene).string() + " --reproducible " + args);
   if (r.exit_code != 0) throw std::runtime_error(r.output);
   return dir / "out.exr";
 }
@@ -96,11 +99,11 @@ TEST(ExrInterop, IdsAndDepthReadTheSameInEveryReader) {
   EXPECT_EQ(stat(mst.output, "Stats Max:"), 2.0) << mst.output;
 
   // OIIO's Python binding, read_image("float"): the same integers.
-  const RunResult py = run_command(
-      "/usr/bin/python3 -c \"import OpenImageIO as o, sys; i = o.ImageInput.open(sys.argv[1]); "
-      "s = i.spec(); a = i.read_image('float'); k = list(s.channelnames).index('object_id'); "
-      "print(sorted(set(a[:, :, k].flatten().tolist())))\" " +
-      exr.string());
+  const RunResult py =
+      run_command("/usr/bin/python3 -c \"import OpenImageIO as o, sys; i = o.ImageInput.open(sys.argv[1]); "
+                  "s = i.spec(); a = i.read_image('float'); k = list(s.channelnames).index('object_id'); "
+                  "print(sorted(set(a[:, :, k].flatten().tolist())))\" " +
+                  exr.string());
   ASSERT_EQ(py.exit_code, 0) << py.output;
   EXPECT_EQ(py.output, "[0.0, 1.0, 2.0]\n");
 
@@ -230,7 +233,8 @@ TEST(ExrInterop, CompressionOptions) {
   const Exr h = read_exr(render("interop_half", "--set output.half_aovs=true"));
   for (int c = 0; c < h.spec.nchannels; ++c) {
     const std::string n = h.spec.channelnames[size_t(c)];
-    EXPECT_EQ(h.spec.channelformat(c), n.rfind("N.", 0) == 0 ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT) << n;
+    EXPECT_EQ(h.spec.channelformat(c), n.rfind("N.", 0) == 0 ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT)
+        << n;
   }
 }
 

@@ -70,8 +70,10 @@ TEST(ExrCompression, LosslessMethodsGiveThePixelsBackBitForBit) {
   const auto d = dir("compression");
   const render::Image img = image(67, 41);
   const std::pair<scene::ExrCompression, Imf::Compression> methods[] = {
-      {scene::ExrCompression::None, Imf::NO_COMPRESSION},  {scene::ExrCompression::Rle, Imf::RLE_COMPRESSION},
-      {scene::ExrCompression::Zips, Imf::ZIPS_COMPRESSION}, {scene::ExrCompression::Zip, Imf::ZIP_COMPRESSION},
+      {scene::ExrCompression::None, Imf::NO_COMPRESSION},
+      {scene::ExrCompression::Rle, Imf::RLE_COMPRESSION},
+      {scene::ExrCompression::Zips, Imf::ZIPS_COMPRESSION},
+      {scene::ExrCompression::Zip, Imf::ZIP_COMPRESSION},
       {scene::ExrCompression::Piz, Imf::PIZ_COMPRESSION}};
   for (const auto& [c, imf] : methods) {
     const auto file = d / (std::string(scene::to_string(c)) + ".exr");
@@ -89,7 +91,8 @@ TEST(ExrCompression, LosslessMethodsGiveThePixelsBackBitForBit) {
       const std::vector<float>& want = img.find(n)->data;
       ASSERT_EQ(px[k].size(), want.size());
       for (size_t p = 0; p < want.size(); ++p)
-        ASSERT_EQ(std::memcmp(&px[k][p], &want[p], sizeof(float)), 0) << scene::to_string(c) << " " << n << " " << p;
+        ASSERT_EQ(std::memcmp(&px[k][p], &want[p], sizeof(float)), 0)
+            << scene::to_string(c) << " " << n << " " << p;
     }
   }
 }
@@ -113,7 +116,8 @@ TEST(ExrCompression, LossyMethodsAreRefusedForAnythingButColour) {
     write_exr(rgba, d / "rgba.exr", WriteOptions{c, false, 1});
     Imf::Header h;
     const auto px = pixels(d / "rgba.exr", &h);
-    EXPECT_EQ(h.compression(), c == scene::ExrCompression::Dwaa ? Imf::DWAA_COMPRESSION : Imf::DWAB_COMPRESSION);
+    EXPECT_EQ(h.compression(),
+              c == scene::ExrCompression::Dwaa ? Imf::DWAA_COMPRESSION : Imf::DWAB_COMPRESSION);
     EXPECT_EQ(px[0], rgba.find("A")->data); // A: lossless in DWA (RLE)
     std::filesystem::remove(d / "rgba.exr");
   }

@@ -149,8 +149,8 @@ struct OutputDesc {
   // output.compression (lossless ZIP by default); a lossy one needs output.lossy: true
   // and a file of colour only (lossy_refusal).
   ExrCompression compression = ExrCompression::Zip;
-  bool lossy = false;      // output.lossy: the user asks for a lossy preview file
-  bool half_aovs = false;  // output.half_aovs: unit-vector AOVs as HALF
+  bool lossy = false;     // output.lossy: the user asks for a lossy preview file
+  bool half_aovs = false; // output.half_aovs: unit-vector AOVs as HALF
   // The spectral EXR (docs/outputs.md): empty for none; resolved like exr.
   std::filesystem::path spectral_exr;
   // Its observer-frame wavelengths in nm, increasing (output.spectral_wavelengths;
