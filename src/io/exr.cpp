@@ -284,6 +284,7 @@ render::Image read_exr(const std::filesystem::path& path) {
                                      std::uintptr_t(origin * std::ptrdiff_t(size)));
     };
     std::vector<std::vector<std::uint32_t>> ids;
+    std::vector<std::size_t> uint_channels; // the indices of the channels `ids` holds, in order
     Imf::FrameBuffer fb;
     for (auto it = h.channels().begin(); it != h.channels().end(); ++it) {
       if (it.channel().xSampling != 1 || it.channel().ySampling != 1)
@@ -295,6 +296,7 @@ render::Image read_exr(const std::filesystem::path& path) {
       c.integer = c.name == "object_id" || c.name == "material_id";
       if (it.channel().type == Imf::UINT) {
         c.integer = true;
+        uint_channels.push_back(img.channels.size() - 1);
         std::vector<std::uint32_t>& u = ids.emplace_back(npix);
         fb.insert(c.name, Imf::Slice(Imf::UINT, base(u.data(), sizeof(std::uint32_t)), sizeof(std::uint32_t),
                                      sizeof(std::uint32_t) * std::size_t(img.width)));
@@ -306,13 +308,9 @@ render::Image read_exr(const std::filesystem::path& path) {
     }
     in.setFrameBuffer(fb);
     in.readPixels(dw.min.y, dw.max.y);
-    std::size_t k = 0;
-    for (render::Channel& c : img.channels)
-      if (c.integer) {
-        const std::vector<std::uint32_t>& u = ids[k++];
-        for (std::size_t p = 0; p < npix; ++p)
-          c.data[p] = float(u[p]);
-      }
+    for (std::size_t k = 0; k < uint_channels.size(); ++k)
+      for (std::size_t p = 0; p < npix; ++p)
+        img.channels[uint_channels[k]].data[p] = float(ids[k][p]);
     for (auto it = h.begin(); it != h.end(); ++it)
       read_attribute(img, it.name(), it.attribute());
   } catch (const IoError& e) {

@@ -153,10 +153,12 @@ TEST(ExrInterop, PinholeMatricesProjectWorldPointsOntoTheirPixels) {
   EXPECT_NEAR(e.at("Z", i, j), std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) - 0.3, 0.03);
 
   // A moving camera's aberrated image has no such matrix; without aberration it has.
-  const auto moving = render("interop_moving", "--set camera.velocity.beta=0.5");
+  const auto moving =
+      render("interop_moving", "--set camera.velocity.beta=0.5 --set camera.velocity.direction=[0,0,1]");
   EXPECT_FALSE(Imf::hasWorldToNDC(Imf::InputFile(moving.c_str()).header()));
   const auto classical =
-      render("interop_classical", "--set camera.velocity.beta=0.5 --set render.effects.aberration=false");
+      render("interop_classical", "--set camera.velocity.beta=0.5 --set camera.velocity.direction=[0,0,1] "
+                                  "--set render.effects.aberration=false");
   EXPECT_TRUE(Imf::hasWorldToNDC(Imf::InputFile(classical.c_str()).header()));
 }
 
