@@ -85,10 +85,10 @@ TEST(Cli, RenderPrintsOneLineSummaryAndWritesExr) {
   EXPECT_EQ(e.spec.get_string_attribute("relray:scene_sha256").size(), 64u);
   EXPECT_NE(e.spec.find_attribute("chromaticities"), nullptr);
   EXPECT_NE(e.spec.find_attribute("relray:render_time_s"), nullptr);
-  // No pixel may hold NaN or inf.
+  // No pixel may hold NaN or inf, but Z, which is +inf where nothing is hit (docs/outputs.md).
   for (const auto& [name, data] : e.channels)
     for (float v : data)
-      ASSERT_TRUE(std::isfinite(v)) << name;
+      ASSERT_TRUE(std::isfinite(v) || (name == "Z" && v == INFINITY)) << name;
 }
 
 TEST(Cli, SameBytesOnOneAndTwoThreads) {

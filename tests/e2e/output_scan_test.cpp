@@ -30,9 +30,12 @@ TEST(OutputScan, EveryImageTheSuiteWroteIsFinite) {
     const OIIO::ImageSpec spec = in->spec();
     std::vector<float> px(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
     ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data())) << e.path();
+    // Z's +inf where nothing is hit is the one non-finite value relray writes (docs/outputs.md).
     for (size_t i = 0; i < px.size(); ++i)
-      ASSERT_TRUE(std::isfinite(px[i])) << e.path() << ": value " << i << " (channel "
-                                        << spec.channelnames[i % size_t(spec.nchannels)] << ") is " << px[i];
+      ASSERT_TRUE(std::isfinite(px[i]) ||
+                  (spec.channelnames[i % size_t(spec.nchannels)] == "Z" && px[i] == INFINITY))
+          << e.path() << ": value " << i << " (channel " << spec.channelnames[i % size_t(spec.nchannels)]
+          << ") is " << px[i];
     ++files;
     values += px.size();
   }

@@ -38,7 +38,8 @@ TEST_P(Extreme, NoNonFiniteValueReachesAPixel) {
   const RenderResult r = render_at(eta);
   for (const Channel& c : r.image.channels)
     for (float v : c.data)
-      ASSERT_TRUE(std::isfinite(v)) << c.name << " at eta " << eta;
+      ASSERT_TRUE(std::isfinite(v) || (c.name == "Z" && v == INFINITY))
+          << c.name << " at eta " << eta; // Z: +inf on misses
   // The centre ray looks along the motion: D = exp(-eta), where float32 can hold it.
   const float d = r.image.find("doppler.D")->data[15 * 31 + 15];
   if (eta < 85) {
