@@ -45,16 +45,11 @@ struct SurfaceAtHit {
   spectral::SigmoidPolynomial erho;
 };
 
-SurfaceAtHit surface_at(const PreparedScene& scene, const geometry::Hit& hit) {
-  SurfaceAtHit s;
-  s.material =
-      hit.surface ? hit.surface->material : scene.objects()[size_t(hit.object)].material_at(hit.position);
-  s.m = &scene.shading().materials[size_t(s.material)];
-  const PreparedMaterial& m = *s.m;
-  const spectral::RgbToSpectrumTable* table =
-      m.per_hit_reflectance || m.per_hit_emission ? &spectral::RgbToSpectrumTable::shared() : nullptr;
+// The per-hit colours of a glTF material (the rare path, kept out of line).
+[[gnu::noinline]] void per_hit_colours(const PreparedMaterial& m, const geometry::Hit& hit, SurfaceAtHit& s) {
+  const spectral::RgbToSpectrumTable& table = spectral::RgbToSpectrumTable::shared();
   // The base colour's upsampling (linear Rec.709, clamped to [0, 1] by the lookup).
-  if (m.per_hit_reflectance) s.rho = table->lookup(m.base.at(hit));
+  if (m.per_hit_reflectance) s.rho = table.lookup(m.base.at(hit));
   if (m.per_hit_emission) {
     // The RGB radiance of c: max(c) x (the chromaticity c / max(c) upsampled) x white's.
     const glm::dvec3 c = m.emission_colour.at(hit);
@@ -62,9 +57,17 @@ SurfaceAtHit surface_at(const PreparedScene& scene, const geometry::Hit& hit) {
     s.emission_weight = peak > 0.0 && std::isfinite(peak) ? peak : 0.0;
     if (s.emission_weight > 0.0) {
       s.emission_rho = true;
-      s.erho = table->lookup(c / peak);
+      s.erho = table.lookup(c / peak);
     }
   }
+}
+
+inline SurfaceAtHit surface_at(const PreparedScene& scene, const geometry::Hit& hit) {
+  SurfaceAtHit s;
+  s.material =
+      hit.surface ? hit.surface->material : scene.objects()[size_t(hit.object)].material_at(hit.position);
+  s.m = &scene.shading().materials[size_t(s.material)];
+  if (s.m->per_hit_reflectance || s.m->per_hit_emission) per_hit_colours(*s.m, hit, s);
   return s;
 }
 
