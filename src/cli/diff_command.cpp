@@ -2,6 +2,7 @@
 
 #include "relray/io/exr.h"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -25,9 +26,10 @@ CLI::App* add_diff_subcommand(CLI::App& app, DiffArgs& a) {
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--tolerance-test", a.options.force_tolerance,
                 "Use the tolerance test even where the files have stderr channels");
-  cmd->add_option("--diff-image", a.diff_image,
-                  "Write a false-colour PNG: red where B > A, blue where B < A (by |t|, or the relative error "
-                  "over --threshold)");
+  cmd->add_option(
+      "--diff-image", a.diff_image,
+      "Write a false-colour PNG: red where B > A, blue where B < A (by |t|, or the relative error "
+      "over --threshold)");
   cmd->add_option("--scale", a.scale, "Value at full colour in the difference image (default 5)")
       ->check(CLI::PositiveNumber);
   return cmd;
@@ -39,15 +41,23 @@ int run_diff(const DiffArgs& args) {
     std::stringstream list(args.channels);
     for (std::string c; std::getline(list, c, ',');)
       if (!c.empty()) o.channels.push_back(c);
+    io::check_diff_options(o); // NaN thresholds and levels, before any file is read
     if (!args.diff_image.empty() && std::filesystem::path(args.diff_image).extension() != ".png")
       throw io::IoError("--diff-image '" + args.diff_image + "': the name must end in .png");
     const render::Image a = io::read_exr(args.a), b = io::read_exr(args.b);
     const io::DiffResult r = io::diff_images(a, b, o, args.a, args.b);
-    std::printf("%s vs %s: %dx%d, %s\n", args.a.c_str(), args.b.c_str(), r.width, r.height,
-                r.statistical ? ("Welch t-test against the stderr channels (spp - 1 = " + std::to_string(r.dof_a) +
-                                 ", " + std::to_string(r.dof_b) + ")")
-                                    .c_str()
-                              : "tolerance test (no stderr channels)");
+    const auto count = [](double dof) {
+      return std::isfinite(dof) ? std::to_string(long(dof)) : std::string("?");
+    };
+    const std::string method = !r.statistical
+                                   ? (o.force_tolerance ? "tolerance test (--tolerance-test)"
+                                                        : "tolerance test (no stderr channels)")
+                                   : std::string(r.pooled ? "pooled Student t-test" : "Welch t-test") +
+                                         " per pixel against " + (r.per_sample ? "sample_stderr" : "stderr") +
+                                         "; image means against stderr (" +
+                                         (r.replicas ? "replicas" : "spp") + " - 1 = " + count(r.dof_a) +
+                                         ", " + count(r.dof_b) + ")" + (r.exchangeable ? "; sign test" : "");
+    std::printf("%s vs %s: %dx%d, %s\n", args.a.c_str(), args.b.c_str(), r.width, r.height, method.c_str());
     std::printf("%-10s %13s %13s %13s %13s %13s %13s\n", "channel", "mean A", "mean B", "mean B-A", "rms B-A",
                 "max rel err", "frac > thr");
     for (const io::ChannelDiff& c : r.channels)

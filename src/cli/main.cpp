@@ -91,6 +91,7 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
   const std::unique_ptr<const relray::camera::Projection> projection =
       relray::camera::make_projection(sc.camera);
   relray::render::FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, threads, &control};
+  options.replicas = std::uint32_t(sc.render.replicas);
   if (!sc.output.spectral_exr.empty()) options.spectral_nm = sc.output.spectral_wavelengths_nm;
   if (verbose) {
     std::cout << relray::render::make_plan(prepared, observer, sc.output.aovs).describe() << std::flush;

@@ -121,6 +121,7 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
   const render::PreparedScene prepared(sc, max_eta);
   const auto projection = camera::make_projection(sc.camera);
   render::FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, o.threads};
+  options.replicas = std::uint32_t(sc.render.replicas);
   const auto t0 = std::chrono::steady_clock::now();
   size_t done = 0;
   for (const Frame& f : frames) {

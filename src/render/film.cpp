@@ -107,12 +107,15 @@ const std::vector<AovSpec>& aov_table() {
        [](const CentreSample& c, const PixelEstimate&, int) {
          return c.hit && c.material >= 0 ? double(c.material) + 1.0 : 0.0;
        }},
-      // stderr.Y from each sample's luminance (channel covariances included): the per-pixel
-      // term of the image's relative_noise.
+      // From the spread of the replica means (sampler.h); stderr.Y from the replica means'
+      // luminances (channel covariances included): the per-pixel term of the image's
+      // relative_noise.
       {scene::Aov::Stderr,
        {"stderr.R", "stderr.G", "stderr.B", "stderr.Y"},
        "as R, G, B; Y in cd/m^2",
-       "standard error of the pixel mean per channel, and of its luminance",
+       "standard error of the pixel mean per channel, and of its luminance, from the spread of "
+       "relray:replicas "
+       "independent replica means",
        false,
        true,
        false,
@@ -120,6 +123,21 @@ const std::vector<AovSpec>& aov_table() {
        [](const CentreSample&, const PixelEstimate& e, int k) {
          return k < 3 ? e.standard_error()[k] : std::sqrt(e.luminance_variance());
        }},
+      // The per-sample spread over sqrt(n), as if the samples were independent: stratified
+      // samples are not, so this overstates the error of a pixel with an edge (by 2x at
+      // 16 spp), but it cannot be fooled by replicas that agree because each drew the same
+      // strata of a small feature. relray diff's per-pixel test uses it (docs/diff.md).
+      {scene::Aov::SampleStderr,
+       {"sample_stderr.R", "sample_stderr.G", "sample_stderr.B"},
+       "as R, G, B",
+       "sample standard deviation of the pixel's samples over sqrt(spp): the standard error were they "
+       "independent "
+       "(an upper bound under stratification)",
+       false,
+       true,
+       false,
+       false,
+       [](const CentreSample&, const PixelEstimate& e, int k) { return e.sample_standard_error()[k]; }},
   };
   return table;
 }
@@ -150,11 +168,22 @@ std::vector<const AovSpec*> aov_specs(const std::vector<scene::Aov>& keys) {
   return out;
 }
 
+// Var(mean of K replica means) = s^2 / K, s^2 = m2 / (K - 1) the replica means' sample
+// variance: m2 / (K (K - 1)).
 glm::dvec3 PixelEstimate::standard_error() const {
-  return n > 1 ? glm::sqrt(m2 / (double(n) * double(n - 1))) : glm::dvec3(0.0);
+  const double k = double(replicas);
+  return replicas > 1 ? glm::sqrt(replica_m2 / (k * (k - 1.0))) : glm::dvec3(0.0);
 }
 
-double PixelEstimate::luminance_variance() const { return n > 1 ? m2_y / (double(n) * double(n - 1)) : 0.0; }
+glm::dvec3 PixelEstimate::sample_standard_error() const {
+  const double s = double(sample_n);
+  return sample_n > 1 ? glm::sqrt(sample_m2 / (s * (s - 1.0))) : glm::dvec3(0.0);
+}
+
+double PixelEstimate::luminance_variance() const {
+  const double k = double(replicas);
+  return replicas > 1 ? replica_m2_y / (k * (k - 1.0)) : 0.0;
+}
 
 namespace {
 // A film-sized buffer of n copies of `value`. The first touch of fresh memory costs a page
@@ -211,6 +240,7 @@ Film::Film(int width, int height, const std::vector<scene::Aov>& keys, scene::Ou
     needs_centre_ray_ = needs_centre_ray_ || !a->from_samples;
     needs_centre_trace_ = needs_centre_trace_ || a->needs_trace;
   }
+  sample_spread_ = std::find(keys.begin(), keys.end(), scene::Aov::SampleStderr) != keys.end();
   for (Channel& ch : image_.channels)
     data_.push_back(ch.data.data()); // moving image_ out in develop() keeps the buffers
   if (!noise_estimate) return;
@@ -255,19 +285,21 @@ void Film::add_spectral_output(std::vector<double> nm, const spectral::ColorMatc
   spectral_ = std::make_unique<SpectralFilm>(width_, height_, std::move(nm), cmf, xyz_to_rgb_);
 }
 
-std::uint64_t Film::commit(int x, int y, const PixelEstimate& e, const CentreSample& c,
+std::uint64_t Film::commit(int x, int y, PixelEstimate e, const CentreSample& c,
                            const std::vector<double>* spectrum) {
+  end_replica(e);
   const size_t p = size_t(y) * size_t(width_) + size_t(x);
   std::uint64_t clamped = 0;
+  const glm::dvec3 mean = e.mean();
   for (int k = 0; k < 3; ++k)
-    data_[size_t(k)][p] = to_float32(e.mean[k], clamped);
+    data_[size_t(k)][p] = to_float32(mean[k], clamped);
   data_[3][p] = float(e.coverage());
-  // Luminance and the variance of its pixel mean (from the per-sample luminances), for the
-  // image's noise estimate; both are exact functions of this pixel's samples.
+  // Luminance and the variance of its pixel mean (from the replica means' luminances), for
+  // the image's noise estimate; both are exact functions of this pixel's samples.
   if (!luminance_.empty()) {
-    luminance_[p] = glm::dot(luminance_row_, e.mean);
+    luminance_[p] = glm::dot(luminance_row_, mean);
     variance_[p] = e.luminance_variance();
-    samples_[p] = e.n;
+    samples_[p] = e.replicas;
   }
   for (size_t i = 0; i < aovs_.size(); ++i) {
     const AovSpec& a = *aovs_[i];

@@ -1,6 +1,7 @@
 #include "relray/render/metadata.h"
 
 #include "relray/relativity/lorentz.h"
+#include "relray/render/sampler.h"
 #include "relray/scene/compressed_text.h"
 #include "relray/spectral/colour.h"
 
@@ -166,9 +167,13 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
           "; line spectra exact"));
   a.push_back(Attribute::real("relray:spectral_error_max", plan.spectral_error_max()));
   a.push_back(Attribute::integer("relray:spp", options.spp));
+  // The replicas actually used (replica_count): the degrees of freedom of every stderr
+  // is this minus 1 (relray diff reads it).
+  a.push_back(Attribute::integer("relray:replicas", int(replica_count(options.spp, options.replicas))));
   a.push_back(Attribute::str("relray:seed", std::to_string(options.seed)));
-  a.push_back(
-      Attribute::str("relray:sampler", "correlated multi-jittered (Kensler 2013), counter-based hash"));
+  a.push_back(Attribute::str("relray:sampler",
+                             "correlated multi-jittered (Kensler 2013), counter-based hash; the spp "
+                             "samples as relray:replicas independently scrambled patterns"));
   a.push_back(Attribute::str("relray:plan", plan.describe()));
   if (st.partial())
     // Written only for a frame stopped early (FrameControl::stop): a reader must not take

@@ -80,6 +80,7 @@ struct FrameContext {
     struct Entry {
       std::uint32_t x, y; // the pixel
       bool last;          // the pixel's last sample
+      bool replica_end;   // the last sample of one of its replicas
     };
     std::vector<Entry> entries;
     std::vector<double> fx, fy;    // film points
@@ -134,17 +135,18 @@ struct FrameContext {
   // pixel-centre AOVs. The samples go to the integrator in batches (primary and shadow
   // rays in Embree packets) and are added to each pixel in sample order, as one ray at a
   // time would add them. Writes only the tile's pixels, so tiles can run in any order.
-  void tile(int x0, int y0, int x1, int y1, std::uint64_t seed, std::uint32_t spp, Counters& c,
+  void tile(int x0, int y0, int x1, int y1, std::uint64_t seed, const ReplicatedPattern& sampler, Counters& c,
             Batch& b) const {
     const bool centre_ray = film.needs_centre_ray();
+    const std::uint32_t per_replica = sampler.size(), spp = per_replica * sampler.replicas();
     if (spp == 1 && !centre_ray) return tile_one_sample(x0, y0, x1, y1, seed, c, b);
     const int tw = x1 - x0;
     const std::uint32_t npix = std::uint32_t(tw * (y1 - y0));
     std::uint32_t next_pixel = 0, next_sample = 0; // where the next batch starts
+    std::uint32_t replica = 0, local = 0;          // next_sample's replica and index in it
     int px = x0, py = y0;                          // next_pixel's coordinates
     PixelEstimate e;                               // of the pixel being added to
     std::uint32_t pattern = 0;
-    const CmjPattern cmj(spp);
     while (next_pixel < npix) {
       b.entries.clear();
       b.fx.clear();
@@ -154,12 +156,20 @@ struct FrameContext {
           const size_t p = size_t(py) * size_t(film.width()) + size_t(px);
           pattern = pixel_pattern(seed, p);
         }
-        const glm::dvec2 u = cmj.sample(next_sample, pattern);
+        const glm::dvec2 u = sampler.sample(replica, local, pattern);
         b.fx.push_back(px + u.x);
         b.fy.push_back(py + u.y);
-        b.entries.push_back({std::uint32_t(px), std::uint32_t(py), next_sample + 1 == spp});
+        const bool replica_end = local + 1 == per_replica;
+        b.entries.push_back({std::uint32_t(px), std::uint32_t(py), next_sample + 1 == spp, replica_end});
+        if (replica_end) {
+          local = 0;
+          ++replica;
+        } else {
+          ++local;
+        }
         if (++next_sample == spp) {
           next_sample = 0;
+          replica = 0;
           ++next_pixel;
           if (++px == x1) {
             px = x0;
@@ -174,6 +184,7 @@ struct FrameContext {
           film.add_no_ray(e);
         else
           tally(film.add_sample(e, b.xyz[size_t(b.ray[i])]), c);
+        if (en.replica_end) film.end_replica(e);
         if (!en.last) continue;
         const int x = int(en.x), y = int(en.y);
         if (centre_ray) {
@@ -227,7 +238,8 @@ struct FrameContext {
   // One pixel, one ray at a time, with a spectral image only (it needs each sample's terms,
   // not only their XYZ). The box-filtered mean of spp samples, its standard error, and the
   // pixel-centre AOVs. Writes only this pixel, so tiles can run in any order.
-  void pixel(int x, int y, std::uint64_t seed, std::uint32_t spp, Counters& c) const {
+  void pixel(int x, int y, std::uint64_t seed, const ReplicatedPattern& sampler, Counters& c) const {
+    const std::uint32_t spp = sampler.size() * sampler.replicas();
     const size_t p = size_t(y) * size_t(film.width()) + size_t(x);
     const std::uint32_t pattern = pixel_pattern(seed, p);
     PixelEstimate e;
@@ -235,10 +247,12 @@ struct FrameContext {
     const SpectralFilm* sf = film.spectral();
     std::vector<double> spectrum_sum(sf->size(), 0.0), sample;
     for (std::uint32_t s = 0; s < spp; ++s) {
-      const glm::dvec2 u = cmj_sample(s, spp, pattern);
+      const glm::dvec2 u = sampler.sample(s, pattern);
+      const bool replica_end = (s + 1) % sampler.size() == 0;
       const std::optional<glm::dvec3> d = projection.direction(x + u.x, y + u.y);
       if (!d) { // no ray through this film point: black, and counted out of the coverage
         film.add_no_ray(e);
+        if (replica_end) film.end_replica(e);
         continue;
       }
       const relativity::AberratedDirection w = to_world(observer.to_frame(*d), c);
@@ -253,6 +267,7 @@ struct FrameContext {
         sf->add_sample(spectrum_sum, sample);
       }
       tally(fate, c);
+      if (replica_end) film.end_replica(e);
     }
     CentreSample cs;
     if (film.needs_centre_ray()) centre(x, y, cs, c);
@@ -291,8 +306,8 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   if (film.width() != projection.width() || film.height() != projection.height())
     throw std::invalid_argument("render_frame: the film's size differs from the projection's");
   if (opt.spp < 1) throw std::invalid_argument("render_frame: spp must be >= 1");
-  if (opt.spp > 1 && !film.noise_estimate())
-    throw std::invalid_argument("render_frame: spp > 1 on a film made without the noise estimate");
+  if (replica_count(opt.spp, opt.replicas) > 1 && !film.noise_estimate())
+    throw std::invalid_argument("render_frame: replicas > 1 on a film made without the noise estimate");
   const relativity::Effects& fx = scene.effects();
   const bool moving = !observer.at_rest();
   const FrameContext ctx{scene,
@@ -303,6 +318,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
                          moving && fx.aberration,
                          moving && (fx.doppler || fx.searchlight)};
 
+  const ReplicatedPattern sampler(opt.spp, opt.replicas);
   const int W = film.width(), H = film.height();
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
   // More threads than cores only oversubscribe; TBB would refuse the extra workers anyway.
@@ -331,9 +347,9 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
         if (film.spectral())
           for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x)
-              ctx.pixel(x, y, opt.seed, opt.spp, c);
+              ctx.pixel(x, y, opt.seed, sampler, c);
         else
-          ctx.tile(x0, y0, x1, y1, opt.seed, opt.spp, c, batch);
+          ctx.tile(x0, y0, x1, y1, opt.seed, sampler, c, batch);
         const std::uint64_t n = std::uint64_t(x1 - x0) * std::uint64_t(y1 - y0);
         rendered += n;
         if (control) control->pixels_done.fetch_add(n, std::memory_order_relaxed);

@@ -1,6 +1,7 @@
 #include "relray/render/renderer.h"
 
 #include "relray/render/metadata.h"
+#include "relray/render/sampler.h"
 
 #include <stdexcept>
 
@@ -8,12 +9,16 @@ namespace relray::render {
 
 namespace {
 
-void check_stderr_aov(const std::vector<scene::Aov>& aovs, std::uint32_t spp, const std::string& scene) {
-  for (scene::Aov a : aovs)
-    if (a == scene::Aov::Stderr && spp < 2)
+void check_stderr_aov(const std::vector<scene::Aov>& aovs, std::uint32_t spp, std::uint32_t replicas,
+                      const std::string& scene) {
+  for (scene::Aov a : aovs) {
+    if (a == scene::Aov::SampleStderr && spp < 2)
+      throw std::runtime_error(scene + ": output.aovs: the sample_stderr AOV needs render.spp >= 2");
+    if (a == scene::Aov::Stderr && replica_count(spp, replicas) < 2)
       throw std::runtime_error(scene +
-                               ": output.aovs: the stderr AOV needs render.spp >= 2 (the sample variance is "
-                               "undefined for one sample)");
+                               ": output.aovs: the stderr AOV needs render.spp >= 2 and render.replicas >= "
+                               "2 (the error comes from the spread of independent replicas; one has none)");
+  }
 }
 
 } // namespace
@@ -21,9 +26,12 @@ void check_stderr_aov(const std::vector<scene::Aov>& aovs, std::uint32_t spp, co
 RenderResult render_observer(const PreparedScene& scene, const camera::Observer& observer,
                              const camera::Projection& projection, const std::vector<scene::Aov>& aovs,
                              const FrameOptions& options, bool reproducible) {
-  check_stderr_aov(aovs, options.spp, scene.info().file.empty() ? "scene" : scene.info().file.string());
-  // One sample per pixel has no variance to estimate: the film leaves its arrays out.
-  Film film(projection.width(), projection.height(), aovs, scene.info().colorspace, options.spp > 1);
+  check_stderr_aov(aovs, options.spp, options.replicas,
+                   scene.info().file.empty() ? "scene" : scene.info().file.string());
+  // One replica (one sample per pixel, say) has no variance to estimate: the film leaves
+  // its arrays out.
+  Film film(projection.width(), projection.height(), aovs, scene.info().colorspace,
+            replica_count(options.spp, options.replicas) > 1);
   if (!options.spectral_nm.empty()) film.add_spectral_output(options.spectral_nm, scene.cmf());
   RenderResult r;
   r.plan = make_plan(scene, observer, aovs);
@@ -44,12 +52,13 @@ RenderResult render_observer(const PreparedScene& scene, const camera::Observer&
 
 RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
   // Checked before the (longer) preparation, as the loader would if it could.
-  check_stderr_aov(sc.output.aovs, std::uint32_t(sc.render.spp),
+  check_stderr_aov(sc.output.aovs, std::uint32_t(sc.render.spp), std::uint32_t(sc.render.replicas),
                    sc.file.empty() ? std::string("scene") : sc.file.string());
   const PreparedScene prepared(sc);
   const camera::Observer observer = camera::Observer::from_camera(sc.camera);
   const std::unique_ptr<const camera::Projection> projection = camera::make_projection(sc.camera);
-  const FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, settings.threads};
+  FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, settings.threads};
+  options.replicas = std::uint32_t(sc.render.replicas);
   return render_observer(prepared, observer, *projection, sc.output.aovs, options, settings.reproducible);
 }
 

@@ -57,6 +57,13 @@ glm::dvec2 CmjPattern::stratified(std::uint32_t s, std::uint32_t p) const {
   return {(double(sx) + (double(sy) + jx) / double(k_)) / double(m_), (double(s) + jy) / double(n_)};
 }
 
+std::uint32_t replica_count(std::uint32_t spp, std::uint32_t requested) {
+  if (spp <= 1 || requested <= 1) return 1;
+  for (std::uint32_t k = std::min(spp, requested); k >= 2; --k)
+    if (spp % k == 0) return k;
+  return spp;
+}
+
 glm::dvec2 cmj_sample(std::uint32_t s, std::uint32_t n, std::uint32_t p) {
   return CmjPattern(n).sample(s, p);
 }

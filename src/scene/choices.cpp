@@ -45,7 +45,8 @@ std::optional<ExrCompression> compression_from_string(const std::string& name) {
 
 const std::vector<Aov>& all_aovs() {
   static const std::vector<Aov> all = {Aov::Doppler, Aov::LogDoppler, Aov::Depth,      Aov::WorldDirection,
-                                       Aov::Normal,  Aov::ObjectId,   Aov::MaterialId, Aov::Stderr};
+                                       Aov::Normal,  Aov::ObjectId,   Aov::MaterialId, Aov::Stderr,
+                                       Aov::SampleStderr};
   return all;
 }
 
@@ -67,6 +68,8 @@ const char* to_string(Aov a) {
     return "material_id";
   case Aov::Stderr:
     return "stderr";
+  case Aov::SampleStderr:
+    return "sample_stderr";
   }
   return "?";
 }

@@ -18,6 +18,7 @@ RenderOptions parse_render(const Context& ctx, const Json& v, const std::string&
   ObjectReader r(ctx, v, path);
   RenderOptions opt;
   opt.spp = int(r.integer("spp", 1, kMaxSpp, 16));
+  opt.replicas = int(r.integer("replicas", 1, kMaxReplicas, 4));
   if (const Json* s = r.find("seed")) opt.seed = read_uint64(ctx, *s, r.path_of("seed"));
 
   if (const Json* e = r.find("effects")) {

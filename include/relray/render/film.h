@@ -67,25 +67,43 @@ const AovSpec& aov_spec(scene::Aov aov);
 // plan's AOV list.
 std::vector<const AovSpec*> aov_specs(const std::vector<scene::Aov>& keys);
 
-// Welford's running mean and variance of one pixel's RGB samples, and of their luminance
-// (the channels are correlated, so the luminance's variance is not the weighted sum of
-// the channels' variances: docs/outputs.md, "Error estimate").
+// One pixel's estimate: the sum of its finite samples' RGB, and the spread of its replica
+// means (sampler.h, ReplicatedPattern: the spp samples are `replicas` independently
+// scrambled CMJ patterns). The variance of the pixel mean is the sample variance of the K
+// replica means over K: unbiased, where a per-sample variance overstates the error of
+// stratified samples (docs/outputs.md, "Error estimate"). The luminance's variance comes
+// from the replica means' luminances, so the channels' covariances are in it.
 struct PixelEstimate {
-  glm::dvec3 mean{0.0}, m2{0.0};
-  double mean_y = 0.0, m2_y = 0.0;
+  glm::dvec3 sum{0.0};      // finite samples of the replicas ended so far
   std::uint32_t n = 0;      // samples in the mean (all but the NaN ones)
   std::uint32_t taken = 0;  // film points sampled, with or without a ray, NaN included
   std::uint32_t no_ray = 0; // of those, points where the projection has no ray
+  // The replica being added to: its finite samples' sum and count.
+  glm::dvec3 replica_sum{0.0};
+  std::uint32_t replica_n = 0;
+  // Welford's running mean and sum of squares of the ended replicas' means (RGB and Y).
+  std::uint32_t replicas = 0;
+  glm::dvec3 replica_mean{0.0}, replica_m2{0.0};
+  double replica_mean_y = 0.0, replica_m2_y = 0.0;
+  // Welford's mean and sum of squares of the samples themselves (only for a film with the
+  // sample_stderr AOV: Film::sample_spread_).
+  std::uint32_t sample_n = 0;
+  glm::dvec3 sample_mean{0.0}, sample_m2{0.0};
+
+  // The pixel mean: the mean of every finite sample (of ended replicas: Film::end_replica).
+  glm::dvec3 mean() const { return n > 0 ? sum / double(n) : glm::dvec3(0.0); }
   // The alpha channel: the fraction of the pixel's film points that have a ray (0 for a
   // pixel never sampled, such as an unfinished tile's).
   // (Every point with a ray, the common case: 1 without the division, which gives 1 too.)
   double coverage() const {
     return no_ray == 0 ? (taken > 0 ? 1.0 : 0.0) : double(taken - no_ray) / double(taken);
   }
-  // Standard error of the mean per channel (0 for fewer than two samples).
+  // Standard error of the mean per channel, from the replica means (0 for fewer than two).
   glm::dvec3 standard_error() const;
-  // Variance of the pixel's mean luminance, sample variance / n (0 for fewer than two).
+  // Variance of the pixel's mean luminance, from the replica means (0 for fewer than two).
   double luminance_variance() const;
+  // The per-sample standard deviation over sqrt(n) (sample_stderr; 0 without it).
+  glm::dvec3 sample_standard_error() const;
 };
 
 // What Film::add_sample did with a sample.
@@ -149,9 +167,9 @@ public:
     // (v - v is +0 for finite v and NaN otherwise: one test for all six components.)
     const glm::dvec3 f = (xyz - xyz) + (rgb - rgb);
     if (!(plain() && f.x + f.y + f.z == 0.0)) return commit_general(x, y, xyz);
-    // accumulate()'s first sample (0 + (rgb - 0): -0 becomes +0 as there) and commit()'s
-    // writes; the coverage of one film point with a ray is 1.
-    const glm::dvec3 zero(0.0), mean = zero + (rgb - zero);
+    // accumulate()'s first sample and commit()'s writes (0 + rgb, then / 1: -0 becomes +0
+    // as there); the coverage of one film point with a ray is 1.
+    const glm::dvec3 zero(0.0), mean = zero + rgb;
     const size_t p = size_t(y) * size_t(width_) + size_t(x);
     std::uint64_t clamped = 0;
     data_[0][p] = to_float32(mean.x, clamped);
@@ -168,7 +186,8 @@ public:
   // Values beyond the float32 range are clamped and counted; returns how many this pixel had.
   // `spectrum`: with a spectral image, the sum of the samples' spectral radiances
   // (SpectralFilm::add_sample) over the same samples as `e` (nullptr: 0).
-  std::uint64_t commit(int x, int y, const PixelEstimate& e, const CentreSample& c,
+  // `e`'s open replica is ended first (end_replica).
+  std::uint64_t commit(int x, int y, PixelEstimate e, const CentreSample& c,
                        const std::vector<double>* spectrum = nullptr);
 
   // Moves the image out (no copy of a full-size film): the film is spent afterwards.
@@ -183,31 +202,38 @@ private:
   static bool finite(const glm::dvec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
   }
-  // Welford's update of the pixel's means and sums of squares with one more sample.
+  // One more finite sample in the pixel's current replica.
   void accumulate(PixelEstimate& e, const glm::dvec3& rgb) const {
-    // The luminance of this very sample: its variance includes the channels' covariances.
-    const double y = glm::dot(luminance_row_, rgb);
-    if (++e.n == 1) {
-      // The first sample: the sums are still the +0 they started at (nothing else writes
-      // them) and 1/n = 1, so the update below reduces to this, bit for bit, without
-      // reading them back (the render loop resets the estimate per pixel, and loads
-      // straight after that reset stall on store forwarding) and without the division.
-      const glm::dvec3 zero(0.0), delta = rgb - zero;
-      e.mean = zero + delta;
-      e.m2 = zero + delta * (rgb - e.mean);
-      const double dy0 = y - 0.0;
-      e.mean_y = 0.0 + dy0;
-      e.m2_y = 0.0 + dy0 * (y - e.mean_y);
-      return;
-    }
-    const glm::dvec3 delta = rgb - e.mean;
-    const double dy = y - e.mean_y;
-    const double inv_n = 1.0 / double(e.n); // one division for the four means
-    e.mean += delta * inv_n;
-    e.m2 += delta * (rgb - e.mean);
-    e.mean_y += dy * inv_n;
-    e.m2_y += dy * (y - e.mean_y);
+    e.replica_sum += rgb;
+    ++e.replica_n;
+    if (!sample_spread_) return;
+    const glm::dvec3 d = rgb - e.sample_mean;
+    e.sample_mean += d / double(++e.sample_n);
+    e.sample_m2 += d * (rgb - e.sample_mean);
   }
+
+public:
+  // Ends the pixel's current replica (no-op for a replica without finite samples, such as
+  // one of NaN only): its sum joins the pixel's, its mean the replicas' running variance.
+  // commit() ends the last one itself.
+  void end_replica(PixelEstimate& e) const {
+    if (e.replica_n == 0) return;
+    e.sum += e.replica_sum;
+    e.n += e.replica_n;
+    const glm::dvec3 m = e.replica_sum / double(e.replica_n);
+    const double y = glm::dot(luminance_row_, m);
+    const double inv_k = 1.0 / double(++e.replicas);
+    const glm::dvec3 d = m - e.replica_mean;
+    const double dy = y - e.replica_mean_y;
+    e.replica_mean += d * inv_k;
+    e.replica_m2 += d * (m - e.replica_mean);
+    e.replica_mean_y += dy * inv_k;
+    e.replica_m2_y += dy * (y - e.replica_mean_y);
+    e.replica_sum = glm::dvec3(0.0);
+    e.replica_n = 0;
+  }
+
+private:
   // add_sample for a sample with a NaN or infinite component (xyz or its RGB).
   SampleFate add_unusual(PixelEstimate& e, const glm::dvec3& xyz) const;
   // No AOVs, noise estimate or spectral image: commit writes R, G, B, A only.
@@ -221,12 +247,13 @@ private:
   std::vector<const AovSpec*> aovs_;
   std::vector<size_t> first_channel_; // per aovs_ entry
   bool needs_centre_ray_ = false, needs_centre_trace_ = false;
+  bool sample_spread_ = false; // the sample_stderr AOV: keep each pixel's per-sample spread
   Image image_;
   std::vector<float*> data_; // image_'s channels' pixels, in channel order (commit writes them)
   // Per-pixel luminance and variance of its mean, reduced in pixel order by develop()
   // (empty without the noise estimate).
   std::vector<double> luminance_, variance_;
-  std::vector<std::uint32_t> samples_; // per pixel, the number of finite samples (likewise)
+  std::vector<std::uint32_t> samples_; // per pixel, its replicas with finite samples (likewise)
   std::atomic<std::uint64_t> clamped_{0};
   std::unique_ptr<SpectralFilm> spectral_;
 };

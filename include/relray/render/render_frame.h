@@ -35,6 +35,9 @@ struct FrameOptions {
   // Observer-frame wavelengths (nm) of a spectral image beside the RGB one (empty: none;
   // render_observer gives the film a SpectralFilm for them).
   std::vector<double> spectral_nm{};
+  // Independent replicas the spp samples are split into, for the noise estimate
+  // (render.replicas; sampler.h, replica_count: the number actually used).
+  std::uint32_t replicas = 4;
 };
 
 struct RenderStats {

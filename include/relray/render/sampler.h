@@ -52,4 +52,43 @@ private:
   std::uint32_t n_, m_, k_;                                            // samples, columns, rows
 };
 
+// How many independent replicas a pixel's spp samples are split into (docs/outputs.md,
+// "Error estimate"): the largest divisor of spp that is at most `requested`, so that the
+// replicas are of equal size; where spp has no divisor in [2, requested], spp itself (one
+// sample per replica). 1 for spp = 1 or requested = 1 (one pattern: no noise estimate).
+std::uint32_t replica_count(std::uint32_t spp, std::uint32_t requested);
+
+// The scramble of replica r of a pixel whose pattern is `pattern`: replica 0 keeps the
+// pixel's own (so one replica is the plain CMJ pattern of spp samples), the others are
+// independent hashes of (pattern, r).
+inline std::uint32_t replica_pattern(std::uint32_t pattern, std::uint32_t r) {
+  return r == 0 ? pattern : std::uint32_t(mix64((std::uint64_t(pattern) << 32) ^ (0x5bd1e995ull + r)) >> 32);
+}
+
+// A pixel's spp film points as `replicas` independently scrambled CMJ patterns of
+// spp / replicas points each (sample s belongs to replica s / size()). Each replica's mean
+// is an unbiased estimate of the pixel's integral, independent of the others', so the
+// spread of the replica means gives the variance of the pixel mean without the bias a
+// per-sample variance has under stratification (which overstates it: stratified samples
+// are not independent).
+class ReplicatedPattern {
+public:
+  ReplicatedPattern(std::uint32_t spp, std::uint32_t replicas)
+      : replicas_(replica_count(spp, replicas)), size_(spp / replicas_), cmj_(size_) {}
+  std::uint32_t replicas() const { return replicas_; }
+  std::uint32_t size() const { return size_; } // film points per replica
+  // Sample `local` of replica r of the pixel whose pattern is `pattern`.
+  glm::dvec2 sample(std::uint32_t r, std::uint32_t local, std::uint32_t pattern) const {
+    return cmj_.sample(local, replica_pattern(pattern, r));
+  }
+  // Sample s of the pixel's spp (the same point as sample(s / size(), s % size(), ...)).
+  glm::dvec2 sample(std::uint32_t s, std::uint32_t pattern) const {
+    return sample(s / size_, s % size_, pattern);
+  }
+
+private:
+  std::uint32_t replicas_, size_;
+  CmjPattern cmj_;
+};
+
 } // namespace relray::render

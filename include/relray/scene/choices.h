@@ -33,7 +33,7 @@ inline bool is_lossy(ExrCompression c) { return c == ExrCompression::Dwaa || c =
 
 // output.aovs keys, in the order of their EXR channels (render/film.cpp has the table of
 // channels, units and meanings per AOV).
-enum class Aov { Doppler, LogDoppler, Depth, WorldDirection, Normal, ObjectId, MaterialId, Stderr };
+enum class Aov { Doppler, LogDoppler, Depth, WorldDirection, Normal, ObjectId, MaterialId, Stderr, SampleStderr };
 const std::vector<Aov>& all_aovs();
 const char* to_string(Aov a);
 std::optional<Aov> aov_from_string(const std::string& key);

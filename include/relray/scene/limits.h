@@ -16,6 +16,9 @@ inline constexpr double kMinRelativeFeature = 1e-6;
 // Pixels per image (8192 x 8192): each pixel holds up to 16 float channels and 2 doubles.
 inline constexpr long long kMaxPixels = 8192LL * 8192LL;
 inline constexpr long long kMaxSpp = 1LL << 24;
+// render.replicas: at most this many independent patterns per pixel (more buy nothing:
+// the noise estimate's degrees of freedom, replicas - 1, are plenty by then).
+inline constexpr long long kMaxReplicas = 1024;
 // Observer-frame wavelength nodes: 4096 is ~0.1 nm spacing, far finer than the 1 nm CMFs.
 inline constexpr long long kMaxSpectralSamples = 4096;
 // Wavelengths of the spectral EXR (one float channel each).

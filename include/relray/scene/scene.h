@@ -136,6 +136,9 @@ struct SpectralOptions {
 
 struct RenderOptions {
   int spp = 16; // >= 1
+  // render.replicas: the spp samples are this many independently scrambled patterns, whose
+  // spread gives the noise estimate (render/sampler.h, replica_count); 1: none.
+  int replicas = 4;
   std::uint64_t seed = 1;
   relativity::Effects effects;
   SpectralOptions spectral;
