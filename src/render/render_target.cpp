@@ -12,6 +12,9 @@ TargetResult render_to_target(const PreparedScene& scene, const camera::Observer
                               const FrameOptions& options, bool reproducible, const TargetOptions& target) {
   if (!(target.target_noise >= 0.0) || !(target.time_limit_s >= 0.0))
     throw std::invalid_argument("render_to_target: target and time limit must be >= 0");
+  if (target.target_noise > 0.0 && options.replicas < 2)
+    throw std::invalid_argument(
+        "--target-noise needs render.replicas >= 2: one replica has no noise estimate");
   TargetResult out;
   FrameOptions pass = options;
   pass.spp = std::max<std::uint32_t>(2, options.spp);

@@ -66,8 +66,8 @@ TEST(ImageDiff, SameMeansPassAtEveryLevelOfNoise) {
   // Ten independent pairs: at level 0.01 the test must pass them all (each fails with
   // probability at most 0.01; the seeds are fixed, so this is deterministic).
   for (unsigned k = 0; k < 10; ++k) {
-    const DiffResult r = diff_images(noisy(120, 80, 100.0, 0.05, 2 * k + 1, 64), noisy(120, 80, 100.0, 0.05, 2 * k + 2, 64),
-                                     {}, "a.exr", "b.exr");
+    const DiffResult r = diff_images(noisy(120, 80, 100.0, 0.05, 2 * k + 1, 64),
+                                     noisy(120, 80, 100.0, 0.05, 2 * k + 2, 64), {}, "a.exr", "b.exr");
     EXPECT_TRUE(r.statistical);
     EXPECT_TRUE(r.pass) << r.verdict;
     EXPECT_EQ(r.rejected, 0u);
@@ -138,6 +138,90 @@ TEST(ImageDiff, MismatchesAreErrorsNamingTheFile) {
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find("a.exr: no channel 'D'"), std::string::npos) << e.what();
   }
+}
+
+// Issue 23 item 4: NaN or infinity in either image is a difference unless both agree on
+// it; NaN options are refused.
+TEST(ImageDiff, NonFiniteValuesDifferUnlessBothFilesAgree) {
+  const render::Image a = noisy(20, 10, 1.0, 0.01, 1, 16);
+  for (const bool tolerance : {false, true}) {
+    DiffOptions o;
+    o.force_tolerance = tolerance;
+    render::Image nan = a;
+    for (float& v : nan.channels[0].data)
+      v = NAN; // an all-NaN R channel against a finite one
+    DiffResult r = diff_images(a, nan, o, "a.exr", "b.exr");
+    EXPECT_FALSE(r.pass) << r.verdict;
+    EXPECT_EQ(r.nonfinite_mismatches, 200u);
+    EXPECT_NE(r.verdict.find("NaN or infinite"), std::string::npos) << r.verdict;
+    EXPECT_TRUE(std::isfinite(r.channels[0].mean_a)); // the statistics leave them out
+    // The same NaN in both, and +inf in both (depth's misses), agree.
+    r = diff_images(nan, nan, o, "a.exr", "b.exr");
+    EXPECT_TRUE(r.pass) << r.verdict;
+    render::Image inf = a;
+    inf.channels[0].data[3] = INFINITY;
+    EXPECT_TRUE(diff_images(inf, inf, o, "a.exr", "b.exr").pass);
+    // One infinity against a finite value, or -inf against +inf, differs.
+    r = diff_images(a, inf, o, "a.exr", "b.exr");
+    EXPECT_FALSE(r.pass);
+    EXPECT_EQ(r.nonfinite_mismatches, 1u);
+    EXPECT_GT(r.per_pixel[3], 1e29f);
+    render::Image minus = inf;
+    minus.channels[0].data[3] = -INFINITY;
+    EXPECT_FALSE(diff_images(minus, inf, o, "a.exr", "b.exr").pass);
+  }
+}
+
+TEST(ImageDiff, NanOrOutOfRangeOptionsAreRefused) {
+  const render::Image a = noisy(4, 4, 1.0, 0.01, 1, 16);
+  for (const auto& set : std::vector<void (*)(DiffOptions&)>{
+           [](DiffOptions& o) { o.threshold = NAN; }, [](DiffOptions& o) { o.threshold = INFINITY; },
+           [](DiffOptions& o) { o.level = NAN; }, [](DiffOptions& o) { o.level = 1.0; },
+           [](DiffOptions& o) { o.max_fraction = NAN; }, [](DiffOptions& o) { o.max_fraction = -0.1; }}) {
+    DiffOptions o;
+    set(o);
+    EXPECT_THROW(check_diff_options(o), IoError);
+    EXPECT_THROW(diff_images(a, a, o, "a.exr", "b.exr"), IoError);
+  }
+}
+
+// The sign test: only for files that state equal spp and replicas (exchangeable draws of
+// one estimator), exact against a direct binomial sum, and failing where most pixels move
+// one way by less than their noise.
+render::Image with_replicas(render::Image img, int replicas) {
+  img.attributes.push_back(render::Attribute::integer("relray:replicas", replicas));
+  return img;
+}
+
+TEST(ImageDiff, TheSignTestIsExactAndOnlyForExchangeableFiles) {
+  const render::Image a = noisy(120, 80, 100.0, 0.05, 1, 16), b = noisy(120, 80, 100.0, 0.05, 2, 16);
+  DiffResult r = diff_images(a, b, {}, "a.exr", "b.exr");
+  EXPECT_FALSE(r.exchangeable); // no relray:replicas
+  r = diff_images(with_replicas(a, 4), with_replicas(b, 4), {}, "a.exr", "b.exr");
+  ASSERT_TRUE(r.exchangeable);
+  EXPECT_TRUE(r.pass) << r.verdict;
+  for (const ChannelDiff& c : r.channels) {
+    const std::uint64_t n = c.sign_up + c.sign_down, k = std::max(c.sign_up, c.sign_down);
+    EXPECT_GT(n, 9500u);
+    // 2 P(X >= k), X ~ Binomial(n, 1/2), summed directly in logarithms.
+    double tail = 0.0;
+    for (std::uint64_t j = k; j <= n; ++j)
+      tail += std::exp(std::lgamma(double(n) + 1) - std::lgamma(double(j) + 1) -
+                       std::lgamma(double(n - j) + 1) - double(n) * std::log(2.0));
+    EXPECT_NEAR(c.sign_p, std::min(1.0, 2.0 * tail), 1e-9) << c.name;
+  }
+  EXPECT_FALSE(diff_images(with_replicas(a, 4), with_replicas(b, 2), {}, "a.exr", "b.exr").exchangeable);
+  // Every pixel of B up by 1.06, about a seventh of the difference's standard deviation
+  // at the mean brightness: ~56 % of the pixels higher, which the sign test finds.
+  render::Image up = b;
+  for (render::Channel& c : up.channels)
+    if (c.name.size() == 1)
+      for (size_t i = 0; i < c.data.size(); ++i)
+        c.data[i] = float(c.data[i] + 0.1 * 0.05 * 100.0 * std::sqrt(2.0) * 1.5);
+  r = diff_images(with_replicas(a, 4), with_replicas(up, 4), {}, "a.exr", "b.exr");
+  EXPECT_FALSE(r.pass) << r.verdict;
+  for (const ChannelDiff& c : r.channels)
+    EXPECT_LT(c.sign_p, 1e-6) << c.name << " " << c.sign_up << " up " << c.sign_down << " down";
 }
 
 } // namespace

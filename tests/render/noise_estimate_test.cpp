@@ -1,13 +1,12 @@
 // Issue 9 item 1: the reported Monte Carlo error (relray:relative_noise, Film::relative_noise)
 // against the actual error of the same render, measured against a 4096-spp reference of
 // the same scene with another seed (docs/outputs.md, "Error estimate"). The estimate is
-// built from each sample's luminance, so correlated channels (grey scenes: R, G and B
-// move together) are counted with their covariance. Stratified sampling converges faster
-// than independent samples, so the estimate overstates the actual error where the
-// integrand is smooth in a pixel; where texture is finer than a pixel it is close to it.
-// Stated: averaged over seeds, reported / actual lies in [0.85, 6] for every texture
-// scale and spp here, and is never below 0.85 (the estimate does not understate the error
-// by more than 15 %).
+// built from the spread of each pixel's independent replica means (render.replicas), in
+// luminance, so correlated channels (grey scenes: R, G and B move together) are counted
+// with their covariance. The replicas make it unbiased whatever the stratification does
+// (a per-sample variance overstated the error 1.4-6x, so --target-noise over-rendered).
+// Stated: averaged over seeds, reported / actual lies in [0.8, 1.25] for every texture
+// scale and spp here, and on the default scene.
 #include "relray/camera/observer.h"
 #include "relray/camera/projection.h"
 #include "relray/render/prepared_scene.h"
@@ -77,9 +76,46 @@ TEST(NoiseEstimate, ReportedErrorTracksTheActualErrorAcrossSppAndTextureScales) 
       const double ratio = std::sqrt(reported2 / actual2);
       std::printf("checker %g, %d spp: reported %.4g, actual %.4g, ratio %.3g\n", size, spp,
                   std::sqrt(reported2), std::sqrt(actual2), ratio);
-      EXPECT_GE(ratio, 0.85) << "checker " << size << " spp " << spp;
-      EXPECT_LE(ratio, 6.0) << "checker " << size << " spp " << spp;
+      EXPECT_GE(ratio, 0.8) << "checker " << size << " spp " << spp;
+      EXPECT_LE(ratio, 1.25) << "checker " << size << " spp " << spp;
     }
+  }
+}
+
+// The README's default scene (beta 0.7: aberration, Doppler, the searchlight, spheres,
+// boxes, a checker floor, an emitter) at 96x54: the figure --target-noise stops on.
+TEST(NoiseEstimate, ReportedErrorIsTheActualErrorOnTheDefaultScene) {
+  const auto scene_at = [](int spp, std::uint64_t seed) {
+    scene::Scene sc =
+        scene::load_scene_file(std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json",
+                               {"camera.resolution=[96,54]", "render.spp=" + std::to_string(spp),
+                                "render.seed=" + std::to_string(seed)});
+    sc.output.aovs.clear();
+    return sc;
+  };
+  const std::vector<double> ref = luminance(render(scene_at(1024, 999), RenderSettings{}).image);
+  double mean_ref = 0.0;
+  for (double v : ref)
+    mean_ref += v / double(ref.size());
+  for (int spp : {4, 16}) {
+    double actual2 = 0.0, reported2 = 0.0;
+    const int seeds = 4;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      const RenderResult r = render(scene_at(spp, std::uint64_t(seed)), RenderSettings{});
+      const std::vector<double> y = luminance(r.image);
+      double e2 = 0.0;
+      for (size_t i = 0; i < y.size(); ++i)
+        e2 += (y[i] - ref[i]) * (y[i] - ref[i]) / double(y.size());
+      actual2 += e2 / (mean_ref * mean_ref) / seeds;
+      ASSERT_GT(r.stats.relative_noise, 0.0);
+      reported2 += r.stats.relative_noise * r.stats.relative_noise / seeds;
+    }
+    // The reference's own error (1/64 of the variance at 16 spp, 1/256 at 4) is in `actual`.
+    const double ratio = std::sqrt(reported2 / actual2);
+    std::printf("default scene, %d spp: reported %.4g, actual %.4g, ratio %.3g\n", spp, std::sqrt(reported2),
+                std::sqrt(actual2), ratio);
+    EXPECT_GE(ratio, 0.8) << spp;
+    EXPECT_LE(ratio, 1.25) << spp;
   }
 }
 
@@ -94,6 +130,7 @@ TEST(NoiseEstimate, CorrelatedChannelsAreCountedWithTheirCovariance) {
   for (int s = 0; s < 64; ++s) {
     const double k = 1.0 + 0.5 * std::sin(0.7 * s); // one brightness for every channel
     ASSERT_EQ(film.add_sample(e, glm::dvec3(0.9505, 1.0, 1.089) * k), SampleFate::Added);
+    film.end_replica(e); // 64 replicas of one sample each
   }
   const glm::dvec3 se = e.standard_error();
   const double correlated = 0.2126 * se.x + 0.7152 * se.y + 0.0722 * se.z;

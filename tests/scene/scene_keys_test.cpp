@@ -67,7 +67,7 @@ TEST(SceneKeys, EveryObjectKindListsExactlyItsOwnKeys) {
       {"/objects/2", "objects[2].zzz", "type, name, material, min, max"},
       {"/objects/3", "objects[3].zzz", "type, name, material, vertices, triangles"},
       {"/background", "background.zzz", "spectrum, scale"},
-      {"/render", "render.zzz", "spp, seed, effects, spectral, observer"},
+      {"/render", "render.zzz", "spp, replicas, seed, effects, spectral, observer"},
       {"/render/effects", "render.effects.zzz", "aberration, doppler, searchlight"},
       {"/render/spectral", "render.spectral.zzz", "method, samples"},
       {"/output", "output.zzz",
