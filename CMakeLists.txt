@@ -69,6 +69,8 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# MurmurHash3 (libmurmurhash-dev), for the render module's Cryptomatte ids only.
+pkg_check_modules(MURMURHASH REQUIRED IMPORTED_TARGET libmurmurhash)
 
 # Debian's OpenImageIO target names /usr/include/opencv4, which only exists with
 # libopencv-core-dev; drop include directories that do not exist so generation works.
@@ -113,7 +115,7 @@ relray_module(scene SUBDIRS gltf DEPS relray_spectral nlohmann_json::nlohmann_js
   meshoptimizer::meshoptimizer PkgConfig::STB ZLIB::ZLIB OpenSSL::Crypto)
 relray_module(geometry DEPS relray_scene PRIVATE_DEPS embree)
 relray_module(camera DEPS relray_geometry)
-relray_module(render DEPS relray_camera TBB::tbb)
+relray_module(render DEPS relray_camera TBB::tbb PRIVATE_DEPS PkgConfig::MURMURHASH)
 relray_module(io DEPS relray_render PRIVATE_DEPS OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
 target_compile_definitions(relray_io PRIVATE RELRAY_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/relray")
 # The io module's image plugin (src/io/image_plugin.h): all the OpenImageIO and OpenColorIO

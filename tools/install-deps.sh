@@ -28,6 +28,8 @@
 #   links it too, but relray uses it directly).
 # - libssl-dev: OpenSSL's libcrypto, for the SHA-256 of scene files and of long arrays in
 #   the header's compact scene.
+# - libmurmurhash-dev: MurmurHash3_x86_32, the hash of the Cryptomatte AOVs' names (found
+#   through its pkg-config file, libmurmurhash.pc; linked by the render module only).
 # - clang: the second compiler (clang++ 14), used by tools/sanitize-check.sh and
 #   tools/fuzz.sh; the project must build warning-free with it as with GCC.
 # - libclang-rt-14-dev: clang 14's AddressSanitizer, UndefinedBehaviorSanitizer and
@@ -37,7 +39,7 @@ packages=(
   build-essential cmake pkg-config
   libembree-dev libtbb-dev libglm-dev nlohmann-json3-dev libcli11-dev libtinygltf-dev
   libstb-dev libdraco-dev libmeshoptimizer-dev
-  libopenimageio-dev openimageio-tools libopenexr-dev zlib1g-dev libssl-dev libopencolorio-dev opencolorio-tools
+  libopenimageio-dev openimageio-tools libopenexr-dev zlib1g-dev libssl-dev libmurmurhash-dev libopencolorio-dev opencolorio-tools
   libgtest-dev libbenchmark-dev
   python3 python3-openimageio python3-numpy ffmpeg parallel fonts-dejavu-core
   clang libclang-rt-14-dev

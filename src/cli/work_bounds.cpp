@@ -10,8 +10,12 @@ namespace relray::cli {
 
 namespace {
 
-// Channels per AOV key, from the film's AOV table (docs/outputs.md).
-int aov_channels(scene::Aov a) { return int(render::aov_spec(a).channels.size()); }
+// Channels per AOV key, from the film's AOV table (docs/outputs.md); a Cryptomatte AOV has
+// an RGBA layer per two ranks.
+int aov_channels(scene::Aov a, int cryptomatte_depth) {
+  if (scene::is_cryptomatte(a)) return 4 * render::cryptomatte_layers(cryptomatte_depth);
+  return int(render::aov_spec(a).channels.size());
+}
 
 std::string gib(std::uint64_t b) { return scene::format_bytes(b); }
 
@@ -22,7 +26,7 @@ MemoryEstimate estimate_memory(const scene::Scene& sc, bool display) {
   e.pixels = std::uint64_t(sc.camera.width) * std::uint64_t(sc.camera.height);
   e.channels = 4; // R, G, B, A
   for (scene::Aov a : sc.output.aovs)
-    e.channels += aov_channels(a);
+    e.channels += aov_channels(a, sc.output.cryptomatte_depth);
   // Film: float32 per channel, plus a double luminance, a double variance and a uint32
   // sample count per pixel (render/film.h).
   e.film = e.pixels * (4ull * std::uint64_t(e.channels) + 8 + 8 + 4);

@@ -120,6 +120,30 @@ const std::vector<AovSpec>& aov_table() {
        [](const CentreSample&, const PixelEstimate& e, int k) {
          return k < 3 ? e.standard_error()[k] : std::sqrt(e.luminance_variance());
        }},
+      // Cryptomatte (render/cryptomatte.h): no channels here, as their number follows
+      // output.cryptomatte_depth; Film::add_cryptomatte adds them and the render loop
+      // writes them from each sample's primary hit.
+      {scene::Aov::CryptoObject,
+       {},
+       "id, coverage",
+       "Cryptomatte of object names (CryptoObject00.R, G, B, A = id and coverage of ranks 0 and 1, "
+       "CryptoObject01 ranks 2 and 3, ...): MurmurHash3 ids, coverage the fraction of samples hitting "
+       "the object",
+       false,
+       true,
+       false,
+       false,
+       nullptr},
+      {scene::Aov::CryptoMaterial,
+       {},
+       "id, coverage",
+       "Cryptomatte of material names (CryptoMaterial00.R, G, B, A = id and coverage of ranks 0 and "
+       "1, ...), as CryptoObject",
+       false,
+       true,
+       false,
+       false,
+       nullptr},
   };
   return table;
 }
@@ -249,6 +273,17 @@ SampleFate Film::commit_general(int x, int y, const glm::dvec3& xyz) {
 void Film::add_no_ray(PixelEstimate& e) const {
   add_sample(e, glm::dvec3(0.0));
   ++e.no_ray;
+}
+
+void Film::add_cryptomatte(scene::Aov aov, std::vector<float> ids, int depth) {
+  if (!cryptomatte_) cryptomatte_ = std::make_unique<CryptomatteFilm>();
+  const size_t npix = size_t(width_) * size_t(height_);
+  std::vector<float*> channels;
+  for (std::string& n : cryptomatte_channels(cryptomatte_layer(aov), depth)) {
+    image_.channels.push_back(Channel{std::move(n), film_buffer(npix, 0.0f)});
+    channels.push_back(image_.channels.back().data.data()); // kept when image_ grows or moves
+  }
+  cryptomatte_->add(aov, std::move(ids), depth, std::move(channels));
 }
 
 void Film::add_spectral_output(std::vector<double> nm, const spectral::ColorMatchingFunctions& cmf) {

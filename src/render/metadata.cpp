@@ -1,5 +1,7 @@
 #include "relray/render/metadata.h"
 
+#include "relray/render/cryptomatte.h"
+
 #include "relray/relativity/lorentz.h"
 #include "relray/scene/compressed_text.h"
 #include "relray/spectral/colour.h"
@@ -225,6 +227,7 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
     std::string ch;
     for (const char* c : t.channels)
       ch += (ch.empty() ? "" : ", ") + std::string(c);
+    if (scene::is_cryptomatte(t.aov)) ch = std::string(cryptomatte_layer(t.aov)) + "NN.R, G, B, A";
     aovs += std::string("; ") + scene::to_string(t.aov) + " (" + ch + "): " + t.doc;
   }
   a.push_back(Attribute::str("relray:aovs", aovs));
@@ -235,6 +238,13 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
       ids += (ids.empty() ? "" : "; ") + std::to_string(m + 1) + ": " + scene.material_names()[m];
     a.push_back(Attribute::str("relray:material_ids", "0: no hit; " + ids));
   }
+  // Cryptomatte: each layer's name, hash, conversion and manifest (render/cryptomatte.h).
+  for (scene::Aov k : plan.aovs)
+    if (scene::is_cryptomatte(k))
+      for (Attribute& m :
+           cryptomatte_metadata(cryptomatte_layer(k), k == scene::Aov::CryptoObject ? scene.object_names()
+                                                                                    : scene.material_names()))
+        a.push_back(std::move(m));
   return a;
 }
 

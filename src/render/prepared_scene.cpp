@@ -129,7 +129,8 @@ PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity)
             sc.render.spectral.method,
             sc.render.spectral.samples,
             sc.render.observer,
-            sc.output.colorspace},
+            sc.output.colorspace,
+            sc.output.cryptomatte_depth},
       effects_(sc.render.effects) {
   cmf_ = std::make_unique<const spectral::ColorMatchingFunctions>(
       sc.render.observer == scene::ColourObserver::Cie1964_10deg
@@ -160,6 +161,9 @@ PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity)
   sensor_->bind(shading_);
   for (const scene::MaterialDesc& m : sc.materials)
     material_names_.push_back(m.name);
+  for (size_t i = 0; i < sc.objects.size(); ++i)
+    object_names_.push_back(sc.objects[i].name.empty() ? "objects[" + std::to_string(i) + "]"
+                                                       : sc.objects[i].name);
   device_ = std::make_unique<const geometry::Device>();
   geometry_ = std::make_unique<const geometry::SceneGeometry>(*device_, sc);
   objects_ = prepare_objects(sc);

@@ -24,6 +24,7 @@ const CentreSample kNoCentre{}; // what a film without centre-ray AOVs commits
 struct Counters {
   IntegratorCounters in;
   std::uint64_t nonfinite = 0, clamped = 0, aberrations = 0, dopplers = 0;
+  std::uint64_t cryptomatte = 0; // samples whose primary hit went to the Cryptomatte AOVs
 };
 
 // The per-frame constants of the loop: what the plan decided, read once.
@@ -130,6 +131,19 @@ struct FrameContext {
     integrator.Li(observer.position(), b.world, b.doppler, b.xyz, c.in, b.scratch);
   }
 
+  // Sample i of the batch for the Cryptomatte AOVs: its primary ray's first hit, which the
+  // batch's Li left in b.scratch.hits (its object, and its material where asked).
+  void crypto_sample(const CryptomatteFilm& cf, const Batch& b, size_t i, CryptoPixel& px,
+                     Counters& c) const {
+    ++c.cryptomatte;
+    if (b.ray[i] < 0) return px.add(-1, -1);
+    const geometry::Hit& h = b.scratch.hits[size_t(b.ray[i])];
+    px.add(h.hit ? h.object : -1, h.hit && cf.materials() ? material_of(h) : -1);
+  }
+  int material_of(const geometry::Hit& h) const {
+    return h.surface ? h.surface->material : scene.objects()[size_t(h.object)].material_at(h.position);
+  }
+
   // One tile: every pixel's box-filtered mean of spp samples, its standard error and its
   // pixel-centre AOVs. The samples go to the integrator in batches (primary and shadow
   // rays in Embree packets) and are added to each pixel in sample order, as one ray at a
@@ -137,7 +151,9 @@ struct FrameContext {
   void tile(int x0, int y0, int x1, int y1, std::uint64_t seed, std::uint32_t spp, Counters& c,
             Batch& b) const {
     const bool centre_ray = film.needs_centre_ray();
-    if (spp == 1 && !centre_ray) return tile_one_sample(x0, y0, x1, y1, seed, c, b);
+    const CryptomatteFilm* crypto = film.cryptomatte();
+    if (spp == 1 && !centre_ray && !crypto) return tile_one_sample(x0, y0, x1, y1, seed, c, b);
+    CryptoPixel px; // with Cryptomatte: the pixel's sample ids
     const int tw = x1 - x0;
     const std::uint32_t npix = std::uint32_t(tw * (y1 - y0));
     std::uint32_t next_pixel = 0, next_sample = 0; // where the next batch starts
@@ -174,8 +190,10 @@ struct FrameContext {
           film.add_no_ray(e);
         else
           tally(film.add_sample(e, b.xyz[size_t(b.ray[i])]), c);
+        if (crypto) crypto_sample(*crypto, b, i, px, c);
         if (!en.last) continue;
         const int x = int(en.x), y = int(en.y);
+        if (crypto) crypto->commit(size_t(y) * size_t(film.width()) + size_t(x), px);
         if (centre_ray) {
           CentreSample cs;
           centre(x, y, cs, c);
@@ -234,11 +252,14 @@ struct FrameContext {
     // The samples' spectral radiance, summed over the same samples.
     const SpectralFilm* sf = film.spectral();
     std::vector<double> spectrum_sum(sf->size(), 0.0), sample;
+    const CryptomatteFilm* crypto = film.cryptomatte();
+    CryptoPixel px;
     for (std::uint32_t s = 0; s < spp; ++s) {
       const glm::dvec2 u = cmj_sample(s, spp, pattern);
       const std::optional<glm::dvec3> d = projection.direction(x + u.x, y + u.y);
       if (!d) { // no ray through this film point: black, and counted out of the coverage
         film.add_no_ray(e);
+        if (crypto) px.add(-1, -1);
         continue;
       }
       const relativity::AberratedDirection w = to_world(observer.to_frame(*d), c);
@@ -246,6 +267,10 @@ struct FrameContext {
       // (render::query_ray's code): the XYZ is Li's.
       const ShadedRay shaded = integrator.shade(world_ray(w.direction), c.in);
       c.in.spectral += shaded.terms.size();
+      if (crypto) {
+        ++c.cryptomatte;
+        px.add(shaded.hit.hit ? shaded.hit.object : -1, shaded.material);
+      }
       const SampleFate fate = film.add_sample(e, observe_terms(scene, shaded, w.doppler));
       if (fate != SampleFate::Dropped) {
         sample.assign(sf->size(), 0.0);
@@ -257,6 +282,7 @@ struct FrameContext {
     CentreSample cs;
     if (film.needs_centre_ray()) centre(x, y, cs, c);
     film.commit(x, y, e, cs, &spectrum_sum);
+    if (crypto) crypto->commit(p, px);
   }
 
   void centre(int x, int y, CentreSample& cs, Counters& c) const {
@@ -309,7 +335,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   const int cores = tbb::this_task_arena::max_concurrency();
   const int threads = opt.threads > 0 ? std::min(opt.threads, cores) : cores;
   std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, clamped{0}, aberrations{0},
-      dopplers{0}, spectral{0}, rendered{0};
+      dopplers{0}, spectral{0}, rendered{0}, cryptomatte{0};
   FrameControl* control = opt.control;
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -347,6 +373,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
       clamped += c.clamped;
       aberrations += c.aberrations;
       dopplers += c.dopplers;
+      cryptomatte += c.cryptomatte;
     });
   });
   const auto t1 = std::chrono::steady_clock::now();
@@ -360,6 +387,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   st.aberrations = aberrations;
   st.doppler_evaluations = dopplers;
   st.spectral_evaluations = spectral;
+  st.cryptomatte_samples = cryptomatte;
   st.seconds = std::chrono::duration<double>(t1 - t0).count();
   st.threads = threads;
   st.pixels_rendered = rendered;

@@ -25,6 +25,14 @@ RenderResult render_observer(const PreparedScene& scene, const camera::Observer&
   // One sample per pixel has no variance to estimate: the film leaves its arrays out.
   Film film(projection.width(), projection.height(), aovs, scene.info().colorspace, options.spp > 1);
   if (!options.spectral_nm.empty()) film.add_spectral_output(options.spectral_nm, scene.cmf());
+  for (scene::Aov a : aovs)
+    if (scene::is_cryptomatte(a)) {
+      std::vector<float> ids;
+      for (const std::string& n :
+           a == scene::Aov::CryptoObject ? scene.object_names() : scene.material_names())
+        ids.push_back(cryptomatte_id(n));
+      film.add_cryptomatte(a, std::move(ids), scene.info().cryptomatte_depth);
+    }
   RenderResult r;
   r.plan = make_plan(scene, observer, aovs);
   r.stats = render_frame(scene, observer, projection, film, options);

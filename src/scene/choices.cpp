@@ -44,8 +44,9 @@ std::optional<ExrCompression> compression_from_string(const std::string& name) {
 }
 
 const std::vector<Aov>& all_aovs() {
-  static const std::vector<Aov> all = {Aov::Doppler, Aov::LogDoppler, Aov::Depth,      Aov::WorldDirection,
-                                       Aov::Normal,  Aov::ObjectId,   Aov::MaterialId, Aov::Stderr};
+  static const std::vector<Aov> all = {
+      Aov::Doppler,  Aov::LogDoppler, Aov::Depth,  Aov::WorldDirection, Aov::Normal,
+      Aov::ObjectId, Aov::MaterialId, Aov::Stderr, Aov::CryptoObject,   Aov::CryptoMaterial};
   return all;
 }
 
@@ -67,6 +68,10 @@ const char* to_string(Aov a) {
     return "material_id";
   case Aov::Stderr:
     return "stderr";
+  case Aov::CryptoObject:
+    return "cryptomatte_object";
+  case Aov::CryptoMaterial:
+    return "cryptomatte_material";
   }
   return "?";
 }

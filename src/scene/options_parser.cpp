@@ -133,6 +133,12 @@ OutputDesc parse_output(const Context& ctx, const Json& v, const std::string& pa
   }
   if (r.find("lossy")) out.lossy = r.boolean("lossy");
   if (r.find("half_aovs")) out.half_aovs = r.boolean("half_aovs");
+  if (r.find("cryptomatte_depth")) {
+    out.cryptomatte_depth = int(r.integer("cryptomatte_depth", 1, kMaxCryptomatteDepth));
+    if (std::none_of(out.aovs.begin(), out.aovs.end(), is_cryptomatte))
+      ctx.fail(r.path_of("cryptomatte_depth"),
+               "needs a Cryptomatte AOV in output.aovs (cryptomatte_object or cryptomatte_material)");
+  }
   if (const Json* e = r.find("spectral_exr")) {
     const std::string se = read_string(ctx, *e, r.path_of("spectral_exr"));
     if (se.empty())

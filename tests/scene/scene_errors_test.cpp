@@ -279,6 +279,13 @@ TEST(SceneErrors, RenderAndOutput) {
                      "output.aovs[2]", "duplicate AOV \"depth\"");
   EXPECT_SCENE_ERROR(error_with("/output", Json::parse(R"({"aovs": ["albedo"]})")), "output.aovs[0]",
                      "expected one of \"doppler\", \"log_doppler\", \"depth\"");
+  // Cryptomatte: the depth is 1 to 32 ranks, and only with a Cryptomatte AOV to rank.
+  EXPECT_SCENE_ERROR(
+      error_with("/output", Json::parse(R"({"aovs": ["cryptomatte_object"], "cryptomatte_depth": 0})")),
+      "output.cryptomatte_depth", "expected an integer in [1, 32], got 0");
+  EXPECT_SCENE_ERROR(error_with("/output", Json::parse(R"({"aovs": ["object_id"], "cryptomatte_depth": 4})")),
+                     "output.cryptomatte_depth",
+                     "needs a Cryptomatte AOV in output.aovs (cryptomatte_object or cryptomatte_material)");
   EXPECT_SCENE_ERROR(error_with("/output", Json::parse(R"({"exr": ""})")), "output.exr", "non-empty");
   EXPECT_SCENE_ERROR(error_with("/output", Json::parse(R"({"exr": 3})")), "output.exr",
                      "expected a string, got 3");

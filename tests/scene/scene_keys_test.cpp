@@ -71,7 +71,8 @@ TEST(SceneKeys, EveryObjectKindListsExactlyItsOwnKeys) {
       {"/render/effects", "render.effects.zzz", "aberration, doppler, searchlight"},
       {"/render/spectral", "render.spectral.zzz", "method, samples"},
       {"/output", "output.zzz",
-       "exr, colorspace, aovs, compression, lossy, half_aovs, spectral_exr, spectral_wavelengths"},
+       "exr, colorspace, aovs, compression, lossy, half_aovs, cryptomatte_depth, spectral_exr, "
+       "spectral_wavelengths"},
   };
   for (const Case& c : cases) {
     const std::string msg = with_unknown_key(c.pointer);
@@ -135,8 +136,8 @@ TEST(SceneKeys, PlannedKeysSaySo) {
   Json j = minimal_scene();
   j["output"] = Json::parse(R"({"exr": "a.exr", "display": {"png": "a.png"}})");
   EXPECT_EQ(error_of(j), "test.json: output.display: display images are not supported yet; allowed keys: "
-                         "exr, colorspace, aovs, compression, lossy, half_aovs, spectral_exr, "
-                         "spectral_wavelengths");
+                         "exr, colorspace, aovs, compression, lossy, half_aovs, cryptomatte_depth, "
+                         "spectral_exr, spectral_wavelengths");
 }
 
 // The loader builds the spectrum objects at unit scale: emitters, lights and the

@@ -9,6 +9,7 @@
 // the developed bytes do not depend on the thread count.
 #pragma once
 
+#include "relray/render/cryptomatte.h"
 #include "relray/render/image.h"
 #include "relray/render/spectral_film.h"
 #include "relray/scene/choices.h"
@@ -45,14 +46,14 @@ struct PixelEstimate;
 // One row of the AOV table.
 struct AovSpec {
   scene::Aov aov;                    // its output.aovs key: scene::to_string(aov)
-  std::vector<const char*> channels; // EXR channel names
+  std::vector<const char*> channels; // EXR channel names (none for Cryptomatte: Film::add_cryptomatte)
   const char* unit;                  // for docs and `relray info`
   const char* doc;                   // meaning, as written into the metadata
   bool needs_trace;                  // needs the centre ray's first hit
   bool from_samples;                 // filled from the samples, not the centre ray
   bool integer;                      // an id: whole numbers < 2^24, exact in a float32 channel
   bool half_ok;                      // output.half_aovs may write it as HALF (|v| <= 1, unit vectors)
-  double (*value)(const CentreSample&, const PixelEstimate&, int k); // channel k's value
+  double (*value)(const CentreSample&, const PixelEstimate&, int k); // channel k's value (nullptr: none)
 };
 const std::vector<AovSpec>& aov_table();
 
@@ -126,6 +127,11 @@ public:
   // wavelengths (nm, increasing), before rendering.
   void add_spectral_output(std::vector<double> wavelengths_nm, const spectral::ColorMatchingFunctions& cmf);
   const SpectralFilm* spectral() const { return spectral_.get(); }
+  // Adds a Cryptomatte AOV's channels (render/cryptomatte.h: `depth` ranks, `ids` the id of
+  // each object or material index), before rendering; the cryptomatte keys of `aovs` have
+  // no channels until then. The render loop commits them (CryptomatteFilm::commit).
+  void add_cryptomatte(scene::Aov aov, std::vector<float> ids, int depth);
+  const CryptomatteFilm* cryptomatte() const { return cryptomatte_.get(); }
 
   // Adds one XYZ sample to a pixel's estimate, in the output colour space. A sample that
   // overflowed double (+-inf components) is clamped to +-3.4e38 per component before the
@@ -229,6 +235,7 @@ private:
   std::vector<std::uint32_t> samples_; // per pixel, the number of finite samples (likewise)
   std::atomic<std::uint64_t> clamped_{0};
   std::unique_ptr<SpectralFilm> spectral_;
+  std::unique_ptr<CryptomatteFilm> cryptomatte_;
 };
 
 } // namespace relray::render

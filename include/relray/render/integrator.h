@@ -48,7 +48,7 @@ struct ShadedRay {
 // Per-thread buffers of Integrator::Li over many rays, kept between calls so that the
 // render loop allocates only while they grow.
 struct BatchScratch {
-  std::vector<geometry::Hit> hits;
+  std::vector<geometry::Hit> hits; // after Li: hits[i] is ray i's first hit (the Cryptomatte AOVs read it)
   // Per light: the shadow rays' origins (all along its direction) and their answers.
   std::vector<std::vector<glm::dvec3>> shadow;
   std::vector<std::vector<char>> blocked;

@@ -41,6 +41,7 @@ struct SceneInfo {
   int spectral_samples = 0;
   scene::ColourObserver observer = scene::ColourObserver::Cie1931_2deg;
   scene::OutputColourSpace colorspace = scene::OutputColourSpace::Rec709;
+  int cryptomatte_depth = 6; // output.cryptomatte_depth
 };
 
 class PreparedScene {
@@ -62,6 +63,9 @@ public:
   const SceneInfo& info() const { return info_; }
   // Material names, in the order of shading().materials (for the plan's spectral lines).
   const std::vector<std::string>& material_names() const { return material_names_; }
+  // Object names, in the order of objects(): the scene's, "objects[i]" where none is given
+  // (the names the Cryptomatte object layer hashes).
+  const std::vector<std::string>& object_names() const { return object_names_; }
 
   // What was built, for the render plan: a Lambert material lit by some light is used
   // by some object (shadow rays are cast), and how many (material, light) terms exist.
@@ -92,7 +96,7 @@ private:
   std::vector<ObjectShading> objects_;
   bool shadow_rays_ = false;
   int lambert_light_pairs_ = 0;
-  std::vector<std::string> material_names_;
+  std::vector<std::string> material_names_, object_names_;
 };
 
 } // namespace relray::render

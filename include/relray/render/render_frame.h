@@ -48,6 +48,7 @@ struct RenderStats {
   std::uint64_t aberrations = 0;          // inverse aberrations of a direction
   std::uint64_t doppler_evaluations = 0;  // D computed without aberration
   std::uint64_t spectral_evaluations = 0; // observations of a radiance term
+  std::uint64_t cryptomatte_samples = 0;  // samples whose primary hit the Cryptomatte AOVs counted
   double seconds = 0.0;                   // wall time of the tile loop
   // Pixels rendered with all their samples: every pixel, unless FrameControl::stop ended
   // the frame early (then the image is partial).

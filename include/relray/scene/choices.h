@@ -32,8 +32,21 @@ std::optional<ExrCompression> compression_from_string(const std::string& name);
 inline bool is_lossy(ExrCompression c) { return c == ExrCompression::Dwaa || c == ExrCompression::Dwab; }
 
 // output.aovs keys, in the order of their EXR channels (render/film.cpp has the table of
-// channels, units and meanings per AOV).
-enum class Aov { Doppler, LogDoppler, Depth, WorldDirection, Normal, ObjectId, MaterialId, Stderr };
+// channels, units and meanings per AOV). CryptoObject and CryptoMaterial are Cryptomatte
+// layers (render/cryptomatte.h), output.cryptomatte_depth ranks each.
+enum class Aov {
+  Doppler,
+  LogDoppler,
+  Depth,
+  WorldDirection,
+  Normal,
+  ObjectId,
+  MaterialId,
+  Stderr,
+  CryptoObject,
+  CryptoMaterial
+};
+inline bool is_cryptomatte(Aov a) { return a == Aov::CryptoObject || a == Aov::CryptoMaterial; }
 const std::vector<Aov>& all_aovs();
 const char* to_string(Aov a);
 std::optional<Aov> aov_from_string(const std::string& key);

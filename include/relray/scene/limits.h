@@ -16,6 +16,9 @@ inline constexpr double kMinRelativeFeature = 1e-6;
 // Pixels per image (8192 x 8192): each pixel holds up to 16 float channels and 2 doubles.
 inline constexpr long long kMaxPixels = 8192LL * 8192LL;
 inline constexpr long long kMaxSpp = 1LL << 24;
+// Cryptomatte ranks per AOV (output.cryptomatte_depth): two per RGBA layer, so at most 16
+// layers (CryptoObject00 to CryptoObject15); 6 is the usual default.
+inline constexpr long long kMaxCryptomatteDepth = 32;
 // Observer-frame wavelength nodes: 4096 is ~0.1 nm spacing, far finer than the 1 nm CMFs.
 inline constexpr long long kMaxSpectralSamples = 4096;
 // Wavelengths of the spectral EXR (one float channel each).

@@ -151,6 +151,9 @@ struct OutputDesc {
   ExrCompression compression = ExrCompression::Zip;
   bool lossy = false;     // output.lossy: the user asks for a lossy preview file
   bool half_aovs = false; // output.half_aovs: unit-vector AOVs as HALF
+  // output.cryptomatte_depth: the ranks (id, coverage pairs) per pixel of each Cryptomatte
+  // AOV, two per RGBA layer (docs/outputs.md, "Cryptomatte"); set only with one of them.
+  int cryptomatte_depth = 6;
   // The spectral EXR (docs/outputs.md): empty for none; resolved like exr.
   std::filesystem::path spectral_exr;
   // Its observer-frame wavelengths in nm, increasing (output.spectral_wavelengths;
