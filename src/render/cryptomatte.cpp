@@ -54,8 +54,7 @@ std::string cryptomatte_key(std::string_view layer) {
 std::vector<std::string> cryptomatte_channels(std::string_view layer, int depth) {
   std::vector<std::string> out;
   for (int l = 0; l < cryptomatte_layers(depth); ++l) {
-    char n[3];
-    std::snprintf(n, sizeof n, "%02d", l);
+    const std::string n = (l < 10 ? "0" : "") + std::to_string(l); // two digits (depth <= 32)
     for (const char* c : {".R", ".G", ".B", ".A"})
       out.push_back(std::string(layer) + n + c);
   }

@@ -153,7 +153,7 @@ struct FrameContext {
     const bool centre_ray = film.needs_centre_ray();
     const CryptomatteFilm* crypto = film.cryptomatte();
     if (spp == 1 && !centre_ray && !crypto) return tile_one_sample(x0, y0, x1, y1, seed, c, b);
-    CryptoPixel px; // with Cryptomatte: the pixel's sample ids
+    CryptoPixel ids; // with Cryptomatte: the pixel's sample ids
     const int tw = x1 - x0;
     const std::uint32_t npix = std::uint32_t(tw * (y1 - y0));
     std::uint32_t next_pixel = 0, next_sample = 0; // where the next batch starts
@@ -190,10 +190,10 @@ struct FrameContext {
           film.add_no_ray(e);
         else
           tally(film.add_sample(e, b.xyz[size_t(b.ray[i])]), c);
-        if (crypto) crypto_sample(*crypto, b, i, px, c);
+        if (crypto) crypto_sample(*crypto, b, i, ids, c);
         if (!en.last) continue;
         const int x = int(en.x), y = int(en.y);
-        if (crypto) crypto->commit(size_t(y) * size_t(film.width()) + size_t(x), px);
+        if (crypto) crypto->commit(size_t(y) * size_t(film.width()) + size_t(x), ids);
         if (centre_ray) {
           CentreSample cs;
           centre(x, y, cs, c);

@@ -163,7 +163,7 @@ TEST(Cryptomatte, RenderWithoutItIsUnchangedAndPaysNothing) {
   EXPECT_EQ(b.spec.find_attribute("cryptomatte/3ae39a5/manifest"), nullptr);
 
   auto stats = [](const std::string& json, int spp) {
-    scene::Scene sc = scene::load_scene_string(json, "test.json");
+    scene::Scene sc = scene::load_scene_string(json, "test.json", test_dir("crypto_cost"));
     sc.render.spp = spp;
     sc.camera.width = 192;
     sc.camera.height = 128;
