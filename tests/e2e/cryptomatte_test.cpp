@@ -115,8 +115,11 @@ TEST(Cryptomatte, SameBytesOnAnyThreadCountAndOnTheSpectralPath) {
   // film points: the Cryptomatte channels are the same.
   const auto spec = render("crypto_spectral", "--spectral-exr " + (one.parent_path() / "sp.exr").string());
   const Exr a = read_exr(one), b = read_exr(spec);
-  for (const auto& [name, v] : a.channels)
-    if (name.rfind("Crypto", 0) == 0) EXPECT_EQ(v, b.channels.at(name)) << name;
+  for (const auto& [name, v] : a.channels) {
+    if (name.rfind("Crypto", 0) == 0) {
+      EXPECT_EQ(v, b.channels.at(name)) << name;
+    }
+  }
 }
 
 TEST(Cryptomatte, DepthSetsTheRanks) {

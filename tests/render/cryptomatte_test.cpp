@@ -63,7 +63,9 @@ TEST(Cryptomatte, ConversionKeepsEveryIdANormalFloat) {
       const std::uint32_t h = (e << 23) | rest;
       const float f = cryptomatte_float(h);
       EXPECT_TRUE(std::isnormal(f)) << std::hex << h;
-      if (e != 0 && e != 255) EXPECT_EQ(float_bits(f), h) << std::hex << h;
+      if (e != 0 && e != 255) {
+        EXPECT_EQ(float_bits(f), h) << std::hex << h;
+      }
     }
 }
 
