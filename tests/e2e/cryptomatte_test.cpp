@@ -108,9 +108,13 @@ TEST(Cryptomatte, PythonReaderChecksIdsManifestsAndCoverage) {
 }
 
 TEST(Cryptomatte, SameBytesOnAnyThreadCountAndOnTheSpectralPath) {
-  const auto one = render("crypto_t1", "--threads 1");
-  const auto two = render("crypto_t2", "--threads 2");
-  EXPECT_EQ(read_bytes(one), read_bytes(two));
+  // The same scene file (its path is in the metadata), written to two files.
+  const auto one = render("crypto_threads", "--threads 1");
+  const auto two = one.parent_path() / "two.exr";
+  const RunResult r2 = run_relray("render " + (one.parent_path() / "s.json").string() +
+                                  " --reproducible -q --threads 2 -o " + two.string());
+  ASSERT_EQ(r2.exit_code, 0) << r2.output;
+  EXPECT_TRUE(read_bytes(one) == read_bytes(two)) << "the bytes differ between 1 and 2 threads";
   // The spectral EXR renders one ray at a time (render_frame's pixel()), through the same
   // film points: the Cryptomatte channels are the same.
   const auto spec = render("crypto_spectral", "--spectral-exr " + (one.parent_path() / "sp.exr").string());
