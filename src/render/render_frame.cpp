@@ -24,6 +24,7 @@ const CentreSample kNoCentre{}; // what a film without centre-ray AOVs commits
 struct Counters {
   IntegratorCounters in;
   std::uint64_t nonfinite = 0, clamped = 0, aberrations = 0, dopplers = 0;
+  std::uint64_t cryptomatte = 0; // samples whose primary hit went to the Cryptomatte AOVs
 };
 
 // The per-frame constants of the loop: what the plan decided, read once.
@@ -131,6 +132,19 @@ struct FrameContext {
     integrator.Li(observer.position(), b.world, b.doppler, b.xyz, c.in, b.scratch);
   }
 
+  // Sample i of the batch for the Cryptomatte AOVs: its primary ray's first hit, which the
+  // batch's Li left in b.scratch.hits (its object, and its material where asked).
+  void crypto_sample(const CryptomatteFilm& cf, const Batch& b, size_t i, CryptoPixel& px,
+                     Counters& c) const {
+    ++c.cryptomatte;
+    if (b.ray[i] < 0) return px.add(-1, -1);
+    const geometry::Hit& h = b.scratch.hits[size_t(b.ray[i])];
+    px.add(h.hit ? h.object : -1, h.hit && cf.materials() ? material_of(h) : -1);
+  }
+  int material_of(const geometry::Hit& h) const {
+    return h.surface ? h.surface->material : scene.objects()[size_t(h.object)].material_at(h.position);
+  }
+
   // One tile: every pixel's box-filtered mean of spp samples, its standard error and its
   // pixel-centre AOVs. The samples go to the integrator in batches (primary and shadow
   // rays in Embree packets) and are added to each pixel in sample order, as one ray at a
@@ -139,7 +153,9 @@ struct FrameContext {
             Batch& b) const {
     const bool centre_ray = film.needs_centre_ray();
     const std::uint32_t per_replica = sampler.size(), spp = per_replica * sampler.replicas();
-    if (spp == 1 && !centre_ray) return tile_one_sample(x0, y0, x1, y1, seed, c, b);
+    const CryptomatteFilm* crypto = film.cryptomatte();
+    if (spp == 1 && !centre_ray && !crypto) return tile_one_sample(x0, y0, x1, y1, seed, c, b);
+    CryptoPixel ids; // with Cryptomatte: the pixel's sample ids
     const int tw = x1 - x0;
     const std::uint32_t npix = std::uint32_t(tw * (y1 - y0));
     std::uint32_t next_pixel = 0, next_sample = 0; // where the next batch starts
@@ -185,8 +201,10 @@ struct FrameContext {
         else
           tally(film.add_sample(e, b.xyz[size_t(b.ray[i])]), c);
         if (en.replica_end) film.end_replica(e);
+        if (crypto) crypto_sample(*crypto, b, i, ids, c);
         if (!en.last) continue;
         const int x = int(en.x), y = int(en.y);
+        if (crypto) crypto->commit(size_t(y) * size_t(film.width()) + size_t(x), ids);
         if (centre_ray) {
           CentreSample cs;
           centre(x, y, cs, c);
@@ -246,6 +264,8 @@ struct FrameContext {
     // The samples' spectral radiance, summed over the same samples.
     const SpectralFilm* sf = film.spectral();
     std::vector<double> spectrum_sum(sf->size(), 0.0), sample;
+    const CryptomatteFilm* crypto = film.cryptomatte();
+    CryptoPixel px;
     for (std::uint32_t s = 0; s < spp; ++s) {
       const glm::dvec2 u = sampler.sample(s, pattern);
       const bool replica_end = (s + 1) % sampler.size() == 0;
@@ -253,6 +273,7 @@ struct FrameContext {
       if (!d) { // no ray through this film point: black, and counted out of the coverage
         film.add_no_ray(e);
         if (replica_end) film.end_replica(e);
+        if (crypto) px.add(-1, -1);
         continue;
       }
       const relativity::AberratedDirection w = to_world(observer.to_frame(*d), c);
@@ -260,6 +281,10 @@ struct FrameContext {
       // (render::query_ray's code): the XYZ is Li's.
       const ShadedRay shaded = integrator.shade(world_ray(w.direction), c.in);
       c.in.spectral += shaded.terms.size();
+      if (crypto) {
+        ++c.cryptomatte;
+        px.add(shaded.hit.hit ? shaded.hit.object : -1, shaded.material);
+      }
       const SampleFate fate = film.add_sample(e, observe_terms(scene, shaded, w.doppler));
       if (fate != SampleFate::Dropped) {
         sample.assign(sf->size(), 0.0);
@@ -272,6 +297,7 @@ struct FrameContext {
     CentreSample cs;
     if (film.needs_centre_ray()) centre(x, y, cs, c);
     film.commit(x, y, e, cs, &spectrum_sum);
+    if (crypto) crypto->commit(p, px);
   }
 
   void centre(int x, int y, CentreSample& cs, Counters& c) const {
@@ -325,7 +351,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   const int cores = tbb::this_task_arena::max_concurrency();
   const int threads = opt.threads > 0 ? std::min(opt.threads, cores) : cores;
   std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, clamped{0}, aberrations{0},
-      dopplers{0}, spectral{0}, rendered{0};
+      dopplers{0}, spectral{0}, rendered{0}, cryptomatte{0};
   FrameControl* control = opt.control;
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -363,6 +389,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
       clamped += c.clamped;
       aberrations += c.aberrations;
       dopplers += c.dopplers;
+      cryptomatte += c.cryptomatte;
     });
   });
   const auto t1 = std::chrono::steady_clock::now();
@@ -376,6 +403,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   st.aberrations = aberrations;
   st.doppler_evaluations = dopplers;
   st.spectral_evaluations = spectral;
+  st.cryptomatte_samples = cryptomatte;
   st.seconds = std::chrono::duration<double>(t1 - t0).count();
   st.threads = threads;
   st.pixels_rendered = rendered;

@@ -44,9 +44,9 @@ std::optional<ExrCompression> compression_from_string(const std::string& name) {
 }
 
 const std::vector<Aov>& all_aovs() {
-  static const std::vector<Aov> all = {Aov::Doppler, Aov::LogDoppler, Aov::Depth,      Aov::WorldDirection,
-                                       Aov::Normal,  Aov::ObjectId,   Aov::MaterialId, Aov::Stderr,
-                                       Aov::SampleStderr};
+  static const std::vector<Aov> all = {
+      Aov::Doppler,  Aov::LogDoppler, Aov::Depth,  Aov::WorldDirection, Aov::Normal,
+      Aov::ObjectId, Aov::MaterialId, Aov::Stderr, Aov::SampleStderr, Aov::CryptoObject,   Aov::CryptoMaterial};
   return all;
 }
 
@@ -70,6 +70,10 @@ const char* to_string(Aov a) {
     return "stderr";
   case Aov::SampleStderr:
     return "sample_stderr";
+  case Aov::CryptoObject:
+    return "cryptomatte_object";
+  case Aov::CryptoMaterial:
+    return "cryptomatte_material";
   }
   return "?";
 }

@@ -19,6 +19,9 @@ inline constexpr long long kMaxSpp = 1LL << 24;
 // render.replicas: at most this many independent patterns per pixel (more buy nothing:
 // the noise estimate's degrees of freedom, replicas - 1, are plenty by then).
 inline constexpr long long kMaxReplicas = 1024;
+// Cryptomatte ranks per AOV (output.cryptomatte_depth): two per RGBA layer, so at most 16
+// layers (CryptoObject00 to CryptoObject15); 6 is the usual default.
+inline constexpr long long kMaxCryptomatteDepth = 32;
 // Observer-frame wavelength nodes: 4096 is ~0.1 nm spacing, far finer than the 1 nm CMFs.
 inline constexpr long long kMaxSpectralSamples = 4096;
 // Wavelengths of the spectral EXR (one float channel each).
