@@ -24,18 +24,19 @@ double planck(double lambda_m, double T) {
   return 2.0 * h * c * c / std::pow(lambda_m, 5) / std::expm1(h * c / (lambda_m * k * T));
 }
 
-// The layout's naming rule for a spectral channel (its reference code's expression),
-// returning the wavelength in nm, or -1 for a channel that is not spectral.
+// The layout's naming rule for a spectral channel (its reference code's expression as it
+// is now: Stokes S0-S3 emissive or T reflective; the Mueller-matrix M channels were dropped
+// in 2020), returning the wavelength in nm, or -1 for a channel that is not spectral.
 double layout_wavelength_nm(const std::string& name) {
   static const std::regex expr(
-      R"(^((S([0-3]))|(M([0-3])([0-3])))\.(\d*,?\d*([Ee][+-]?\d+)?)(Y|Z|E|P|T|G|M|k|h|da|d|c|m|u|n|p)?(m|Hz)$)");
+      R"(^((S([0-3]))|T)\.(\d*,?\d*([Ee][+-]?\d+)?)(Y|Z|E|P|T|G|M|k|h|da|d|c|m|u|n|p)?(m|Hz)$)");
   std::smatch m;
   if (!std::regex_search(name, m, expr)) return -1.0;
   EXPECT_EQ(m[1].str(), "S0") << name; // emissive, unpolarised
-  std::string v = m[7].str();
+  std::string v = m[4].str();
   std::replace(v.begin(), v.end(), ',', '.');
-  EXPECT_EQ(m[9].str(), "n") << name;
-  EXPECT_EQ(m[10].str(), "m") << name;
+  EXPECT_EQ(m[6].str(), "n") << name;
+  EXPECT_EQ(m[7].str(), "m") << name;
   return std::stod(v);
 }
 

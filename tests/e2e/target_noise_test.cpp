@@ -2,8 +2,9 @@
 // until the estimated relative noise is at most P (docs/outputs.md, "Rendering to a
 // target"). The actual error of the image it stops at, measured against a 2048-spp render
 // of the same scene with another seed, is at most P within the estimate's stated margin
-// (the estimate is never below the actual error by more than 15 %,
-// tests/render/noise_estimate_test.cpp), and the passes are deterministic.
+// (reported / actual in [0.8, 1.25], tests/render/noise_estimate_test.cpp), and more than
+// half of P: the calibrated estimate (render.replicas) does not over-render, where the
+// per-sample one read 1.4-3.2x the actual error. The passes are deterministic.
 #include "e2e_util.h"
 
 #include <gtest/gtest.h>
@@ -55,7 +56,10 @@ TEST(TargetNoise, DefaultSceneStopsWhereTheActualErrorIsWithinTheTarget) {
   }
   const double actual = std::sqrt(e2) / mean;
   std::printf("stopped at %d spp: reported %.4g, actual %.4g (target %.3g)\n", spp, reported, actual, target);
-  EXPECT_LE(actual, target / 0.85);
+  EXPECT_LE(actual, target / 0.8);
+  // One pass fewer (half the spp) would have missed: noise falls at most ~1/spp^0.75 with
+  // stratification, so the pass that stops is within 2^0.75 of the target, less margin.
+  EXPECT_GT(actual, 0.5 * target);
 }
 
 TEST(TargetNoise, TimeLimitAndWorldlineAreChecked) {
