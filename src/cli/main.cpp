@@ -1,8 +1,9 @@
 // The relray command line: `relray render SCENE`, `relray info SCENE`, `relray display`,
-// `relray diff`, `relray trace`, `relray worldline` and `relray spectrum`.
+// `relray diff`, `relray trace`, `relray worldline`, `relray spectrum` and `relray export`.
 #include "arguments.h"
 #include "diff_command.h"
 #include "display_command.h"
+#include "export_command.h"
 #include "interrupt.h"
 #include "progress.h"
 #include "relray/camera/observer.h"
@@ -246,6 +247,8 @@ int main(int argc, char** argv) {
   CLI::App* worldline = relray::cli::add_worldline_subcommand(app, worldline_args);
   relray::cli::SpectrumArgs spectrum_args;
   CLI::App* spectrum = relray::cli::add_spectrum_subcommand(app, spectrum_args);
+  relray::cli::ExportArgs export_args;
+  CLI::App* export_cmd = relray::cli::add_export_subcommand(app, export_args);
 
   // CLI11 would say "A subcommand is required" for a misspelt one.
   if (const std::string bad = relray::cli::unknown_subcommand(app, argc, argv); !bad.empty()) {
@@ -293,6 +296,7 @@ int main(int argc, char** argv) {
     if (trace->parsed()) return relray::cli::run_trace(trace_args);
     if (worldline->parsed()) return relray::cli::run_worldline(worldline_args);
     if (spectrum->parsed()) return relray::cli::run_spectrum(spectrum_args);
+    if (export_cmd->parsed()) return relray::cli::run_export(export_args);
     return run_info(info_opts);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr,

@@ -21,6 +21,34 @@ std::string read_type(ObjectReader& r, std::initializer_list<const char*> types)
 
 } // namespace
 
+std::string effective_json(const Context& ctx, const Json& v) {
+  // A spectrum table's "file" resolves against the scene file's folder (spectrum_parser.cpp):
+  // made absolute here, so that the JSON means the same wherever it is read again.
+  struct Walk {
+    const Context& ctx;
+    Json operator()(const Json& j) const {
+      if (j.is_array()) {
+        Json out = Json::array();
+        for (const Json& e : j)
+          out.push_back((*this)(e));
+        return out;
+      }
+      if (!j.is_object()) return j;
+      Json out = Json::object();
+      for (auto it = j.begin(); it != j.end(); ++it) {
+        Json e = (*this)(it.value());
+        if (it.key() == "table" && e.is_object() && e.contains("file") && e["file"].is_string()) {
+          const std::filesystem::path f(e["file"].get<std::string>());
+          if (f.is_relative()) e["file"] = (ctx.base_dir() / f).lexically_normal().string();
+        }
+        out[it.key()] = std::move(e);
+      }
+      return out;
+    }
+  };
+  return Walk{ctx}(v).dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
 std::vector<LightDesc> parse_lights(const Context& ctx, const Json& v, const std::string& path) {
   read_array(ctx, v, path, "light objects");
   std::vector<LightDesc> out;
@@ -33,6 +61,7 @@ std::vector<LightDesc> parse_lights(const Context& ctx, const Json& v, const std
       light.spectrum = parse_spectrum(ctx, *s, r.path_of("spectrum"), SpectrumUse::Light);
     light.illuminance_lux = r.number("illuminance_lux", Range::open(0, kMaxScale), 1000.0);
     r.finish();
+    light.json = effective_json(ctx, v[i]);
     out.push_back(std::move(light));
   }
   return out;
@@ -61,6 +90,7 @@ std::vector<MaterialDesc> parse_materials(const Context& ctx, const Json& v, con
       m.scale = r.number("scale", Range::closed(0, kMaxScale), 1.0);
     }
     r.finish();
+    m.json = effective_json(ctx, body);
     out.push_back(std::move(m));
   }
   return out;
@@ -73,6 +103,7 @@ BackgroundDesc parse_background(const Context& ctx, const Json& v, const std::st
     bg.spectrum = parse_spectrum(ctx, *s, r.path_of("spectrum"), SpectrumUse::Emission);
   bg.scale = r.number("scale", Range::closed(0, kMaxScale), 1.0);
   r.finish();
+  bg.json = effective_json(ctx, v);
   return bg;
 }
 

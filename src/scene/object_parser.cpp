@@ -224,6 +224,8 @@ void read_gltf(ObjectReader& r, ObjectDesc& obj, Scene& scene) {
   req.transform = read_transform(r);
   req.emissive_luminance = r.number("emissive_luminance", Range::at_least(0), 1000.0);
   if (const Json* l = r.find("lights")) req.import_lights = read_bool(ctx, *l, r.path_of("lights"));
+  if (const Json* x = r.find("relray_extras"))
+    req.relray_extras = read_bool(ctx, *x, r.path_of("relray_extras"));
   if (const Json* a = r.find("allow_outside_folder"))
     req.allow_outside_folder = read_bool(ctx, *a, r.path_of("allow_outside_folder"));
   if (const Json* c = r.find("camera")) {

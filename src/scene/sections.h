@@ -36,6 +36,9 @@ inline constexpr std::array<const char*, 4> kSpeedKeys = {"beta", "gamma", "rapi
 std::vector<LightDesc> parse_lights(const Context& ctx, const Json& v, const std::string& path);
 std::vector<MaterialDesc> parse_materials(const Context& ctx, const Json& v, const std::string& path);
 BackgroundDesc parse_background(const Context& ctx, const Json& v, const std::string& path);
+// A section's JSON, compact, with each spectrum table's relative "file" made absolute
+// (MaterialDesc::json, LightDesc::json, BackgroundDesc::json).
+std::string effective_json(const Context& ctx, const Json& v);
 
 // object_parser.cpp: fills scene.objects; material names resolve against scene.materials,
 // and gltf objects append their meshes, textures and materials to the scene.

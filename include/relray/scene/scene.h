@@ -58,6 +58,9 @@ struct LightDesc {
   glm::dvec3 direction_to_light{0, 1, 0}; // unit, in S
   SpectrumDesc spectrum;                  // smooth (planck or rayleigh_jeans in files), unit scale
   double illuminance_lux = 1000.0;        // > 0, normal to the light direction
+  // The light's effective JSON as the scene file gave it (compact; a table's relative
+  // "file" made absolute), for `relray export`; "" for a light from a glTF file.
+  std::string json;
 };
 
 // A texture as a material uses it (glTF textureInfo): which texture, which UV set, and the
@@ -98,6 +101,10 @@ struct MaterialDesc {
   glm::dvec3 factor{1.0};                  // the glTF baseColorFactor (linear RGB)
   bool vertex_colours = false;             // the hit primitive's COLOR_0 multiplies the base colour
   std::optional<SurfaceEmission> emission; // glTF emissive, added to the reflected light
+  // The material's effective JSON as the scene file (or a glTF file's extras.relray) gave
+  // it (compact; a table's relative "file" made absolute), for `relray export`; "" for a
+  // material made from a glTF material.
+  std::string json;
   bool per_hit_colour() const { return texture.used() || vertex_colours; }
 };
 
@@ -167,6 +174,7 @@ std::string lossy_refusal(const OutputDesc& out);
 struct BackgroundDesc {
   std::optional<SpectrumDesc> spectrum; // none: black
   double scale = 1.0;
+  std::string json; // the section's effective JSON (as MaterialDesc::json); "" when not given
 };
 
 struct Scene {

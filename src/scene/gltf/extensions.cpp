@@ -64,4 +64,31 @@ void check_extensions(const nlohmann::json& j, const GltfFail& fail, const GltfW
     if (!implemented_extension(e)) warn(printable(e));
 }
 
+nlohmann::json to_json(const tinygltf::Value& v) {
+  if (v.IsBool()) return v.Get<bool>();
+  if (v.IsInt()) return v.GetNumberAsInt();
+  if (v.IsNumber()) return v.GetNumberAsDouble();
+  if (v.IsString()) return v.Get<std::string>();
+  if (v.IsArray()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (int i = 0; i < int(v.ArrayLen()); ++i)
+      out.push_back(to_json(v.Get(i)));
+    return out;
+  }
+  if (v.IsObject()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const std::string& k : v.Keys())
+      out[k] = to_json(v.Get(k));
+    return out;
+  }
+  return nullptr;
+}
+
+nlohmann::json relray_extra(const tinygltf::Value& extras, const char* key) {
+  if (!extras.IsObject() || !extras.Has("relray")) return nullptr;
+  const tinygltf::Value& r = extras.Get("relray");
+  if (!r.IsObject() || !r.Has(key)) return nullptr;
+  return to_json(r.Get(key));
+}
+
 } // namespace relray::scene::detail::gltf

@@ -6,6 +6,7 @@
 #include "accessor.h"
 
 #include <nlohmann/json.hpp>
+#include <tiny_gltf.h>
 
 namespace relray::scene::detail::gltf {
 
@@ -16,5 +17,12 @@ bool implemented_extension(const std::string& name);
 // by a texture without a fallback `source`; calls `warn(name)` for each used extension
 // relray does not implement (ignored).
 void check_extensions(const nlohmann::json& j, const GltfFail& fail, const GltfWarn& warn);
+
+// A tinygltf value (extras, extensions) as JSON, for the scene's own parsers.
+nlohmann::json to_json(const tinygltf::Value& v);
+
+// The object `extras.relray.<key>` of `extras` (written by `relray export`,
+// docs/export.md), or null when there is none.
+nlohmann::json relray_extra(const tinygltf::Value& extras, const char* key);
 
 } // namespace relray::scene::detail::gltf

@@ -3,7 +3,9 @@
 // node that places a mesh an instance (glTF 2.0 sections 3.5 and 3.7).
 #include "loader.h"
 
+#include "../sections.h"
 #include "accessor.h"
+#include "extensions.h"
 #include "document.h"
 #include "materials.h"
 #include "relray/scene/limits.h"
@@ -245,6 +247,18 @@ private:
     d.direction_to_light = to_light / len;
     d.spectrum.smooth = spectral::rgb_illuminant_spectrum(colour);
     d.illuminance_lux = lux;
+    // A light `relray export` wrote keeps its relray light in extras.relray.light
+    // (docs/export.md): with "relray_extras": true its spectrum replaces the colour's.
+    if (req_.relray_extras && l.Has("extras")) {
+      const nlohmann::json x = gltf::relray_extra(l.Get("extras"), "light");
+      if (!x.is_null()) {
+        const Context ctx(ctx_.file() + ": " + req_.path + ": " + req_.file.string(), {},
+                          req_.file.parent_path());
+        LightDesc r = std::move(parse_lights(ctx, nlohmann::json::array({x}), lp + ".extras.relray.light").front());
+        d.spectrum = std::move(r.spectrum);
+        d.json = std::move(r.json);
+      }
+    }
     scene_.lights.push_back(std::move(d));
   }
 

@@ -25,6 +25,10 @@ struct GltfRequest {
   // The object's "lights": true: the chosen scene's KHR_lights_punctual directional lights
   // are appended to the scene's lights.
   bool import_lights = false;
+  // The object's "relray_extras": true: materials and lights with an `extras.relray`
+  // (written by `relray export`, docs/export.md) take their relray material or light
+  // spectrum from it instead of the glTF colour.
+  bool relray_extras = false;
   // The object's "camera": the node (index or name) whose glTF camera becomes the scene
   // camera (its position, orientation and field of view); `camera_path` its JSON path.
   std::optional<long long> camera_node;

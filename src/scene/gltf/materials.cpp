@@ -1,5 +1,7 @@
 #include "materials.h"
 
+#include "../sections.h"
+#include "extensions.h"
 #include "relray/scene/message_text.h"
 #include "relray/spectral/rgb_upsampling.h"
 #include "relray/spectral/spectrum.h"
@@ -124,6 +126,24 @@ MaterialDesc Materials::make(int index, bool vertex_colours, const std::string& 
     // luminance `luminance` x Y(factor)); with one, per hit (render/shading).
     if (!e.texture.used()) e.spectrum.smooth = spectral::rgb_radiance_spectrum(emissive * luminance);
     m.emission = std::move(e);
+  }
+  // A material `relray export` wrote keeps its relray material in extras.relray.material
+  // (docs/export.md): with the object's "relray_extras": true, its spectrum (and type and
+  // scale) replace the base colour's upsampling, so that a round trip is exact in colour.
+  if (doc_.request().relray_extras && !m.per_hit_colour()) {
+    const nlohmann::json x = relray_extra(gm.extras, "material");
+    if (!x.is_null()) {
+      const GltfRequest& req = doc_.request();
+      const Context ctx(doc_.context().file() + ": " + req.path + ": " + req.file.string(), {},
+                        req.file.parent_path());
+      MaterialDesc r =
+          std::move(parse_materials(ctx, nlohmann::json{{"material", x}}, mp + ".extras.relray").front());
+      m.type = r.type;
+      m.spectrum = std::move(r.spectrum);
+      m.scale = r.scale;
+      m.json = std::move(r.json);
+      m.emission.reset(); // an emitter's radiance is its spectrum; glTF's emissive only mirrors it
+    }
   }
   return m;
 }

@@ -1,0 +1,58 @@
+#include "export_command.h"
+
+#include "arguments.h"
+#include "relray/scene/message_text.h"
+#include "relray/scene/scene_loader.h"
+
+#include <chrono>
+#include <cstdio>
+
+namespace relray::cli {
+
+CLI::App* add_export_subcommand(CLI::App& app, ExportArgs& a) {
+  CLI::App* cmd = app.add_subcommand(
+      "export", "Write the scene as a glTF 2.0 file (.glb or .gltf), with what glTF cannot hold in "
+                "extras.relray (docs/export.md)");
+  cmd->add_option("scene", a.scene, "Scene file (relray-scene/1 JSON)")
+      ->required()
+      ->check(non_empty("a scene file name"));
+  cmd->add_option("-o,--output", a.output, "Output file: .glb (binary) or .gltf (JSON, embedded buffer)")
+      ->required()
+      ->check(non_empty("an output file name"));
+  cmd->add_option("--set", a.sets, "Override a scene key: path=value; repeatable")->take_all();
+  cmd->add_option("--sphere-tolerance", a.options.sphere_tolerance,
+                  "Largest distance of a sphere's triangles from the sphere, in radii (default 5e-4)")
+      ->check(CLI::Range(1e-7, 0.1));
+  cmd->add_option("--plane-extent", a.options.plane_extent,
+                  "Half-size of a plane's square in units of the scene's size (default 1000)")
+      ->check(CLI::Range(1.0, 1e6));
+  cmd->add_option("--checker-cells", a.options.checker_cells,
+                  "Checker squares kept exact each way from the camera's foot point (default 64)")
+      ->check(CLI::Range(2, 1024));
+  return cmd;
+}
+
+int run_export(const ExportArgs& a) {
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    const scene::Scene sc = scene::load_scene_file(a.scene, a.sets);
+    for (const std::string& w : sc.warnings)
+      std::fprintf(stderr, "relray: warning: %s\n", scene::message_line(w).c_str());
+    const auto t1 = std::chrono::steady_clock::now();
+    const io::GltfExportStats s = io::export_gltf(sc, a.output, a.options);
+    const auto t2 = std::chrono::steady_clock::now();
+    const auto secs = [](auto d) { return std::chrono::duration<double>(d).count(); };
+    std::printf("exported %s -> %s: %zu nodes, %zu meshes, %zu primitives, %zu triangles, %zu vertices, "
+                "%zu materials, %zu lights; %zu bytes (JSON %zu, binary %zu); load %.3f s, export %.3f s\n",
+                a.scene.c_str(), a.output.c_str(), s.nodes, s.meshes, s.primitives, s.triangles, s.vertices,
+                s.materials, s.lights, s.file_bytes, s.json_bytes, s.binary_bytes, secs(t1 - t0), secs(t2 - t1));
+    for (const std::string& n : s.notes)
+      std::printf("note: %s\n", n.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "relray: error: %s\n", scene::message_line(e.what()).c_str());
+    return 2;
+  }
+}
+
+} // namespace relray::cli
