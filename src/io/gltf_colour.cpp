@@ -44,7 +44,8 @@ glm::dvec3 reflectance_rgb(const scene::SpectrumDesc& s) {
   } else {
     // A line of equivalent width w nm reflects w nm of the light at its wavelength.
     for (const spectral::SpectralLine& line : s.lines.lines)
-      xyz += line.weight * spectral::kNanometre * d65->value(line.lambda_m) * cmf().at_nm(line.lambda_m * 1e9);
+      xyz +=
+          line.weight * spectral::kNanometre * d65->value(line.lambda_m) * cmf().at_nm(line.lambda_m * 1e9);
   }
   return glm::clamp(spectral::xyz_to_rec709(xyz / white), 0.0, 1.0);
 }

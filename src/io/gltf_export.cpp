@@ -6,6 +6,7 @@
 #include "atomic_image.h"
 #include "gltf_colour.h"
 #include "gltf_geometry.h"
+#include "gltf_texture.h"
 #include "relray/io/exr.h"
 
 #include <algorithm>
@@ -84,6 +85,12 @@ public:
       used.push_back("KHR_lights_punctual");
     }
     if (emissive_strength_) used.push_back("KHR_materials_emissive_strength");
+    if (texture_transform_) used.push_back("KHR_texture_transform");
+    if (!textures_.empty()) {
+      doc["textures"] = textures_;
+      doc["images"] = images_;
+      doc["samplers"] = samplers_;
+    }
     if (!used.empty()) doc["extensionsUsed"] = used;
     stats_.nodes = nodes_.size();
     stats_.meshes = meshes_.size();
@@ -164,6 +171,56 @@ private:
     return int(accessors_.size() - 1);
   }
 
+  int add_vec2(const std::vector<float>& v) {
+    accessors_.push_back({{"bufferView", add_view(v.data(), v.size() * sizeof(float), kArrayBuffer)},
+                          {"componentType", kFloat},
+                          {"count", v.size() / 2},
+                          {"type", "VEC2"}});
+    return int(accessors_.size() - 1);
+  }
+
+  // The glTF texture of scene texture `ti`: the PNG in a buffer view, its wrap modes and
+  // bilinear filtering (as relray samples it).
+  int texture(int ti) {
+    if (auto it = texture_of_.find(ti); it != texture_of_.end()) return it->second;
+    const scene::TextureDesc& t = *sc_.textures[std::size_t(ti)];
+    const std::string png = detail::png_bytes(t);
+    while (bin_.size() % 4 != 0)
+      bin_.push_back('\0');
+    views_.push_back({{"buffer", 0}, {"byteOffset", bin_.size()}, {"byteLength", png.size()}});
+    bin_ += png;
+    images_.push_back({{"name", t.name}, {"mimeType", "image/png"}, {"bufferView", views_.size() - 1}});
+    const auto wrap = [](scene::TextureDesc::Wrap w) {
+      return w == scene::TextureDesc::Wrap::ClampToEdge      ? 33071
+             : w == scene::TextureDesc::Wrap::MirroredRepeat ? 33648
+                                                             : 10497;
+    };
+    samplers_.push_back(
+        {{"magFilter", 9729}, {"minFilter", 9729}, {"wrapS", wrap(t.wrap_s)}, {"wrapT", wrap(t.wrap_t)}});
+    textures_.push_back(
+        {{"name", t.name}, {"sampler", samplers_.size() - 1}, {"source", images_.size() - 1}});
+    const int idx = int(textures_.size() - 1);
+    texture_of_.emplace(ti, idx);
+    return idx;
+  }
+
+  // A textureInfo: the texture, its UV set and its KHR_texture_transform (decomposed from
+  // the matrix the loader made: m = (sx cos r, -sx sin r, sy sin r, sy cos r, ox, oy)).
+  Json texture_info(const scene::TextureRef& ref) {
+    Json info = {{"index", texture(ref.texture)}, {"texCoord", ref.texcoord}};
+    if (ref.transformed) {
+      const double sx = std::hypot(ref.m[0], ref.m[1]);
+      const double c = sx > 0.0 ? ref.m[0] / sx : 1.0, s = sx > 0.0 ? -ref.m[1] / sx : 0.0;
+      const double sy = ref.m[2] * s + ref.m[3] * c;
+      info["extensions"]["KHR_texture_transform"] = {{"offset", {ref.m[4], ref.m[5]}},
+                                                     {"rotation", std::atan2(s, c)},
+                                                     {"scale", {sx, sy}},
+                                                     {"texCoord", ref.texcoord}};
+      texture_transform_ = true;
+    }
+    return info;
+  }
+
   int add_indices(const std::vector<std::uint32_t>& idx) {
     accessors_.push_back({{"bufferView", add_view(idx.data(), idx.size() * 4, kElementArrayBuffer)},
                           {"componentType", kUnsignedInt},
@@ -172,10 +229,14 @@ private:
     return int(accessors_.size() - 1);
   }
 
-  Json primitive(const TriMesh& m, int material, const std::vector<float>* colours = nullptr) {
-    Json attr = {{"POSITION", add_vec3(m.positions, true)}};
+  // `shared_positions` >= 0: the POSITION accessor of another primitive on the same vertices.
+  Json primitive(const TriMesh& m, int material, const std::vector<float>* colours = nullptr,
+                 int shared_positions = -1, const scene::MeshPrimitive* uvs = nullptr) {
+    Json attr = {{"POSITION", shared_positions >= 0 ? shared_positions : add_vec3(m.positions, true)}};
     if (!m.normals.empty()) attr["NORMAL"] = add_vec3(m.normals, false);
     if (colours && !colours->empty()) attr["COLOR_0"] = add_vec3(*colours, false);
+    if (uvs && !uvs->uv0.empty()) attr["TEXCOORD_0"] = add_vec2(uvs->uv0);
+    if (uvs && !uvs->uv1.empty()) attr["TEXCOORD_1"] = add_vec2(uvs->uv1);
     stats_.primitives += 1;
     stats_.triangles += m.indices.size() / 3;
     stats_.vertices += m.vertex_count();
@@ -209,17 +270,16 @@ private:
       if (!(detail::luminance(rgb) > 0.0)) emissive = glm::dvec3(0.0), strength = 1.0;
     } else {
       base = m.json.empty() ? m.factor : detail::reflectance_rgb(m.spectrum);
-      if (m.texture.used())
-        note("textures are left out: a textured material keeps its baseColorFactor only (" + m.name + ")");
+      if (m.texture.used()) g["pbrMetallicRoughness"]["baseColorTexture"] = texture_info(m.texture);
       if (m.emission) {
         emissive = m.emission->factor;
         strength = m.emission->luminance / kEmissiveLuminance;
-        if (m.emission->texture.used())
-          note("emissive textures are left out: the emissiveFactor is kept (" + m.name + ")");
+        if (m.emission->texture.used()) g["emissiveTexture"] = texture_info(m.emission->texture);
       }
     }
-    g["pbrMetallicRoughness"] = {
-        {"baseColorFactor", {base.r, base.g, base.b, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}};
+    g["pbrMetallicRoughness"]["baseColorFactor"] = {base.r, base.g, base.b, 1.0};
+    g["pbrMetallicRoughness"]["metallicFactor"] = 0.0;
+    g["pbrMetallicRoughness"]["roughnessFactor"] = 1.0;
     if (emissive != glm::dvec3(0.0)) {
       g["emissiveFactor"] = vec(emissive);
       if (strength != 1.0) {
@@ -251,25 +311,33 @@ private:
       const int mesh = add_mesh(name, Json::array({primitive(detail::sphere_mesh(o.center, o.radius, seg),
                                                              material(o.material, true))}));
       return {node(name, mesh,
-                   {{"type", "sphere"}, {"center", vec(o.center)}, {"radius", o.radius}, {"material", mat},
-                    {"segments", seg}, {"bands", seg / 2}, {"tolerance", opt_.sphere_tolerance}})};
+                   {{"type", "sphere"},
+                    {"center", vec(o.center)},
+                    {"radius", o.radius},
+                    {"material", mat},
+                    {"segments", seg},
+                    {"bands", seg / 2},
+                    {"tolerance", opt_.sphere_tolerance}})};
     }
     case T::Box: {
-      const int mesh =
-          add_mesh(name, Json::array({primitive(detail::box_mesh(o.box_min, o.box_max), material(o.material, true))}));
-      return {node(name, mesh, {{"type", "box"}, {"min", vec(o.box_min)}, {"max", vec(o.box_max)}, {"material", mat}})};
+      const int mesh = add_mesh(
+          name, Json::array({primitive(detail::box_mesh(o.box_min, o.box_max), material(o.material, true))}));
+      return {node(name, mesh,
+                   {{"type", "box"}, {"min", vec(o.box_min)}, {"max", vec(o.box_max)}, {"material", mat}})};
     }
     case T::Plane: {
       const detail::PlaneGrid g = detail::plane_grid(o.point, o.normal);
-      const glm::dvec3 foot = sc_.camera.position - glm::dot(sc_.camera.position - g.point, g.normal) * g.normal;
+      const glm::dvec3 foot =
+          sc_.camera.position - glm::dot(sc_.camera.position - g.point, g.normal) * g.normal;
       const double checker = o.checker ? o.checker->size : 0.0;
       const detail::PlaneMeshes pm =
           detail::plane_meshes(g, foot, opt_.plane_extent * size, checker, opt_.checker_cells);
       Json prims = Json::array({primitive(pm.first, material(o.material, true))});
       if (o.checker && !pm.second.indices.empty())
-        prims.push_back(primitive(pm.second, material(o.checker->material, true)));
-      Json x = {{"type", "plane"},       {"point", vec(o.point)},    {"normal", vec(g.normal)},
-                {"material", mat},       {"half_size", pm.half_size}, {"centre", vec(foot)}};
+        prims.push_back(primitive(pm.second, material(o.checker->material, true), nullptr,
+                                  prims[0]["attributes"]["POSITION"]));
+      Json x = {{"type", "plane"}, {"point", vec(o.point)},     {"normal", vec(g.normal)},
+                {"material", mat}, {"half_size", pm.half_size}, {"centre", vec(foot)}};
       if (o.checker) {
         x["checker"] = {{"size", o.checker->size},
                         {"material", sc_.materials[std::size_t(o.checker->material)].name},
@@ -301,7 +369,8 @@ private:
           for (int r = 0; r < 4; ++r)
             m[std::size_t(4 * c + r)] = in.transform[c][r]; // column-major, as glTF
         n["matrix"] = m;
-        n["extras"]["relray"]["object"] = {{"type", "gltf"}, {"file", o.gltf_file.string()}, {"object", name}};
+        n["extras"]["relray"]["object"] = {
+            {"type", "gltf"}, {"file", o.gltf_file.string()}, {"object", name}};
         out.push_back(n);
       }
       return out;
@@ -326,8 +395,7 @@ private:
       m.positions.assign(p.positions.begin(), p.positions.begin() + std::ptrdiff_t(3 * p.vertex_count()));
       m.normals = p.normals;
       m.indices = p.indices;
-      if (!p.uv0.empty() || !p.uv1.empty()) note("texture coordinates are left out (no textures are written)");
-      prims.push_back(primitive(m, material(p.material, p.double_sided), &p.colours));
+      prims.push_back(primitive(m, material(p.material, p.double_sided), &p.colours, -1, &p));
     }
     const int idx = add_mesh(md.name, std::move(prims));
     mesh_of_.emplace(mi, idx);
@@ -409,8 +477,9 @@ private:
   Json accessors_ = Json::array(), views_ = Json::array(), meshes_ = Json::array(), nodes_ = Json::array();
   Json materials_ = Json::array(), lights_ = Json::array(), cameras_ = Json::array();
   std::map<std::pair<int, bool>, int> material_of_;
-  std::map<int, int> mesh_of_;
-  bool emissive_strength_ = false;
+  Json textures_ = Json::array(), images_ = Json::array(), samplers_ = Json::array();
+  std::map<int, int> mesh_of_, texture_of_;
+  bool emissive_strength_ = false, texture_transform_ = false;
 };
 
 std::string base64(const std::string& in) {
@@ -418,9 +487,10 @@ std::string base64(const std::string& in) {
   std::string out;
   out.reserve((in.size() + 2) / 3 * 4);
   for (std::size_t i = 0; i < in.size(); i += 3) {
-    const std::uint32_t n = std::uint32_t(static_cast<unsigned char>(in[i])) << 16 |
-                            (i + 1 < in.size() ? std::uint32_t(static_cast<unsigned char>(in[i + 1])) << 8 : 0) |
-                            (i + 2 < in.size() ? std::uint32_t(static_cast<unsigned char>(in[i + 2])) : 0);
+    const std::uint32_t n =
+        std::uint32_t(static_cast<unsigned char>(in[i])) << 16 |
+        (i + 1 < in.size() ? std::uint32_t(static_cast<unsigned char>(in[i + 1])) << 8 : 0) |
+        (i + 2 < in.size() ? std::uint32_t(static_cast<unsigned char>(in[i + 2])) : 0);
     out.push_back(t[(n >> 18) & 63]);
     out.push_back(t[(n >> 12) & 63]);
     out.push_back(i + 1 < in.size() ? t[(n >> 6) & 63] : '=');

@@ -122,25 +122,27 @@ struct Cells {
 };
 
 void add_cells(PlaneMeshes& out, const PlaneGrid& g, const Cells& c) {
+  const bool ccw = glm::dot(glm::cross(g.u, g.v), g.normal) > 0.0;
   const long long ni = c.i1 - c.i0, nj = c.j1 - c.j0;
-  TriMesh* meshes[2] = {&out.first, &out.second};
-  std::uint32_t base[2];
-  for (int k = 0; k < 2; ++k) {
-    base[k] = std::uint32_t(meshes[k]->vertex_count());
-    for (long long j = 0; j <= nj; ++j)
-      for (long long i = 0; i <= ni; ++i)
-        add_vertex(*meshes[k], g.point + double(c.i0 + i) * c.cell * g.u + double(c.j0 + j) * c.cell * g.v,
-                   nullptr);
-  }
+  // The vertices go into `first` only; `second` indexes them too (PlaneMeshes).
+  const std::uint32_t base = std::uint32_t(out.first.vertex_count());
+  for (long long j = 0; j <= nj; ++j)
+    for (long long i = 0; i <= ni; ++i)
+      add_vertex(out.first, g.point + double(c.i0 + i) * c.cell * g.u + double(c.j0 + j) * c.cell * g.v,
+                 nullptr);
   for (long long j = 0; j < nj; ++j)
     for (long long i = 0; i < ni; ++i) {
       const long long ci = c.i0 + i, cj = c.j0 + j;
       if (ci >= c.hi0 && ci < c.hi1 && cj >= c.hj0 && cj < c.hj1) continue;
-      const int k = ((ci + cj) & 1) != 0 ? 1 : 0; // floor parities differ: the checker's material
-      TriMesh& m = *meshes[k];
-      const auto at = [&](long long a, long long b) { return base[k] + std::uint32_t(b * (ni + 1) + a); };
-      add_triangle(m, at(i, j), at(i + 1, j), at(i + 1, j + 1), g.normal);
-      add_triangle(m, at(i, j), at(i + 1, j + 1), at(i, j + 1), g.normal);
+      // Floor parities that differ: the checker's material.
+      std::vector<std::uint32_t>& idx = ((ci + cj) & 1) != 0 ? out.second.indices : out.first.indices;
+      const auto at = [&](long long a, long long b) { return base + std::uint32_t(b * (ni + 1) + a); };
+      // Counter-clockwise seen from the normal's side.
+      const std::uint32_t v[4] = {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)};
+      if (ccw)
+        idx.insert(idx.end(), {v[0], v[1], v[2], v[0], v[2], v[3]});
+      else
+        idx.insert(idx.end(), {v[0], v[2], v[1], v[0], v[3], v[2]});
     }
 }
 

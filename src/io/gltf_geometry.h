@@ -36,7 +36,8 @@ PlaneGrid plane_grid(const glm::dvec3& point, const glm::dvec3& normal);
 // Two primitives (materials `first`: cells of even parity, `second`: odd) covering the
 // square of half-size >= `half_size` centred near `centre` (a point on the plane): exact
 // cells of `size` within `exact_cells` cells of the centre, then rings of doubling cell
-// size. Without a checker, `size` <= 0: one square (first), second empty.
+// size. Both index the vertices of `first` (second.positions stays empty: one vertex
+// accessor for both). Without a checker, `size` <= 0: one square (first), second empty.
 struct PlaneMeshes {
   TriMesh first, second;
   double half_size = 0.0; // of the square actually covered

@@ -5,8 +5,8 @@
 
 #include "../sections.h"
 #include "accessor.h"
-#include "extensions.h"
 #include "document.h"
+#include "extensions.h"
 #include "materials.h"
 #include "relray/scene/limits.h"
 #include "relray/scene/message_text.h"
@@ -254,7 +254,8 @@ private:
       if (!x.is_null()) {
         const Context ctx(ctx_.file() + ": " + req_.path + ": " + req_.file.string(), {},
                           req_.file.parent_path());
-        LightDesc r = std::move(parse_lights(ctx, nlohmann::json::array({x}), lp + ".extras.relray.light").front());
+        LightDesc r =
+            std::move(parse_lights(ctx, nlohmann::json::array({x}), lp + ".extras.relray.light").front());
         d.spectrum = std::move(r.spectrum);
         d.json = std::move(r.json);
       }
