@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <unistd.h>
@@ -260,15 +261,17 @@ TEST(GltfExport, DefaultSceneGlbAndGltfReadBack) {
     for (const tinygltf::Material& mat : m.materials) {
       ASSERT_TRUE(mat.extras.Has("relray")) << mat.name;
       EXPECT_TRUE(mat.doubleSided);
-      if (mat.name == "white")
+      if (mat.name == "white") {
         EXPECT_EQ(mat.pbrMetallicRoughness.baseColorFactor, (std::vector<double>{0.8, 0.8, 0.8, 1.0}));
+      }
       if (mat.name == "hot") {
         EXPECT_EQ(mat.pbrMetallicRoughness.baseColorFactor, (std::vector<double>{0, 0, 0, 1.0}));
         EXPECT_NEAR(*std::max_element(mat.emissiveFactor.begin(), mat.emissiveFactor.end()), 1.0, 1e-12);
         EXPECT_TRUE(mat.extensions.count("KHR_materials_emissive_strength"));
       }
-      if (mat.name == "lines")
+      if (mat.name == "lines") {
         EXPECT_TRUE(mat.extras.Get("relray").Get("material").Get("reflectance").Has("lines_nm"));
+      }
     }
 
     // The camera: fov 100 degrees across 640 px, so yfov = 2 atan(tan(50 deg) 360 / 640).
@@ -317,9 +320,13 @@ TEST(GltfExport, GltfObjectsAndEveryKindReadBack) {
   // 5 objects + the Box's one mesh node per placement (2), 2 lights, the camera.
   EXPECT_EQ(m.nodes.size(), 10u);
   EXPECT_EQ(m.lights.size(), 2u);
-  // The Box's mesh is written once and placed by two nodes with their world matrices.
+  // Each gltf object loaded the Box on its own: two meshes of the same triangles, each
+  // placed by a node with its world matrix.
   const tinygltf::Node &a = m.nodes[5], &b = m.nodes[6];
-  EXPECT_EQ(a.mesh, b.mesh);
+  ASSERT_GE(a.mesh, 0);
+  ASSERT_GE(b.mesh, 0);
+  EXPECT_EQ(m.accessors[std::size_t(m.meshes[std::size_t(a.mesh)].primitives.at(0).indices)].count,
+            m.accessors[std::size_t(m.meshes[std::size_t(b.mesh)].primitives.at(0).indices)].count);
   EXPECT_EQ(a.matrix.size(), 16u);
   EXPECT_NEAR(a.matrix[13], 0.5, 1e-12); // translation y of "box a"
   // The rgb light's colour is its own rgb (divided by its largest component).
@@ -357,6 +364,20 @@ TEST(GltfExport, RoundTripEveryKindRendersTheSame) {
   const std::filesystem::path d = test_dir("gltf_export_kinds_scene");
   const std::string out = round_trip("kinds", kinds_scene(d), "");
   std::printf("%s", out.c_str());
+}
+
+// glTF objects (the features file with its own lights and camera, Draco- and
+// meshopt-compressed Ducks, vertex colours) with their textures embedded as PNG.
+TEST(GltfExport, RoundTripGltfObjectsWithTexturesRendersTheSame) {
+  const std::string out = round_trip("features", kSource + "/scenes/gltf_features.json", "");
+  std::printf("%s", out.c_str());
+  const tinygltf::Model m =
+      load_model(std::filesystem::path(RELRAY_TEST_TMP) / "e2e" / "gltf_export_rt_features" / "export.glb");
+  EXPECT_FALSE(m.textures.empty());
+  for (const tinygltf::Image& im : m.images) {
+    EXPECT_EQ(im.mimeType, "image/png");
+    EXPECT_GT(im.width, 0) << im.name; // decoded by tinygltf's stb_image
+  }
 }
 
 TEST(GltfExport, RelrayExtrasAreCheckedLikeTheSceneFile) {
