@@ -5,6 +5,7 @@
 
 #include "atomic_image.h"
 #include "gltf_colour.h"
+#include "gltf_container.h"
 #include "gltf_geometry.h"
 #include "gltf_texture.h"
 #include "relray/io/exr.h"
@@ -348,7 +349,7 @@ private:
                " squares of the camera's foot point, then " + std::to_string(pm.rings) +
                " rings of squares doubling in size");
       }
-      note("plane " + name + ": a square of half-size " + detail_format(pm.half_size) + " scene units");
+      note("plane " + name + ": a square of half-size " + format_g(pm.half_size) + " scene units");
       return {node(name, add_mesh(name, std::move(prims)), std::move(x))};
     }
     case T::Mesh: {
@@ -379,7 +380,7 @@ private:
     return {};
   }
 
-  static std::string detail_format(double x) {
+  static std::string format_g(double x) {
     char b[32];
     std::snprintf(b, sizeof b, "%g", x);
     return b;
@@ -432,7 +433,7 @@ private:
     } else {
       yfov = std::min(c.fov_deg, 120.0) * kPi / 180.0;
       note("the " + c.model + " camera is written as a perspective camera of yfov " +
-           detail_format(yfov * 180.0 / kPi) + " degrees; its model is in asset.extras.relray.camera");
+           format_g(yfov * 180.0 / kPi) + " degrees; its model is in asset.extras.relray.camera");
     }
     cameras_.push_back({{"name", "relray camera"},
                         {"type", "perspective"},
@@ -482,51 +483,6 @@ private:
   bool emissive_strength_ = false, texture_transform_ = false;
 };
 
-std::string base64(const std::string& in) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((in.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < in.size(); i += 3) {
-    const std::uint32_t n =
-        std::uint32_t(static_cast<unsigned char>(in[i])) << 16 |
-        (i + 1 < in.size() ? std::uint32_t(static_cast<unsigned char>(in[i + 1])) << 8 : 0) |
-        (i + 2 < in.size() ? std::uint32_t(static_cast<unsigned char>(in[i + 2])) : 0);
-    out.push_back(t[(n >> 18) & 63]);
-    out.push_back(t[(n >> 12) & 63]);
-    out.push_back(i + 1 < in.size() ? t[(n >> 6) & 63] : '=');
-    out.push_back(i + 2 < in.size() ? t[n & 63] : '=');
-  }
-  return out;
-}
-
-void put32(std::string& s, std::uint32_t v) {
-  for (int k = 0; k < 4; ++k)
-    s.push_back(char((v >> (8 * k)) & 0xFF)); // little-endian (glTF 2.0 section 4.4.3)
-}
-
-// The binary container: header, JSON chunk padded with spaces, BIN chunk padded with zeros.
-std::string glb(std::string json, std::string bin) {
-  while (json.size() % 4 != 0)
-    json.push_back(' ');
-  while (bin.size() % 4 != 0)
-    bin.push_back('\0');
-  std::string out;
-  const std::size_t total = 12 + 8 + json.size() + (bin.empty() ? 0 : 8 + bin.size());
-  if (total > 0xFFFFFFFFull) throw IoError("the scene is larger than a .glb can hold (4 GiB)");
-  put32(out, 0x46546C67); // "glTF"
-  put32(out, 2);
-  put32(out, std::uint32_t(total));
-  put32(out, std::uint32_t(json.size()));
-  put32(out, 0x4E4F534A); // "JSON"
-  out += json;
-  if (!bin.empty()) {
-    put32(out, std::uint32_t(bin.size()));
-    put32(out, 0x004E4942); // "BIN\0"
-    out += bin;
-  }
-  return out;
-}
-
 } // namespace
 
 GltfExportStats export_gltf(const scene::Scene& scene, const std::filesystem::path& out,
@@ -544,10 +500,11 @@ GltfExportStats export_gltf(const scene::Scene& scene, const std::filesystem::pa
     while (bin.size() % 4 != 0)
       bin.push_back('\0');
     doc["buffers"] = Json::array({{{"byteLength", bin.size()}}});
-    if (ext == ".gltf") doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(bin);
+    if (ext == ".gltf")
+      doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + detail::base64(bin);
   }
   const std::string json = doc.dump(ext == ".gltf" ? 1 : -1, ' ', false, Json::error_handler_t::replace);
-  const std::string bytes = ext == ".glb" ? glb(json, bin) : json + "\n";
+  const std::string bytes = ext == ".glb" ? detail::glb(json, bin) : json + "\n";
   stats.json_bytes = json.size();
   stats.binary_bytes = bin.size();
   stats.file_bytes = bytes.size();

@@ -86,15 +86,15 @@ Means means(const Exr& e) {
 
 // Renders `scene` at rest (96x54, 16 spp, stderr AOV) and the scene that loads its export
 // (lights, camera and relray extras), then diffs them; returns the diff's output.
-std::string round_trip(const std::string& name, const std::filesystem::path& scene,
-                       const std::string& camera_extra, bool relray_extras = true) {
+std::string round_trip(const std::string& name, const std::filesystem::path& scene, bool moving = false,
+                       bool relray_extras = true, int expect_diff = 0) {
   const std::filesystem::path d = test_dir("gltf_export_rt_" + name);
   const std::filesystem::path glb = d / "export.glb", a = d / "original.exr", b = d / "round_trip.exr";
   const RunResult ex = run_relray("export " + q(scene) + " -o " + q(glb));
   EXPECT_EQ(ex.exit_code, 0) << ex.output;
   const RunResult ra =
-      run_relray("render " + q(scene) +
-                 " -q --set camera.velocity.beta=0 --set 'camera.resolution=[96,54]' --spp 16 "
+      run_relray("render " + q(scene) + (moving ? " -q" : " -q --set camera.velocity.beta=0") +
+                 " --set 'camera.resolution=[96,54]' --spp 16 "
                  "--seed 1 --set 'output.aovs=[\"stderr\"]' -o " +
                  q(a));
   EXPECT_EQ(ra.exit_code, 0) << ra.output;
@@ -118,12 +118,14 @@ std::string round_trip(const std::string& name, const std::filesystem::path& sce
              {"output", {{"exr", "round_trip.exr"}, {"aovs", {"stderr"}}}}};
   if (!x["background"].empty()) rt["background"] = x["background"];
   if (x["render"].contains("spectral")) rt["render"]["spectral"] = x["render"]["spectral"];
-  if (!camera_extra.empty()) rt["camera"].update(Json::parse(camera_extra));
+  // A moving observer: the exported velocity (asset.extras.relray.camera.velocity).
+  if (moving) rt["camera"]["velocity"] = x["camera"]["velocity"];
   write_text(d / "round_trip.json", rt.dump(2));
   const RunResult rb = run_relray("render " + q(d / "round_trip.json") + " -q");
   EXPECT_EQ(rb.exit_code, 0) << rb.output;
   const RunResult diff = run_relray("diff " + q(a) + " " + q(b));
-  EXPECT_EQ(diff.exit_code, 0) << diff.output;
+  EXPECT_EQ(diff.exit_code, expect_diff) << diff.output;
+  if (expect_diff != 0) return diff.output;
   EXPECT_NE(diff.output.find("consistent with noise"), std::string::npos) << diff.output;
   const Means ma = means(read_exr(a)), mb = means(read_exr(b));
   for (int c = 0; c < 3; ++c) {
@@ -356,20 +358,30 @@ TEST(GltfExport, GltfObjectsAndEveryKindReadBack) {
 }
 
 TEST(GltfExport, RoundTripDefaultSceneRendersTheSame) {
-  const std::string out = round_trip("default", kSource + "/scenes/default.json", "");
+  const std::string out = round_trip("default", kSource + "/scenes/default.json");
   std::printf("%s", out.c_str());
+}
+
+// At beta = 0.7 the Doppler shift moves every spectrum: the relray extras keep the line
+// reflector and the Planck light exact, so the moving round trip agrees too; the glTF
+// colours alone (upsampled RGB) do not.
+TEST(GltfExport, RoundTripMovingNeedsTheRelraySpectra) {
+  std::printf("%s", round_trip("default_moving", kSource + "/scenes/default.json", true).c_str());
+  const std::string plain =
+      round_trip("default_moving_plain", kSource + "/scenes/default.json", true, false, 1);
+  EXPECT_NE(plain.find("DIFFERENT"), std::string::npos) << plain;
 }
 
 TEST(GltfExport, RoundTripEveryKindRendersTheSame) {
   const std::filesystem::path d = test_dir("gltf_export_kinds_scene");
-  const std::string out = round_trip("kinds", kinds_scene(d), "");
+  const std::string out = round_trip("kinds", kinds_scene(d));
   std::printf("%s", out.c_str());
 }
 
 // glTF objects (the features file with its own lights and camera, Draco- and
 // meshopt-compressed Ducks, vertex colours) with their textures embedded as PNG.
 TEST(GltfExport, RoundTripGltfObjectsWithTexturesRendersTheSame) {
-  const std::string out = round_trip("features", kSource + "/scenes/gltf_features.json", "");
+  const std::string out = round_trip("features", kSource + "/scenes/gltf_features.json");
   std::printf("%s", out.c_str());
   const tinygltf::Model m =
       load_model(std::filesystem::path(RELRAY_TEST_TMP) / "e2e" / "gltf_export_rt_features" / "export.glb");
