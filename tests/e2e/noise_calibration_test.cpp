@@ -134,6 +134,8 @@ TEST(NoiseCalibration, DiffRefusesNanOptionsAndFailsOnNan) {
   EXPECT_EQ(d.exit_code, 1) << d.output;
   EXPECT_NE(d.output.find("NaN or infinite"), std::string::npos) << d.output;
   EXPECT_EQ(run_relray("diff " + nan.string() + " " + nan.string()).exit_code, 0);
+  // Made NaN on purpose: not for the scan of the suite's images (output_scan_test.cpp).
+  std::filesystem::remove(nan);
 }
 
 } // namespace
