@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <sstream>
+#include <string>
 
 namespace relray::render {
 namespace {
@@ -52,32 +53,42 @@ std::vector<double> luminance(const Image& im) {
   return y;
 }
 
+// Reported over actual relative error at `spp`, each as the rms over `seeds` renders of
+// scene_at(spp, seed) (seeds 1, 2, ...), the actual one against `ref`'s luminance. The
+// reference's own error (1/64 of the variance at 64 spp against 4096) is left in: it only
+// makes the actual error look larger, by <= 1 %.
+template <class SceneAt>
+double reported_over_actual(const SceneAt& scene_at, const std::vector<double>& ref, int spp, int seeds,
+                            const char* what) {
+  double mean_ref = 0.0;
+  for (double v : ref)
+    mean_ref += v / double(ref.size());
+  double actual2 = 0.0, reported2 = 0.0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const RenderResult r = render(scene_at(spp, std::uint64_t(seed)), RenderSettings{});
+    const std::vector<double> y = luminance(r.image);
+    double e2 = 0.0;
+    for (size_t i = 0; i < y.size(); ++i)
+      e2 += (y[i] - ref[i]) * (y[i] - ref[i]) / double(y.size());
+    actual2 += e2 / (mean_ref * mean_ref) / seeds;
+    EXPECT_GT(r.stats.relative_noise, 0.0);
+    reported2 += r.stats.relative_noise * r.stats.relative_noise / seeds;
+  }
+  const double ratio = std::sqrt(reported2 / actual2);
+  std::printf("%s, %d spp: reported %.4g, actual %.4g, ratio %.3g\n", what, spp, std::sqrt(reported2),
+              std::sqrt(actual2), ratio);
+  return ratio;
+}
+
 TEST(NoiseEstimate, ReportedErrorTracksTheActualErrorAcrossSppAndTextureScales) {
   for (double size : {0.01, 0.1, 1.0}) {
-    const std::vector<double> ref = luminance(render(floor_scene(size, 4096, 999), RenderSettings{}).image);
-    double mean_ref = 0.0;
-    for (double v : ref)
-      mean_ref += v / double(ref.size());
+    const auto scene_at = [size](int spp, std::uint64_t seed) { return floor_scene(size, spp, seed); };
+    const std::vector<double> ref = luminance(render(scene_at(4096, 999), RenderSettings{}).image);
+    const std::string what = "checker " + std::to_string(size);
     for (int spp : {4, 16, 64}) {
-      double actual2 = 0.0, reported2 = 0.0;
-      const int seeds = 4;
-      for (int seed = 1; seed <= seeds; ++seed) {
-        const RenderResult r = render(floor_scene(size, spp, std::uint64_t(seed)), RenderSettings{});
-        const std::vector<double> y = luminance(r.image);
-        double e2 = 0.0;
-        for (size_t i = 0; i < y.size(); ++i)
-          e2 += (y[i] - ref[i]) * (y[i] - ref[i]) / double(y.size());
-        // The reference's own error (1/64 of the variance at 64 spp) is left in: it only
-        // makes the actual error look larger, by <= 1 %.
-        actual2 += e2 / (mean_ref * mean_ref) / seeds;
-        ASSERT_GT(r.stats.relative_noise, 0.0);
-        reported2 += r.stats.relative_noise * r.stats.relative_noise / seeds;
-      }
-      const double ratio = std::sqrt(reported2 / actual2);
-      std::printf("checker %g, %d spp: reported %.4g, actual %.4g, ratio %.3g\n", size, spp,
-                  std::sqrt(reported2), std::sqrt(actual2), ratio);
-      EXPECT_GE(ratio, 0.8) << "checker " << size << " spp " << spp;
-      EXPECT_LE(ratio, 1.25) << "checker " << size << " spp " << spp;
+      const double ratio = reported_over_actual(scene_at, ref, spp, 4, what.c_str());
+      EXPECT_GE(ratio, 0.8) << what << " spp " << spp;
+      EXPECT_LE(ratio, 1.25) << what << " spp " << spp;
     }
   }
 }
@@ -94,26 +105,8 @@ TEST(NoiseEstimate, ReportedErrorIsTheActualErrorOnTheDefaultScene) {
     return sc;
   };
   const std::vector<double> ref = luminance(render(scene_at(1024, 999), RenderSettings{}).image);
-  double mean_ref = 0.0;
-  for (double v : ref)
-    mean_ref += v / double(ref.size());
   for (int spp : {4, 16}) {
-    double actual2 = 0.0, reported2 = 0.0;
-    const int seeds = 4;
-    for (int seed = 1; seed <= seeds; ++seed) {
-      const RenderResult r = render(scene_at(spp, std::uint64_t(seed)), RenderSettings{});
-      const std::vector<double> y = luminance(r.image);
-      double e2 = 0.0;
-      for (size_t i = 0; i < y.size(); ++i)
-        e2 += (y[i] - ref[i]) * (y[i] - ref[i]) / double(y.size());
-      actual2 += e2 / (mean_ref * mean_ref) / seeds;
-      ASSERT_GT(r.stats.relative_noise, 0.0);
-      reported2 += r.stats.relative_noise * r.stats.relative_noise / seeds;
-    }
-    // The reference's own error (1/64 of the variance at 16 spp, 1/256 at 4) is in `actual`.
-    const double ratio = std::sqrt(reported2 / actual2);
-    std::printf("default scene, %d spp: reported %.4g, actual %.4g, ratio %.3g\n", spp, std::sqrt(reported2),
-                std::sqrt(actual2), ratio);
+    const double ratio = reported_over_actual(scene_at, ref, spp, 4, "default scene");
     EXPECT_GE(ratio, 0.8) << spp;
     EXPECT_LE(ratio, 1.25) << spp;
   }
