@@ -162,7 +162,7 @@ struct FrameContext {
     std::uint32_t replica = 0, local = 0;          // next_sample's replica and index in it
     int px = x0, py = y0;                          // next_pixel's coordinates
     PixelEstimate e;                               // of the pixel being added to
-    std::uint32_t pattern = 0;
+    std::uint32_t pattern = 0, scramble = 0;       // the pixel's pattern, its current replica's scramble
     while (next_pixel < npix) {
       b.entries.clear();
       b.fx.clear();
@@ -172,7 +172,8 @@ struct FrameContext {
           const size_t p = size_t(py) * size_t(film.width()) + size_t(px);
           pattern = pixel_pattern(seed, p);
         }
-        const glm::dvec2 u = sampler.sample(replica, local, pattern);
+        if (local == 0) scramble = replica_pattern(pattern, replica); // once per replica
+        const glm::dvec2 u = sampler.sample_scrambled(local, scramble);
         b.fx.push_back(px + u.x);
         b.fy.push_back(py + u.y);
         const bool replica_end = local + 1 == per_replica;

@@ -79,7 +79,12 @@ public:
   std::uint32_t size() const { return size_; } // film points per replica
   // Sample `local` of replica r of the pixel whose pattern is `pattern`.
   glm::dvec2 sample(std::uint32_t r, std::uint32_t local, std::uint32_t pattern) const {
-    return cmj_.sample(local, replica_pattern(pattern, r));
+    return sample_scrambled(local, replica_pattern(pattern, r));
+  }
+  // The same with the replica's scramble, replica_pattern(pattern, r), worked out once
+  // (the render loop takes every sample of a replica in a row).
+  glm::dvec2 sample_scrambled(std::uint32_t local, std::uint32_t scramble) const {
+    return cmj_.sample(local, scramble);
   }
   // Sample s of the pixel's spp (the same point as sample(s / size(), s % size(), ...)).
   glm::dvec2 sample(std::uint32_t s, std::uint32_t pattern) const {
