@@ -3,6 +3,7 @@
 #include "relray/scene/message_text.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 
 namespace relray::cli {
@@ -13,6 +14,20 @@ CLI::Validator non_empty(const std::string& what) {
         return s.empty() ? "expected " + what + ", got an empty string" : std::string();
       },
       "", "non-empty");
+}
+
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& s) {
+        // strtod, not CLI11's conversion: "nan" and "inf" parse, and are refused here.
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        const bool whole = !s.empty() && end == s.c_str() + s.size();
+        return whole && std::isfinite(v) && v > 0.0
+                   ? std::string()
+                   : "expected a finite number > 0, got '" + scene::clip_utf8(s, 40) + "'";
+      },
+      "", "positive");
 }
 
 CLI::Validator seed_value() {

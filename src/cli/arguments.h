@@ -3,12 +3,21 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <stdexcept>
 #include <string>
 
 namespace relray::cli {
 
+// A command-line mistake found after parsing (options that do not go together, outputs
+// that clash): main prints it as one line and exits with 2, as for CLI11's own errors.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // Refuses an empty value ("-o ''", "render ''"): "expected <what>, got an empty string".
 CLI::Validator non_empty(const std::string& what);
+// A finite number > 0 (NaN, infinities, 0 and negatives refused with the text as given).
+CLI::Validator positive_number();
 // A seed: a whole number from 0 to 2^64 - 1, digits only.
 CLI::Validator seed_value();
 

@@ -1,5 +1,6 @@
 #include "interrupt.h"
 
+#include "relray/scene/message_text.h"
 #include "relray/io/unfinished_files.h"
 
 #include <atomic>
@@ -74,7 +75,7 @@ int finish_interrupted(render::RenderResult& r, const std::filesystem::path& exr
     io::write_exr(r.image, exr, write);
     std::fprintf(stderr,
                  "relray: interrupted (%s) after the render had finished: wrote the complete image -> %s\n",
-                 name.c_str(), exr.string().c_str());
+                 name.c_str(), scene::printable(exr.string()).c_str());
   } else if (discard || st.pixels_rendered == 0) {
     std::fprintf(stderr, "relray: interrupted (%s): %s rendered, nothing written%s\n", name.c_str(),
                  counts.c_str(), discard ? " (--on-interrupt discard)" : "");
@@ -87,7 +88,7 @@ int finish_interrupted(render::RenderResult& r, const std::filesystem::path& exr
     io::write_exr(r.image, exr, write);
     std::fprintf(stderr,
                  "relray: interrupted (%s): wrote the %s finished, marked partial (relray:partial) -> %s\n",
-                 name.c_str(), counts.c_str(), exr.string().c_str());
+                 name.c_str(), counts.c_str(), scene::printable(exr.string()).c_str());
   }
   return 128 + sig;
 }

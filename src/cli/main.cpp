@@ -85,6 +85,15 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
   relray::io::check_writable(sc.output.exr);
   if (!sc.output.spectral_exr.empty()) relray::io::check_writable(sc.output.spectral_exr);
   const std::optional<relray::cli::DisplayJob> display = relray::cli::prepare_display(display_args);
+  // Two outputs under one name would leave one of them (and the success line would name
+  // both): refused before anything is rendered. (A display image cannot clash: its name
+  // must end in .png, .jpg or .tif, an EXR's in .exr.)
+  const auto same_file = [](const std::filesystem::path& a, const std::filesystem::path& b) {
+    return std::filesystem::weakly_canonical(a) == std::filesystem::weakly_canonical(b);
+  };
+  if (!sc.output.spectral_exr.empty() && same_file(sc.output.spectral_exr, sc.output.exr))
+    throw relray::cli::UsageError("the spectral EXR " + relray::scene::message_line(sc.output.spectral_exr.string()) +
+                                  " is the RGB EXR's name too: give --spectral-exr (output.spectral_exr) another name");
   relray::cli::check_memory(sc, display.has_value()); // before anything large is allocated
   // Prepared once; each frame is one render_observer call on it (one frame today).
   const relray::render::PreparedScene prepared(sc);
@@ -141,11 +150,12 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
   std::printf(
       "rendered %dx%d, %d spp, %.3f s, %.2f Mrays/s (%llu primary, %llu shadow), %d threads, %s -> %s\n",
       r.image.width, r.image.height, sc.render.spp, st.seconds, mrays, (unsigned long long)st.primary_rays,
-      (unsigned long long)st.shadow_rays, st.threads, noise, sc.output.exr.string().c_str());
+      (unsigned long long)st.shadow_rays, st.threads, noise, relray::scene::printable(sc.output.exr.string()).c_str());
   if (r.spectral)
     std::printf("spectral image: %zu wavelengths, %g to %g nm -> %s\n",
                 sc.output.spectral_wavelengths_nm.size(), sc.output.spectral_wavelengths_nm.front(),
-                sc.output.spectral_wavelengths_nm.back(), sc.output.spectral_exr.string().c_str());
+                sc.output.spectral_wavelengths_nm.back(),
+                relray::scene::printable(sc.output.spectral_exr.string()).c_str());
   if (st.nonfinite_samples > 0)
     std::fprintf(stderr,
                  "relray: warning: %llu samples were NaN and were left out of their pixels; see "
@@ -230,8 +240,9 @@ int main(int argc, char** argv) {
   render->add_option("--worldline", seq.worldline,
                      "Render a frame sequence along this camera worldline CSV (docs/worldlines.md)");
   render->add_option("--frames", seq.frames, "With --worldline: frames A:B, inclusive (default: all)");
-  render->add_option("--fps", seq.fps,
-                     "With --worldline: frames per unit of proper time (frame k at tau_0 + k/fps)");
+  render
+      ->add_option("--fps", seq.fps, "With --worldline: frames per unit of proper time (frame k at tau_0 + k/fps)")
+      ->check(relray::cli::positive_number());
   render->add_flag("--per-row", seq.per_row, "With --worldline: one frame per worldline row");
   render->add_flag("--resume", seq.resume, "With --worldline: skip frames whose file is already complete");
   relray::cli::DisplayArgs render_display, display_args;
@@ -271,14 +282,14 @@ int main(int argc, char** argv) {
   try {
     if (render->parsed() && !seq.worldline.empty()) {
       if (!render_display.output.empty())
-        throw std::runtime_error(
+        throw relray::cli::UsageError(
             "--display makes one image: with --worldline, run `relray display` on the frames");
       if (target.target_noise > 0.0 || target.time_limit_s > 0.0)
-        throw std::runtime_error(
+        throw relray::cli::UsageError(
             "--target-noise and --time-limit render one image, not a --worldline sequence");
       const relray::scene::Scene sc = load(render_opts);
       if (!spectral_output.empty() || !sc.output.spectral_exr.empty())
-        throw std::runtime_error(
+        throw relray::cli::UsageError(
             "--spectral-exr and output.spectral_exr make one image, not a --worldline sequence");
       seq.output = output;
       seq.threads = threads;
@@ -288,7 +299,7 @@ int main(int argc, char** argv) {
     }
     if (render->parsed()) {
       if (!seq.frames.empty() || seq.fps != 0.0 || seq.per_row || seq.resume)
-        throw std::runtime_error("--frames, --fps, --per-row and --resume go with --worldline");
+        throw relray::cli::UsageError("--frames, --fps, --per-row and --resume go with --worldline");
       return run_render(render_opts, output, spectral_output, threads, reproducible, verbose, render_display,
                         target, run);
     }
@@ -299,6 +310,9 @@ int main(int argc, char** argv) {
     if (spectrum->parsed()) return relray::cli::run_spectrum(spectrum_args);
     if (export_cmd->parsed()) return relray::cli::run_export(export_args);
     return run_info(info_opts);
+  } catch (const relray::cli::UsageError& e) {
+    std::fprintf(stderr, "relray: error: %s (see relray --help)\n", relray::scene::message_line(e.what()).c_str());
+    return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr,
                  "relray: error: out of memory: the scene needs more memory than this process could get "

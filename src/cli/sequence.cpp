@@ -1,5 +1,6 @@
 #include "sequence.h"
 
+#include "arguments.h"
 #include "interrupt.h"
 #include "progress.h"
 #include "work_bounds.h"
@@ -8,6 +9,7 @@
 #include "relray/camera/projection.h"
 #include "relray/io/exr.h"
 #include "relray/render/renderer.h"
+#include "relray/scene/message_text.h"
 #include "relray/scene/scene_loader.h"
 #include "relray/scene/worldline_file.h"
 
@@ -37,7 +39,8 @@ std::pair<long, long> parse_range(const std::string& s, long last) {
   const std::regex re(R"(^(\d{1,9}):(\d{1,9})$)");
   std::smatch m;
   if (!std::regex_match(s, m, re) || std::stol(m[1]) > std::stol(m[2]))
-    throw std::runtime_error("--frames: expected A:B with whole numbers 0 <= A <= B, got '" + s + "'");
+    throw UsageError("--frames: expected A:B with whole numbers 0 <= A <= B, got '" + scene::clip_utf8(s, 40) +
+                     "'");
   return {std::stol(m[1]), std::stol(m[2])};
 }
 
@@ -51,7 +54,7 @@ std::filesystem::path frame_file(const std::string& pattern, long number) {
 std::string checked_pattern(const std::string& p) {
   const std::regex one(R"(^[^%]*%0?[1-9]?d[^%]*$)");
   if (!std::regex_match(p, one))
-    throw std::runtime_error("'" + p +
+    throw UsageError("'" + scene::message_line(p) +
                              "': a sequence needs an output name with one frame number field, %d or " +
                              "%0Nd (N at most 9), such as out.%04d.exr");
   return p;
@@ -82,9 +85,9 @@ bool complete(const std::filesystem::path& f, int w, int h) {
 
 int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
   if ((o.fps > 0.0) == o.per_row)
-    throw std::runtime_error("--worldline: give exactly one of --fps F (frames per unit of proper time) or "
-                             "--per-row (one frame per worldline row)");
-  if (o.fps < 0.0 || !std::isfinite(o.fps)) throw std::runtime_error("--fps: expected a number > 0");
+    throw UsageError("--worldline: give exactly one of --fps F (frames per unit of proper time) or "
+                     "--per-row (one frame per worldline row)");
+  if (o.fps < 0.0 || !std::isfinite(o.fps)) throw UsageError("--fps: expected a finite number > 0");
   // The camera's forward and up are its body axes; the worldline turns them (the file's
   // quaternions, or Fermi-Walker transport from the identity at the first row).
   const relativity::Worldline w = scene::load_worldline_file(o.worldline);
@@ -174,7 +177,7 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double left = elapsed / double(done) * double(frames.size() - done);
     std::printf("frame %ld (%zu/%zu), tau %.6g, beta %.9g: %.3f s, about %.0f s left -> %s\n", f.number, done,
-                frames.size(), s.tau, s.velocity.beta(), r.stats.seconds, left, f.file.string().c_str());
+                frames.size(), s.tau, s.velocity.beta(), r.stats.seconds, left, scene::printable(f.file.string()).c_str());
     std::fflush(stdout);
   }
   return 0;

@@ -1,5 +1,6 @@
 #include "trace_command.h"
 
+#include "relray/scene/message_text.h"
 #include "relray/render/prepared_scene.h"
 #include "relray/render/ray_query.h"
 #include "relray/scene/limits.h"
@@ -112,7 +113,7 @@ int run_trace(const TraceArgs& args) {
   }
   std::printf("traced %zu rays (exact, %lld spectral nodes%s) -> %s\n", rays.size(),
               (long long)scene::kMaxSpectralSamples, wavelengths.empty() ? "" : ", with spectral radiance",
-              args.output.c_str());
+              scene::printable(args.output).c_str());
   return 0;
 }
 

@@ -6,6 +6,8 @@
 #include "relray/io/exr.h"
 
 #include "atomic_image.h"
+#include "relray/scene/limits.h"
+#include "relray/scene/memory_limit.h"
 
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
@@ -269,12 +271,44 @@ void check_writable(const std::filesystem::path& path) {
 
 render::Image read_exr(const std::filesystem::path& path) {
   render::Image img;
+  // A FIFO or device would block or never end: only regular files are read.
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw IoError(path.string() + ": cannot read: not a regular file (a folder, FIFO or device)");
   try {
     Imf::InputFile in(path.c_str());
     const Imf::Header& h = in.header();
     const Imath::Box2i dw = h.dataWindow();
-    img.width = dw.max.x - dw.min.x + 1;
-    img.height = dw.max.y - dw.min.y + 1;
+    // The header's claims are checked before anything is allocated for them (issue 24):
+    // sizes relray itself renders, a bounded channel count, and the memory there is.
+    const long long w = (long long)dw.max.x - dw.min.x + 1, hgt = (long long)dw.max.y - dw.min.y + 1;
+    if (w < 1 || hgt < 1 || w * hgt > scene::kMaxPixels)
+      throw IoError("its data window is " + std::to_string(w) + "x" + std::to_string(hgt) +
+                    " pixels; relray reads images of 1 to 8192 x 8192 pixels");
+    std::size_t nch = 0;
+    for (auto it = h.channels().begin(); it != h.channels().end(); ++it)
+      ++nch;
+    if (nch > std::size_t(scene::kMaxSpectralWavelengths) + 64)
+      throw IoError("it has " + std::to_string(nch) + " channels; relray reads at most " +
+                    std::to_string(scene::kMaxSpectralWavelengths + 64));
+    const std::uint64_t need = std::uint64_t(w) * std::uint64_t(hgt) * nch * 8; // floats, ids' staging
+    if (const scene::MemoryLimit m = scene::available_memory(); m.bytes > 0 && need > m.bytes)
+      throw IoError("reading its " + std::to_string(w) + "x" + std::to_string(hgt) + " pixels of " +
+                    std::to_string(nch) + " channels needs " + scene::format_bytes(need) + ", more than the " +
+                    scene::format_bytes(m.bytes) + " available (" + m.source + ")");
+    if (h.compression() == Imf::NO_COMPRESSION && !ec) {
+      // Uncompressed pixel data must be in the file: a short file is refused before the read.
+      std::uint64_t bytes = 0;
+      for (auto it = h.channels().begin(); it != h.channels().end(); ++it)
+        bytes += std::uint64_t(w) * std::uint64_t(hgt) * (it.channel().type == Imf::HALF ? 2 : 4);
+      const std::uint64_t size = std::filesystem::file_size(path, ec);
+      if (!ec && size < bytes)
+        throw IoError("its header claims " + std::to_string(bytes) + " bytes of uncompressed pixels in a file of " +
+                      std::to_string(size) + " bytes");
+    }
+    img.width = int(w);
+    img.height = int(hgt);
     const std::size_t npix = std::size_t(img.width) * std::size_t(img.height);
     // Imf addresses a slice by absolute pixel coordinates: the base is moved back by the
     // data window's origin (in integers, as the pointer would lie outside the buffer).

@@ -55,8 +55,19 @@ SpectrumTable parse_spectrum_table(const std::string& text, const std::string& n
       continue;
     }
     first = false;
-    if (!two) fail("expected two values, wavelength_nm,value; got " + detail::shown_csv(l));
-    if (!numeric) fail("expected two numbers, wavelength_nm,value; got " + detail::shown_csv(l));
+    // A line that is not a row of this table (the file may be anything: a wrong path such
+    // as a system file) is described, and only a short token of it is shown.
+    const auto token = [](const std::string& t) { return "'" + printable(clip_utf8(t, 12)) + "'"; };
+    if (!two)
+      fail("expected two values, wavelength_nm,value; got " +
+           std::to_string(1 + std::count(l.begin(), l.end(), ',')) + " starting " +
+           token(detail::trim_csv(l.substr(0, comma))));
+    if (!numeric) {
+      const std::string wl = detail::trim_csv(l.substr(0, comma));
+      fail("expected two numbers, wavelength_nm,value; got " +
+           (number(wl, a) ? token(detail::trim_csv(l.substr(comma + 1))) + " as the value"
+                          : token(wl) + " as the wavelength"));
+    }
     if (!std::isfinite(a) || !(a > 0.0))
       fail("expected a finite wavelength > 0 nm, got " +
            detail::shown_csv(detail::trim_csv(l.substr(0, comma))));

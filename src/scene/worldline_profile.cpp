@@ -5,6 +5,8 @@
 #include "json_text.h"
 #include "relray/relativity/units.h"
 #include "sections.h"
+#include "text_file.h"
+#include "relray/scene/limits.h"
 
 #include <cmath>
 #include <fstream>
@@ -205,19 +207,12 @@ WorldlineProfile load_worldline_profile_string(const std::string& text, const st
 }
 
 WorldlineProfile load_worldline_profile_file(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  std::error_code ec;
-  const auto status = std::filesystem::status(file, ec);
-  if (!std::filesystem::exists(status))
-    throw SceneError(name + ": cannot open the worldline profile: " +
-                     (ec ? ec.message() : std::string("no such file or directory")));
-  if (std::filesystem::is_directory(status))
-    throw SceneError(name + ": cannot open the worldline profile: it is a directory");
-  std::ifstream in(file, std::ios::binary);
-  if (!in.is_open()) throw SceneError(name + ": cannot open the worldline profile (permission denied?)");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw SceneError(name + ": cannot read the worldline profile");
-  return load_worldline_profile_string(bytes, name);
+  // The readers' one file reader: regular files only (a FIFO or /dev/zero would block or
+  // never end), at most kMaxInputFileBytes, checked while read.
+  std::string bytes;
+  if (const std::string err = detail::read_text_file(file, kMaxInputFileBytes, bytes); !err.empty())
+    throw SceneError(file.string() + ": cannot read the worldline profile: " + err);
+  return load_worldline_profile_string(bytes, file.string());
 }
 
 } // namespace relray::scene
