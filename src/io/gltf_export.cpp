@@ -370,8 +370,11 @@ private:
           for (int r = 0; r < 4; ++r)
             m[std::size_t(4 * c + r)] = in.transform[c][r]; // column-major, as glTF
         n["matrix"] = m;
+        // Relative to the scene's folder, so that the same scene exports to the same bytes
+        // wherever the repository is checked out.
+        const std::filesystem::path rel = o.gltf_file.lexically_relative(sc_.file.parent_path());
         n["extras"]["relray"]["object"] = {
-            {"type", "gltf"}, {"file", o.gltf_file.string()}, {"object", name}};
+            {"type", "gltf"}, {"file", (rel.empty() ? o.gltf_file : rel).generic_string()}, {"object", name}};
         out.push_back(n);
       }
       return out;
@@ -450,7 +453,7 @@ private:
     if (c.velocity.rapidity() > 0.0) velocity["direction"] = vec(c.velocity.direction());
     Json x;
     x["format"] = "relray-export/1";
-    x["scene_file"] = sc_.file.string();
+    x["scene_file"] = sc_.file.filename().string(); // the name only: no machine's folders in the bytes
     x["scene_sha256"] = sc_.file_sha256;
     x["units"] = {{"length_m", sc_.length_m}};
     x["camera"] = {{"node", camera_node},
