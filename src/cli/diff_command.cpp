@@ -1,7 +1,7 @@
 #include "diff_command.h"
 
-#include "relray/scene/message_text.h"
 #include "relray/io/exr.h"
+#include "relray/scene/message_text.h"
 
 #include <cmath>
 #include <cstdio>
@@ -58,8 +58,8 @@ int run_diff(const DiffArgs& args) {
                                          "; image means against stderr (" +
                                          (r.replicas ? "replicas" : "spp") + " - 1 = " + count(r.dof_a) +
                                          ", " + count(r.dof_b) + ")" + (r.exchangeable ? "; sign test" : "");
-    std::printf("%s vs %s: %dx%d, %s\n", scene::printable(args.a).c_str(), scene::printable(args.b).c_str(), r.width,
-                r.height, method.c_str());
+    std::printf("%s vs %s: %dx%d, %s\n", scene::printable(args.a).c_str(), scene::printable(args.b).c_str(),
+                r.width, r.height, method.c_str());
     std::printf("%-10s %13s %13s %13s %13s %13s %13s\n", "channel", "mean A", "mean B", "mean B-A", "rms B-A",
                 "max rel err", "frac > thr");
     for (const io::ChannelDiff& c : r.channels)
@@ -68,7 +68,8 @@ int run_diff(const DiffArgs& args) {
     std::printf("%s\n", r.verdict.c_str());
     if (!args.diff_image.empty()) {
       io::write_diff_image(r, args.scale, args.diff_image);
-      std::printf("difference image (full colour at %g) -> %s\n", args.scale, scene::printable(args.diff_image).c_str());
+      std::printf("difference image (full colour at %g) -> %s\n", args.scale,
+                  scene::printable(args.diff_image).c_str());
     }
     return r.pass ? 0 : 1;
   } catch (const std::exception& e) {

@@ -44,9 +44,9 @@ int run_export(const ExportArgs& a) {
     const auto secs = [](auto d) { return std::chrono::duration<double>(d).count(); };
     std::printf("exported %s -> %s: %zu nodes, %zu meshes, %zu primitives, %zu triangles, %zu vertices, "
                 "%zu materials, %zu lights; %zu bytes (JSON %zu, binary %zu); load %.3f s, export %.3f s\n",
-                scene::printable(a.scene).c_str(), scene::printable(a.output).c_str(), s.nodes, s.meshes, s.primitives, s.triangles, s.vertices,
-                s.materials, s.lights, s.file_bytes, s.json_bytes, s.binary_bytes, secs(t1 - t0),
-                secs(t2 - t1));
+                scene::printable(a.scene).c_str(), scene::printable(a.output).c_str(), s.nodes, s.meshes,
+                s.primitives, s.triangles, s.vertices, s.materials, s.lights, s.file_bytes, s.json_bytes,
+                s.binary_bytes, secs(t1 - t0), secs(t2 - t1));
     for (const std::string& n : s.notes)
       std::printf("note: %s\n", n.c_str());
     return 0;

@@ -1,7 +1,7 @@
 #include "interrupt.h"
 
-#include "relray/scene/message_text.h"
 #include "relray/io/unfinished_files.h"
+#include "relray/scene/message_text.h"
 
 #include <atomic>
 #include <csignal>

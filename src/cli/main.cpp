@@ -92,8 +92,9 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
     return std::filesystem::weakly_canonical(a) == std::filesystem::weakly_canonical(b);
   };
   if (!sc.output.spectral_exr.empty() && same_file(sc.output.spectral_exr, sc.output.exr))
-    throw relray::cli::UsageError("the spectral EXR " + relray::scene::message_line(sc.output.spectral_exr.string()) +
-                                  " is the RGB EXR's name too: give --spectral-exr (output.spectral_exr) another name");
+    throw relray::cli::UsageError(
+        "the spectral EXR " + relray::scene::message_line(sc.output.spectral_exr.string()) +
+        " is the RGB EXR's name too: give --spectral-exr (output.spectral_exr) another name");
   relray::cli::check_memory(sc, display.has_value()); // before anything large is allocated
   // Prepared once; each frame is one render_observer call on it (one frame today).
   const relray::render::PreparedScene prepared(sc);
@@ -150,7 +151,8 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
   std::printf(
       "rendered %dx%d, %d spp, %.3f s, %.2f Mrays/s (%llu primary, %llu shadow), %d threads, %s -> %s\n",
       r.image.width, r.image.height, sc.render.spp, st.seconds, mrays, (unsigned long long)st.primary_rays,
-      (unsigned long long)st.shadow_rays, st.threads, noise, relray::scene::printable(sc.output.exr.string()).c_str());
+      (unsigned long long)st.shadow_rays, st.threads, noise,
+      relray::scene::printable(sc.output.exr.string()).c_str());
   if (r.spectral)
     std::printf("spectral image: %zu wavelengths, %g to %g nm -> %s\n",
                 sc.output.spectral_wavelengths_nm.size(), sc.output.spectral_wavelengths_nm.front(),
@@ -241,7 +243,8 @@ int main(int argc, char** argv) {
                      "Render a frame sequence along this camera worldline CSV (docs/worldlines.md)");
   render->add_option("--frames", seq.frames, "With --worldline: frames A:B, inclusive (default: all)");
   render
-      ->add_option("--fps", seq.fps, "With --worldline: frames per unit of proper time (frame k at tau_0 + k/fps)")
+      ->add_option("--fps", seq.fps,
+                   "With --worldline: frames per unit of proper time (frame k at tau_0 + k/fps)")
       ->check(relray::cli::positive_number());
   render->add_flag("--per-row", seq.per_row, "With --worldline: one frame per worldline row");
   render->add_flag("--resume", seq.resume, "With --worldline: skip frames whose file is already complete");
@@ -311,7 +314,8 @@ int main(int argc, char** argv) {
     if (export_cmd->parsed()) return relray::cli::run_export(export_args);
     return run_info(info_opts);
   } catch (const relray::cli::UsageError& e) {
-    std::fprintf(stderr, "relray: error: %s (see relray --help)\n", relray::scene::message_line(e.what()).c_str());
+    std::fprintf(stderr, "relray: error: %s (see relray --help)\n",
+                 relray::scene::message_line(e.what()).c_str());
     return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr,

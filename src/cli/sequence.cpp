@@ -39,8 +39,8 @@ std::pair<long, long> parse_range(const std::string& s, long last) {
   const std::regex re(R"(^(\d{1,9}):(\d{1,9})$)");
   std::smatch m;
   if (!std::regex_match(s, m, re) || std::stol(m[1]) > std::stol(m[2]))
-    throw UsageError("--frames: expected A:B with whole numbers 0 <= A <= B, got '" + scene::clip_utf8(s, 40) +
-                     "'");
+    throw UsageError("--frames: expected A:B with whole numbers 0 <= A <= B, got '" +
+                     scene::clip_utf8(s, 40) + "'");
   return {std::stol(m[1]), std::stol(m[2])};
 }
 
@@ -55,8 +55,8 @@ std::string checked_pattern(const std::string& p) {
   const std::regex one(R"(^[^%]*%0?[1-9]?d[^%]*$)");
   if (!std::regex_match(p, one))
     throw UsageError("'" + scene::message_line(p) +
-                             "': a sequence needs an output name with one frame number field, %d or " +
-                             "%0Nd (N at most 9), such as out.%04d.exr");
+                     "': a sequence needs an output name with one frame number field, %d or " +
+                     "%0Nd (N at most 9), such as out.%04d.exr");
   return p;
 }
 
@@ -110,9 +110,10 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
     const double tau = o.per_row ? (k < long(rows.size()) ? rows[size_t(k)].tau : INFINITY)
                                  : w.tau_begin() + double(k) / o.fps;
     if (!(tau >= w.tau_begin() && tau <= w.tau_end() * (1.0 + 1e-15) + 1e-300))
-      throw std::runtime_error(o.worldline + ": frame " + std::to_string(k) + " (tau " + std::to_string(tau) +
-                               ") is outside the worldline (tau " + std::to_string(w.tau_begin()) + " to " +
-                               std::to_string(w.tau_end()) + ", frames 0 to " + std::to_string(last) + ")");
+      throw UsageError("--frames: frame " + std::to_string(k) + " (tau " + std::to_string(tau) +
+                       ") is outside the worldline " + scene::printable(o.worldline) + " (tau " +
+                       std::to_string(w.tau_begin()) + " to " + std::to_string(w.tau_end()) +
+                       ", frames 0 to " + std::to_string(last) + ")");
     frames.push_back({k, std::min(tau, w.tau_end()), frame_file(pattern, k)});
   }
   for (const Frame& f : frames)
@@ -177,7 +178,8 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double left = elapsed / double(done) * double(frames.size() - done);
     std::printf("frame %ld (%zu/%zu), tau %.6g, beta %.9g: %.3f s, about %.0f s left -> %s\n", f.number, done,
-                frames.size(), s.tau, s.velocity.beta(), r.stats.seconds, left, scene::printable(f.file.string()).c_str());
+                frames.size(), s.tau, s.velocity.beta(), r.stats.seconds, left,
+                scene::printable(f.file.string()).c_str());
     std::fflush(stdout);
   }
   return 0;

@@ -7,10 +7,10 @@
 #include "relray/spectral/colour.h"
 
 #include <algorithm>
-#include <glm/common.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <glm/common.hpp>
 #include <optional>
 #include <stdexcept>
 #include <vector>

@@ -1,9 +1,9 @@
 #include "trace_command.h"
 
-#include "relray/scene/message_text.h"
 #include "relray/render/prepared_scene.h"
 #include "relray/render/ray_query.h"
 #include "relray/scene/limits.h"
+#include "relray/scene/message_text.h"
 #include "relray/scene/ray_list_file.h"
 #include "relray/scene/scene_loader.h"
 #include "relray/scene/text_output.h"

@@ -295,8 +295,8 @@ render::Image read_exr(const std::filesystem::path& path) {
     const std::uint64_t need = std::uint64_t(w) * std::uint64_t(hgt) * nch * 8; // floats, ids' staging
     if (const scene::MemoryLimit m = scene::available_memory(); m.bytes > 0 && need > m.bytes)
       throw IoError("reading its " + std::to_string(w) + "x" + std::to_string(hgt) + " pixels of " +
-                    std::to_string(nch) + " channels needs " + scene::format_bytes(need) + ", more than the " +
-                    scene::format_bytes(m.bytes) + " available (" + m.source + ")");
+                    std::to_string(nch) + " channels needs " + scene::format_bytes(need) +
+                    ", more than the " + scene::format_bytes(m.bytes) + " available (" + m.source + ")");
     if (h.compression() == Imf::NO_COMPRESSION && !ec) {
       // Uncompressed pixel data must be in the file: a short file is refused before the read.
       std::uint64_t bytes = 0;
@@ -304,8 +304,8 @@ render::Image read_exr(const std::filesystem::path& path) {
         bytes += std::uint64_t(w) * std::uint64_t(hgt) * (it.channel().type == Imf::HALF ? 2 : 4);
       const std::uint64_t size = std::filesystem::file_size(path, ec);
       if (!ec && size < bytes)
-        throw IoError("its header claims " + std::to_string(bytes) + " bytes of uncompressed pixels in a file of " +
-                      std::to_string(size) + " bytes");
+        throw IoError("its header claims " + std::to_string(bytes) +
+                      " bytes of uncompressed pixels in a file of " + std::to_string(size) + " bytes");
     }
     img.width = int(w);
     img.height = int(hgt);

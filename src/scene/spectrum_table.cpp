@@ -59,9 +59,9 @@ SpectrumTable parse_spectrum_table(const std::string& text, const std::string& n
     // as a system file) is described, and only a short token of it is shown.
     const auto token = [](const std::string& t) { return "'" + printable(clip_utf8(t, 12)) + "'"; };
     if (!two)
-      fail("expected two values, wavelength_nm,value; got " +
-           std::to_string(1 + std::count(l.begin(), l.end(), ',')) + " starting " +
-           token(detail::trim_csv(l.substr(0, comma))));
+      fail("expected two values, wavelength_nm,value; got a line of " +
+           std::to_string(1 + std::count(l.begin(), l.end(), ',')) +
+           " comma-separated field(s) (not shown: is the file a spectrum table?)");
     if (!numeric) {
       const std::string wl = detail::trim_csv(l.substr(0, comma));
       fail("expected two numbers, wavelength_nm,value; got " +

@@ -4,9 +4,9 @@
 
 #include "json_text.h"
 #include "relray/relativity/units.h"
+#include "relray/scene/limits.h"
 #include "sections.h"
 #include "text_file.h"
-#include "relray/scene/limits.h"
 
 #include <cmath>
 #include <fstream>
@@ -211,7 +211,7 @@ WorldlineProfile load_worldline_profile_file(const std::filesystem::path& file) 
   // never end), at most kMaxInputFileBytes, checked while read.
   std::string bytes;
   if (const std::string err = detail::read_text_file(file, kMaxInputFileBytes, bytes); !err.empty())
-    throw SceneError(file.string() + ": cannot read the worldline profile: " + err);
+    throw SceneError(file.string() + ": cannot open the worldline profile: " + err);
   return load_worldline_profile_string(bytes, file.string());
 }
 

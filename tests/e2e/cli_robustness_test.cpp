@@ -39,10 +39,12 @@ TEST(CliRobustness, ASpectralExrNamedAsTheRgbExrIsRefusedBeforeRendering) {
 TEST(CliRobustness, BadSequenceOptionsAreCommandLineErrors) {
   const std::string w = std::string(RELRAY_SOURCE_DIR) + "/scenes/worldline_hyperbolic.csv";
   for (const char* fps : {"0", "-1", "nan", "inf", "x"}) {
-    const RunResult r = run_relray("render " + kScene + " --worldline " + w + " --fps " + fps + " -o o.%04d.exr");
+    const RunResult r =
+        run_relray("render " + kScene + " --worldline " + w + " --fps " + fps + " -o o.%04d.exr");
     expect_one_line_error(r, 2, "expected a finite number > 0", std::string("--fps ") + fps);
   }
-  const RunResult f = run_relray("render " + kScene + " --worldline " + w + " --fps 1 --frames 5:2 -o o.%04d.exr");
+  const RunResult f =
+      run_relray("render " + kScene + " --worldline " + w + " --fps 1 --frames 5:2 -o o.%04d.exr");
   expect_one_line_error(f, 2, "--frames: expected A:B", "--frames 5:2");
   const RunResult n = run_relray("render " + kScene + " --frames 1:2");
   expect_one_line_error(n, 2, "go with --worldline", "--frames without --worldline");
@@ -53,8 +55,8 @@ TEST(CliRobustness, ReadersRefuseFifosAndDevicesInsteadOfBlocking) {
   const auto fifo = dir / "pipe.exr";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   // `timeout` turns a hang into exit 124, which fails the checks below.
-  const RunResult d = run_command("timeout 20 " + std::string(RELRAY_CLI) + " display " + fifo.string() + " " +
-                                  (dir / "d.png").string());
+  const RunResult d = run_command("timeout 20 " + std::string(RELRAY_CLI) + " display " + fifo.string() +
+                                  " " + (dir / "d.png").string());
   EXPECT_NE(d.exit_code, 124) << d.output;
   EXPECT_NE(d.exit_code, 0) << d.output;
   EXPECT_NE(d.output.find("not a regular file"), std::string::npos) << d.output;
@@ -86,6 +88,9 @@ TEST(CliRobustness, AnExrHeaderClaimingHugeImagesIsRefusedBeforeAllocating) {
   const std::int32_t big = 16383;
   std::memcpy(&bytes[box + 8], &big, 4);
   std::memcpy(&bytes[box + 12], &big, 4);
+  // Room for the offset table OpenEXR reads when it opens the file (1024 zip blocks of 16
+  // lines): the claim gets as far as relray's own check.
+  bytes.append(64 * 1024, '\0');
   const auto huge = write_text(dir / "huge.exr", bytes);
   const RunResult d = run_relray("diff " + huge.string() + " " + huge.string());
   EXPECT_EQ(d.exit_code, 2) << d.output;
@@ -94,11 +99,14 @@ TEST(CliRobustness, AnExrHeaderClaimingHugeImagesIsRefusedBeforeAllocating) {
   EXPECT_NE(s.exit_code, 0) << s.output;
   EXPECT_NE(s.output.find("data window is 16384x16384"), std::string::npos) << s.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "d.png"));
+  // Broken on purpose: not for the scan of the suite's images (output_scan_test.cpp).
+  std::filesystem::remove(huge);
 }
 
 TEST(CliRobustness, AFileThatIsNotATableIsNotQuoted) {
   const auto dir = test_dir("robust_table");
-  write_text(dir / "passwd", "root:x:0:0:root:/root:/bin/bash\ndaemon:x:1:1:daemon:/usr/sbin:/usr/sbin/nologin\n");
+  write_text(dir / "passwd",
+             "root:x:0:0:root:/root:/bin/bash\ndaemon:x:1:1:daemon:/usr/sbin:/usr/sbin/nologin\n");
   const auto scene = write_text(dir / "s.json", R"({ "format": "relray-scene/1",
     "camera": { "resolution": [8, 8], "position": [0, 1, 0], "forward": [0, 0, 1] },
     "background": { "spectrum": { "table": { "file": "passwd" } } } })");
@@ -120,7 +128,7 @@ TEST(CliRobustness, SuccessLinesEscapeNames) {
   EXPECT_EQ(r.output.find('\033'), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find('\007'), std::string::npos) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-  EXPECT_NE(r.output.find("\\x1b"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\\x1B"), std::string::npos) << r.output;
   const RunResult d = run_relray("diff " + name + " " + name);
   EXPECT_EQ(d.output.find('\033'), std::string::npos) << d.output;
 }

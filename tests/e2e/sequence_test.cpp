@@ -73,8 +73,8 @@ TEST(Sequence, AFrameEqualsTheSingleRenderOfItsSample) {
     t.precision(17);
     t << "camera.time=" << s.event.t;
     const std::string cam = " --set 'camera.position=" + vec3(s.event.x.x, s.event.x.y, s.event.x.z) +
-                            "' --set " + t.str() + " --set 'camera.forward=" +
-                            vec3(f.x, f.y, f.z) + "' --set 'camera.up=" + vec3(up.x, up.y, up.z) +
+                            "' --set " + t.str() + " --set 'camera.forward=" + vec3(f.x, f.y, f.z) +
+                            "' --set 'camera.up=" + vec3(up.x, up.y, up.z) +
                             "' --set 'camera.velocity={\"proper_velocity\": " + vec3(u.x, u.y, u.z) + "}'";
     const auto single = dir / ("single." + k + ".exr");
     const RunResult b = run_relray("render " + kScene + cam + " -o " + single.string() + kSmall);
@@ -104,22 +104,27 @@ TEST(Sequence, BadOptionsAreOneLineErrorsAndRenderNothing) {
   const auto bad_wl =
       write_text(dir / "bad.csv", "# relray-worldline/1 units: c = 1, lengths in scene units, tau "
                                   "and t in scene units / c\ntau,t,x,y,z,ux,uy,uz\n0,0,0,1,0,0,0,0\n");
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {seq(dir, "--frames 0:1"), "exactly one of --fps"},
-      {seq(dir, "--fps 1 --per-row"), "exactly one of --fps"},
-      {seq(dir, "--per-row --frames 0:99999"), "outside the worldline"},
-      {seq(dir, "--per-row --frames 3:1"), "A:B"},
+  // Command-line mistakes exit 2 (README), a bad input file 1.
+  struct Case {
+    std::string args, expect;
+    int code;
+  };
+  const std::vector<Case> cases = {
+      {seq(dir, "--frames 0:1"), "exactly one of --fps", 2},
+      {seq(dir, "--fps 1 --per-row"), "exactly one of --fps", 2},
+      {seq(dir, "--per-row --frames 0:99999"), "outside the worldline", 2},
+      {seq(dir, "--per-row --frames 3:1"), "A:B", 2},
       {"render " + kScene + " --worldline " + kWorldline + " --per-row -o " + (dir / "f.exr").string() +
            kSmall,
-       "frame number field"},
+       "frame number field", 2},
       {"render " + kScene + " --worldline " + bad_wl.string() + " --per-row -o " +
            (dir / "f.%d.exr").string() + kSmall,
-       "bad.csv:"},
-      {"render " + kScene + " --frames 0:1" + kSmall, "go with --worldline"},
+       "bad.csv:", 1},
+      {"render " + kScene + " --frames 0:1" + kSmall, "go with --worldline", 2},
   };
-  for (const auto& [args, expect] : cases) {
+  for (const auto& [args, expect, code] : cases) {
     const RunResult r = run_relray(args);
-    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+    EXPECT_EQ(r.exit_code, code) << args << "\n" << r.output;
     EXPECT_NE(r.output.find(expect), std::string::npos) << args << "\n" << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   }

@@ -276,7 +276,7 @@ TEST(SpectralExrCli, BadWavelengthsAreOneLineErrors) {
   const RunResult r = run_relray(
       "render " + write_text(dir / "s.json", plane_scene(0.0, R"("spectral_exr": "y.exr")")).string() +
       " --worldline none.csv");
-  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output; // options that do not go together: a command-line error
   EXPECT_NE(r.output.find("make one image, not a --worldline sequence"), std::string::npos) << r.output;
 }
 
