@@ -2,11 +2,13 @@
 
 #include "relray/io/display.h"
 #include "relray/render/shading.h"
+#include "relray/scene/message_text.h"
 #include "relray/scene/spectrum_json.h"
 #include "relray/spectral/cmf.h"
 #include "relray/spectral/colour.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -30,17 +32,32 @@ bool looks_like_json(const std::string& s) {
   return c == '{' || c == '[' || c == '-' || (c >= '0' && c <= '9');
 }
 
-double parse_doppler(const std::string& text) {
-  std::size_t used = 0;
+// relray caps rapidity at 700 (docs/physics.md section 1: cosh overflows double above
+// ~710), and a Doppler factor is at most e^eta and at least e^-eta: a D outside
+// [e^-700, e^700] (about 9.86e-305 to 1.01e304) belongs to no motion relray renders.
+constexpr double kMaxLnDoppler = 700.0;
+
+// The text as D, or nothing: the whole text one finite double (from_chars, which also
+// reads subnormals such as 1e-308 instead of calling them out of range), in that range.
+std::optional<double> doppler_of(const std::string& text) {
   double d = 0.0;
-  try {
-    d = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(d) || !(d > 0.0))
-    throw std::runtime_error("--doppler: expected a finite Doppler factor D > 0, got \"" + text + "\"");
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), d);
+  if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || !std::isfinite(d) ||
+      !(d > 0.0) || !(std::abs(std::log(d)) <= kMaxLnDoppler))
+    return std::nullopt;
   return d;
+}
+
+CLI::Validator doppler_factor() {
+  return CLI::Validator(
+      [](std::string& s) {
+        if (s.empty()) return std::string("expected a Doppler factor D, got an empty string");
+        if (doppler_of(s)) return std::string();
+        return "expected a Doppler factor D from e^-700 (9.86e-305) to e^700 (1.01e304) (|ln D| <= 700, "
+               "relray's rapidity cap), got '" +
+               scene::clip_utf8(s, 40) + "'";
+      },
+      "D", "doppler");
 }
 
 // The IEC 61966-2-1 sRGB encoding of a linear component in [0, 1].
@@ -210,7 +227,8 @@ CLI::App* add_spectrum_subcommand(CLI::App& app, SpectrumArgs& a) {
          "5800}}') or a .json file holding it")
       ->required();
   cmd->add_option("--doppler", a.doppler,
-                  "Doppler factor D > 0 to observe at, besides rest (docs/physics.md)");
+                  "Doppler factor D to observe at, besides rest: e^-700 <= D <= e^700 (docs/physics.md)")
+      ->check(doppler_factor());
   cmd->add_flag(
       "--reflectance", a.reflectance,
       "Read SPEC as a Lambert reflectance (grey and rgb in [0, 1]) instead of an emitter's radiance; "
@@ -222,8 +240,8 @@ CLI::App* add_spectrum_subcommand(CLI::App& app, SpectrumArgs& a) {
 }
 
 int run_spectrum(const SpectrumArgs& a) {
-  const std::optional<double> D =
-      a.doppler.empty() ? std::nullopt : std::optional<double>(parse_doppler(a.doppler));
+  // Checked by doppler_factor() when given (an empty --doppler is refused there).
+  const std::optional<double> D = a.doppler.empty() ? std::nullopt : doppler_of(a.doppler);
   if (!a.plot.empty()) io::check_display_name(a.plot);
   const scene::SpectrumRole role =
       a.reflectance ? scene::SpectrumRole::Reflectance : scene::SpectrumRole::Emission;
@@ -263,6 +281,22 @@ int run_spectrum(const SpectrumArgs& a) {
   sensor.bind(model);
   const render::RadianceTerm& term = model.background;
 
+  // Observed first: an error is then the only line printed.
+  const glm::dvec3 rest = sensor.observe(term, 1.0);
+  const glm::dvec3 seen = D ? sensor.observe(term, *D) : rest;
+  const auto finite = [](const glm::dvec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  };
+  if (!finite(rest))
+    throw std::runtime_error(source + ": the spectrum's observed XYZ is not finite (" + desc.describe() +
+                             ")");
+  // A D within relray's range whose observation leaves double: physics, not a bug of the
+  // spectrum (a grey emitter at D = 1e-64 is 1e320 times brighter).
+  if (!finite(seen))
+    throw std::runtime_error(
+        "--doppler: at D = '" + a.doppler + "' the observed XYZ of " + desc.describe() +
+        " overflows double (L'(lambda') = D^-5 L(lambda'/D), docs/physics.md section 3): "
+        "expected a D at which it stays below 1.8e308");
   std::printf("spectrum: %s%s\n", desc.describe().c_str(),
               a.reflectance ? " (a reflectance, observed as a radiance spectrum of the same shape)" : "");
   if (term.is_lines())
@@ -271,12 +305,6 @@ int run_spectrum(const SpectrumArgs& a) {
     std::printf("observation: %s, %d wavelength nodes\n", term.observation->method().c_str(), term.nodes);
   std::printf("XYZ: Y = K_m integral ybar L' d lambda with K_m = 683 lm/W (cd/m^2 for a radiance in W sr^-1 "
               "m^-3), as a render of this radiance gives it\n");
-  const glm::dvec3 rest = sensor.observe(term, 1.0);
-  const glm::dvec3 seen = D ? sensor.observe(term, *D) : rest;
-  for (const glm::dvec3& v : {rest, seen})
-    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-      throw std::runtime_error(source + ": the spectrum's observed XYZ is not finite (" + desc.describe() +
-                               ")");
   print_observation("rest", 1.0, rest);
   if (D) print_observation("observed", *D, seen);
   if (!a.plot.empty()) {

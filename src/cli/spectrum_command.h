@@ -9,7 +9,7 @@ namespace relray::cli {
 
 struct SpectrumArgs {
   std::string spec;    // JSON text, or the name of a .json file holding it
-  std::string doppler; // text, checked here (D > 0, finite) for a one-line message
+  std::string doppler; // text, checked by the option (e^-700 <= D <= e^700): exit 2 otherwise
   bool reflectance = false;
   std::string plot;
 };

@@ -149,13 +149,20 @@ TEST(SpectrumCommand, BadInputsGiveOneLineAndNoFile) {
   const auto png = dir / "plot.png";
   struct Case {
     std::string args, expect;
+    int code = 1; // 2: a command-line error (a --doppler that is no D relray observes at)
   };
   const Case cases[] = {
       {"'{\"fluorescent\": {}}'", "spec argument: fluorescent: unknown spectrum type"},
       {"'{\"planck\": {\"temperature_K\": -1}}'", "spec argument: planck.temperature_K"},
-      {"1 --doppler 0", "--doppler: expected a finite Doppler factor D > 0, got \"0\""},
-      {"1 --doppler inf", "--doppler"},
-      {"1 --doppler nan", "--doppler"},
+      {"1 --doppler 0", "--doppler: expected a Doppler factor D from e^-700 (9.86e-305) to e^700 (1.01e304)",
+       2},
+      {"1 --doppler inf", "got 'inf'", 2},
+      {"1 --doppler nan", "got 'nan'", 2},
+      {"1 --doppler 1e-308", "got '1e-308'", 2},
+      {"1 --doppler 2e304", "got '2e304'", 2},
+      {"1 --doppler ''", "--doppler: expected a Doppler factor D, got an empty string", 2},
+      // Within the range, but a grey emitter's D^-5 leaves double.
+      {"1 --doppler 1e-64", "--doppler: at D = '1e-64' the observed XYZ of constant 1 overflows double"},
       {(dir / "missing.json").string(), "missing.json: cannot open the spectrum file"},
       {"'{\"table\": {\"values\": [[400, 1], [700, 1]], \"extrapolation\": \"error\"}}'",
        "spec argument: table: the table covers 400-700 nm with extrapolation \"error\""},
@@ -164,7 +171,7 @@ TEST(SpectrumCommand, BadInputsGiveOneLineAndNoFile) {
   };
   for (const Case& c : cases) {
     const auto r = run_relray("spectrum " + c.args + " -o " + png.string());
-    EXPECT_EQ(r.exit_code, 1) << c.args << "\n" << r.output;
+    EXPECT_EQ(r.exit_code, c.code) << c.args << "\n" << r.output;
     EXPECT_EQ(count_lines(r.output), 1) << c.args << "\n" << r.output;
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
     EXPECT_FALSE(std::filesystem::exists(png)) << c.args;
