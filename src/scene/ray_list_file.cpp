@@ -5,6 +5,7 @@
 #include "csv_text.h"
 #include "text_file.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -16,6 +17,12 @@ namespace relray::scene {
 namespace {
 
 constexpr const char* kColumns = "t,x,y,z,dx,dy,dz";
+
+// "column 2 (x)": the position in the row, counted from 1 as a spreadsheet shows it, and the name.
+std::string column(int i) {
+  static const char* const names[7] = {"t", "x", "y", "z", "dx", "dy", "dz"};
+  return "column " + std::to_string(i + 1) + " (" + names[i] + ")";
+}
 
 } // namespace
 
@@ -47,30 +54,43 @@ std::vector<ObserverRay> load_ray_list_string(const std::string& text, const std
       columns = true;
       continue;
     }
-    double v[7];
-    std::stringstream cells(l);
-    std::string cell;
+    // The row's cells, kept so that a message quotes the cell it is about. Split on every
+    // comma (getline would drop a trailing empty cell, so "...,dz," passed as 7 values).
+    std::string cells[7];
     int k = 0;
-    while (std::getline(cells, cell, ',')) {
+    for (std::size_t start = 0;; ++k) {
+      const std::size_t comma = l.find(',', start);
       if (k == 7) fail("expected 7 values (t,x,y,z,dx,dy,dz), got more");
-      const std::string c = detail::trim_csv(cell);
-      const auto r = std::from_chars(c.data(), c.data() + c.size(), v[k]);
-      if (c.empty() || r.ec != std::errc() || r.ptr != c.data() + c.size() || !std::isfinite(v[k]))
-        fail("expected a finite number in column " + std::to_string(k + 1) + ", got " + detail::shown_csv(c));
-      ++k;
+      cells[k] = detail::trim_csv(l.substr(start, comma == std::string::npos ? comma : comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
     }
-    if (k != 7) fail("expected 7 values (t,x,y,z,dx,dy,dz), got " + std::to_string(k));
+    if (k + 1 != 7) fail("expected 7 values (t,x,y,z,dx,dy,dz), got " + std::to_string(k + 1));
+    double v[7];
+    for (int i = 0; i < 7; ++i) {
+      const std::string& c = cells[i];
+      const auto r = std::from_chars(c.data(), c.data() + c.size(), v[i]);
+      if (c.empty() || r.ec != std::errc() || r.ptr != c.data() + c.size() || !std::isfinite(v[i]))
+        fail("expected a finite number in " + column(i) + ", got " + detail::shown_csv(c));
+    }
     ObserverRay ray;
     ray.line = n;
     ray.t = v[0];
     ray.position = {v[1], v[2], v[3]};
     for (int i = 0; i < 3; ++i)
       if (!(std::abs(ray.position[i]) <= kMaxCoordinate))
-        fail("expected a position within 1e12 scene units, got " + detail::shown_csv(cell));
+        fail("expected a position within 1e12 scene units in " + column(1 + i) + ", got " +
+             detail::shown_csv(cells[1 + i]));
+    // Scaled by the largest component first: |(1e308, 1e308, 1e308)| overflows and
+    // |(1e-320, 0, 0)| underflows, yet both are directions. The cells are finite, so
+    // after the scaling the length is in [1, sqrt(3)].
     const glm::dvec3 d(v[4], v[5], v[6]);
-    const double len = glm::length(d);
-    if (!(len > 0.0) || !std::isfinite(len)) fail("expected a non-zero direction (dx, dy, dz)");
-    ray.direction = d / len;
+    const double m = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+    if (!(m > 0.0))
+      fail("expected a non-zero direction (dx, dy, dz), got " + detail::shown_csv(cells[4]) + ", " +
+           detail::shown_csv(cells[5]) + ", " + detail::shown_csv(cells[6]));
+    const glm::dvec3 unit = d / m;
+    ray.direction = unit / glm::length(unit);
     rays.push_back(ray);
   }
   if (!columns) fail(std::string("expected the column line \"") + kColumns + "\", got the end of the file");

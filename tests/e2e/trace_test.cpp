@@ -48,8 +48,8 @@ TEST(TraceCli, DirectionsAndDopplerFactorsMatchTheClosedForms) {
        << "0,0,0,0," << -n[0] << "," << -n[1] << "," << -n[2] << "\n"
        << "0,0,0,0," << p[0] << "," << p[1] << "," << p[2] << "\n";
   write_text(dir / "rays.csv", rays.str());
-  const RunResult r = run_relray("trace " + scene.string() + " --rays " + (dir / "rays.csv").string() + " -o " +
-                                 (dir / "out.csv").string());
+  const RunResult r = run_relray("trace " + scene.string() + " --rays " + (dir / "rays.csv").string() +
+                                 " -o " + (dir / "out.csv").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto rows = read_csv(dir / "out.csv");
   ASSERT_EQ(rows.size(), 4u);
@@ -81,7 +81,8 @@ TEST(TraceCli, HitsAndObservedRadianceMatchIndependentValues) {
     "lights": [ { "type": "directional", "direction_to_light": [0, 1, 0],
                   "spectrum": { "planck": { "temperature_K": 5800 } }, "illuminance_lux": 1000 } ] })";
   const auto moving = write_text(dir / "moving.json", R"({ "format": "relray-scene/1",
-    "camera": { "resolution": [4, 4], "velocity": { "beta": 0.6, "direction": [0, 0, 1] } }, )" + objects);
+    "camera": { "resolution": [4, 4], "velocity": { "beta": 0.6, "direction": [0, 0, 1] } }, )" +
+                                                          objects);
   const auto rest = write_text(dir / "rest.json", R"({ "format": "relray-scene/1",
     "camera": { "resolution": [4, 4] }, )" + objects);
   write_text(dir / "rays.csv", kHeader + "0,0,0,0,0,0,1\n5,3,0,-4,0,-1,0\n");
@@ -112,23 +113,25 @@ TEST(TraceCli, HitsAndObservedRadianceMatchIndependentValues) {
   EXPECT_EQ(rs[2][15], "\"floor\"");
   EXPECT_NEAR(std::stod(rs[2][13]), 1.0, 1e-12); // the plane is intersected in double
   EXPECT_NEAR(std::stod(rs[2][19]), 0.8 * 1000.0 / M_PI, 1e-4 * 0.8 * 1000.0 / M_PI);
-  EXPECT_NEAR(std::stod(rs[2][21]) / std::stod(rs[2][23]), planck(450e-9, 5800) / planck(700e-9, 5800), 1e-12);
+  EXPECT_NEAR(std::stod(rs[2][21]) / std::stod(rs[2][23]), planck(450e-9, 5800) / planck(700e-9, 5800),
+              1e-12);
 }
 
 TEST(TraceCli, BadRayListsAreOneLineErrorsNamingTheLine) {
   const auto dir = test_dir("trace_bad");
-  const auto scene = write_text(dir / "s.json", R"({ "format": "relray-scene/1", "camera": { "resolution": [4, 4] } })");
+  const auto scene =
+      write_text(dir / "s.json", R"({ "format": "relray-scene/1", "camera": { "resolution": [4, 4] } })");
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"t,x,y,z,dx,dy,dz\n0,0,0,0,0,0,1\n", "rays.csv:1: expected the header line"},
       {kHeader + "0,0,0,0,0,0\n", "rays.csv:3: expected 7 values (t,x,y,z,dx,dy,dz), got 6"},
-      {kHeader + "0,0,0,0,0,nan,1\n", "rays.csv:3: expected a finite number in column 6, got 'nan'"},
+      {kHeader + "0,0,0,0,0,nan,1\n", "rays.csv:3: expected a finite number in column 6 (dy), got 'nan'"},
       {kHeader + "0,0,0,0,0,0,1\n0,0,0,0,0,0,0\n", "rays.csv:4: expected a non-zero direction"},
       {kHeader, "expected at least one ray"},
   };
   for (const auto& [text, want] : cases) {
     write_text(dir / "rays.csv", text);
-    const RunResult r = run_relray("trace " + scene.string() + " --rays " + (dir / "rays.csv").string() + " -o " +
-                                   (dir / "out.csv").string());
+    const RunResult r = run_relray("trace " + scene.string() + " --rays " + (dir / "rays.csv").string() +
+                                   " -o " + (dir / "out.csv").string());
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find(want), std::string::npos) << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
