@@ -18,6 +18,12 @@ struct UsageError : std::runtime_error {
 CLI::Validator non_empty(const std::string& what);
 // A finite number > 0 (NaN, infinities, 0 and negatives refused with the text as given).
 CLI::Validator positive_number();
+// A finite number in [lo, hi]: "expected a number in [lo, hi], got '<the text>'", the bounds
+// as short as they read back (CLI::Range would print 1e-9 as 0.000000 and a bound of
+// DBL_MAX with 309 digits).
+CLI::Validator number_in(double lo, double hi);
+// A whole number (digits, an optional leading minus) in [lo, hi].
+CLI::Validator whole_number_in(long long lo, long long hi);
 // A seed: a whole number from 0 to 2^64 - 1, digits only.
 CLI::Validator seed_value();
 

@@ -1,5 +1,7 @@
 #include "diff_command.h"
 
+#include "arguments.h"
+
 #include "relray/io/exr.h"
 #include "relray/scene/message_text.h"
 
@@ -17,14 +19,14 @@ CLI::App* add_diff_subcommand(CLI::App& app, DiffArgs& a) {
   cmd->add_option("--channels", a.channels, "Channels to compare, comma-separated (default R,G,B)");
   cmd->add_option("--threshold", a.options.threshold,
                   "Relative error counted as above threshold, and the tolerance test's bound (default 0.01)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--level", a.options.level,
                   "Level of the statistical test: false-discovery rate of the per-pixel part plus the image "
                   "means, half each (default 0.01)")
-      ->check(CLI::Range(1e-12, 0.5));
+      ->check(number_in(1e-12, 0.5));
   cmd->add_option("--max-fraction", a.options.max_fraction,
                   "Tolerance test: the fraction of pixel-channels allowed above --threshold (default 0)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(number_in(0.0, 1.0));
   cmd->add_flag("--tolerance-test", a.options.force_tolerance,
                 "Use the tolerance test even where the files have stderr channels");
   cmd->add_option(
@@ -32,7 +34,7 @@ CLI::App* add_diff_subcommand(CLI::App& app, DiffArgs& a) {
       "Write a false-colour PNG: red where B > A, blue where B < A (by |t|, or the relative error "
       "over --threshold)");
   cmd->add_option("--scale", a.scale, "Value at full colour in the difference image (default 5)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   return cmd;
 }
 

@@ -1,5 +1,7 @@
 #include "display_command.h"
 
+#include "arguments.h"
+
 #include "relray/scene/message_text.h"
 
 #include "relray/io/exr.h"
@@ -41,14 +43,14 @@ void add_view_options(CLI::App* cmd, DisplayArgs& a, CLI::Option* needs) {
   a.exposure_opt = cmd->add_option("--exposure", a.exposure,
                                    "Display exposure in stops: pixels are multiplied by 2^EV before the view "
                                    "(default: automatic, see --auto-percentile)")
-                       ->check(CLI::Range(-1000.0, 1000.0));
+                       ->check(number_in(-1000.0, 1000.0));
   CLI::Option* view =
       cmd->add_option("--view", a.view, "Display view: standard, filmic or raw (default standard)");
   CLI::Option* pct =
       cmd->add_option("--auto-percentile", a.percentile,
                       "Automatic exposure: the EV that takes this percentile of luminance to scene-linear 1, "
                       "display white in the standard view (default 99)")
-          ->check(CLI::Range(1e-9, 100.0));
+          ->check(number_in(1e-9, 100.0));
   a.exposure_opt->excludes(pct);
   if (needs) {
     a.exposure_opt->needs(needs);

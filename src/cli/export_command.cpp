@@ -22,13 +22,13 @@ CLI::App* add_export_subcommand(CLI::App& app, ExportArgs& a) {
   cmd->add_option("--set", a.sets, "Override a scene key: path=value; repeatable")->take_all();
   cmd->add_option("--sphere-tolerance", a.options.sphere_tolerance,
                   "Largest distance of a sphere's triangles from the sphere, in radii (default 5e-4)")
-      ->check(CLI::Range(1e-7, 0.1));
+      ->check(number_in(1e-7, 0.1));
   cmd->add_option("--plane-extent", a.options.plane_extent,
                   "Half-size of a plane's square in units of the scene's size (default 1000)")
-      ->check(CLI::Range(1.0, 1e6));
+      ->check(number_in(1.0, 1e6));
   cmd->add_option("--checker-cells", a.options.checker_cells,
                   "Checker squares kept exact each way from the camera's foot point (default 64)")
-      ->check(CLI::Range(2, 1024));
+      ->check(whole_number_in(2, 1024));
   return cmd;
 }
 

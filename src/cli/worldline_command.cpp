@@ -1,5 +1,7 @@
 #include "worldline_command.h"
 
+#include "arguments.h"
+
 #include "relray/relativity/acceleration_profile.h"
 #include "relray/relativity/velocity.h"
 #include "relray/scene/message_text.h"
@@ -21,7 +23,7 @@ CLI::App* add_worldline_subcommand(CLI::App& app, WorldlineArgs& a) {
   a.tolerance_opt = cmd->add_option("--tolerance", a.tolerance,
                                     "Relative error tolerance of the integrator (overrides the profile's "
                                     "tolerance; default 1e-10)")
-                        ->check(CLI::Range(1e-13, 1e-3));
+                        ->check(number_in(1e-13, 1e-3));
   return cmd;
 }
 
