@@ -126,10 +126,17 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
       for (const relray::render::PassReport& p : t.passes)
         passes += (passes.empty() ? "" : ", ") + std::to_string(p.spp) +
                   " spp: " + std::to_string(p.relative_noise);
+      // An option not given is said so: 0 is no noise target (nor a time limit) of 0.
+      const auto g = [](double v) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.9g", v);
+        return std::string(b);
+      };
+      const std::string asked =
+          (target.target_noise > 0.0 ? "target noise " + g(target.target_noise) : "no target noise") + ", " +
+          (target.time_limit_s > 0.0 ? "time limit " + g(target.time_limit_s) + " s" : "no time limit");
       r.image.attributes.push_back(relray::render::Attribute::str(
-          "relray:target", "target noise " + std::to_string(target.target_noise) + ", time limit " +
-                               std::to_string(target.time_limit_s) + " s: " + t.stop_reason + "; passes " +
-                               passes));
+          "relray:target", asked + ": " + t.stop_reason + "; passes " + passes));
     } else {
       r = relray::render::render_observer(prepared, observer, *projection, sc.output.aovs, options,
                                           reproducible);
