@@ -188,7 +188,7 @@ TEST(GltfFiles, ImagesAreReadAndDecodedOnlyWhenUsedAndRefusedBeforeDecodingWhenT
     const ModelRun huge{run_command(std::string(kAsan ? "" : "ulimit -v 1048576; ") + RELRAY_CLI +
                                     " render " + (dir / "scene.json").string() + " -q"),
                         dir};
-    expect_refusal(huge, "images[0]: the image is 12000x12000, more than the 8192x8192 texels");
+    expect_refusal(huge, "images[0]: the image 'huge.png' is 12000x12000, more than the 8192x8192 texels");
   }
   // 2048 x 2048 under a 20 MB memory limit: its decode needs about 2048^2 x 14 bytes.
   {
@@ -200,7 +200,9 @@ TEST(GltfFiles, ImagesAreReadAndDecodedOnlyWhenUsedAndRefusedBeforeDecodingWhenT
     const ModelRun low{run_command("RELRAY_MEMORY_LIMIT=20000000 " + std::string(RELRAY_CLI) + " render " +
                                    (dir / "scene.json").string() + " -q"),
                        dir};
-    expect_refusal(low, "images[0]: the 2048x2048 image needs about 56.0 MiB to decode, more than the");
+    expect_refusal(low,
+                   "images[0]: the image 'big.png' (2048x2048, 1 channel of 8 bits) needs about 56.0 MiB to "
+                   "decode, more than the");
     EXPECT_NE(low.r.output.find("RELRAY_MEMORY_LIMIT"), std::string::npos) << low.r.output;
     EXPECT_EQ(run_relray("render " + (dir / "scene.json").string() + " -q").exit_code, 0);
   }

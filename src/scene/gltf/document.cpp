@@ -338,7 +338,17 @@ const DecodedImage& Document::image(int index, const std::string& where) {
   if (auto it = images_.find(index); it != images_.end()) return it->second;
   const std::string ip = "images[" + std::to_string(index) + "]";
   const std::vector<unsigned char> bytes = image_bytes(i, ip);
-  return images_.emplace(index, decode_image(bytes.data(), bytes.size(), ip, failer())).first->second;
+  return images_.emplace(index, decode_image(bytes.data(), bytes.size(), ip, image_name(index), failer()))
+      .first->second;
+}
+
+std::string Document::image_name(int index) const {
+  if (index < 0 || std::size_t(index) >= model_.images.size()) return "";
+  const std::size_t i = std::size_t(index);
+  if (!model_.images[i].name.empty()) return "'" + model_.images[i].name + "'";
+  // tinygltf holds the name prepare_images gave an external image; the file's URI is kept.
+  if (i < image_uris_.size() && !image_uris_[i].empty()) return "'" + image_uris_[i] + "'";
+  return "";
 }
 
 } // namespace relray::scene::detail::gltf

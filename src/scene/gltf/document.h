@@ -62,6 +62,9 @@ public:
   // Image `index` decoded (on first use; only the images a used material needs are: an
   // external image file is read then, too). `where` is the JSON path that asked for it.
   const DecodedImage& image(int index, const std::string& where);
+  // How messages and the scene name image `index`: its glTF name, else its URI as the
+  // file has it (not a data: URI, which is the image itself), else "" (unnamed, embedded).
+  std::string image_name(int index) const;
 
   // What tinygltf's callbacks reach while it parses (document.cpp).
   struct Parsing {

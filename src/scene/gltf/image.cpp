@@ -7,6 +7,7 @@
 #include <climits>
 #include <cstring>
 #include <memory>
+#include <new>
 
 namespace relray::scene::detail::gltf {
 
@@ -15,38 +16,59 @@ std::uint64_t image_decode_bytes(std::uint64_t width, std::uint64_t height, int 
   return texels * (2 * sample + 12);
 }
 
+std::string image_label(const std::string& name, int width, int height, int channels, int bits) {
+  return (name.empty() ? std::string("the image") : "the image " + name) + " (" + std::to_string(width) +
+         "x" + std::to_string(height) + ", " + std::to_string(channels) + " channel" +
+         (channels == 1 ? "" : "s") + " of " + std::to_string(bits) + " bits)";
+}
+
 DecodedImage decode_image(const unsigned char* bytes, std::size_t size, const std::string& where,
-                          const GltfFail& fail) {
-  if (size > std::size_t(INT_MAX)) fail(where, "the image is larger than 2 GiB");
+                          const std::string& name, const GltfFail& fail) {
+  const std::string called = name.empty() ? std::string("the image") : "the image " + name;
+  if (size > std::size_t(INT_MAX)) fail(where, called + " is larger than 2 GiB");
   int w = 0, h = 0, comp = 0;
   if (!stbi_info_from_memory(bytes, int(size), &w, &h, &comp))
     fail(where,
-         std::string("not an image relray can decode (PNG or JPEG expected): ") + stbi_failure_reason());
+         called + " is not an image relray can decode (PNG or JPEG expected): " + stbi_failure_reason());
   const bool wide = stbi_is_16_bit_from_memory(bytes, int(size)) != 0;
   const int bits = wide ? 16 : 8;
   const std::string dims = std::to_string(w) + "x" + std::to_string(h);
-  if (w < 1 || h < 1 || comp < 1 || comp > 4) fail(where, "the image header is invalid (" + dims + ")");
+  if (w < 1 || h < 1 || comp < 1 || comp > 4) fail(where, called + " has an invalid header (" + dims + ")");
   if (std::uint64_t(w) * std::uint64_t(h) > kMaxImageTexels)
-    fail(where, "the image is " + dims + ", more than the 8192x8192 texels (67 megatexels) relray decodes");
+    fail(where, called + " is " + dims + ", more than the 8192x8192 texels (67 megatexels) relray decodes");
   const std::uint64_t need = image_decode_bytes(std::uint64_t(w), std::uint64_t(h), comp, bits);
+  const std::string label = image_label(name, w, h, comp, bits);
   const MemoryLimit lim = available_memory();
   if (lim.bytes != 0 && need > lim.bytes)
-    fail(where, "the " + dims + " image needs about " + format_bytes(need) + " to decode, more than the " +
+    fail(where, label + " needs about " + format_bytes(need) + " to decode, more than the " +
                     format_bytes(lim.bytes) + " available (" + lim.source + ")");
+  // The check above reads the memory there is now; an allocation can still fail (other
+  // processes, overcommit refused): that is this image's failure, said so, not the
+  // render's ("lower camera.resolution" would send the user the wrong way).
+  const std::string out_of_memory =
+      "out of memory while decoding " + label + ": it needs about " + format_bytes(need);
   // The channels as stored (req_comp 0): grey, grey + alpha, RGB or RGBA.
   int dw = 0, dh = 0, dc = 0;
   void* pixels = wide ? static_cast<void*>(stbi_load_16_from_memory(bytes, int(size), &dw, &dh, &dc, 0))
                       : static_cast<void*>(stbi_load_from_memory(bytes, int(size), &dw, &dh, &dc, 0));
   const std::unique_ptr<void, void (*)(void*)> owner(pixels, stbi_image_free);
-  if (!pixels) fail(where, std::string("the image does not decode: ") + stbi_failure_reason());
-  if (dw != w || dh != h || dc != comp) fail(where, "the image decodes to another size than its header says");
+  if (!pixels) {
+    const std::string why = stbi_failure_reason() ? stbi_failure_reason() : "unknown";
+    if (why == "outofmem") fail(where, out_of_memory);
+    fail(where, called + " does not decode: " + why);
+  }
+  if (dw != w || dh != h || dc != comp) fail(where, called + " decodes to another size than its header says");
   DecodedImage d;
   d.width = w;
   d.height = h;
   d.channels = comp;
   d.bits = bits;
   const std::size_t n = std::size_t(w) * std::size_t(h) * std::size_t(comp) * std::size_t(bits / 8);
-  d.data.resize(n);
+  try {
+    d.data.resize(n);
+  } catch (const std::bad_alloc&) {
+    fail(where, out_of_memory);
+  }
   std::memcpy(d.data.data(), pixels, n); // 16-bit samples in host order: little-endian on relray's targets
   return d;
 }

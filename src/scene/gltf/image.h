@@ -27,11 +27,16 @@ inline constexpr std::uint64_t kMaxImageTexels = 8192ull * 8192ull;
 // texture made from them.
 std::uint64_t image_decode_bytes(std::uint64_t width, std::uint64_t height, int channels, int bits);
 
-// Decodes `size` bytes at `bytes` (image JSON path `where`). The header is read first:
-// an image that is not PNG or JPEG (or another format stb_image reads), or of more than
-// kMaxImageTexels texels, or that needs more than the available memory
-// (relray/scene/memory_limit.h), is refused before anything is allocated for it.
+// "the image NAME (WxH, C channels of B bits)": how messages about an image name it
+// (`name` its uri or glTF name, or empty for an unnamed embedded image).
+std::string image_label(const std::string& name, int width, int height, int channels, int bits);
+
+// Decodes `size` bytes at `bytes` (image JSON path `where`, called `name` in messages).
+// The header is read first: an image that is not PNG or JPEG (or another format stb_image
+// reads), or of more than kMaxImageTexels texels, or that needs more than the available
+// memory (relray/scene/memory_limit.h), is refused before anything is allocated for it;
+// an allocation that fails all the same is refused as this image's, with its size.
 DecodedImage decode_image(const unsigned char* bytes, std::size_t size, const std::string& where,
-                          const GltfFail& fail);
+                          const std::string& name, const GltfFail& fail);
 
 } // namespace relray::scene::detail::gltf

@@ -2,12 +2,14 @@
 
 #include "../sections.h"
 #include "extensions.h"
+#include "relray/scene/memory_limit.h"
 #include "relray/scene/message_text.h"
 #include "relray/spectral/rgb_upsampling.h"
 #include "relray/spectral/spectrum.h"
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 
 namespace relray::scene::detail::gltf {
 
@@ -210,11 +212,24 @@ int Materials::decoded_texture(int index, const std::string& where) {
   const tinygltf::Image& gi = model.images[std::size_t(t.source)];
   const std::string ip = "images[" + std::to_string(t.source) + "]";
   auto tex = std::make_shared<TextureDesc>();
-  tex->name = gi.name.empty() ? (gi.uri.empty() || gi.uri.rfind("data:", 0) == 0 ? ip : gi.uri) : gi.name;
+  // The image's glTF name, else its URI (tinygltf's uri is the placeholder document.cpp
+  // gave an external image), else its JSON path.
+  const std::string image_name = doc_.image_name(t.source);
+  tex->name = !gi.name.empty()     ? gi.name
+              : image_name.empty() ? ip
+                                   : image_name.substr(1, image_name.size() - 2);
   tex->width = im.width;
   tex->height = im.height;
   const std::size_t texels = std::size_t(im.width) * std::size_t(im.height);
-  tex->rgb.resize(3 * texels);
+  try {
+    tex->rgb.resize(3 * texels);
+  } catch (const std::bad_alloc&) {
+    // The texture's own failure, with its size (main's catch-all would blame the render's
+    // resolution and AOVs).
+    doc_.fail(ip, "out of memory while making the linear RGB texture of " +
+                      image_label(image_name, im.width, im.height, im.channels, im.bits) + ": it needs " +
+                      format_bytes(std::uint64_t(texels) * 12));
+  }
   const std::size_t bytes_per = std::size_t(im.bits / 8);
   const double full = im.bits == 8 ? 255.0 : 65535.0;
   for (std::size_t i = 0; i < texels; ++i)
