@@ -153,7 +153,12 @@ Run run_profile(const AccelerationProfile& p, double tol, const std::vector<doub
       exact_segment(seg, j, st, eb, taus, run);
     } else {
       ++run.integrated;
-      const auto points = detail::integrate_segment(seg, j, st, eb, tol, taus, forced == nullptr, run.steps);
+      // The rows left (kMaxProfileRows): a world-frame segment across the velocity is seen
+      // to be integrated only here, and its rows are counted as they come.
+      const std::size_t left =
+          std::size_t(kMaxProfileRows) - std::min(run.rows.size(), std::size_t(kMaxProfileRows));
+      const auto points =
+          detail::integrate_segment(seg, j, st, eb, tol, taus, forced == nullptr, left, run.steps);
       for (const auto& pt : points) {
         check_state(pt.state, j);
         run.rows.push_back({pt.state.tau, pt.state.X, pt.state.u, pt.state.q});
@@ -165,7 +170,9 @@ Run run_profile(const AccelerationProfile& p, double tol, const std::vector<doub
       eb = points.back().error;
     }
     if (long(run.rows.size()) > kMaxProfileRows)
-      throw AccelerationProfileError(j, "more than " + std::to_string(kMaxProfileRows) + " rows");
+      throw AccelerationProfileError(j, "more than " + std::to_string(kMaxProfileRows) +
+                                            " rows, more than a worldline file relray reads can hold "
+                                            "(256 MiB at 300 bytes a row)");
     tb = te;
   }
   return run;
@@ -199,9 +206,36 @@ GeneratedWorldline generate_worldline(const AccelerationProfile& p) {
   }
   if (!(p.row_step >= 0.0 && std::isfinite(p.row_step)))
     throw AccelerationProfileError(-1, "expected a row step >= 0, got " + fmt(p.row_step));
-  if (p.row_step > 0.0 && span / p.row_step > double(kMaxProfileRows))
-    throw AccelerationProfileError(-1, "the row step " + fmt(p.row_step) + " gives more than " +
-                                           std::to_string(kMaxProfileRows) + " rows over tau " + fmt(span));
+  // The rows the profile fixes, counted before any work (kMaxProfileRows). In double, not
+  // converted to an integer until known to be small: span / step may be 1e300 or inf.
+  const std::string limit = " rows, more than the " + std::to_string(kMaxProfileRows) +
+                            " a worldline file relray reads can hold (256 MiB at 300 bytes a row)";
+  if (p.row_step > 0.0) {
+    // One row at the start and one per grid point tau0 + k step up to the end (a grid point
+    // near a segment end is that end's row).
+    const double q = span / p.row_step;
+    if (!(q + 1.0 <= double(kMaxProfileRows)))
+      throw AccelerationProfileError(
+          -1, "the row step " + fmt(p.row_step) + " over the profile's span of proper time " + fmt(span) +
+                  " (tau " + fmt(p.tau0) + " to " + fmt(p.tau0 + span) + ") makes " +
+                  (q < 1e15 ? std::to_string((long long)(q) + 1) : "about " + fmt(q)) + limit +
+                  "; give a larger rows.step (fewer rows.per_tau) or a shorter profile");
+  }
+  for (size_t j = 0; j < p.segments.size(); ++j) {
+    // A linear segment is integrated, with a row whenever the largest |a| still ahead in the
+    // segment, times the proper time since the last row, reaches kRowArc of rapidity; that
+    // |a| is never below |a| at the end, so the segment makes at least
+    // |a_end| duration / kRowArc - 1 rows.
+    const AccelerationSegment& s = p.segments[j];
+    const double arc = norm(s.to) * s.duration / detail::kRowArc;
+    if (s.linear && !(arc - 1.0 <= double(kMaxProfileRows)))
+      throw AccelerationProfileError(int(j), "this linear segment ends at |a| = " + fmt(norm(s.to)) +
+                                                 " and lasts tau " + fmt(s.duration) +
+                                                 ": integrated, it gets a row every 0.2 of rapidity along "
+                                                 "the path, at least " +
+                                                 fmt(arc - 1.0) + limit +
+                                                 "; lower the acceleration or shorten the segment");
+  }
 
   Run r1 = run_profile(p, p.tolerance, nullptr);
   std::optional<Run> r2;

@@ -102,7 +102,7 @@ glm::dvec3 acceleration_at(const AccelerationSegment& seg, double s) {
 std::vector<IntegratedPoint> integrate_segment(const AccelerationSegment& seg, int index,
                                                const MotionState& start, const ErrorBudget& error0,
                                                double tol, const std::vector<double>& taus, bool arc_rows,
-                                               long& steps) {
+                                               std::size_t max_points, long& steps) {
   std::vector<IntegratedPoint> out;
   const double tb = start.tau, dur = seg.duration;
   // |a| over [s, dur] is at most its larger end value (linear in s, and a norm is convex).
@@ -207,6 +207,10 @@ std::vector<IntegratedPoint> integrate_segment(const AccelerationSegment& seg, i
     if (hits || arc_hit) {
       const double tau = hits ? taus[next] : tb + s;
       out.push_back({unpack(y, tau), err});
+      if (out.size() > max_points)
+        fail("more than " + std::to_string(kMaxProfileRows) +
+             " rows (a row every 0.2 of rapidity along the path), more than a worldline file relray "
+             "reads can hold (256 MiB at 300 bytes a row); lower the acceleration or shorten the segment");
       arc = 0.0;
       if (hits) ++next;
     }

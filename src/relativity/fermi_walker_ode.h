@@ -30,11 +30,12 @@ struct IntegratedPoint {
 // tau is taken as given) and, with `arc_rows`, also wherever the velocity has turned by
 // `kRowArc` of rapidity since the previous returned point. `steps` counts accepted steps.
 // Throws AccelerationProfileError for a rapidity beyond 700, non-finite values, a step
-// size that underflows, or more than kMaxProfileSteps steps.
+// size that underflows, more than kMaxProfileSteps steps, or more than `max_points`
+// points (the rows the profile has left, checked as they come: not after the segment).
 std::vector<IntegratedPoint> integrate_segment(const AccelerationSegment& seg, int index,
                                                const MotionState& start, const ErrorBudget& error0,
                                                double tol, const std::vector<double>& taus, bool arc_rows,
-                                               long& steps);
+                                               std::size_t max_points, long& steps);
 
 // Rapidity along the path (the integral of |a|) after which an integrated segment gets a row.
 inline constexpr double kRowArc = 0.2;

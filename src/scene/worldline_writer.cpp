@@ -1,4 +1,7 @@
 // Writing `relray-worldline/1` CSV files (worldline_file.h; docs/worldlines.md).
+#include "relray/relativity/acceleration_profile.h"
+#include "relray/scene/limits.h"
+#include "relray/scene/memory_limit.h"
 #include "relray/scene/text_output.h"
 #include "relray/scene/worldline_file.h"
 
@@ -11,6 +14,10 @@
 namespace relray::scene {
 
 namespace {
+
+// The generator's row limit is what the reader's file limit holds: rows of at most 300
+// bytes (12 doubles of at most 24 characters, commas, a newline) and 4 KiB of the rest.
+static_assert(std::uint64_t(relativity::kMaxProfileRows) * 300 + 4096 <= kMaxInputFileBytes);
 
 // Shortest text that reads back as the same double (std::to_chars without a precision).
 void put(std::string& out, double v) {
@@ -58,6 +65,12 @@ void write_worldline_file(const std::filesystem::path& file,
                           const std::vector<std::string>& comments) {
   const std::string name = file.string();
   const std::string text = format_worldline_file(rows, comments);
+  // relray's readers take at most kMaxInputFileBytes: a larger file would be written only
+  // to be refused by `relray render --worldline`.
+  if (text.size() > kMaxInputFileBytes)
+    throw WorldlineFileError(name + ": refusing to write a worldline file of " + format_bytes(text.size()) +
+                             " (" + std::to_string(rows.size()) + " rows): relray reads at most " +
+                             format_bytes(kMaxInputFileBytes));
   // The reader's verdict first, on the exact text: a file relray would refuse is not written.
   try {
     (void)load_worldline_string(text, name);

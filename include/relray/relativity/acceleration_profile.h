@@ -90,8 +90,16 @@ GeneratedWorldline generate_worldline(const AccelerationProfile& profile);
 
 // Rapidity cap of a generated worldline, as everywhere in relray (physics.md section 1).
 inline constexpr double kMaxProfileRapidity = 700.0;
-// At most this many rows and this many accepted integrator steps per run.
-inline constexpr long kMaxProfileRows = 10'000'000;
+// At most this many rows: what a worldline file relray reads can hold. The reader takes
+// files of at most 256 MiB (scene/limits.h, kMaxInputFileBytes), and a generated row is at
+// most 300 bytes (12 doubles of at most 24 characters, 11 commas, a newline), so these
+// rows with 4 KiB of header and comments always fit (scene/worldline_writer.cpp asserts
+// it). Counted before any work where the profile fixes them (its row grid, and the rows of
+// linear segments, at least one per 0.2 of rapidity along the path), and during it for
+// the rest, so that a profile the reader could not take fails at once, not after minutes
+// and gigabytes.
+inline constexpr long kMaxProfileRows = ((256L << 20) - 4096) / 300;
+// At most this many accepted integrator steps per run.
 inline constexpr long kMaxProfileSteps = 20'000'000;
 
 } // namespace relray::relativity
