@@ -116,7 +116,7 @@ relray_module(scene SUBDIRS gltf DEPS relray_spectral nlohmann_json::nlohmann_js
 relray_module(geometry DEPS relray_scene PRIVATE_DEPS embree)
 relray_module(camera DEPS relray_geometry)
 relray_module(render DEPS relray_camera TBB::tbb PRIVATE_DEPS PkgConfig::MURMURHASH)
-relray_module(io DEPS relray_render PRIVATE_DEPS OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
+relray_module(io DEPS relray_render PRIVATE_DEPS OpenEXR::OpenEXR OpenEXR::OpenEXRCore ${CMAKE_DL_LIBS})
 target_compile_definitions(relray_io PRIVATE RELRAY_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/relray")
 # The io module's image plugin (src/io/image_plugin.h): all the OpenImageIO and OpenColorIO
 # code, in a shared library that relray dlopen()s only for display and difference images,

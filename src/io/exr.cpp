@@ -6,6 +6,7 @@
 #include "relray/io/exr.h"
 
 #include "atomic_image.h"
+#include "exr_layout.h"
 #include "relray/scene/limits.h"
 #include "relray/scene/memory_limit.h"
 
@@ -277,36 +278,22 @@ render::Image read_exr(const std::filesystem::path& path) {
   if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
     throw IoError(path.string() + ": cannot read: not a regular file (a folder, FIFO or device)");
   try {
+    // The data window, the chunk tables against the file's size and every chunk that will
+    // be read, before Imf allocates its tables (exr_layout.h).
+    if (!ec && std::filesystem::exists(st)) {
+      const std::uint64_t size = std::filesystem::file_size(path, ec);
+      if (ec) throw IoError("its size cannot be read: " + ec.message());
+      detail::check_exr_layout(path, size);
+    }
     Imf::InputFile in(path.c_str());
     const Imf::Header& h = in.header();
     const Imath::Box2i dw = h.dataWindow();
-    // The header's claims are checked before anything is allocated for them (issue 24):
-    // sizes relray itself renders, a bounded channel count, and the memory there is.
     const long long w = (long long)dw.max.x - dw.min.x + 1, hgt = (long long)dw.max.y - dw.min.y + 1;
+    // Checked by check_exr_layout from the core library's parse of the same header; Imf's
+    // parse is not trusted to agree before memory is allocated for it.
     if (w < 1 || hgt < 1 || w * hgt > scene::kMaxPixels)
       throw IoError("its data window is " + std::to_string(w) + "x" + std::to_string(hgt) +
                     " pixels; relray reads images of 1 to 8192 x 8192 pixels");
-    std::size_t nch = 0;
-    for (auto it = h.channels().begin(); it != h.channels().end(); ++it)
-      ++nch;
-    if (nch > std::size_t(scene::kMaxSpectralWavelengths) + 64)
-      throw IoError("it has " + std::to_string(nch) + " channels; relray reads at most " +
-                    std::to_string(scene::kMaxSpectralWavelengths + 64));
-    const std::uint64_t need = std::uint64_t(w) * std::uint64_t(hgt) * nch * 8; // floats, ids' staging
-    if (const scene::MemoryLimit m = scene::available_memory(); m.bytes > 0 && need > m.bytes)
-      throw IoError("reading its " + std::to_string(w) + "x" + std::to_string(hgt) + " pixels of " +
-                    std::to_string(nch) + " channels needs " + scene::format_bytes(need) +
-                    ", more than the " + scene::format_bytes(m.bytes) + " available (" + m.source + ")");
-    if (h.compression() == Imf::NO_COMPRESSION && !ec) {
-      // Uncompressed pixel data must be in the file: a short file is refused before the read.
-      std::uint64_t bytes = 0;
-      for (auto it = h.channels().begin(); it != h.channels().end(); ++it)
-        bytes += std::uint64_t(w) * std::uint64_t(hgt) * (it.channel().type == Imf::HALF ? 2 : 4);
-      const std::uint64_t size = std::filesystem::file_size(path, ec);
-      if (!ec && size < bytes)
-        throw IoError("its header claims " + std::to_string(bytes) +
-                      " bytes of uncompressed pixels in a file of " + std::to_string(size) + " bytes");
-    }
     img.width = int(w);
     img.height = int(hgt);
     const std::size_t npix = std::size_t(img.width) * std::size_t(img.height);
