@@ -188,7 +188,8 @@ TEST(GltfFiles, ImagesAreReadAndDecodedOnlyWhenUsedAndRefusedBeforeDecodingWhenT
     const ModelRun huge{run_command(std::string(kAsan ? "" : "ulimit -v 1048576; ") + RELRAY_CLI +
                                     " render " + (dir / "scene.json").string() + " -q"),
                         dir};
-    expect_refusal(huge, "images[0]: the image 'huge.png' is 12000x12000, more than the 8192x8192 texels");
+    expect_refusal(huge,
+                   "images[0]: the image 'huge.png' is a 12000x12000 PNG, more than the 8192x8192 texels");
   }
   // 2048 x 2048 under a 20 MB memory limit: its decode needs about 2048^2 x 14 bytes.
   {

@@ -26,6 +26,18 @@ DecodedImage decode_image(const unsigned char* bytes, std::size_t size, const st
                           const std::string& name, const GltfFail& fail) {
   const std::string called = name.empty() ? std::string("the image") : "the image " + name;
   if (size > std::size_t(INT_MAX)) fail(where, called + " is larger than 2 GiB");
+  // A PNG's size from its IHDR chunk, read here: stb_image refuses a PNG of more than
+  // 2^30 bytes of texels at stbi_info already, and then says "unknown image type".
+  static const unsigned char kPng[12] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13};
+  if (size >= 24 && std::memcmp(bytes, kPng, 12) == 0 && std::memcmp(bytes + 12, "IHDR", 4) == 0) {
+    const auto be32 = [](const unsigned char* p) {
+      return std::uint64_t(p[0]) << 24 | std::uint64_t(p[1]) << 16 | std::uint64_t(p[2]) << 8 | p[3];
+    };
+    const std::uint64_t pw = be32(bytes + 16), ph = be32(bytes + 20);
+    if (pw * ph > kMaxImageTexels)
+      fail(where, called + " is a " + std::to_string(pw) + "x" + std::to_string(ph) +
+                      " PNG, more than the 8192x8192 texels (67 megatexels) relray decodes");
+  }
   int w = 0, h = 0, comp = 0;
   if (!stbi_info_from_memory(bytes, int(size), &w, &h, &comp))
     fail(where,
