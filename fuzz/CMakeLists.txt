@@ -5,3 +5,7 @@ foreach(_t scene_loader worldline_reader worldline_profile ray_list_reader spect
   target_link_libraries(fuzz_${_t} PRIVATE relray_scene)
   target_link_options(fuzz_${_t} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The EXR reader (display, diff, --resume) lives in the io module, with OpenEXR.
+add_executable(fuzz_exr_reader exr_reader_fuzz.cpp)
+target_link_libraries(fuzz_exr_reader PRIVATE relray_io)
+target_link_options(fuzz_exr_reader PRIVATE -fsanitize=fuzzer)

@@ -8,7 +8,7 @@
 # with its test build).
 #
 # TARGET is scene_loader, worldline_reader, worldline_profile, ray_list_reader,
-# spectrum_table or gltf_loader (default: all six). Each target starts from its
+# spectrum_table, gltf_loader or exr_reader (default: all seven). Each target starts from its
 # seed corpus fuzz/corpus/<target-kind>/ (copied, never written) plus what earlier runs
 # found in DIR/corpus/<target>/, with the dictionary fuzz/<kind>.dict. A crash, a leak, a
 # sanitizer report or a failed check (fuzz/fuzz_check.h) stops the run, leaves the input
@@ -28,12 +28,12 @@ while [ $# -gt 0 ]; do
   --jobs) jobs="$2"; shift ;;
   --no-build) build_it=0 ;;
   -h | --help) sed -n '2,14p' "$0"; exit 0 ;;
-  scene_loader | worldline_reader | worldline_profile | ray_list_reader | spectrum_table | gltf_loader) targets+=("$1") ;;
+  scene_loader | worldline_reader | worldline_profile | ray_list_reader | spectrum_table | gltf_loader | exr_reader) targets+=("$1") ;;
   *) echo "fuzz.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
 done
-[ ${#targets[@]} -gt 0 ] || targets=(scene_loader worldline_reader worldline_profile ray_list_reader spectrum_table gltf_loader)
+[ ${#targets[@]} -gt 0 ] || targets=(scene_loader worldline_reader worldline_profile ray_list_reader spectrum_table gltf_loader exr_reader)
 
 if ! command -v clang++ >/dev/null 2>&1; then
   echo "fuzz.sh: clang++ not found (bash tools/install-deps.sh installs it)" >&2
@@ -55,6 +55,7 @@ for t in "${targets[@]}"; do
   ray_list_reader) kind=ray_list ;;
   spectrum_table) kind=spectrum_table ;;
   gltf_loader) kind=gltf ;;
+  exr_reader) kind=exr ;;
   esac
   corpus="$build/corpus/$t"
   mkdir -p "$corpus"

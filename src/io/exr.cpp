@@ -9,6 +9,7 @@
 #include "exr_layout.h"
 #include "relray/scene/limits.h"
 #include "relray/scene/memory_limit.h"
+#include "relray/scene/message_text.h"
 
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
@@ -337,7 +338,8 @@ render::Image read_exr(const std::filesystem::path& path) {
   } catch (const IoError& e) {
     throw IoError(path.string() + ": cannot read: " + e.what());
   } catch (const std::exception& e) {
-    throw IoError(path.string() + ": cannot read: " + e.what());
+    // Imf's messages can quote the file's bytes (an attribute name, a type): one printable line.
+    throw IoError(path.string() + ": cannot read: " + scene::message_line(e.what()));
   }
   return img;
 }

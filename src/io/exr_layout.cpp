@@ -3,6 +3,7 @@
 #include "relray/io/exr.h"
 #include "relray/scene/limits.h"
 #include "relray/scene/memory_limit.h"
+#include "relray/scene/message_text.h"
 
 #include <OpenEXR/openexr.h>
 
@@ -13,12 +14,13 @@ namespace relray::io::detail {
 namespace {
 
 // The core library reports errors through a callback, on the thread that made the call;
-// the last message is kept for the refusal. (Its user-data pointer is not used: the
+// the first message (the most specific one) is kept for the refusal. (Its user-data pointer is not used: the
 // default file stream is the library's own.)
 thread_local std::string* g_core_message = nullptr;
 
 void on_core_error(exr_const_context_t, exr_result_t code, const char* msg) {
-  if (g_core_message) *g_core_message = msg ? msg : exr_get_default_error_message(code);
+  if (g_core_message && g_core_message->empty())
+    *g_core_message = msg ? msg : exr_get_default_error_message(code);
 }
 
 class CoreFile {
@@ -27,9 +29,11 @@ public:
     g_core_message = &message_;
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = &on_core_error;
-    // A damaged chunk table is an error, not something to guess around by scanning the
-    // file (which Imf::InputFile, reading afterwards, would not do the same way).
-    init.flags = EXR_CONTEXT_FLAG_DISABLE_CHUNK_RECONSTRUCTION;
+    // A damaged header or chunk table is an error, not something to guess around: by
+    // default the core library skips an attribute it cannot read and scans the file for
+    // chunks, where Imf::InputFile, reading afterwards, would read the same bytes its
+    // own way (a string attribute claiming 1.9 GB in an 8 KB file: allocated by Imf).
+    init.flags = EXR_CONTEXT_FLAG_STRICT_HEADER | EXR_CONTEXT_FLAG_DISABLE_CHUNK_RECONSTRUCTION;
     if (exr_start_read(&ctxt_, path.c_str(), &init) != EXR_ERR_SUCCESS) {
       ctxt_ = nullptr;
       fail("not an OpenEXR file relray can read");
@@ -44,10 +48,10 @@ public:
 
   exr_const_context_t get() const { return ctxt_; }
 
-  // `what`, with what the core library said (clipped: it may quote the file).
+  // `what`, with what the core library said: escaped and clipped, as it may quote the
+  // file's bytes (an attribute name that is no text).
   [[noreturn]] void fail(const std::string& what) const {
-    std::string m = message_;
-    if (m.size() > 200) m = m.substr(0, 200) + "...";
+    const std::string m = scene::message_line(message_, 60, 240);
     throw IoError(what + (m.empty() ? "" : " (OpenEXR: " + m + ")"));
   }
   void check(exr_result_t rv, const std::string& what) const {
@@ -100,7 +104,7 @@ public:
 
 private:
   const CoreFile& f_;
-  exr_decode_pipeline_t dec_ = EXR_DECODE_PIPELINE_INITIALIZER;
+  exr_decode_pipeline_t dec_{}; // all zero, as EXR_DECODE_PIPELINE_INITIALIZER ({0}, which clang flags)
   bool started_ = false;
 };
 
