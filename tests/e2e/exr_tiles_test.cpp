@@ -3,7 +3,7 @@
 // reads them, in `relray diff` and `relray display`; a short chunk, a compressed chunk that
 // decompresses short and a header claiming millions of tiles in a few KB are refused in
 // one line before they are read (OpenEXR 3.1's reader filled such a tile with whatever
-// its buffer held: Y = 1.7e34).
+// its buffer held: Y = 1.7e34), and so is a header attribute longer than the file.
 #include "e2e_util.h"
 
 #include <chrono>
@@ -191,8 +191,25 @@ TEST(ExrTiles, ShortOrOverclaimedChunksAreRefusedBeforeReading) {
         write_text(dir / "short_rle.exr", replace_chunk0(read_bytes(r), 48, 8, std::string("\x05\x00", 2))),
         "its block of scanlines from y = 0 does not decompress to its pixels");
   }
+  // A string attribute claiming 1.9 GB in a 1 KB file (found by fuzz/exr_reader_fuzz.cpp):
+  // the core library's lenient parse skipped it and Imf allocated it (4.6 s, 1.9 GB).
+  {
+    std::string b = read_bytes(ref);
+    const std::string key = std::string("Software\0string\0", 16);
+    const size_t at = b.find(key);
+    ASSERT_NE(at, std::string::npos);
+    const std::int32_t huge = 1953852527;
+    std::memcpy(&b[at + key.size()], &huge, 4);
+    expect_refused(write_text(dir / "huge_attribute.exr", b),
+                   "not an OpenEXR file relray can read (OpenEXR: ");
+    const RunResult u = run_command(std::string(kAsan ? "" : "ulimit -v 524288; ") + RELRAY_CLI + " diff " +
+                                    (dir / "huge_attribute.exr").string() + " " + ref.string());
+    EXPECT_EQ(u.exit_code, 2) << u.output;
+    EXPECT_NE(u.output.find("Invalid size 1953852527"), std::string::npos) << u.output;
+  }
   // Broken on purpose: not for the scan of the suite's images (output_scan_test.cpp).
-  for (const char* f : {"short_tile.exr", "claim.exr", "short_zip.exr", "short_rle.exr"})
+  for (const char* f :
+       {"short_tile.exr", "claim.exr", "short_zip.exr", "short_rle.exr", "huge_attribute.exr"})
     std::filesystem::remove(dir / f);
 }
 
