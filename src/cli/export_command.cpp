@@ -4,8 +4,10 @@
 #include "relray/scene/message_text.h"
 #include "relray/scene/scene_loader.h"
 
+#include <cctype>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 
 namespace relray::cli {
 
@@ -18,7 +20,17 @@ CLI::App* add_export_subcommand(CLI::App& app, ExportArgs& a) {
       ->check(non_empty("a scene file name"));
   cmd->add_option("-o,--output", a.output, "Output file: .glb (binary) or .gltf (JSON, embedded buffer)")
       ->required()
-      ->check(non_empty("an output file name"));
+      ->check(non_empty("an output file name"))
+      ->check(
+          [](const std::string& v) {
+            std::string ext = std::filesystem::path(v).extension().string();
+            for (char& c : ext)
+              c = char(std::tolower(static_cast<unsigned char>(c)));
+            return ext == ".glb" || ext == ".gltf"
+                       ? std::string()
+                       : "expected a file name ending in .glb or .gltf, got " + scene::message_line(v);
+          },
+          "a .glb or .gltf file name");
   cmd->add_option("--set", a.sets, "Override a scene key: path=value; repeatable")->take_all();
   cmd->add_option("--sphere-tolerance", a.options.sphere_tolerance,
                   "Largest distance of a sphere's triangles from the sphere, in radii (default 5e-4)")
@@ -51,8 +63,10 @@ int run_export(const ExportArgs& a) {
       std::printf("note: %s\n", n.c_str());
     return 0;
   } catch (const std::exception& e) {
+    // The scene, the file system: input and runtime errors (command-line errors are
+    // CLI11's, exit 2, before this runs).
     std::fprintf(stderr, "relray: error: %s\n", scene::message_line(e.what()).c_str());
-    return 2;
+    return 1;
   }
 }
 

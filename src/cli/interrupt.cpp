@@ -1,8 +1,9 @@
 #include "interrupt.h"
 
-#include "relray/io/unfinished_files.h"
+#include "relray/scene/atomic_file.h"
 #include "relray/scene/message_text.h"
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -21,7 +22,7 @@ static_assert(std::atomic<render::FrameControl*>::is_always_lock_free);
 // remove_unfinished_files), write(2) and _exit(2).
 extern "C" void on_signal(int sig) {
   if (g_signal != 0) {
-    io::remove_unfinished_files();
+    scene::remove_unfinished_files();
     const char msg[] = "\nrelray: interrupted again: stopped at once, nothing written\n";
     [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
     ::_exit(128 + sig);
@@ -62,32 +63,42 @@ std::string signal_name(int sig) {
 
 namespace relray::cli {
 
+void write_render(const render::RenderResult& r, const std::filesystem::path& exr,
+                  const io::WriteOptions& write, const std::filesystem::path& spectral_exr) {
+  // Both files are complete before either is renamed, the RGB one last: its presence
+  // means the pair was written (--resume and schedulers look at it).
+  if (r.spectral)
+    io::write_exrs({{&*r.spectral, spectral_exr}, {&r.image, exr}}, write);
+  else
+    io::write_exr(r.image, exr, write);
+}
+
 int finish_interrupted(render::RenderResult& r, const std::filesystem::path& exr, bool discard,
                        const io::WriteOptions& write, const std::filesystem::path& spectral_exr) {
   const int sig = interrupt_signal();
   const std::string name = signal_name(sig);
   const render::RenderStats& st = r.stats;
-  const std::string counts =
-      std::to_string(st.pixels_rendered) + " of " + std::to_string(st.pixels_total) + " pixels";
+  const std::string counts = std::to_string(st.pixels_rendered) + " of " + std::to_string(st.pixels_total) +
+                             " pixels with all their samples";
   if (!st.partial()) {
     // The signal came after the last tile: the image is complete, and so is its file.
-    if (r.spectral) io::write_exr(*r.spectral, spectral_exr, write);
-    io::write_exr(r.image, exr, write);
+    write_render(r, exr, write, spectral_exr);
     std::fprintf(stderr,
                  "relray: interrupted (%s) after the render had finished: wrote the complete image -> %s\n",
                  name.c_str(), scene::printable(exr.string()).c_str());
-  } else if (discard || st.pixels_rendered == 0) {
+  } else if (discard || std::all_of(st.samples_reached.begin(), st.samples_reached.end(),
+                                    [](std::uint32_t n) { return n == 0; })) {
     std::fprintf(stderr, "relray: interrupted (%s): %s rendered, nothing written%s\n", name.c_str(),
                  counts.c_str(), discard ? " (--on-interrupt discard)" : "");
   } else {
     r.image.attributes.push_back(render::Attribute::str("relray:interrupted_by", name));
     if (r.spectral) {
       r.spectral->attributes.push_back(render::Attribute::str("relray:interrupted_by", name));
-      io::write_exr(*r.spectral, spectral_exr, write);
     }
-    io::write_exr(r.image, exr, write);
+    write_render(r, exr, write, spectral_exr);
     std::fprintf(stderr,
-                 "relray: interrupted (%s): wrote the %s finished, marked partial (relray:partial) -> %s\n",
+                 "relray: interrupted (%s): wrote what was finished (%s; channel spp gives each pixel's), "
+                 "marked partial (relray:partial) -> %s\n",
                  name.c_str(), counts.c_str(), scene::printable(exr.string()).c_str());
   }
   return 128 + sig;

@@ -30,6 +30,11 @@ struct RenderResult;
 
 namespace relray::cli {
 
+// Writes a render's EXR, and its spectral EXR where it has one, as one set
+// (io::write_exrs: both complete before either is renamed, the RGB EXR last).
+void write_render(const render::RenderResult& result, const std::filesystem::path& exr,
+                  const io::WriteOptions& write, const std::filesystem::path& spectral_exr = {});
+
 // After a render that a signal interrupted (interrupt_signal() != 0): writes the finished
 // part to `exr` marked partial, unless `discard` or nothing was finished, prints one line
 // saying what was done and returns the exit code, 128 + the signal. The spectral image,

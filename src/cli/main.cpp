@@ -139,10 +139,8 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
     return relray::cli::finish_interrupted(r, sc.output.exr, run.on_interrupt == "discard",
                                            relray::io::write_options(sc.output, r.stats.threads),
                                            sc.output.spectral_exr);
-  // The spectral image first: the RGB file's presence then means the render was written.
-  const relray::io::WriteOptions wo = relray::io::write_options(sc.output, r.stats.threads);
-  if (r.spectral) relray::io::write_exr(*r.spectral, sc.output.spectral_exr, wo);
-  relray::io::write_exr(r.image, sc.output.exr, wo);
+  relray::cli::write_render(r, sc.output.exr, relray::io::write_options(sc.output, r.stats.threads),
+                            sc.output.spectral_exr);
   const auto& st = r.stats;
   const double mrays = st.seconds > 0.0 ? double(st.rays()) / st.seconds * 1e-6 : 0.0;
   char noise[64] = "noise n/a (needs spp >= 2 and a non-black image)";
@@ -175,6 +173,14 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
         "see relray:clamped_values in the metadata\n",
         (unsigned long long)st.clamped_values);
   if (display) relray::cli::finish_display(*display, r.image);
+  // A signal that came while the files were being written: they were finished (a write
+  // is never cut short by the first signal), and the exit code still says that the
+  // process was asked to stop, as schedulers expect.
+  if (const int sig = relray::cli::interrupt_signal(); sig != 0) {
+    std::fprintf(stderr, "relray: %s arrived while the outputs were being written: they are complete\n",
+                 relray::cli::signal_name(sig).c_str());
+    return 128 + sig;
+  }
   return 0;
 }
 

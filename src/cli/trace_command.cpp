@@ -2,11 +2,11 @@
 
 #include "relray/render/prepared_scene.h"
 #include "relray/render/ray_query.h"
+#include "relray/scene/atomic_file.h"
 #include "relray/scene/limits.h"
 #include "relray/scene/message_text.h"
 #include "relray/scene/ray_list_file.h"
 #include "relray/scene/scene_loader.h"
-#include "relray/scene/text_output.h"
 
 #include <charconv>
 #include <cmath>
@@ -108,8 +108,11 @@ int run_trace(const TraceArgs& args) {
         f << "," << g17(v);
       f << "\n";
     }
-    const std::string err = scene::write_text_file_atomically(out, f.str());
-    if (!err.empty()) throw std::runtime_error(args.output + ": cannot write the answers: " + err);
+    try {
+      scene::write_text_file(out, f.str());
+    } catch (const scene::FileError& e) {
+      throw std::runtime_error(e.what());
+    }
   }
   std::printf("traced %zu rays (exact, %lld spectral nodes%s) -> %s\n", rays.size(),
               (long long)scene::kMaxSpectralSamples, wavelengths.empty() ? "" : ", with spectral radiance",

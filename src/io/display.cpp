@@ -1,6 +1,6 @@
 #include "relray/io/display.h"
 
-#include "atomic_image.h"
+#include "file_output.h"
 #include "image_plugin.h"
 
 #include "relray/spectral/colour.h"
@@ -262,12 +262,8 @@ void write_display(const DisplayImage& img, const std::filesystem::path& path, c
   if (ext == ".jpg" || ext == ".jpeg")
     attrs.push_back({"CompressionQuality", RelrayPluginAttribute::Int, nullptr, 95, 0.0});
   const char* format = ext == ".png" ? "png" : (ext == ".jpg" || ext == ".jpeg") ? "jpeg" : "tiff";
-  const RelrayImagePlugin& plugin = image_plugin();
-  write_file_atomically(path, [&](const std::filesystem::path& tmp) {
-    if (const char* err = plugin.write_rgb8(tmp.c_str(), format, img.width, img.height, img.rgb.data(),
-                                            attrs.data(), int(attrs.size())))
-      throw IoError(err);
-  });
+  const std::string bytes = encode_image(format, img.width, img.height, img.rgb.data(), attrs);
+  write_file_atomically(path, [&](scene::OutputFile& f) { f.write(bytes); });
 }
 
 } // namespace relray::io

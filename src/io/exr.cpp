@@ -5,7 +5,7 @@
 // vectors HALF where asked; typed attributes (docs/outputs.md, "EXR conventions").
 #include "relray/io/exr.h"
 
-#include "atomic_image.h"
+#include "file_output.h"
 #include "relray/scene/limits.h"
 #include "relray/scene/memory_limit.h"
 
@@ -30,6 +30,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <memory>
 #include <system_error>
 #include <unistd.h>
 
@@ -183,17 +186,31 @@ bool lossy_allowed(const render::Channel& c) {
 
 } // namespace
 
-void write_exr(const render::Image& img, const std::filesystem::path& path, const WriteOptions& options) {
+namespace {
+
+// An image ready to be written: its header and a frame buffer over its channels (and the
+// HALF copies of the channels written as half).
+struct PreparedExr {
+  Imf::Header header;
+  Imf::FrameBuffer fb;
+  std::vector<std::vector<half>> halves;
+  int height = 0;
+};
+
+std::unique_ptr<PreparedExr> prepare_exr(const render::Image& img, const std::filesystem::path& path,
+                                         const WriteOptions& options) {
   check_exr_extension(path);
   if (img.width <= 0 || img.height <= 0 || img.channels.empty())
     throw IoError(path.string() + ": nothing to write (empty image)");
   const std::size_t npix = std::size_t(img.width) * std::size_t(img.height);
-  Imf::Header header(img.width, img.height);
+  auto p = std::make_unique<PreparedExr>();
+  p->header = Imf::Header(img.width, img.height);
+  p->height = img.height;
+  Imf::Header& header = p->header;
   header.compression() = to_imf(options.compression);
   // The HALF copies of the half_ok channels where asked; float channels are written from
   // their own storage (planar, so a slice is the channel's vector with a stride of one float).
-  std::vector<std::vector<half>> halves;
-  Imf::FrameBuffer fb;
+  Imf::FrameBuffer& fb = p->fb;
   try {
     for (const render::Attribute& a : img.attributes)
       add_attribute(header, a);
@@ -210,9 +227,9 @@ void write_exr(const render::Image& img, const std::filesystem::path& path, cons
         for (float v : c.data)
           check_id(v, c.name);
       if (options.half_aovs && c.half_ok && !c.integer) {
-        std::vector<half>& hv = halves.emplace_back(npix);
-        for (std::size_t p = 0; p < npix; ++p)
-          hv[p] = half(c.data[p]);
+        std::vector<half>& hv = p->halves.emplace_back(npix);
+        for (std::size_t i = 0; i < npix; ++i)
+          hv[i] = half(c.data[i]);
         header.channels().insert(c.name, Imf::Channel(Imf::HALF));
         fb.insert(c.name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(hv.data()), sizeof(half),
                                      sizeof(half) * std::size_t(img.width)));
@@ -228,15 +245,42 @@ void write_exr(const render::Image& img, const std::filesystem::path& path, cons
   } catch (const std::exception& e) { // an attribute name Imf refuses (empty, say)
     throw IoError(path.string() + ": " + e.what());
   }
+  return p;
+}
+
+void write_prepared(scene::OutputFile& f, const PreparedExr& p, int threads) {
+  ExrStream stream(f);
+  {
+    Imf::OutputFile out(stream, p.header, threads);
+    out.setFrameBuffer(p.fb);
+    out.writePixels(p.height);
+  } // the destructor writes the line-offset table
+  stream.rethrow_error();
+}
+
+} // namespace
+
+void write_exr(const render::Image& img, const std::filesystem::path& path, const WriteOptions& options) {
+  write_exrs({{&img, path}}, options);
+}
+
+void write_exrs(const std::vector<std::pair<const render::Image*, std::filesystem::path>>& files,
+                const WriteOptions& options) {
+  std::vector<std::unique_ptr<PreparedExr>> prepared;
+  for (const auto& [img, path] : files)
+    prepared.push_back(prepare_exr(*img, path, options));
   // OpenEXR compresses line blocks on its global thread pool; each block is compressed on
   // its own and the blocks are written in order, so the file does not depend on it.
   const int nt = options.threads > 1 ? options.threads : 0;
   if (nt > 0 && Imf::globalThreadCount() != nt) Imf::setGlobalThreadCount(nt);
-  write_file_atomically(path, [&](const std::filesystem::path& tmp) {
-    Imf::OutputFile out(tmp.c_str(), header, nt);
-    out.setFrameBuffer(fb);
-    out.writePixels(img.height);
-  });
+  try {
+    scene::AtomicFileSet set;
+    for (std::size_t i = 0; i < files.size(); ++i)
+      set.add(files[i].second, [&](scene::OutputFile& f) { write_prepared(f, *prepared[i], nt); });
+    set.commit();
+  } catch (const scene::FileError& e) {
+    throw IoError(e.what());
+  }
 }
 
 void check_writable(const std::filesystem::path& path) {
@@ -248,10 +292,11 @@ void check_writable(const std::filesystem::path& path) {
   const fs::path parent = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   if (fs::is_directory(parent, ec)) {
     // Probe with a real file: permissions, read-only mounts and quotas all show up here.
-    const fs::path probe = temp_path_for(path);
-    FILE* f = std::fopen(probe.c_str(), "wb");
-    if (!f) throw IoError(path.string() + ": cannot write in " + parent.string());
-    std::fclose(f);
+    const fs::path probe = scene::temp_path_for(path);
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0)
+      throw IoError(path.string() + ": cannot write in " + parent.string() + ": " + std::strerror(errno));
+    ::close(fd);
     fs::remove(probe, ec);
     return;
   }

@@ -3,7 +3,7 @@
 // section 4.4) or .gltf (the buffer embedded as a base64 data URI).
 #include "relray/io/gltf_export.h"
 
-#include "atomic_image.h"
+#include "file_output.h"
 #include "gltf_colour.h"
 #include "gltf_container.h"
 #include "gltf_geometry.h"
@@ -511,13 +511,7 @@ GltfExportStats export_gltf(const scene::Scene& scene, const std::filesystem::pa
   stats.json_bytes = json.size();
   stats.binary_bytes = bin.size();
   stats.file_bytes = bytes.size();
-  write_file_atomically(out, [&](const std::filesystem::path& tmp) {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw IoError("cannot open for writing: " + std::string(std::strerror(errno)));
-    f.write(bytes.data(), std::streamsize(bytes.size()));
-    f.close();
-    if (!f) throw IoError("cannot write: " + std::string(std::strerror(errno)));
-  });
+  write_file_atomically(out, [&](scene::OutputFile& f) { f.write(bytes); });
   return stats;
 }
 

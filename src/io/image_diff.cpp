@@ -1,6 +1,6 @@
 #include "relray/io/image_diff.h"
 
-#include "atomic_image.h"
+#include "file_output.h"
 #include "image_plugin.h"
 
 #include <algorithm>
@@ -351,11 +351,8 @@ void write_diff_image(const DiffResult& r, double full_scale, const std::filesys
     const auto level = (unsigned char)std::lround(255.0 * std::sqrt(std::abs(v)));
     rgb[3 * i + (v > 0 ? 0 : 2)] = level;
   }
-  const RelrayImagePlugin& plugin = image_plugin();
-  write_file_atomically(path, [&](const std::filesystem::path& tmp) {
-    if (const char* err = plugin.write_rgb8(tmp.c_str(), "png", r.width, r.height, rgb.data(), nullptr, 0))
-      throw IoError(err);
-  });
+  const std::string bytes = encode_image("png", r.width, r.height, rgb.data());
+  write_file_atomically(path, [&](scene::OutputFile& f) { f.write(bytes); });
 }
 
 } // namespace relray::io

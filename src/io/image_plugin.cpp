@@ -89,3 +89,19 @@ const RelrayImagePlugin& image_plugin() {
 }
 
 } // namespace relray::io
+
+namespace relray::io {
+
+std::string encode_image(const char* format, int width, int height, const unsigned char* rgb,
+                         const std::vector<RelrayPluginAttribute>& attributes) {
+  std::string bytes;
+  auto take = [](void* context, const unsigned char* data, std::size_t size) {
+    static_cast<std::string*>(context)->assign(reinterpret_cast<const char*>(data), size);
+  };
+  if (const char* err = image_plugin().encode_rgb8(format, width, height, rgb, attributes.data(),
+                                                   int(attributes.size()), take, &bytes))
+    throw IoError(err);
+  return bytes;
+}
+
+} // namespace relray::io

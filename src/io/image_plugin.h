@@ -10,9 +10,11 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
+#include <vector>
 
 // Bumped whenever the table below changes; a plugin of another version is refused.
-inline constexpr int kImagePluginVersion = 1;
+inline constexpr int kImagePluginVersion = 2;
 
 extern "C" {
 
@@ -27,12 +29,14 @@ struct RelrayPluginAttribute {
 
 struct RelrayImagePlugin {
   int version; // kImagePluginVersion
-  // Writes 8-bit interleaved RGB of width x height pixels to `path`, in the format that
-  // `format` names ("png", "jpeg", "tiff"), with the given metadata. Writes `path` itself:
-  // the caller passes a temporary name and renames it (io/atomic_image.h).
-  const char* (*write_rgb8)(const char* path, const char* format, int width, int height,
-                            const unsigned char* rgb, const RelrayPluginAttribute* attributes,
-                            int n_attributes);
+  // Encodes 8-bit interleaved RGB of width x height pixels in the format that `format`
+  // names ("png", "jpeg", "tiff"), with the given metadata, in memory, and hands the
+  // file's bytes to `emit(context, bytes, size)` once. The plugin writes no file: relray's
+  // one writer (scene/atomic_file.h) puts the bytes on disk, checking every write.
+  const char* (*encode_rgb8)(const char* format, int width, int height, const unsigned char* rgb,
+                             const RelrayPluginAttribute* attributes, int n_attributes,
+                             void (*emit)(void* context, const unsigned char* bytes, std::size_t size),
+                             void* context);
   // Calls `emit(context, view)` for each view of `display` in the OpenColorIO config file
   // `config`, in the config's order, after validating the config.
   const char* (*list_views)(const char* config, const char* display,
@@ -60,5 +64,10 @@ namespace relray::io {
 // the install prefix's lib/relray; a process that links the plugin (the test binary)
 // uses it directly. Throws IoError saying where it looked.
 const RelrayImagePlugin& image_plugin();
+
+// The file's bytes of an 8-bit RGB image in `format` ("png", "jpeg", "tiff"), encoded by
+// the plugin. Throws IoError with the plugin's message.
+std::string encode_image(const char* format, int width, int height, const unsigned char* rgb,
+                         const std::vector<RelrayPluginAttribute>& attributes = {});
 
 } // namespace relray::io

@@ -177,14 +177,25 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
                              "correlated multi-jittered (Kensler 2013), counter-based hash; the spp "
                              "samples as relray:replicas independently scrambled patterns"));
   a.push_back(Attribute::str("relray:plan", plan.describe()));
-  if (st.partial())
+  if (st.partial()) {
     // Written only for a frame stopped early (FrameControl::stop): a reader must not take
-    // it for a finished render. Tiles are rendered whole, with all their samples.
-    a.push_back(Attribute::str(
-        "relray:partial", "stopped early: " + std::to_string(st.pixels_rendered) + " of " +
-                              std::to_string(st.pixels_total) +
-                              " pixels rendered, in whole 16x16 tiles with all their samples; the "
-                              "other pixels are 0 (alpha 0, ids 0 = none), and relative_noise counts them"));
+    // it for a finished render. The stop comes between batches of samples, so a pixel may
+    // hold fewer than spp: the spp channel gives each pixel's count.
+    std::uint64_t started = 0, samples = 0;
+    for (std::uint32_t n : st.samples_reached) {
+      started += n > 0 ? 1 : 0;
+      samples += n;
+    }
+    a.push_back(Attribute::str("relray:partial",
+                               "stopped early: " + std::to_string(st.pixels_rendered) + " of " +
+                                   std::to_string(st.pixels_total) + " pixels have all " +
+                                   std::to_string(options.spp) + " samples, " +
+                                   std::to_string(started - std::min(started, st.pixels_rendered)) +
+                                   " have fewer (" + std::to_string(samples) +
+                                   " samples in all); the channel spp gives each pixel's samples. A pixel's "
+                                   "value is the mean of its samples; pixels without samples are 0 (alpha 0, "
+                                   "ids 0 = none), and relative_noise counts them"));
+  }
   a.push_back(Attribute::real("relray:relative_noise", st.relative_noise));
   a.push_back(Attribute::str(
       "relray:noise_definition",

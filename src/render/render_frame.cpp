@@ -21,6 +21,13 @@ namespace {
 constexpr int kTile = 16;
 const CentreSample kNoCentre{}; // what a film without centre-ray AOVs commits
 
+// How far a tile got: its first `full_pixels` pixels (row-major) have all their samples,
+// the next one `partial_samples` (when stopped during it), the rest none.
+struct TileReach {
+  std::uint32_t full_pixels = 0;
+  std::uint32_t partial_samples = 0;
+};
+
 struct Counters {
   IntegratorCounters in;
   std::uint64_t nonfinite = 0, clamped = 0, aberrations = 0, dopplers = 0;
@@ -34,8 +41,21 @@ struct FrameContext {
   const camera::Projection& projection;
   Film& film;
   Integrator integrator;
-  bool aberrate;       // inverse-aberrate primary rays
-  bool doppler_factor; // D per sample (Doppler or searchlight on, observer moving)
+  bool aberrate;               // inverse-aberrate primary rays
+  bool doppler_factor;         // D per sample (Doppler or searchlight on, observer moving)
+  const FrameControl* control; // nullptr: the frame cannot be stopped
+
+  // FrameControl::stop, read between sample batches (so that a render stops within one
+  // batch of 128 samples at any spp, not after a whole tile).
+  bool stopped() const { return control && control->stop.load(std::memory_order_relaxed); }
+
+  // Commits pixels [from, npix) of the tile (row-major from x0, y0) empty: 0, alpha 0, ids 0.
+  void commit_empty(int x0, int y0, int x1, std::uint32_t from, std::uint32_t npix) const {
+    const int tw = x1 - x0;
+    for (std::uint32_t i = from; i < npix; ++i)
+      film.commit(x0 + int(i % std::uint32_t(tw)), y0 + int(i / std::uint32_t(tw)), PixelEstimate{},
+                  CentreSample{});
+  }
 
   // World direction and D of an S' direction, as the plan says.
   relativity::AberratedDirection to_world(const glm::dvec3& d_obs, Counters& c) const {
@@ -149,8 +169,8 @@ struct FrameContext {
   // pixel-centre AOVs. The samples go to the integrator in batches (primary and shadow
   // rays in Embree packets) and are added to each pixel in sample order, as one ray at a
   // time would add them. Writes only the tile's pixels, so tiles can run in any order.
-  void tile(int x0, int y0, int x1, int y1, std::uint64_t seed, const ReplicatedPattern& sampler, Counters& c,
-            Batch& b) const {
+  TileReach tile(int x0, int y0, int x1, int y1, std::uint64_t seed, const ReplicatedPattern& sampler,
+                 Counters& c, Batch& b) const {
     const bool centre_ray = film.needs_centre_ray();
     const std::uint32_t per_replica = sampler.size(), spp = per_replica * sampler.replicas();
     const CryptomatteFilm* crypto = film.cryptomatte();
@@ -164,6 +184,20 @@ struct FrameContext {
     PixelEstimate e;                               // of the pixel being added to
     std::uint32_t pattern = 0, scramble = 0;       // the pixel's pattern, its current replica's scramble
     while (next_pixel < npix) {
+      if (stopped()) {
+        // The pixel under way keeps the samples it has (its mean is theirs; render_frame
+        // states its count), the rest of the tile is empty.
+        TileReach reach{next_pixel, next_sample};
+        if (next_sample > 0) {
+          if (crypto) crypto->commit(size_t(py) * size_t(film.width()) + size_t(px), ids);
+          CentreSample cs;
+          if (centre_ray) centre(px, py, cs, c);
+          film.commit(px, py, e, cs);
+          ++next_pixel;
+        }
+        commit_empty(x0, y0, x1, next_pixel, npix);
+        return reach;
+      }
       b.entries.clear();
       b.fx.clear();
       b.fy.clear();
@@ -216,17 +250,23 @@ struct FrameContext {
         e = PixelEstimate{};
       }
     }
+    return {npix, 0};
   }
 
   // tile() at one sample per pixel without centre-ray AOVs: the same pixels, with the
   // batch's pixels implicit (whole tile rows, kBatch / tile width at a time) and each pixel's
   // sample added and committed at once.
-  void tile_one_sample(int x0, int y0, int x1, int y1, std::uint64_t seed, Counters& c, Batch& b) const {
+  TileReach tile_one_sample(int x0, int y0, int x1, int y1, std::uint64_t seed, Counters& c, Batch& b) const {
     const int tw = x1 - x0;
     const int rows = std::max(1, int(kBatch) / tw);
     const size_t W = size_t(film.width());
     const CmjPattern cmj(1);
     for (int yb = y0; yb < y1; yb += rows) {
+      if (stopped()) {
+        const std::uint32_t done = std::uint32_t(yb - y0) * std::uint32_t(tw);
+        commit_empty(x0, y0, x1, done, std::uint32_t(tw) * std::uint32_t(y1 - y0));
+        return {done, 0};
+      }
       const int ye = std::min(y1, yb + rows);
       const size_t ns = size_t(tw) * size_t(ye - yb);
       b.fx.resize(ns);
@@ -252,12 +292,13 @@ struct FrameContext {
           }
         }
     }
+    return {std::uint32_t(tw) * std::uint32_t(y1 - y0), 0};
   }
 
   // One pixel, one ray at a time, with a spectral image only (it needs each sample's terms,
   // not only their XYZ). The box-filtered mean of spp samples, its standard error, and the
   // pixel-centre AOVs. Writes only this pixel, so tiles can run in any order.
-  void pixel(int x, int y, std::uint64_t seed, const ReplicatedPattern& sampler, Counters& c) const {
+  std::uint32_t pixel(int x, int y, std::uint64_t seed, const ReplicatedPattern& sampler, Counters& c) const {
     const std::uint32_t spp = sampler.size() * sampler.replicas();
     const size_t p = size_t(y) * size_t(film.width()) + size_t(x);
     const std::uint32_t pattern = pixel_pattern(seed, p);
@@ -267,7 +308,9 @@ struct FrameContext {
     std::vector<double> spectrum_sum(sf->size(), 0.0), sample;
     const CryptomatteFilm* crypto = film.cryptomatte();
     CryptoPixel px;
-    for (std::uint32_t s = 0; s < spp; ++s) {
+    std::uint32_t s = 0;
+    for (; s < spp; ++s) {
+      if (s % kBatch == 0 && stopped()) break; // as often as the batched loop looks
       const glm::dvec2 u = sampler.sample(s, pattern);
       const bool replica_end = (s + 1) % sampler.size() == 0;
       const std::optional<glm::dvec3> d = projection.direction(x + u.x, y + u.y);
@@ -299,6 +342,7 @@ struct FrameContext {
     if (film.needs_centre_ray()) centre(x, y, cs, c);
     film.commit(x, y, e, cs, &spectrum_sum);
     if (crypto) crypto->commit(p, px);
+    return s;
   }
 
   void centre(int x, int y, CentreSample& cs, Counters& c) const {
@@ -343,7 +387,8 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
                          film,
                          Integrator(scene),
                          moving && fx.aberration,
-                         moving && (fx.doppler || fx.searchlight)};
+                         moving && (fx.doppler || fx.searchlight),
+                         opt.control};
 
   const ReplicatedPattern sampler(opt.spp, opt.replicas);
   const int W = film.width(), H = film.height();
@@ -354,6 +399,8 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, clamped{0}, aberrations{0},
       dopplers{0}, spectral{0}, rendered{0}, cryptomatte{0};
   FrameControl* control = opt.control;
+  // Where each tile got, kept only for a frame that can be stopped (RenderStats::samples_reached).
+  std::vector<TileReach> reaches(control ? size_t(tiles_x) * size_t(tiles_y) : 0);
 
   const auto t0 = std::chrono::steady_clock::now();
   tbb::task_arena arena(threads);
@@ -364,22 +411,32 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
       for (int tile = r.begin(); tile != r.end(); ++tile) {
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
         const int x1 = std::min(x0 + kTile, W), y1 = std::min(y0 + kTile, H);
-        if (control && control->stop.load(std::memory_order_relaxed)) {
+        TileReach reach;
+        if (ctx.stopped()) {
           // Stopped: the tile is committed empty, so that its pixels are defined (0).
-          for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x)
-              film.commit(x, y, PixelEstimate{}, CentreSample{});
-          continue;
+          ctx.commit_empty(x0, y0, x1, 0, std::uint32_t(x1 - x0) * std::uint32_t(y1 - y0));
+        } else if (film.spectral()) {
+          const std::uint32_t tw = std::uint32_t(x1 - x0), npix = tw * std::uint32_t(y1 - y0);
+          reach.full_pixels = npix;
+          for (std::uint32_t i = 0; i < npix; ++i) {
+            if (ctx.stopped()) {
+              reach.full_pixels = i;
+              ctx.commit_empty(x0, y0, x1, i, npix);
+              break;
+            }
+            const std::uint32_t got = ctx.pixel(x0 + int(i % tw), y0 + int(i / tw), opt.seed, sampler, c);
+            if (got < opt.spp) { // stopped during the pixel
+              reach = {i, got};
+              ctx.commit_empty(x0, y0, x1, i + 1, npix);
+              break;
+            }
+          }
+        } else {
+          reach = ctx.tile(x0, y0, x1, y1, opt.seed, sampler, c, batch);
         }
-        if (film.spectral())
-          for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x)
-              ctx.pixel(x, y, opt.seed, sampler, c);
-        else
-          ctx.tile(x0, y0, x1, y1, opt.seed, sampler, c, batch);
-        const std::uint64_t n = std::uint64_t(x1 - x0) * std::uint64_t(y1 - y0);
-        rendered += n;
-        if (control) control->pixels_done.fetch_add(n, std::memory_order_relaxed);
+        if (!reaches.empty()) reaches[size_t(tile)] = reach;
+        rendered += reach.full_pixels;
+        if (control) control->pixels_done.fetch_add(reach.full_pixels, std::memory_order_relaxed);
       }
       // Integer sums: the totals do not depend on how TBB split the work.
       primary += c.in.primary;
@@ -409,6 +466,20 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   st.threads = threads;
   st.pixels_rendered = rendered;
   st.pixels_total = std::uint64_t(W) * std::uint64_t(H);
+  if (st.partial()) {
+    st.samples_reached.assign(size_t(st.pixels_total), 0);
+    for (int t = 0; t < tiles_x * tiles_y; ++t) {
+      const TileReach& rch = reaches[size_t(t)];
+      const int x0 = (t % tiles_x) * kTile, y0 = (t / tiles_x) * kTile, tw = std::min(x0 + kTile, W) - x0;
+      const std::uint32_t npix = std::uint32_t(tw) * std::uint32_t(std::min(y0 + kTile, H) - y0);
+      auto at = [&](std::uint32_t i) {
+        return size_t(y0 + int(i / std::uint32_t(tw))) * size_t(W) + size_t(x0) + i % std::uint32_t(tw);
+      };
+      for (std::uint32_t i = 0; i < rch.full_pixels; ++i)
+        st.samples_reached[at(i)] = opt.spp;
+      if (rch.full_pixels < npix) st.samples_reached[at(rch.full_pixels)] = rch.partial_samples;
+    }
+  }
   return st;
 }
 

@@ -49,6 +49,13 @@ RenderResult render_observer(const PreparedScene& scene, const camera::Observer&
   r.stats.clamped_values = out.clamped_values;
   r.image = std::move(out.image);
   r.image.attributes = make_metadata(scene, observer, projection, r.plan, r.stats, options, reproducible);
+  if (r.stats.partial()) {
+    // The samples each pixel of a stopped frame holds (exact integers in float32: spp is
+    // at most 2^24, scene/limits.h).
+    Channel spp{"spp", std::vector<float>(r.stats.samples_reached.begin(), r.stats.samples_reached.end()),
+                true};
+    r.image.channels.push_back(std::move(spp));
+  }
   if (out.spectral) {
     r.spectral = std::move(out.spectral);
     std::vector<Attribute> layout = std::move(r.spectral->attributes);

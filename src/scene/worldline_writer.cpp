@@ -1,5 +1,5 @@
 // Writing `relray-worldline/1` CSV files (worldline_file.h; docs/worldlines.md).
-#include "relray/scene/text_output.h"
+#include "relray/scene/atomic_file.h"
 #include "relray/scene/worldline_file.h"
 
 #include <charconv>
@@ -65,8 +65,11 @@ void write_worldline_file(const std::filesystem::path& file,
     throw WorldlineFileError(std::string("refusing to write a worldline file the reader rejects: ") +
                              e.what());
   }
-  const std::string err = write_text_file_atomically(file, text);
-  if (!err.empty()) throw WorldlineFileError(name + ": cannot write the worldline file: " + err);
+  try {
+    write_text_file(file, text);
+  } catch (const FileError& e) {
+    throw WorldlineFileError(e.what());
+  }
 }
 
 } // namespace relray::scene

@@ -414,8 +414,10 @@ TEST(GltfExport, RelrayExtrasAreCheckedLikeTheSceneFile) {
 TEST(GltfExport, ErrorsAreOneLineAndLeaveNoFile) {
   const std::filesystem::path d = test_dir("gltf_export_errors");
   const std::string scene = q(kSource + "/scenes/default.json");
+  // A wrong extension is a command-line error (exit 2); a missing scene or a folder that
+  // cannot be written an input or runtime error (exit 1).
   const auto one_line = [](const RunResult& r, const std::string& names) {
-    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(r.exit_code, names == "scene.obj" ? 2 : 1) << r.output;
     EXPECT_EQ(r.output.rfind("relray: error: ", 0), 0u) << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     EXPECT_NE(r.output.find(names), std::string::npos) << r.output;

@@ -293,7 +293,7 @@ TEST(Interrupt, CtrlCWritesTheFinishedTilesMarkedPartial) {
     const Exr e = read_exr(dir / "slow.exr");
     EXPECT_EQ(e.width, 640);
     const std::string partial = e.spec.get_string_attribute("relray:partial");
-    EXPECT_NE(partial.find("pixels rendered"), std::string::npos) << partial;
+    EXPECT_NE(partial.find("pixels have all"), std::string::npos) << partial;
     EXPECT_EQ(e.spec.get_string_attribute("relray:interrupted_by"), "SIGINT");
     // Finished tiles hold light, the others are 0 with object_id 0 (none) and alpha 0.
     size_t lit = 0, empty = 0;
@@ -347,7 +347,13 @@ TEST(Interrupt, SignalsAtAnyMomentLeaveNoTemporaryOrTruncatedFile) {
     if (std::filesystem::exists(dir / "big.exr")) {
       const Exr e = read_exr(dir / "big.exr");
       EXPECT_EQ(e.width, 1024) << k;
-      if (code != 0 && c.output().find("complete image") == std::string::npos) {
+      // A signal during the final write lets the write finish (the image is complete,
+      // not partial) and still exits 128 + signal.
+      const bool during_write = c.output().find("they are complete") != std::string::npos;
+      if (during_write) {
+        EXPECT_EQ(e.spec.find_attribute("relray:partial"), nullptr) << k << ": " << c.output();
+      }
+      if (code != 0 && c.output().find("complete image") == std::string::npos && !during_write) {
         EXPECT_NE(e.spec.find_attribute("relray:partial"), nullptr) << k << ": " << c.output();
       }
     }

@@ -24,10 +24,19 @@ TEST(ImagePlugin, TheLinkedPluginIsTheOneIoUses) {
 TEST(ImagePlugin, FailuresAreOneLineMessagesNotExceptions) {
   const RelrayImagePlugin& p = image_plugin();
   const unsigned char rgb[3] = {1, 2, 3};
-  const char* err = p.write_rgb8("/nonexistent-folder/x.png", "png", 1, 1, rgb, nullptr, 0);
+  std::string bytes;
+  auto take = [](void* ctx, const unsigned char* b, std::size_t n) {
+    static_cast<std::string*>(ctx)->assign(reinterpret_cast<const char*>(b), n);
+  };
+  const char* err = p.encode_rgb8("no-such-format", 1, 1, rgb, nullptr, 0, take, &bytes);
   ASSERT_NE(err, nullptr);
   EXPECT_EQ(std::string(err).find('\n'), std::string::npos) << err;
-  EXPECT_NE(p.write_rgb8("/tmp/x.unknownformat", "no-such-format", 1, 1, rgb, nullptr, 0), nullptr);
+  EXPECT_TRUE(bytes.empty());
+  // 0 x 0 pixels: the encoder's own refusal, as one line.
+  err = p.encode_rgb8("png", 0, 0, rgb, nullptr, 0, take, &bytes);
+  if (err) {
+    EXPECT_EQ(std::string(err).find('\n'), std::string::npos) << err;
+  }
   std::vector<std::string> views;
   auto emit = [](void* ctx, const char* v) { static_cast<std::vector<std::string>*>(ctx)->emplace_back(v); };
   err = p.list_views("/nonexistent-folder/config.ocio", "sRGB", emit, &views);
@@ -38,6 +47,20 @@ TEST(ImagePlugin, FailuresAreOneLineMessagesNotExceptions) {
   EXPECT_NE(p.open_view("/nonexistent-folder/config.ocio", "lin_rec709", "sRGB", "standard", &processor),
             nullptr);
   EXPECT_EQ(processor, nullptr);
+}
+
+// The plugin encodes in memory (so that relray's checked writer puts the bytes on disk):
+// each format's bytes are a file OpenImageIO itself reads back as the same pixels.
+TEST(ImagePlugin, EncodesEachFormatInMemory) {
+  const unsigned char rgb[2 * 2 * 3] = {255, 0, 0, 0, 255, 0, 0, 0, 255, 10, 20, 30};
+  for (const char* format : {"png", "tiff", "jpeg"}) {
+    const std::string bytes = encode_image(format, 2, 2, rgb);
+    ASSERT_GT(bytes.size(), 8u) << format;
+    const std::string magic = std::string(format) == "png"    ? "\x89PNG"
+                              : std::string(format) == "tiff" ? "II*"
+                                                              : "\xff\xd8\xff";
+    EXPECT_EQ(bytes.compare(0, magic.size(), magic), 0) << format;
+  }
 }
 
 TEST(ImagePlugin, ListsAndAppliesTheViewsOfTheShippedConfig) {

@@ -8,6 +8,8 @@
 
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace relray::io {
 
@@ -30,7 +32,7 @@ inline WriteOptions write_options(const scene::OutputDesc& out, int threads) {
   return WriteOptions{out.compression, out.half_aovs, threads};
 }
 
-// Writes atomically: the image goes to a temporary file beside `path`, which is renamed
+// Writes atomically (scene/atomic_file.h): the image goes to a temporary file beside `path`, renamed
 // over `path` only once it is complete, so a failed or interrupted write never leaves a
 // partial file. Creates missing parent folders. Throws IoError naming the file, also for a
 // lossy compression with any channel other than R, G, B, A (AOVs and ids stay lossless).
@@ -38,6 +40,11 @@ void write_exr(const render::Image& image, const std::filesystem::path& path, co
 inline void write_exr(const render::Image& image, const std::filesystem::path& path, int threads = 1) {
   write_exr(image, path, WriteOptions{scene::ExrCompression::Zip, false, threads});
 }
+// Several images that belong together (a render's spectral and RGB EXRs): every file is
+// written to its temporary first, then all are renamed in the order given, so the last
+// file's presence means the whole set was written (scene/atomic_file.h).
+void write_exrs(const std::vector<std::pair<const render::Image*, std::filesystem::path>>& files,
+                const WriteOptions& options);
 
 // Fails early, before a long render, if `path` cannot be written: creates missing parent
 // folders and creates and removes a probe file beside it. Throws IoError naming the file.

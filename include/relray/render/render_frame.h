@@ -21,7 +21,8 @@ namespace relray::render {
 // Lets a caller watch a frame and stop it early (the CLI's progress bar and Ctrl-C).
 // Both members are lock-free atomics, so a signal handler may set `stop`.
 struct FrameControl {
-  // Once set, no further tile starts; tiles under way finish. Pixels of tiles that never
+  // Once set, the render stops at the next batch of samples (at most 128 samples per
+  // thread later, at any spp): the pixel under way keeps the samples it has, pixels not
   // started are committed empty (like pixels without a ray: 0, alpha 0, ids 0).
   std::atomic<bool> stop{false};
   std::atomic<std::uint64_t> pixels_done{0}; // pixels whose samples are all in the film
@@ -58,6 +59,9 @@ struct RenderStats {
   std::uint64_t pixels_rendered = 0;
   std::uint64_t pixels_total = 0;
   bool partial() const { return pixels_rendered < pixels_total; }
+  // Of a partial frame only: each pixel's samples (row-major), spp for a finished pixel,
+  // fewer for one stopped during its samples, 0 for one not started. Empty otherwise.
+  std::vector<std::uint32_t> samples_reached;
   // Estimated Monte Carlo error (Film::relative_noise); negative when there is none.
   double relative_noise = -1.0;
   int threads = 0;
