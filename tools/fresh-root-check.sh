@@ -100,7 +100,9 @@ git -C "$repo" archive --format=tar "$ref" | tar -xf - -C "$root/relray"
 say "exported $(git -C "$repo" rev-parse --short "$ref") into $root/relray"
 
 in_root() {
-  chroot "$root" /usr/bin/env -i HOME=/root LANG=C.UTF-8 TERM=dumb CI="${CI:-}" \
+  # RELRAY_REQUIRE_TMPFS=1: the full-disk tests (they mount a tmpfs) fail rather than
+  # skip if they cannot mount one here, so CI cannot pass with them silently skipped.
+  chroot "$root" /usr/bin/env -i HOME=/root LANG=C.UTF-8 TERM=dumb CI="${CI:-}" RELRAY_REQUIRE_TMPFS=1 \
     PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
     /bin/bash -c "cd /relray && $1"
 }

@@ -27,7 +27,8 @@ const std::string kSmall = " --set camera.resolution=[64,36] --spp 2";
 class FullDisk : public ::testing::Test {
 protected:
   void SetUp() override {
-    base_ = test_dir("full_disk");
+    // One folder per test: ctest runs them in parallel.
+    base_ = test_dir(std::string("full_disk_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     full_ = base_ / "full";
     std::filesystem::create_directories(full_);
     if (::mount("tmpfs", full_.c_str(), "tmpfs", 0, "size=256k,mode=0777") != 0) {
