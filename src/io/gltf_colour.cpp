@@ -36,7 +36,9 @@ double luminance(const glm::dvec3& rgb) { return 0.2126 * rgb.r + 0.7152 * rgb.g
 glm::dvec3 reflectance_rgb(const scene::SpectrumDesc& s) {
   if (s.smooth)
     if (const auto g = s.smooth->constant_value()) return glm::dvec3(std::clamp(*g, 0.0, 1.0));
-  static const spectral::SpectrumPtr d65 = spectral::rgb_illuminant_spectrum(glm::dvec3(1.0));
+  // Under D65: the illuminant of the reflectance fit, so that the colour is the one the
+  // fit would give back.
+  static const spectral::SpectrumPtr d65 = spectral::cie_d65_spectrum();
   const double white = integrate([](double l) { return d65->value(l); }).y;
   glm::dvec3 xyz(0.0);
   if (s.smooth) {

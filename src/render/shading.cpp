@@ -195,8 +195,8 @@ ShadingModel prepare_shading(const scene::Scene& sc, const SpectralSensor& senso
         pm.per_hit_emission = true;
         pm.emission_colour.factor = e.factor;
         pm.emission_colour.texture = bound(e.texture);
-        // White's RGB radiance is D65 alone (its upsampling is flat 1): the per-hit
-        // chromaticity multiplies it as rho.
+        // White's RGB radiance is the RGB white alone (its upsampling is flat 1): the
+        // per-hit chromaticity multiplies it as rho.
         pm.emission.smooth = spectral::rgb_radiance_spectrum(glm::dvec3(e.luminance));
       } else {
         pm.emission = emission_term(e.spectrum, 1.0);

@@ -3,6 +3,7 @@
 // is XYZ, which has the same root, and the damping keeps steps bounded near the boundary).
 #include "rgb_fit.h"
 
+#include "relray/spectral/blackbody.h"
 #include "relray/spectral/cmf.h"
 #include "relray/spectral/colour.h"
 #include "relray/spectral/data_path.h"
@@ -71,10 +72,44 @@ FitData make_fit_data() {
     const double l = cmf.first_nm() + double(i) * cmf.step_nm();
     const double trap = (i == 0 || i + 1 == n) ? 0.5 : 1.0;
     d.weights.push_back(trap * d65.at(l) * cmf.samples()[i]);
+    d.cmf_weights.push_back(trap * cmf.samples()[i]);
     d.t.push_back((l - kFitFirstNm) / kFitSpanNm);
     y += d.weights.back().y;
   }
   d.white_y_nm = y;
+  // The RGB white (RgbWhiteSpectrum): Planck at D65's correlated colour temperature with the
+  // smooth correction whose coefficients give D65's XYZ. F(a) = sum_i w_i cmf_i B_i exp(g_i(a))
+  // is nearly linear in a (|g| is a few per cent): Newton from a = 0 converges in a few steps.
+  glm::dvec3 target(0.0);
+  std::vector<double> planck(n);
+  std::vector<std::array<double, 3>> basis(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double l = (cmf.first_nm() + double(i) * cmf.step_nm()) * 1e-9;
+    target += d.cmf_weights[i] * d65.at(l * 1e9);
+    planck[i] = planck_radiance(l, kRgbWhiteTemperatureK);
+    basis[i] = RgbWhiteSpectrum::basis(l);
+  }
+  double planck_y = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    planck_y += d.cmf_weights[i].y * planck[i];
+  const double scale = y / planck_y;
+  std::array<double, 3> a{0.0, 0.0, 0.0};
+  for (int it = 0; it < 50; ++it) {
+    glm::dvec3 f(0.0);
+    glm::dmat3 jac(0.0); // columns: d F / d a_k
+    for (std::size_t i = 0; i < n; ++i) {
+      const double g = a[0] * basis[i][0] + a[1] * basis[i][1] + a[2] * basis[i][2];
+      const glm::dvec3 v = d.cmf_weights[i] * (scale * planck[i] * std::exp(g));
+      f += v;
+      for (int k = 0; k < 3; ++k)
+        jac[k] += v * basis[i][size_t(k)];
+    }
+    const glm::dvec3 step = glm::inverse(jac) * (target - f);
+    for (int k = 0; k < 3; ++k)
+      a[size_t(k)] += step[k];
+    if (glm::length(target - f) < 1e-13 * glm::length(target)) break;
+  }
+  d.white = std::make_shared<RgbWhiteSpectrum>(scale, a);
   for (glm::dvec3& w : d.weights)
     w /= y;
   d.xyz_to_rgb = xyz_to_rec709_matrix();
@@ -92,6 +127,18 @@ SigmoidPolynomial to_nm(const Coefficients& c) {
 
 const FitData& FitData::shared() {
   static const FitData d = make_fit_data(); // thread-safe initialisation (C++11)
+  return d;
+}
+
+const FitData& FitData::under_white() {
+  static const FitData d = [] {
+    FitData w = shared();
+    // The same sums with the RGB white in place of D65; its Y sum is D65's (white_y_nm), so
+    // rho = 1 still has Y = 1, and its XYZ is D65's, so white is still (1, 1, 1).
+    for (std::size_t i = 0; i < w.weights.size(); ++i)
+      w.weights[i] = w.cmf_weights[i] * (w.white->value((w.first_nm + double(i)) * 1e-9) / w.white_y_nm);
+    return w;
+  }();
   return d;
 }
 

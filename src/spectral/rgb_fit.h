@@ -30,8 +30,16 @@ struct FitData {
   glm::dmat3 xyz_to_rgb, rgb_to_xyz;
   double white_y_nm = 0.0; // sum of trapezoid x D65 x ybar over the 1 nm grid, before normalising
   std::shared_ptr<const TabulatedSpectrum> d65; // the same table, zero outside 300-780 nm
+  // trapezoid weight x (xbar, ybar, zbar)(l_i), not normalised (for sums of other spectra)
+  std::vector<glm::dvec3> cmf_weights;
+  // The white of RGB lights and emitters (rgb_upsampling.h, rgb_white_spectrum): B(lambda,
+  // 6504 K) scaled so that its sum of trapezoid x ybar equals white_y_nm, D65's.
+  SpectrumPtr white;
 
   static const FitData& shared(); // loads data/cie_d65_5nm.csv and the CIE 1931 table once
+  // The same fit with the RGB white as the illuminant (weights from `white`): the colour
+  // an emitter of spectrum rho x white has at rest (rgb_upsampling.h, fit_rgb_emission).
+  static const FitData& under_white();
 
   // XYZ of S(x(t)) and its Jacobian columns d XYZ / d (a, b, c).
   glm::dvec3 xyz(const Coefficients& c, glm::dmat3* jacobian) const;

@@ -4,6 +4,7 @@
 
 #include "rgb_fit.h"
 
+#include "relray/spectral/blackbody.h"
 #include "relray/spectral/constants.h"
 
 #include <algorithm>
@@ -62,12 +63,13 @@ double SigmoidPolynomial::log_value(double lambda_nm) const {
   return -std::log(2.0) - 2.0 * std::log(a) - std::log(2.0); // h = a to rounding: 1 / (4 a^2)
 }
 
-SigmoidPolynomial fit_rgb_reflectance(glm::dvec3 rgb) {
+namespace {
+
+SigmoidPolynomial fit_under(const detail::FitData& d, const glm::dvec3& rgb) {
   for (int k = 0; k < 3; ++k)
     if (!(rgb[k] >= 0.0 && rgb[k] <= 1.0))
       throw std::invalid_argument("an RGB reflectance needs components in [0, 1]");
   if (rgb.x == rgb.y && rgb.y == rgb.z) return {0.0, 0.0, inverse_sigmoid(rgb.x)};
-  const detail::FitData& d = detail::FitData::shared();
   // Continuation from grey 0.5 (all coefficients 0 give rho = 1/2 exactly) to the target:
   // each step starts from the previous solution, so Levenberg-Marquardt stays in the basin
   // of the solution while the coefficients grow toward the boundary colours.
@@ -81,6 +83,11 @@ SigmoidPolynomial fit_rgb_reflectance(glm::dvec3 rgb) {
   return detail::to_nm(c);
 }
 
+} // namespace
+
+SigmoidPolynomial fit_rgb_reflectance(glm::dvec3 rgb) { return fit_under(detail::FitData::shared(), rgb); }
+SigmoidPolynomial fit_rgb_emission(glm::dvec3 rgb) { return fit_under(detail::FitData::under_white(), rgb); }
+
 glm::dvec3 reflectance_rec709(const SigmoidPolynomial& p) {
   const detail::FitData& d = detail::FitData::shared();
   glm::dvec3 xyz(0.0);
@@ -89,13 +96,50 @@ glm::dvec3 reflectance_rec709(const SigmoidPolynomial& p) {
   return d.xyz_to_rgb * xyz;
 }
 
+std::array<double, 3> RgbWhiteSpectrum::basis(double lambda_m) {
+  // Near the lobes of zbar, ybar and xbar (rgb_upsampling.h).
+  const double nm = lambda_m * 1e9;
+  const auto g = [nm](double mu, double sigma) {
+    const double u = (nm - mu) / sigma;
+    return std::exp(-0.5 * u * u);
+  };
+  return {g(450.0, 25.0), g(550.0, 40.0), g(610.0, 35.0)};
+}
+double RgbWhiteSpectrum::correction(double lambda_m, const std::array<double, 3>& a) {
+  const std::array<double, 3> b = basis(lambda_m);
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+double RgbWhiteSpectrum::value(double lambda_m) const {
+  const double b = planck_radiance(lambda_m, kRgbWhiteTemperatureK);
+  // Where B underflows (far in the ultraviolet) the scale may still make the product an
+  // ordinary number: in logarithms there, as PlanckSpectrum does.
+  if (b < std::numeric_limits<double>::min() && lambda_m > 0.0) return std::exp(log_value(lambda_m));
+  return scale_ * b * std::exp(correction(lambda_m, a_));
+}
+double RgbWhiteSpectrum::log_value(double lambda_m) const {
+  return std::log(scale_) + log_planck_radiance(lambda_m, kRgbWhiteTemperatureK) + correction(lambda_m, a_);
+}
+std::string RgbWhiteSpectrum::describe() const {
+  std::ostringstream s;
+  s.precision(6);
+  s << "rgb white (planck T=6504 K, scale " << scale_ << ", times exp of (" << a_[0] << ", " << a_[1] << ", "
+    << a_[2] << ") . Gaussians at 450, 550, 610 nm (sigma 25, 40, 35 nm): D65's XYZ at rest)";
+  return s.str();
+}
+SpectrumPtr RgbWhiteSpectrum::scaled(double k) const {
+  return std::make_shared<RgbWhiteSpectrum>(scale_ * k, a_);
+}
+
+SpectrumPtr rgb_white_spectrum() { return detail::FitData::shared().white; }
+SpectrumPtr cie_d65_spectrum() { return detail::FitData::shared().d65; }
+
 namespace {
-// The chromaticity's reflectance times D65, scaled by k.
-SpectrumPtr chroma_times_d65(const glm::dvec3& rgb, double k) {
+
+// The chromaticity rgb / max(rgb) fitted under the RGB white (fit_rgb_emission).
+std::shared_ptr<const RgbReflectanceSpectrum> chromaticity(const glm::dvec3& rgb) {
   const double m = std::max({rgb.x, rgb.y, rgb.z});
   const glm::dvec3 chroma = rgb / m;
-  auto reflectance = std::make_shared<RgbReflectanceSpectrum>(fit_rgb_reflectance(chroma), chroma);
-  return std::make_shared<ProductSpectrum>(reflectance, detail::FitData::shared().d65, k);
+  return std::make_shared<RgbReflectanceSpectrum>(fit_rgb_emission(chroma), chroma);
 }
 
 void check_rgb_power(const glm::dvec3& rgb) {
@@ -109,16 +153,24 @@ SpectrumPtr rgb_illuminant_spectrum(glm::dvec3 rgb) {
   check_rgb_power(rgb);
   if (!(std::max({rgb.x, rgb.y, rgb.z}) > 0.0))
     throw std::invalid_argument("an RGB light needs a component > 0");
-  return chroma_times_d65(rgb, 1.0);
+  return std::make_shared<ProductSpectrum>(chromaticity(rgb), detail::FitData::shared().white, 1.0);
 }
 
 SpectrumPtr rgb_radiance_spectrum(glm::dvec3 rgb) {
   check_rgb_power(rgb);
   const double m = std::max({rgb.x, rgb.y, rgb.z});
   if (m == 0.0) return std::make_shared<ConstantSpectrum>(0.0);
-  // Y = K_m integral ybar k rho D65 d lambda (lambda in m) = k K_m 1e-9 white_y_nm Y_fit(chroma),
-  // and the fit gives Y_fit(chroma) = Y(rgb) / m, so k = m / (K_m 1e-9 white_y_nm).
-  return chroma_times_d65(rgb, m / (kLuminousEfficacy * kNanometre * detail::FitData::shared().white_y_nm));
+  const detail::FitData& d = detail::FitData::shared();
+  const auto rho = chromaticity(rgb);
+  // Y = K_m sum_i w_i ybar_i k rho(l_i) W(l_i) 1 nm (l in m: the 1e-9): k so that this is the
+  // colour's luminance (the second row of rgb_to_xyz, 0.2126 r + 0.7152 g + 0.0722 b).
+  double y_nm = 0.0;
+  for (std::size_t i = 0; i < d.cmf_weights.size(); ++i) {
+    const double l = (d.first_nm + double(i)) * 1e-9;
+    y_nm += d.cmf_weights[i].y * rho->value(l) * d.white->value(l);
+  }
+  const double luminance = (d.rgb_to_xyz * rgb).y;
+  return std::make_shared<ProductSpectrum>(rho, d.white, luminance / (kLuminousEfficacy * kNanometre * y_nm));
 }
 
 double RgbReflectanceSpectrum::log_value(double lambda_m) const {

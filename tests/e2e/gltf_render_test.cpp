@@ -82,7 +82,7 @@ TEST(GltfRender, TwoByTwoTextureGivesItsFourTexelsInTheFourQuadrants) {
   write_text(dir / "scene.json", R"({ "format": "relray-scene/1",
     "camera": { "model": "pinhole", "fov_deg": 90, "resolution": [40, 40], "forward": [0, 0, 1], "up": [0, 1, 0] },
     "lights": [ { "type": "directional", "direction_to_light": [0, 0, -1],
-                  "spectrum": { "rgb": [1, 1, 1] }, "illuminance_lux": 1000 } ],
+                  "spectrum": { "illuminant": { "name": "D65", "extrapolation": "zero" } }, "illuminance_lux": 1000 } ],
     "objects": [ { "type": "gltf", "file": "model.gltf" } ],
     "render": { "spp": 4, "spectral": { "samples": 64 } }, "output": { "exr": "out.exr" } })");
   const RunResult r = run_relray("render " + (dir / "scene.json").string() + " -q");
@@ -103,9 +103,10 @@ TEST(GltfRender, TwoByTwoTextureGivesItsFourTexelsInTheFourQuadrants) {
           ASSERT_TRUE(qy ? v >= 0.75 : v <= 0.25) << v;
         }
       // The decoded texel, upsampled per hit to a reflectance fitted under D65, lit by D65
-      // light of E lux (white at rest: a white Lambert surface gives R = G = B = E / pi): the
-      // pixel is the texel's linear colour times E / pi, to the upsampling's round trip
-      // (3.8e-3, docs/physics.md section 3) and the 64-node quadrature.
+      // (the CIE table: the illuminant of the fit; an rgb white light, Planck-tailed, shifts
+      // saturated texels by up to 1.5 %, docs/physics.md section 3) of E lux (white at rest: a white Lambert
+      // surface gives R = G = B = E / pi): the pixel is the texel's linear colour times E / pi, to the
+      // upsampling's round trip (3.8e-3, docs/physics.md section 3) and the 64-node quadrature.
       const unsigned char* t = texels[qy][qx];
       const double white = 1000.0 / M_PI;
       for (int c = 0; c < 3; ++c)

@@ -93,7 +93,8 @@ TEST(GltfShading, EmissionAddsToTheReflectedBaseColour) {
 TEST(GltfShading, EmissiveTexturesEmitInColour) {
   // A 2x2 emissive texture (red, green / blue, white) on a black quad, no light: each
   // quadrant emits its texel's linear colour times 100 cd/m^2 (the texture's sRGB decoded),
-  // to the RGB upsampling's round trip (3.8e-3, docs/physics.md section 3).
+  // to the RGB upsampling's round trip (3.8e-3) and the residual of a per-hit colour, fitted
+  // under D65, times the RGB white (measured 8.6e-3 here; docs/physics.md section 3).
   const std::vector<std::uint8_t> texels = {230, 20, 20, 20, 200, 40, 30, 40, 220, 240, 240, 240};
   const std::string gltf =
       quad_file({{"pbrMetallicRoughness", {{"baseColorFactor", {0, 0, 0, 1}}}},
@@ -117,7 +118,7 @@ TEST(GltfShading, EmissiveTexturesEmitInColour) {
     const int px = q % 2 ? 35 : 4, py = q / 2 ? 35 : 4;
     for (int c = 0; c < 3; ++c)
       EXPECT_NEAR(e.at(std::string(1, "RGB"[c]), px, py) / 100.0, decode(texels[std::size_t(3 * q + c)]),
-                  6e-3)
+                  1.2e-2)
           << "quadrant " << q << " "
           << "RGB"[c];
   }

@@ -3,12 +3,16 @@
 // (support/spectral_oracle.h) and D65 (its own reader of data/cie_d65_5nm.csv), integrates
 // rho D65 xbar... by the trapezoid rule, and maps XYZ to linear Rec.709 with the
 // data/reference_values.md matrix, none of it relray's code.
+#include "relray/spectral/observed.h"
 #include "relray/spectral/rgb_upsampling.h"
+#include "support/spectral_fixtures.h"
 #include "support/spectral_oracle.h"
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 #include <random>
 #include <sstream>
 
@@ -174,6 +178,93 @@ TEST(RgbUpsampling, TableRoundTrip) {
   // The bounds docs/physics.md section 3 states (measured: 2.3e-3 and 3.8e-3).
   EXPECT_LT(worst_grid, 1e-2);
   EXPECT_LT(worst_random, 1e-2);
+}
+
+// ---- The RGB white: Planck 6504 K with a visible-only correction (issue 25, item 1) ----
+
+// xy of an XYZ.
+std::array<double, 2> xy(double X, double Y, double Z) { return {X / (X + Y + Z), Y / (X + Y + Z)}; }
+
+// At rest (the fit's 1 nm trapezoid, our own reader of the tables) the white has D65's XYZ,
+// and its luminance is D65's.
+TEST(RgbWhite, AtRestItHasD65sXyz) {
+  const D65& d = D65::get();
+  const auto& t = o::CieTable::get();
+  const SpectrumPtr w = rgb_white_spectrum();
+  const auto white = t.trapezoid_xyz([&](long double l) { return (long double)w->value(double(l)); });
+  const auto d65 = t.trapezoid_xyz([&](long double l) { return d.at(l * 1e9L); });
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(double(white[size_t(k)] / d65[size_t(k)]), 1.0, 1e-5) << k;
+}
+
+// Outside 300-850 nm it is Planck 6504 K itself (to 1e-9): its tails are physical.
+TEST(RgbWhite, ItsTailsArePlancksShape) {
+  const SpectrumPtr w = rgb_white_spectrum();
+  const double at = 560e-9;
+  const double k = w->value(at) / double(o::planck(at, 6504.0L)); // the scale, with g(560 nm)
+  const auto& a = static_cast<const RgbWhiteSpectrum&>(*w).coefficients();
+  const double scale = k / std::exp(RgbWhiteSpectrum::correction(at, a));
+  for (double nm : {100.0, 200.0, 300.0, 850.0, 1200.0, 3000.0, 1e5}) {
+    const double l = nm * 1e-9;
+    EXPECT_NEAR(w->value(l) / (scale * double(o::planck(l, 6504.0L))), 1.0, 1e-9) << nm;
+    EXPECT_NEAR(w->log_value(l), std::log(w->value(l)), 1e-9) << nm;
+  }
+  // Inside the visible it corrects Planck by 5 % at most.
+  for (double nm = 380; nm <= 780; nm += 10)
+    EXPECT_LT(std::abs(RgbWhiteSpectrum::correction(nm * 1e-9, a)), 0.05) << nm;
+}
+
+// A white RGB emitter seen at D behaves like a 6504 K body seen at D, whose colour is that
+// of Planck(6504 K / D) (oracle 5): at D = 0.7 within 0.01 in xy, brighter than at rest, and
+// visible over D in [1e-6, 20] (redshifts beyond ~50 take the 6504 K Wien tail below
+// double's range, as they do Planck's). Observed by relray's quadrature; the oracle is our
+// own Planck integral.
+TEST(RgbWhite, AWhiteEmitterSeenAtDIsA6504KBodySeenAtD) {
+  const SpectrumPtr e = rgb_radiance_spectrum(glm::dvec3(1.0));
+  const relray::relativity::Effects full = o::fx(true, true);
+  const glm::dvec3 rest = observed_xyz(*e, 1.0, full, o::q128());
+  EXPECT_NEAR(rest.y, 1.0, 1e-4); // 1 cd/m^2
+  const auto r = xy(rest.x, rest.y, rest.z);
+  EXPECT_NEAR(r[0], 0.31272, 2e-4);
+  EXPECT_NEAR(r[1], 0.32903, 2e-4);
+  for (double D : {0.7, 0.45, 0.3, 1.5, 2.0}) {
+    const glm::dvec3 got = observed_xyz(*e, D, full, o::q128());
+    const auto bb = o::blackbody_xyz(6504.0L / D);
+    const auto want = xy(double(bb[0]), double(bb[1]), double(bb[2]));
+    const auto g = xy(got.x, got.y, got.z);
+    EXPECT_LT(std::hypot(g[0] - want[0], g[1] - want[1]), 0.01) << "D = " << D;
+    if (D < 1) {
+      EXPECT_GT(got.y, rest.y) << "D = " << D;
+    }
+  }
+  for (double D : {1e-6, 1e-3, 0.1, 0.45, 5.0, 20.0}) {
+    const glm::dvec3 got = observed_xyz(*e, D, full, o::q128());
+    EXPECT_GT(got.y, 0.0) << "D = " << D;
+    EXPECT_TRUE(std::isfinite(got.x) && std::isfinite(got.y) && std::isfinite(got.z)) << "D = " << D;
+  }
+}
+
+// Coloured emitters: the luminance at rest is Y(rgb) exactly by the fit's sum (our own
+// trapezoid), and the chromaticity within the residual docs/physics.md states (0.005 in
+// xy; it was 0 with D65, which had no tails).
+TEST(RgbWhite, ColouredEmittersKeepTheirLuminanceAndNearlyTheirChromaticity) {
+  const auto& t = o::CieTable::get();
+  for (const glm::dvec3 rgb :
+       {glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1), glm::dvec3(1, 1, 0),
+        glm::dvec3(0, 1, 1), glm::dvec3(1, 0, 1), glm::dvec3(0.8, 0.3, 0.1), glm::dvec3(0.2, 0.5, 0.9),
+        glm::dvec3(2.5, 2.5, 2.5)}) {
+    const SpectrumPtr e = rgb_radiance_spectrum(rgb);
+    const auto xyz = t.trapezoid_xyz([&](long double l) { return (long double)e->value(double(l)); });
+    const double X = double(xyz[0]) * 683, Y = double(xyz[1]) * 683, Z = double(xyz[2]) * 683;
+    // The colour's own XYZ (by the inverse of the reference matrix kM): its Y is the
+    // luminance (0.2126 r + 0.7152 g + 0.0722 b to the matrix's digits).
+    const glm::dmat3 m(kM[0][0], kM[1][0], kM[2][0], kM[0][1], kM[1][1], kM[2][1], kM[0][2], kM[1][2],
+                       kM[2][2]);
+    const glm::dvec3 want = glm::inverse(m) * rgb;
+    EXPECT_NEAR(Y / want.y, 1.0, 1e-6) << rgb.x << " " << rgb.y << " " << rgb.z << ": Y " << Y;
+    const auto a = xy(X, Y, Z), b = xy(want.x, want.y, want.z);
+    EXPECT_LT(std::hypot(a[0] - b[0], a[1] - b[1]), 0.005) << rgb.x << " " << rgb.y << " " << rgb.z;
+  }
 }
 
 } // namespace

@@ -54,6 +54,10 @@ double inverse_sigmoid(double y);
 // Thread-safe; the D65 and CMF tables are loaded once (std::runtime_error if missing).
 SigmoidPolynomial fit_rgb_reflectance(glm::dvec3 linear_rec709);
 
+// The same fit with the RGB white (rgb_white_spectrum) as the illuminant: the factor of an
+// RGB emitter's or light's spectrum, so that rho x white has the colour rgb at rest.
+SigmoidPolynomial fit_rgb_emission(glm::dvec3 linear_rec709);
+
 // The linear Rec.709 colour of a reflectance under D65 as the fit defines it (the round
 // trip: fit_rgb_reflectance then reflectance_rec709 gives back the colour to the stated
 // error), by the fit's own 1 nm sum.
@@ -101,16 +105,55 @@ private:
   std::vector<std::array<double, 3>> coefficients_; // [block][z][y][x], normalised t
 };
 
-// The spectra of rgb lights and emitters: the upsampled chromaticity rgb / max(rgb) times CIE
-// D65 (the 5 nm table, linear between rows, zero outside 300-780 nm). `rgb` >= 0 with a
-// component > 0 (std::invalid_argument otherwise).
+// The white of RGB lights and emitters (docs/physics.md section 3, "RGB lights and
+// emitters"): a Planck spectrum at 6504 K, D65's correlated colour temperature, times a
+// smooth correction confined to the visible (RgbWhiteSpectrum) so that at rest it has D65's
+// XYZ exactly (by the fit's 1 nm sum). Not D65 itself: the table is zero outside 300-780 nm,
+// so an RGB emitter would turn a saturated cyan at D = 0.7 and black at D <= 0.45, which no
+// broadband source does. This white has Planck's tails at every wavelength: a white RGB
+// emitter seen at D is close to a 6504 K body seen at D (T/D), and never black.
+inline constexpr double kRgbWhiteTemperatureK = 6504.0;
+SpectrumPtr rgb_white_spectrum();
+// CIE D65 as the reflectance fit uses it (the 5 nm table, linear between rows, zero
+// outside 300-780 nm): the illuminant under which an RGB reflectance has its colour.
+SpectrumPtr cie_d65_spectrum();
+
+// The spectra of rgb lights and emitters: the chromaticity rgb / max(rgb) upsampled under
+// the RGB white (fit_rgb_emission) times the RGB white above, so that at rest it has the
+// colour rgb to the fit's error. `rgb` >= 0 with a component > 0 (std::invalid_argument
+// otherwise). (A textured emitter's per-hit colour uses the reflectance table, fitted under
+// D65, times the white: its residual is stated in docs/physics.md.)
 // - rgb_illuminant_spectrum: the shape of a light (its illuminance sets the scale).
-// - rgb_radiance_spectrum: a spectral radiance (W sr^-1 m^-3) whose colour at rest, by the
-//   fit's 1 nm sum with K_m = 683 lm/W, is `rgb` in linear Rec.709 scaled so that
-//   Y = 0.2126 r + 0.7152 g + 0.0722 b is the luminance in cd/m^2: the renderer's output
-//   units. rgb = (0, 0, 0) is allowed here and gives the zero spectrum.
+// - rgb_radiance_spectrum: a spectral radiance (W sr^-1 m^-3) whose luminance at rest, by
+//   the fit's 1 nm sum with K_m = 683 lm/W, is Y = 0.2126 r + 0.7152 g + 0.0722 b in cd/m^2
+//   (the renderer's output units), exactly; its chromaticity is rgb's to the fit's error.
+//   rgb = (0, 0, 0) is allowed here and gives the zero spectrum.
 SpectrumPtr rgb_illuminant_spectrum(glm::dvec3 rgb);
 SpectrumPtr rgb_radiance_spectrum(glm::dvec3 rgb);
+
+// scale B(lambda, 6504 K) exp(g(lambda)), g = a0 G(450, 25) + a1 G(550, 40) + a2 G(610, 35)
+// with G(mu, sigma) = exp(-(lambda - mu)^2 / (2 sigma^2)) in nm: Gaussians near the lobes of
+// the colour-matching functions, so that the correction sits where the eye is sensitive and
+// is the smallest that reaches D65's XYZ (|g| < 0.05), and vanishes outside 300-850 nm
+// (|g| < 1e-9): the tails are Planck's. a is solved (Newton, 3 x 3) so that the fit's 1 nm sum of the CIE
+// 1931 functions gives D65's XYZ; scale gives D65's Y.
+class RgbWhiteSpectrum final : public SmoothSpectrum {
+public:
+  RgbWhiteSpectrum(double scale, std::array<double, 3> a) : scale_(scale), a_(a) {}
+  double value(double lambda_m) const override;
+  double log_value(double lambda_m) const override;
+  std::string describe() const override;
+  std::optional<std::vector<double>> breakpoints_m() const override { return std::vector<double>{}; }
+  SpectrumPtr scaled(double k) const override;
+  // g(lambda) for coefficients a, and its basis functions (the three Gaussians).
+  static double correction(double lambda_m, const std::array<double, 3>& a);
+  static std::array<double, 3> basis(double lambda_m);
+  const std::array<double, 3>& coefficients() const { return a_; }
+
+private:
+  double scale_;
+  std::array<double, 3> a_;
+};
 
 // An upsampled reflectance as a spectrum of the renderer (wavelengths in metres).
 class RgbReflectanceSpectrum final : public SmoothSpectrum {
