@@ -32,6 +32,16 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
   const std::vector<double>& probes = sensor.probes();
   p.doppler_min = *std::min_element(probes.begin(), probes.end());
   p.doppler_max = *std::max_element(probes.begin(), probes.end());
+  const SpectralPolicy& policy = sensor.policy();
+  if (p.at_rest || !fx.doppler)
+    p.doppler_range_source = "D = 1 only: no Doppler shift";
+  else if (policy.view_d_hi > 0.0)
+    p.doppler_range_source =
+        "the camera's view: the angles from the direction of motion on a 65 x 65 film grid, "
+        "widened by two grid steps, mapped to D";
+  else
+    p.doppler_range_source =
+        "every direction at rapidity " + std::to_string(policy.rapidity) + ": [e^-eta, e^eta]";
   p.spectral_bound_covers_observer =
       p.at_rest || scene.spectral_bound_covers(observer.velocity(), observer.forward(), observer.up());
   const ShadingModel& m = scene.shading();
@@ -96,6 +106,7 @@ std::string RenderPlan::describe() const {
   s.precision(3);
   s << "spectral error bound (tolerance " << spectral_tolerance << " relative, over D in [" << doppler_min
     << ", " << doppler_max << "]; |Q_N - Q_(N+1)/2|, docs/physics.md section 4):\n";
+  if (!doppler_range_source.empty()) s << "  D range from " << doppler_range_source << "\n";
   if (!spectral_bound_covers_observer)
     s << "  NOT COVERING this observer: its D range is wider than the one checked (the scene was prepared "
          "for "

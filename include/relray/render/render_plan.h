@@ -40,6 +40,7 @@ struct RenderPlan {
   // The spectral error bound: the tolerance, the D range it covers, and every term.
   double spectral_tolerance = 0.0;
   double doppler_min = 1.0, doppler_max = 1.0;
+  std::string doppler_range_source; // how [doppler_min, doppler_max] was found
   // The frame's observer is within the rapidity the bound was computed for (a PreparedScene
   // made for slower observers does not cover it; the plan says so).
   bool spectral_bound_covers_observer = true;
