@@ -52,12 +52,20 @@ TEST(LogDopplerTableCli, InfoNamesTheTableAndAutoAgreesWithExact) {
 
   const RunResult info = run_relray("info " + scene.string());
   ASSERT_EQ(info.exit_code, 0) << info.output;
-  // Both coloured terms (material x light 0) are tabulated over ln D.
+  // The smooth coloured term (rgb reflectance x light 0) is tabulated over ln D. The table
+  // reflectance's kinks (rows 40 nm apart) raise its nodes (their h^2/8 bound,
+  // docs/physics.md section 4) to where the ln D table no longer pays: it says which.
   for (const char* m : {"material 'orange' x light 0", "material 'teal' x light 0"}) {
     const size_t at = info.output.find(m);
     ASSERT_NE(at, std::string::npos) << info.output;
     const std::string line = info.output.substr(at, info.output.find('\n', at) - at);
-    EXPECT_NE(line.find("ln D table ("), std::string::npos) << line;
+    if (std::string(m).find("orange") != std::string::npos) {
+      EXPECT_NE(line.find("ln D table ("), std::string::npos) << line;
+    } else {
+      EXPECT_TRUE(line.find("ln D table (") != std::string::npos ||
+                  line.find("direct quadrature") != std::string::npos)
+          << line;
+    }
   }
   const RunResult exact_info = run_relray("info " + scene.string() + " --set render.spectral.method=exact");
   ASSERT_EQ(exact_info.exit_code, 0) << exact_info.output;
