@@ -45,7 +45,8 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
   cmd->add_option("--set", o.sets,
                   "Override a scene key: path=value (e.g. camera.velocity.beta=0.9); repeatable")
       ->take_all();
-  cmd->add_option("--spp", o.spp, "Samples per pixel (overrides render.spp)")->check(CLI::Range(1, 1 << 24));
+  cmd->add_option("--spp", o.spp, "Samples per pixel (overrides render.spp)")
+      ->check(relray::cli::whole_number_in(1, 1 << 24));
   cmd->add_option("--seed", o.seed, "Sampler seed, 0 to 2^64-1 (overrides render.seed)")
       ->check(relray::cli::seed_value());
 }
@@ -238,7 +239,8 @@ int main(int argc, char** argv) {
                    "On Ctrl-C or SIGTERM: write the finished tiles as an EXR marked partial (write, the "
                    "default) or write nothing (discard)")
       ->check(CLI::IsMember({"write", "discard"}));
-  render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+  render->add_option("--threads", threads, "Worker threads (default: all cores)")
+      ->check(relray::cli::whole_number_in(1, 4096));
   render->add_flag("--reproducible", reproducible,
                    "Leave wall time and thread count out of the metadata (byte-identical files)");
   render->add_flag("-v,--verbose", verbose, "Print the render plan before rendering");
@@ -246,11 +248,11 @@ int main(int argc, char** argv) {
   render
       ->add_option("--target-noise", target.target_noise,
                    "Render passes of doubling spp until the estimated relative noise is at most P")
-      ->check(CLI::Range(1e-9, 10.0));
+      ->check(relray::cli::number_in(1e-9, 10.0));
   render
       ->add_option("--time-limit", target.time_limit_s,
                    "Render passes of doubling spp while the next one fits in S seconds")
-      ->check(CLI::Range(1e-6, 1e9));
+      ->check(relray::cli::number_in(1e-6, 1e9));
   relray::cli::SequenceOptions seq;
   render->add_option("--worldline", seq.worldline,
                      "Render a frame sequence along this camera worldline CSV (docs/worldlines.md)");

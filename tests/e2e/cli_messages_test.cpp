@@ -140,11 +140,13 @@ TEST(CliMessages, RangeErrorsQuoteTheValueAndShowShortBounds) {
       // A positive number: CLI::PositiveNumber printed DBL_MAX with 309 digits.
       {"diff a.exr b.exr --threshold -1", "--threshold: expected a finite number > 0, got '-1'"},
       {"diff a.exr b.exr --scale inf", "--scale: expected a finite number > 0, got 'inf'"},
-      // render's own ranges (src/cli/main.cpp, CLI11's text): exit 2 and short all the same.
-      {"render " + kScene + " --threads 0", "--threads"},
-      {"render " + kScene + " --spp 0", "--spp"},
-      {"render " + kScene + " --time-limit 1e999", "--time-limit"},
-      {"render " + kScene + " --target-noise 100", "--target-noise"},
+      // render's own ranges.
+      {"render " + kScene + " --threads 0", "--threads: expected a whole number in [1, 4096], got '0'"},
+      {"render " + kScene + " --spp 0", "--spp: expected a whole number in [1, 16777216], got '0'"},
+      {"render " + kScene + " --time-limit 1e999",
+       "--time-limit: expected a number in [1e-6, 1000000000], got '1e999'"},
+      {"render " + kScene + " --target-noise 1e-12",
+       "--target-noise: expected a number in [1e-9, 10], got '1e-12'"},
   };
   for (const Case& c : cases) {
     const RunResult r = run_relray(c.args);
