@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <glm/common.hpp>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -46,8 +47,25 @@ double parse_doppler(const std::string& text) {
 // The IEC 61966-2-1 sRGB encoding of a linear component in [0, 1].
 double srgb_encode(double v) { return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055; }
 
-void print_observation(const char* label, double D, const glm::dvec3& xyz) {
-  std::printf("%s (D = %.9g): XYZ %.9g %.9g %.9g\n", label, D, xyz.x, xyz.y, xyz.z);
+// `log_xyz`: ln X, ln Y, ln Z, for XYZ beyond double's range (a cold Planck spectrum's
+// e^-17000 at rest, or its blue shift's e^+17000 times a scale: docs/physics.md section 3).
+void print_observation(const char* label, double D, const glm::dvec3& plain, const glm::dvec3& log_xyz) {
+  const bool in_range = std::isfinite(plain.x + plain.y + plain.z) &&
+                        std::max({plain.x, plain.y, plain.z}) >= std::numeric_limits<double>::min();
+  const double ltop = std::max({log_xyz.x, log_xyz.y, log_xyz.z});
+  // Beyond double's range the chromaticity comes from the logarithms: XYZ / e^top.
+  const glm::dvec3 xyz =
+      in_range || !std::isfinite(ltop)
+          ? plain
+          : glm::dvec3(std::exp(log_xyz.x - ltop), std::exp(log_xyz.y - ltop), std::exp(log_xyz.z - ltop));
+  if (in_range || !std::isfinite(ltop)) {
+    std::printf("%s (D = %.9g): XYZ %.9g %.9g %.9g\n", label, D, plain.x, plain.y, plain.z);
+  } else {
+    std::printf(
+        "%s (D = %.9g): XYZ %s %s %s (beyond double's range: from ln X, ln Y, ln Z = %.9g %.9g %.9g)\n",
+        label, D, spectral::exp_text(log_xyz.x).c_str(), spectral::exp_text(log_xyz.y).c_str(),
+        spectral::exp_text(log_xyz.z).c_str(), log_xyz.x, log_xyz.y, log_xyz.z);
+  }
   if (!(xyz.y > 0.0) || !std::isfinite(xyz.x + xyz.y + xyz.z)) {
     std::printf("  no luminance (Y = %.9g): no chromaticity or display colour\n", xyz.y);
     return;
@@ -187,10 +205,19 @@ void write_plot(const scene::SpectrumDesc& desc, std::optional<double> D, const 
     std::vector<double> world(n), observed(n);
     for (std::size_t i = 0; i < n; ++i) {
       const double lambda = Plot::nm_of(i, n) * 1e-9;
-      world[i] = desc.smooth->value(lambda);
+      // Logarithms first: each curve is normalised to its maximum, and a cold Planck
+      // spectrum (e^-17000 at 1 K) has no values in double otherwise.
+      world[i] = desc.smooth->log_value(lambda);
       // L'(lambda') = D^-5 L(lambda'/D) (docs/physics.md section 3); D^-5 is common to all
       // samples and drops out of the normalisation.
-      if (D) observed[i] = desc.smooth->value(lambda / *D);
+      if (D) observed[i] = desc.smooth->log_value(lambda / *D);
+    }
+    for (std::vector<double>* c : {&world, &observed}) {
+      double top = -std::numeric_limits<double>::infinity();
+      for (double v : *c)
+        if (!std::isnan(v)) top = std::max(top, v);
+      for (double& v : *c)
+        v = std::isfinite(top) && !std::isnan(v) ? std::exp(v - top) : 0.0;
     }
     plot.curve(world, world_colour);
     if (D) plot.curve(observed, observed_colour);
@@ -271,14 +298,17 @@ int run_spectrum(const SpectrumArgs& a) {
     std::printf("observation: %s, %d wavelength nodes\n", term.observation->method().c_str(), term.nodes);
   std::printf("XYZ: Y = K_m integral ybar L' d lambda with K_m = 683 lm/W (cd/m^2 for a radiance in W sr^-1 "
               "m^-3), as a render of this radiance gives it\n");
-  const glm::dvec3 rest = sensor.observe(term, 1.0);
-  const glm::dvec3 seen = D ? sensor.observe(term, *D) : rest;
-  for (const glm::dvec3& v : {rest, seen})
-    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+  const double at[2] = {1.0, D.value_or(1.0)};
+  for (int k = 0; k < (D ? 2 : 1); ++k) {
+    const glm::dvec3 v = sensor.observe(term, at[k]), l = sensor.observe_log(term, at[k]);
+    // Beyond double's range (either way) it is printed from its logarithms; NaN, or inf
+    // without them, is an error.
+    const bool ok = std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+    if (!ok && !(std::isfinite(std::max({l.x, l.y, l.z})) && !std::isnan(l.x + l.y + l.z)))
       throw std::runtime_error(source + ": the spectrum's observed XYZ is not finite (" + desc.describe() +
                                ")");
-  print_observation("rest", 1.0, rest);
-  if (D) print_observation("observed", *D, seen);
+    print_observation(k == 0 ? "rest" : "observed", at[k], v, l);
+  }
   if (!a.plot.empty()) {
     write_plot(desc, D, a.plot);
     std::printf("plot: %s\n", a.plot.c_str());

@@ -276,21 +276,48 @@ Film::Film(int width, int height, const std::vector<scene::Aov>& keys, scene::Ou
 SampleFate Film::add_unusual(PixelEstimate& e, const glm::dvec3& xyz_in) const {
   // (e.taken is counted by add_sample.)
   if (std::isnan(xyz_in.x) || std::isnan(xyz_in.y) || std::isnan(xyz_in.z)) return SampleFate::Dropped;
-  SampleFate fate = SampleFate::Added;
-  glm::dvec3 xyz = xyz_in;
-  glm::dvec3 rgb = xyz_to_rgb_ * xyz;
-  if (!finite(xyz)) {
-    // Overflow of double (e.g. T/D beyond double at eta ~ 700 looking forward): the value
-    // is larger than anything float32 can hold, so it is clamped, not dropped; the float
-    // maximum per XYZ component keeps the mean and variance finite in double.
-    constexpr double fmax = double(std::numeric_limits<float>::max());
-    xyz = glm::clamp(xyz, glm::dvec3(-fmax), glm::dvec3(fmax));
-    rgb = glm::clamp(xyz_to_rgb_ * xyz, glm::dvec3(-fmax), glm::dvec3(fmax));
-    fate = SampleFate::Clamped;
-  }
-  if (!finite(rgb)) return SampleFate::Dropped;
+  // Overflow of double (T/D beyond double at eta ~ 700 looking forward; or an XYZ whose RGB
+  // overflows): the value is larger than anything float32 can hold, so it is clamped, not
+  // dropped, and as a whole, so that its colour survives (docs/outputs.md, "Numerical
+  // trouble"): an infinite component is taken at its least possible size, DBL_MAX, and the
+  // colour scaled as a whole so that its largest output (RGB) component is the float
+  // maximum, as a pixel beyond float32 is (fit_colour). The integrator hands over an
+  // overflowing sample in exactly that form (its largest component inf, the others their
+  // ratio to it times DBL_MAX: render/integrator.cpp), so its colour is kept exactly. At
+  // the float maximum the pixel's mean and variance stay finite in double.
+  constexpr double dmax = std::numeric_limits<double>::max();
+  const glm::dvec3 xyz = glm::clamp(xyz_in, glm::dvec3(-dmax), glm::dvec3(dmax));
+  const double peak = std::max({std::abs(xyz.x), std::abs(xyz.y), std::abs(xyz.z)});
+  glm::dvec3 rgb = xyz_to_rgb_ * (xyz / peak); // |xyz / peak| <= 1: no overflow
+  const double top = std::max({std::abs(rgb.x), std::abs(rgb.y), std::abs(rgb.z)});
+  if (!(top > 0.0) || !finite(rgb)) return SampleFate::Dropped; // (cannot happen: the matrix is invertible)
+  rgb *= kFloatMax / top;
   accumulate(e, rgb);
-  return fate;
+  return SampleFate::Clamped;
+}
+
+glm::dvec3 Film::fit_colour(const glm::dvec3& v, double& factor, std::uint64_t& clamped) {
+  // The pixel's colour as a whole (docs/outputs.md, "Numerical trouble"): beyond the float
+  // range it is scaled by one factor, so that its largest component is the float maximum
+  // and the ratios between the channels (its chromaticity, the sign of its luminance) are
+  // kept; clamping each channel alone would turn an out-of-gamut red beyond float32
+  // (R > 0 > G, B) into +-3.4e38 and a negative luminance. A mean that overflowed double
+  // (finite samples near DBL_MAX summed) is taken at DBL_MAX, as a sample is.
+  factor = 1.0;
+  if (std::abs(v.x) <= kFloatMax && std::abs(v.y) <= kFloatMax && std::abs(v.z) <= kFloatMax) return v;
+  constexpr double dmax = std::numeric_limits<double>::max();
+  glm::dvec3 c = v;
+  for (int k = 0; k < 3; ++k)
+    if (std::isnan(c[k])) c[k] = 0.0; // (+inf + -inf in a sum: no colour left in that channel)
+  c = glm::clamp(c, glm::dvec3(-dmax), glm::dvec3(dmax));
+  const double peak = std::max({std::abs(c.x), std::abs(c.y), std::abs(c.z)});
+  factor = kFloatMax / peak;
+  clamped += 3; // all three values are written other than as computed
+  glm::dvec3 out;
+  for (int k = 0; k < 3; ++k) // the largest exactly at the float maximum, the rest in proportion
+    out[k] = std::abs(c[k]) == peak ? std::copysign(kFloatMax, c[k])
+                                    : std::clamp(c[k] * factor, -kFloatMax, kFloatMax);
+  return out;
 }
 
 SampleFate Film::commit_general(int x, int y, const glm::dvec3& xyz) {
@@ -325,9 +352,10 @@ std::uint64_t Film::commit(int x, int y, PixelEstimate e, const CentreSample& c,
   end_replica(e);
   const size_t p = size_t(y) * size_t(width_) + size_t(x);
   std::uint64_t clamped = 0;
-  const glm::dvec3 mean = e.mean();
+  double factor = 1.0; // the colour's scale to the float range (fit_colour), 1 for nearly every pixel
+  const glm::dvec3 mean = e.mean(), colour = fit_colour(mean, factor, clamped);
   for (int k = 0; k < 3; ++k)
-    data_[size_t(k)][p] = to_float32(mean[k], clamped);
+    data_[size_t(k)][p] = float(colour[k]);
   data_[3][p] = float(e.coverage());
   // Luminance and the variance of its pixel mean (from the replica means' luminances), for
   // the image's noise estimate; both are exact functions of this pixel's samples.
@@ -339,7 +367,15 @@ std::uint64_t Film::commit(int x, int y, PixelEstimate e, const CentreSample& c,
   for (size_t i = 0; i < aovs_.size(); ++i) {
     const AovSpec& a = *aovs_[i];
     for (size_t k = 0; k < a.channels.size(); ++k) {
-      const double v = a.value(c, e, int(k));
+      double v = a.value(c, e, int(k));
+      // The AOVs from the samples are the pixel's error estimates, in its colour's units:
+      // where the colour was scaled to fit float32 they are scaled with it, so that the
+      // written error relative to the written value stays the pixel's (counted, as the
+      // colour is).
+      if (factor != 1.0 && a.from_samples && v != 0.0) {
+        v *= factor;
+        if (std::abs(v) <= kFloatMax) ++clamped; // (beyond it to_float32 counts it)
+      }
       // Depth's no-hit +inf is a value, not an overflow: written as it is, not clamped.
       data_[first_channel_[i] + k][p] =
           v == std::numeric_limits<double>::infinity() && a.aov == scene::Aov::Depth

@@ -1,6 +1,7 @@
 #include "relray/render/integrator.h"
 
 #include "relray/render/texture.h"
+#include "relray/spectral/observed.h"
 
 #include <algorithm>
 #include <cmath>
@@ -107,7 +108,51 @@ geometry::Hit visit_terms(const PreparedScene& scene, const geometry::Ray& ray, 
   return hit;
 }
 
+bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// Li of a sample whose plain sum is not finite: its terms again (the ray traced again, on
+// this rare path, with counters of its own so the render's counts stay those of one trace),
+// observed in logarithms.
+glm::dvec3 recompute_in_logs(const Integrator& integrator, const PreparedScene& scene,
+                             const geometry::Ray& ray, double D) {
+  IntegratorCounters again;
+  return overflowed_sample(observe_terms_log(scene, integrator.shade(ray, again), D));
+}
+
 } // namespace
+
+glm::dvec3 observe_terms_log(const PreparedScene& scene, const ShadedRay& shaded, double D) {
+  spectral::LogSum sum[3];
+  for (const TermContribution& tc : shaded.terms) {
+    const glm::dvec3 l = tc.has_rho ? scene.sensor().observe_reflected_log(*tc.term, tc.rho, D)
+                                    : scene.sensor().observe_log(*tc.term, D);
+    const double lw = std::log(tc.weight);
+    for (int c = 0; c < 3; ++c)
+      sum[c].add(lw + l[c]);
+  }
+  return {sum[0].value(), sum[1].value(), sum[2].value()};
+}
+
+glm::dvec3 overflowed_sample(const glm::dvec3& l) {
+  if (std::isnan(l.x) || std::isnan(l.y) || std::isnan(l.z))
+    return glm::dvec3(std::numeric_limits<double>::quiet_NaN());
+  const double top = std::max({l.x, l.y, l.z});
+  constexpr double dmax = std::numeric_limits<double>::max();
+  // Within double (a term overflowed on the way, the sum did not): the value itself.
+  if (top < std::log(dmax)) return glm::dvec3(std::exp(l.x), std::exp(l.y), std::exp(l.z));
+  // Beyond it: the colour, exact in its ratios (XYZ are >= 0: no signs to keep).
+  glm::dvec3 v;
+  bool marked = false;
+  for (int c = 0; c < 3; ++c) {
+    if (l[c] == top && !marked) {
+      v[c] = std::numeric_limits<double>::infinity();
+      marked = true;
+    } else {
+      v[c] = std::exp(l[c] - top) * dmax;
+    }
+  }
+  return v;
+}
 
 glm::dvec3 Integrator::Li(const geometry::Ray& ray, double D, IntegratorCounters& c) const {
   const SpectralSensor& sensor = scene_.sensor();
@@ -121,6 +166,7 @@ glm::dvec3 Integrator::Li(const geometry::Ray& ray, double D, IntegratorCounters
                 else
                   xyz += weight * (rho ? sensor.observe_reflected(t, *rho, D) : sensor.observe(t, D));
               });
+  if (!finite(xyz)) return recompute_in_logs(*this, scene_, ray, D);
   return xyz;
 }
 
@@ -196,6 +242,10 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
     xyz[l.sample] += l.weight * (l.textured ? sensor.observe_reflected(*l.term, l.rho, D[l.sample])
                                             : sensor.observe(*l.term, D[l.sample]));
   }
+  for (size_t i = 0; i < n; ++i)
+    if (!finite(xyz[i]))
+      xyz[i] = recompute_in_logs(*this, scene_,
+                                 {origin, directions[i], 0.0, std::numeric_limits<double>::infinity()}, D[i]);
 }
 
 ShadedRay Integrator::shade(const geometry::Ray& ray, IntegratorCounters& c) const {

@@ -7,12 +7,25 @@
 
 namespace relray::render {
 
-glm::dvec3 observe_terms(const PreparedScene& scene, const ShadedRay& s, double D) {
+namespace {
+
+// The plain sum of the terms' observations.
+glm::dvec3 plain_sum(const PreparedScene& scene, const ShadedRay& s, double D) {
   glm::dvec3 xyz(0.0);
   for (const TermContribution& tc : s.terms)
     xyz += tc.weight * (tc.has_rho ? scene.sensor().observe_reflected(*tc.term, tc.rho, D)
                                    : scene.sensor().observe(*tc.term, D));
   return xyz;
+}
+
+bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+} // namespace
+
+glm::dvec3 observe_terms(const PreparedScene& scene, const ShadedRay& s, double D) {
+  const glm::dvec3 xyz = plain_sum(scene, s, D);
+  // As Li: a sum that is not finite again in logarithms, handed over in the film's form.
+  return finite(xyz) ? xyz : overflowed_sample(observe_terms_log(scene, s, D));
 }
 
 bool add_observed_spectral_radiance(const PreparedScene& scene, const ShadedRay& s, double D,
@@ -34,10 +47,11 @@ bool add_observed_spectral_radiance(const PreparedScene& scene, const ShadedRay&
       // spectral::observed_xyz does, physics.md section 4). A per-hit reflectance
       // (textured glTF) multiplies the term of reflectance 1.
       const double rho = tc.has_rho ? tc.rho(lw * 1e9) : 1.0;
-      const double v =
-          moderate
-              ? tc.weight * rho * tr.factor * tc.term->smooth->value(lw)
-              : std::exp(std::log(tc.weight) + std::log(rho) + log_factor + tc.term->smooth->log_value(lw));
+      double v = moderate ? tc.weight * rho * tr.factor * tc.term->smooth->value(lw) : 0.0;
+      // (Also where a moderate D meets a value beyond double: a cold light's scale, held
+      // as its logarithm, at a blue-shifted world wavelength.)
+      if (!moderate || !std::isfinite(v))
+        v = std::exp(std::log(tc.weight) + std::log(rho) + log_factor + tc.term->smooth->log_value(lw));
       out[i] += v;
     }
   }
@@ -65,7 +79,13 @@ RayAnswer query_ray(const PreparedScene& scene, const relativity::Velocity& velo
   a.object = s.hit.hit ? s.hit.object : -1;
   a.material = s.material;
   a.spectral_radiance.assign(wavelengths_nm.size(), 0.0);
-  a.xyz = observe_terms(scene, s, D);
+  // In full double precision: a sum that is not finite again in logarithms, each
+  // component exp of its logarithm (inf only where it is beyond double).
+  a.xyz = plain_sum(scene, s, D);
+  if (!finite(a.xyz)) {
+    const glm::dvec3 l = observe_terms_log(scene, s, D);
+    a.xyz = glm::dvec3(std::exp(l.x), std::exp(l.y), std::exp(l.z));
+  }
   a.has_lines = add_observed_spectral_radiance(scene, s, D, wavelengths_nm, a.spectral_radiance);
   return a;
 }

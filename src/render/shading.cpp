@@ -17,6 +17,11 @@ using spectral::SpectrumPtr;
 
 namespace {
 
+// The unit-scale luminance (lux per unit scale) below which, or above its inverse, a light
+// is normalised in logarithms: far inside double's range, so that every ordinary light
+// keeps the plain quotient E / lum it always had (the same bits).
+constexpr double kPlainLuminance = 1e-200;
+
 // An emitter's or the background's radiance: scale times the described spectrum.
 RadianceTerm emission_term(const SpectrumDesc& d, double scale) {
   RadianceTerm t;
@@ -52,6 +57,12 @@ glm::dvec3 SpectralSensor::observe_reflected(const RadianceTerm& t, const spectr
   const HitReflected s(rho, *t.smooth);
   // The term's quadrature exists (bind built it), so this lookup only reads the map.
   return spectral::observed_xyz(s, D, effects_, quadrature(t.nodes > 0 ? t.nodes : policy_.samples));
+}
+
+glm::dvec3 SpectralSensor::observe_reflected_log(const RadianceTerm& t,
+                                                 const spectral::SigmoidPolynomial& rho, double D) const {
+  const HitReflected s(rho, *t.smooth);
+  return spectral::observed_log_xyz(s, D, effects_, quadrature(t.nodes > 0 ? t.nodes : policy_.samples));
 }
 
 std::string RadianceTerm::describe() const {
@@ -98,6 +109,14 @@ double SpectralSensor::luminous(const spectral::SmoothSpectrum& s, int nodes) co
   for (size_t j = 0; j < q.wavelengths_m().size(); ++j)
     sum += q.weights()[j].y * s.value(q.wavelengths_m()[j]);
   return sum;
+}
+
+double SpectralSensor::log_luminous(const spectral::SmoothSpectrum& s, int nodes) const {
+  const spectral::SpectralQuadrature& q = quadrature(nodes);
+  spectral::LogSum sum;
+  for (size_t j = 0; j < q.wavelengths_m().size(); ++j)
+    if (q.weights()[j].y > 0.0) sum.add(std::log(q.weights()[j].y) + s.log_value(q.wavelengths_m()[j]));
+  return sum.value();
 }
 
 void SpectralSensor::bind(ShadingModel& m) const {
@@ -149,6 +168,12 @@ glm::dvec3 SpectralSensor::observe(const RadianceTerm& t, double D) const {
   return t.line_scale * spectral::observed_xyz(t.lines, t.modulation.get(), D, effects_, cmf_);
 }
 
+glm::dvec3 SpectralSensor::observe_log(const RadianceTerm& t, double D) const {
+  if (t.observation) return t.observation->log_xyz(D);
+  if (t.smooth) return spectral::observed_log_xyz(*t.smooth, D, effects_, quadrature());
+  return std::log(t.line_scale) + spectral::observed_log_xyz(t.lines, t.modulation.get(), D, effects_, cmf_);
+}
+
 ShadingModel prepare_shading(const scene::Scene& sc, const SpectralSensor& sensor) {
   ShadingModel m;
   for (size_t i = 0; i < sc.lights.size(); ++i) {
@@ -160,16 +185,31 @@ ShadingModel prepare_shading(const scene::Scene& sc, const SpectralSensor& senso
     // D = 1, with the quadrature that will render it there (docs/physics.md section 3).
     const SpectralSensor::Choice c = sensor.choose(*shape, {1.0});
     const double lum = sensor.luminous(*shape, c.nodes);
-    if (!(lum > 0.0) || !std::isfinite(lum))
-      throw std::invalid_argument("lights[" + std::to_string(i) +
-                                  "].spectrum: emits no visible light, cannot normalise to illuminance_lux");
     PreparedLight pl;
     pl.to_light = l.direction_to_light;
-    pl.scale = l.illuminance_lux / lum;
+    if (lum >= kPlainLuminance && lum <= 1.0 / kPlainLuminance) {
+      pl.scale = l.illuminance_lux / lum;
+      pl.log_scale = std::log(pl.scale);
+      pl.irradiance = shape->scaled(pl.scale);
+    } else {
+      // A light whose illuminance per unit scale is beyond double's range, or near its
+      // ends (a Planck light at 23 K or below: e^-25900 lux per unit scale at 1 K), still
+      // emits light: normalised in logarithms, ln s = ln E - ln(K_m sum_j W_j.y E_j)
+      // (docs/physics.md sections 3-4). (Its node count was chosen on the same sums in
+      // logarithms: spectral::quadrature_error.)
+      const double log_lum = sensor.log_luminous(*shape, c.nodes);
+      if (!std::isfinite(log_lum))
+        throw std::invalid_argument("lights[" + std::to_string(i) +
+                                    "].spectrum: emits no visible light (zero at every wavelength node the "
+                                    "luminous efficiency weights), cannot normalise to illuminance_lux");
+      pl.log_scale = std::log(l.illuminance_lux) - log_lum;
+      pl.scale = std::exp(pl.log_scale);
+      pl.in_logs = true;
+      pl.irradiance = shape->scaled_log(pl.log_scale);
+    }
     pl.nodes = c.nodes;
     pl.error = c.error;
     pl.within_tolerance = c.within_tolerance;
-    pl.irradiance = shape->scaled(pl.scale);
     m.lights.push_back(pl);
   }
   const double inv_pi = 1.0 / std::numbers::pi;
@@ -222,7 +262,10 @@ ShadingModel prepare_shading(const scene::Scene& sc, const SpectralSensor& senso
           // Grey: fold rho / pi into the light's own form (its closed form, when it has
           // one; no product, one call per node). Scaling the unit-scale shape by
           // scale * rho / pi keeps the light's scale the one product it always was.
-          t.smooth = sc.lights[li].spectrum.smooth->scaled(pl.scale * *grey * inv_pi);
+          // (In logarithms where the light's scale is held as one.)
+          t.smooth = pl.in_logs
+                         ? sc.lights[li].spectrum.smooth->scaled_log(pl.log_scale + std::log(*grey * inv_pi))
+                         : sc.lights[li].spectrum.smooth->scaled(pl.scale * *grey * inv_pi);
         } else {
           t.smooth = std::make_shared<spectral::ProductSpectrum>(mat.spectrum.smooth, pl.irradiance, inv_pi);
         }

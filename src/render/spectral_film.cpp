@@ -10,12 +10,6 @@
 
 namespace relray::render {
 
-namespace {
-
-constexpr double kFloatMax = double(std::numeric_limits<float>::max());
-
-} // namespace
-
 std::string spectral_channel_name(double nm) {
   // Six decimals, as std::to_string prints them in the layout's reference code, then the
   // decimal point made a comma (a dot separates layers in OpenEXR channel names).
@@ -60,32 +54,70 @@ SpectralFilm::SpectralFilm(int width, int height, std::vector<double> nm,
 }
 
 void SpectralFilm::add_sample(std::vector<double>& sum, const std::vector<double>& radiance) const {
-  for (size_t i = 0; i < nm_.size(); ++i) {
-    double v = radiance[i];
-    if (!std::isfinite(v)) {
-      // Beyond double (D^-5 at extreme D outside the visible band) or undefined: counted,
-      // never written as inf or NaN (docs/outputs.md, "Numerical trouble").
-      ++clamped_;
-      v = std::isnan(v) ? 0.0 : (v > 0.0 ? kFloatMax : -kFloatMax);
-    }
-    sum[i] += v;
+  const size_t n = nm_.size();
+  bool finite = true;
+  for (size_t i = 0; i < n; ++i)
+    finite = finite && std::isfinite(radiance[i]);
+  if (finite) {
+    for (size_t i = 0; i < n; ++i)
+      sum[i] += radiance[i];
+    return;
   }
+  // Beyond double (D^-5 at extreme D outside the visible band) or undefined: counted, never
+  // written as inf or NaN (docs/outputs.md, "Numerical trouble"). As the colour film does
+  // with a sample's XYZ, the spectrum is scaled as a whole, an infinite value taken as
+  // DBL_MAX, so that its largest value is the float maximum and its shape is kept; a NaN
+  // value is left out as 0.
+  constexpr double dmax = std::numeric_limits<double>::max();
+  double peak = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(radiance[i])) ++clamped_;
+    if (!std::isnan(radiance[i])) peak = std::max(peak, std::min(std::abs(radiance[i]), dmax));
+  }
+  const double factor = peak > kFloatMax ? kFloatMax / peak : 1.0;
+  for (size_t i = 0; i < n; ++i)
+    if (!std::isnan(radiance[i])) sum[i] += std::clamp(radiance[i], -dmax, dmax) * factor;
 }
 
 std::uint64_t SpectralFilm::commit(size_t p, const std::vector<double>& sum, std::uint32_t n, float alpha) {
   std::uint64_t clamped = 0;
-  glm::dvec3 xyz(0.0);
-  for (size_t i = 0; i < nm_.size(); ++i) {
+  const size_t m = nm_.size();
+  // The mean per nm; beyond float32 the spectrum is scaled as a whole (its shape, and so
+  // its colour, kept; each value counted), as the colour film scales a pixel's colour.
+  std::vector<double> mean(m);
+  double peak = 0.0;
+  for (size_t i = 0; i < m; ++i) {
     // W sr^-1 m^-3 -> W m^-2 sr^-1 nm^-1.
-    const double mean = n > 0 ? sum[i] / double(n) * spectral::kNanometre : 0.0;
-    const float f = to_float32(mean, clamped);
+    mean[i] = n > 0 ? sum[i] / double(n) * spectral::kNanometre : 0.0;
+    // (A sum of values near DBL_MAX that overflowed: taken at DBL_MAX, as a sample's inf.)
+    if (!std::isfinite(mean[i])) {
+      mean[i] = std::isnan(mean[i]) ? 0.0 : std::copysign(std::numeric_limits<double>::max(), mean[i]);
+      ++clamped;
+    }
+    peak = std::max(peak, std::abs(mean[i]));
+  }
+  if (peak > kFloatMax) {
+    const double factor = kFloatMax / peak;
+    for (double& v : mean)
+      v = std::abs(v) == peak ? std::copysign(kFloatMax, v) : std::clamp(v * factor, -kFloatMax, kFloatMax);
+    clamped += m;
+  }
+  glm::dvec3 xyz(0.0);
+  for (size_t i = 0; i < m; ++i) {
+    const float f = float(mean[i]);
     image_.channels[4 + i].data[p] = f;
     // From the stored float, so that the file's RGB is the integral of the file's spectrum.
     xyz += cmf_weight_[i] * double(f);
   }
-  const glm::dvec3 rgb = xyz_to_rgb_ * xyz;
+  glm::dvec3 rgb = xyz_to_rgb_ * xyz;
+  // The integral of float-sized values can pass float32 again: scaled as a whole too.
+  const double top = std::max({std::abs(rgb.x), std::abs(rgb.y), std::abs(rgb.z)});
+  if (top > kFloatMax) {
+    rgb *= kFloatMax / top;
+    clamped += 3;
+  }
   for (int k = 0; k < 3; ++k)
-    image_.channels[size_t(k)].data[p] = to_float32(rgb[k], clamped);
+    image_.channels[size_t(k)].data[p] = float(std::clamp(rgb[k], -kFloatMax, kFloatMax));
   image_.channels[3].data[p] = alpha;
   return clamped;
 }

@@ -221,6 +221,15 @@ glm::dvec3 LogDopplerTable::xyz(double D) const {
   return {std::exp(f.x), std::exp(f.y), std::exp(f.z)};
 }
 
+glm::dvec3 LogDopplerTable::log_xyz(double D) const {
+  if (u_.empty() || !(D >= d_a_ && D <= d_b_)) return observed_log_xyz(*s_, D, fx_, q_);
+  const double u = std::log(D);
+  const size_t n = c_.size();
+  const size_t i = std::min(
+      size_t(std::max<std::ptrdiff_t>(std::upper_bound(u_.begin(), u_.end(), u) - u_.begin() - 1, 0)), n - 1);
+  return horner(c_[i], std::clamp((u - u_[i]) * inv_h_[i], 0.0, 1.0));
+}
+
 std::string LogDopplerTable::method() const {
   char buf[128];
   if (u_.empty())

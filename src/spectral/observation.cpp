@@ -39,6 +39,7 @@ public:
   DirectQuadrature(SpectrumPtr s, const SpectralQuadrature& q, const relativity::Effects& fx)
       : s_(std::move(s)), q_(q), fx_(fx) {}
   glm::dvec3 xyz(double D) const override { return observed_xyz(*s_, D, fx_, q_); }
+  glm::dvec3 log_xyz(double D) const override { return observed_log_xyz(*s_, D, fx_, q_); }
   std::string method() const override { return "direct quadrature"; }
 
 private:
@@ -58,9 +59,10 @@ public:
     const std::vector<double>& l = q.wavelengths_m();
     for (size_t j = 0; j < l.size(); ++j) {
       // log(s 2hc^2 lambda^-5): a cold light normalised to its illuminance has a scale
-      // s ~ exp(690) (25 K at 1000 lux), so s 2hc^2 lambda^-5 alone can overflow double
-      // although every A_j / expm1(c_j D) it produces is an ordinary number.
-      lg_.push_back(std::log(s.scale()) + std::log(2.0 * kPlanck * kLightSpeed * kLightSpeed) -
+      // s ~ exp(690) (25 K at 1000 lux; e^25900 at 1 K, held only as its logarithm), so
+      // s 2hc^2 lambda^-5 alone can overflow double although every A_j / expm1(c_j D) it
+      // produces is an ordinary number.
+      lg_.push_back(s.log_scale() + std::log(2.0 * kPlanck * kLightSpeed * kLightSpeed) -
                     5.0 * std::log(l[j]));
       const glm::dvec3& w = q.weights()[j];
       a_.push_back(w * std::exp(lg_.back()));
@@ -100,6 +102,19 @@ public:
     }
     return sum;
   }
+  glm::dvec3 log_xyz(double D) const override {
+    // The per-node logarithms of xyz's last branch, summed by LogSum.
+    const double k = doppler_ ? D : 1.0;
+    const double lp = power_ == 0 || D == 1.0 ? 0.0 : double(power_) * std::log(D);
+    LogSum sum[3];
+    for (size_t j = 0; j < a_.size(); ++j) {
+      const double x = c_[j] * k;
+      const double lx = x > 1.0 ? x + std::log(-std::expm1(-x)) : std::log(std::expm1(x));
+      for (int c = 0; c < 3; ++c)
+        if (lw_[j][c] > -kInf) sum[c].add(lw_[j][c] + lg_[j] - lx + lp);
+    }
+    return {sum[0].value(), sum[1].value(), sum[2].value()};
+  }
   std::string method() const override { return "planck closed form B(lambda', T/D)"; }
 
 private:
@@ -117,11 +132,15 @@ private:
 class PlanckTableObservation final : public Observation {
 public:
   PlanckTableObservation(const PlanckSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx)
-      : table_(q.planck_table()), doppler_(fx.doppler), log_s_(std::log(s.scale())),
+      : table_(q.planck_table()), doppler_(fx.doppler), log_s_(s.log_scale()),
         log_t_(std::log(s.temperature())), inv_t_(1.0 / s.temperature()) {
     power_ = fx.doppler ? (fx.searchlight ? 0 : 5) : (fx.searchlight ? -4 : 0);
   }
   glm::dvec3 xyz(double D) const override {
+    const glm::dvec3 l = log_xyz(D);
+    return glm::dvec3(std::exp(l.x), std::exp(l.y), std::exp(l.z));
+  }
+  glm::dvec3 log_xyz(double D) const override {
     const double ld = D == 1.0 ? 0.0 : std::log(D);
     double lt = log_t_, inv = inv_t_;
     if (doppler_ && D != 1.0) {
@@ -131,7 +150,7 @@ public:
     }
     const glm::dvec3 lf = table_.log_xyz(lt, inv);
     const double lp = log_s_ + (power_ == 0 ? 0.0 : double(power_) * ld);
-    return glm::dvec3(std::exp(lf.x + lp), std::exp(lf.y + lp), std::exp(lf.z + lp));
+    return lf + lp;
   }
   std::string method() const override { return "planck table F(T/D)"; }
   double error_bound() const override { return table_.relative_error_bound(); }
@@ -156,6 +175,10 @@ public:
     power_ = (fx.doppler ? q : 0) + (fx.searchlight ? (fx.doppler ? -5 : -4) : 0);
   }
   glm::dvec3 xyz(double D) const override { return scaled(rest_, D, power_); }
+  glm::dvec3 log_xyz(double D) const override {
+    const double lp = power_ == 0 || D == 1.0 ? 0.0 : double(power_) * std::log(D);
+    return glm::dvec3(std::log(rest_.x), std::log(rest_.y), std::log(rest_.z)) + lp;
+  }
   std::string method() const override { return name_; }
 
 private:
@@ -166,6 +189,11 @@ private:
 
 } // namespace
 
+glm::dvec3 Observation::log_xyz(double D) const {
+  const glm::dvec3 v = xyz(D);
+  return glm::dvec3(std::log(v.x), std::log(v.y), std::log(v.z));
+}
+
 // The closed forms each spectrum kind offers (spectrum.h); the default is none.
 std::unique_ptr<const Observation> SmoothSpectrum::closed_form(const SpectralQuadrature&,
                                                                const relativity::Effects&) const {
@@ -174,8 +202,9 @@ std::unique_ptr<const Observation> SmoothSpectrum::closed_form(const SpectralQua
 
 std::unique_ptr<const Observation> PlanckSpectrum::closed_form(const SpectralQuadrature& q,
                                                                const relativity::Effects& fx) const {
-  // The table needs logarithms of T and the scale; anything else keeps the per-node sum.
-  if (temperature() > 0.0 && scale() > 0.0 && std::isfinite(scale()) && std::isfinite(temperature()))
+  // The table needs logarithms of T and the scale (a scale beyond double's range is one:
+  // it is held as its logarithm); anything else keeps the per-node sum.
+  if (temperature() > 0.0 && std::isfinite(log_scale()) && std::isfinite(temperature()))
     return std::make_unique<PlanckTableObservation>(*this, q, fx);
   return std::make_unique<PlanckObservation>(*this, q, fx);
 }

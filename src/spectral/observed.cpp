@@ -86,7 +86,13 @@ glm::dvec3 observed_xyz(const SmoothSpectrum& s, double D, const relativity::Eff
     s.sample(args, values);
     for (std::size_t j = 0; j < n; ++j)
       xyz += w[j] * values[j];
-    return t.factor * xyz;
+    const glm::dvec3 r = t.factor * xyz;
+    // (Every component is >= 0: a finite sum means three finite ones.)
+    if (std::isfinite(r.x + r.y + r.z)) return r;
+    // A node value beyond double (a cold light's scale, held as its logarithm, times a
+    // blue-shifted world wavelength) or a sum beyond it: per node in logarithms below, so
+    // that a finite XYZ comes out finite, and one beyond double as inf, never NaN.
+    xyz = glm::dvec3(0.0);
   }
   // Extreme Doppler factors (eta beyond ~69 along the motion): exp(log D^p + log L).
   const double arg = fx.doppler ? 1.0 / D : 1.0;
@@ -98,6 +104,21 @@ glm::dvec3 observed_xyz(const SmoothSpectrum& s, double D, const relativity::Eff
       if (w[j][c] > 0.0) xyz[c] += std::exp(std::log(w[j][c]) + lv);
   }
   return xyz;
+}
+
+glm::dvec3 observed_log_xyz(const SmoothSpectrum& s, double D, const relativity::Effects& fx,
+                            const SpectralQuadrature& q) {
+  const std::vector<double>& lambda = q.wavelengths_m();
+  const std::vector<glm::dvec3>& w = q.weights();
+  const double arg = !fx.doppler || D == 1.0 ? 1.0 : 1.0 / D;
+  const double log_factor = D == 1.0 ? 0.0 : smooth_exponent(fx) * std::log(D);
+  LogSum sum[3];
+  for (size_t j = 0; j < lambda.size(); ++j) {
+    const double lv = log_factor + s.log_value(lambda[j] * arg);
+    for (int c = 0; c < 3; ++c)
+      if (w[j][c] > 0.0) sum[c].add(std::log(w[j][c]) + lv);
+  }
+  return {sum[0].value(), sum[1].value(), sum[2].value()};
 }
 
 glm::dvec3 observed_xyz(const LineSpectrum& lines, const SmoothSpectrum* modulation, double D,
@@ -124,6 +145,23 @@ glm::dvec3 observed_xyz(const LineSpectrum& lines, const SmoothSpectrum* modulat
     }
   }
   return xyz;
+}
+
+glm::dvec3 observed_log_xyz(const LineSpectrum& lines, const SmoothSpectrum* modulation, double D,
+                            const relativity::Effects& fx, const ColorMatchingFunctions& cmf) {
+  const bool shift = fx.doppler && D != 1.0;
+  const double log_factor = D == 1.0 ? 0.0 : line_exponent(fx) * std::log(D);
+  LogSum sum[3];
+  for (const SpectralLine& l : lines.lines) {
+    const glm::dvec3 c = cmf.at_nm((shift ? D * l.lambda_m : l.lambda_m) / kNanometre);
+    // K_m w_i modulation(lambda_i) D^p cmf_c(lambda'_i), the modulation from its logarithm
+    // (a cold light's irradiance need not be a double).
+    const double la =
+        std::log(kLuminousEfficacy * l.weight) + (modulation ? modulation->log_value(l.lambda_m) : 0.0);
+    for (int k = 0; k < 3; ++k)
+      if (c[k] > 0.0) sum[k].add(la + std::log(c[k]) + log_factor);
+  }
+  return {sum[0].value(), sum[1].value(), sum[2].value()};
 }
 
 double luminous_integral(const SmoothSpectrum& s, const ColorMatchingFunctions& cmf) {

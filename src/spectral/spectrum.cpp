@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -41,7 +42,44 @@ private:
   SpectrumPtr s_;
   double k_;
 };
+
+// exp(log_k) * s(lambda) for a factor beyond double's range (SmoothSpectrum::scaled_log's
+// default): every value is formed from logarithms, exp(log_k + log s(lambda)), so it is
+// the exact product wherever that is a double.
+class LogScaledSpectrum final : public SmoothSpectrum {
+public:
+  LogScaledSpectrum(SpectrumPtr s, double log_k) : s_(std::move(s)), log_k_(log_k) {}
+  double value(double lambda_m) const override { return std::exp(log_value(lambda_m)); }
+  double log_value(double lambda_m) const override { return log_k_ + s_->log_value(lambda_m); }
+  std::string describe() const override { return exp_text(log_k_) + " * (" + s_->describe() + ")"; }
+  SpectrumPtr scaled(double k) const override { return s_->scaled_log(log_k_ + std::log(k)); }
+  SpectrumPtr scaled_log(double log_k) const override { return s_->scaled_log(log_k_ + log_k); }
+  std::optional<std::vector<double>> breakpoints_m() const override { return s_->breakpoints_m(); }
+
+private:
+  SpectrumPtr s_;
+  double log_k_;
+};
+
+// Whether exp(log_k) is a normal double, so that a scale can be held as the number itself.
+bool normal_exp(double log_k) {
+  const double k = std::exp(log_k);
+  return std::isfinite(k) && k >= std::numeric_limits<double>::min();
+}
 } // namespace
+
+std::string exp_text(double log_v) {
+  const double v = std::exp(log_v);
+  if (std::isfinite(v) && v >= std::numeric_limits<double>::min()) return num(v);
+  if (!std::isfinite(log_v)) return num(v);
+  // m * 10^e with m in [1, 10): the decimal exponent of e^log_v, printed exactly.
+  const double l10 = log_v / std::log(10.0);
+  const double e = std::floor(l10);
+  std::ostringstream s;
+  s.precision(6);
+  s << std::pow(10.0, l10 - e) << "e" << (e >= 0 ? "+" : "") << std::int64_t(e);
+  return s.str();
+}
 
 void SmoothSpectrum::sample(std::span<const double> lambda_m, std::span<double> out) const {
   for (std::size_t i = 0; i < lambda_m.size(); ++i)
@@ -57,6 +95,16 @@ SpectrumPtr SmoothSpectrum::scaled(double k) const {
   return std::make_shared<ScaledSpectrum>(std::move(self), k);
 }
 
+SpectrumPtr SmoothSpectrum::scaled_log(double log_k) const {
+  if (normal_exp(log_k)) return scaled(std::exp(log_k));
+  SpectrumPtr self = weak_from_this().lock();
+  if (!self)
+    throw std::logic_error("SmoothSpectrum::scaled_log: \"" + describe() +
+                           "\" is not owned by a SpectrumPtr; create it with std::make_shared or override "
+                           "scaled_log()");
+  return std::make_shared<LogScaledSpectrum>(std::move(self), log_k);
+}
+
 void ConstantSpectrum::sample(std::span<const double> lambda_m, std::span<double> out) const {
   std::fill_n(out.begin(), lambda_m.size(), v_);
 }
@@ -66,25 +114,37 @@ SpectrumPtr ConstantSpectrum::scaled(double k) const { return std::make_shared<C
 double PlanckSpectrum::value(double lambda_m) const {
   const double b = planck_radiance(lambda_m, t_);
   // planck_radiance is 0 beyond x = 700 (and subnormal near the end of double's range),
-  // although B itself is a normal number up to x ~ 745 and a large scale (a cold light
-  // normalised to its illuminance: ~1e300 at 25 K) can make the product an ordinary number
-  // far beyond: combine them in logarithms there (docs/physics.md section 3), so that the
-  // direct quadrature, the closed form and the light's normalisation all sum the same
-  // nodes.
-  if (b < std::numeric_limits<double>::min() && lambda_m > 0.0 && t_ > 0.0)
-    return std::exp(log_value(lambda_m));
-  return scale_ * b;
+  // although B itself is a normal number up to x ~ 745, and a scale held only as its
+  // logarithm (a cold light normalised to its illuminance: e^690 at 25 K, e^25900 at 1 K)
+  // is no number at all, while the product is an ordinary one: combine them in logarithms
+  // there (docs/physics.md section 3), so that the direct quadrature, the closed form and
+  // the light's normalisation all sum the same nodes.
+  if (plain_ && b >= std::numeric_limits<double>::min()) return scale_ * b;
+  if (!(lambda_m > 0.0) || !(t_ > 0.0)) return 0.0;
+  return std::exp(log_value(lambda_m));
 }
 void PlanckSpectrum::sample(std::span<const double> lambda_m, std::span<double> out) const {
   for (std::size_t i = 0; i < lambda_m.size(); ++i)
     out[i] = value(lambda_m[i]);
 }
 double PlanckSpectrum::log_value(double lambda_m) const {
-  return std::log(scale_) + log_planck_radiance(lambda_m, t_);
+  return log_scale_ + log_planck_radiance(lambda_m, t_);
 }
-std::string PlanckSpectrum::describe() const { return "planck T=" + num(t_) + " K" + scale_text(scale_); }
+std::string PlanckSpectrum::describe() const {
+  return "planck T=" + num(t_) + " K" + (plain_ ? scale_text(scale_) : ", scale " + exp_text(log_scale_));
+}
 SpectrumPtr PlanckSpectrum::scaled(double k) const {
-  return std::make_shared<PlanckSpectrum>(t_, scale_ * k);
+  // A plain scale keeps the product it always was (the same bits) where that is a normal
+  // number (or a factor is not positive); otherwise the logarithms add.
+  const double p = scale_ * k;
+  if (plain_ &&
+      (!(k > 0.0) || !(scale_ > 0.0) || (std::isfinite(p) && p >= std::numeric_limits<double>::min())))
+    return std::make_shared<PlanckSpectrum>(t_, p);
+  return std::make_shared<PlanckSpectrum>(t_, LogScale{log_scale_ + std::log(k)});
+}
+SpectrumPtr PlanckSpectrum::scaled_log(double log_k) const {
+  if (normal_exp(log_k)) return scaled(std::exp(log_k));
+  return std::make_shared<PlanckSpectrum>(t_, LogScale{log_scale_ + log_k});
 }
 
 double RayleighJeansSpectrum::value(double lambda_m) const {

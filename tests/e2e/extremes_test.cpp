@@ -19,6 +19,25 @@ const double kM[3][3] = {{3.2409699, -1.5373832, -0.49861076},
                          {-0.96924364, 1.8759675, 0.041555057},
                          {0.05563008, -0.20397696, 1.0569715}};
 
+// RGB -> XYZ: the inverse of kM, by Cramer's rule (in double; the RGB are floats).
+void rgb_to_xyz(double r, double g, double b, double out[3]) {
+  const double(&m)[3][3] = kM;
+  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                     m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  const double v[3] = {r, g, b};
+  for (int c = 0; c < 3; ++c) {
+    double a[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        a[i][j] = j == c ? v[i] : m[i][j];
+    out[c] = (a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+              a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+              a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])) /
+             det;
+  }
+}
+
 std::array<double, 3> to_rgb(const std::array<long double, 3>& xyz, double scale) {
   std::array<double, 3> r{};
   for (int i = 0; i < 3; ++i)
@@ -121,7 +140,9 @@ INSTANTIATE_TEST_SUITE_P(Rapidities, AgainstTheMotion,
 
 // eta = 700 looking along the motion at a 2800 K background: T/D ~ 5e305 K, whose
 // luminance (~1e310 cd/m^2) overflows double. The samples are clamped to the float
-// maximum and counted, not dropped: the pixels are at the float maximum, not black. (A
+// maximum and counted, not dropped: the pixels are at the float maximum, not black, and
+// keep their colour (docs/outputs.md, "Numerical trouble"): the Rayleigh-Jeans limit of a
+// blackbody, lambda^-4, whose chromaticity the test computes from the CIE table. (A
 // field of view of 1e-300 degrees keeps every sample inside the blueshifted cone, which
 // at eta = 700 is ~1e-152 rad wide; that cone sees the whole world sphere, so the scene has
 // no object that could hide the background.)
@@ -139,11 +160,24 @@ TEST(Overflow, SamplesBeyondDoubleAreClampedToTheFloatMaximumAndCounted) {
   EXPECT_NE(r.output.find("clamped to the float maximum"), std::string::npos) << r.output;
   const Exr e = read_exr(dir / "out.exr");
   constexpr float fmax = std::numeric_limits<float>::max();
+  // T/D ~ 5e305 K: x = hc / (lambda k T') ~ 1e-284, deep in the Rayleigh-Jeans limit.
+  const std::array<long double, 3> rj =
+      oracle::CieTable::get().trapezoid_xyz([](long double l) { return 1.0L / (l * l * l * l); });
+  const long double rj_sum = rj[0] + rj[1] + rj[2];
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) {
-      EXPECT_EQ(e.at("R", i, j), fmax);
-      EXPECT_GT(e.at("G", i, j), 0.5f * fmax);
-      EXPECT_GT(e.at("B", i, j), 0.5f * fmax);
+      // Blue is the largest component of that white-blue: exactly at the float maximum.
+      EXPECT_EQ(e.at("B", i, j), fmax);
+      EXPECT_GT(e.at("R", i, j), 0.0f);
+      EXPECT_GT(e.at("G", i, j), 0.0f);
+      // Its chromaticity, from the pixel's RGB by the inverse of the Rec.709 matrix
+      // (data/reference_values.md), against the trapezoid integral of lambda^-4 (the
+      // render's quadrature differs from it by its stated bound, 1e-3).
+      double xyz[3];
+      rgb_to_xyz(e.at("R", i, j), e.at("G", i, j), e.at("B", i, j), xyz);
+      const double s = xyz[0] + xyz[1] + xyz[2];
+      EXPECT_NEAR(xyz[0] / s, double(rj[0] / rj_sum), 1e-3);
+      EXPECT_NEAR(xyz[1] / s, double(rj[1] / rj_sum), 1e-3);
     }
   EXPECT_EQ(e.spec.get_float_attribute("relray:clamped_samples"), 36.0f);
   EXPECT_EQ(e.spec.get_float_attribute("relray:nonfinite_samples"), 0.0f);

@@ -202,10 +202,15 @@ TEST(Robustness, LongAndFolderOutputNames) {
     EXPECT_NE(f[0], '.') << "left-over temporary file " << f;
 }
 
-TEST(Robustness, ColdPlanckLightIsAnErrorNamingTheFile) {
+// A light with no light where the eye sees (a table zero over 360-830 nm) cannot be
+// normalised to an illuminance. (A cold Planck light can: it is normalised in logarithms,
+// tests/e2e/colour_edges_test.cpp.)
+TEST(Robustness, LightWithoutVisibleLightIsAnErrorNamingTheFile) {
   const auto dir = test_dir("rob_cold");
   std::string t = scene_text("o.exr");
-  t.replace(t.find("\"temperature_K\": 3500"), 21, "\"temperature_K\": 20");
+  const std::string planck = "{ \"planck\": { \"temperature_K\": 3500 } }";
+  t.replace(t.find(planck), planck.size(),
+            "{ \"table\": { \"values\": [[900, 1], [1000, 1]], \"extrapolation\": \"zero\" } }");
   const auto scene = write_text(dir / "cold.json", t);
   for (const char* cmd : {"info ", "render "}) {
     const RunResult r = run_relray(cmd + scene.string());

@@ -21,6 +21,7 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -152,9 +153,10 @@ public:
   const CryptomatteFilm* cryptomatte() const { return cryptomatte_.get(); }
 
   // Adds one XYZ sample to a pixel's estimate, in the output colour space. A sample that
-  // overflowed double (+-inf components) is clamped to +-3.4e38 per component before the
-  // colour matrix, so the brightest pixels come out at the float maximum, not black; a
-  // NaN sample is dropped. The caller counts both (SampleFate).
+  // overflowed double (+-inf components, or an RGB beyond double) is scaled as a whole,
+  // an infinite component taken as DBL_MAX, so that its largest XYZ component is the
+  // float maximum 3.4e38 and its colour is kept: the brightest pixels come out at the
+  // float maximum, not black. A NaN sample is dropped. The caller counts both (SampleFate).
   // Inline: the render loop adds every sample; finite samples (the common case) are added
   // here, the rest by add_unusual.
   SampleFate add_sample(PixelEstimate& e, const glm::dvec3& xyz) const {
@@ -172,24 +174,27 @@ public:
     const glm::dvec3 rgb = xyz_to_rgb_ * xyz;
     // (v - v is +0 for finite v and NaN otherwise: one test for all six components.)
     const glm::dvec3 f = (xyz - xyz) + (rgb - rgb);
-    if (!(plain() && f.x + f.y + f.z == 0.0)) return commit_general(x, y, xyz);
+    // (A colour beyond float32 is scaled as a whole there: commit.)
+    if (!(plain() && f.x + f.y + f.z == 0.0 && std::abs(rgb.x) <= kFloatMax && std::abs(rgb.y) <= kFloatMax &&
+          std::abs(rgb.z) <= kFloatMax))
+      return commit_general(x, y, xyz);
     // accumulate()'s first sample and commit()'s writes (0 + rgb, then / 1: -0 becomes +0
     // as there); the coverage of one film point with a ray is 1.
     const glm::dvec3 zero(0.0), mean = zero + rgb;
     const size_t p = size_t(y) * size_t(width_) + size_t(x);
-    std::uint64_t clamped = 0;
-    data_[0][p] = to_float32(mean.x, clamped);
-    data_[1][p] = to_float32(mean.y, clamped);
-    data_[2][p] = to_float32(mean.z, clamped);
+    data_[0][p] = float(mean.x);
+    data_[1][p] = float(mean.y);
+    data_[2][p] = float(mean.z);
     data_[3][p] = 1.0f;
-    if (clamped > 0) clamped_ += clamped;
     return SampleFate::Added;
   }
   // A film point with no ray (outside a fisheye's circle): a black sample, so that the
   // colour is the footprint average premultiplied by coverage, as OpenEXR's RGBA is.
   void add_no_ray(PixelEstimate& e) const;
-  // Writes pixel (x, y): its estimate and, where the film has AOVs, its centre sample.
-  // Values beyond the float32 range are clamped and counted; returns how many this pixel had.
+  // Writes pixel (x, y): its estimate and, where the film has AOVs, its centre sample. A
+  // colour beyond the float32 range is scaled as a whole to fit (fit_colour), its error
+  // AOVs with it; other values beyond it are clamped. Each value written other than as
+  // computed is counted; returns how many this pixel had.
   // `spectrum`: with a spectral image, the sum of the samples' spectral radiances
   // (SpectralFilm::add_sample) over the same samples as `e` (nullptr: 0).
   // `e`'s open replica is ended first (end_replica).
@@ -242,6 +247,11 @@ public:
 private:
   // add_sample for a sample with a NaN or infinite component (xyz or its RGB).
   SampleFate add_unusual(PixelEstimate& e, const glm::dvec3& xyz) const;
+  // A pixel colour v within float32: v itself, or beyond it v scaled as a whole so that its
+  // largest |component| is the float maximum (`factor` the scale, 1 when none; 3 added to
+  // `clamped` then).
+  static glm::dvec3 fit_colour(const glm::dvec3& v, double& factor, std::uint64_t& clamped);
+  static constexpr double kFloatMax = double(std::numeric_limits<float>::max());
   // No AOVs, noise estimate or spectral image: commit writes R, G, B, A only.
   bool plain() const { return aovs_.empty() && luminance_.empty() && !spectral_; }
   // commit_only_sample through add_sample and commit.

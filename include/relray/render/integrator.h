@@ -63,11 +63,24 @@ struct BatchScratch {
   std::vector<Lit> lit;
 };
 
+// ln X, ln Y, ln Z of a shaded ray's terms observed at D (each term's
+// SpectralSensor::observe_log, weighted and summed per component by spectral::LogSum):
+// finite where the XYZ itself overflows double.
+glm::dvec3 observe_terms_log(const PreparedScene& scene, const ShadedRay& shaded, double D);
+
+// What a sample whose plain sum is not finite is handed to the film as (docs/outputs.md,
+// "Numerical trouble"), from its logarithms: where the XYZ is a double after all (some
+// term overflowed only on the way) that XYZ; beyond double its colour in the form
+// Film::add_sample clamps as a whole: the largest component +inf (the overflow, counted
+// in relray:clamped_samples), the others their ratio to it times DBL_MAX. NaN stays NaN.
+glm::dvec3 overflowed_sample(const glm::dvec3& log_xyz);
+
 class Integrator {
 public:
   explicit Integrator(const PreparedScene& scene) : scene_(scene) {}
   // XYZ (Y in cd/m^2) arriving along the world ray (its origin is the observer's event,
-  // its direction the viewing direction d in S) at Doppler factor D.
+  // its direction the viewing direction d in S) at Doppler factor D. A sum that is not
+  // finite is computed again in logarithms (overflowed_sample).
   glm::dvec3 Li(const geometry::Ray& ray, double D, IntegratorCounters& c) const;
   // xyz[i] = Li(Ray{origin, directions[i]}, D[i]) for every i (primary rays: one origin,
   // the observer's event), the same sums in the same order, with the primary rays and then

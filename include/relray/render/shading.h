@@ -86,11 +86,16 @@ public:
   // not thread-safe: it may build quadratures).
   void bind(struct ShadingModel& model) const;
   glm::dvec3 observe(const RadianceTerm& t, double D) const;
+  // ln of observe's X, Y, Z (-inf for zero), finite where they overflow double (an
+  // overflowing sample keeps its colour from these: render/integrator.cpp).
+  glm::dvec3 observe_log(const RadianceTerm& t, double D) const;
   // A per-hit reflectance rho (a textured glTF base colour, RGB-upsampled) times a lit term
   // of reflectance 1 (t.smooth = E / pi): rho(lambda) t(lambda) observed at D by direct
   // quadrature at the term's nodes. Exact for that quadrature, just slower than the
   // prepared terms; it cannot be prepared, rho changing per hit.
   glm::dvec3 observe_reflected(const RadianceTerm& t, const spectral::SigmoidPolynomial& rho, double D) const;
+  glm::dvec3 observe_reflected_log(const RadianceTerm& t, const spectral::SigmoidPolynomial& rho,
+                                   double D) const;
   // The base quadrature (render.spectral.samples nodes).
   const spectral::SpectralQuadrature& quadrature() const { return *quadratures_.at(policy_.samples); }
   // The quadrature of `nodes` nodes, built on first use (set-up only).
@@ -112,6 +117,10 @@ public:
   // K_m sum_j W_j.y s(lambda_j) with the `nodes`-node quadrature: illuminance in lux of an
   // irradiance spectrum, as this sensor would render it.
   double luminous(const spectral::SmoothSpectrum& s, int nodes) const;
+  // Its natural logarithm, from the logarithms of the nodes' values (LogSum): finite for a
+  // light whose illuminance per unit scale is beyond double's range (a Planck light at a
+  // few kelvin: e^-25900 at 1 K), -inf where no node sees light.
+  double log_luminous(const spectral::SmoothSpectrum& s, int nodes) const;
 
 private:
   const spectral::ColorMatchingFunctions& cmf_;
@@ -126,6 +135,10 @@ struct PreparedLight {
   glm::dvec3 to_light;              // unit, in S
   spectral::SpectrumPtr irradiance; // spectral irradiance normal to the light, W m^-3
   double scale = 1.0;               // irradiance = scale * (the light's unit-scale shape)
+  // ln scale, which is what counts where the scale is beyond double's range (then `scale`
+  // is inf or 0 and the irradiance holds the logarithm: SmoothSpectrum::scaled_log).
+  double log_scale = 0.0;
+  bool in_logs = false; // normalised in logarithms (prepare_shading), `scale` not used
   // Its normalisation: the nodes of the quadrature it was normalised with (the one that
   // renders it at rest) and that quadrature's bound on the shape at D = 1.
   int nodes = 0;
@@ -162,8 +175,10 @@ struct ShadingModel {
 // Normalises each light to its illuminance in lux (K_m integral ybar E = lux) with the
 // sensor's quadrature, the same sum that renders it, at the node count that keeps the
 // light's shape within the tolerance, and builds the radiance terms (not yet bound:
-// SpectralSensor::bind). Throws std::invalid_argument for a light whose spectrum has no
-// luminous power (for example a Planck light far too cold to be seen).
+// SpectralSensor::bind). A light whose illuminance per unit scale is beyond double's range
+// (a Planck light of a few kelvin) is normalised in logarithms. Throws
+// std::invalid_argument for a light whose spectrum has no luminous power at all (zero at
+// every node with a ybar weight, such as a table that is zero over 360-830 nm).
 ShadingModel prepare_shading(const scene::Scene& scene, const SpectralSensor& sensor);
 
 } // namespace relray::render

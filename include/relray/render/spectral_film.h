@@ -22,12 +22,14 @@
 namespace relray::render {
 
 // A double pixel value as float32: beyond +-3.4e38 it is clamped to the float maximum and
-// counted (NaN passes through: the films never hand one over). Inline: every commit
-// converts each channel.
+// counted; a NaN (which the films should never hand over) is written as 0 and counted, so
+// that none reaches a file. Inline: every commit converts each channel (one comparison
+// when the value fits).
 inline float to_float32(double v, std::uint64_t& clamped) {
   constexpr double fmax = double(std::numeric_limits<float>::max());
-  if (std::abs(v) > fmax) {
+  if (!(std::abs(v) <= fmax)) {
     ++clamped;
+    if (std::isnan(v)) return 0.0f;
     return v > 0.0 ? std::numeric_limits<float>::max() : -std::numeric_limits<float>::max();
   }
   return float(v);
@@ -55,11 +57,13 @@ public:
   size_t size() const { return nm_.size(); }
 
   // Adds one sample's observed spectral radiance (W sr^-1 m^-3, as render::query_ray gives
-  // it) into a pixel's running sum (size() values). Values beyond double are clamped to
-  // +-3.4e38 and NaN values left out as 0, each counted in clamped().
+  // it) into a pixel's running sum (size() values). A sample with values beyond double is
+  // scaled as a whole (inf taken as DBL_MAX) so that its largest value is 3.4e38, and NaN
+  // values are left out as 0, each non-finite value counted in clamped().
   void add_sample(std::vector<double>& sum, const std::vector<double>& radiance) const;
-  // Writes pixel p: the mean sum / n (0 for n = 0) per nm, its RGB and the coverage.
-  // Returns the values clamped to float32 here.
+  // Writes pixel p: the mean sum / n (0 for n = 0) per nm, its RGB and the coverage. A
+  // spectrum, or its RGB, beyond float32 is scaled as a whole to fit (its shape and colour
+  // kept). Returns the values written other than as computed here.
   std::uint64_t commit(size_t p, const std::vector<double>& sum, std::uint32_t n, float alpha);
 
   // The image, channels R, G, B, A, then one per wavelength in increasing order, with the
@@ -70,6 +74,7 @@ public:
   std::uint64_t clamped() const { return clamped_.load(); }
 
 private:
+  static constexpr double kFloatMax = double(std::numeric_limits<float>::max());
   std::vector<double> nm_;
   std::vector<glm::dvec3> cmf_weight_; // 683 lm/W * trapezoid weight * cmf(nm)
   glm::dmat3 xyz_to_rgb_;

@@ -62,6 +62,8 @@ public:
                                                       double max_evaluations);
 
   glm::dvec3 xyz(double D) const override;
+  // The table's own ln X_c; direct quadrature's logarithms outside it.
+  glm::dvec3 log_xyz(double D) const override;
   // "ln D table (N nodes over D in [a, b])".
   std::string method() const override;
   double error_bound() const override { return bound_; }

@@ -35,6 +35,10 @@ public:
   virtual ~Observation() = default;
   // XYZ (Y in cd/m^2) seen at Doppler factor D under the effect switches.
   virtual glm::dvec3 xyz(double D) const = 0;
+  // ln X, ln Y, ln Z at D (-inf for a zero component), finite where xyz(D) overflows
+  // double: what a sample beyond double keeps of its colour (render/integrator.cpp). The
+  // default takes the logarithms of xyz(D); the forms that can work in logarithms do.
+  virtual glm::dvec3 log_xyz(double D) const;
   // "planck table F(T/D)", "rayleigh-jeans: ...", "constant: ...", "ln D table (...)",
   // "direct quadrature".
   virtual std::string method() const = 0;

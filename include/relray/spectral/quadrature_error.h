@@ -36,9 +36,11 @@ struct QuadratureError {
 };
 
 // The bound for `s` observed under `fx` with quadrature `q` (N nodes) against `half`
-// (M = (N + 1) / 2 nodes), by direct quadrature at every probe. Probes where the
-// observation is 0, not finite or beyond 1e300 are skipped (nothing to be relative to,
-// or nothing a pixel can hold).
+// (M = (N + 1) / 2 nodes), by direct quadrature at every probe. Where the observation's
+// largest component is below 1e-250 or beyond 1e300 (a cold light's Wien tail per unit
+// scale, an overflowing view of one) the same difference is taken from the logarithms
+// (observed_log_xyz); probes where it is 0 everywhere or not finite are skipped (nothing
+// to be relative to).
 QuadratureError quadrature_error(const SmoothSpectrum& s, const SpectralQuadrature& q,
                                  const SpectralQuadrature& half, const std::vector<double>& probes,
                                  const relativity::Effects& fx);

@@ -13,6 +13,7 @@
 #include "relray/relativity/effects.h"
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -46,6 +47,12 @@ public:
   // in (so a light's scaled copy keeps its closed form); the default wraps the spectrum,
   // which must then be owned by a SpectrumPtr (std::logic_error otherwise).
   virtual SpectrumPtr scaled(double k) const;
+  // exp(log_k) times this spectrum, for a factor that may lie beyond double's range (a
+  // cold light normalised to its illuminance: e^25900 at 1 K, docs/physics.md section 3).
+  // Where exp(log_k) is a normal double this is scaled(exp(log_k)); otherwise Planck keeps
+  // the logarithm as its scale, and the default wraps the spectrum in one whose value is
+  // exp(log_k + log_value(lambda)).
+  virtual SpectrumPtr scaled_log(double log_k) const;
   // The value when the spectrum is the same at every wavelength (a grey reflectance,
   // which shading folds into a light's own form), otherwise nullopt.
   virtual std::optional<double> constant_value() const { return std::nullopt; }
@@ -62,6 +69,11 @@ public:
   virtual std::unique_ptr<const Observation> closed_form(const SpectralQuadrature& q,
                                                          const relativity::Effects& fx) const;
 };
+
+// The number e^log_v as text: as the number itself (10 significant digits) where it is a
+// normal double, else "m e+E" from its logarithm (e^25900 is "1.72e+11248"), for
+// descriptions of scales beyond double's range.
+std::string exp_text(double log_v);
 
 // The same value at every wavelength (a grey reflectance, or a flat emitter).
 class ConstantSpectrum final : public SmoothSpectrum {
@@ -82,24 +94,42 @@ private:
   double v_;
 };
 
-// scale * B(lambda, T).
+// scale * B(lambda, T). The scale is also held as its logarithm, which may lie beyond
+// double's range as a number: a Planck light of a few kelvin normalised to its illuminance
+// has a scale of e^25900 (1 K at 1000 lux), while every value it contributes to a pixel
+// is an ordinary number (docs/physics.md section 3).
 class PlanckSpectrum final : public SmoothSpectrum {
 public:
-  PlanckSpectrum(double temperature_K, double scale) : t_(temperature_K), scale_(scale) {}
+  PlanckSpectrum(double temperature_K, double scale)
+      : t_(temperature_K), scale_(scale), log_scale_(std::log(scale)), plain_(true) {}
+  // scale = exp(log_scale), which need not be representable as a double (-inf gives 0).
+  struct LogScale {
+    double value;
+  };
+  PlanckSpectrum(double temperature_K, LogScale log_scale)
+      : t_(temperature_K), scale_(std::exp(log_scale.value)), log_scale_(log_scale.value),
+        plain_(scale_ == 0.0 ? log_scale.value == -std::numeric_limits<double>::infinity()
+                             : scale_ >= std::numeric_limits<double>::min() && std::isfinite(scale_)) {}
   double value(double lambda_m) const override;
   void sample(std::span<const double> lambda_m, std::span<double> out) const override;
   double log_value(double lambda_m) const override;
   std::string describe() const override;
   std::optional<std::vector<double>> breakpoints_m() const override { return std::vector<double>{}; }
   SpectrumPtr scaled(double k) const override;
+  SpectrumPtr scaled_log(double log_k) const override;
   // B(lambda', T/D) per node (observation.cpp).
   std::unique_ptr<const Observation> closed_form(const SpectralQuadrature& q,
                                                  const relativity::Effects& fx) const override;
   double temperature() const { return t_; }
+  // exp(log_scale()): inf or 0 where the logarithm is beyond double's range.
   double scale() const { return scale_; }
+  double log_scale() const { return log_scale_; }
 
 private:
-  double t_, scale_;
+  double t_, scale_, log_scale_;
+  // scale_ is the scale itself (given as a number, or a normal exp(log_scale)), not an
+  // under- or overflowed exp(log_scale_).
+  bool plain_;
 };
 
 // scale * 2 c k T lambda^-4.
