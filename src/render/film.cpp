@@ -291,7 +291,9 @@ SampleFate Film::add_unusual(PixelEstimate& e, const glm::dvec3& xyz_in) const {
   glm::dvec3 rgb = xyz_to_rgb_ * (xyz / peak); // |xyz / peak| <= 1: no overflow
   const double top = std::max({std::abs(rgb.x), std::abs(rgb.y), std::abs(rgb.z)});
   if (!(top > 0.0) || !finite(rgb)) return SampleFate::Dropped; // (cannot happen: the matrix is invertible)
-  rgb *= kFloatMax / top;
+  for (int k = 0; k < 3; ++k) // the largest exactly at the float maximum, the rest in proportion
+    rgb[k] = std::abs(rgb[k]) == top ? std::copysign(kFloatMax, rgb[k])
+                                     : std::clamp(rgb[k] * (kFloatMax / top), -kFloatMax, kFloatMax);
   accumulate(e, rgb);
   return SampleFate::Clamped;
 }

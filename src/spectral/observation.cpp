@@ -153,9 +153,17 @@ public:
     return lf + lp;
   }
   std::string method() const override { return "planck table F(T/D)"; }
-  double error_bound() const override { return table_.relative_error_bound(); }
+  // The table's bound, plus the rounding of ln s + ln F: where the product is an ordinary
+  // number the two are of one size, |ln s| (e^17340 for a 1 K light at 1000 lux), each
+  // rounded to a few ulps of it, so exp of their sum is off by ~eps |ln s| relative:
+  // 3e-11 at 1 K, 3e-5 at 1e-6 K, where a light that cold is no longer rendered within
+  // the tolerance (and its bound says so).
+  double error_bound() const override {
+    return table_.relative_error_bound() + kLogRounding * std::abs(log_s_);
+  }
 
 private:
+  static constexpr double kLogRounding = 8.0 * std::numeric_limits<double>::epsilon();
   const PlanckTable& table_;
   bool doppler_;
   int power_ = 0;

@@ -4,6 +4,7 @@
 // D = exp(-eta) + sinh(eta) (1 - mu') (docs/physics.md section 2), colours from the shared
 // trapezoid oracle over the CIE table (tests/support/spectral_oracle.h).
 #include "e2e_util.h"
+#include "support/rec709_reference.h"
 #include "support/spectral_oracle.h"
 
 #include <gtest/gtest.h>
@@ -18,25 +19,6 @@ namespace oracle = relray_test::spectral;
 const double kM[3][3] = {{3.2409699, -1.5373832, -0.49861076},
                          {-0.96924364, 1.8759675, 0.041555057},
                          {0.05563008, -0.20397696, 1.0569715}};
-
-// RGB -> XYZ: the inverse of kM, by Cramer's rule (in double; the RGB are floats).
-void rgb_to_xyz(double r, double g, double b, double out[3]) {
-  const double(&m)[3][3] = kM;
-  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                     m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-  const double v[3] = {r, g, b};
-  for (int c = 0; c < 3; ++c) {
-    double a[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        a[i][j] = j == c ? v[i] : m[i][j];
-    out[c] = (a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-              a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-              a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])) /
-             det;
-  }
-}
 
 std::array<double, 3> to_rgb(const std::array<long double, 3>& xyz, double scale) {
   std::array<double, 3> r{};
@@ -173,11 +155,10 @@ TEST(Overflow, SamplesBeyondDoubleAreClampedToTheFloatMaximumAndCounted) {
       // Its chromaticity, from the pixel's RGB by the inverse of the Rec.709 matrix
       // (data/reference_values.md), against the trapezoid integral of lambda^-4 (the
       // render's quadrature differs from it by its stated bound, 1e-3).
-      double xyz[3];
-      rgb_to_xyz(e.at("R", i, j), e.at("G", i, j), e.at("B", i, j), xyz);
-      const double s = xyz[0] + xyz[1] + xyz[2];
-      EXPECT_NEAR(xyz[0] / s, double(rj[0] / rj_sum), 1e-3);
-      EXPECT_NEAR(xyz[1] / s, double(rj[1] / rj_sum), 1e-3);
+      const std::array<double, 2> xy =
+          relray_test::rec709::chromaticity(e.at("R", i, j), e.at("G", i, j), e.at("B", i, j));
+      EXPECT_NEAR(xy[0], double(rj[0] / rj_sum), 1e-3);
+      EXPECT_NEAR(xy[1], double(rj[1] / rj_sum), 1e-3);
     }
   EXPECT_EQ(e.spec.get_float_attribute("relray:clamped_samples"), 36.0f);
   EXPECT_EQ(e.spec.get_float_attribute("relray:nonfinite_samples"), 0.0f);

@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """Independent oracle for Planck-lit grey surfaces (docs/physics.md sections 3, 4 and 6,
-oracle 5), in mpmath at 40 significant digits: nothing here uses relray.
+oracle 5), in mpmath at 30 significant digits: nothing here uses relray.
 
     planck_reference.py CIE_CSV T_K D RHO LUX
 
-prints the observed X Y Z (cd/m^2, 17 significant digits) of a grey Lambertian wall of
+prints `X Y Z x y lnY`: the observed X Y Z (cd/m^2, 17 significant digits; they may lie
+far beyond double's range, hence also the chromaticity x y and ln Y) of a grey Lambertian wall of
 reflectance RHO facing a directional Planck light of temperature T_K normalised to LUX
 lux, seen head-on by an observer whose Doppler factor is D (lambda_obs = D lambda_world),
 with aberration, Doppler shift and searchlight all on:
@@ -19,12 +20,17 @@ is integrated by mpmath's tanh-sinh quadrature (the cmf's line times the Planck 
 the result is the integral itself, not a node sum: its error is far below 1e-15. Planck's
 law is written out from the CODATA constants; at 1 K the factor exp(-hc / (lambda k T))
 is ~e^-17000, which mpmath's exponent range holds. K_m cancels between s and XYZ.
+
+    planck_reference.py CIE_CSV T_K
+
+prints ln X, ln Y, ln Z of the unit-scale blackbody itself, K_m integral cmf B d lambda with
+K_m = 683 lm/W: the luminance a light's normalisation divides by.
 """
 import sys
 
 import mpmath as mp
 
-mp.mp.dps = 40
+mp.mp.dps = 30
 H = mp.mpf("6.62607015e-34")
 C = mp.mpf("299792458")
 K = mp.mpf("1.380649e-23")
@@ -60,6 +66,13 @@ def integrate(rows, f):
 
 
 def main():
+    if len(sys.argv) == 3:
+        # planck_reference.py CIE_CSV T_K: ln X, ln Y, ln Z of K_m integral cmf B(lambda, T)
+        # d lambda (cd/m^2 for a unit-scale blackbody; e^-17333 at 1 K).
+        rows = read_cie(sys.argv[1])
+        xyz = integrate(rows, lambda l: planck(l, mp.mpf(sys.argv[2])))
+        print(" ".join(mp.nstr(mp.log(683 * v), 17, min_fixed=0, max_fixed=0) for v in xyz))
+        return
     path, t, d, rho, lux = sys.argv[1], mp.mpf(sys.argv[2]), mp.mpf(sys.argv[3]), mp.mpf(sys.argv[4]), mp.mpf(
         sys.argv[5])
     rows = read_cie(path)
@@ -67,7 +80,9 @@ def main():
     lum = integrate(rows, lambda l: planck(l, t))[1]
     seen = integrate(rows, lambda l: d**-5 * planck(l / d, t))
     xyz = [rho / mp.pi * lux * v / lum for v in seen]
-    print(" ".join(mp.nstr(v, 17, min_fixed=0, max_fixed=0) for v in xyz))
+    total = xyz[0] + xyz[1] + xyz[2]
+    out = xyz + [xyz[0] / total, xyz[1] / total, mp.log(xyz[1])]
+    print(" ".join(mp.nstr(v, 17, min_fixed=0, max_fixed=0) for v in out))
 
 
 if __name__ == "__main__":
