@@ -162,15 +162,18 @@ int run_render(const CommonOptions& o, const std::string& output, const std::str
                  "relray:nonfinite_samples in the metadata\n",
                  (unsigned long long)st.nonfinite_samples);
   if (st.clamped_samples > 0)
-    std::fprintf(stderr,
-                 "relray: warning: %llu samples overflowed double (beyond ~1.8e308, e.g. T/D at eta ~ 700) "
-                 "and were clamped to the float maximum 3.4e38; see relray:clamped_samples in the metadata\n",
-                 (unsigned long long)st.clamped_samples);
+    std::fprintf(
+        stderr,
+        "relray: warning: %llu samples overflowed double (beyond ~1.8e308, e.g. T/D at eta ~ 700) "
+        "and were clamped to the float maximum 3.4e38 keeping their colour; see relray:clamped_samples "
+        "in the metadata\n",
+        (unsigned long long)st.clamped_samples);
   if (st.clamped_values > 0)
     std::fprintf(
         stderr,
-        "relray: warning: %llu pixel values exceeded the float32 range and were clamped to +-3.4e38; "
-        "see relray:clamped_values in the metadata\n",
+        "relray: warning: %llu pixel values exceeded the float32 range and were scaled or clamped to "
+        "+-3.4e38 (a colour as a whole, keeping its chromaticity); see relray:clamped_values in the "
+        "metadata\n",
         (unsigned long long)st.clamped_values);
   if (display) relray::cli::finish_display(*display, r.image);
   // A signal that came while the files were being written: they were finished (a write
