@@ -51,7 +51,10 @@ TEST(PlanckTable, WithinItsBoundOverTheDopplerAndTemperatureSweep) {
           const auto s = std::make_shared<PlanckSpectrum>(std::pow(10.0, lt), scale);
           const auto fast = make_observation(s, q, fx, true);
           ASSERT_EQ(fast->method().rfind("planck table", 0), 0u) << fast->method();
-          ASSERT_EQ(fast->error_bound(), bound);
+          // The table's bound, plus the rounding of ln s (a few ulps of |ln s|:
+          // observation.cpp, PlanckTableObservation::error_bound).
+          ASSERT_GE(fast->error_bound(), bound);
+          ASSERT_LE(fast->error_bound(), bound + 2e-15 * std::abs(std::log(scale)));
           for (double ld = -6.0; ld <= 6.0 + 1e-9; ld += 0.1) { // D = 1e-6 .. 1e6
             const double D = std::pow(10.0, ld);
             bool ok = true;
