@@ -15,6 +15,9 @@
 #   relray's id channels with (read_image("float") must give the integers).
 # - python3-numpy: that binding returns pixels as numpy arrays, but Debian's package does
 #   not depend on numpy.
+# - python3-mpmath: arbitrary-precision Planck integrals against the CIE table, the
+#   independent oracle of tests/e2e/colour_edges_test.cpp (tests/support/planck_reference.py:
+#   a 1 K light's e^-17333 is beyond double).
 # - ffmpeg: tools/frames-to-video.sh encodes frame sequences as MP4 (and its test runs it).
 # - parallel: GNU parallel, for the README's one-line farm of frame ranges (tested).
 # - fonts-dejavu-core: the frame labels of tools/frames-to-video.sh's contact sheets
@@ -41,7 +44,7 @@ packages=(
   libstb-dev libdraco-dev libmeshoptimizer-dev
   libopenimageio-dev openimageio-tools libopenexr-dev zlib1g-dev libssl-dev libmurmurhash-dev libopencolorio-dev opencolorio-tools
   libgtest-dev libbenchmark-dev
-  python3 python3-openimageio python3-numpy ffmpeg parallel fonts-dejavu-core
+  python3 python3-openimageio python3-numpy python3-mpmath ffmpeg parallel fonts-dejavu-core
   clang libclang-rt-14-dev
 )
 missing=()
