@@ -4,6 +4,7 @@
 // D = exp(-eta) + sinh(eta) (1 - mu') (docs/physics.md section 2), colours from the shared
 // trapezoid oracle over the CIE table (tests/support/spectral_oracle.h).
 #include "e2e_util.h"
+#include "support/rec709_reference.h"
 #include "support/spectral_oracle.h"
 
 #include <gtest/gtest.h>
@@ -121,7 +122,9 @@ INSTANTIATE_TEST_SUITE_P(Rapidities, AgainstTheMotion,
 
 // eta = 700 looking along the motion at a 2800 K background: T/D ~ 5e305 K, whose
 // luminance (~1e310 cd/m^2) overflows double. The samples are clamped to the float
-// maximum and counted, not dropped: the pixels are at the float maximum, not black. (A
+// maximum and counted, not dropped: the pixels are at the float maximum, not black, and
+// keep their colour (docs/outputs.md, "Numerical trouble"): the Rayleigh-Jeans limit of a
+// blackbody, lambda^-4, whose chromaticity the test computes from the CIE table. (A
 // field of view of 1e-300 degrees keeps every sample inside the blueshifted cone, which
 // at eta = 700 is ~1e-152 rad wide; that cone sees the whole world sphere, so the scene has
 // no object that could hide the background.)
@@ -139,11 +142,23 @@ TEST(Overflow, SamplesBeyondDoubleAreClampedToTheFloatMaximumAndCounted) {
   EXPECT_NE(r.output.find("clamped to the float maximum"), std::string::npos) << r.output;
   const Exr e = read_exr(dir / "out.exr");
   constexpr float fmax = std::numeric_limits<float>::max();
+  // T/D ~ 5e305 K: x = hc / (lambda k T') ~ 1e-284, deep in the Rayleigh-Jeans limit.
+  const std::array<long double, 3> rj =
+      oracle::CieTable::get().trapezoid_xyz([](long double l) { return 1.0L / (l * l * l * l); });
+  const long double rj_sum = rj[0] + rj[1] + rj[2];
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) {
-      EXPECT_EQ(e.at("R", i, j), fmax);
-      EXPECT_GT(e.at("G", i, j), 0.5f * fmax);
-      EXPECT_GT(e.at("B", i, j), 0.5f * fmax);
+      // Blue is the largest component of that white-blue: exactly at the float maximum.
+      EXPECT_EQ(e.at("B", i, j), fmax);
+      EXPECT_GT(e.at("R", i, j), 0.0f);
+      EXPECT_GT(e.at("G", i, j), 0.0f);
+      // Its chromaticity, from the pixel's RGB by the inverse of the Rec.709 matrix
+      // (data/reference_values.md), against the trapezoid integral of lambda^-4 (the
+      // render's quadrature differs from it by its stated bound, 1e-3).
+      const std::array<double, 2> xy =
+          relray_test::rec709::chromaticity(e.at("R", i, j), e.at("G", i, j), e.at("B", i, j));
+      EXPECT_NEAR(xy[0], double(rj[0] / rj_sum), 1e-3);
+      EXPECT_NEAR(xy[1], double(rj[1] / rj_sum), 1e-3);
     }
   EXPECT_EQ(e.spec.get_float_attribute("relray:clamped_samples"), 36.0f);
   EXPECT_EQ(e.spec.get_float_attribute("relray:nonfinite_samples"), 0.0f);
