@@ -321,7 +321,8 @@ int run_spectrum(const SpectrumArgs& a) {
       if (k == 0)
         throw std::runtime_error(source + ": the spectrum's observed XYZ is not finite (" + desc.describe() +
                                  ")");
-      throw std::runtime_error("--doppler: at D = '" + a.doppler + "' the observed XYZ of " + desc.describe() +
+      throw std::runtime_error("--doppler: at D = '" + a.doppler + "' the observed XYZ of " +
+                               desc.describe() +
                                " is not finite, even in logarithms (docs/physics.md section 3)");
     }
   }

@@ -5,6 +5,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <regex>
 
 #include <algorithm>
 #include <cmath>
@@ -161,8 +162,6 @@ TEST(SpectrumCommand, BadInputsGiveOneLineAndNoFile) {
       {"1 --doppler 1e-308", "got '1e-308'", 2},
       {"1 --doppler 2e304", "got '2e304'", 2},
       {"1 --doppler ''", "--doppler: expected a Doppler factor D, got an empty string", 2},
-      // Within the range, but a grey emitter's D^-5 leaves double.
-      {"1 --doppler 1e-64", "--doppler: at D = '1e-64' the observed XYZ of constant 1 overflows double"},
       {(dir / "missing.json").string(), "missing.json: cannot open the spectrum file"},
       {"'{\"table\": {\"values\": [[400, 1], [700, 1]], \"extrapolation\": \"error\"}}'",
        "spec argument: table: the table covers 400-700 nm with extrapolation \"error\""},
@@ -176,6 +175,20 @@ TEST(SpectrumCommand, BadInputsGiveOneLineAndNoFile) {
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
     EXPECT_FALSE(std::filesystem::exists(png)) << c.args;
   }
+}
+
+// Within the range, a grey emitter's D^-5 at D = 1e-64 leaves double: it is printed from
+// its logarithms, which are exact: ln Y = ln Y(rest) + 5 ln(1e64) (docs/physics.md section 3).
+TEST(SpectrumCommand, AnObservationBeyondDoublesRangeIsPrintedFromItsLogarithms) {
+  const auto r = run_relray("spectrum 1 --doppler 1e-64");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::smatch rest, seen;
+  ASSERT_TRUE(std::regex_search(r.output, rest, std::regex("rest \\(D = 1\\): XYZ (\\S+) (\\S+) (\\S+)")))
+      << r.output;
+  ASSERT_TRUE(std::regex_search(r.output, seen, std::regex("ln X, ln Y, ln Z = (\\S+) (\\S+) (\\S+)")))
+      << r.output;
+  for (int c = 1; c <= 3; ++c)
+    EXPECT_NEAR(std::stod(seen[c]), std::log(std::stod(rest[c])) + 5.0 * 64.0 * std::log(10.0), 1e-5) << c;
 }
 
 } // namespace
