@@ -40,6 +40,9 @@ cmake --build "$build" -j2
 # for relray's own exit code 1. Leaks are reported too (detect_leaks).
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=abort_on_error=1:halt_on_error=1:print_stacktrace=1
+# Leaks inside third-party libraries only (the file says which and why); relray's own are
+# still reported.
+export LSAN_OPTIONS="suppressions=$(pwd)/tools/lsan-suppressions.txt:print_suppressions=0"
 # Left out under the sanitizers, to keep CI within its 30 minutes: tests that only repeat
 # whole renders of code every other end-to-end test already runs sanitized (every scene in
 # scenes/ twice over, the paper-figure and video scripts, a 1M-triangle JSON parse). They
