@@ -11,6 +11,14 @@ endif()
 option(RELRAY_WERROR "Treat warnings as errors" ON)
 option(RELRAY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RELRAY_BUILD_BENCHMARKS "Build the Google Benchmark target" ON)
+# The `relray` Python module (docs/python.md). Off under the sanitizers: an ASan-built
+# extension module cannot be imported by an interpreter that was not.
+if(RELRAY_SANITIZE OR RELRAY_FUZZ)
+  set(_python_default OFF)
+else()
+  set(_python_default ON)
+endif()
+option(RELRAY_BUILD_PYTHON "Build the relray Python module (pybind11)" ${_python_default})
 
 # Sanitizers (README "Development"): AddressSanitizer and UndefinedBehaviorSanitizer on
 # everything relray builds, with no recovery, so that any report ends the process with an
@@ -46,6 +54,16 @@ endif()
 # (GCC bug 105329); it is not about our code.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)
+endif()
+
+# The Python module is a shared object that links the engine's static libraries, so they
+# are compiled position-independent; -fno-semantic-interposition keeps GCC inlining and
+# calling them directly as without -fPIC (no function of theirs is meant to be replaced).
+if(RELRAY_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" OR CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_compile_options(-fno-semantic-interposition)
+  endif()
 endif()
 
 # All dependencies come from Debian bookworm (see README "Dependencies").
@@ -143,6 +161,38 @@ add_executable(relray src/cli/main.cpp)
 target_link_libraries(relray PRIVATE relray_cli)
 target_compile_definitions(relray PRIVATE RELRAY_VERSION="${PROJECT_VERSION}")
 add_dependencies(relray relray_oiio)
+
+# The Python module: the package folder python/relray/ in the build tree (import it with
+# PYTHONPATH=build/python) holding __init__.py, the type stub and the extension _core.
+# Built for Debian's /usr/bin/python3, the interpreter with python3-numpy (another one can
+# be given with -DPython3_EXECUTABLE=...).
+if(RELRAY_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+  pybind11_add_module(relray_python MODULE src/python/module.cpp src/python/convert.cpp)
+  target_link_libraries(relray_python PRIVATE relray_cli)
+  target_compile_definitions(relray_python PRIVATE RELRAY_VERSION="${PROJECT_VERSION}")
+  set(_pkg "${CMAKE_BINARY_DIR}/python/relray")
+  set_target_properties(relray_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY "${_pkg}")
+  foreach(_f __init__.py _core.pyi py.typed)
+    configure_file(src/python/relray/${_f} "${_pkg}/${_f}" COPYONLY)
+  endforeach()
+  # Where `cmake --install` puts the package: the prefix's folder the interpreter reads,
+  # lib/python3.X/dist-packages on Debian (whose python3 has /usr/local/lib/python3.X/
+  # dist-packages on sys.path), lib/python3.X/site-packages elsewhere.
+  execute_process(
+    COMMAND "${Python3_EXECUTABLE}" -c
+      "import sysconfig; print('dist-packages' if 'deb_system' in sysconfig.get_scheme_names() else 'site-packages')"
+    OUTPUT_VARIABLE _py_packages OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(RELRAY_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${_py_packages}"
+    CACHE STRING "Where cmake --install puts the relray Python package, relative to the prefix")
+  install(TARGETS relray_python LIBRARY DESTINATION "${RELRAY_PYTHON_INSTALL_DIR}/relray")
+  install(FILES src/python/relray/__init__.py src/python/relray/_core.pyi src/python/relray/py.typed
+    DESTINATION "${RELRAY_PYTHON_INSTALL_DIR}/relray")
+endif()
 
 # tools/make_rgb_table.cpp: writes data/rgb_to_spectrum_rec709_32.bin by the project's own
 # fit (data/SOURCES.md); not installed, not built by default.

@@ -25,3 +25,13 @@ set_tests_properties(OutputScan.AfterAllTests PROPERTIES FIXTURES_CLEANUP relray
 # The module order of the include graph (relativity -> ... -> cli), as a test of its own.
 add_test(NAME ModuleOrder.HeadersPointDownOnly
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_module_order.cmake)
+
+# The Python API (docs/python.md): pytest against the CLI and OpenImageIO's Python binding,
+# with the module imported from the build tree.
+if(RELRAY_BUILD_PYTHON)
+  add_test(NAME python.api
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp/python
+            ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.api PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RELRAY_BIN=$<TARGET_FILE:relray>;RELRAY_SOURCE_DIR=${PROJECT_SOURCE_DIR};RELRAY_BUILD_DIR=${CMAKE_BINARY_DIR};MPLBACKEND=Agg")
+endif()

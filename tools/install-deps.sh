@@ -18,6 +18,10 @@
 # - python3-mpmath: arbitrary-precision Planck integrals against the CIE table, the
 #   independent oracle of tests/e2e/colour_edges_test.cpp (tests/support/planck_reference.py:
 #   a 1 K light's e^-17333 is beyond double).
+# - pybind11-dev, python3-dev: the `relray` Python module (docs/python.md), built by CMake
+#   with pybind11 against Debian's python3 (python3-dev has its headers).
+# - python3-pytest: the Python API's tests (tests/python, run by ctest as python.api).
+# - python3-matplotlib: the plot of docs/python.md's beta sweep, which those tests run.
 # - ffmpeg: tools/frames-to-video.sh encodes frame sequences as MP4 (and its test runs it).
 # - parallel: GNU parallel, for the README's one-line farm of frame ranges (tested).
 # - fonts-dejavu-core: the frame labels of tools/frames-to-video.sh's contact sheets
@@ -44,7 +48,8 @@ packages=(
   libstb-dev libdraco-dev libmeshoptimizer-dev
   libopenimageio-dev openimageio-tools libopenexr-dev zlib1g-dev libssl-dev libmurmurhash-dev libopencolorio-dev opencolorio-tools
   libgtest-dev libbenchmark-dev
-  python3 python3-openimageio python3-numpy python3-mpmath ffmpeg parallel fonts-dejavu-core
+  python3 python3-openimageio python3-numpy python3-mpmath
+  pybind11-dev python3-dev python3-pytest python3-matplotlib ffmpeg parallel fonts-dejavu-core
   clang libclang-rt-14-dev
 )
 missing=()

@@ -188,6 +188,14 @@ bool lossy_allowed(const render::Channel& c) {
 
 } // namespace
 
+void round_as_stored(render::Image& image, const WriteOptions& options) {
+  if (!options.half_aovs) return;
+  for (render::Channel& c : image.channels)
+    if (c.half_ok && !c.integer)
+      for (float& v : c.data)
+        v = float(half(v)); // the conversion prepare_exr writes
+}
+
 namespace {
 
 // An image ready to be written: its header and a frame buffer over its channels (and the

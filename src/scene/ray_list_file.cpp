@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <glm/geometric.hpp>
 #include <sstream>
@@ -24,7 +25,39 @@ std::string column(int i) {
   return "column " + std::to_string(i + 1) + " (" + names[i] + ")";
 }
 
+// Scaled by the largest component first: |(1e308, 1e308, 1e308)| overflows and
+// |(1e-320, 0, 0)| underflows, yet both are directions. The components are finite, so
+// after the scaling the length is in [1, sqrt(3)]. Zero for the zero vector.
+glm::dvec3 unit_direction(const glm::dvec3& d) {
+  const double m = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+  if (!(m > 0.0)) return glm::dvec3(0.0);
+  const glm::dvec3 unit = d / m;
+  return unit / glm::length(unit);
+}
+
+std::string g17(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
 } // namespace
+
+std::string observer_ray_from_values(const double (&v)[7], ObserverRay& ray) {
+  for (int i = 0; i < 7; ++i)
+    if (!std::isfinite(v[i])) return "expected a finite number in " + column(i) + ", got " + g17(v[i]);
+  for (int i = 0; i < 3; ++i)
+    if (!(std::abs(v[1 + i]) <= kMaxCoordinate))
+      return "expected a position within 1e12 scene units in " + column(1 + i) + ", got " + g17(v[1 + i]);
+  const glm::dvec3 unit = unit_direction({v[4], v[5], v[6]});
+  if (unit == glm::dvec3(0.0))
+    return "expected a non-zero direction (dx, dy, dz), got " + g17(v[4]) + ", " + g17(v[5]) + ", " +
+           g17(v[6]);
+  ray.t = v[0];
+  ray.position = {v[1], v[2], v[3]};
+  ray.direction = unit;
+  return "";
+}
 
 std::vector<ObserverRay> load_ray_list_string(const std::string& text, const std::string& name) {
   std::istringstream in(text);
@@ -81,16 +114,10 @@ std::vector<ObserverRay> load_ray_list_string(const std::string& text, const std
       if (!(std::abs(ray.position[i]) <= kMaxCoordinate))
         fail("expected a position within 1e12 scene units in " + column(1 + i) + ", got " +
              detail::shown_csv(cells[1 + i]));
-    // Scaled by the largest component first: |(1e308, 1e308, 1e308)| overflows and
-    // |(1e-320, 0, 0)| underflows, yet both are directions. The cells are finite, so
-    // after the scaling the length is in [1, sqrt(3)].
-    const glm::dvec3 d(v[4], v[5], v[6]);
-    const double m = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
-    if (!(m > 0.0))
+    ray.direction = unit_direction({v[4], v[5], v[6]});
+    if (ray.direction == glm::dvec3(0.0))
       fail("expected a non-zero direction (dx, dy, dz), got " + detail::shown_csv(cells[4]) + ", " +
            detail::shown_csv(cells[5]) + ", " + detail::shown_csv(cells[6]));
-    const glm::dvec3 unit = d / m;
-    ray.direction = unit / glm::length(unit);
     rays.push_back(ray);
   }
   if (!columns) fail(std::string("expected the column line \"") + kColumns + "\", got the end of the file");

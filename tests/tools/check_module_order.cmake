@@ -1,10 +1,10 @@
 # Checks the module order relativity -> spectral -> scene -> geometry -> camera -> render
-# -> io -> cli: a file of module M (include/relray/M/ or src/M/) may include relray headers
+# -> io -> cli -> python: a file of module M (include/relray/M/ or src/M/) may include relray headers
 # of M and of the modules before it only. Only geometry includes Embree; only io includes
 # OpenImageIO, OpenEXR or OpenColorIO; only scene includes tinygltf, Draco, meshoptimizer
 # or stb_image (the glTF loader); only render includes
-# murmurhash.h (the Cryptomatte ids). Run: cmake -DROOT=<repo> -P check_module_order.cmake
-set(order relativity spectral scene geometry camera render io cli)
+# murmurhash.h (the Cryptomatte ids); only python (the Python module) includes pybind11. Run: cmake -DROOT=<repo> -P check_module_order.cmake
+set(order relativity spectral scene geometry camera render io cli python)
 set(violations "")
 set(nfiles 0)
 foreach(m IN LISTS order)
@@ -29,6 +29,9 @@ foreach(m IN LISTS order)
       endif()
       if(l MATCHES "(OpenImageIO|OpenEXR|OpenColorIO|Imath)/" AND NOT m STREQUAL "io")
         list(APPEND violations "${f}: only io may include OIIO/OpenEXR/OCIO: ${l}")
+      endif()
+      if(l MATCHES "(pybind11/|Python\\.h)" AND NOT m STREQUAL "python")
+        list(APPEND violations "${f}: only python may include pybind11: ${l}")
       endif()
       if(l MATCHES "murmurhash\\.h" AND NOT m STREQUAL "render")
         list(APPEND violations "${f}: only render may include murmurhash.h (Cryptomatte): ${l}")

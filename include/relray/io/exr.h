@@ -50,6 +50,11 @@ void write_exrs(const std::vector<std::pair<const render::Image*, std::filesyste
 // folders and creates and removes a probe file beside it. Throws IoError naming the file.
 void check_writable(const std::filesystem::path& path);
 
+// The channel values as write_exr stores them with `options`: the half_ok channels rounded
+// through HALF when options.half_aovs is set (the others are written as they are). The
+// Python API returns images through this, so its arrays equal what a reader of the EXR gets.
+void round_as_stored(render::Image& image, const WriteOptions& options);
+
 // Reads every channel of an EXR as float, with its string, int and float attributes. A
 // channel is marked integer when it is UINT (files before ids were FLOAT) or named
 // object_id or material_id.

@@ -21,7 +21,8 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr const char* kRayListHeader = "# relray-rays/1 units: c = 1, lengths in scene units, t in scene units / c";
+inline constexpr const char* kRayListHeader =
+    "# relray-rays/1 units: c = 1, lengths in scene units, t in scene units / c";
 
 struct ObserverRay {
   int line = 0; // in the file, for messages
@@ -29,6 +30,12 @@ struct ObserverRay {
   glm::dvec3 position{0.0};
   glm::dvec3 direction{0.0, 0.0, 1.0}; // unit (normalised on reading), in S'
 };
+
+// One ray from its seven numbers t, x, y, z, dx, dy, dz (a row of the Python API's ray
+// array): the checks and the normalisation of a file's row. Returns "" with `ray` filled,
+// or what is wrong, "expected ... in column 2 (x), got ...", with no location (the caller
+// adds it; `ray.line` is left as it was).
+std::string observer_ray_from_values(const double (&v)[7], ObserverRay& ray);
 
 std::vector<ObserverRay> load_ray_list_file(const std::filesystem::path& file);
 std::vector<ObserverRay> load_ray_list_string(const std::string& text, const std::string& name);
