@@ -90,9 +90,14 @@ PyScene load_scene(const py::object& path, const py::object& set) {
       if (!py::isinstance<py::str>(k))
         throw py::type_error("set: keys are scene paths as str, such as 'render.spp'");
       const std::string key = py::cast<std::string>(k);
+      // A str is the CLI's text after --set path= (parsed as JSON, else taken as a string);
+      // anything else is written as compact JSON, as one types it: {"camera.resolution":
+      // [32, 18]} is `--set camera.resolution=[32,18]`.
+      if (py::isinstance<py::str>(v)) {
+        s.sets.push_back(key + "=" + py::cast<std::string>(v));
+        continue;
+      }
       try {
-        // Compact JSON, as one types it after --set: {"camera.resolution": [32, 18]} is
-        // `--set camera.resolution=[32,18]`, and a str is a quoted JSON string.
         s.sets.push_back(key + "=" +
                          py::cast<std::string>(dumps(v, py::arg("separators") = py::make_tuple(",", ":"),
                                                      py::arg("allow_nan") = false)));
@@ -422,12 +427,11 @@ PYBIND11_MODULE(_core, m) {
 
   m.def("load_scene", &load_scene, py::arg("path"), py::arg("set") = py::none(),
         "Load a relray-scene/1 file; `set` maps the CLI's --set paths to values");
-  m.def("render", &render_scene, py::arg("scene"), py::kw_only(), py::arg("spp") = py::none(),
-        py::arg("seed") = py::none(), py::arg("threads") = py::none(), py::arg("reproducible") = false,
+  m.def("render", &render_scene, py::arg("scene"), py::arg("spp") = py::none(), py::arg("seed") = py::none(),
+        py::arg("threads") = py::none(), py::arg("reproducible") = false,
         "Render the scene's camera view; equal bit for bit to `relray render` with the same settings");
-  m.def("trace", &trace, py::arg("scene"), py::arg("rays"), py::kw_only(),
-        py::arg("wavelengths") = py::none(), py::arg("threads") = py::none(),
-        "Answer observer-frame rays exactly, as `relray trace`");
-  m.def("worldline", &worldline, py::arg("profile"), py::kw_only(), py::arg("tolerance") = py::none(),
+  m.def("trace", &trace, py::arg("scene"), py::arg("rays"), py::arg("wavelengths") = py::none(),
+        py::arg("threads") = py::none(), "Answer observer-frame rays exactly, as `relray trace`");
+  m.def("worldline", &worldline, py::arg("profile"), py::arg("tolerance") = py::none(),
         "Generate a camera worldline from a relray-worldline-profile/1 file or dict, as `relray worldline`");
 }

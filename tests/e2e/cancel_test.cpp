@@ -144,26 +144,22 @@ TEST(Cancel, ATemporaryLeftBySigkillIsRemovedByTheNextWriteToThatName) {
   };
   std::vector<std::string> a = args;
   a.insert(a.begin(), "render");
-  // One whole run first: the write (uncompressed, ~200 MB) is the last part of its time T,
-  // so the kills go to moments just before T.
-  double whole = 0;
-  {
-    Child c(a);
-    ASSERT_TRUE(c.wait_for_output("AOVs:")) << c.output();
-    const auto t0 = std::chrono::steady_clock::now();
-    ASSERT_EQ(c.wait(), 0) << c.output();
-    whole = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
+  // The kill goes to the moment the EXR's temporary appears (the write of ~200 MB
+  // uncompressed takes far longer than the 1 ms poll), whatever the machine's load: the
+  // probe file check_writable makes is gone before the plan (-v, "AOVs:") is printed.
   std::vector<std::string> left;
-  for (int k = 1; k <= 30 && left.empty(); ++k) {
+  for (int k = 1; k <= 5 && left.empty(); ++k) {
+    std::filesystem::remove(exr);
     Child c(a);
     ASSERT_TRUE(c.wait_for_output("AOVs:")) << c.output();
-    std::this_thread::sleep_for(std::chrono::duration<double>(whole * (1.0 - 0.03 * k)));
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+    while (temporaries().empty() && !std::filesystem::exists(exr) && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     c.signal(SIGKILL);
     c.wait();
-    left = temporaries();
+    if (!std::filesystem::exists(exr)) left = temporaries();
   }
-  ASSERT_FALSE(left.empty()) << "no SIGKILL of 30 landed during the EXR write (whole run " << whole << " s)";
+  ASSERT_FALSE(left.empty()) << "no SIGKILL of 5 landed during the EXR write";
   EXPECT_EQ(left.size(), 1u);
   EXPECT_NE(left[0].find(".o.exr."), std::string::npos) << left[0];
   const RunResult r = run_relray(

@@ -403,3 +403,28 @@ def test_the_docs_beta_sweep_runs_as_written(tmp_path):
     inp = oiio.ImageInput.open(str(png))
     assert inp and inp.spec().width == 1000 and 400 <= inp.spec().height <= 460
     inp.close()
+
+
+def test_set_takes_the_cli_text_for_str_values_and_positional_arguments_work(tmp_path):
+    typed = relray.load_scene(DEFAULT, set={"camera.resolution": [8, 5], "render.spp": 2})
+    text = relray.load_scene(DEFAULT, set={"camera.resolution": "[8,5]", "render.spp": "2", "output.exr": "a.exr"})
+    assert text.sets == ["camera.resolution=[8,5]", "render.spp=2", "output.exr=a.exr"]
+    assert text.info()["output"]["exr"].endswith("a.exr") and text.info()["render"]["spp"] == 2
+    a = relray.render(typed, 3, 5, 1, True)  # spp, seed, threads, reproducible
+    b = relray.render(text, spp=3, seed=5, threads=2, reproducible=True)
+    assert a.metadata["relray:spp"] == 3 and a.metadata["relray:seed"] == "5"  # a uint64, as text
+    assert same_bits(a.rgb, b.rgb)
+
+
+def test_the_type_stub_matches_the_module():
+    import ast
+
+    stub = ast.parse((pathlib.Path(relray.__file__).parent / "_core.pyi").read_text())
+    names = {n.name for n in stub.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    names |= {t.target.id for t in stub.body if isinstance(t, ast.AnnAssign)}
+    public = {n for n in dir(relray._core) if not n.startswith("_")} | {"__version__"}
+    assert names == public
+    for cls in ("Scene", "Image"):
+        node = next(n for n in stub.body if isinstance(n, ast.ClassDef) and n.name == cls)
+        members = {f.name for f in node.body if isinstance(f, ast.FunctionDef)}
+        assert members == {m for m in dir(getattr(relray, cls)) if not m.startswith("_")}, cls

@@ -54,11 +54,10 @@ class Image:
     def partial(self) -> bool: ...
 
 def load_scene(path: Union[str, os.PathLike[str]], set: Optional[Mapping[str, Any]] = None) -> Scene:
-    """Load a relray-scene/1 file; `set` maps the CLI's --set paths to JSON-able values."""
+    """Load a relray-scene/1 file; `set` maps the CLI's --set paths to values (a str as the CLI's text, others as JSON)."""
 
 def render(
     scene: Scene,
-    *,
     spp: Optional[int] = None,
     seed: Optional[int] = None,
     threads: Optional[int] = None,
@@ -69,7 +68,6 @@ def render(
 def trace(
     scene: Scene,
     rays: npt.ArrayLike,
-    *,
     wavelengths: Optional[Sequence[float]] = None,
     threads: Optional[int] = None,
 ) -> dict[str, npt.NDArray[Any]]:
@@ -78,6 +76,6 @@ def trace(
     The keys are the columns of `relray trace`'s CSV (docs/trace.md) but `line`."""
 
 def worldline(
-    profile: Union[str, os.PathLike[str], Mapping[str, Any]], *, tolerance: Optional[float] = None
+    profile: Union[str, os.PathLike[str], Mapping[str, Any]], tolerance: Optional[float] = None
 ) -> npt.NDArray[np.float64]:
     """Generate a worldline's rows (N x 8, or N x 12 with orientation), as `relray worldline` writes them."""
