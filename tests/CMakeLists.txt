@@ -25,3 +25,12 @@ set_tests_properties(OutputScan.AfterAllTests PROPERTIES FIXTURES_CLEANUP relray
 # The module order of the include graph (relativity -> ... -> cli), as a test of its own.
 add_test(NAME ModuleOrder.HeadersPointDownOnly
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_module_order.cmake)
+
+# tools/slurm-frames.sh as a real Slurm job array on a one-node cluster of localhost
+# (tools/slurm-check.sh starts munged, slurmctld and slurmd itself). It needs root and
+# slurm-wlm; elsewhere it exits 77 with the reason (skipped), unless RELRAY_REQUIRE_SLURM=1
+# (tools/fresh-root-check.sh sets it), which makes that a failure. It stops itself after
+# 240 s, within the timeout, so that its own clean-up stops the daemons.
+add_test(NAME SlurmFrames.RealJobArrayOnLocalhost
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tools/slurm-check.sh --relray $<TARGET_FILE:relray>)
+set_tests_properties(SlurmFrames.RealJobArrayOnLocalhost PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

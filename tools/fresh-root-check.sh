@@ -102,7 +102,10 @@ say "exported $(git -C "$repo" rev-parse --short "$ref") into $root/relray"
 in_root() {
   # RELRAY_REQUIRE_TMPFS=1: the full-disk tests (they mount a tmpfs) fail rather than
   # skip if they cannot mount one here, so CI cannot pass with them silently skipped.
+  # RELRAY_REQUIRE_SLURM=1: likewise the real Slurm test (tools/slurm-check.sh), which
+  # fails rather than skips without root or slurm-wlm.
   chroot "$root" /usr/bin/env -i HOME=/root LANG=C.UTF-8 TERM=dumb CI="${CI:-}" RELRAY_REQUIRE_TMPFS=1 \
+    RELRAY_REQUIRE_SLURM=1 \
     PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
     /bin/bash -c "cd /relray && $1"
 }

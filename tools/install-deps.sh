@@ -33,6 +33,13 @@
 #   the header's compact scene.
 # - libmurmurhash-dev: MurmurHash3_x86_32, the hash of the Cryptomatte AOVs' names (found
 #   through its pkg-config file, libmurmurhash.pc; linked by the render module only).
+# - slurm-wlm, munge: a real one-node Slurm (munged, slurmctld, slurmd, sbatch) for
+#   tools/slurm-check.sh, the ctest test that runs tools/slurm-frames.sh as a job array
+#   (slurm-wlm depends on munge already; it is named because the test runs munged itself).
+#   Installing them starts no daemon where there is no init system (a chroot). Under
+#   systemd, munge.service starts (with the key the package makes), while slurmctld and
+#   slurmd start only once /etc/slurm/slurm.conf exists (their units' condition); the test
+#   uses neither: it runs daemons of its own, on free ports, with a private munge socket.
 # - clang: the second compiler (clang++ 14), used by tools/sanitize-check.sh and
 #   tools/fuzz.sh; the project must build warning-free with it as with GCC.
 # - libclang-rt-14-dev: clang 14's AddressSanitizer, UndefinedBehaviorSanitizer and
@@ -45,6 +52,7 @@ packages=(
   libopenimageio-dev openimageio-tools libopenexr-dev zlib1g-dev libssl-dev libmurmurhash-dev libopencolorio-dev opencolorio-tools
   libgtest-dev libbenchmark-dev
   python3 python3-openimageio python3-numpy python3-mpmath ffmpeg parallel fonts-dejavu-core
+  slurm-wlm munge
   clang libclang-rt-14-dev
 )
 missing=()

@@ -47,7 +47,9 @@ export LSAN_OPTIONS="suppressions=$(pwd)/tools/lsan-suppressions.txt:print_suppr
 # whole renders of code every other end-to-end test already runs sanitized (every scene in
 # scenes/ twice over, the paper-figure and video scripts, a 1M-triangle JSON parse). They
 # run in the release build of the README's test command.
-heavy='^(FastPaths\.|FramesToVideo\.|PaperFigures\.ScriptWritesSrgbPngsSheetAndExposures$|ExrHeader\.InlineMeshesAreSummarisedNotCopied$)'
+# The real Slurm test (SlurmFrames.*) is left out too: it tests tools/slurm-frames.sh and
+# Slurm, and its renders are the sequence code that Sequence.* and RenderFarm.* run sanitized.
+heavy='^(FastPaths\.|FramesToVideo\.|PaperFigures\.ScriptWritesSrgbPngsSheetAndExposures$|ExrHeader\.InlineMeshesAreSummarisedNotCopied$|SlurmFrames\.)'
 say "running the test suite under ASan + UBSan (without the whole-render repeats: $heavy)"
 ctest --test-dir "$build" --output-on-failure -j2 -E "$heavy"
 if [ "$fuzz_seconds" -gt 0 ]; then

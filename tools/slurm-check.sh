@@ -163,7 +163,7 @@ head -c 1024 /dev/urandom >"$tmp/munge/munge.key"
 chmod 400 "$tmp/munge/munge.key"
 munged --socket="$tmp/run/munge.socket" --key-file="$tmp/munge/munge.key" \
   --log-file="$tmp/munge/munged.log" --pid-file="$tmp/run/munged.pid" \
-  --seed-file="$tmp/munge/munged.seed" || fail "munged did not start"
+  --seed-file="$tmp/munge/munged.seed" --origin=127.0.0.1 || fail "munged did not start"
 
 # One node of 12 CPUs (more than the machine may have: SlurmdParameters=config_overrides
 # keeps it from being drained), so that the three tasks of 4 CPUs each (the script's
@@ -200,6 +200,10 @@ KillWait=5
 NodeName=$node NodeAddr=127.0.0.1 CPUs=12 RealMemory=1000 State=UNKNOWN
 PartitionName=check Nodes=$node Default=YES MaxTime=10 State=UP
 EOF
+# slurmd 22.05 always loads a cgroup plugin, and the default (autodetect) fails where
+# /sys/fs/cgroup is not mounted (a chroot): cgroup/v1 loads without touching any cgroup
+# file system, and nothing here uses one.
+echo "CgroupPlugin=cgroup/v1" >"$tmp/cgroup.conf"
 slurmctld -f "$SLURM_CONF" || fail "slurmctld did not start"
 slurmd -f "$SLURM_CONF" || fail "slurmd did not start"
 node_idle() { [ "$(timeout 5 sinfo -h -n "$node" -o %T 2>/dev/null)" = "idle" ]; }

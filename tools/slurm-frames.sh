@@ -12,8 +12,13 @@
 #   with a %04d field, ...). The task adds --frames (its part), --threads
 #   $SLURM_CPUS_PER_TASK, --reproducible and --resume (a re-submitted array skips the frames
 #   that are already complete).
-# e.g.   sbatch --array=0-7 tools/slurm-frames.sh --frames 0:95 scenes/fig8.json \
+# e.g.   sbatch --array=0-7 tools/slurm-frames.sh --frames 0:72 scenes/fig8_accelerating.json \
 #            --worldline scenes/fig8_worldline.csv --fps 8 -o out/fig8.%04d.exr
+#   (the 73 frames 0 to 72 that the worldline holds at 8 frames per unit of tau). A task
+#   starts in the folder sbatch was run from, so relative names resolve there: on a cluster
+#   of several nodes that folder, the inputs and the output folder must be shared by all.
+# tools/slurm-check.sh runs this script under a real one-node Slurm; the set-up for a
+# cluster is in docs/worldlines.md ("Running on a Slurm cluster").
 # The relray binary: $RELRAY if set, else build/relray in the submit folder, else relray on
 # PATH (sbatch runs a copy of this script, so it cannot look next to itself).
 set -euo pipefail
