@@ -237,16 +237,16 @@ for p in $(relray_pids); do
     fail "a task's relray was not run with --threads 4: $cmd"
 done
 
-# Kill task 1 once frame 2 is written, in the middle of frame 3.
-frame2_done() { grep -qs "^frame 2 " "$log1"; }
+# Kill task 1 once frame 2 is written (it has its final name only when complete), in the
+# middle of frame 3.
+frame2_done() { [ -e "$tmp/frames/$(frame 2)" ]; }
 wait_for 120 "task 1 to write frame 2" frame2_done
 timeout 10 scancel --signal=KILL "${job}_1" || fail "scancel could not kill task ${job}_1 (finished already?)"
 say "task ${job}_1 killed (SIGKILL) after frame 2"
 
 array_done() { [ -z "$(timeout 5 squeue -h -j "$job" -o %i 2>/dev/null)" ]; }
 wait_for "$(left)" "array job $job to finish" array_done
-grep -qs "^frame 3 " "$log1" && fail "task 1 wrote frame 3 before the kill reached it"
-[ ! -e "$tmp/frames/$(frame 3)" ] || fail "frame 3 exists although task 1 was killed while rendering it"
+[ ! -e "$tmp/frames/$(frame 3)" ] || fail "task 1 wrote frame 3 before the kill reached it"
 for k in 0 1 2 4 5; do [ -s "$tmp/frames/$(frame "$k")" ] || fail "frame $k missing after the array"; done
 info=$(timeout 10 scontrol show job "${job}_1")
 state=$(sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' <<<"$info" | head -n 1)
@@ -259,15 +259,18 @@ for t in 0 1 2; do
 done
 say "array done: frames 0-2 and 4-5 written, frame 3 not; task 1 ended $state; #SBATCH name, CPUs and log names took effect"
 
-# Submit task index 1 again: a one-task array, which renders what is missing of 0:5.
+# Submit task index 1 again: a one-task array, which renders what is missing of 0:5. The
+# complete frames must not be written again (same inode and modification time).
+stamps() { for k in 0 1 2 4 5; do stat -c "$k %i %y" "$tmp/frames/$(frame "$k")"; done; }
+before=$(stamps)
 job2=$(timeout "$(left)" sbatch --parsable --wait --array=1 "$src/tools/slurm-frames.sh" --frames 0:5 "${render_args[@]}") ||
   fail "the re-submitted task failed"
 job2=${job2%%;*}
 jobs_submitted+=("$job2")
 log2="$tmp/submit/relray-frames-${job2}_1.log"
 grep -q "^slurm-frames: task 1 of 1: frames 0:5" "$log2" || fail "unexpected task line in $log2"
-[ "$(grep -c "skipped (--resume)" "$log2")" -eq 5 ] || fail "the re-submitted task did not skip the 5 complete frames"
-grep -q "^frame 3 .*-> $tmp/frames/$(frame 3)" "$log2" || fail "the re-submitted task did not render frame 3"
+[ "$(stamps)" = "$before" ] || fail "the re-submitted task wrote complete frames again: $before -> $(stamps)"
+[ -s "$tmp/frames/$(frame 3)" ] || fail "the re-submitted task did not write frame 3"
 say "re-submitted task ${job2}_1 skipped 5 frames (--resume) and rendered frame 3"
 
 # One process, as the reference.
