@@ -17,9 +17,10 @@
 # (tools/install-deps.sh installs them). Without them it prints the reason and exits 77
 # (ctest's SKIP_RETURN_CODE), unless RELRAY_REQUIRE_SLURM=1 (set by tools/fresh-root-check.sh),
 # which makes any missing prerequisite a failure (exit 1): CI cannot pass with it skipped.
-# Every wait is bounded (the whole check stops after 240 s), and the daemons it started are
-# stopped and its folder removed on every exit, failure included. No systemd is used: the
-# daemons are started directly, so it runs in a chroot.
+# Every wait on Slurm is bounded (none goes on past 240 s from the start; ctest's timeout is
+# 300 s), and on every exit, failure and SIGINT/SIGTERM included (not a SIGKILL of this
+# script), it cancels its jobs, stops the daemons it started and removes its folder. No
+# systemd is used: the daemons are started directly, so it runs in a chroot (as CI's).
 set -euo pipefail
 
 src=$(cd "$(dirname "$0")/.." && pwd)
@@ -271,7 +272,7 @@ log2="$tmp/submit/relray-frames-${job2}_1.log"
 grep -q "^slurm-frames: task 1 of 1: frames 0:5" "$log2" || fail "unexpected task line in $log2"
 [ "$(stamps)" = "$before" ] || fail "the re-submitted task wrote complete frames again: $before -> $(stamps)"
 [ -s "$tmp/frames/$(frame 3)" ] || fail "the re-submitted task did not write frame 3"
-say "re-submitted task ${job2}_1 skipped 5 frames (--resume) and rendered frame 3"
+say "re-submitted task ${job2}_1 left the 5 complete frames untouched (--resume) and wrote frame 3"
 
 # One process, as the reference.
 "$relray" render "${scene_args[@]}" -o "$tmp/reference/f.%04d.exr" --frames 0:5 --reproducible -q >/dev/null ||
