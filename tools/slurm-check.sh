@@ -56,19 +56,9 @@ done
 [ -x "$relray" ] || skip "no relray binary at $relray (build it, or give --relray PATH)"
 relray=$(cd "$(dirname "$relray")" && pwd)/$(basename "$relray")
 
-# The folder of everything: a+x all the way down, as munged requires of its socket's path.
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/relray-slurm.XXXXXX")
-chmod 755 "$tmp"
-mkdir -m 755 "$tmp/run"
-mkdir -m 700 "$tmp/munge" "$tmp/state" "$tmp/spool" "$tmp/log"
-mkdir "$tmp/submit" "$tmp/frames" "$tmp/reference"
-export SLURM_CONF="$tmp/slurm.conf"
 jobs_submitted=()
-failed=0
-
 fail() {
   echo "slurm-check: FAILED: $*" >&2
-  failed=1
   exit 1
 }
 
@@ -124,9 +114,16 @@ cleanup() {
   fi
   exit "$rc"
 }
+# The folder of everything: a+x all the way down, as munged requires of its socket's path.
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/relray-slurm.XXXXXX")
 trap cleanup EXIT
 trap 'exit 130' INT
 trap 'exit 143' TERM
+chmod 755 "$tmp"
+mkdir -m 755 "$tmp/run"
+mkdir -m 700 "$tmp/munge" "$tmp/state" "$tmp/spool" "$tmp/log"
+mkdir "$tmp/submit" "$tmp/frames" "$tmp/reference"
+export SLURM_CONF="$tmp/slurm.conf"
 
 left() { echo $((deadline - $(date +%s))); }
 # wait_for SECONDS WHAT COMMAND...: polls COMMAND every 0.05 s.
