@@ -35,3 +35,12 @@ if(RELRAY_BUILD_PYTHON)
   set_tests_properties(python.api PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RELRAY_BIN=$<TARGET_FILE:relray>;RELRAY_SOURCE_DIR=${PROJECT_SOURCE_DIR};RELRAY_BUILD_DIR=${CMAKE_BINARY_DIR};MPLBACKEND=Agg")
 endif()
+
+# tools/slurm-frames.sh as a real Slurm job array on a one-node cluster of localhost
+# (tools/slurm-check.sh starts munged, slurmctld and slurmd itself). It needs root and
+# slurm-wlm; elsewhere it exits 77 with the reason (skipped), unless RELRAY_REQUIRE_SLURM=1
+# (tools/fresh-root-check.sh sets it), which makes that a failure. It stops itself after
+# 240 s, within the timeout, so that its own clean-up stops the daemons.
+add_test(NAME SlurmFrames.RealJobArrayOnLocalhost
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tools/slurm-check.sh --relray $<TARGET_FILE:relray>)
+set_tests_properties(SlurmFrames.RealJobArrayOnLocalhost PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
