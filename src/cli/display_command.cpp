@@ -15,30 +15,6 @@ namespace relray::cli {
 
 namespace {
 
-// The display path works in scene-linear Rec.709 (data/config.ocio's reference space). An
-// ACEScg EXR (output.colorspace, recognised by its relray:colorspace text) is converted
-// back with the inverse of the film's own matrix, so its display image equals that of the
-// Rec.709 render of the same scene to float rounding.
-render::Image as_rec709(const render::Image& image) {
-  bool aces = false;
-  for (const render::Attribute& a : image.attributes)
-    if (a.name == "relray:colorspace" && a.s.find("ACEScg") != std::string::npos) aces = true;
-  render::Image out = image;
-  if (!aces) return out;
-  const glm::dmat3 m = spectral::xyz_to_rec709_matrix() * glm::inverse(spectral::xyz_to_acescg_matrix());
-  render::Channel* c[3] = {nullptr, nullptr, nullptr};
-  for (render::Channel& ch : out.channels)
-    for (int k = 0; k < 3; ++k)
-      if (ch.name == std::string(1, "RGB"[k])) c[k] = &ch;
-  if (!c[0] || !c[1] || !c[2]) return out;
-  for (std::size_t i = 0; i < c[0]->data.size(); ++i) {
-    const glm::dvec3 v = m * glm::dvec3(c[0]->data[i], c[1]->data[i], c[2]->data[i]);
-    for (int k = 0; k < 3; ++k)
-      c[k]->data[i] = float(v[k]);
-  }
-  return out;
-}
-
 void add_view_options(CLI::App* cmd, DisplayArgs& a, CLI::Option* needs) {
   a.exposure_opt = cmd->add_option("--exposure", a.exposure,
                                    "Display exposure in stops: pixels are multiplied by 2^EV before the view "
@@ -68,6 +44,30 @@ io::DisplaySettings settings_of(const DisplayArgs& a) {
 }
 
 } // namespace
+
+// The display path works in scene-linear Rec.709 (data/config.ocio's reference space). An
+// ACEScg EXR (output.colorspace, recognised by its relray:colorspace text) is converted
+// back with the inverse of the film's own matrix, so its display image equals that of the
+// Rec.709 render of the same scene to float rounding.
+render::Image as_rec709(const render::Image& image) {
+  bool aces = false;
+  for (const render::Attribute& a : image.attributes)
+    if (a.name == "relray:colorspace" && a.s.find("ACEScg") != std::string::npos) aces = true;
+  render::Image out = image;
+  if (!aces) return out;
+  const glm::dmat3 m = spectral::xyz_to_rec709_matrix() * glm::inverse(spectral::xyz_to_acescg_matrix());
+  render::Channel* c[3] = {nullptr, nullptr, nullptr};
+  for (render::Channel& ch : out.channels)
+    for (int k = 0; k < 3; ++k)
+      if (ch.name == std::string(1, "RGB"[k])) c[k] = &ch;
+  if (!c[0] || !c[1] || !c[2]) return out;
+  for (std::size_t i = 0; i < c[0]->data.size(); ++i) {
+    const glm::dvec3 v = m * glm::dvec3(c[0]->data[i], c[1]->data[i], c[2]->data[i]);
+    for (int k = 0; k < 3; ++k)
+      c[k]->data[i] = float(v[k]);
+  }
+  return out;
+}
 
 void add_display_options(CLI::App* render, DisplayArgs& a) {
   CLI::Option* d = render->add_option(

@@ -37,6 +37,9 @@ CLI::App* add_display_subcommand(CLI::App& app, DisplayArgs& args);
 std::optional<DisplayJob> prepare_display(const DisplayArgs& args);
 // Writes the display image and prints its one-line summary.
 void finish_display(const DisplayJob& job, const render::Image& image);
+// The image in scene-linear Rec.709, the display path's reference space: an ACEScg EXR
+// (output.colorspace) converted back with the inverse of the film's own matrix.
+render::Image as_rec709(const render::Image& image);
 // `relray display`.
 int run_display(const DisplayArgs& args);
 

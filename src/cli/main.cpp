@@ -265,7 +265,15 @@ int main(int argc, char** argv) {
                    "With --worldline: frames per unit of proper time (frame k at tau_0 + k/fps)")
       ->check(relray::cli::positive_number());
   render->add_flag("--per-row", seq.per_row, "With --worldline: one frame per worldline row");
-  render->add_flag("--resume", seq.resume, "With --worldline: skip frames whose file is already complete");
+  render->add_flag("--resume", seq.resume,
+                   "With --worldline: keep frames whose file is complete and says it is this frame of this "
+                   "job (scene, worldline, frame, tau, settings); render the others");
+  CLI::Option* key_frame =
+      render
+          ->add_option("--key-frame", seq.key_frame,
+                       "With --worldline and --display: the frame whose automatic exposure every display "
+                       "image takes (default: the worldline's middle frame)")
+          ->check(relray::cli::whole_number_in(0, 999999999));
   relray::cli::DisplayArgs render_display, display_args;
   relray::cli::add_display_options(render, render_display);
 
@@ -302,9 +310,6 @@ int main(int argc, char** argv) {
   if (!compression.empty()) render_opts.sets.push_back("output.compression=" + compression);
   try {
     if (render->parsed() && !seq.worldline.empty()) {
-      if (!render_display.output.empty())
-        throw relray::cli::UsageError(
-            "--display makes one image: with --worldline, run `relray display` on the frames");
       if (target.target_noise > 0.0 || target.time_limit_s > 0.0)
         throw relray::cli::UsageError(
             "--target-noise and --time-limit render one image, not a --worldline sequence");
@@ -313,14 +318,18 @@ int main(int argc, char** argv) {
         throw relray::cli::UsageError(
             "--spectral-exr and output.spectral_exr make one image, not a --worldline sequence");
       seq.output = output;
+      seq.display = render_display;
+      if (key_frame->count() > 0 && (render_display.output.empty() || render_display.exposure_opt->count() > 0))
+        throw relray::cli::UsageError("--key-frame chooses the automatic exposure of --display: it needs "
+                                      "--display and no --exposure");
       seq.threads = threads;
       seq.reproducible = reproducible;
       seq.quiet = run.quiet;
       return relray::cli::run_sequence(sc, seq);
     }
     if (render->parsed()) {
-      if (!seq.frames.empty() || seq.fps != 0.0 || seq.per_row || seq.resume)
-        throw relray::cli::UsageError("--frames, --fps, --per-row and --resume go with --worldline");
+      if (!seq.frames.empty() || seq.fps != 0.0 || seq.per_row || seq.resume || key_frame->count() > 0)
+        throw relray::cli::UsageError("--frames, --fps, --per-row, --resume and --key-frame go with --worldline");
       return run_render(render_opts, output, spectral_output, threads, reproducible, verbose, render_display,
                         target, run);
     }

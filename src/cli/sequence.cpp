@@ -3,6 +3,8 @@
 #include "arguments.h"
 #include "interrupt.h"
 #include "progress.h"
+#include "sequence_display.h"
+#include "sequence_frames.h"
 #include "work_bounds.h"
 
 #include "relray/camera/observer.h"
@@ -18,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <glm/geometric.hpp>
 #include <regex>
 #include <stdexcept>
@@ -26,30 +29,6 @@
 namespace relray::cli {
 
 namespace {
-
-struct Frame {
-  long number;
-  double tau;
-  std::filesystem::path file;
-};
-
-// "A:B" with 0 <= A <= B.
-std::pair<long, long> parse_range(const std::string& s, long last) {
-  if (s.empty()) return {0, last};
-  const std::regex re(R"(^(\d{1,9}):(\d{1,9})$)");
-  std::smatch m;
-  if (!std::regex_match(s, m, re) || std::stol(m[1]) > std::stol(m[2]))
-    throw UsageError("--frames: expected A:B with whole numbers 0 <= A <= B, got '" +
-                     scene::clip_utf8(s, 40) + "'");
-  return {std::stol(m[1]), std::stol(m[2])};
-}
-
-// The output pattern's one %d or %0Nd, filled with the frame number.
-std::filesystem::path frame_file(const std::string& pattern, long number) {
-  char buf[4096];
-  std::snprintf(buf, sizeof buf, pattern.c_str(), number);
-  return std::filesystem::absolute(buf);
-}
 
 std::string checked_pattern(const std::string& p) {
   const std::regex one(R"(^[^%]*%0?[1-9]?d[^%]*$)");
@@ -60,25 +39,17 @@ std::string checked_pattern(const std::string& p) {
   return p;
 }
 
-// The scene's output.exr with ".%04d" before its extension.
-std::string default_pattern(const std::filesystem::path& exr) {
+// Without -o: the scene's output.exr with ".<worldline name>.%04d" before its extension
+// (out/fig8.fig8_worldline.0000.exr), so that a quick sequence does not overwrite frames
+// rendered with -o out/fig8.%04d.exr (the README's) or those of another worldline.
+std::string default_pattern(const std::filesystem::path& exr, const std::string& worldline) {
   std::filesystem::path p = exr;
   const std::string ext = p.extension().string();
   p.replace_extension();
-  return p.string() + ".%04d" + ext;
-}
-
-// A frame file that exists and reads back with the frame's size is complete (files are
-// written to a temporary name and renamed, so a partial file cannot have the final name).
-bool complete(const std::filesystem::path& f, int w, int h) {
-  std::error_code ec;
-  if (!std::filesystem::exists(f, ec)) return false;
-  try {
-    const render::Image img = io::read_exr(f);
-    return img.width == w && img.height == h;
-  } catch (const std::exception&) {
-    return false;
-  }
+  std::string stem = std::filesystem::path(worldline).stem().string();
+  for (char& c : stem) // the stem becomes part of a printf pattern and of a file name
+    if (c == '%' || c == '/') c = '_';
+  return p.string() + "." + stem + ".%04d" + ext;
 }
 
 } // namespace
@@ -90,7 +61,8 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
   if (o.fps < 0.0 || !std::isfinite(o.fps)) throw UsageError("--fps: expected a finite number > 0");
   // The camera's forward and up are its body axes; the worldline turns them (the file's
   // quaternions, or Fermi-Walker transport from the identity at the first row).
-  const relativity::Worldline w = scene::load_worldline_file(o.worldline);
+  std::string worldline_sha256;
+  const relativity::Worldline w = scene::load_worldline_file(o.worldline, worldline_sha256);
   const std::vector<relativity::WorldlineRow>& rows = w.rows();
   // Spectrum tables with extrapolation "error" must cover the worldline's whole range of
   // speeds; along a step the rapidity stays within its rows' (the step is a geodesic of the
@@ -99,87 +71,162 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
   for (const relativity::WorldlineRow& row : rows)
     max_eta = std::max(max_eta, std::asinh(glm::length(row.u)));
   scene::check_spectral_coverage(sc, max_eta, "the worldline " + o.worldline);
-  const double span = w.tau_end() - w.tau_begin();
-  const long last = o.per_row ? long(rows.size()) - 1 : long(std::floor(span * o.fps * (1.0 + 1e-12)));
-  const auto [first_frame, last_frame] = parse_range(o.frames, last);
-  const std::string pattern = checked_pattern(o.output.empty() ? default_pattern(sc.output.exr) : o.output);
+  const std::string pattern =
+      checked_pattern(o.output.empty() ? default_pattern(sc.output.exr, o.worldline) : o.output);
+  // Every frame is checked before anything is rendered; the frames are not listed.
+  const FrameList frames(w, o.worldline, o.fps, o.per_row, o.frames, pattern);
+  frames.check_writable();
+  const FrameIdentity identity = FrameIdentity::of(sc, worldline_sha256);
 
-  // Every frame is checked before anything is rendered.
-  std::vector<Frame> frames;
-  for (long k = first_frame; k <= last_frame; ++k) {
-    const double tau = o.per_row ? (k < long(rows.size()) ? rows[size_t(k)].tau : INFINITY)
-                                 : w.tau_begin() + double(k) / o.fps;
-    if (!(tau >= w.tau_begin() && tau <= w.tau_end() * (1.0 + 1e-15) + 1e-300))
-      throw UsageError("--frames: frame " + std::to_string(k) + " (tau " + std::to_string(tau) +
-                       ") is outside the worldline " + scene::printable(o.worldline) + " (tau " +
-                       std::to_string(w.tau_begin()) + " to " + std::to_string(w.tau_end()) +
-                       ", frames 0 to " + std::to_string(last) + ")");
-    frames.push_back({k, std::min(tau, w.tau_end()), frame_file(pattern, k)});
-  }
-  for (const Frame& f : frames)
-    io::check_writable(f.file);
-
-  check_memory(sc, false); // one frame's film at a time
-  // The spectral error bound covers every frame's D: the worldline's fastest row (above).
-  // The scene camera's own velocity is not used in a sequence, so it does not widen it.
-  const render::PreparedScene prepared(sc, max_eta);
+  std::optional<SequenceDisplay> display;
+  if (!o.display.output.empty()) display.emplace(o.display, frames.first(), frames.last());
+  check_memory(sc, display.has_value()); // one frame's film at a time
   const auto projection = camera::make_projection(sc.camera);
+  const int width = projection->width(), height = projection->height();
+
+  // The automatic display exposure comes from one key frame of the whole sequence (the
+  // worldline's middle frame unless --key-frame), so that every job of a split sequence
+  // chooses the same: read back when its file is this job's, else rendered here.
+  std::int64_t key = -1;
+  render::Image key_image;
+  bool render_key = false;
+  if (display && !display->exposure_given()) {
+    key = o.key_frame >= 0 ? std::int64_t(o.key_frame) : frames.worldline_last() / 2;
+    if (key > frames.worldline_last())
+      throw UsageError("--key-frame " + std::to_string(key) + ": the worldline " + scene::printable(o.worldline) +
+                       " has frames 0 to " + std::to_string(frames.worldline_last()) + " at this --fps");
+    std::error_code ec;
+    const std::filesystem::path f = frames.file(key);
+    render_key = !(std::filesystem::exists(f, ec) &&
+                   resume_mismatch(f, width, height, identity, key, frames.tau(key), &key_image).empty());
+  }
+
+  // The spectral error bound covers every frame's D: the worldline's fastest row (above),
+  // so that every job of a split sequence chooses the same node counts. The scene camera's
+  // own velocity is not used in a sequence, so it does not widen it. The Planck tables are
+  // built only for the frames this process renders (the key frame included): the rows
+  // around their tau range bound their rapidity.
+  double tau_a = frames.tau(frames.first()), tau_b = frames.tau(frames.last());
+  if (render_key) {
+    tau_a = std::min(tau_a, frames.tau(key));
+    tau_b = std::max(tau_b, frames.tau(key));
+  }
+  size_t row_a = 0, row_b = rows.size() - 1;
+  while (row_a + 1 < rows.size() && rows[row_a + 1].tau <= tau_a)
+    ++row_a;
+  while (row_b > 0 && rows[row_b - 1].tau >= tau_b)
+    --row_b;
+  double job_eta = 0.0;
+  for (size_t i = row_a; i <= std::max(row_a, row_b); ++i)
+    job_eta = std::max(job_eta, std::asinh(glm::length(rows[i].u)));
+  const render::PreparedScene prepared(sc, max_eta, job_eta);
   render::FrameOptions options{std::uint32_t(sc.render.spp), sc.render.seed, o.threads};
   options.replicas = std::uint32_t(sc.render.replicas);
-  const auto t0 = std::chrono::steady_clock::now();
-  size_t done = 0;
-  for (const Frame& f : frames) {
-    if (o.resume && complete(f.file, projection->width(), projection->height())) {
-      if (!o.quiet)
-        std::printf("frame %ld: %s is complete, skipped (--resume)\n", f.number, f.file.string().c_str());
-      ++done;
-      continue;
-    }
-    const relativity::WorldlineSample s = w.sample(f.tau);
+
+  // Frame k's observer, rendered, with the sequence's metadata; empty when Ctrl-C or
+  // SIGTERM stopped it (then nothing of it is written).
+  const auto render_frame = [&](std::int64_t k, double tau, relativity::WorldlineSample& s)
+      -> std::optional<render::RenderResult> {
+    s = w.sample(tau);
     for (int i = 0; i < 3; ++i)
       if (!(std::abs(s.event.x[i]) <= 1e12))
-        throw std::runtime_error(o.worldline + ": frame " + std::to_string(f.number) +
+        throw std::runtime_error(o.worldline + ": frame " + std::to_string(k) +
                                  ": the observer is beyond 1e12 scene units, where single-precision tracing "
                                  "has no precision left");
     const camera::Observer observer(s.event.t, s.event.x, s.velocity, s.orientation * sc.camera.forward,
                                     s.orientation * sc.camera.up);
-    // A frame stopped by Ctrl-C or SIGTERM is not written: every frame file that exists is
-    // complete, so --resume continues the sequence where it stopped.
     render::FrameControl control;
     options.control = &control;
     watch_interrupts(&control);
     render::RenderResult r = [&] {
-      const ProgressBar bar(control, std::uint64_t(projection->width()) * std::uint64_t(projection->height()),
-                            progress_wanted(o.quiet), "frame " + std::to_string(f.number) + " ");
-      return render::render_observer(prepared, observer, *projection, sc.output.aovs, options,
-                                     o.reproducible);
+      const ProgressBar bar(control, std::uint64_t(width) * std::uint64_t(height), progress_wanted(o.quiet),
+                            "frame " + std::to_string(k) + " ");
+      return render::render_observer(prepared, observer, *projection, sc.output.aovs, options, o.reproducible);
     }();
     watch_interrupts(nullptr);
-    if (const int sig = interrupt_signal(); sig != 0) {
-      std::fprintf(
-          stderr,
-          "relray: interrupted (%s): %zu of %zu frames were written, frame %ld was not (render again "
-          "with --resume to continue)\n",
-          signal_name(sig).c_str(), done, frames.size(), f.number);
-      return 128 + sig;
-    }
+    if (interrupt_signal() != 0) return std::nullopt;
     auto& a = r.image.attributes;
-    a.push_back(render::Attribute::integer("relray:frame", f.number));
-    a.push_back(render::Attribute::real("relray:tau", s.tau));
+    for (render::Attribute& f : identity.frame_attributes(k, tau))
+      a.push_back(std::move(f));
     a.push_back(render::Attribute::str("relray:worldline_file", o.worldline));
     a.push_back(render::Attribute::str("relray:orientation_source",
                                        w.orientation_from_rows()
                                            ? "worldline file quaternions (slerp between rows)"
                                            : "Fermi-Walker transport from the camera's forward/up at the "
                                              "first row"));
-    io::write_exr(r.image, f.file, io::write_options(sc.output, r.stats.threads));
+    return r;
+  };
+
+  const std::int64_t total = frames.count();
+  std::int64_t done = 0, rendered = 0;
+  const auto interrupted = [&](std::int64_t k) {
+    const int sig = interrupt_signal();
+    std::fprintf(stderr,
+                 "relray: interrupted (%s): %lld of %lld frames were written, frame %lld was not (render again "
+                 "with --resume to continue)\n",
+                 signal_name(sig).c_str(), (long long)done, (long long)total, (long long)k);
+    return 128 + sig;
+  };
+  std::optional<render::RenderResult> key_result; // the key frame, when this job renders it
+  if (display && !display->exposure_given()) {
+    if (render_key) {
+      relativity::WorldlineSample s;
+      key_result = render_frame(key, frames.tau(key), s);
+      if (!key_result) return interrupted(key);
+      key_image = key_result->image;
+    }
+    display->set_auto(key_image, key);
+  }
+  if (display) {
+    const std::string line = display->record(o.worldline, worldline_sha256, sc.file_sha256);
+    if (!o.quiet) std::printf("%s\n", line.c_str());
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::int64_t k = frames.first(); k <= frames.last(); ++k) {
+    const double tau = frames.tau(k);
+    const std::filesystem::path file = frames.file(k);
+    std::error_code ec;
+    if (o.resume && std::filesystem::exists(file, ec)) {
+      render::Image kept;
+      const std::string why = resume_mismatch(file, width, height, identity, k, tau, display ? &kept : nullptr);
+      if (why.empty()) {
+        // The display image from the kept frame: the same bytes as when it was rendered.
+        if (display) display->write(kept, k);
+        if (!o.quiet)
+          std::printf("frame %lld: %s is complete, skipped (--resume)\n", (long long)k,
+                      scene::printable(file.string()).c_str());
+        ++done;
+        continue;
+      }
+      // Said even with -q: a file that is there is replaced.
+      std::printf("frame %lld: %s is not this frame of this job: %s; rendering it again (--resume)\n",
+                  (long long)k, scene::printable(file.string()).c_str(), why.c_str());
+      std::fflush(stdout);
+    }
+    relativity::WorldlineSample s;
+    std::optional<render::RenderResult> r;
+    if (key_result && k == key) {
+      r = std::move(key_result);
+      key_result.reset();
+      s = w.sample(tau);
+    } else {
+      r = render_frame(k, tau, s);
+    }
+    // A frame stopped by Ctrl-C or SIGTERM is not written: every frame file that exists is
+    // complete, so --resume continues the sequence where it stopped.
+    if (!r) return interrupted(k);
+    io::write_exr(r->image, file, io::write_options(sc.output, r->stats.threads));
+    if (display) display->write(r->image, k);
     ++done;
+    ++rendered;
     if (o.quiet) continue;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double left = elapsed / double(done) * double(frames.size() - done);
-    std::printf("frame %ld (%zu/%zu), tau %.6g, beta %.9g: %.3f s, about %.0f s left -> %s\n", f.number, done,
-                frames.size(), s.tau, s.velocity.beta(), r.stats.seconds, left,
-                scene::printable(f.file.string()).c_str());
+    const double left = elapsed / double(rendered) * double(total - done);
+    std::printf("frame %lld (%lld/%lld), tau %.6g, beta %.9g: %.3f s, about %.0f s left -> %s%s\n", (long long)k,
+                (long long)done, (long long)total, tau, s.velocity.beta(), r->stats.seconds, left,
+                scene::printable(file.string()).c_str(),
+                display ? (" + " + scene::printable(display->file(k).string())).c_str() : "");
     std::fflush(stdout);
   }
   return 0;

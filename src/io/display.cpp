@@ -234,7 +234,8 @@ void check_display_name(const std::filesystem::path& path) {
   if (::access(a.c_str(), W_OK | X_OK) != 0) throw IoError(path.string() + ": cannot write in " + a.string());
 }
 
-void write_display(const DisplayImage& img, const std::filesystem::path& path, const render::Image* source) {
+void write_display(const DisplayImage& img, const std::filesystem::path& path, const render::Image* source,
+                   const std::vector<std::pair<std::string, std::string>>& extra) {
   check_display_name(path);
   if (img.width <= 0 || img.height <= 0 ||
       img.rgb.size() != 3 * std::size_t(img.width) * std::size_t(img.height))
@@ -243,16 +244,22 @@ void write_display(const DisplayImage& img, const std::filesystem::path& path, c
   std::vector<std::pair<std::string, std::string>> text = {{"oiio:ColorSpace", "sRGB"},
                                                            {"Software", "relray " RELRAY_VERSION},
                                                            {"relray:display_view", img.stats.view}};
+  // In this order whatever the source's (a render's metadata, or an EXR read back, whose
+  // attributes come sorted by name), so the same frame gives the same bytes either way.
   if (source)
-    for (const render::Attribute& a : source->attributes) {
-      if (a.type != render::Attribute::Type::String) continue;
-      if (a.name == "relray:version" || a.name == "relray:scene_file" || a.name == "relray:scene_sha256")
-        text.emplace_back(a.name, a.s);
-      // The EXR's capture date as the TIFF/PNG DateTime (same "YYYY:MM:DD HH:MM:SS"
-      // form): a --reproducible EXR's fixed date keeps the display image byte-identical
-      // too, where OpenImageIO would stamp the TIFF with the current time.
-      if (a.name == "capDate" || a.name == "DateTime") text.emplace_back("DateTime", a.s);
-    }
+    for (const char* want : {"relray:version", "relray:scene_file", "relray:scene_sha256", "DateTime"})
+      for (const render::Attribute& a : source->attributes) {
+        if (a.type != render::Attribute::Type::String) continue;
+        // The EXR's capture date as the TIFF/PNG DateTime (same "YYYY:MM:DD HH:MM:SS"
+        // form): a --reproducible EXR's fixed date keeps the display image byte-identical
+        // too, where OpenImageIO would stamp the TIFF with the current time.
+        const std::string name = a.name == "capDate" ? std::string("DateTime") : a.name;
+        if (name == want) {
+          text.emplace_back(name, a.s);
+          break;
+        }
+      }
+  text.insert(text.end(), extra.begin(), extra.end());
   std::vector<RelrayPluginAttribute> attrs;
   for (const auto& [name, value] : text)
     attrs.push_back({name.c_str(), RelrayPluginAttribute::String, value.c_str(), 0, 0.0});

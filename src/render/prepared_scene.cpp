@@ -133,7 +133,7 @@ int ObjectShading::material_at(const glm::dvec3& p) const {
   return a != b ? checker_material : material;
 }
 
-PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity)
+PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity, double job_rapidity)
     : info_{sc.file,
             sc.file_sha256,
             sc.source_json,
@@ -153,6 +153,7 @@ PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity)
   policy.samples = sc.render.spectral.samples;
   policy.expected_samples = double(sc.camera.width) * double(sc.camera.height) * double(sc.render.spp);
   policy.rapidity = max_rapidity >= 0.0 ? max_rapidity : sc.camera.velocity.rapidity();
+  if (max_rapidity >= 0.0 && job_rapidity >= 0.0) policy.part_rapidity = std::min(job_rapidity, max_rapidity);
   if (max_rapidity < 0.0) {
     // A single frame of the scene camera: only the D its pixels see need the bound (a
     // narrow forward view does not pay for the redshift behind it).

@@ -145,6 +145,11 @@ void SpectralSensor::bind(ShadingModel& m) const {
       range.d_hi = std::exp(policy_.rapidity);
     }
     range.expected_samples = policy_.expected_samples;
+    if (policy_.view_d_hi <= 0.0 && policy_.part_rapidity >= 0.0) {
+      const double part = std::min(policy_.part_rapidity, policy_.rapidity);
+      range.part_d_lo = std::exp(-part);
+      range.part_d_hi = std::exp(part);
+    }
     t.observation = spectral::make_observation(t.smooth, quadrature(c.nodes), effects_, closed_forms_, range);
     // A fast path's own bound against direct quadrature adds to the quadrature's.
     t.error.relative += t.observation->error_bound();

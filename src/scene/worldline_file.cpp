@@ -1,6 +1,7 @@
 #include "relray/scene/worldline_file.h"
 
 #include "relray/scene/limits.h"
+#include "relray/scene/sha256.h"
 #include "text_file.h"
 
 #include <array>
@@ -179,11 +180,18 @@ relativity::Worldline load_worldline_string(const std::string& text, const std::
 
 relativity::Worldline load_worldline_file(const std::filesystem::path& file,
                                           const glm::dquat& initial_orientation) {
+  std::string sha256;
+  return load_worldline_file(file, sha256, initial_orientation);
+}
+
+relativity::Worldline load_worldline_file(const std::filesystem::path& file, std::string& sha256,
+                                          const glm::dquat& initial_orientation) {
   const std::string name = file.string();
   if (name.empty()) throw WorldlineFileError("cannot open the worldline file: the file name is empty");
   std::string bytes;
   const std::string err = detail::read_text_file(file, kMaxInputFileBytes, bytes);
   if (!err.empty()) throw WorldlineFileError(name + ": cannot open the worldline file: " + err);
+  sha256 = sha256_hex(bytes);
   return load_worldline_string(bytes, name, initial_orientation);
 }
 

@@ -131,9 +131,20 @@ private:
 // scale or Doppler factor overflows on the way (planck_table.h).
 class PlanckTableObservation final : public Observation {
 public:
+  // The quadrature's whole table, shared by its Planck terms.
   PlanckTableObservation(const PlanckSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx)
       : table_(q.planck_table()), doppler_(fx.doppler), log_s_(s.log_scale()),
         log_t_(std::log(s.temperature())), inv_t_(1.0 / s.temperature()) {
+    power_ = fx.doppler ? (fx.searchlight ? 0 : 5) : (fx.searchlight ? -4 : 0);
+  }
+  // A table of its own over T' = T / D for D in [d_lo, d_hi] only (T alone without the
+  // Doppler switch): a few dozen nodes for a sequence job instead of the whole T' range.
+  PlanckTableObservation(const PlanckSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx,
+                         double d_lo, double d_hi)
+      : own_(std::make_unique<const PlanckTable>(q, std::log(s.temperature()) - (fx.doppler ? std::log(d_hi) : 0.0),
+                                                 std::log(s.temperature()) - (fx.doppler ? std::log(d_lo) : 0.0))),
+        table_(*own_), doppler_(fx.doppler), log_s_(s.log_scale()), log_t_(std::log(s.temperature())),
+        inv_t_(1.0 / s.temperature()) {
     power_ = fx.doppler ? (fx.searchlight ? 0 : 5) : (fx.searchlight ? -4 : 0);
   }
   glm::dvec3 xyz(double D) const override {
@@ -164,6 +175,7 @@ public:
 
 private:
   static constexpr double kLogRounding = 8.0 * std::numeric_limits<double>::epsilon();
+  std::unique_ptr<const PlanckTable> own_; // a part-table, or null for the quadrature's
   const PlanckTable& table_;
   bool doppler_;
   int power_ = 0;
@@ -238,6 +250,11 @@ std::unique_ptr<const Observation> make_observation(const SpectrumPtr& spectrum,
                                                     const relativity::Effects& fx, bool closed_forms,
                                                     const ObservationRange& range) {
   if (closed_forms) {
+    // A sequence job's Planck term: the part of the table its frames need.
+    if (const auto* p = dynamic_cast<const PlanckSpectrum*>(spectrum.get());
+        p && range.part_d_hi > 0.0 && range.part_d_lo > 0.0 && p->temperature() > 0.0 &&
+        std::isfinite(p->temperature()) && std::isfinite(p->log_scale()))
+      return std::make_unique<PlanckTableObservation>(*p, q, fx, range.part_d_lo, range.part_d_hi);
     if (std::unique_ptr<const Observation> exact = spectrum->closed_form(q, fx)) return exact;
     if (range.d_hi > 0.0 && q.size() >= kMinTableNodes && range.expected_samples > 0.0)
       if (std::unique_ptr<const Observation> table =

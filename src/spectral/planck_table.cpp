@@ -20,8 +20,9 @@ constexpr double kWienResidual = 1e-15;
 constexpr double kRayleighJeansX = 9e-4;
 } // namespace
 
-PlanckTable::PlanckTable(const SpectralQuadrature& q, double step) : h_(step), inv_h_(1.0 / step) {
-  if (!(step > 0.0)) throw std::invalid_argument("PlanckTable: step must be positive");
+// The nodes, weights, asymptotes and the grid t_lo_ + i h, all of which depend on the
+// quadrature and the step alone (not on the part of the table that is built).
+void PlanckTable::init(const SpectralQuadrature& q) {
   lambda_ = q.wavelengths_m();
   const double two_hc2 = 2.0 * kPlanck * kLightSpeed * kLightSpeed;
   double k_max = 0.0;
@@ -76,20 +77,27 @@ PlanckTable::PlanckTable(const SpectralQuadrature& q, double step) : h_(step), i
   t_hi_ = t_lo + double(n) * h_;
   for (int i = 0; i <= n; ++i)
     t_.push_back(t_lo_ + double(i) * h_);
+}
+
+// Fills ln G and its derivative at the nodes ia..ib and returns the bound from the
+// intervals between them: twice the largest midpoint error (where the Hermite error term
+// peaks).
+double PlanckTable::build(size_t ia, size_t ib) {
+  built_a_ = ia;
+  built_b_ = ib;
   for (int c = 0; c < 3; ++c) {
     Component& cp = comp_[size_t(c)];
     if (cp.zero) continue;
-    cp.g.resize(t_.size());
-    cp.dg.resize(t_.size());
-    for (size_t i = 0; i < t_.size(); ++i)
+    cp.g.assign(t_.size(), 0.0);
+    cp.dg.assign(t_.size(), 0.0);
+    for (size_t i = ia; i <= ib; ++i)
       exact(cp, c, t_[i], cp.g[i], cp.dg[i]);
   }
-  // The bound: twice the largest midpoint error (where the Hermite error term peaks).
   double worst = 0.0;
   for (int c = 0; c < 3; ++c) {
     const Component& cp = comp_[size_t(c)];
     if (cp.zero) continue;
-    for (size_t i = 0; i + 1 < t_.size(); ++i) {
+    for (size_t i = ia; i < ib; ++i) {
       const double mid = t_lo_ + (double(i) + 0.5) * h_;
       double g, dg;
       exact(cp, c, mid, g, dg);
@@ -98,7 +106,30 @@ PlanckTable::PlanckTable(const SpectralQuadrature& q, double step) : h_(step), i
     }
   }
   // |ln error| = d gives a relative error e^d - 1 <= 1.01 d for d << 1.
-  bound_ = 2.02 * worst + kWienResidual + kRounding;
+  return 2.02 * worst + kWienResidual + kRounding;
+}
+
+PlanckTable::PlanckTable(const SpectralQuadrature& q, double step) : h_(step), inv_h_(1.0 / step) {
+  if (!(step > 0.0)) throw std::invalid_argument("PlanckTable: step must be positive");
+  init(q);
+  bound_ = build(0, t_.size() - 1);
+}
+
+PlanckTable::PlanckTable(const SpectralQuadrature& q, double t_a, double t_b, double step)
+    : h_(step), inv_h_(1.0 / step) {
+  if (!(step > 0.0)) throw std::invalid_argument("PlanckTable: step must be positive");
+  if (!(t_a <= t_b)) throw std::invalid_argument("PlanckTable: expected t_a <= t_b");
+  init(q);
+  // The nodes of the intervals that hold [t_a, t_b], two more either side (a lookup whose
+  // ln D rounds a little beyond the range still interpolates), clamped to the table.
+  const double n = double(t_.size() - 1);
+  const double ia = std::clamp(std::floor((t_a - t_lo_) * inv_h_) - 2.0, 0.0, n);
+  const double ib = std::clamp(std::ceil((t_b - t_lo_) * inv_h_) + 2.0, 0.0, n);
+  const double measured = build(size_t(ia), std::max(size_t(ib), size_t(ia) + (n >= 1.0 ? 1 : 0)));
+  // The stated bound, the same for every part of every table on the node ladder (tested on
+  // whole tables), so that tables built for different ranges report the same bound; a part
+  // above it (never met) reports its own.
+  bound_ = std::max(kStatedBound, measured);
 }
 
 void PlanckTable::exact(const Component& cp, int c, double t, double& g, double& dg) const {
@@ -124,6 +155,17 @@ glm::dvec3 PlanckTable::log_xyz(double t, double inv_t) const {
   glm::dvec3 r;
   if (t >= t_lo_ && t <= t_hi_) { // cubic Hermite between nodes a and a + 1
     const size_t a = size_t(std::min(int((t - t_lo_) * inv_h_), int(t_.size()) - 2)), b = a + 1;
+    if (a < built_a_ || b > built_b_) {
+      // Beyond the nodes a part of the table holds: ln G computed directly (direct
+      // quadrature's value to rounding, so within any bound).
+      for (int c = 0; c < 3; ++c) {
+        const Component& cp = comp_[size_t(c)];
+        double g = 0.0, dg = 0.0;
+        if (!cp.zero) exact(cp, c, t, g, dg);
+        r[c] = cp.zero ? -kInf : cp.log_a_m + g - cp.k_m * inv_t;
+      }
+      return r;
+    }
     const double s = (t - t_[a]) * inv_h_;
     const double s2 = s * s, u = 1.0 - s, u2 = u * u;
     const double h00 = (1.0 + 2.0 * s) * u2, h10 = s * u2 * h_, h01 = s2 * (3.0 - 2.0 * s),

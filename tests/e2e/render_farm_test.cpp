@@ -62,6 +62,20 @@ TEST(RenderFarm, SlurmArrayTasksEqualOneRun) {
   EXPECT_NE(bare.output.find("not a Slurm array task"), std::string::npos) << bare.output;
 }
 
+// A job of one frame prepares only what its frame needs (the Planck tables over its own
+// Doppler factors, node counts from the whole worldline: issue 27 item 1), and its bytes
+// are the whole run's frame, at every speed along the worldline.
+TEST(RenderFarm, AOneFrameJobEqualsTheWholeRunsFrame) {
+  const auto ref = one_run("farm_single");
+  const auto dir = test_dir("farm_single");
+  for (int k : {0, 3, 6}) {
+    const RunResult r = run_relray("render " + kArgs + " --frames " + std::to_string(k) + ":" + std::to_string(k) +
+                                   " --reproducible --threads 1 -o " + (dir / "f.%04d.exr").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(read_bytes(ref / frame(k)), read_bytes(dir / frame(k))) << frame(k);
+  }
+}
+
 TEST(RenderFarm, FrameRangesSplitsContiguously) {
   const RunResult r = run_command("bash " + kSource + "/tools/frame-ranges.sh 3:12 4");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -115,6 +129,73 @@ TEST(FramesToVideo, WritesAnMp4WithEveryFrameAndAContactSheet) {
         " --fps 0 -o " + (dir / "w.mp4").string() + " " + (ref / "f.0000.exr").string()}) {
     const RunResult b = run_command(tool + bad);
     EXPECT_EQ(b.exit_code, 1) << bad << ": " << b.output;
+    EXPECT_EQ(std::count(b.output.begin(), b.output.end(), '\n'), 1) << b.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "w.mp4"));
+  }
+}
+
+} // namespace
+} // namespace relray::e2e
+
+namespace relray::e2e {
+namespace {
+
+// The display images of `render --display` (one exposure for the sequence) made into a
+// video as they are, and a contact sheet whose labels fit frames of 40 x 24: every label
+// pixel (where the tile differs from its frame) lies inside the tile, off its right and
+// bottom edges, and there are some.
+TEST(FramesToVideo, UsesTheSequencesDisplayImagesAndLabelsFitSmallFrames) {
+  if (!have("ffmpeg")) GTEST_SKIP() << "ffmpeg is not installed (tools/install-deps.sh installs it)";
+  const auto dir = test_dir("farm_video_png");
+  const RunResult r0 = run_relray("render " + kArgs + " --frames 0:6 --reproducible -o " +
+                                  (dir / "f.%04d.exr").string() + " --display " + (dir / "f.%04d.png").string());
+  ASSERT_EQ(r0.exit_code, 0) << r0.output;
+  const std::string tool = "bash " + kSource + "/tools/frames-to-video.sh";
+  const RunResult r = run_command(tool + " --fps 12 -o " + (dir / "v.mp4").string() + " --sheet " +
+                                  (dir / "sheet.png").string() + " --sheet-count 4 --sheet-columns 2 " +
+                                  (dir / "f.*.png").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("the display images' own, one for all 7 frames"), std::string::npos) << r.output;
+  const RunResult probe = run_command("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                                      "stream=nb_read_frames,width,height -of csv=p=0 " +
+                                      (dir / "v.mp4").string());
+  EXPECT_EQ(probe.output, "40,24,7\n");
+  auto read = [](const std::filesystem::path& p, int& w, int& h) {
+    auto in = OIIO::ImageInput::open(p.string());
+    if (!in) throw std::runtime_error("cannot open " + p.string());
+    w = in->spec().width;
+    h = in->spec().height;
+    std::vector<unsigned char> px(size_t(w) * size_t(h) * 3);
+    in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data());
+    return px;
+  };
+  int sw = 0, sh = 0, fw = 0, fh = 0;
+  const std::vector<unsigned char> sheet = read(dir / "sheet.png", sw, sh);
+  ASSERT_EQ(sw, 2 * 40 + 4);
+  const char* tiles[] = {"f.0000.png", "f.0002.png", "f.0004.png", "f.0006.png"};
+  for (int t = 0; t < 4; ++t) {
+    const std::vector<unsigned char> f = read(dir / tiles[t], fw, fh);
+    const int ox = (t % 2) * (40 + 4), oy = (t / 2) * (24 + 4);
+    int max_x = -1, max_y = -1, changed = 0;
+    for (int y = 0; y < fh; ++y)
+      for (int x = 0; x < fw; ++x)
+        for (int c = 0; c < 3; ++c)
+          if (sheet[(size_t(oy + y) * size_t(sw) + size_t(ox + x)) * 3 + size_t(c)] !=
+              f[(size_t(y) * size_t(fw) + size_t(x)) * 3 + size_t(c)]) {
+            ++changed;
+            max_x = std::max(max_x, x);
+            max_y = std::max(max_y, y);
+          }
+    EXPECT_GT(changed, 0) << tiles[t] << ": no label";
+    EXPECT_LT(max_x, fw - 1) << tiles[t] << ": the label reaches the right edge";
+    EXPECT_LT(max_y, fh - 1) << tiles[t] << ": the label reaches the bottom edge";
+  }
+  // Frames of two kinds, or an exposure for display images, are refused in one line.
+  for (const std::string& bad : {" -o " + (dir / "w.mp4").string() + " " + (dir / "f.0000.png").string() + " " +
+                                     (dir / "f.0001.exr").string(),
+                                 " --exposure 1 -o " + (dir / "w.mp4").string() + " " + (dir / "f.0000.png").string()}) {
+    const RunResult b = run_command(tool + bad);
+    EXPECT_EQ(b.exit_code, 1) << b.output;
     EXPECT_EQ(std::count(b.output.begin(), b.output.end(), '\n'), 1) << b.output;
     EXPECT_FALSE(std::filesystem::exists(dir / "w.mp4"));
   }

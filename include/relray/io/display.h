@@ -100,7 +100,10 @@ void check_display_name(const std::filesystem::path& path);
 // Writes 8-bit sRGB through OpenImageIO, atomically (temporary file, then rename), with the
 // view and exposure and the source's relray:version, relray:scene_file and
 // relray:scene_sha256 as metadata (PNG keeps them; TIFF and JPEG writers may drop them).
+// `extra`: further text attributes (a sequence's frame number, beta and how its exposure
+// was chosen).
 void write_display(const DisplayImage& image, const std::filesystem::path& path,
-                   const render::Image* source = nullptr);
+                   const render::Image* source = nullptr,
+                   const std::vector<std::pair<std::string, std::string>>& extra = {});
 
 } // namespace relray::io

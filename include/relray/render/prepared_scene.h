@@ -49,8 +49,10 @@ public:
   // Throws std::runtime_error naming the scene file for what the loader could not know
   // (a light without visible power), GeometryError for Embree failures. `max_rapidity`:
   // the largest rapidity any frame's observer has (the spectral error bound covers D in
-  // [e^-eta, e^eta]); negative means the scene camera's.
-  explicit PreparedScene(const scene::Scene& scene, double max_rapidity = -1.0);
+  // [e^-eta, e^eta]); negative means the scene camera's. `job_rapidity` (a sequence job,
+  // <= max_rapidity): the largest rapidity of the frames this process renders, for which
+  // alone the Planck tables are built (SpectralPolicy::part_rapidity); negative: all.
+  explicit PreparedScene(const scene::Scene& scene, double max_rapidity = -1.0, double job_rapidity = -1.0);
   PreparedScene(const PreparedScene&) = delete;
   PreparedScene& operator=(const PreparedScene&) = delete;
 

@@ -60,6 +60,11 @@ struct SpectralPolicy {
   // directions), checked instead of the whole sphere [e^-eta, e^eta]; a render of another
   // observer (other orientation or velocity) falls outside it (render_plan reports that).
   double view_d_lo = 0.0, view_d_hi = 0.0;
+  // A sequence job: the largest rapidity of the frames this process renders (<= rapidity),
+  // or negative for all of [e^-eta, e^eta]. Node counts are still chosen for `rapidity`
+  // (the whole worldline: every job chooses the same), but Planck tables are built only
+  // for [e^-part, e^part] (ObservationRange::part_d_lo), so a job's set-up follows its frames.
+  double part_rapidity = -1.0;
   // Pixels x spp of a frame: how many samples a term may take, for the choice of a ln D
   // table (spectral::make_observation); 0 (unknown) keeps direct quadrature.
   double expected_samples = 0.0;

@@ -31,6 +31,11 @@ inline constexpr const char* kWorldlineHeader =
 relativity::Worldline load_worldline_file(const std::filesystem::path& file,
                                           const glm::dquat& initial_orientation = glm::dquat(1.0, 0.0, 0.0,
                                                                                              0.0));
+// The same, with the SHA-256 of the bytes that were read (lower-case hex) in `sha256`: a
+// sequence records it in every frame, and `--resume` keeps a frame only of the same file.
+relativity::Worldline load_worldline_file(const std::filesystem::path& file, std::string& sha256,
+                                          const glm::dquat& initial_orientation = glm::dquat(1.0, 0.0, 0.0,
+                                                                                             0.0));
 // The same from text; `name` stands for the file in messages.
 relativity::Worldline load_worldline_string(const std::string& text, const std::string& name,
                                             const glm::dquat& initial_orientation = glm::dquat(1.0, 0.0, 0.0,

@@ -59,6 +59,12 @@ std::unique_ptr<const Observation> make_observation(const SpectrumPtr& spectrum,
 struct ObservationRange {
   double d_lo = 0.0, d_hi = 0.0; // 0 < d_lo <= d_hi, or d_hi = 0 for unknown
   double expected_samples = 0.0;
+  // The Doppler factors this process will render, within [d_lo, d_hi] (a job of a frame
+  // sequence: its own frames'), or part_d_hi = 0 for all of [d_lo, d_hi]. A Planck term
+  // then builds only the part of its table over T / D for these D (planck_table.h), whose
+  // lookups give the whole table's bits: jobs that split a sequence differently render
+  // the same frames the same.
+  double part_d_lo = 0.0, part_d_hi = 0.0;
 };
 
 // As above; a smooth term without a closed form (method "auto") is tabulated over ln D

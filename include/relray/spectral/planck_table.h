@@ -32,8 +32,21 @@ namespace relray::spectral {
 
 class PlanckTable {
 public:
-  // `step`: the table spacing in ln T'.
+  // The bound every part-table states (below): above the computed bound of every whole
+  // table measured, 8e-7 to 1.4e-5 for node counts 16..4000 on the ladders from 16, 32,
+  // 64, 96, 128 and 256 of both observers (tests/spectral/planck_table_test.cpp checks a
+  // set of them). A part's own bound is at most its whole table's (fewer intervals).
+  static constexpr double kStatedBound = 2e-5;
+
+  // `step`: the table spacing in ln T'. The whole table, over every T'.
   explicit PlanckTable(const SpectralQuadrature& q, double step = 1.0 / 32.0);
+  // Part of it: only the nodes that interpolate t = ln T' in [t_a, t_b], two more either
+  // side, on the whole table's grid, so that a lookup there gives the whole table's bits
+  // (a sequence job builds the part its frames' Doppler factors need; issue 27 item 1). A
+  // lookup beyond them computes ln G directly. Its bound is kStatedBound, checked on the
+  // built intervals as the whole table's is computed, so that parts for different ranges
+  // state the same bound (a part that measures more states its own).
+  PlanckTable(const SpectralQuadrature& q, double t_a, double t_b, double step = 1.0 / 32.0);
   // ln F_c(T') for t = ln T' and inv_t = 1 / T' (-inf where the component has no weight).
   glm::dvec3 log_xyz(double log_t, double inv_t) const;
   // The stated bound on |F_table / F_direct - 1| per component (interpolation, asymptotes
@@ -42,6 +55,9 @@ public:
   double log_t_lo() const { return t_lo_; }
   double log_t_hi() const { return t_hi_; }
   int size() const { return int(t_.size()); }
+  // The nodes built: all of them (0 and size() - 1) for the whole table.
+  int built_first() const { return int(built_a_); }
+  int built_last() const { return int(built_b_); }
 
 private:
   struct Component {
@@ -50,6 +66,8 @@ private:
     double k1 = 0.0, k0 = 0.0, km1 = 0.0, log_k1 = 0.0; // the Rayleigh-Jeans series
     std::vector<double> g, dg;                          // ln G and d ln G / dt at t_i
   };
+  void init(const SpectralQuadrature& q);
+  double build(size_t ia, size_t ib); // returns the computed bound over those nodes
   // ln G_c and d ln G_c / dt, computed directly.
   void exact(const Component& c, int comp, double t, double& g, double& dg) const;
   std::vector<double> lambda_, k_;
@@ -57,6 +75,7 @@ private:
   std::array<Component, 3> comp_;
   std::vector<double> t_;
   double t_lo_ = 0.0, t_hi_ = 0.0, h_ = 0.0, inv_h_ = 0.0, bound_ = 0.0;
+  size_t built_a_ = 0, built_b_ = 0;
 };
 
 } // namespace relray::spectral
