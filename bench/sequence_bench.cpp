@@ -7,6 +7,9 @@
 // film, develop, metadata, EXR write). Counter `sequence_over_100_loops`: target <= 1.1.
 // Both sides are measured in process CPU time (getrusage), which other programs on a
 // shared machine do not inflate the way they inflate wall time; `wall_ratio` is beside it.
+// Arguments: threads, and the EXR compression (0: the scene's, ZIP; 1: none), so that the
+// cost of zlib (about 16 ms per 1.4 MB frame here, at any level) is shown apart from the
+// rest of the per-frame work.
 #include "relray/camera/observer.h"
 #include "relray/camera/projection.h"
 #include "relray/render/renderer.h"
@@ -32,7 +35,8 @@ constexpr int kFrames = 100;
 double cpu_seconds() {
   rusage u{};
   ::getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 // An inertial worldline with the default camera's event and velocity (beta 0.7 along +z),
@@ -62,8 +66,10 @@ void BM_HundredFrameSequence(benchmark::State& state) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("relray_bench_seq_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  const auto sc = relray::scene::load_scene_file(std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json",
-                                                 {"camera.resolution=[320,180]"});
+  std::vector<std::string> overrides = {"camera.resolution=[320,180]"};
+  if (state.range(1) == 1) overrides.push_back("output.compression=none");
+  const auto sc =
+      relray::scene::load_scene_file(std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json", overrides);
   const std::filesystem::path worldline = write_inertial_worldline(dir, sc.camera);
   const int threads = int(state.range(0));
   double ratio = 0.0, wall_ratio = 0.0, seq_s = 0.0, loop_s = 0.0;
@@ -76,8 +82,9 @@ void BM_HundredFrameSequence(benchmark::State& state) {
       std::vector<double> cpu, wall;
       for (int i = 0; i < 3; ++i) {
         const double c0 = cpu_seconds();
-        const auto r = relray::render::render_observer(
-            prepared, obs, *proj, sc.output.aovs, {std::uint32_t(sc.render.spp), sc.render.seed, threads}, true);
+        const auto r =
+            relray::render::render_observer(prepared, obs, *proj, sc.output.aovs,
+                                            {std::uint32_t(sc.render.spp), sc.render.seed, threads}, true);
         cpu.push_back(cpu_seconds() - c0);
         wall.push_back(r.stats.seconds);
       }
@@ -107,6 +114,12 @@ void BM_HundredFrameSequence(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kFrames * 320 * 180);
   std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_HundredFrameSequence)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HundredFrameSequence)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 } // namespace

@@ -319,7 +319,8 @@ int main(int argc, char** argv) {
             "--spectral-exr and output.spectral_exr make one image, not a --worldline sequence");
       seq.output = output;
       seq.display = render_display;
-      if (key_frame->count() > 0 && (render_display.output.empty() || render_display.exposure_opt->count() > 0))
+      if (key_frame->count() > 0 &&
+          (render_display.output.empty() || render_display.exposure_opt->count() > 0))
         throw relray::cli::UsageError("--key-frame chooses the automatic exposure of --display: it needs "
                                       "--display and no --exposure");
       seq.threads = threads;
@@ -329,7 +330,8 @@ int main(int argc, char** argv) {
     }
     if (render->parsed()) {
       if (!seq.frames.empty() || seq.fps != 0.0 || seq.per_row || seq.resume || key_frame->count() > 0)
-        throw relray::cli::UsageError("--frames, --fps, --per-row, --resume and --key-frame go with --worldline");
+        throw relray::cli::UsageError(
+            "--frames, --fps, --per-row, --resume and --key-frame go with --worldline");
       return run_render(render_opts, output, spectral_output, threads, reproducible, verbose, render_display,
                         target, run);
     }

@@ -20,8 +20,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <optional>
 #include <glm/geometric.hpp>
+#include <optional>
 #include <regex>
 #include <stdexcept>
 #include <vector>
@@ -93,8 +93,9 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
   if (display && !display->exposure_given()) {
     key = o.key_frame >= 0 ? std::int64_t(o.key_frame) : frames.worldline_last() / 2;
     if (key > frames.worldline_last())
-      throw UsageError("--key-frame " + std::to_string(key) + ": the worldline " + scene::printable(o.worldline) +
-                       " has frames 0 to " + std::to_string(frames.worldline_last()) + " at this --fps");
+      throw UsageError("--key-frame " + std::to_string(key) + ": the worldline " +
+                       scene::printable(o.worldline) + " has frames 0 to " +
+                       std::to_string(frames.worldline_last()) + " at this --fps");
     std::error_code ec;
     const std::filesystem::path f = frames.file(key);
     render_key = !(std::filesystem::exists(f, ec) &&
@@ -125,8 +126,8 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
 
   // Frame k's observer, rendered, with the sequence's metadata; empty when Ctrl-C or
   // SIGTERM stopped it (then nothing of it is written).
-  const auto render_frame = [&](std::int64_t k, double tau, relativity::WorldlineSample& s)
-      -> std::optional<render::RenderResult> {
+  const auto render_frame = [&](std::int64_t k, double tau,
+                                relativity::WorldlineSample& s) -> std::optional<render::RenderResult> {
     s = w.sample(tau);
     for (int i = 0; i < 3; ++i)
       if (!(std::abs(s.event.x[i]) <= 1e12))
@@ -141,7 +142,8 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
     render::RenderResult r = [&] {
       const ProgressBar bar(control, std::uint64_t(width) * std::uint64_t(height), progress_wanted(o.quiet),
                             "frame " + std::to_string(k) + " ");
-      return render::render_observer(prepared, observer, *projection, sc.output.aovs, options, o.reproducible);
+      return render::render_observer(prepared, observer, *projection, sc.output.aovs, options,
+                                     o.reproducible);
     }();
     watch_interrupts(nullptr);
     if (interrupt_signal() != 0) return std::nullopt;
@@ -161,10 +163,11 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
   std::int64_t done = 0, rendered = 0;
   const auto interrupted = [&](std::int64_t k) {
     const int sig = interrupt_signal();
-    std::fprintf(stderr,
-                 "relray: interrupted (%s): %lld of %lld frames were written, frame %lld was not (render again "
-                 "with --resume to continue)\n",
-                 signal_name(sig).c_str(), (long long)done, (long long)total, (long long)k);
+    std::fprintf(
+        stderr,
+        "relray: interrupted (%s): %lld of %lld frames were written, frame %lld was not (render again "
+        "with --resume to continue)\n",
+        signal_name(sig).c_str(), (long long)done, (long long)total, (long long)k);
     return 128 + sig;
   };
   std::optional<render::RenderResult> key_result; // the key frame, when this job renders it
@@ -189,7 +192,8 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
     std::error_code ec;
     if (o.resume && std::filesystem::exists(file, ec)) {
       render::Image kept;
-      const std::string why = resume_mismatch(file, width, height, identity, k, tau, display ? &kept : nullptr);
+      const std::string why =
+          resume_mismatch(file, width, height, identity, k, tau, display ? &kept : nullptr);
       if (why.empty()) {
         // The display image from the kept frame: the same bytes as when it was rendered.
         if (display) display->write(kept, k);
@@ -223,9 +227,9 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
     if (o.quiet) continue;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double left = elapsed / double(rendered) * double(total - done);
-    std::printf("frame %lld (%lld/%lld), tau %.6g, beta %.9g: %.3f s, about %.0f s left -> %s%s\n", (long long)k,
-                (long long)done, (long long)total, tau, s.velocity.beta(), r->stats.seconds, left,
-                scene::printable(file.string()).c_str(),
+    std::printf("frame %lld (%lld/%lld), tau %.6g, beta %.9g: %.3f s, about %.0f s left -> %s%s\n",
+                (long long)k, (long long)done, (long long)total, tau, s.velocity.beta(), r->stats.seconds,
+                left, scene::printable(file.string()).c_str(),
                 display ? (" + " + scene::printable(display->file(k).string())).c_str() : "");
     std::fflush(stdout);
   }

@@ -53,9 +53,9 @@ FrameList::FrameList(const relativity::Worldline& w, const std::string& name, do
     // be 1e300, or overflow to inf), and only a product below the limit becomes an integer.
     const double product = span * fps * (1.0 + 1e-12);
     if (!(product < double(kMaxSequenceFrames)))
-      throw UsageError("--fps " + shortest(fps) + ": the worldline " + scene::printable(name) +
-                       " spans " + shortest(span) + " of proper time (tau " + shortest(w.tau_begin()) +
-                       " to " + shortest(w.tau_end()) + "), which at " + shortest(fps) +
+      throw UsageError("--fps " + shortest(fps) + ": the worldline " + scene::printable(name) + " spans " +
+                       shortest(span) + " of proper time (tau " + shortest(w.tau_begin()) + " to " +
+                       shortest(w.tau_end()) + "), which at " + shortest(fps) +
                        " frames per unit of proper time makes " + count_text(std::floor(product) + 1.0) +
                        " frames, more than the " + std::to_string(kMaxSequenceFrames) +
                        " a sequence may have (docs/worldlines.md); lower --fps or shorten the worldline");
@@ -80,8 +80,8 @@ FrameList::FrameList(const relativity::Worldline& w, const std::string& name, do
     if (!(k <= worldline_last_ && t >= w.tau_begin() && t <= w.tau_end() * (1.0 + 1e-15) + 1e-300))
       throw UsageError("--frames: frame " + std::to_string(k) + " (tau " + std::to_string(t) +
                        ") is outside the worldline " + scene::printable(name) + " (tau " +
-                       std::to_string(w.tau_begin()) + " to " + std::to_string(w.tau_end()) + ", frames 0 to " +
-                       std::to_string(worldline_last_) + ")");
+                       std::to_string(w.tau_begin()) + " to " + std::to_string(w.tau_end()) +
+                       ", frames 0 to " + std::to_string(worldline_last_) + ")");
   }
 }
 
@@ -111,11 +111,15 @@ void FrameList::check_writable() const {
 
 std::string attribute_text(const render::Attribute& a) {
   switch (a.type) {
-  case render::Attribute::Type::String: return a.s;
-  case render::Attribute::Type::Int: return std::to_string(a.i);
+  case render::Attribute::Type::String:
+    return a.s;
+  case render::Attribute::Type::Int:
+    return std::to_string(a.i);
   case render::Attribute::Type::Double:
-  case render::Attribute::Type::Float: return g17(a.d);
-  default: return std::string();
+  case render::Attribute::Type::Float:
+    return g17(a.d);
+  default:
+    return std::string();
   }
 }
 
@@ -158,8 +162,8 @@ std::string resume_mismatch(const std::filesystem::path& file, int width, int he
     return "it does not read back complete (" + clipped(e.what()) + ")";
   }
   if (img.width != width || img.height != height)
-    return "it is " + std::to_string(img.width) + "x" + std::to_string(img.height) + ", this job's frames are " +
-           std::to_string(width) + "x" + std::to_string(height);
+    return "it is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+           ", this job's frames are " + std::to_string(width) + "x" + std::to_string(height);
   const auto find = [&](const std::string& name) -> const render::Attribute* {
     for (const render::Attribute& a : img.attributes)
       if (a.name == name) return &a;

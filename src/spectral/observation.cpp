@@ -141,8 +141,9 @@ public:
   // Doppler switch): a few dozen nodes for a sequence job instead of the whole T' range.
   PlanckTableObservation(const PlanckSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx,
                          double d_lo, double d_hi)
-      : own_(std::make_unique<const PlanckTable>(q, std::log(s.temperature()) - (fx.doppler ? std::log(d_hi) : 0.0),
-                                                 std::log(s.temperature()) - (fx.doppler ? std::log(d_lo) : 0.0))),
+      : own_(std::make_unique<const PlanckTable>(
+            q, std::log(s.temperature()) - (fx.doppler ? std::log(d_hi) : 0.0),
+            std::log(s.temperature()) - (fx.doppler ? std::log(d_lo) : 0.0))),
         table_(*own_), doppler_(fx.doppler), log_s_(s.log_scale()), log_t_(std::log(s.temperature())),
         inv_t_(1.0 / s.temperature()) {
     power_ = fx.doppler ? (fx.searchlight ? 0 : 5) : (fx.searchlight ? -4 : 0);

@@ -69,8 +69,9 @@ TEST(RenderFarm, AOneFrameJobEqualsTheWholeRunsFrame) {
   const auto ref = one_run("farm_single");
   const auto dir = test_dir("farm_single");
   for (int k : {0, 3, 6}) {
-    const RunResult r = run_relray("render " + kArgs + " --frames " + std::to_string(k) + ":" + std::to_string(k) +
-                                   " --reproducible --threads 1 -o " + (dir / "f.%04d.exr").string());
+    const RunResult r =
+        run_relray("render " + kArgs + " --frames " + std::to_string(k) + ":" + std::to_string(k) +
+                   " --reproducible --threads 1 -o " + (dir / "f.%04d.exr").string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(read_bytes(ref / frame(k)), read_bytes(dir / frame(k))) << frame(k);
   }
@@ -147,8 +148,9 @@ namespace {
 TEST(FramesToVideo, UsesTheSequencesDisplayImagesAndLabelsFitSmallFrames) {
   if (!have("ffmpeg")) GTEST_SKIP() << "ffmpeg is not installed (tools/install-deps.sh installs it)";
   const auto dir = test_dir("farm_video_png");
-  const RunResult r0 = run_relray("render " + kArgs + " --frames 0:6 --reproducible -o " +
-                                  (dir / "f.%04d.exr").string() + " --display " + (dir / "f.%04d.png").string());
+  const RunResult r0 =
+      run_relray("render " + kArgs + " --frames 0:6 --reproducible -o " + (dir / "f.%04d.exr").string() +
+                 " --display " + (dir / "f.%04d.png").string());
   ASSERT_EQ(r0.exit_code, 0) << r0.output;
   const std::string tool = "bash " + kSource + "/tools/frames-to-video.sh";
   const RunResult r = run_command(tool + " --fps 12 -o " + (dir / "v.mp4").string() + " --sheet " +
@@ -191,9 +193,10 @@ TEST(FramesToVideo, UsesTheSequencesDisplayImagesAndLabelsFitSmallFrames) {
     EXPECT_LT(max_y, fh - 1) << tiles[t] << ": the label reaches the bottom edge";
   }
   // Frames of two kinds, or an exposure for display images, are refused in one line.
-  for (const std::string& bad : {" -o " + (dir / "w.mp4").string() + " " + (dir / "f.0000.png").string() + " " +
-                                     (dir / "f.0001.exr").string(),
-                                 " --exposure 1 -o " + (dir / "w.mp4").string() + " " + (dir / "f.0000.png").string()}) {
+  for (const std::string& bad :
+       {" -o " + (dir / "w.mp4").string() + " " + (dir / "f.0000.png").string() + " " +
+            (dir / "f.0001.exr").string(),
+        " --exposure 1 -o " + (dir / "w.mp4").string() + " " + (dir / "f.0000.png").string()}) {
     const RunResult b = run_command(tool + bad);
     EXPECT_EQ(b.exit_code, 1) << b.output;
     EXPECT_EQ(std::count(b.output.begin(), b.output.end(), '\n'), 1) << b.output;

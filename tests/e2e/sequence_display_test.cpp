@@ -17,8 +17,8 @@ const std::string kSmall =
     " --spp 2 --reproducible --set 'camera.resolution=[40,24]' --set 'output.aovs=[\"doppler\"]'";
 
 std::string seq(const std::filesystem::path& dir, const std::string& extra) {
-  return "render " + kScene + " --worldline " + kWorldline + " --fps 0.25 -o " + (dir / "f.%03d.exr").string() +
-         " --display " + (dir / "d.%03d.png").string() + kSmall + " " + extra;
+  return "render " + kScene + " --worldline " + kWorldline + " --fps 0.25 -o " +
+         (dir / "f.%03d.exr").string() + " --display " + (dir / "d.%03d.png").string() + kSmall + " " + extra;
 }
 
 std::string png(int k) { return "d.00" + std::to_string(k) + ".png"; }
@@ -72,7 +72,8 @@ TEST(SequenceDisplay, OneExposureFromTheKeyFrameForEveryFrameAndEveryJob) {
     const Png p = read_png(one / png(f));
     EXPECT_EQ(std::string(p.spec.get_string_attribute("relray:display_exposure")), evt) << f;
     EXPECT_EQ(std::string(p.spec.get_string_attribute("relray:frame")), std::to_string(f));
-    EXPECT_NE(std::string(p.spec.get_string_attribute("relray:display_exposure_source")).find("automatic on key frame 3"),
+    EXPECT_NE(std::string(p.spec.get_string_attribute("relray:display_exposure_source"))
+                  .find("automatic on key frame 3"),
               std::string::npos);
     char e[32];
     std::snprintf(e, sizeof e, "%.4f", ev);
@@ -119,10 +120,12 @@ TEST(SequenceDisplay, AGivenExposureAndBadOptions) {
   const auto dir = test_dir("seqdisp_given");
   const RunResult a = run_relray(seq(dir, "--frames 0:1 --exposure -3.25"));
   ASSERT_EQ(a.exit_code, 0) << a.output;
-  EXPECT_NE(a.output.find("exposure EV -3.2500 (given: --exposure -3.2500) for every frame"), std::string::npos)
+  EXPECT_NE(a.output.find("exposure EV -3.2500 (given: --exposure -3.2500) for every frame"),
+            std::string::npos)
       << a.output;
   for (int f = 0; f <= 1; ++f)
-    EXPECT_EQ(std::string(read_png(dir / png(f)).spec.get_string_attribute("relray:display_exposure")), "-3.2500");
+    EXPECT_EQ(std::string(read_png(dir / png(f)).spec.get_string_attribute("relray:display_exposure")),
+              "-3.2500");
   EXPECT_NE(read_bytes(dir / "d.display.json").find("\"exposure\": \"given\""), std::string::npos);
   // Without --exposure or --key-frame: the worldline's middle frame (0 to 10: frame 5).
   const RunResult m = run_relray(seq(dir, "--frames 0:0"));
@@ -134,11 +137,12 @@ TEST(SequenceDisplay, AGivenExposureAndBadOptions) {
     std::string args, expect;
     int code;
   };
-  const std::string base = "render " + kScene + " --worldline " + kWorldline + " --fps 0.25 --frames 0:1 -o " +
-                           (bad / "f.%03d.exr").string() + kSmall;
+  const std::string base = "render " + kScene + " --worldline " + kWorldline +
+                           " --fps 0.25 --frames 0:1 -o " + (bad / "f.%03d.exr").string() + kSmall;
   const std::vector<Case> cases = {
       {base + " --display " + (bad / "d.png").string(), "one frame number field", 2},
-      {base + " --display " + (bad / "d.%03d.txt").string(), "expected a display image name ending in .png", 1},
+      {base + " --display " + (bad / "d.%03d.txt").string(), "expected a display image name ending in .png",
+       1},
       {base + " --display " + (bad / "d.%03d.png").string() + " --key-frame 11", "has frames 0 to 10", 2},
       {base + " --key-frame 2", "--key-frame chooses the automatic exposure of --display", 2},
       {base + " --display " + (bad / "d.%03d.png").string() + " --view nosuch", "no view 'nosuch'", 1},

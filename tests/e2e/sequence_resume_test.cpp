@@ -55,7 +55,8 @@ TEST(SequenceResume, KeepsOnlyThisFrameOfThisJob) {
   }
   // Frame 1: another frame's file of the same size. Frame 2: marked partial. Frame 3: cut
   // short. Frame 0 and 4: this job's, kept.
-  std::filesystem::copy_file(ref / "f.000.exr", dir / "f.001.exr", std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(ref / "f.000.exr", dir / "f.001.exr",
+                             std::filesystem::copy_options::overwrite_existing);
   copy_with_attribute(ref / "f.002.exr", dir / "f.002.exr", "relray:partial", "stopped early: test");
   {
     const std::string bytes = read_bytes(ref / "f.003.exr");
@@ -76,7 +77,8 @@ TEST(SequenceResume, KeepsOnlyThisFrameOfThisJob) {
   // Each frame records the worldline's sha256 (of its bytes, sha256sum's digest).
   const RunResult sum = run_command("sha256sum " + kWorldline + " | cut -c1-64");
   ASSERT_EQ(sum.exit_code, 0);
-  EXPECT_EQ(std::string(read_exr(dir / "f.004.exr").spec.get_string_attribute("relray:worldline_sha256")) + "\n",
+  EXPECT_EQ(std::string(read_exr(dir / "f.004.exr").spec.get_string_attribute("relray:worldline_sha256")) +
+                "\n",
             sum.output);
 }
 
@@ -90,12 +92,14 @@ TEST(SequenceResume, AnotherJobsFramesAreRenderedAgain) {
     std::string args, why;
   };
   const std::vector<Case> cases = {
-      {seq(dir, kWorldline, "--fps 0.25 --frames 0:1 --resume --seed 7"), "relray:seed is '1', this job's is '7'"},
+      {seq(dir, kWorldline, "--fps 0.25 --frames 0:1 --resume --seed 7"),
+       "relray:seed is '1', this job's is '7'"},
       {std::regex_replace(seq(dir, kWorldline, "--fps 0.25 --frames 0:1 --resume"), std::regex(" --spp 2 "),
                           " --spp 4 "),
        "relray:spp is '2', this job's is '4'"},
       {seq(dir, kWorldline, "--fps 0.5 --frames 0:1 --resume"), "relray:tau is '4', this job's is '2'"},
-      {seq(dir, copy.string(), "--fps 0.25 --frames 0:1 --resume"), "relray:worldline_sha256 differs from this job's"},
+      {seq(dir, copy.string(), "--fps 0.25 --frames 0:1 --resume"),
+       "relray:worldline_sha256 differs from this job's"},
       {seq(dir, kWorldline, "--fps 0.25 --frames 0:1 --resume --set render.effects.searchlight=false"),
        "relray:overrides differs from this job's"},
   };
@@ -119,10 +123,11 @@ TEST(SequenceResume, AnotherJobsFramesAreRenderedAgain) {
 
 // A worldline at rest from tau 0 to `end` (two rows: an inertial step is exact).
 std::filesystem::path rest_worldline(const std::filesystem::path& dir, const std::string& end) {
-  return write_text(dir / ("rest_" + end + ".csv"),
-                    "# relray-worldline/1 units: c = 1, lengths in scene units, tau and t in scene units / c\n"
-                    "tau,t,x,y,z,ux,uy,uz\n0,0,0,1.2,0,0,0,0\n" +
-                        end + "," + end + ",0,1.2,0,0,0,0\n");
+  return write_text(
+      dir / ("rest_" + end + ".csv"),
+      "# relray-worldline/1 units: c = 1, lengths in scene units, tau and t in scene units / c\n"
+      "tau,t,x,y,z,ux,uy,uz\n0,0,0,1.2,0,0,0,0\n" +
+          end + "," + end + ",0,1.2,0,0,0,0\n");
 }
 
 TEST(SequenceFrameCount, RefusedAboveTheLimitNamingSpanAndFps) {
@@ -133,9 +138,10 @@ TEST(SequenceFrameCount, RefusedAboveTheLimitNamingSpanAndFps) {
   const std::vector<Case> cases = {
       // The cases: 1e8 long at fps 1 (out of memory before), and span x fps >= 2^63
       // (exit 0 and nothing before).
-      {"1e8", "1", "--fps 1: the worldline " + (dir / "rest_1e8.csv").string() +
-                       " spans 1e+08 of proper time (tau 0 to 1e+08), which at 1 frames per unit of "
-                       "proper time makes 100000001 frames, more than the 1000000"},
+      {"1e8", "1",
+       "--fps 1: the worldline " + (dir / "rest_1e8.csv").string() +
+           " spans 1e+08 of proper time (tau 0 to 1e+08), which at 1 frames per unit of "
+           "proper time makes 100000001 frames, more than the 1000000"},
       {"1e8", "1e20", "makes about 1e+28 frames, more than the 1000000"},
       {"1e300", "1e300", "makes about inf frames"},
       {"1000000", "1", "makes 1000001 frames, more than the 1000000"},
@@ -147,7 +153,8 @@ TEST(SequenceFrameCount, RefusedAboveTheLimitNamingSpanAndFps) {
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   }
   // At the limit: 1000000 frames (0 to 999999), listed lazily; the last one renders.
-  const RunResult r = run_relray(seq(dir, rest_worldline(dir, "999999").string(), "--fps 1 --frames 999999:999999"));
+  const RunResult r =
+      run_relray(seq(dir, rest_worldline(dir, "999999").string(), "--fps 1 --frames 999999:999999"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("frame 999999 (1/1), tau 999999"), std::string::npos) << r.output;
   EXPECT_EQ(read_exr(dir / "f.999999.exr").spec.get_int_attribute("relray:frame"), 999999);

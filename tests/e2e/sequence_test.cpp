@@ -99,6 +99,26 @@ TEST(Sequence, ResumeSkipsCompleteFrames) {
   EXPECT_TRUE(std::filesystem::exists(dir / "f.002.exr"));
 }
 
+// Without -o the frames are named after the scene's output.exr and the worldline, so a
+// quick sequence does not overwrite frames rendered with -o out.%04d.exr (the README's).
+TEST(Sequence, WithoutOutputTheFramesAreNamedAfterTheWorldline) {
+  const auto dir = test_dir("seq_default_name");
+  const auto scene = dir / "scene.json";
+  std::filesystem::copy_file(kScene, scene);
+  ASSERT_EQ(run_relray("render " + scene.string() + " --worldline " + kWorldline +
+                       " --per-row --frames 0:0 -o " + (dir / "s.%04d.exr").string() + kSmall)
+                .exit_code,
+            0);
+  const std::string readme_frame = read_bytes(dir / "s.0000.exr");
+  const RunResult r = run_relray("render " + scene.string() + " --worldline " + kWorldline +
+                                 " --fps 1 --frames 0:1 --set 'output.exr=\"s.exr\"'" + kSmall);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "s.worldline_hyperbolic.0000.exr")) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "s.worldline_hyperbolic.0001.exr")) << r.output;
+  EXPECT_EQ(read_bytes(dir / "s.0000.exr"), readme_frame);
+  EXPECT_FALSE(std::filesystem::exists(dir / "s.0001.exr"));
+}
+
 TEST(Sequence, BadOptionsAreOneLineErrorsAndRenderNothing) {
   const auto dir = test_dir("seq_bad");
   const auto bad_wl =

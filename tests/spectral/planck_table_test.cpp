@@ -125,4 +125,48 @@ TEST(PlanckTable, CoarseTableBoundIsReachedByItsActualError) {
               worst);
 }
 
+// A part of the table (a sequence job's: issue 27 item 1) gives the whole table's bits
+// wherever it holds nodes, the direct value within the bound beyond them, and states
+// kStatedBound, which is above the whole tables' computed bounds on the node ladders of
+// both observers.
+TEST(PlanckTable, APartGivesTheWholeTablesBitsAndStatesTheCommonBound) {
+  const SpectralQuadrature& q = f::q128();
+  const PlanckTable& whole = q.planck_table();
+  const double t_a = std::log(5800.0) - 0.87, t_b = std::log(5800.0) + 0.87; // beta 0.7 at 5800 K
+  const PlanckTable part(q, t_a, t_b);
+  EXPECT_EQ(part.log_t_lo(), whole.log_t_lo());
+  EXPECT_EQ(part.size(), whole.size());
+  EXPECT_GT(part.built_first(), 0);
+  EXPECT_LT(part.built_last(), whole.size() - 1);
+  EXPECT_LT(part.built_last() - part.built_first(), whole.size() / 5); // a few dozen of ~550 nodes
+  EXPECT_EQ(part.relative_error_bound(), PlanckTable::kStatedBound);
+  EXPECT_LE(whole.relative_error_bound(), PlanckTable::kStatedBound);
+  int same = 0;
+  for (double t = t_a - 0.05; t <= t_b + 0.05; t += 1.0 / 512.0) {
+    const glm::dvec3 a = part.log_xyz(t, std::exp(-t)), b = whole.log_xyz(t, std::exp(-t));
+    for (int c = 0; c < 3; ++c)
+      ASSERT_EQ(a[c], b[c]) << "t " << t;
+    ++same;
+  }
+  EXPECT_GT(same, 800);
+  // Beyond its nodes (a lookup no frame of the job makes): direct, within the bound.
+  const Effects fx = f::fx(false, false);
+  for (double t : {t_a - 3.0, t_b + 3.0, whole.log_t_lo() + 0.3}) {
+    const glm::dvec3 lf = part.log_xyz(t, std::exp(-t));
+    bool ok = true;
+    const double gap = relative_gap(glm::dvec3(std::exp(lf.x), std::exp(lf.y), std::exp(lf.z)),
+                                    observed_xyz(PlanckSpectrum(std::exp(t), 1.0), 1.0, fx, q), ok);
+    EXPECT_TRUE(ok);
+    EXPECT_LE(gap, 1e-12) << "t " << t;
+  }
+  // The stated bound against whole tables: node counts of the ladders from 96 and 128 (the
+  // scene defaults) and some others, both observers (measured 7.9e-7 to 1.4e-5).
+  const relray::spectral::ColorMatchingFunctions ten =
+      relray::spectral::ColorMatchingFunctions::load_cie1964();
+  for (const ColorMatchingFunctions* c : {&f::cmf(), &ten})
+    for (int n : {16, 61, 96, 121, 128, 191, 249, 255, 381, 509, 761})
+      EXPECT_LE(PlanckTable(SpectralQuadrature(*c, n)).relative_error_bound(), PlanckTable::kStatedBound)
+          << n;
+}
+
 } // namespace
