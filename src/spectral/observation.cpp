@@ -137,14 +137,13 @@ public:
         log_t_(std::log(s.temperature())), inv_t_(1.0 / s.temperature()) {
     power_ = fx.doppler ? (fx.searchlight ? 0 : 5) : (fx.searchlight ? -4 : 0);
   }
-  // A table of its own over T' = T / D for D in [d_lo, d_hi] only (T alone without the
+  // The part of the table over T' = T / D for D in [d_lo, d_hi] only (T alone without the
   // Doppler switch): a few dozen nodes for a sequence job instead of the whole T' range.
   PlanckTableObservation(const PlanckSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx,
                          double d_lo, double d_hi)
-      : own_(std::make_unique<const PlanckTable>(
-            q, std::log(s.temperature()) - (fx.doppler ? std::log(d_hi) : 0.0),
-            std::log(s.temperature()) - (fx.doppler ? std::log(d_lo) : 0.0))),
-        table_(*own_), doppler_(fx.doppler), log_s_(s.log_scale()), log_t_(std::log(s.temperature())),
+      : table_(q.planck_table_part(std::log(s.temperature()) - (fx.doppler ? std::log(d_hi) : 0.0),
+                                   std::log(s.temperature()) - (fx.doppler ? std::log(d_lo) : 0.0))),
+        doppler_(fx.doppler), log_s_(s.log_scale()), log_t_(std::log(s.temperature())),
         inv_t_(1.0 / s.temperature()) {
     power_ = fx.doppler ? (fx.searchlight ? 0 : 5) : (fx.searchlight ? -4 : 0);
   }
@@ -176,7 +175,6 @@ public:
 
 private:
   static constexpr double kLogRounding = 8.0 * std::numeric_limits<double>::epsilon();
-  std::unique_ptr<const PlanckTable> own_; // a part-table, or null for the quadrature's
   const PlanckTable& table_;
   bool doppler_;
   int power_ = 0;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -14,6 +15,8 @@ namespace relray::spectral {
 struct SpectralQuadrature::Lazy {
   std::once_flag once;
   std::unique_ptr<const PlanckTable> planck;
+  std::mutex parts_mutex;
+  std::map<std::pair<double, double>, std::unique_ptr<const PlanckTable>> parts; // by (t_a, t_b)
 };
 
 SpectralQuadrature::SpectralQuadrature(const ColorMatchingFunctions& cmf, int nodes)
@@ -53,6 +56,13 @@ SpectralQuadrature::SpectralQuadrature(const ColorMatchingFunctions& cmf, int no
     weights_[size_t(j)] += scale * left;
     weights_[size_t(j + 1)] += scale * right;
   }
+}
+
+const PlanckTable& SpectralQuadrature::planck_table_part(double t_a, double t_b) const {
+  const std::lock_guard<std::mutex> lock(lazy_->parts_mutex);
+  std::unique_ptr<const PlanckTable>& p = lazy_->parts[{t_a, t_b}];
+  if (!p) p = std::make_unique<const PlanckTable>(*this, t_a, t_b);
+  return *p;
 }
 
 const PlanckTable& SpectralQuadrature::planck_table() const {

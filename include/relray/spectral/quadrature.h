@@ -31,6 +31,10 @@ public:
   // The blackbody table over these nodes (planck_table.h), built on first use (thread-safe)
   // and shared by every Planck term observed with this quadrature.
   const PlanckTable& planck_table() const;
+  // The part of it over t = ln T' in [t_a, t_b] (planck_table.h), built on first use for
+  // that range (thread-safe) and shared by the Planck terms that need the same part (the
+  // terms of one light's temperature in a sequence job).
+  const PlanckTable& planck_table_part(double t_a, double t_b) const;
 
 private:
   struct Lazy; // quadrature.cpp; shared by copies (same nodes, same table)
