@@ -8,7 +8,7 @@
 #
 # Every frame is shown at ONE exposure, so brightness changes between frames are real (the
 # searchlight effect), not the auto exposure hunting. PNG frames carry theirs (their
-# relray:display_exposure_ev must agree). For EXR frames: --exposure EV, or by default the
+# relray:display_exposure must agree). For EXR frames: --exposure EV, or by default the
 # EV that `relray display` chooses automatically for the key frame (the middle frame unless
 # --key-frame says otherwise), printed so that it can be reused.
 #

@@ -21,6 +21,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <glm/geometric.hpp>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <optional>
 #include <regex>
 #include <stdexcept>
@@ -54,7 +57,24 @@ std::string default_pattern(const std::filesystem::path& exr, const std::string&
 
 } // namespace
 
+namespace {
+
+// Every frame allocates and frees the same large buffers (the film, the image, the EXR
+// writer's): glibc would map each above 128 KiB afresh and unmap it on free, or trim the
+// heap after it, so every frame faulted its ~2 MB in again (measured: 570 page faults and
+// 4 ms of system time per 320x180 frame, and 10 % more user time). Keeping freed memory in
+// the heap lets the next frame reuse it; the peak stays one frame's.
+void keep_frame_buffers() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20); // glibc's largest on 64-bit; larger frames stay mapped
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
+}
+
+} // namespace
+
 int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
+  keep_frame_buffers();
   if ((o.fps > 0.0) == o.per_row)
     throw UsageError("--worldline: give exactly one of --fps F (frames per unit of proper time) or "
                      "--per-row (one frame per worldline row)");

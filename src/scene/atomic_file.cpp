@@ -123,9 +123,7 @@ OutputFile::~OutputFile() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void OutputFile::write(const void* data, std::size_t n) {
-  if (fd_ < 0) throw std::runtime_error("write after the file was finished");
-  const char* p = static_cast<const char*>(data);
+void OutputFile::write_all(const char* p, std::size_t n) {
   while (n > 0) {
     const ssize_t w = ::write(fd_, p, n);
     if (w < 0) {
@@ -135,12 +133,37 @@ void OutputFile::write(const void* data, std::size_t n) {
     if (w == 0) throw std::runtime_error("cannot write: the file system accepted no bytes");
     p += w;
     n -= std::size_t(w);
-    position_ += std::uint64_t(w);
   }
+}
+
+void OutputFile::flush() {
+  // Cleared first: after a failed write the file is abandoned, never written again.
+  std::vector<char> pending;
+  pending.swap(buffer_);
+  write_all(pending.data(), pending.size());
+  pending.clear();
+  buffer_.swap(pending); // keeps the capacity
+}
+
+void OutputFile::write(const void* data, std::size_t n) {
+  if (fd_ < 0) throw std::runtime_error("write after the file was finished");
+  const char* p = static_cast<const char*>(data);
+  if (buffer_.size() + n > kBuffer) {
+    flush();
+    if (n >= kBuffer) { // large pieces go straight through
+      write_all(p, n);
+      position_ += n;
+      return;
+    }
+  }
+  if (buffer_.capacity() < kBuffer) buffer_.reserve(kBuffer);
+  buffer_.insert(buffer_.end(), p, p + n);
+  position_ += n;
 }
 
 void OutputFile::seek(std::uint64_t position) {
   if (fd_ < 0) throw std::runtime_error("seek after the file was finished");
+  flush();
   if (::lseek(fd_, off_t(position), SEEK_SET) < 0)
     throw std::runtime_error("cannot seek: " + os_error(errno));
   position_ = position;
@@ -148,6 +171,7 @@ void OutputFile::seek(std::uint64_t position) {
 
 void OutputFile::finish() {
   if (fd_ < 0) return;
+  flush();
   // fsync: a write-back error (or a network file system's quota) shows up here, before the
   // rename makes the file visible under its final name.
   const int synced = ::fsync(fd_);

@@ -31,7 +31,9 @@ public:
 };
 
 // A temporary file open for writing. write() writes every byte or throws
-// std::runtime_error with the system's reason ("No space left on device").
+// std::runtime_error with the system's reason ("No space left on device"), at the latest
+// from finish(): writes are gathered in a buffer of kBuffer bytes (OpenEXR writes a frame
+// in thousands of small pieces, one system call each without it: 5 ms of a 40 ms frame).
 class OutputFile {
 public:
   explicit OutputFile(const std::filesystem::path& temp); // creates it (O_EXCL), or throws
@@ -47,10 +49,15 @@ public:
   void finish();
   const std::filesystem::path& temp_path() const { return temp_; }
 
+  static constexpr std::size_t kBuffer = 1 << 18;
+
 private:
+  void flush();                                 // the buffer to the file
+  void write_all(const char* p, std::size_t n); // every byte, or throws
   std::filesystem::path temp_;
   int fd_ = -1;
-  std::uint64_t position_ = 0;
+  std::uint64_t position_ = 0; // where the next byte goes (the buffered ones counted)
+  std::vector<char> buffer_;
 };
 
 // Writes a set of files that appear together or not at all (but for a kill between two
