@@ -122,10 +122,11 @@ PlanckTable::PlanckTable(const SpectralQuadrature& q, double t_a, double t_b, do
   init(q);
   // The nodes of the intervals that hold [t_a, t_b], two more either side (a lookup whose
   // ln D rounds a little beyond the range still interpolates), clamped to the table.
-  const double n = double(t_.size() - 1);
-  const double ia = std::clamp(std::floor((t_a - t_lo_) * inv_h_) - 2.0, 0.0, n);
-  const double ib = std::clamp(std::ceil((t_b - t_lo_) * inv_h_) + 2.0, 0.0, n);
-  const double measured = build(size_t(ia), std::max(size_t(ib), size_t(ia) + (n >= 1.0 ? 1 : 0)));
+  // A range beyond either end (a part all in an asymptote) still holds one interval.
+  const double n = double(t_.size() - 1); // >= 1 (init)
+  const double ia = std::clamp(std::floor((t_a - t_lo_) * inv_h_) - 2.0, 0.0, n - 1.0);
+  const double ib = std::clamp(std::ceil((t_b - t_lo_) * inv_h_) + 2.0, ia + 1.0, n);
+  const double measured = build(size_t(ia), size_t(ib));
   // The stated bound, the same for every part of every table on the node ladder (tested on
   // whole tables), so that tables built for different ranges report the same bound; a part
   // above it (never met) reports its own.

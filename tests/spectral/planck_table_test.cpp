@@ -159,6 +159,16 @@ TEST(PlanckTable, APartGivesTheWholeTablesBitsAndStatesTheCommonBound) {
     EXPECT_TRUE(ok);
     EXPECT_LE(gap, 1e-12) << "t " << t;
   }
+  // Parts beyond either end of the table (all in an asymptote) hold one interval and give
+  // the whole table's values there too.
+  for (const auto& [a, b] : {std::pair{whole.log_t_hi() + 1.0, whole.log_t_hi() + 2.0},
+                             std::pair{whole.log_t_lo() - 2.0, whole.log_t_lo() - 1.0}}) {
+    const PlanckTable beyond(q, a, b);
+    EXPECT_LT(beyond.built_first(), beyond.built_last());
+    EXPECT_LE(beyond.built_last(), beyond.size() - 1);
+    for (double t = a; t <= b; t += 0.25)
+      EXPECT_EQ(beyond.log_xyz(t, std::exp(-t)), whole.log_xyz(t, std::exp(-t))) << t;
+  }
   // The stated bound against whole tables: node counts of the ladders from 96 and 128 (the
   // scene defaults) and some others, both observers (measured 7.9e-7 to 1.4e-5).
   const relray::spectral::ColorMatchingFunctions ten =
