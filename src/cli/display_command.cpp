@@ -71,7 +71,9 @@ render::Image as_rec709(const render::Image& image) {
 
 void add_display_options(CLI::App* render, DisplayArgs& a) {
   CLI::Option* d = render->add_option(
-      "--display", a.output, "Also write an 8-bit sRGB display image (.png, .jpg, .jpeg, .tif, .tiff)");
+      "--display", a.output,
+      "Also write an 8-bit sRGB display image (.png, .jpg, .jpeg, .tif, .tiff); with --worldline a name with "
+      "%04d: one per frame, all at one exposure");
   add_view_options(render, a, d);
 }
 
