@@ -8,9 +8,16 @@ table instead: raw Embree on relray's own primary and shadow rays (single rays a
 packets) against relray with effects off and in full, default scene and a 1M-triangle
 scene at 1920x1080, 1 spp; medians of interleaved repetitions, and the medians of ratios
 taken within each repetition of a, c, b, a run back to back (BM_SpeedPaired); thread
-scaling; start-up; the load rate of a 1M-triangle inline mesh."""
+scaling; start-up; the load rate of a 1M-triangle inline mesh.
+
+tools/bench.py --trace [build/bench/relray_bench] [repetitions]: issue 26's table (the one
+in docs/benchmarks.md), in markdown: `relray trace` on 500,000 rays of the default scene
+against raw Embree on the same rays, and the EXR write's share of a 1080p 1-spp render per
+compression, zip level and thread count; medians of interleaved repetitions, with the
+machine and its load (os.getloadavg before and after) stated."""
 import json
 import os
+import platform
 import resource
 import statistics
 import subprocess
@@ -110,6 +117,73 @@ def startup(reps, cli):
           f"{one[0]:.0f} ms CPU ({one[1]:.0f} ms wall) (medians of {reps})")
 
 
+def machine():
+    model = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return f"{model}, {os.cpu_count()} logical cores"
+
+
+def trace_table(exe, reps):
+    # Issue 26 items 5-7 (bench/trace_bench.cpp, bench/render_write_bench.cpp).
+    load0 = os.getloadavg()
+    out = subprocess.run([exe, "--benchmark_filter=BM_Trace|BM_RenderThenWrite", "--benchmark_format=json",
+                          f"--benchmark_repetitions={reps}", "--benchmark_enable_random_interleaving=true"],
+                         check=True, capture_output=True, text=True).stdout
+    load1 = os.getloadavg()
+    runs = {}
+    for b in json.loads(out)["benchmarks"]:
+        if b.get("run_type") != "iteration":
+            continue
+        name = b["run_name"].replace("/iterations:1", "").replace("/manual_time", "")
+        runs.setdefault(name, []).append(b)
+    med = lambda name, key: statistics.median(b[key] for b in runs[name])
+    rng = lambda name, key, f: f"{f(min(b[key] for b in runs[name]))}-{f(max(b[key] for b in runs[name]))}"
+    mr = lambda v: f"{v / 1e6:.3f}"
+    a = med("BM_TraceBaselineEmbree", "items_per_second")
+    b = med("BM_TraceAnswers", "items_per_second")
+    c1 = med("BM_TraceCli/1", "items_per_second")
+    c2 = med("BM_TraceCli/2", "items_per_second")
+    e = runs["BM_TraceBaselineEmbree"][0]
+    print(f"Machine: {machine()}; load average {load0[0]:.2f} before, {load1[0]:.2f} after "
+          f"(1-minute); medians of {reps} interleaved repetitions, ranges in brackets.")
+    print()
+    print("| measurement | median | range | ratio |")
+    print("|---|---|---|---|")
+    print(f"| trace, default scene: {int(e['primary'])} rays + {int(e['shadow'])} shadow rays | | | |")
+    print(f"| (a) Embree alone, the same rays, 1 thread, M rays/s | {mr(a)} | "
+          f"{rng('BM_TraceBaselineEmbree', 'items_per_second', mr)} | 1 |")
+    print(f"| (b) relray's answers (RayTracer::answer), 1 thread, M rays/s | {mr(b)} | "
+          f"{rng('BM_TraceAnswers', 'items_per_second', mr)} | b/a {b / a:.3f} |")
+    print(f"| (c) `relray trace` whole (read, answer, write; set-up included), 1 thread, M rays/s | {mr(c1)} | "
+          f"{rng('BM_TraceCli/1', 'items_per_second', mr)} | c/a {c1 / a:.3f} |")
+    print(f"| (c) `relray trace` whole, 2 threads (wall), M rays/s | {mr(c2)} | "
+          f"{rng('BM_TraceCli/2', 'items_per_second', mr)} | x{c2 / c1:.2f} of 1 thread |")
+    print(f"| 1920x1080 1-spp render + EXR write (doppler, depth: 6 channels) | | | |")
+    before = None
+    for name in sorted(k for k in runs if k.startswith("BM_RenderThenWrite1080p")):
+        label = runs[name][0].get("label", name)
+        share = med(name, "write_share")
+        w = med(name, "write_cpu_s")
+        if name.endswith("/3/4/1"):
+            before = w
+        ratio = f"write CPU x{w / before:.2f} of ZIP level 4" if before else ""
+        print(f"| {label}: write's share of CPU (write {w * 1e3:.0f} ms, render "
+              f"{med(name, 'render_cpu_s') * 1e3:.0f} ms, {med(name, 'size_MiB'):.2f} MiB) | "
+              f"{100 * share:.1f} % | {rng(name, 'write_share', lambda v: f'{100 * v:.1f}')} % | {ratio} |")
+
+
+if len(sys.argv) > 1 and sys.argv[1] == "--trace":
+    a = sys.argv[2:]
+    trace_table(a[0] if len(a) > 0 else "build/bench/relray_bench", a[1] if len(a) > 1 else "5")
+    sys.exit(0)
+
 if len(sys.argv) > 1 and sys.argv[1] == "--speed":
     a = sys.argv[2:]
     speed(a[0] if len(a) > 0 else "build/bench/relray_bench", a[1] if len(a) > 1 else "5",
@@ -120,7 +194,7 @@ if len(sys.argv) > 1 and sys.argv[1] == "--speed":
 
 exe = sys.argv[1] if len(sys.argv) > 1 else "build/bench/relray_bench"
 reps = sys.argv[2] if len(sys.argv) > 2 else "5"
-out = subprocess.run([exe, "--benchmark_filter=-BM_Speed|BM_InlineMeshLoad", "--benchmark_format=json", f"--benchmark_repetitions={reps}",
+out = subprocess.run([exe, "--benchmark_filter=-BM_Speed|BM_InlineMeshLoad|BM_Trace|BM_RenderThenWrite", "--benchmark_format=json", f"--benchmark_repetitions={reps}",
                       "--benchmark_report_aggregates_only=true"],
                      check=True, capture_output=True, text=True).stdout
 rows = {}

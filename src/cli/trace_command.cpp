@@ -1,7 +1,8 @@
 #include "trace_command.h"
 
+#include "progress.h"
 #include "relray/render/prepared_scene.h"
-#include "relray/render/ray_query.h"
+#include "relray/render/ray_batch.h"
 #include "relray/scene/atomic_file.h"
 #include "relray/scene/limits.h"
 #include "relray/scene/message_text.h"
@@ -12,9 +13,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <optional>
 #include <sstream>
-#include <unistd.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
 
 namespace relray::cli {
 
@@ -37,10 +40,24 @@ std::vector<double> parse_wavelengths(const std::string& s) {
   return out;
 }
 
-std::string g17(double v) {
+// "%.17g": std::to_chars with a precision is specified as printf's conversion (the same
+// characters, tested against snprintf), without printf's locale and format parsing.
+void put(std::string& s, double v) {
   char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
+  const auto r = std::to_chars(b, b + sizeof b, v, std::chars_format::general, 17);
+  s.append(b, r.ptr);
+}
+
+std::string g17(double v) {
+  std::string s;
+  put(s, v);
+  return s;
+}
+
+void put(std::string& s, long long v) {
+  char b[24];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  s.append(b, r.ptr);
 }
 
 // CSV field: quoted, with quotes doubled (names are the scene's own strings).
@@ -52,6 +69,40 @@ std::string quoted(const std::string& s) {
   }
   return out + "\"";
 }
+
+// One output row.
+void put_row(std::string& s, const scene::ObserverRay& r, const render::RayAnswer& a,
+             const std::vector<std::string>& objects, const std::vector<std::string>& materials) {
+  put(s, (long long)r.line);
+  for (double v : {r.t, r.position.x, r.position.y, r.position.z, r.direction.x, r.direction.y, r.direction.z,
+                   a.world.direction.x, a.world.direction.y, a.world.direction.z, a.world.doppler}) {
+    s += ',';
+    put(s, v);
+  }
+  s += a.hit ? ",1," : ",0,";
+  put(s, a.distance);
+  s += ',';
+  put(s, (long long)a.object);
+  s += ',';
+  s += a.object >= 0 ? objects[size_t(a.object)] : "\"\"";
+  s += ',';
+  put(s, (long long)a.material);
+  s += ',';
+  s += a.material >= 0 ? materials[size_t(a.material)] : "\"\"";
+  for (double v : {a.xyz.x, a.xyz.y, a.xyz.z}) {
+    s += ',';
+    put(s, v);
+  }
+  for (double v : a.spectral_radiance) {
+    s += ',';
+    put(s, v);
+  }
+  s += '\n';
+}
+
+// Rows per task within a batch (TraceArgs::batch_rows: per batch read, answered and
+// written at a time, the memory bound: a few MB of text at the default).
+constexpr std::size_t kChunkRows = 512;
 
 } // namespace
 
@@ -65,58 +116,138 @@ CLI::App* add_trace_subcommand(CLI::App& app, TraceArgs& a) {
   cmd->add_option("--wavelengths", a.wavelengths,
                   "Observer wavelengths in nm for spectral radiance columns, comma-separated");
   cmd->add_option("--set", a.sets, "Override a scene key: path=value; repeatable")->take_all();
+  cmd->add_option("--threads", a.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd->add_flag("-q,--quiet", a.quiet, "No progress bar");
+  cmd->add_option("--batch-rows", a.batch_rows, "Rows per batch (for tests)")
+      ->check(CLI::Range(1, 1 << 20))
+      ->group("");
   return cmd;
 }
 
 int run_trace(const TraceArgs& args) {
   if (args.output.empty()) throw std::runtime_error("-o: expected an output file name, got an empty one");
   const std::vector<double> wavelengths = parse_wavelengths(args.wavelengths);
-  // Exact answers: direct quadrature of every smooth term on the finest node grid the
-  // loader accepts (docs/trace.md states the resulting error).
   std::vector<std::string> sets = args.sets;
-  sets.push_back("render.spectral.method=\"exact\"");
-  sets.push_back("render.spectral.samples=" + std::to_string(scene::kMaxSpectralSamples));
+  for (const std::string& s : render::RayTracer::scene_overrides())
+    sets.push_back(s);
   const scene::Scene sc = scene::load_scene_file(args.scene, sets);
-  const std::vector<scene::ObserverRay> rays = scene::load_ray_list_file(args.rays);
+  scene::RayListReader reader(args.rays); // the header and column lines, checked now
   const std::filesystem::path out = std::filesystem::absolute(args.output);
-  const render::PreparedScene prepared(sc);
-  {
-    std::ostringstream f;
-    f << "# relray-trace/1 scene " << args.scene << "; observer velocity: rapidity "
-      << g17(sc.camera.velocity.rapidity()) << " along [" << g17(sc.camera.velocity.direction().x) << ", "
-      << g17(sc.camera.velocity.direction().y) << ", " << g17(sc.camera.velocity.direction().z)
-      << "]; spectral: exact, " << scene::kMaxSpectralSamples << " nodes; effects "
-      << sc.render.effects.to_string() << "\n";
-    f << "line,t,x,y,z,dx,dy,dz,world_dx,world_dy,world_dz,D,hit,distance,object,object_name,material,"
-         "material_"
-         "name,X,Y,Z";
-    for (double w : wavelengths)
-      f << ",L_" << g17(w) << "nm";
-    f << "\n";
-    for (const scene::ObserverRay& r : rays) {
-      const render::RayAnswer a =
-          render::query_ray(prepared, sc.camera.velocity, r.t, r.position, r.direction, wavelengths);
-      f << r.line << "," << g17(r.t) << "," << g17(r.position.x) << "," << g17(r.position.y) << ","
-        << g17(r.position.z) << "," << g17(r.direction.x) << "," << g17(r.direction.y) << ","
-        << g17(r.direction.z) << "," << g17(a.world.direction.x) << "," << g17(a.world.direction.y) << ","
-        << g17(a.world.direction.z) << "," << g17(a.world.doppler) << "," << (a.hit ? 1 : 0) << ","
-        << g17(a.distance) << "," << a.object << ","
-        << quoted(a.object >= 0 ? sc.objects[size_t(a.object)].name : "") << "," << a.material << ","
-        << quoted(a.material >= 0 ? sc.materials[size_t(a.material)].name : "") << "," << g17(a.xyz.x) << ","
-        << g17(a.xyz.y) << "," << g17(a.xyz.z);
-      for (double v : a.spectral_radiance)
-        f << "," << g17(v);
-      f << "\n";
-    }
-    try {
-      scene::write_text_file(out, f.str());
-    } catch (const scene::FileError& e) {
-      throw std::runtime_error(e.what());
-    }
+  // Every direction of the observer, not the scene camera's view only.
+  const render::PreparedScene prepared(sc, sc.camera.velocity.rapidity());
+  const render::RayTracer tracer(prepared, sc.camera.velocity, wavelengths);
+  std::vector<std::string> objects, materials;
+  for (const scene::ObjectDesc& o : sc.objects)
+    objects.push_back(quoted(o.name));
+  for (const scene::MaterialDesc& m : sc.materials)
+    materials.push_back(quoted(m.name));
+  std::string head = "# relray-trace/1 scene " + args.scene + "; observer velocity: rapidity " +
+                     g17(sc.camera.velocity.rapidity()) + " along [" + g17(sc.camera.velocity.direction().x) +
+                     ", " + g17(sc.camera.velocity.direction().y) + ", " +
+                     g17(sc.camera.velocity.direction().z) + "]; spectral: exact, " +
+                     std::to_string(scene::kMaxSpectralSamples) + " nodes; effects " +
+                     sc.render.effects.to_string() + "\n";
+  head += "line,t,x,y,z,dx,dy,dz,world_dx,world_dy,world_dz,D,hit,distance,object,object_name,material,"
+          "material_name,X,Y,Z";
+  for (double w : wavelengths)
+    head += ",L_" + g17(w) + "nm";
+  head += "\n";
+
+  std::uint64_t count = 0;
+  std::optional<scene::RayListError> bad; // a ray list error met while writing
+  render::FrameControl control;           // control.pixels_done: bytes of the list read
+  std::error_code ec;
+  const std::uintmax_t list_bytes = std::filesystem::file_size(args.rays, ec);
+  tbb::task_arena arena(args.threads > 0 ? args.threads : tbb::task_arena::automatic);
+  // A pipeline of batches: read (in order, this reader), answer (any thread, each batch's
+  // chunks in parallel), write (in order). A batch is reused once it has been written, so
+  // memory holds at most `tokens` batches whatever the list's length.
+  struct Batch {
+    scene::RayListReader::Rows rows;
+    std::vector<std::string> text, error;          // per chunk: its rows' output, its first bad row
+    std::optional<scene::RayListError> read_error; // the reader's, after these rows
+    std::uint64_t bytes_read = 0;
+  };
+  const std::size_t batch_rows = std::size_t(args.batch_rows);
+  const std::size_t tokens = 2 * std::size_t(arena.max_concurrency()) + 1;
+  std::vector<Batch> ring(tokens);
+  try {
+    const ProgressBar bar(control, ec ? 0 : std::uint64_t(list_bytes), progress_wanted(args.quiet), "trace ");
+    scene::write_file_atomically(out, [&](scene::OutputFile& f) {
+      f.write(head);
+      std::size_t next = 0;
+      bool ended = false;
+      arena.execute([&] {
+        tbb::parallel_pipeline(
+            tokens,
+            tbb::make_filter<void,
+                             Batch*>(tbb::filter_mode::serial_in_order, [&](tbb::flow_control& fc) -> Batch* {
+              if (ended) {
+                fc.stop();
+                return nullptr;
+              }
+              Batch& b = ring[next++ % tokens];
+              b.read_error.reset();
+              try {
+                if (!reader.next(b.rows, batch_rows)) {
+                  fc.stop();
+                  return nullptr;
+                }
+              } catch (const scene::RayListError& e) {
+                // Reported after the rows before it.
+                b.rows.clear();
+                b.read_error = e;
+                ended = true;
+              }
+              b.bytes_read = reader.bytes_read();
+              return &b;
+            }) & tbb::make_filter<Batch*, Batch*>(tbb::filter_mode::parallel, [&](Batch* b) {
+              const std::size_t n = b->rows.size(), chunks = (n + kChunkRows - 1) / kChunkRows;
+              b->text.resize(std::max(b->text.size(), chunks));
+              b->error.resize(b->text.size());
+              // Each row's text depends on its ray alone: the same bytes on any
+              // thread count and in any batch.
+              tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+                std::string& s = b->text[c];
+                s.clear();
+                b->error[c].clear();
+                scene::ObserverRay ray;
+                for (std::size_t i = c * kChunkRows; i < std::min(n, (c + 1) * kChunkRows); ++i) {
+                  if (std::string why = reader.parse(b->rows, i, ray); !why.empty()) {
+                    b->error[c] = std::move(why);
+                    return;
+                  }
+                  put_row(s, ray, tracer.answer(ray), objects, materials);
+                }
+              });
+              return b;
+            }) & tbb::make_filter<Batch*, void>(tbb::filter_mode::serial_in_order, [&](Batch* b) {
+              const std::size_t chunks = (b->rows.size() + kChunkRows - 1) / kChunkRows;
+              for (std::size_t c = 0; c < chunks; ++c)
+                if (!b->error[c].empty()) {
+                  bad = scene::RayListError(b->error[c]);
+                  throw *bad;
+                }
+              if (b->read_error) {
+                bad = b->read_error;
+                throw *bad;
+              }
+              for (std::size_t c = 0; c < chunks; ++c)
+                f.write(b->text[c]);
+              count += b->rows.size();
+              control.pixels_done.store(b->bytes_read);
+            }));
+      });
+    });
+  } catch (const scene::FileError& e) {
+    if (bad) throw *bad; // the ray list's own message, not the output's name before it
+    throw std::runtime_error(e.what());
   }
-  std::printf("traced %zu rays (exact, %lld spectral nodes%s) -> %s\n", rays.size(),
-              (long long)scene::kMaxSpectralSamples, wavelengths.empty() ? "" : ", with spectral radiance",
-              scene::printable(args.output).c_str());
+  std::printf("traced %llu rays (%lld spectral nodes; XYZ of %d of %d smooth terms through closed forms, "
+              "within %.2g of direct quadrature%s) -> %s\n",
+              (unsigned long long)count, (long long)scene::kMaxSpectralSamples, tracer.closed_form_terms(),
+              tracer.smooth_terms(), tracer.error_bound(),
+              wavelengths.empty() ? "" : "; with spectral radiance", scene::printable(args.output).c_str());
   return 0;
 }
 

@@ -218,6 +218,11 @@ std::unique_ptr<PreparedExr> prepare_exr(const render::Image& img, const std::fi
   p->height = img.height;
   Imf::Header& header = p->header;
   header.compression() = to_imf(options.compression);
+  // zlib level 1 for ZIP and ZIPS by default, not OpenEXR 3.1's 4 (WriteOptions). Set
+  // here, so that the bytes do not follow a library's default either.
+  if (options.zip_level < 1 || options.zip_level > 9)
+    throw IoError(path.string() + ": zip level " + std::to_string(options.zip_level) + " is not in 1-9");
+  header.zipCompressionLevel() = options.zip_level;
   // The HALF copies of the half_ok channels where asked; float channels are written from
   // their own storage (planar, so a slice is the channel's vector with a stride of one float).
   Imf::FrameBuffer& fb = p->fb;

@@ -11,6 +11,7 @@
 #include "relray/io/exr.h"
 #include "relray/relativity/acceleration_profile.h"
 #include "relray/render/prepared_scene.h"
+#include "relray/render/ray_batch.h"
 #include "relray/render/ray_query.h"
 #include "relray/render/render_plan.h"
 #include "relray/render/renderer.h"
@@ -244,17 +245,18 @@ py::dict trace(const PyScene& s, const py::object& rays_in, const py::object& wa
              py::cast<std::string>(py::repr(w)));
       wavelengths.push_back(x);
     }
-  // As `relray trace`: direct quadrature on the finest node grid the loader accepts.
+  // As `relray trace`: the same preparation and the same answers (render/ray_batch.h).
   std::vector<std::string> sets = s.sets;
-  sets.push_back("render.spectral.method=\"exact\"");
-  sets.push_back("render.spectral.samples=" + std::to_string(scene::kMaxSpectralSamples));
+  for (const std::string& o : render::RayTracer::scene_overrides())
+    sets.push_back(o);
   const std::shared_ptr<const scene::Scene> scp = load(s.path, sets);
   const scene::Scene& sc = *scp;
   std::vector<render::RayAnswer> answers(list.size());
   std::atomic<bool> stop{false};
   python::run_released(
       [&] {
-        const render::PreparedScene prepared(sc);
+        const render::PreparedScene prepared(sc, sc.camera.velocity.rapidity());
+        const render::RayTracer tracer(prepared, sc.camera.velocity, wavelengths);
         tbb::task_arena arena(nthreads > 0 ? nthreads : tbb::task_arena::automatic);
         arena.execute([&] {
           // Each answer depends only on its ray, so the numbers are the same on any thread count.
@@ -262,9 +264,7 @@ py::dict trace(const PyScene& s, const py::object& rays_in, const py::object& wa
                             [&](const tbb::blocked_range<std::size_t>& r) {
                               if (stop.load(std::memory_order_relaxed)) return;
                               for (std::size_t i = r.begin(); i != r.end(); ++i)
-                                answers[i] =
-                                    render::query_ray(prepared, sc.camera.velocity, list[i].t,
-                                                      list[i].position, list[i].direction, wavelengths);
+                                answers[i] = tracer.answer(list[i]);
                             });
         });
       },

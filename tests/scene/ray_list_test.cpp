@@ -4,6 +4,7 @@
 #include "relray/scene/ray_list_file.h"
 
 #include <cmath>
+#include <fstream>
 #include <gtest/gtest.h>
 
 namespace relray::scene {
@@ -48,6 +49,74 @@ TEST(RayList, DirectionsAreNormalisedWhateverTheirSize) {
     EXPECT_NEAR(std::sqrt(r.direction.x * r.direction.x + r.direction.y * r.direction.y +
                           r.direction.z * r.direction.z),
                 1.0, 1e-15);
+}
+
+// The streaming reader gives the rays of load_ray_list_string whatever the batch size,
+// from a file read in several pieces (longer than its 1 MiB reads), and the same messages.
+TEST(RayList, TheStreamingReaderGivesTheSameRaysInAnyBatches) {
+  std::string rows = "# a comment\n\n";
+  for (int i = 0; i < 40000; ++i)
+    rows += std::to_string(i) + ", 0.5, 1.25, -3, " + std::to_string(i % 7 + 1) + ",-2,0.125\r\n" +
+            (i % 1000 == 0 ? "#\n  \n" : "");
+  rows += "1,2,3,4,5,6,7"; // no line break at the end
+  const std::string text = kHead + rows;
+  ASSERT_GT(text.size(), 2u << 20);
+  const std::vector<ObserverRay> all = load_ray_list_string(text, "r.csv");
+  ASSERT_EQ(all.size(), 40001u);
+  EXPECT_EQ(all.back().line, std::int64_t(2 + 2 + 40000 + 2 * 40 + 1));
+  const auto file = std::filesystem::temp_directory_path() / "relray_ray_list_stream_test.csv";
+  std::ofstream(file, std::ios::binary) << text;
+  for (std::size_t batch : {std::size_t(1), std::size_t(3), std::size_t(1000), std::size_t(1) << 20}) {
+    RayListReader reader(file);
+    RayListReader::Rows r;
+    std::size_t k = 0;
+    while (reader.next(r, batch)) {
+      ASSERT_LE(r.size(), batch);
+      for (std::size_t i = 0; i < r.size(); ++i, ++k) {
+        const ObserverRay ray = reader.parse(r, i);
+        ASSERT_LT(k, all.size());
+        EXPECT_EQ(ray.line, all[k].line);
+        EXPECT_EQ(ray.t, all[k].t);
+        EXPECT_EQ(ray.position, all[k].position);
+        EXPECT_EQ(ray.direction, all[k].direction);
+      }
+    }
+    EXPECT_EQ(k, all.size());
+    EXPECT_EQ(reader.bytes_read(), text.size());
+  }
+  std::filesystem::remove(file);
+}
+
+TEST(RayList, StreamingKeepsTheMessagesOfTheWholeFileReader) {
+  const auto first_error = [](const std::string& text) {
+    try {
+      RayListReader reader(text, "r.csv");
+      RayListReader::Rows r;
+      while (reader.next(r, 2))
+        for (std::size_t i = 0; i < r.size(); ++i)
+          (void)reader.parse(r, i);
+    } catch (const RayListError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  for (const std::string& text :
+       {std::string(""), std::string("t,x,y,z,dx,dy,dz\n"), kHead.substr(0, kHead.find('\n') + 1),
+        kHead.substr(0, kHead.find('\n') + 1) + "t,x,y\n", kHead, kHead + "\n# only a comment\n",
+        kHead + "0,0,0,0,0,0,1\n0,0,0,0,0,0,1\n0,0,0,0,0,0,1\n0,0,0,0,0,0\n",
+        kHead + "0,0,0,0,0,0,1\n0,0,0,0,0,0,1,\n", kHead + "0,0,0,0,0,0,1\n0,0,0,0,0,0,0\n"}) {
+    std::string whole;
+    try {
+      (void)load_ray_list_string(text, "r.csv");
+    } catch (const RayListError& e) {
+      whole = e.what();
+    }
+    EXPECT_FALSE(whole.empty()) << text;
+    EXPECT_EQ(first_error(text), whole);
+  }
+  EXPECT_EQ(refusal(""), "r.csv:2: expected at least one ray, got none");
+  EXPECT_EQ(first_error(kHead + std::string(1 << 20, ' ') + "x\n"),
+            "r.csv:3: expected a line of at most 1 MiB, got a longer one");
 }
 
 } // namespace

@@ -25,11 +25,16 @@ struct WriteOptions {
   // > 1: the line blocks are compressed on that many of OpenEXR's threads; the bytes are
   // the same for any count.
   int threads = 1;
+  // zlib's level for ZIP and ZIPS, 1-9: 1 by default, where OpenEXR 3.1's own default is
+  // 4 (docs/outputs.md, "Compression and half floats": 12 % less CPU for 0.6 % more bytes
+  // on a 1080p render). Not a scene option; the benchmarks compare levels with it.
+  int zip_level = kDefaultZipLevel;
+  static constexpr int kDefaultZipLevel = 1;
 };
 
 // The options the scene's output section asks for.
 inline WriteOptions write_options(const scene::OutputDesc& out, int threads) {
-  return WriteOptions{out.compression, out.half_aovs, threads};
+  return WriteOptions{out.compression, out.half_aovs, threads, WriteOptions::kDefaultZipLevel};
 }
 
 // Writes atomically (scene/atomic_file.h): the image goes to a temporary file beside `path`, renamed
@@ -38,7 +43,8 @@ inline WriteOptions write_options(const scene::OutputDesc& out, int threads) {
 // lossy compression with any channel other than R, G, B, A (AOVs and ids stay lossless).
 void write_exr(const render::Image& image, const std::filesystem::path& path, const WriteOptions& options);
 inline void write_exr(const render::Image& image, const std::filesystem::path& path, int threads = 1) {
-  write_exr(image, path, WriteOptions{scene::ExrCompression::Zip, false, threads});
+  write_exr(image, path,
+            WriteOptions{scene::ExrCompression::Zip, false, threads, WriteOptions::kDefaultZipLevel});
 }
 // Several images that belong together (a render's spectral and RGB EXRs): every file is
 // written to its temporary first, then all are renamed in the order given, so the last

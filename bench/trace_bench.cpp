@@ -1,0 +1,211 @@
+// `relray trace` (issue 26 items 6-7; tools/bench.py --trace prints the table): on the
+// default scene, 500,000 rays from its eye in directions spread over the sphere,
+//   (a) a baseline casting exactly the rays relray casts through Embree and doing nothing
+//       else: each world ray (relray's inverse aberration, computed before timing) with
+//       rtcIntersect1, bounded by its floor-plane hit (relray intersects planes in double
+//       beside Embree), and the shadow ray of each lit Lambert hit with rtcOccluded1;
+//   (b) relray's answers alone (render::RayTracer::answer per ray, no text);
+//   (c) the whole command, cli::run_trace: read the list, parse, trace, shade, observe,
+//       format and write the CSV through the atomic writer, set-up included;
+// (a) and (b) in this thread's CPU time on one thread, (c) in process CPU time on one
+// thread and wall time on two, counted in rays.
+#include "relray/geometry/embree_scene.h"
+#include "relray/geometry/fp_mode.h"
+#include "relray/render/prepared_scene.h"
+#include "relray/render/ray_batch.h"
+#include "relray/scene/scene_loader.h"
+#include "trace_command.h"
+
+#include <benchmark/benchmark.h>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <embree3/rtcore.h>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <memory>
+#include <sys/resource.h>
+#include <time.h>
+#include <unistd.h>
+
+namespace {
+
+using namespace relray;
+
+constexpr int kRays = 500000;
+
+double process_cpu() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+double thread_cpu() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+std::string scene_path() { return std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json"; }
+
+struct TraceSet {
+  std::filesystem::path list;
+  std::vector<scene::ObserverRay> rays;
+  scene::Scene scene;
+  std::unique_ptr<render::PreparedScene> prepared;
+  std::unique_ptr<render::RayTracer> tracer;
+  std::vector<RTCRay> primary, shadow; // (a)'s rays
+};
+
+RTCRay to_rtc(const glm::dvec3& o, const glm::dvec3& d, double tfar) {
+  RTCRay e{};
+  e.org_x = float(o.x), e.org_y = float(o.y), e.org_z = float(o.z);
+  e.dir_x = float(d.x), e.dir_y = float(d.y), e.dir_z = float(d.z);
+  e.tnear = 0.0f;
+  e.tfar = tfar >= double(std::numeric_limits<float>::max()) ? std::numeric_limits<float>::infinity()
+                                                             : float(tfar);
+  e.mask = 0xFFFFFFFFu;
+  return e;
+}
+
+const TraceSet& trace_set() {
+  static std::unique_ptr<TraceSet> ts;
+  if (ts) return *ts;
+  ts = std::make_unique<TraceSet>();
+  ts->list = std::filesystem::temp_directory_path() / "relray_trace_bench_rays.csv";
+  {
+    std::ofstream f(ts->list, std::ios::binary);
+    f << scene::kRayListHeader << "\nt,x,y,z,dx,dy,dz\n";
+    std::uint64_t x = 88172645463325252ull;
+    auto u = [&] {
+      x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+      return double(x >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+    };
+    char b[160];
+    for (int i = 0; i < kRays; ++i) {
+      std::snprintf(b, sizeof b, "0,0,1.2,0,%.9f,%.9f,%.9f\n", u(), u(), u() + 1e-9);
+      f << b;
+    }
+  }
+  ts->rays = scene::load_ray_list_file(ts->list);
+  ts->scene = scene::load_scene_file(scene_path(), render::RayTracer::scene_overrides());
+  ts->prepared = std::make_unique<render::PreparedScene>(ts->scene, ts->scene.camera.velocity.rapidity());
+  ts->tracer =
+      std::make_unique<render::RayTracer>(*ts->prepared, ts->scene.camera.velocity, std::vector<double>{});
+  const render::PreparedScene& ps = *ts->prepared;
+  const render::ShadingModel& sh = ps.shading();
+  for (const scene::ObserverRay& r : ts->rays) {
+    // The world ray relray traces (RayTracer::answer), and its hit.
+    const render::RayAnswer a = ts->tracer->answer(r);
+    const geometry::Ray ray{r.position, a.world.direction, 0.0, std::numeric_limits<double>::infinity()};
+    const geometry::Hit hit = ps.geometry().intersect(ray);
+    const bool plane =
+        hit.hit && ts->scene.objects[size_t(hit.object)].type == scene::ObjectDesc::Type::Plane;
+    ts->primary.push_back(to_rtc(ray.origin, ray.direction, plane ? hit.t : ray.tfar));
+    if (!hit.hit) continue;
+    const int m = ps.objects()[size_t(hit.object)].material_at(hit.position);
+    if (sh.materials[size_t(m)].emitter) continue;
+    const double mag =
+        std::max({std::abs(hit.position.x), std::abs(hit.position.y), std::abs(hit.position.z),
+                  std::abs(ray.origin.x), std::abs(ray.origin.y), std::abs(ray.origin.z), hit.t});
+    const double eps = 64.0 * 0x1.0p-24 * std::max(mag, 1e-30);
+    for (const render::PreparedLight& l : sh.lights)
+      if (glm::dot(hit.normal, l.to_light) > 0.0)
+        ts->shadow.push_back(
+            to_rtc(hit.position + eps * hit.normal, l.to_light, std::numeric_limits<double>::infinity()));
+  }
+  return *ts;
+}
+
+void BM_TraceBaselineEmbree(benchmark::State& state) {
+  const TraceSet& ts = trace_set();
+  RTCScene scene = static_cast<RTCScene>(ts.prepared->geometry().embree_scene());
+  for (auto _ : state) {
+    const double t0 = thread_cpu();
+    {
+      const geometry::ScopedTraceFpMode fp;
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      for (const RTCRay& r : ts.primary) {
+        RTCRayHit rh;
+        rh.ray = r;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(scene, &ctx, &rh);
+        benchmark::DoNotOptimize(rh.hit.geomID);
+      }
+      for (const RTCRay& r0 : ts.shadow) {
+        RTCRay r = r0;
+        rtcOccluded1(scene, &ctx, &r);
+        benchmark::DoNotOptimize(r.tfar);
+      }
+    }
+    state.SetIterationTime(thread_cpu() - t0);
+  }
+  state.SetItemsProcessed(state.iterations() * kRays);
+  state.counters["primary"] = double(ts.primary.size());
+  state.counters["shadow"] = double(ts.shadow.size());
+}
+
+void BM_TraceAnswers(benchmark::State& state) {
+  const TraceSet& ts = trace_set();
+  for (auto _ : state) {
+    const double t0 = thread_cpu();
+    for (const scene::ObserverRay& r : ts.rays)
+      benchmark::DoNotOptimize(ts.tracer->answer(r).xyz);
+    state.SetIterationTime(thread_cpu() - t0);
+  }
+  state.SetItemsProcessed(state.iterations() * kRays);
+}
+
+// run_trace prints its summary line on stdout, where Google Benchmark writes its JSON: it
+// goes to /dev/null while the command runs.
+struct QuietStdout {
+  int saved;
+  QuietStdout() : saved(::dup(STDOUT_FILENO)) {
+    std::fflush(stdout);
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, STDOUT_FILENO);
+    ::close(null);
+  }
+  ~QuietStdout() {
+    std::fflush(stdout);
+    ::dup2(saved, STDOUT_FILENO);
+    ::close(saved);
+  }
+};
+
+void BM_TraceCli(benchmark::State& state) {
+  const TraceSet& ts = trace_set();
+  const int threads = int(state.range(0));
+  cli::TraceArgs args;
+  args.scene = scene_path();
+  args.rays = ts.list.string();
+  args.output = (std::filesystem::temp_directory_path() / "relray_trace_bench_out.csv").string();
+  args.threads = threads;
+  args.quiet = true;
+  for (auto _ : state) {
+    const double c0 = process_cpu();
+    const auto w0 = std::chrono::steady_clock::now();
+    {
+      const QuietStdout q;
+      cli::run_trace(args);
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    state.SetIterationTime(threads == 1 ? process_cpu() - c0 : wall);
+    state.counters["wall_s"] = wall;
+  }
+  state.SetItemsProcessed(state.iterations() * kRays);
+  state.counters["output_MiB"] = double(std::filesystem::file_size(args.output)) / double(1 << 20);
+  std::filesystem::remove(args.output);
+}
+
+BENCHMARK(BM_TraceBaselineEmbree)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_TraceAnswers)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_TraceCli)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+
+} // namespace
