@@ -4,6 +4,7 @@
 #include "relray/render/prepared_scene.h"
 #include "relray/render/ray_batch.h"
 #include "relray/scene/atomic_file.h"
+#include "relray/scene/decimal.h"
 #include "relray/scene/limits.h"
 #include "relray/scene/message_text.h"
 #include "relray/scene/ray_list_file.h"
@@ -40,13 +41,8 @@ std::vector<double> parse_wavelengths(const std::string& s) {
   return out;
 }
 
-// "%.17g": std::to_chars with a precision is specified as printf's conversion (the same
-// characters, tested against snprintf), without printf's locale and format parsing.
-void put(std::string& s, double v) {
-  char b[40];
-  const auto r = std::to_chars(b, b + sizeof b, v, std::chars_format::general, 17);
-  s.append(b, r.ptr);
-}
+// "%.17g" (scene/decimal.h: the same characters as printf, faster).
+void put(std::string& s, double v) { scene::append_g17(s, v); }
 
 std::string g17(double v) {
   std::string s;

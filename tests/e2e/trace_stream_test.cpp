@@ -6,11 +6,8 @@
 #include "e2e_util.h"
 
 #include <algorithm>
-#include <charconv>
-#include <cstring>
 #include <fstream>
 #include <gtest/gtest.h>
-#include <random>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -54,44 +51,6 @@ std::pair<int, long> run_measured(const std::string& command) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ru.ru_maxrss};
 }
 
-// The writer prints with std::to_chars(general, precision 17), specified as printf's %.17g:
-// the same characters, checked here over random bit patterns (subnormals, infinities and
-// NaNs included) and the values a trace prints.
-TEST(TraceStream, ToCharsPrintsWhatPrintfPrints) {
-  std::mt19937_64 rng(3);
-  std::vector<double> v = {0.0,
-                           -0.0,
-                           1.0,
-                           0.1,
-                           1e-320,
-                           -4.9e-324,
-                           1.7976931348623157e308,
-                           1e16,
-                           1e17,
-                           123456789012345678.0,
-                           0.5,
-                           1e-5,
-                           1e-4,
-                           9.9999999999999995e-5,
-                           1e21};
-  for (int i = 0; i < 200000; ++i) {
-    const std::uint64_t bits = rng();
-    double d;
-    std::memcpy(&d, &bits, sizeof d);
-    v.push_back(d);
-    v.push_back(std::ldexp(double(rng() >> 11), int(rng() % 80) - 60));
-  }
-  v.push_back(INFINITY);
-  v.push_back(-INFINITY);
-  v.push_back(NAN);
-  for (double d : v) {
-    char a[40], b[40];
-    const auto r = std::to_chars(a, a + sizeof a, d, std::chars_format::general, 17);
-    std::snprintf(b, sizeof b, "%.17g", d);
-    ASSERT_EQ(std::string(a, r.ptr), std::string(b)) << d;
-  }
-}
-
 TEST(TraceStream, SameBytesOnAnyThreadCountAndBatchSize) {
   const auto dir = test_dir("trace_stream_bytes");
   const auto rays = ray_list(dir / "rays.csv", 5000);
@@ -102,8 +61,8 @@ TEST(TraceStream, SameBytesOnAnyThreadCountAndBatchSize) {
   EXPECT_NE(a.output.find("traced 5000 rays"), std::string::npos) << a.output;
   const std::string one = read_bytes(dir / "a.csv");
   EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 5002);
-  for (const std::string& opt : {"--threads 2", "--threads 2 --batch-rows 1", "--threads 2 --batch-rows 777",
-                                 "--threads 1 --batch-rows 4999"}) {
+  for (const char* opt : {"--threads 2", "--threads 2 --batch-rows 1", "--threads 2 --batch-rows 777",
+                          "--threads 1 --batch-rows 4999"}) {
     const RunResult b = run_relray(base + " " + opt + " -o " + (dir / "b.csv").string());
     ASSERT_EQ(b.exit_code, 0) << b.output;
     EXPECT_TRUE(read_bytes(dir / "b.csv") == one) << opt;

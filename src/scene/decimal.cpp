@@ -1,0 +1,158 @@
+#include "relray/scene/decimal.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace relray::scene {
+
+namespace {
+
+using u128 = unsigned __int128;
+
+// 10^p for p = 0..38 (10^38 < 2^127).
+struct Powers {
+  u128 p[39];
+  constexpr Powers() : p() {
+    p[0] = 1;
+    for (int i = 1; i < 39; ++i)
+      p[i] = p[i - 1] * 10;
+  }
+};
+constexpr Powers kPow10;
+
+// floor(m 10^p / 2^s), whether the rest is below, at or above half of 2^s (-1, 0, 1) and
+// whether it is zero, exactly: m < 2^53, p <= 38, so m 10^p < 2^180 is held in three
+// 64-bit words.
+void scaled(std::uint64_t m, int p, int s, std::uint64_t& n, int& half, bool& zero) {
+  const u128 t = kPow10.p[p];
+  const u128 lo = u128(m) * std::uint64_t(t);
+  const u128 hi = u128(m) * std::uint64_t(t >> 64) + (lo >> 64);
+  std::uint64_t w[3] = {std::uint64_t(lo), std::uint64_t(hi), std::uint64_t(hi >> 64)};
+  // n = the product shifted right by s (s in [0, 180): the caller keeps n < 2^64).
+  auto bit_range = [&](int from) -> std::uint64_t { // 64 bits starting at bit `from`
+    const int word = from / 64, off = from % 64;
+    std::uint64_t r = word < 3 ? w[word] >> off : 0;
+    if (off && word + 1 < 3) r |= w[word + 1] << (64 - off);
+    return r;
+  };
+  n = bit_range(s);
+  if (s == 0) {
+    half = -1;
+    zero = true;
+    return;
+  }
+  // The rest, w mod 2^s, against 2^(s-1): its top bit and whether any bit below it is set.
+  const int top = s - 1;
+  const bool top_set = (w[top / 64] >> (top % 64)) & 1;
+  bool below = false;
+  for (int i = 0; i < 3 && !below; ++i) {
+    const int lo_bit = 64 * i;
+    if (lo_bit >= top) break;
+    const int nbits = std::min(64, top - lo_bit);
+    const std::uint64_t mask = nbits == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << nbits) - 1);
+    below = (w[i] & mask) != 0;
+  }
+  half = !top_set ? -1 : (below ? 1 : 0);
+  zero = !top_set && !below;
+}
+
+constexpr std::uint64_t k1e16 = 10000000000000000ull, k1e17 = 100000000000000000ull;
+
+} // namespace
+
+char* format_g17(char* out, double v) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &v, sizeof bits);
+  const int biased = int((bits >> 52) & 0x7ff);
+  const double a = std::abs(v);
+  // The fast path: normal numbers with |v| in [1e-22, 2^53), so that |v| = m / 2^s with
+  // s >= 0 and 16 - k (below) in [0, 38].
+  if (!(a >= 1e-22 && a < 9007199254740992.0)) {
+    const auto r = std::to_chars(out, out + 32, v, std::chars_format::general, 17);
+    return r.ptr;
+  }
+  const std::uint64_t m = (bits & ((std::uint64_t(1) << 52) - 1)) | (std::uint64_t(1) << 52);
+  const int e2 = biased - 1075; // |v| = m 2^e2, m in [2^52, 2^53)
+  const int s = -e2;            // in [1, 126]
+  // The decimal exponent k of the first digit: log10|v| is in [(e2 + 52) log10(2),
+  // (e2 + 53) log10(2)), so this floor is k or k - 1.
+  int k = int(std::floor(double(e2 + 52) * 0.30102999566398120));
+  const int p = 16 - k; // n = |v| 10^p in [1e16, 1e18)
+  if (p < 0 || p > 38) {
+    const auto r = std::to_chars(out, out + 32, v, std::chars_format::general, 17);
+    return r.ptr;
+  }
+  std::uint64_t n = 0;
+  int half = 0;
+  bool zero = false;
+  scaled(m, p, s, n, half, zero);
+  if (n >= k1e17) {
+    // One digit too many: drop it into the rounding (the rest below it decides a 5).
+    const int r = int(n % 10);
+    n /= 10;
+    ++k;
+    half = r > 5 ? 1 : r < 5 ? -1 : (zero ? 0 : 1);
+  }
+  // Round to nearest, ties to even (printf's rounding of the exact value).
+  if (half > 0 || (half == 0 && (n & 1))) ++n;
+  if (n == k1e17) {
+    n = k1e16;
+    ++k;
+  }
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  char d[18];
+  for (int i = 16; i >= 1; i -= 2) {
+    const std::uint64_t q = n / 100;
+    const int r = int(n - 100 * q);
+    d[i - 1] = kPairs[2 * r];
+    d[i] = kPairs[2 * r + 1];
+    n = q;
+  }
+  d[0] = char('0' + n); // 17 digits: one, then eight pairs
+  int nd = 17;          // significant digits left after dropping trailing zeros
+  while (nd > 1 && d[nd - 1] == '0')
+    --nd;
+  char* o = out;
+  if (std::signbit(v)) *o++ = '-';
+  if (k >= -4 && k < 17) {
+    // Fixed: k + 1 digits before the point (or "0.000..." for k < 0).
+    if (k < 0) {
+      *o++ = '0';
+      *o++ = '.';
+      for (int i = 0; i < -k - 1; ++i)
+        *o++ = '0';
+      std::memcpy(o, d, std::size_t(nd));
+      return o + nd;
+    }
+    const int whole = k + 1;
+    std::memcpy(o, d, std::size_t(whole));
+    o += whole;
+    if (nd > whole) {
+      *o++ = '.';
+      std::memcpy(o, d + whole, std::size_t(nd - whole));
+      o += nd - whole;
+    }
+    return o;
+  }
+  // Exponent: d.ddde-XX (k < -4 here; at least two exponent digits).
+  *o++ = d[0];
+  if (nd > 1) {
+    *o++ = '.';
+    std::memcpy(o, d + 1, std::size_t(nd - 1));
+    o += nd - 1;
+  }
+  *o++ = 'e';
+  *o++ = k < 0 ? '-' : '+';
+  const int x = k < 0 ? -k : k;
+  if (x >= 100) *o++ = char('0' + x / 100);
+  *o++ = char('0' + x / 10 % 10);
+  *o++ = char('0' + x % 10);
+  return o;
+}
+
+} // namespace relray::scene
