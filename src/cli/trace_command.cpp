@@ -1,5 +1,6 @@
 #include "trace_command.h"
 
+#include "interrupt.h"
 #include "progress.h"
 #include "relray/render/prepared_scene.h"
 #include "relray/render/ray_batch.h"
@@ -167,6 +168,9 @@ int run_trace(const TraceArgs& args) {
   const std::size_t batch_rows = std::size_t(args.batch_rows);
   const std::size_t tokens = 2 * std::size_t(arena.max_concurrency()) + 1;
   std::vector<Batch> ring(tokens);
+  // Ctrl-C or SIGTERM: no new batch is read, and nothing is written (interrupt.h).
+  bool interrupted = false;
+  watch_interrupts(&control);
   try {
     const ProgressBar bar(control, ec ? 0 : std::uint64_t(list_bytes), progress_wanted(args.quiet), "trace ");
     scene::write_file_atomically(out, [&](scene::OutputFile& f) {
@@ -178,7 +182,8 @@ int run_trace(const TraceArgs& args) {
             tokens,
             tbb::make_filter<void,
                              Batch*>(tbb::filter_mode::serial_in_order, [&](tbb::flow_control& fc) -> Batch* {
-              if (ended) {
+              if (control.stop.load()) interrupted = true;
+              if (ended || interrupted) {
                 fc.stop();
                 return nullptr;
               }
@@ -234,11 +239,19 @@ int run_trace(const TraceArgs& args) {
               control.pixels_done.store(b->bytes_read);
             }));
       });
+      if (interrupted) throw std::runtime_error("interrupted"); // the temporary is removed
     });
   } catch (const scene::FileError& e) {
+    watch_interrupts(nullptr);
+    if (interrupted) {
+      std::fprintf(stderr, "relray: interrupted (%s): nothing written\n",
+                   signal_name(interrupt_signal()).c_str());
+      return 128 + interrupt_signal();
+    }
     if (bad) throw *bad; // the ray list's own message, not the output's name before it
     throw std::runtime_error(e.what());
   }
+  watch_interrupts(nullptr);
   std::printf("traced %llu rays (%lld spectral nodes; XYZ of %d of %d smooth terms through closed forms, "
               "within %.2g of direct quadrature%s) -> %s\n",
               (unsigned long long)count, (long long)scene::kMaxSpectralSamples, tracer.closed_form_terms(),

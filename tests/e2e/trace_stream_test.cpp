@@ -103,6 +103,22 @@ TEST(TraceStream, ABadRowAfterManyBatchesWritesNothing) {
     EXPECT_EQ(e.path().extension(), ".csv") << e.path(); // no temporary left
 }
 
+TEST(TraceStream, AnInterruptWritesNothing) {
+  const auto dir = test_dir("trace_stream_interrupt");
+  const auto rays = ray_list(dir / "rays.csv", 400000);
+  const RunResult r = run_command(std::string(RELRAY_CLI) + " trace " + scene_file() + " --rays " +
+                                  rays.string() + " -o " + (dir / "out.csv").string() +
+                                  " & pid=$!; sleep 0.3; kill -INT $pid; wait $pid; echo exit=$?");
+  // Interrupted (130), or finished before the signal on a fast machine (0).
+  if (r.output.find("exit=0") == std::string::npos) {
+    EXPECT_NE(r.output.find("exit=130"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("relray: interrupted (SIGINT): nothing written"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.csv"));
+  }
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().extension(), ".csv") << e.path(); // no temporary left
+}
+
 TEST(TraceStream, AProgressBarOnATerminalOnly) {
   const auto dir = test_dir("trace_stream_progress");
   const auto rays = ray_list(dir / "rays.csv", 200000);
