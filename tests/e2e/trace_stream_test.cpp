@@ -106,10 +106,13 @@ TEST(TraceStream, ABadRowAfterManyBatchesWritesNothing) {
 TEST(TraceStream, AnInterruptWritesNothing) {
   const auto dir = test_dir("trace_stream_interrupt");
   const auto rays = ray_list(dir / "rays.csv", 400000);
-  const RunResult r = run_command(std::string(RELRAY_CLI) + " trace " + scene_file() + " --rays " +
-                                  rays.string() + " -o " + (dir / "out.csv").string() +
-                                  " & pid=$!; sleep 0.3; kill -INT $pid; wait $pid; echo exit=$?");
-  // Interrupted (130), or finished before the signal on a fast machine (0).
+  const RunResult r =
+      run_command(std::string(RELRAY_CLI) + " trace " + scene_file() + " --rays " + rays.string() + " -o " +
+                  (dir / "out.csv").string() + " & pid=$!; i=0; while ! ls " + dir.string() +
+                  "/.out.csv.*.tmp >/dev/null 2>&1 && [ $i -lt 3000 ]; do sleep 0.01; i=$((i+1)); done; "
+                  "kill -INT $pid; wait $pid; echo exit=$?");
+  // Signalled once its temporary exists (the rows are being written); interrupted (130),
+  // or, on a machine fast enough, finished before the signal (0).
   if (r.output.find("exit=0") == std::string::npos) {
     EXPECT_NE(r.output.find("exit=130"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("relray: interrupted (SIGINT): nothing written"), std::string::npos) << r.output;
