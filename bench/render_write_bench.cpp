@@ -69,8 +69,10 @@ void BM_RenderThenWrite1080p(benchmark::State& state) {
   state.counters["write_cpu_s"] = write_s;
   state.counters["write_share"] = write_s / (render_s + write_s);
   state.counters["size_MiB"] = double(std::filesystem::file_size(path)) / double(1 << 20);
-  state.SetLabel(std::string(scene::to_string(compression)) + " level " + std::to_string(level) + ", " +
-                 std::to_string(threads) + " threads");
+  const bool zlib = compression == scene::ExrCompression::Zip || compression == scene::ExrCompression::Zips;
+  state.SetLabel(std::string(scene::to_string(compression)) +
+                 (zlib ? " level " + std::to_string(level) : "") + ", " + std::to_string(threads) +
+                 (threads == 1 ? " thread" : " threads"));
   std::filesystem::remove(path);
 }
 BENCHMARK(BM_RenderThenWrite1080p)

@@ -8,7 +8,8 @@
 //   (c) the whole command, cli::run_trace: read the list, parse, trace, shade, observe,
 //       format and write the CSV through the atomic writer, set-up included;
 // (a) and (b) in this thread's CPU time on one thread, (c) in process CPU time on one
-// thread and wall time on two, counted in rays.
+// thread and wall time on two (counter cpu_s: its process CPU time), counted in rays; and
+// (c) on a list of one ray, its set-up alone.
 #include "relray/geometry/embree_scene.h"
 #include "relray/geometry/fp_mode.h"
 #include "relray/render/prepared_scene.h"
@@ -179,12 +180,17 @@ struct QuietStdout {
   }
 };
 
+// range(0): threads; range(1): 1 for a list of one ray (the set-up alone: scene, Embree,
+// the 4096-node quadrature and its Planck table).
 void BM_TraceCli(benchmark::State& state) {
   const TraceSet& ts = trace_set();
   const int threads = int(state.range(0));
+  const bool one = state.range(1) == 1;
+  const auto one_list = std::filesystem::temp_directory_path() / "relray_trace_bench_one.csv";
+  if (one) std::ofstream(one_list) << scene::kRayListHeader << "\nt,x,y,z,dx,dy,dz\n0,0,1.2,0,0,0,1\n";
   cli::TraceArgs args;
   args.scene = scene_path();
-  args.rays = ts.list.string();
+  args.rays = one ? one_list.string() : ts.list.string();
   args.output = (std::filesystem::temp_directory_path() / "relray_trace_bench_out.csv").string();
   args.threads = threads;
   args.quiet = true;
@@ -196,16 +202,24 @@ void BM_TraceCli(benchmark::State& state) {
       cli::run_trace(args);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    state.SetIterationTime(threads == 1 ? process_cpu() - c0 : wall);
+    const double cpu = process_cpu() - c0;
+    state.SetIterationTime(threads == 1 ? cpu : wall);
     state.counters["wall_s"] = wall;
+    state.counters["cpu_s"] = cpu;
   }
-  state.SetItemsProcessed(state.iterations() * kRays);
+  state.SetItemsProcessed(state.iterations() * (one ? 1 : kRays));
   state.counters["output_MiB"] = double(std::filesystem::file_size(args.output)) / double(1 << 20);
   std::filesystem::remove(args.output);
 }
 
 BENCHMARK(BM_TraceBaselineEmbree)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_TraceAnswers)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_TraceCli)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_TraceCli)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 } // namespace

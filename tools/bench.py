@@ -148,36 +148,41 @@ def trace_table(exe, reps):
     mr = lambda v: f"{v / 1e6:.3f}"
     a = med("BM_TraceBaselineEmbree", "items_per_second")
     b = med("BM_TraceAnswers", "items_per_second")
-    c1 = med("BM_TraceCli/1", "items_per_second")
-    c2 = med("BM_TraceCli/2", "items_per_second")
+    c1 = med("BM_TraceCli/1/0", "items_per_second")
+    c2 = med("BM_TraceCli/2/0", "items_per_second")
+    c2cpu = med("BM_TraceCli/2/0", "cpu_s")
+    setup = med("BM_TraceCli/1/1", "cpu_s")
+    n = int(runs["BM_TraceCli/1/0"][0]["items_per_second"] * runs["BM_TraceCli/1/0"][0]["real_time"] / 1e3 + 0.5)
     e = runs["BM_TraceBaselineEmbree"][0]
     print(f"Machine: {machine()}; load average {load0[0]:.2f} before, {load1[0]:.2f} after "
           f"(1-minute); medians of {reps} interleaved repetitions, ranges in brackets.")
     print()
     print("| measurement | median | range | ratio |")
     print("|---|---|---|---|")
-    print(f"| trace, default scene: {int(e['primary'])} rays + {int(e['shadow'])} shadow rays | | | |")
+    print(f"| **`relray trace`, default scene: {int(e['primary'])} rays ({int(e['shadow'])} shadow rays)** | | | |")
     print(f"| (a) Embree alone, the same rays, 1 thread, M rays/s | {mr(a)} | "
           f"{rng('BM_TraceBaselineEmbree', 'items_per_second', mr)} | 1 |")
     print(f"| (b) relray's answers (RayTracer::answer), 1 thread, M rays/s | {mr(b)} | "
           f"{rng('BM_TraceAnswers', 'items_per_second', mr)} | b/a {b / a:.3f} |")
-    print(f"| (c) `relray trace` whole (read, answer, write; set-up included), 1 thread, M rays/s | {mr(c1)} | "
-          f"{rng('BM_TraceCli/1', 'items_per_second', mr)} | c/a {c1 / a:.3f} |")
-    print(f"| (c) `relray trace` whole, 2 threads (wall), M rays/s | {mr(c2)} | "
-          f"{rng('BM_TraceCli/2', 'items_per_second', mr)} | x{c2 / c1:.2f} of 1 thread |")
+    print(f"| (c) `relray trace` whole (read, answer, write; set-up included), 1 thread, M rays/s of CPU | "
+          f"{mr(c1)} | {rng('BM_TraceCli/1/0', 'items_per_second', mr)} | c/a {c1 / a:.3f} |")
+    print(f"| (c) the same without its set-up ({setup * 1e3:.0f} ms of CPU: a list of one ray), M rays/s of CPU | "
+          f"{mr(n / (n / c1 - setup))} | | c/a {n / (n / c1 - setup) / a:.3f} |")
+    print(f"| (c) `relray trace` whole, 2 threads, M rays/s of wall time | {mr(c2)} | "
+          f"{rng('BM_TraceCli/2/0', 'items_per_second', mr)} | x{c2 / c1:.2f} of 1 thread |")
+    print(f"| (c) the same, M rays/s of process CPU time (both threads) | {mr(n / c2cpu)} | | |")
     print(f"| 1920x1080 1-spp render + EXR write (doppler, depth: 6 channels) | | | |")
-    before = None
-    for name in sorted(k for k in runs if k.startswith("BM_RenderThenWrite1080p")):
+    names = sorted(k for k in runs if k.startswith("BM_RenderThenWrite1080p"))
+    before = med("BM_RenderThenWrite1080p/3/4/1", "write_cpu_s") if "BM_RenderThenWrite1080p/3/4/1" in runs else None
+    print(f"| **1920x1080 1-spp render of the default scene + its EXR (6 channels)** | | | |")
+    for name in names:
         label = runs[name][0].get("label", name)
-        share = med(name, "write_share")
         w = med(name, "write_cpu_s")
-        if name.endswith("/3/4/1"):
-            before = w
         ratio = f"write CPU x{w / before:.2f} of ZIP level 4" if before else ""
-        print(f"| {label}: write's share of CPU (write {w * 1e3:.0f} ms, render "
-              f"{med(name, 'render_cpu_s') * 1e3:.0f} ms, {med(name, 'size_MiB'):.2f} MiB) | "
-              f"{100 * share:.1f} % | {rng(name, 'write_share', lambda v: f'{100 * v:.1f}')} % | {ratio} |")
-
+        print(f"| {label}: the write's share of CPU (write {w * 1e3:.0f} ms, render "
+              f"{med(name, 'render_cpu_s') * 1e3:.0f} ms; {med(name, 'size_MiB'):.2f} MiB) | "
+              f"{100 * med(name, 'write_share'):.1f} % | {rng(name, 'write_share', lambda v: f'{100 * v:.1f}')} % | "
+              f"{ratio} |")
 
 if len(sys.argv) > 1 and sys.argv[1] == "--trace":
     a = sys.argv[2:]
