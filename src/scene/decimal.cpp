@@ -23,39 +23,19 @@ struct Powers {
 constexpr Powers kPow10;
 
 // floor(m 10^p / 2^s), whether the rest is below, at or above half of 2^s (-1, 0, 1) and
-// whether it is zero, exactly: m < 2^53, p <= 38, so m 10^p < 2^180 is held in three
-// 64-bit words.
+// whether it is zero, exactly: m < 2^53 and p <= 38, so m 10^p < 2^180 is hi 2^128 + lo;
+// s in [1, 126].
 void scaled(std::uint64_t m, int p, int s, std::uint64_t& n, int& half, bool& zero) {
   const u128 t = kPow10.p[p];
-  const u128 lo = u128(m) * std::uint64_t(t);
-  const u128 hi = u128(m) * std::uint64_t(t >> 64) + (lo >> 64);
-  std::uint64_t w[3] = {std::uint64_t(lo), std::uint64_t(hi), std::uint64_t(hi >> 64)};
-  // n = the product shifted right by s (s in [0, 180): the caller keeps n < 2^64).
-  auto bit_range = [&](int from) -> std::uint64_t { // 64 bits starting at bit `from`
-    const int word = from / 64, off = from % 64;
-    std::uint64_t r = word < 3 ? w[word] >> off : 0;
-    if (off && word + 1 < 3) r |= w[word + 1] << (64 - off);
-    return r;
-  };
-  n = bit_range(s);
-  if (s == 0) {
-    half = -1;
-    zero = true;
-    return;
-  }
-  // The rest, w mod 2^s, against 2^(s-1): its top bit and whether any bit below it is set.
-  const int top = s - 1;
-  const bool top_set = (w[top / 64] >> (top % 64)) & 1;
-  bool below = false;
-  for (int i = 0; i < 3 && !below; ++i) {
-    const int lo_bit = 64 * i;
-    if (lo_bit >= top) break;
-    const int nbits = std::min(64, top - lo_bit);
-    const std::uint64_t mask = nbits == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << nbits) - 1);
-    below = (w[i] & mask) != 0;
-  }
-  half = !top_set ? -1 : (below ? 1 : 0);
-  zero = !top_set && !below;
+  const u128 a = u128(m) * std::uint64_t(t);       // < 2^117
+  const u128 b = u128(m) * std::uint64_t(t >> 64); // < 2^116, times 2^64
+  const u128 lo = a + (b << 64);                   // mod 2^128
+  const u128 hi = (b >> 64) + (lo < a ? 1 : 0);    // the carry
+  // n < 2^64 (the caller's range), so only the low 128 bits of the shifted value matter.
+  n = std::uint64_t((hi << (128 - s)) | (lo >> s));
+  const u128 rest = lo & ((u128(1) << s) - 1), h = u128(1) << (s - 1);
+  half = rest < h ? -1 : rest == h ? 0 : 1;
+  zero = rest == 0;
 }
 
 constexpr std::uint64_t k1e16 = 10000000000000000ull, k1e17 = 100000000000000000ull;
@@ -105,16 +85,21 @@ char* format_g17(char* out, double v) {
       "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
       "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
       "8081828384858687888990919293949596979899";
+  // 17 digits: the top nine and the low eight as two independent chains of pairs.
   char d[18];
-  for (int i = 16; i >= 1; i -= 2) {
-    const std::uint64_t q = n / 100;
-    const int r = int(n - 100 * q);
-    d[i - 1] = kPairs[2 * r];
-    d[i] = kPairs[2 * r + 1];
-    n = q;
+  std::uint32_t top = std::uint32_t(n / 100000000u), low = std::uint32_t(n % 100000000u);
+  for (int i = 16; i >= 10; i -= 2) {
+    const std::uint32_t ql = low / 100u, qt = top / 100u;
+    const std::uint32_t rl = low - 100u * ql, rt = top - 100u * qt;
+    d[i - 1] = kPairs[2 * rl];
+    d[i] = kPairs[2 * rl + 1];
+    d[i - 9] = kPairs[2 * rt];
+    d[i - 8] = kPairs[2 * rt + 1];
+    low = ql;
+    top = qt;
   }
-  d[0] = char('0' + n); // 17 digits: one, then eight pairs
-  int nd = 17;          // significant digits left after dropping trailing zeros
+  d[0] = char('0' + top);
+  int nd = 17; // significant digits left after dropping trailing zeros
   while (nd > 1 && d[nd - 1] == '0')
     --nd;
   char* o = out;
