@@ -162,15 +162,15 @@ void RayListReader::fail(const std::string& what) const {
 bool RayListReader::next_line(std::string_view& line) {
   for (;;) {
     const std::size_t nl = buf_.find('\n', pos_);
+    if ((nl == std::string::npos ? buf_.size() : nl) - pos_ > kMaxLineBytes) {
+      ++n_;
+      fail("expected a line of at most 1 MiB, got a longer one");
+    }
     if (nl != std::string::npos) {
       line = std::string_view(buf_).substr(pos_, nl - pos_);
       pos_ = nl + 1;
       ++n_;
       return true;
-    }
-    if (buf_.size() - pos_ > kMaxLineBytes) {
-      ++n_;
-      fail("expected a line of at most 1 MiB, got a longer one");
     }
     if (eof_) {
       if (pos_ == buf_.size()) return false;

@@ -108,7 +108,7 @@ TEST(TraceStream, AnInterruptWritesNothing) {
   const auto rays = ray_list(dir / "rays.csv", 400000);
   const RunResult r =
       run_command(std::string(RELRAY_CLI) + " trace " + scene_file() + " --rays " + rays.string() + " -o " +
-                  (dir / "out.csv").string() + " & pid=$!; i=0; while ! ls " + dir.string() +
+                  (dir / "out.csv").string() + " 2>&1 & pid=$!; i=0; while ! ls " + dir.string() +
                   "/.out.csv.*.tmp >/dev/null 2>&1 && [ $i -lt 3000 ]; do sleep 0.01; i=$((i+1)); done; "
                   "kill -INT $pid; wait $pid; echo exit=$?");
   // Signalled once its temporary exists (the rows are being written); interrupted (130),

@@ -1,8 +1,9 @@
 // render::RayTracer (render/ray_batch.h), the answers of `relray trace` and the Python
 // trace(): every XYZ component within the stated error_bound() of the direct quadrature of
 // every term (render::query_ray on the same prepared scene), over rays in every direction
-// at rest, at the default scene's beta 0.7, at beta 0.99 and at rapidity 12 (D from 6e-6
-// to 2e5), with each effect switch off in turn; every other column bit for bit.
+// and in cones about the motion, at rest, at the default scene's beta 0.7, at beta 0.99
+// and at rapidity 12 (D up to 1.6e5), with Doppler or searchlight off; every other column
+// bit for bit.
 #include "relray/render/ray_batch.h"
 #include "relray/scene/scene_loader.h"
 
@@ -40,12 +41,20 @@ TEST(RayTracer, ClosedFormsStayWithinTheirStatedBoundOfDirectQuadrature) {
     ASSERT_LT(tracer.error_bound(), 1e-6) << c.velocity;
     std::mt19937_64 rng(7);
     std::normal_distribution<double> g;
-    int lit = 0;
+    int lit = 0, zeros = 0, infs = 0, tiny = 0, huge = 0;
     for (int i = 0; i < 3000; ++i) {
       scene::ObserverRay r;
       r.line = i;
       r.position = {0.0, 1.2, 0.0};
+      // Half over the sphere, half in cones about the motion (log-uniform angle from
+      // 1e-7 to 1 rad), where D is largest: at rapidity 12 up to e^12 = 1.6e5.
       glm::dvec3 d(g(rng), g(rng), g(rng));
+      if (i % 2) {
+        const glm::dvec3 n = sc.camera.velocity.direction();
+        const glm::dvec3 u = d - n * (d.x * n.x + d.y * n.y + d.z * n.z);
+        const double t = std::pow(10.0, -7.0 * std::uniform_real_distribution<double>(0.0, 1.0)(rng));
+        d = n + t * u / std::sqrt(u.x * u.x + u.y * u.y + u.z * u.z);
+      }
       r.direction = d / std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
       const RayAnswer fast = tracer.answer(r);
       const RayAnswer exact = query_ray(prepared, sc.camera.velocity, r.t, r.position, r.direction, nm);
@@ -59,10 +68,15 @@ TEST(RayTracer, ClosedFormsStayWithinTheirStatedBoundOfDirectQuadrature) {
       for (int k = 0; k < 3; ++k) {
         const double a = fast.xyz[k], b = exact.xyz[k];
         if (b == 0.0 || !std::isfinite(b)) {
+          ++(b == 0.0 ? zeros : infs);
           EXPECT_EQ(a, b) << c.velocity << " ray " << i << " component " << k;
           continue;
         }
-        if (b < 1e-290) continue; // subnormal: the rounding of a denormal, not the method
+        if (b < 1e-290) {
+          ++tiny; // subnormal: the rounding of a denormal, not the method
+          continue;
+        }
+        if (b > 1e290) ++huge;
         const double e = std::abs(a / b - 1.0);
         worst = std::max(worst, e);
         EXPECT_LE(e, tracer.error_bound())
@@ -70,6 +84,8 @@ TEST(RayTracer, ClosedFormsStayWithinTheirStatedBoundOfDirectQuadrature) {
         ++lit;
       }
     }
+    std::printf("%s, effects %s: %d components compared (%d > 1e290), %d zero, %d inf, %d below 1e-290\n",
+                c.velocity, c.effects, lit, huge, zeros, infs, tiny);
     EXPECT_GT(lit, 1000) << c.velocity;
   }
   std::printf("largest relative difference from direct quadrature: %.3g\n", worst);

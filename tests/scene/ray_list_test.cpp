@@ -60,7 +60,7 @@ TEST(RayList, TheStreamingReaderGivesTheSameRaysInAnyBatches) {
             (i % 1000 == 0 ? "#\n  \n" : "");
   rows += "1,2,3,4,5,6,7"; // no line break at the end
   const std::string text = kHead + rows;
-  ASSERT_GT(text.size(), 2u << 20);
+  ASSERT_GT(text.size(), 1u << 20); // more than one read
   const std::vector<ObserverRay> all = load_ray_list_string(text, "r.csv");
   ASSERT_EQ(all.size(), 40001u);
   EXPECT_EQ(all.back().line, std::int64_t(2 + 2 + 40000 + 2 * 40 + 1));
@@ -115,8 +115,18 @@ TEST(RayList, StreamingKeepsTheMessagesOfTheWholeFileReader) {
     EXPECT_EQ(first_error(text), whole);
   }
   EXPECT_EQ(refusal(""), "r.csv:2: expected at least one ray, got none");
-  EXPECT_EQ(first_error(kHead + std::string(1 << 20, ' ') + "x\n"),
-            "r.csv:3: expected a line of at most 1 MiB, got a longer one");
+  // A file's line longer than 1 MiB (in a string, the whole text is in memory already).
+  const auto file = std::filesystem::temp_directory_path() / "relray_ray_list_long_line.csv";
+  std::ofstream(file, std::ios::binary) << kHead << std::string(1 << 20, ' ') << "x\n";
+  try {
+    RayListReader reader(file);
+    RayListReader::Rows r;
+    (void)reader.next(r, 2);
+    ADD_FAILURE() << "a line longer than 1 MiB was read";
+  } catch (const RayListError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() + ":3: expected a line of at most 1 MiB, got a longer one");
+  }
+  std::filesystem::remove(file);
 }
 
 } // namespace
