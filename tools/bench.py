@@ -171,7 +171,6 @@ def trace_table(exe, reps):
     print(f"| (c) `relray trace` whole, 2 threads, M rays/s of wall time | {mr(c2)} | "
           f"{rng('BM_TraceCli/2/0', 'items_per_second', mr)} | x{c2 / c1:.2f} of 1 thread |")
     print(f"| (c) the same, M rays/s of process CPU time (both threads) | {mr(n / c2cpu)} | | |")
-    print(f"| 1920x1080 1-spp render + EXR write (doppler, depth: 6 channels) | | | |")
     names = sorted(k for k in runs if k.startswith("BM_RenderThenWrite1080p"))
     before = med("BM_RenderThenWrite1080p/3/4/1", "write_cpu_s") if "BM_RenderThenWrite1080p/3/4/1" in runs else None
     print(f"| **1920x1080 1-spp render of the default scene + its EXR (6 channels)** | | | |")
