@@ -1,5 +1,6 @@
 #include "trace_command.h"
 
+#include "arguments.h"
 #include "interrupt.h"
 #include "progress.h"
 #include "relray/render/prepared_scene.h"
@@ -113,10 +114,11 @@ CLI::App* add_trace_subcommand(CLI::App& app, TraceArgs& a) {
   cmd->add_option("--wavelengths", a.wavelengths,
                   "Observer wavelengths in nm for spectral radiance columns, comma-separated");
   cmd->add_option("--set", a.sets, "Override a scene key: path=value; repeatable")->take_all();
-  cmd->add_option("--threads", a.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--threads", a.threads, "Worker threads (default: all cores)")
+      ->check(whole_number_in(1, 4096));
   cmd->add_flag("-q,--quiet", a.quiet, "No progress bar");
   cmd->add_option("--batch-rows", a.batch_rows, "Rows per batch (for tests)")
-      ->check(CLI::Range(1, 1 << 20))
+      ->check(whole_number_in(1, 1 << 20))
       ->group("");
   return cmd;
 }
