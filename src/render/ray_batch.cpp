@@ -33,7 +33,7 @@ RayTracer::RayTracer(const PreparedScene& scene, const relativity::Velocity& vel
     if (!o) return;
     bound_ = std::max(bound_, o->error_bound());
     ++closed_;
-    fast_.emplace(&t, std::move(o));
+    fast_.emplace(&t, Fast{std::move(o), sensor.observe(t, 1.0)});
   };
   const ShadingModel& m = scene.shading();
   for (const PreparedMaterial& pm : m.materials) {
@@ -53,7 +53,9 @@ glm::dvec3 RayTracer::observe(const ShadedRay& s, double D) const {
       continue;
     }
     const auto it = fast_.find(tc.term);
-    xyz += tc.weight * (it != fast_.end() ? it->second->xyz(D) : sensor.observe(*tc.term, D));
+    xyz += tc.weight * (it == fast_.end() ? sensor.observe(*tc.term, D)
+                        : D == 1.0        ? it->second.at_rest
+                                          : it->second.observation->xyz(D));
   }
   if (finite(xyz)) return xyz;
   // Beyond double somewhere on the way: direct quadrature in logarithms, each component

@@ -4,7 +4,8 @@
 // that grid (a Planck spectrum through its table F(T/D), Rayleigh-Jeans and constant
 // spectra as power laws of D) is observed through it, and every other term by direct
 // quadrature as before. The closed forms agree with direct quadrature over the same nodes
-// within their stated bounds (spectral/observation.h); error_bound() is the largest of
+// within their stated bounds (spectral/observation.h), and at D = 1 the direct quadrature
+// is used itself (computed once); error_bound() is the largest of
 // the terms', so every XYZ component is within that relative bound of the direct
 // quadrature of all terms (a sum of non-negative terms is off by at most its worst term's
 // relative error). Each answer depends on its ray alone: the same bits on any thread
@@ -46,7 +47,14 @@ private:
   relativity::Velocity velocity_;
   relativity::Aberration aberration_;
   std::vector<double> wavelengths_;
-  std::unordered_map<const RadianceTerm*, std::unique_ptr<const spectral::Observation>> fast_;
+  struct Fast {
+    std::unique_ptr<const spectral::Observation> observation;
+    // At D = 1 (every ray of an observer at rest) the direct quadrature itself, computed
+    // once: the light's normalisation is that sum, so a grey wall facing E lux gives
+    // rho E / pi to rounding, as before.
+    glm::dvec3 at_rest{0.0};
+  };
+  std::unordered_map<const RadianceTerm*, Fast> fast_;
   double bound_ = 0.0;
   int closed_ = 0, smooth_ = 0;
 };
