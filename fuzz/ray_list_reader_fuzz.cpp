@@ -26,7 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (int i = 0; i < 3; ++i)
         ok = ok && std::abs(r.position[i]) <= 1e12 && std::isfinite(r.direction[i]);
       if (!ok) {
-        std::fprintf(stderr, "fuzz: an accepted ray (line %lld) is not finite or not unit\n", (long long)r.line);
+        std::fprintf(stderr, "fuzz: an accepted ray (line %lld) is not finite or not unit\n",
+                     (long long)r.line);
         std::abort();
       }
     }

@@ -124,7 +124,8 @@ TEST(RayList, StreamingKeepsTheMessagesOfTheWholeFileReader) {
     (void)reader.next(r, 2);
     ADD_FAILURE() << "a line longer than 1 MiB was read";
   } catch (const RayListError& e) {
-    EXPECT_EQ(std::string(e.what()), file.string() + ":3: expected a line of at most 1 MiB, got a longer one");
+    EXPECT_EQ(std::string(e.what()),
+              file.string() + ":3: expected a line of at most 1 MiB, got a longer one");
   }
   std::filesystem::remove(file);
 }
