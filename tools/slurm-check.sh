@@ -209,9 +209,12 @@ wait_for 60 "node $node to be idle (sinfo)" node_idle
 say "munged, slurmctld and slurmd running; node $node idle (ports $ctld_port, $slurmd_port)"
 
 # The sequence: 6 frames of scenes/default.json along the hyperbolic worldline, each about
-# a second at 64x36 and 2048 spp on two cores (long enough to kill a task mid-frame).
+# three seconds at 64x36 and 6144 spp on two cores: long enough that the kill, sent when
+# frame 2 appears, lands in frame 3 even when other tests load the machine. (At 2048 spp,
+# a second a frame, the test failed once in a loaded ctest -j2 run, its output lost; a
+# late kill is the one timing it depends on.)
 scene_args=("$src/scenes/default.json" --worldline "$src/scenes/worldline_hyperbolic.csv" --fps 0.25
-  --spp 2048 --set 'camera.resolution=[64,36]')
+  --spp 6144 --set 'camera.resolution=[64,36]')
 render_args=("${scene_args[@]}" -o "$tmp/frames/f.%04d.exr")
 frame() { printf 'f.%04d.exr' "$1"; }
 
