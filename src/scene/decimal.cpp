@@ -47,9 +47,10 @@ char* format_g17(char* out, double v) {
   std::memcpy(&bits, &v, sizeof bits);
   const int biased = int((bits >> 52) & 0x7ff);
   const double a = std::abs(v);
-  // The fast path: normal numbers with |v| in [1e-22, 2^53), so that |v| = m / 2^s with
-  // s >= 0 and 16 - k (below) in [0, 38].
-  if (!(a >= 1e-22 && a < 9007199254740992.0)) {
+  // The fast path: normal numbers with |v| in [1e-22, 2^52), so that |v| = m / 2^s with
+  // s in [1, 126] (scaled() shifts by s - 1 and 128 - s; at s = 0, |v| in [2^52, 2^53),
+  // those shifts would be undefined: UBSan found it) and 16 - k (below) in [0, 38].
+  if (!(a >= 1e-22 && a < 4503599627370496.0)) {
     const auto r = std::to_chars(out, out + 32, v, std::chars_format::general, 17);
     return r.ptr;
   }
