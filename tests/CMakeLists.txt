@@ -6,9 +6,11 @@ file(GLOB_RECURSE _test_src CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_tes
 add_executable(relray_tests ${_test_src})
 target_include_directories(relray_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 # The tests read images back with OpenImageIO, OpenColorIO and OpenEXR directly (not through relray's
-# io), and link the image plugin, which io then uses without dlopen().
+# io), and link the image plugin, which io then uses without dlopen(), and the command-line library
+# (tests/cli: its text formatting, tested without running the CLI).
 target_link_libraries(relray_tests PRIVATE relray_engine relray_geometry embree
-  OpenImageIO::OpenImageIO PkgConfig::OCIO OpenEXR::OpenEXR relray_oiio ZLIB::ZLIB TinyGLTF::TinyGLTF GTest::gtest_main)
+  OpenImageIO::OpenImageIO PkgConfig::OCIO OpenEXR::OpenEXR relray_oiio ZLIB::ZLIB TinyGLTF::TinyGLTF GTest::gtest_main
+  relray_cli)
 target_compile_definitions(relray_tests PRIVATE
   RELRAY_CLI="$<TARGET_FILE:relray>"
   RELRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

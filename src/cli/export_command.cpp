@@ -1,6 +1,7 @@
 #include "export_command.h"
 
 #include "arguments.h"
+#include "duration_text.h"
 #include "relray/scene/message_text.h"
 #include "relray/scene/scene_loader.h"
 
@@ -55,10 +56,10 @@ int run_export(const ExportArgs& a) {
     const auto t2 = std::chrono::steady_clock::now();
     const auto secs = [](auto d) { return std::chrono::duration<double>(d).count(); };
     std::printf("exported %s -> %s: %zu nodes, %zu meshes, %zu primitives, %zu triangles, %zu vertices, "
-                "%zu materials, %zu lights; %zu bytes (JSON %zu, binary %zu); load %.3f s, export %.3f s\n",
+                "%zu materials, %zu lights; %zu bytes (JSON %zu, binary %zu); load %s, export %s\n",
                 scene::printable(a.scene).c_str(), scene::printable(a.output).c_str(), s.nodes, s.meshes,
                 s.primitives, s.triangles, s.vertices, s.materials, s.lights, s.file_bytes, s.json_bytes,
-                s.binary_bytes, secs(t1 - t0), secs(t2 - t1));
+                s.binary_bytes, duration_text(secs(t1 - t0)).c_str(), duration_text(secs(t2 - t1)).c_str());
     for (const std::string& n : s.notes)
       std::printf("note: %s\n", n.c_str());
     return 0;

@@ -1,26 +1,13 @@
 #include "progress.h"
 
+#include "duration_text.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <unistd.h>
 
 namespace relray::cli {
-
-namespace {
-
-std::string duration(double s) {
-  char buf[32];
-  if (s < 100.0)
-    std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else if (s < 6000.0)
-    std::snprintf(buf, sizeof buf, "%d min %02d s", int(s) / 60, int(s) % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%d h %02d min", int(s) / 3600, int(s) / 60 % 60);
-  return buf;
-}
-
-} // namespace
 
 bool progress_wanted(bool quiet) { return !quiet && ::isatty(STDERR_FILENO) == 1; }
 
@@ -31,10 +18,10 @@ std::string progress_line(std::uint64_t done, std::uint64_t total, double elapse
   char pct[16];
   std::snprintf(pct, sizeof pct, " %5.1f %%", 100.0 * f);
   // The rate so far predicts the rest: tiles cost about the same on average.
-  const std::string left = done == 0
-                               ? "time left unknown"
-                               : "about " + duration(elapsed / double(done) * double(total - done)) + " left";
-  return bar + pct + "  " + duration(elapsed) + " elapsed, " + left;
+  const std::string left =
+      done == 0 ? "time left unknown"
+                : "about " + duration_text(elapsed / double(done) * double(total - done)) + " left";
+  return bar + pct + "  " + duration_text(elapsed) + " elapsed, " + left;
 }
 
 ProgressBar::ProgressBar(const render::FrameControl& control, std::uint64_t total, bool enabled,

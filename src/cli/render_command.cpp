@@ -1,6 +1,7 @@
 #include "render_command.h"
 
 #include "arguments.h"
+#include "duration_text.h"
 #include "interrupt.h"
 #include "progress.h"
 #include "work_bounds.h"
@@ -95,6 +96,11 @@ int render_image(const RenderArgs& a, const SceneOptions& o) {
     sc.output.exr = std::filesystem::absolute(output);
   }
   if (!spectral_output.empty()) sc.output.spectral_exr = std::filesystem::absolute(spectral_output);
+  // The summary names the files as they were given (-o, --spectral-exr), or as the scene's
+  // output section gives them relative to the scene file's folder: not made absolute.
+  const std::string exr_shown = output.empty() ? sc.output.exr.string() : output;
+  const std::string spectral_shown =
+      spectral_output.empty() ? sc.output.spectral_exr.string() : spectral_output;
   // The loader checked output.compression against the scene; --spectral-exr came after.
   if (const std::string why = scene::lossy_refusal(sc.output); !why.empty())
     throw std::runtime_error("output.compression: " + why);
@@ -129,10 +135,13 @@ int render_image(const RenderArgs& a, const SceneOptions& o) {
       // Passes of doubling spp (docs/outputs.md, "Rendering to a target").
       render::TargetResult t = render::render_to_target(prepared, observer, *projection, sc.output.aovs,
                                                         options, a.reproducible, target);
-      for (const render::PassReport& p : t.passes)
-        std::printf("pass: %u spp, noise %.3g %%, %.3f s\n", p.spp, 100.0 * p.relative_noise, p.seconds);
-      std::printf("target: %s after %zu passes, %u spp\n", t.stop_reason.c_str(), t.passes.size(),
-                  t.passes.back().spp);
+      if (!a.run.quiet) { // per-pass lines: the summary line says the spp and noise reached
+        for (const render::PassReport& p : t.passes)
+          std::printf("pass: %u spp, noise %.3g %%, %s\n", p.spp, 100.0 * p.relative_noise,
+                      duration_text(p.seconds).c_str());
+        std::printf("target: %s after %zu passes, %u spp\n", t.stop_reason.c_str(), t.passes.size(),
+                    t.passes.back().spp);
+      }
       r = std::move(t.result);
       sc.render.spp = int(t.passes.back().spp);
       std::string passes;
@@ -163,16 +172,14 @@ int render_image(const RenderArgs& a, const SceneOptions& o) {
   char noise[64] = "noise n/a (needs spp >= 2 and a non-black image)";
   if (st.relative_noise >= 0.0)
     std::snprintf(noise, sizeof noise, "noise %.3g %%", 100.0 * st.relative_noise);
-  std::printf(
-      "rendered %dx%d, %d spp, %.3f s, %.2f Mrays/s (%llu primary, %llu shadow), %d threads, %s -> %s\n",
-      r.image.width, r.image.height, sc.render.spp, st.seconds, mrays, (unsigned long long)st.primary_rays,
-      (unsigned long long)st.shadow_rays, st.threads, noise,
-      scene::printable(sc.output.exr.string()).c_str());
+  std::printf("rendered %dx%d, %d spp, %s, %.2f Mrays/s (%llu primary, %llu shadow), %d threads, %s -> %s\n",
+              r.image.width, r.image.height, sc.render.spp, duration_text(st.seconds).c_str(), mrays,
+              (unsigned long long)st.primary_rays, (unsigned long long)st.shadow_rays, st.threads, noise,
+              scene::printable(exr_shown).c_str());
   if (r.spectral)
     std::printf("spectral image: %zu wavelengths, %g to %g nm -> %s\n",
                 sc.output.spectral_wavelengths_nm.size(), sc.output.spectral_wavelengths_nm.front(),
-                sc.output.spectral_wavelengths_nm.back(),
-                scene::printable(sc.output.spectral_exr.string()).c_str());
+                sc.output.spectral_wavelengths_nm.back(), scene::printable(spectral_shown).c_str());
   if (st.nonfinite_samples > 0)
     std::fprintf(stderr,
                  "relray: warning: %llu samples were NaN and were left out of their pixels; see "

@@ -1,6 +1,7 @@
 #include "sequence.h"
 
 #include "arguments.h"
+#include "duration_text.h"
 #include "interrupt.h"
 #include "progress.h"
 #include "sequence_display.h"
@@ -219,13 +220,13 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
         if (display) display->write(kept, k);
         if (!o.quiet)
           std::printf("frame %lld: %s is complete, skipped (--resume)\n", (long long)k,
-                      scene::printable(file.string()).c_str());
+                      scene::printable(frames.name(k)).c_str());
         ++done;
         continue;
       }
       // Said even with -q: a file that is there is replaced.
       std::printf("frame %lld: %s is not this frame of this job: %s; rendering it again (--resume)\n",
-                  (long long)k, scene::printable(file.string()).c_str(), why.c_str());
+                  (long long)k, scene::printable(frames.name(k)).c_str(), why.c_str());
       std::fflush(stdout);
     }
     relativity::WorldlineSample s;
@@ -247,12 +248,20 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
     if (o.quiet) continue;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double left = elapsed / double(rendered) * double(total - done);
-    std::printf("frame %lld (%lld/%lld), tau %.6g, beta %.9g: %.3f s, about %.0f s left -> %s%s\n",
-                (long long)k, (long long)done, (long long)total, tau, s.velocity.beta(), r->stats.seconds,
-                left, scene::printable(file.string()).c_str(),
-                display ? (" + " + scene::printable(display->file(k).string())).c_str() : "");
+    std::printf("frame %lld (%lld/%lld), tau %.6g, beta %.9g: %s, about %s left -> %s%s\n", (long long)k,
+                (long long)done, (long long)total, tau, s.velocity.beta(),
+                duration_text(r->stats.seconds).c_str(), duration_text(left).c_str(),
+                scene::printable(frames.name(k)).c_str(),
+                display ? (" + " + scene::printable(display->name(k))).c_str() : "");
     std::fflush(stdout);
   }
+  // The one line -q keeps: what was written and kept, the time, and where (the pattern as
+  // given with -o, or as derived from output.exr).
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("sequence: %lld frames, %lld rendered, %lld kept (--resume), %s -> %s%s\n", (long long)total,
+              (long long)rendered, (long long)(done - rendered), duration_text(elapsed).c_str(),
+              scene::printable(pattern).c_str(),
+              display ? (" + " + scene::printable(o.display.output)).c_str() : "");
   return 0;
 }
 

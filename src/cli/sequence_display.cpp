@@ -60,12 +60,17 @@ SequenceDisplay::SequenceDisplay(const DisplayArgs& a, std::int64_t first, std::
   std::filesystem::path side = std::string(m[1]) + "display" + std::string(m[2]);
   side.replace_extension(".json");
   sidecar_ = std::filesystem::absolute(side);
+  sidecar_name_ = side.string();
 }
 
 std::filesystem::path SequenceDisplay::file(std::int64_t k) const {
+  return std::filesystem::absolute(name(k));
+}
+
+std::string SequenceDisplay::name(std::int64_t k) const {
   char buf[4096];
   std::snprintf(buf, sizeof buf, pattern_.c_str(), int(k)); // k < 10^9, one field (checked)
-  return std::filesystem::absolute(buf);
+  return buf;
 }
 
 void SequenceDisplay::set_auto(const render::Image& key_frame, std::int64_t key) {
@@ -102,14 +107,14 @@ std::string SequenceDisplay::record(const std::string& worldline, const std::str
   char b[96];
   std::snprintf(b, sizeof b, "display: view %s, exposure EV %.4f (", settings_.view.c_str(), exposure_ev());
   return b + source_ + ") for every frame -> " + scene::printable(pattern_) + ", recorded in " +
-         scene::printable(sidecar_.string());
+         scene::printable(sidecar_name_);
 }
 
 void SequenceDisplay::write(const render::Image& rendered, std::int64_t k) const {
   const render::Image image = as_rec709(rendered);
   const io::DisplayImage d = io::make_display(image, transform_, settings_);
-  // The EV also as text: PNG keeps only text (relray:display_exposure_ev, a double, is
-  // dropped there), and the video script reads it to check that the frames agree.
+  // The EV also as text with 4 decimals, the label the display line prints, which the
+  // video script reads to check that the frames agree.
   char ev[40];
   std::snprintf(ev, sizeof ev, "%.4f", exposure_ev());
   std::vector<std::pair<std::string, std::string>> extra = {{"relray:frame", std::to_string(k)},

@@ -20,6 +20,7 @@ public:
   // names and the view, before anything is rendered. Throws UsageError / IoError.
   SequenceDisplay(const DisplayArgs& args, std::int64_t first, std::int64_t last);
   std::filesystem::path file(std::int64_t k) const;
+  std::string name(std::int64_t k) const; // as the pattern gives it, for messages
   // The sidecar that records the exposure: the pattern with its frame field replaced by
   // "display" and its extension by ".json" (out/f.%04d.png -> out/f.display.json).
   const std::filesystem::path& sidecar() const { return sidecar_; }
@@ -44,6 +45,7 @@ private:
   std::int64_t key_ = -1;
   double percentile_luminance_ = 0.0;
   std::filesystem::path sidecar_;
+  std::string sidecar_name_; // as derived from the pattern given, for the summary line
 };
 
 } // namespace relray::cli

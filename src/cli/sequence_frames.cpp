@@ -90,11 +90,13 @@ double FrameList::tau(std::int64_t k) const {
   return std::min(w_.tau_begin() + double(k) / fps_, w_.tau_end());
 }
 
-std::filesystem::path FrameList::file(std::int64_t k) const {
+std::filesystem::path FrameList::file(std::int64_t k) const { return std::filesystem::absolute(name(k)); }
+
+std::string FrameList::name(std::int64_t k) const {
   char buf[4096];
   // The pattern has one %d or %0Nd (checked) and k < 10^9 fits an int.
   std::snprintf(buf, sizeof buf, pattern_.c_str(), int(k));
-  return std::filesystem::absolute(buf);
+  return buf;
 }
 
 void FrameList::check_writable() const {

@@ -37,6 +37,8 @@ public:
   std::int64_t worldline_last() const { return worldline_last_; }
   double tau(std::int64_t k) const;
   std::filesystem::path file(std::int64_t k) const;
+  // Frame k's name as the pattern gives it (relative stays relative), for messages.
+  std::string name(std::int64_t k) const;
   // Every output name writable, before the first frame renders: the first and last names
   // when the frame number is only in the file name (one folder for all), else each.
   void check_writable() const;

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cctype>
 #include <cfloat>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <system_error>
@@ -260,15 +261,38 @@ void write_display(const DisplayImage& img, const std::filesystem::path& path, c
         }
       }
   text.insert(text.end(), extra.begin(), extra.end());
+  const std::string ext = lower_extension(path);
+  const bool png = ext == ".png", jpeg = ext == ".jpg" || ext == ".jpeg";
+  // The EV as a double where the format has a typed attribute for it; PNG keeps only text
+  // chunks, so there it is text, the shortest that reads back to the same double.
+  char ev[32];
+  *std::to_chars(ev, ev + sizeof ev - 1, img.stats.exposure_ev).ptr = '\0';
+  if (png) text.insert(text.begin() + 3, {"relray:display_exposure_ev", ev});
+  // TIFF and JPEG keep no attribute OpenImageIO does not know (it writes only TIFF tags,
+  // EXIF, IPTC and XMP of known names): there the relray:* attributes go into the image
+  // description (the TIFF ImageDescription tag, the JPEG comment), one `name=value` a line.
+  std::string description;
+  if (!png) {
+    for (const auto& [name, value] : text) {
+      if (name.rfind("relray:", 0) != 0) continue;
+      std::string v = value;
+      for (char& c : v) // one line each
+        if (c == '\n' || c == '\r') c = ' ';
+      description += name + "=" + v + "\n";
+      // The EV after the view, where PNG has it too.
+      if (name == "relray:display_view")
+        description += "relray:display_exposure_ev=" + std::string(ev) + "\n";
+    }
+    text.emplace_back("ImageDescription", description);
+  }
   std::vector<RelrayPluginAttribute> attrs;
   for (const auto& [name, value] : text)
     attrs.push_back({name.c_str(), RelrayPluginAttribute::String, value.c_str(), 0, 0.0});
-  attrs.push_back(
-      {"relray:display_exposure_ev", RelrayPluginAttribute::Double, nullptr, 0, img.stats.exposure_ev});
-  const std::string ext = lower_extension(path);
-  if (ext == ".jpg" || ext == ".jpeg")
-    attrs.push_back({"CompressionQuality", RelrayPluginAttribute::Int, nullptr, 95, 0.0});
-  const char* format = ext == ".png" ? "png" : (ext == ".jpg" || ext == ".jpeg") ? "jpeg" : "tiff";
+  if (!png)
+    attrs.push_back(
+        {"relray:display_exposure_ev", RelrayPluginAttribute::Double, nullptr, 0, img.stats.exposure_ev});
+  if (jpeg) attrs.push_back({"CompressionQuality", RelrayPluginAttribute::Int, nullptr, 95, 0.0});
+  const char* format = png ? "png" : jpeg ? "jpeg" : "tiff";
   const std::string bytes = encode_image(format, img.width, img.height, img.rgb.data(), attrs);
   write_file_atomically(path, [&](scene::OutputFile& f) { f.write(bytes); });
 }
