@@ -46,3 +46,11 @@ endif()
 add_test(NAME SlurmFrames.RealJobArrayOnLocalhost
   COMMAND bash ${PROJECT_SOURCE_DIR}/tools/slurm-check.sh --relray $<TARGET_FILE:relray>)
 set_tests_properties(SlurmFrames.RealJobArrayOnLocalhost PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The plot scripts (tools/plot-spectrum.py, tools/converge.py --plot-only) with the system
+# Python, which has matplotlib; exit 77 (skipped) where it has not.
+add_test(NAME PlotScripts.SpectrumCsvAndConvergencePlots
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_check.py $<TARGET_FILE:relray>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/tmp/plot_check)
+set_tests_properties(PlotScripts.SpectrumCsvAndConvergencePlots PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+  ENVIRONMENT MPLBACKEND=Agg)

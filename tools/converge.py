@@ -8,23 +8,23 @@ is the one relray estimates (docs/outputs.md, "Error estimate"): the rms over pi
 luminance difference, over the reference's mean luminance. Beside it the CSV has relray's
 own figures from the metadata: relray:relative_noise (Monte Carlo) and
 relray:spectral_error_max (the largest per-term quadrature bound), and their combination
-sqrt(noise^2 + spectral^2). It writes NAME.csv and a log-log plot NAME.png (x: seconds,
-y: relative error; black dots and line: actual error, red: estimated; grey lines at every
-decade).
+sqrt(noise^2 + spectral^2). It writes NAME.csv and NAME.png (matplotlib): log-log plots of
+the relative RMS error against samples per pixel and against render time, actual and
+estimated error per spectral node count, with a legend and the scene in the title.
 
 Usage: tools/converge.py SCENE OUTDIR [--relray build/relray] [--resolution 160x90]
-         [--spp 1,2,4,...] [--samples 16,128] [--ref-spp 1024]
-Needs oiiotool (OpenImageIO) for the image arithmetic; the PNG is written by this script.
+         [--spp 1,2,4,...] [--samples 16,128] [--ref-spp 1024] [--plot-only]
+--plot-only redraws NAME.png from an existing OUTDIR/NAME.csv without rendering.
+Needs oiiotool (OpenImageIO) for the image arithmetic and matplotlib for the plot (run it
+with /usr/bin/python3, which has both).
 """
 import argparse
 import csv
 import math
 import os
 import re
-import struct
 import subprocess
 import sys
-import zlib
 
 Y_WEIGHTS = "0.2126,0.7152,0.0722"
 
@@ -38,8 +38,14 @@ def render(relray, scene, out, res, spp, seed, samples, method):
     text = run([relray, "render", scene, "-o", out, "--reproducible", "--spp", str(spp), "--seed", str(seed),
                 "--set", f"camera.resolution=[{w},{h}]", "--set", f"render.spectral.samples={samples}",
                 "--set", f"render.spectral.method={method}"])
-    m = re.search(r"spp, ([0-9.]+) s,", text)
-    return float(m.group(1))
+    return seconds_of(re.search(r"spp, ([^,]+),", text).group(1))
+
+
+def seconds_of(text):
+    """The render time of relray's summary line ("0.41 ms", "1.25 s", "2 min 3 s", "3 h 25 min")."""
+    units = {"ms": 1e-3, "s": 1.0, "min": 60.0, "h": 3600.0}
+    parts = text.split()
+    return sum(float(v) * units[u] for v, u in zip(parts[::2], parts[1::2]))
 
 
 def attribute(path, name):
@@ -60,59 +66,63 @@ def relative_error(y_path, ref_y_path):
     return rms / mean
 
 
-def write_png(path, series, width=640, height=420):
-    """A log-log plot without text: each series is (points [(x, y)], (r, g, b))."""
-    series = [([p for p in s if p[0] > 0 and p[1] > 0], c) for s, c in series]  # drops NaN too
-    pts = [p for s, _ in series for p in s]
-    lx = [math.log10(p[0]) for p in pts]
-    ly = [math.log10(p[1]) for p in pts]
-    x0, x1 = math.floor(min(lx)), math.ceil(max(lx))
-    y0, y1 = math.floor(min(ly)), math.ceil(max(ly))
-    if x1 == x0:
-        x1 += 1
-    if y1 == y0:
-        y1 += 1
-    m = 30
-    img = [[(255, 255, 255)] * width for _ in range(height)]
+def write_png(path, rows, title):
+    """Log-log plots of the error: against samples per pixel and against render time."""
+    import matplotlib
 
-    def to_px(x, y):
-        px = m + (math.log10(x) - x0) / (x1 - x0) * (width - 2 * m)
-        py = height - m - (math.log10(y) - y0) / (y1 - y0) * (height - 2 * m)
-        return int(round(px)), int(round(py))
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
 
-    def put(x, y, c):
-        if 0 <= x < width and 0 <= y < height:
-            img[y][x] = c
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), dpi=100, sharey=True)
+    styles = {}  # per node count: (actual colour, estimated colour)
+    palette = [("black", "tab:red"), ("tab:blue", "tab:orange"), ("tab:green", "tab:purple")]
+    dashes = ["-", "--", ":"]  # the node counts often coincide: a dashed line over a solid one
+    for k, samples in enumerate(sorted({int(r[1]) for r in rows}, reverse=True)):
+        styles[samples] = palette[k % len(palette)] + (dashes[k % len(dashes)], "full" if k == 0 else "none")
+    for ax, col, xlabel in ((axes[0], 2, "samples per pixel"), (axes[1], 3, "render time (s)")):
+        for samples, (c_act, c_est, dash, fill) in styles.items():
+            rs = sorted((r for r in rows if int(r[1]) == samples), key=lambda r: float(r[col]))
+            for idx, label, colour, marker in ((4, "actual", c_act, "o"), (7, "estimated", c_est, "s")):
+                pts = [(float(r[col]), float(r[idx])) for r in rs]
+                pts = [p for p in pts if p[0] > 0 and p[1] > 0 and math.isfinite(p[1])]  # drops NaN
+                if pts:
+                    x, y = zip(*pts)
+                    ax.plot(x, y, marker=marker, color=colour, linewidth=1.2, markersize=5, linestyle=dash,
+                            fillstyle=fill, label=f"{label}, render.spectral.samples {samples}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        if col == 2:  # the spp ladder itself as ticks
+            spps = sorted({int(r[2]) for r in rows})
+            ax.set_xticks(spps)
+            ax.set_xticklabels([str(v) for v in spps])
+            ax.minorticks_off()
+        ax.set_xlabel(xlabel)
+        ax.grid(True, which="major", color="0.8")
+        ax.grid(True, which="minor", color="0.93")
+    # 1-2-5 ticks: the errors span about one decade, which a log axis would label once.
+    ys = [float(r[i]) for r in rows for i in (4, 7) if float(r[i]) > 0 and math.isfinite(float(r[i]))]
+    ticks = [m * 10.0 ** e for e in range(math.floor(math.log10(min(ys))), math.ceil(math.log10(max(ys))) + 1)
+             for m in (1, 2, 5) if min(ys) / 1.5 <= m * 10.0 ** e <= max(ys) * 1.5]
+    axes[0].set_yticks(ticks)
+    axes[0].set_yticklabels([f"{t:g}" for t in ticks])
+    axes[0].set_ylabel("RMS error (relative to the mean luminance)")
+    axes[0].legend(fontsize=8, loc="lower left")
+    fig.suptitle(title, fontsize=11)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
 
-    for d in range(x0, x1 + 1):  # decade grid lines
-        px, _ = to_px(10.0 ** d, 10.0 ** y0)
-        for y in range(m, height - m + 1):
-            put(px, y, (200, 200, 200))
-    for d in range(y0, y1 + 1):
-        _, py = to_px(10.0 ** x0, 10.0 ** d)
-        for x in range(m, width - m + 1):
-            put(x, py, (200, 200, 200))
-    for pts_, c in series:
-        pp = [to_px(x, y) for x, y in sorted(pts_) if x > 0 and y > 0]
-        for (ax, ay), (bx, by) in zip(pp, pp[1:]):
-            n = max(abs(bx - ax), abs(by - ay), 1)
-            for i in range(n + 1):
-                put(ax + (bx - ax) * i // n, ay + (by - ay) * i // n, c)
-        for px, py in pp:
-            for dx in range(-3, 4):
-                for dy in range(-3, 4):
-                    put(px + dx, py + dy, c)
-    raw = b"".join(b"\x00" + bytes(v for p in row for v in p) for row in img)
 
-    def chunk(t, data):
-        return struct.pack(">I", len(data)) + t + data + struct.pack(">I", zlib.crc32(t + data) & 0xFFFFFFFF)
+def title_of(name, scene, ref_spp):
+    return (f"Convergence of {scene}\nactual error against a {ref_spp}-spp reference (exact, 1024 nodes); "
+            f"estimated: relray's sqrt(noise² + spectral bound²)")
 
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n")
-        f.write(chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)))
-        f.write(chunk(b"IDAT", zlib.compress(raw, 9)))
-        f.write(chunk(b"IEND", b""))
-    return (x0, x1, y0, y1)
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        r = csv.reader(f)
+        next(r)
+        return [row for row in r]
 
 
 def main():
@@ -124,10 +134,17 @@ def main():
     ap.add_argument("--spp", default="1,2,4,8,16,32,64")
     ap.add_argument("--samples", default="16,128")
     ap.add_argument("--ref-spp", type=int, default=1024)
+    ap.add_argument("--plot-only", action="store_true",
+                    help="only redraw OUTDIR/NAME.png from an existing OUTDIR/NAME.csv (no renders)")
     a = ap.parse_args()
+    name = os.path.splitext(os.path.basename(a.scene))[0]
+    if a.plot_only:
+        csv_path = os.path.join(a.outdir, name + ".csv")
+        write_png(os.path.join(a.outdir, name + ".png"), read_csv(csv_path), title_of(name, a.scene, a.ref_spp))
+        print(f"redrew {os.path.join(a.outdir, name + '.png')} from {csv_path}")
+        return 0
     res = tuple(int(v) for v in a.resolution.split("x"))
     os.makedirs(a.outdir, exist_ok=True)
-    name = os.path.splitext(os.path.basename(a.scene))[0]
     ref = os.path.join(a.outdir, name + "_ref.exr")
     ref_y = os.path.join(a.outdir, name + "_ref_y.exr")
     ref_s = render(a.relray, a.scene, ref, res, a.ref_spp, 9999, 1024, "exact")
@@ -155,14 +172,8 @@ def main():
         wr.writerow(["scene", "spectral_samples", "spp", "seconds", "actual_error", "relative_noise",
                      "spectral_error_max", "estimated_error"])
         wr.writerows(rows)
-    series = []
-    for samples in sorted({r[1] for r in rows}):
-        rs = [r for r in rows if r[1] == samples]
-        series.append(([(r[3], r[4]) for r in rs], (0, 0, 0) if samples == max(r[1] for r in rows) else (0, 0, 160)))
-        series.append(([(r[3], r[7]) for r in rs], (200, 0, 0) if samples == max(r[1] for r in rows) else (230, 130, 0)))
-    box = write_png(os.path.join(a.outdir, name + ".png"), series)
-    print(f"reference: {a.ref_spp} spp, exact, 1024 nodes, {ref_s:.2f} s; plot decades x 1e{box[0]}..1e{box[1]} s, "
-          f"y 1e{box[2]}..1e{box[3]}; wrote {csv_path}")
+    write_png(os.path.join(a.outdir, name + ".png"), rows, title_of(name, a.scene, a.ref_spp))
+    print(f"reference: {a.ref_spp} spp, exact, 1024 nodes, {ref_s:.2f} s; wrote {csv_path} and the plot")
 
 
 if __name__ == "__main__":

@@ -39,7 +39,9 @@ CLI::App* add_render_subcommand(CLI::App& app, RenderArgs& a) {
                    "EXR compression: none, rle, zips, zip (default), piz; dwaa or dwab (lossy) only with "
                    "--set output.lossy=true and no AOVs (overrides output.compression)")
       ->check(CLI::IsMember({"none", "rle", "zips", "zip", "piz", "dwaa", "dwab"}));
-  render->add_flag("-q,--quiet", a.run.quiet, "No progress bar (it is drawn only when stderr is a terminal)");
+  render->add_flag("-q,--quiet", a.run.quiet,
+                   "No progress bar (drawn only when stderr is a terminal) and no per-frame or per-pass "
+                   "lines: only the summary (docs/cli.md)");
   render
       ->add_option("--on-interrupt", a.run.on_interrupt,
                    "On Ctrl-C or SIGTERM: write the finished tiles as an EXR marked partial (write, the "

@@ -2,12 +2,14 @@
 
 #include "relray/io/display.h"
 #include "relray/render/shading.h"
+#include "relray/scene/atomic_file.h"
 #include "relray/scene/message_text.h"
 #include "relray/scene/spectrum_json.h"
 #include "relray/spectral/cmf.h"
 #include "relray/spectral/colour.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -204,42 +206,105 @@ private:
   std::vector<std::uint8_t> rgb_;
 };
 
-void write_plot(const scene::SpectrumDesc& desc, std::optional<double> D, const std::filesystem::path& out) {
+// The curves of a plot: each normalised to its own maximum over 300-900 nm; a line
+// spectrum as its lines (wavelength, weight).
+struct PlotData {
+  bool lines = false;
+  std::vector<std::pair<double, double>> world_lines, observed_lines;
+  std::vector<double> world, observed; // at Plot::nm_of(i, n)
+};
+
+PlotData plot_data(const scene::SpectrumDesc& desc, std::optional<double> D) {
+  PlotData p;
+  constexpr std::size_t n = 1201; // 0.5 nm steps
+  if (desc.is_lines()) {
+    p.lines = true;
+    for (const spectral::SpectralLine& l : desc.lines.lines) {
+      p.world_lines.emplace_back(l.lambda_m * 1e9, l.weight);
+      // A line moves to D lambda_i (docs/physics.md section 3); its factor is common to all lines.
+      if (D) p.observed_lines.emplace_back(*D * l.lambda_m * 1e9, l.weight);
+    }
+    return p;
+  }
+  p.world.resize(n);
+  if (D) p.observed.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double lambda = Plot::nm_of(i, n) * 1e-9;
+    // Logarithms first: each curve is normalised to its maximum, and a cold Planck
+    // spectrum (e^-17000 at 1 K) has no values in double otherwise.
+    p.world[i] = desc.smooth->log_value(lambda);
+    // L'(lambda') = D^-5 L(lambda'/D) (docs/physics.md section 3); D^-5 is common to all
+    // samples and drops out of the normalisation.
+    if (D) p.observed[i] = desc.smooth->log_value(lambda / *D);
+  }
+  for (std::vector<double>* c : {&p.world, &p.observed}) {
+    double top = -std::numeric_limits<double>::infinity();
+    for (double v : *c)
+      if (!std::isnan(v)) top = std::max(top, v);
+    for (double& v : *c)
+      v = std::isfinite(top) && !std::isnan(v) ? std::exp(v - top) : 0.0;
+  }
+  return p;
+}
+
+void write_plot(const PlotData& p, std::optional<double> D, const std::filesystem::path& out) {
   Plot plot;
   plot.axes();
   const std::uint8_t world_colour[3] = {0, 90, 200}, observed_colour[3] = {220, 40, 30};
-  constexpr std::size_t n = 1201; // 0.5 nm steps
-  if (desc.is_lines()) {
-    std::vector<std::pair<double, double>> world, observed;
-    for (const spectral::SpectralLine& l : desc.lines.lines) {
-      world.emplace_back(l.lambda_m * 1e9, l.weight);
-      // A line moves to D lambda_i (docs/physics.md section 3); its factor is common to all lines.
-      if (D) observed.emplace_back(*D * l.lambda_m * 1e9, l.weight);
-    }
-    plot.spikes(world, world_colour);
-    if (D) plot.spikes(observed, observed_colour);
+  if (p.lines) {
+    plot.spikes(p.world_lines, world_colour);
+    if (D) plot.spikes(p.observed_lines, observed_colour);
   } else {
-    std::vector<double> world(n), observed(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double lambda = Plot::nm_of(i, n) * 1e-9;
-      // Logarithms first: each curve is normalised to its maximum, and a cold Planck
-      // spectrum (e^-17000 at 1 K) has no values in double otherwise.
-      world[i] = desc.smooth->log_value(lambda);
-      // L'(lambda') = D^-5 L(lambda'/D) (docs/physics.md section 3); D^-5 is common to all
-      // samples and drops out of the normalisation.
-      if (D) observed[i] = desc.smooth->log_value(lambda / *D);
-    }
-    for (std::vector<double>* c : {&world, &observed}) {
-      double top = -std::numeric_limits<double>::infinity();
-      for (double v : *c)
-        if (!std::isnan(v)) top = std::max(top, v);
-      for (double& v : *c)
-        v = std::isfinite(top) && !std::isnan(v) ? std::exp(v - top) : 0.0;
-    }
-    plot.curve(world, world_colour);
-    if (D) plot.curve(observed, observed_colour);
+    plot.curve(p.world, world_colour);
+    if (D) plot.curve(p.observed, observed_colour);
   }
   io::write_display(plot.image(), out);
+}
+
+// A wavelength in nm to 10 digits: a line at 450e-9 m is "450", not 450.00000000000006.
+std::string nm_text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+// The shortest text that reads back to v.
+std::string shortest(double v) {
+  char b[32];
+  *std::to_chars(b, b + sizeof b - 1, v).ptr = '\0';
+  return b;
+}
+
+// The plot's data for tools/plot-spectrum.py: a comment line naming the spectrum, then
+// wavelength_nm,world[,observed]. A line spectrum has a row per line, the other column
+// empty where the line is not (the observed lines sit at D lambda).
+void write_csv(const PlotData& p, const scene::SpectrumDesc& desc, std::optional<double> D, bool reflectance,
+               const std::filesystem::path& out) {
+  std::string t = "# relray spectrum: " + std::string(p.lines ? "lines" : "smooth") + "; " +
+                  (reflectance ? "reflectance" : "radiance") + "; D " +
+                  (D ? shortest(*D) : std::string("none")) + "; " + desc.describe() + "\n";
+  t += D ? "wavelength_nm,world,observed\n" : "wavelength_nm,world\n";
+  if (p.lines) {
+    double top = 0.0;
+    for (const auto& [nm, w] : p.world_lines)
+      top = std::max(top, w);
+    for (const auto& [nm, w] : p.world_lines)
+      t += nm_text(nm) + "," + shortest(top > 0.0 ? w / top : 0.0) + (D ? ",\n" : "\n");
+    for (const auto& [nm, w] : p.observed_lines)
+      t += nm_text(nm) + ",," + shortest(top > 0.0 ? w / top : 0.0) + "\n";
+  } else {
+    for (std::size_t i = 0; i < p.world.size(); ++i)
+      t += nm_text(Plot::nm_of(i, p.world.size())) + "," + shortest(p.world[i]) +
+           (D ? "," + shortest(p.observed[i]) : std::string()) + "\n";
+  }
+  scene::write_text_file(out, t);
+}
+
+bool is_csv(const std::string& name) {
+  std::string ext = std::filesystem::path(name).extension().string();
+  for (char& c : ext)
+    c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".csv";
 }
 
 } // namespace
@@ -261,7 +326,8 @@ CLI::App* add_spectrum_subcommand(CLI::App& app, SpectrumArgs& a) {
       "Read SPEC as a Lambert reflectance (grey and rgb in [0, 1]) instead of an emitter's radiance; "
       "it is then observed as a radiance spectrum of the same shape");
   cmd->add_option("-o,--output", a.plot,
-                  "Write a 640x360 PNG plot: world spectrum blue, observed spectrum red, 300-900 nm, each "
+                  "NAME.csv: the plot's data for tools/plot-spectrum.py (axes, units, legend); NAME.png: a "
+                  "640x360 plot without labels: world spectrum blue, observed spectrum red, 300-900 nm, each "
                   "normalised to its own maximum");
   return cmd;
 }
@@ -269,7 +335,7 @@ CLI::App* add_spectrum_subcommand(CLI::App& app, SpectrumArgs& a) {
 int run_spectrum(const SpectrumArgs& a) {
   // Checked by doppler_factor() when given (an empty --doppler is refused there).
   const std::optional<double> D = a.doppler.empty() ? std::nullopt : doppler_of(a.doppler);
-  if (!a.plot.empty()) io::check_display_name(a.plot);
+  if (!a.plot.empty() && !is_csv(a.plot)) io::check_display_name(a.plot);
   const scene::SpectrumRole role =
       a.reflectance ? scene::SpectrumRole::Reflectance : scene::SpectrumRole::Emission;
   const bool inline_json = looks_like_json(a.spec);
@@ -337,8 +403,18 @@ int run_spectrum(const SpectrumArgs& a) {
   for (int k = 0; k < (D ? 2 : 1); ++k)
     print_observation(k == 0 ? "rest" : "observed", at[k], plain[k], logs[k]);
   if (!a.plot.empty()) {
-    write_plot(desc, D, a.plot);
-    std::printf("plot: %s\n", a.plot.c_str());
+    const PlotData data = plot_data(desc, D);
+    if (is_csv(a.plot)) {
+      write_csv(data, desc, D, a.reflectance, a.plot);
+      std::printf("plot data: %s (draw it with tools/plot-spectrum.py %s out.png)\n",
+                  scene::printable(a.plot).c_str(), scene::printable(a.plot).c_str());
+    } else {
+      write_plot(data, D, a.plot);
+      // The picture has no text: the CSV and the script give axes, units and a legend.
+      std::printf("plot: %s (without labels; -o NAME.csv and tools/plot-spectrum.py draw a labelled "
+                  "one)\n",
+                  scene::printable(a.plot).c_str());
+    }
   }
   return 0;
 }

@@ -116,7 +116,7 @@ CLI::App* add_trace_subcommand(CLI::App& app, TraceArgs& a) {
   cmd->add_option("--set", a.sets, "Override a scene key: path=value; repeatable")->take_all();
   cmd->add_option("--threads", a.threads, "Worker threads (default: all cores)")
       ->check(whole_number_in(1, 4096));
-  cmd->add_flag("-q,--quiet", a.quiet, "No progress bar");
+  cmd->add_flag("-q,--quiet", a.quiet, "No progress bar: only the summary line (docs/cli.md)");
   cmd->add_option("--batch-rows", a.batch_rows, "Rows per batch (for tests)")
       ->check(whole_number_in(1, 1 << 20))
       ->group("");
