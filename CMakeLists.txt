@@ -108,7 +108,7 @@ endif()
 set(RELRAY_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # One static library per module, linked one way:
-# relativity -> spectral -> scene -> geometry -> camera -> render -> io -> cli.
+# util -> relativity -> spectral -> scene -> geometry -> camera -> render -> io -> cli.
 function(relray_module name)
   cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS;SUBDIRS" ${ARGN})
   file(GLOB _src CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp")
@@ -127,10 +127,12 @@ function(relray_module name)
     RELRAY_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/share/relray")
 endfunction()
 
-relray_module(relativity DEPS glm::glm)
+# util: text, file and digest helpers that know nothing of relray's physics or scenes.
+relray_module(util PRIVATE_DEPS ZLIB::ZLIB OpenSSL::Crypto)
+relray_module(relativity DEPS relray_util glm::glm)
 relray_module(spectral DEPS relray_relativity)
 relray_module(scene SUBDIRS gltf DEPS relray_spectral nlohmann_json::nlohmann_json PRIVATE_DEPS TinyGLTF::TinyGLTF draco::draco
-  meshoptimizer::meshoptimizer PkgConfig::STB ZLIB::ZLIB OpenSSL::Crypto)
+  meshoptimizer::meshoptimizer PkgConfig::STB)
 relray_module(geometry DEPS relray_scene PRIVATE_DEPS embree)
 relray_module(camera DEPS relray_geometry)
 relray_module(render DEPS relray_camera TBB::tbb PRIVATE_DEPS PkgConfig::MURMURHASH)

@@ -1,6 +1,6 @@
 #include "arguments.h"
 
-#include "relray/scene/message_text.h"
+#include "relray/util/message_text.h"
 
 #include <algorithm>
 #include <cerrno>

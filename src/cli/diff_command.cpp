@@ -3,7 +3,7 @@
 #include "arguments.h"
 
 #include "relray/io/exr.h"
-#include "relray/scene/message_text.h"
+#include "relray/util/message_text.h"
 
 #include <cmath>
 #include <cstdio>

@@ -2,7 +2,7 @@
 
 #include "arguments.h"
 
-#include "relray/scene/message_text.h"
+#include "relray/util/message_text.h"
 
 #include "relray/io/exr.h"
 #include "relray/spectral/colour.h"

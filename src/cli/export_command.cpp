@@ -1,8 +1,8 @@
 #include "export_command.h"
 
 #include "arguments.h"
-#include "relray/scene/message_text.h"
 #include "relray/scene/scene_loader.h"
+#include "relray/util/message_text.h"
 
 #include <cctype>
 #include <chrono>

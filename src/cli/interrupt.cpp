@@ -1,7 +1,7 @@
 #include "interrupt.h"
 
-#include "relray/scene/atomic_file.h"
-#include "relray/scene/message_text.h"
+#include "relray/util/atomic_file.h"
+#include "relray/util/message_text.h"
 
 #include <algorithm>
 #include <atomic>

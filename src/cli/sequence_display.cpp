@@ -2,8 +2,8 @@
 
 #include "arguments.h"
 
-#include "relray/scene/atomic_file.h"
-#include "relray/scene/message_text.h"
+#include "relray/util/atomic_file.h"
+#include "relray/util/message_text.h"
 
 #include <cstdio>
 #include <regex>

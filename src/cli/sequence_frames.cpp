@@ -4,8 +4,8 @@
 
 #include "relray/io/exr.h"
 #include "relray/render/metadata.h"
-#include "relray/scene/compressed_text.h"
-#include "relray/scene/message_text.h"
+#include "relray/util/compressed_text.h"
+#include "relray/util/message_text.h"
 
 #include <charconv>
 #include <cmath>

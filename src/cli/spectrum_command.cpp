@@ -2,10 +2,10 @@
 
 #include "relray/io/display.h"
 #include "relray/render/shading.h"
-#include "relray/scene/message_text.h"
 #include "relray/scene/spectrum_json.h"
 #include "relray/spectral/cmf.h"
 #include "relray/spectral/colour.h"
+#include "relray/util/message_text.h"
 
 #include <algorithm>
 #include <charconv>

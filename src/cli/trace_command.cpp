@@ -5,12 +5,12 @@
 #include "progress.h"
 #include "relray/render/prepared_scene.h"
 #include "relray/render/ray_batch.h"
-#include "relray/scene/atomic_file.h"
-#include "relray/scene/decimal.h"
 #include "relray/scene/limits.h"
-#include "relray/scene/message_text.h"
 #include "relray/scene/ray_list_file.h"
 #include "relray/scene/scene_loader.h"
+#include "relray/util/atomic_file.h"
+#include "relray/util/decimal.h"
+#include "relray/util/message_text.h"
 
 #include <charconv>
 #include <cmath>
@@ -43,7 +43,7 @@ std::vector<double> parse_wavelengths(const std::string& s) {
   return out;
 }
 
-// "%.17g" (scene/decimal.h: the same characters as printf, faster).
+// "%.17g" (util/decimal.h: the same characters as printf, faster).
 void put(std::string& s, double v) { scene::append_g17(s, v); }
 
 std::string g17(double v) {

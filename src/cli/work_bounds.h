@@ -5,8 +5,8 @@
 // the BVH makes a ray's cost logarithmic in the number of objects).
 #pragma once
 
-#include "relray/scene/memory_limit.h"
 #include "relray/scene/scene.h"
+#include "relray/util/memory_limit.h"
 
 #include <cstdint>
 #include <string>

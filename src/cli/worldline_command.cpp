@@ -4,9 +4,9 @@
 
 #include "relray/relativity/acceleration_profile.h"
 #include "relray/relativity/velocity.h"
-#include "relray/scene/message_text.h"
 #include "relray/scene/worldline_file.h"
 #include "relray/scene/worldline_profile.h"
+#include "relray/util/message_text.h"
 
 #include <cstdio>
 #include <filesystem>

@@ -8,8 +8,8 @@
 #include "exr_layout.h"
 #include "file_output.h"
 #include "relray/scene/limits.h"
-#include "relray/scene/memory_limit.h"
-#include "relray/scene/message_text.h"
+#include "relray/util/memory_limit.h"
+#include "relray/util/message_text.h"
 
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>

@@ -2,8 +2,8 @@
 
 #include "relray/io/exr.h"
 #include "relray/scene/limits.h"
-#include "relray/scene/memory_limit.h"
-#include "relray/scene/message_text.h"
+#include "relray/util/memory_limit.h"
+#include "relray/util/message_text.h"
 
 #include <OpenEXR/openexr.h>
 

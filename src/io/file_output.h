@@ -1,10 +1,10 @@
-// Writing relray's outputs (private to src/io): scene/atomic_file.h's one writer, with its
+// Writing relray's outputs (private to src/io): util/atomic_file.h's one writer, with its
 // errors as IoError, and an OpenEXR stream over it (docs/outputs.md, "How files are
 // written").
 #pragma once
 
 #include "relray/io/exr.h"
-#include "relray/scene/atomic_file.h"
+#include "relray/util/atomic_file.h"
 
 #include <OpenEXR/ImfIO.h>
 #include <filesystem>

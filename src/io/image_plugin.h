@@ -32,7 +32,7 @@ struct RelrayImagePlugin {
   // Encodes 8-bit interleaved RGB of width x height pixels in the format that `format`
   // names ("png", "jpeg", "tiff"), with the given metadata, in memory, and hands the
   // file's bytes to `emit(context, bytes, size)` once. The plugin writes no file: relray's
-  // one writer (scene/atomic_file.h) puts the bytes on disk, checking every write.
+  // one writer (util/atomic_file.h) puts the bytes on disk, checking every write.
   const char* (*encode_rgb8)(const char* format, int width, int height, const unsigned char* rgb,
                              const RelrayPluginAttribute* attributes, int n_attributes,
                              void (*emit)(void* context, const unsigned char* bytes, std::size_t size),

@@ -16,10 +16,10 @@
 #include "relray/render/render_plan.h"
 #include "relray/render/renderer.h"
 #include "relray/scene/limits.h"
-#include "relray/scene/message_text.h"
 #include "relray/scene/ray_list_file.h"
 #include "relray/scene/scene_loader.h"
 #include "relray/scene/worldline_profile.h"
+#include "relray/util/message_text.h"
 #include "work_bounds.h"
 
 #include <pybind11/numpy.h>

@@ -4,8 +4,8 @@
 
 #include "relray/relativity/lorentz.h"
 #include "relray/render/sampler.h"
-#include "relray/scene/compressed_text.h"
 #include "relray/spectral/colour.h"
+#include "relray/util/compressed_text.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -4,7 +4,7 @@
 // not with its meshes (issue 10 point 4).
 #include "json_text.h"
 
-#include "relray/scene/sha256.h"
+#include "relray/util/sha256.h"
 
 namespace relray::scene::detail {
 

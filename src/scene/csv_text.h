@@ -2,7 +2,7 @@
 // spectrum tables).
 #pragma once
 
-#include "relray/scene/message_text.h"
+#include "relray/util/message_text.h"
 
 #include <string>
 

@@ -1,7 +1,7 @@
 #include "inline_mesh_text.h"
 
 #include "relray/scene/limits.h"
-#include "relray/scene/sha256.h"
+#include "relray/util/sha256.h"
 
 #include <algorithm>
 #include <array>

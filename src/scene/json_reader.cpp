@@ -1,7 +1,7 @@
 #include "json_reader.h"
 
 #include "relray/scene/limits.h"
-#include "relray/scene/message_text.h"
+#include "relray/util/message_text.h"
 
 #include "relray/relativity/velocity.h"
 
@@ -86,7 +86,8 @@ void Context::fail(const std::string& path, const std::string& what) const {
 
 std::string key_path(const std::string& parent, const std::string& key) {
   // Replacing invalid UTF-8 (only a --set value can hold it) keeps dump() from throwing.
-  if (!is_identifier(key)) return parent + "[" + Json(key).dump(-1, ' ', false, Json::error_handler_t::replace) + "]";
+  if (!is_identifier(key))
+    return parent + "[" + Json(key).dump(-1, ' ', false, Json::error_handler_t::replace) + "]";
   return parent.empty() ? key : parent + "." + key;
 }
 
@@ -243,7 +244,8 @@ glm::dvec3 read_direction(const Context& ctx, const Json& v, const std::string& 
     // The relativity helper normalises without under/overflow for tiny or huge inputs.
     return relativity::unit_direction(d, "direction");
   } catch (const relativity::VelocityError&) {
-    ctx.fail(path, "expected a non-zero direction [x, y, z], got " + v.dump(-1, ' ', false, Json::error_handler_t::replace));
+    ctx.fail(path, "expected a non-zero direction [x, y, z], got " +
+                       v.dump(-1, ' ', false, Json::error_handler_t::replace));
   }
 }
 

@@ -5,10 +5,10 @@
 #include "inline_mesh_text.h"
 #include "json_text.h"
 #include "relray/scene/limits.h"
-#include "relray/scene/memory_limit.h"
-#include "relray/scene/sha256.h"
+#include "relray/util/memory_limit.h"
+#include "relray/util/sha256.h"
+#include "relray/util/text_file.h"
 #include "sections.h"
-#include "text_file.h"
 
 #include <cmath>
 #include <cstdio>
@@ -238,7 +238,7 @@ Scene load_scene_file(const std::filesystem::path& file, const std::vector<std::
   return guarded(name, [&] {
     if (name.empty()) throw SceneError("cannot open the scene file: the file name is empty");
     std::string bytes;
-    const std::string err = detail::read_text_file(file, kMaxInputFileBytes, bytes);
+    const std::string err = util::read_text_file(file, kMaxInputFileBytes, bytes);
     if (!err.empty()) throw SceneError(name + ": cannot open the scene file: " + err);
 
     Scene scene = build_scene(bytes, name, file.parent_path(), overrides);

@@ -5,8 +5,8 @@
 #include "json_text.h"
 #include "relray/scene/limits.h"
 #include "relray/scene/scene_error.h"
+#include "relray/util/text_file.h"
 #include "sections.h"
-#include "text_file.h"
 
 #include <functional>
 
@@ -43,7 +43,7 @@ SpectrumDesc load_spectrum_json_file(const std::filesystem::path& file, Spectrum
   const std::string name = file.string();
   if (name.empty()) throw SceneError("cannot open the spectrum file: the file name is empty");
   std::string bytes;
-  const std::string err = detail::read_text_file(file, kMaxInputFileBytes, bytes);
+  const std::string err = util::read_text_file(file, kMaxInputFileBytes, bytes);
   if (!err.empty()) throw SceneError(name + ": cannot open the spectrum file: " + err);
   return parse_spectrum_json(bytes, name, file.parent_path(), role);
 }

@@ -1,7 +1,7 @@
 #include "relray/scene/spectrum_table.h"
 
 #include "csv_text.h"
-#include "text_file.h"
+#include "relray/util/text_file.h"
 
 #include <algorithm>
 #include <cctype>
@@ -92,7 +92,7 @@ SpectrumTable parse_spectrum_table(const std::string& text, const std::string& n
 
 SpectrumTable load_spectrum_table_file(const std::filesystem::path& file, double max_value) {
   std::string bytes;
-  const std::string err = detail::read_text_file(file, 64u << 20, bytes);
+  const std::string err = util::read_text_file(file, 64u << 20, bytes);
   if (!err.empty()) throw SpectrumTableError(file.string() + ": cannot read the spectrum table: " + err);
   return parse_spectrum_table(bytes, file.string(), max_value);
 }

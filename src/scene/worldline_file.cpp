@@ -1,8 +1,8 @@
 #include "relray/scene/worldline_file.h"
 
 #include "relray/scene/limits.h"
-#include "relray/scene/sha256.h"
-#include "text_file.h"
+#include "relray/util/sha256.h"
+#include "relray/util/text_file.h"
 
 #include <array>
 #include <cerrno>
@@ -189,7 +189,7 @@ relativity::Worldline load_worldline_file(const std::filesystem::path& file, std
   const std::string name = file.string();
   if (name.empty()) throw WorldlineFileError("cannot open the worldline file: the file name is empty");
   std::string bytes;
-  const std::string err = detail::read_text_file(file, kMaxInputFileBytes, bytes);
+  const std::string err = util::read_text_file(file, kMaxInputFileBytes, bytes);
   if (!err.empty()) throw WorldlineFileError(name + ": cannot open the worldline file: " + err);
   sha256 = sha256_hex(bytes);
   return load_worldline_string(bytes, name, initial_orientation);

@@ -5,8 +5,8 @@
 #include "json_text.h"
 #include "relray/relativity/units.h"
 #include "relray/scene/limits.h"
+#include "relray/util/text_file.h"
 #include "sections.h"
-#include "text_file.h"
 
 #include <cmath>
 #include <fstream>
@@ -210,7 +210,7 @@ WorldlineProfile load_worldline_profile_file(const std::filesystem::path& file) 
   // The readers' one file reader: regular files only (a FIFO or /dev/zero would block or
   // never end), at most kMaxInputFileBytes, checked while read.
   std::string bytes;
-  if (const std::string err = detail::read_text_file(file, kMaxInputFileBytes, bytes); !err.empty())
+  if (const std::string err = util::read_text_file(file, kMaxInputFileBytes, bytes); !err.empty())
     throw SceneError(file.string() + ": cannot open the worldline profile: " + err);
   return load_worldline_profile_string(bytes, file.string());
 }

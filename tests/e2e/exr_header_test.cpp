@@ -6,7 +6,7 @@
 // as UINT-representable values, and a header that does not grow with inline meshes.
 #include "e2e_util.h"
 
-#include "relray/scene/sha256.h"
+#include "relray/util/sha256.h"
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfChromaticitiesAttribute.h>

@@ -1,5 +1,5 @@
 // Issue 24, item 1: every file relray writes goes through one checked writer
-// (scene/atomic_file.h). On a real full tmpfs, each command and format must fail with
+// (util/atomic_file.h). On a real full tmpfs, each command and format must fail with
 // exit 1 and one line naming the file and the system's reason, leave the old file of that
 // name untouched, and leave no temporary file behind.
 //
@@ -28,7 +28,8 @@ class FullDisk : public ::testing::Test {
 protected:
   void SetUp() override {
     // One folder per test: ctest runs them in parallel.
-    base_ = test_dir(std::string("full_disk_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    base_ =
+        test_dir(std::string("full_disk_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     full_ = base_ / "full";
     std::filesystem::create_directories(full_);
     if (::mount("tmpfs", full_.c_str(), "tmpfs", 0, "size=256k,mode=0777") != 0) {

@@ -1,7 +1,7 @@
 // The scene JSON the EXR header records (Scene::source_json): compact, with numeric
 // arrays of more than 64 numbers summarised by length, count and the SHA-256 of their
 // compact text, computed here from the arrays the test built.
-#include "relray/scene/sha256.h"
+#include "relray/util/sha256.h"
 #include "scene_test_util.h"
 
 namespace relray::scene::test {

@@ -3,7 +3,7 @@
 // digest in the header's compact scene; and every malformed mesh still gets the generic
 // path's one-line message naming the file and the JSON path.
 #include "../../src/scene/inline_mesh_text.h"
-#include "relray/scene/sha256.h"
+#include "relray/util/sha256.h"
 #include "scene_test_util.h"
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 // Loading valid scenes: every section and feature, defaults, velocity forms, files.
 #include "scene_test_util.h"
 
-#include "relray/scene/sha256.h"
+#include "relray/util/sha256.h"
 
 #include <cmath>
 #include <glm/geometric.hpp>

@@ -1,10 +1,11 @@
-# Checks the module order relativity -> spectral -> scene -> geometry -> camera -> render
-# -> io -> cli -> python: a file of module M (include/relray/M/ or src/M/) may include relray headers
-# of M and of the modules before it only. Only geometry includes Embree; only io includes
+# Checks the module order util -> relativity -> spectral -> scene -> geometry -> camera ->
+# render -> io -> cli -> python: a file of module M (include/relray/M/ or src/M/) may include
+# relray headers of M and of the modules before it only (so util includes nothing else of
+# relray's). Only util includes zlib or OpenSSL (compressed text, SHA-256); only geometry includes Embree; only io includes
 # OpenImageIO, OpenEXR or OpenColorIO; only scene includes tinygltf, Draco, meshoptimizer
 # or stb_image (the glTF loader); only render includes
 # murmurhash.h (the Cryptomatte ids); only python (the Python module) includes pybind11. Run: cmake -DROOT=<repo> -P check_module_order.cmake
-set(order relativity spectral scene geometry camera render io cli python)
+set(order util relativity spectral scene geometry camera render io cli python)
 set(violations "")
 set(nfiles 0)
 foreach(m IN LISTS order)
@@ -20,6 +21,9 @@ foreach(m IN LISTS order)
         if(di GREATER mi)
           list(APPEND violations "${f}: module ${m} includes ${dep} (above it): ${l}")
         endif()
+      endif()
+      if(l MATCHES "(<zlib\\.h>|openssl/)" AND NOT m STREQUAL "util")
+        list(APPEND violations "${f}: only util may include zlib or OpenSSL: ${l}")
       endif()
       if(l MATCHES "embree[34]/" AND NOT m STREQUAL "geometry")
         list(APPEND violations "${f}: only geometry may include Embree: ${l}")

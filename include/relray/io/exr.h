@@ -37,7 +37,7 @@ inline WriteOptions write_options(const scene::OutputDesc& out, int threads) {
   return WriteOptions{out.compression, out.half_aovs, threads, WriteOptions::kDefaultZipLevel};
 }
 
-// Writes atomically (scene/atomic_file.h): the image goes to a temporary file beside `path`, renamed
+// Writes atomically (util/atomic_file.h): the image goes to a temporary file beside `path`, renamed
 // over `path` only once it is complete, so a failed or interrupted write never leaves a
 // partial file. Creates missing parent folders. Throws IoError naming the file, also for a
 // lossy compression with any channel other than R, G, B, A (AOVs and ids stay lossless).
@@ -48,7 +48,7 @@ inline void write_exr(const render::Image& image, const std::filesystem::path& p
 }
 // Several images that belong together (a render's spectral and RGB EXRs): every file is
 // written to its temporary first, then all are renamed in the order given, so the last
-// file's presence means the whole set was written (scene/atomic_file.h).
+// file's presence means the whole set was written (util/atomic_file.h).
 void write_exrs(const std::vector<std::pair<const render::Image*, std::filesystem::path>>& files,
                 const WriteOptions& options);
 

@@ -1,7 +1,7 @@
 // The loader's error: its message names the file, the JSON path and what was expected.
 #pragma once
 
-#include "relray/scene/message_text.h"
+#include "relray/util/message_text.h"
 
 #include <stdexcept>
 #include <string>

@@ -7,7 +7,7 @@
 #pragma once
 
 #include "relray/relativity/worldline.h"
-#include "relray/scene/message_text.h"
+#include "relray/util/message_text.h"
 
 #include <filesystem>
 #include <stdexcept>

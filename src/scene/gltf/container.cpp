@@ -1,6 +1,6 @@
 #include "container.h"
 
-#include "relray/scene/message_text.h"
+#include "relray/util/message_text.h"
 
 #include <cstdint>
 #include <cstring>

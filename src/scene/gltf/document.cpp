@@ -10,14 +10,14 @@
 // that a malformed file gives one line naming it and never reads out of bounds.
 #include "document.h"
 
-#include "../text_file.h"
 #include "container.h"
 #include "extensions.h"
 #include "files.h"
 #include "meshopt.h"
 #include "relray/scene/limits.h"
-#include "relray/scene/memory_limit.h"
-#include "relray/scene/message_text.h"
+#include "relray/util/memory_limit.h"
+#include "relray/util/message_text.h"
+#include "relray/util/text_file.h"
 
 namespace relray::scene::detail::gltf {
 
@@ -186,7 +186,7 @@ std::size_t Document::checked(int index, std::size_t size, const std::string& wh
 
 void Document::parse() {
   std::string bytes;
-  const std::string why = read_text_file(req_.file, kMaxInputFileBytes, bytes);
+  const std::string why = util::read_text_file(req_.file, kMaxInputFileBytes, bytes);
   if (!why.empty()) fail("", "cannot open the glTF file: " + why);
   folder_ = req_.file.parent_path();
   const std::string ext = req_.file.extension().string();

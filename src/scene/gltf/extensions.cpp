@@ -1,6 +1,6 @@
 #include "extensions.h"
 
-#include "relray/scene/message_text.h"
+#include "relray/util/message_text.h"
 
 #include <array>
 #include <string_view>

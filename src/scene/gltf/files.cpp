@@ -1,8 +1,8 @@
 #include "files.h"
 
-#include "../text_file.h"
 #include "relray/scene/limits.h"
-#include "relray/scene/message_text.h"
+#include "relray/util/message_text.h"
+#include "relray/util/text_file.h"
 
 #include <cctype>
 
@@ -88,7 +88,7 @@ std::vector<unsigned char> read_uri_file(const std::filesystem::path& path, cons
   if (!std::filesystem::exists(path, ec))
     fail(where, quoted(uri) + " not found (resolved to " + printable(path.string()) + ")");
   std::string bytes;
-  const std::string why = read_text_file(path, kMaxInputFileBytes, bytes);
+  const std::string why = util::read_text_file(path, kMaxInputFileBytes, bytes);
   if (!why.empty())
     fail(where, "cannot read " + quoted(uri) + " (resolved to " + printable(path.string()) + "): " + why);
   return std::vector<unsigned char>(bytes.begin(), bytes.end());

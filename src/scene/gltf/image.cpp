@@ -1,6 +1,6 @@
 #include "image.h"
 
-#include "relray/scene/memory_limit.h"
+#include "relray/util/memory_limit.h"
 
 #include <stb_image.h>
 

@@ -34,7 +34,7 @@ std::string image_label(const std::string& name, int width, int height, int chan
 // Decodes `size` bytes at `bytes` (image JSON path `where`, called `name` in messages).
 // The header is read first: an image that is not PNG or JPEG (or another format stb_image
 // reads), or of more than kMaxImageTexels texels, or that needs more than the available
-// memory (relray/scene/memory_limit.h), is refused before anything is allocated for it;
+// memory (relray/util/memory_limit.h), is refused before anything is allocated for it;
 // an allocation that fails all the same is refused as this image's, with its size.
 DecodedImage decode_image(const unsigned char* bytes, std::size_t size, const std::string& where,
                           const std::string& name, const GltfFail& fail);

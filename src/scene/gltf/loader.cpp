@@ -9,8 +9,8 @@
 #include "extensions.h"
 #include "materials.h"
 #include "relray/scene/limits.h"
-#include "relray/scene/message_text.h"
 #include "relray/spectral/rgb_upsampling.h"
+#include "relray/util/message_text.h"
 
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>

@@ -2,10 +2,10 @@
 
 #include "../sections.h"
 #include "extensions.h"
-#include "relray/scene/memory_limit.h"
-#include "relray/scene/message_text.h"
 #include "relray/spectral/rgb_upsampling.h"
 #include "relray/spectral/spectrum.h"
+#include "relray/util/memory_limit.h"
+#include "relray/util/message_text.h"
 
 #include <algorithm>
 #include <cmath>

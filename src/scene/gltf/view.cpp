@@ -1,6 +1,6 @@
 #include "view.h"
 
-#include "relray/scene/memory_limit.h"
+#include "relray/util/memory_limit.h"
 
 #include <tiny_gltf.h>
 

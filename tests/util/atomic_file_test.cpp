@@ -1,7 +1,7 @@
-// scene/atomic_file.h, the one writer of every relray output: a set of files appears
+// util/atomic_file.h, the one writer of every relray output: a set of files appears
 // together or not at all, a failed write leaves the old file and no temporary, and the
 // temporaries of dead processes on this host are removed on the next write to the target.
-#include "relray/scene/atomic_file.h"
+#include "relray/util/atomic_file.h"
 
 #include <fstream>
 #include <gtest/gtest.h>

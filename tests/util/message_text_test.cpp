@@ -1,6 +1,6 @@
-// Error-message text (relray/scene/message_text.h): printable, valid UTF-8, bounded.
-#include "relray/scene/message_text.h"
+// Error-message text (relray/util/message_text.h): printable, valid UTF-8, bounded.
 #include "relray/scene/scene_error.h"
+#include "relray/util/message_text.h"
 
 #include <gtest/gtest.h>
 

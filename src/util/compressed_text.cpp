@@ -1,10 +1,10 @@
-#include "relray/scene/compressed_text.h"
+#include "relray/util/compressed_text.h"
 
 #include <array>
 #include <stdexcept>
 #include <zlib.h>
 
-namespace relray::scene {
+namespace relray::util {
 
 namespace {
 
@@ -84,4 +84,4 @@ std::string inflate_base64(std::string_view encoded) {
   return out;
 }
 
-} // namespace relray::scene
+} // namespace relray::util

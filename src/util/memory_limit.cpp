@@ -1,11 +1,11 @@
-#include "relray/scene/memory_limit.h"
+#include "relray/util/memory_limit.h"
 
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sys/resource.h>
 
-namespace relray::scene {
+namespace relray::util {
 
 namespace {
 
@@ -63,4 +63,4 @@ MemoryLimit available_memory() {
   return m;
 }
 
-} // namespace relray::scene
+} // namespace relray::util

@@ -1,4 +1,4 @@
-#include "text_file.h"
+#include "relray/util/text_file.h"
 
 #include <cerrno>
 #include <cstring>
@@ -6,7 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-namespace relray::scene::detail {
+namespace relray::util {
 
 namespace {
 
@@ -60,4 +60,4 @@ std::string read_text_file(const std::filesystem::path& file, std::uint64_t max_
   return "";
 }
 
-} // namespace relray::scene::detail
+} // namespace relray::util

@@ -1,5 +1,5 @@
 // SHA-256 against the FIPS 180-2 appendix B test vectors.
-#include "relray/scene/sha256.h"
+#include "relray/util/sha256.h"
 
 #include <algorithm>
 #include <cstdint>

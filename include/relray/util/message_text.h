@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-namespace relray::scene {
+namespace relray::util {
 
 // `s` with every byte that is not printable escaped: \n, \r, \t, \xNN for the other C0
 // controls, DEL and bytes that are not part of valid UTF-8, \u{NN} for the C1 controls
@@ -26,4 +26,12 @@ std::string clip_utf8(std::string_view s, std::size_t max_bytes);
 // and the end, which says what was expected).
 std::string message_line(std::string_view s, std::size_t max_quoted = 80, std::size_t max_total = 1000);
 
+} // namespace relray::util
+
+// These were relray::scene's before the util module was split from scene (issue 28): the
+// callers that still name them scene:: keep working. New code says util::.
+namespace relray::scene {
+using util::clip_utf8;
+using util::message_line;
+using util::printable;
 } // namespace relray::scene

@@ -7,11 +7,18 @@
 #include <string>
 #include <string_view>
 
-namespace relray::scene {
+namespace relray::util {
 
 std::string deflate_base64(std::string_view text);
 
 // The inverse; throws std::runtime_error for text that is not such a stream.
 std::string inflate_base64(std::string_view encoded);
 
+} // namespace relray::util
+
+// These were relray::scene's before the util module was split from scene (issue 28): the
+// callers that still name them scene:: keep working. New code says util::.
+namespace relray::scene {
+using util::deflate_base64;
+using util::inflate_base64;
 } // namespace relray::scene

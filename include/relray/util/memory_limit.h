@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-namespace relray::scene {
+namespace relray::util {
 
 struct MemoryLimit {
   std::uint64_t bytes = 0; // 0: unknown (no bound applies)
@@ -20,4 +20,12 @@ MemoryLimit available_memory();
 // "2.09 GiB", "915.5 MiB".
 std::string format_bytes(std::uint64_t bytes);
 
+} // namespace relray::util
+
+// These were relray::scene's before the util module was split from scene (issue 28): the
+// callers that still name them scene:: keep working. New code says util::.
+namespace relray::scene {
+using util::available_memory;
+using util::format_bytes;
+using util::MemoryLimit;
 } // namespace relray::scene

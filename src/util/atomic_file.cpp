@@ -1,4 +1,4 @@
-#include "relray/scene/atomic_file.h"
+#include "relray/util/atomic_file.h"
 
 #include <array>
 #include <atomic>
@@ -12,7 +12,7 @@
 #include <system_error>
 #include <unistd.h>
 
-namespace relray::scene {
+namespace relray::util {
 
 namespace {
 
@@ -294,4 +294,4 @@ void remove_unfinished_files() noexcept {
     if (s.used.load(std::memory_order_acquire)) ::unlink(s.path);
 }
 
-} // namespace relray::scene
+} // namespace relray::util

@@ -1,8 +1,8 @@
-#include "relray/scene/message_text.h"
+#include "relray/util/message_text.h"
 
 #include <cstdio>
 
-namespace relray::scene {
+namespace relray::util {
 
 namespace {
 
@@ -126,4 +126,4 @@ std::string message_line(std::string_view text, std::size_t max_quoted, std::siz
          std::string(o.substr(tail));
 }
 
-} // namespace relray::scene
+} // namespace relray::util

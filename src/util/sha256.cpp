@@ -1,9 +1,9 @@
-#include "relray/scene/sha256.h"
+#include "relray/util/sha256.h"
 
 #include <openssl/evp.h>
 #include <stdexcept>
 
-namespace relray::scene {
+namespace relray::util {
 
 // OpenSSL's digest context; a failure of EVP here means libcrypto itself is broken (no
 // SHA-256 provider), which no scene can cause: it is reported as an exception.
@@ -48,4 +48,4 @@ std::string sha256_hex(std::string_view bytes) {
   return h.hex();
 }
 
-} // namespace relray::scene
+} // namespace relray::util

@@ -1,11 +1,11 @@
-// Internal to the scene module: reading a whole input file (scene, worldline) safely.
+// Reading a whole input file (a scene, worldline, profile, glTF or table) safely and bounded.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
 
-namespace relray::scene::detail {
+namespace relray::util {
 
 // Reads `file` into `bytes`. Only a regular file (or a symlink to one) is read: a FIFO, a
 // device such as /dev/zero, a socket or a folder is refused before reading, so that
@@ -13,4 +13,4 @@ namespace relray::scene::detail {
 // Returns "" on success, else the reason (for "<file>: cannot read the <what>: <reason>").
 std::string read_text_file(const std::filesystem::path& file, std::uint64_t max_bytes, std::string& bytes);
 
-} // namespace relray::scene::detail
+} // namespace relray::util

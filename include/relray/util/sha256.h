@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace relray::scene {
+namespace relray::util {
 
 // Lower-case hexadecimal digest (64 characters) of `bytes`.
 std::string sha256_hex(std::string_view bytes);
@@ -28,4 +28,11 @@ private:
   std::unique_ptr<Context> ctx_;
 };
 
+} // namespace relray::util
+
+// These were relray::scene's before the util module was split from scene (issue 28): the
+// callers that still name them scene:: keep working. New code says util::.
+namespace relray::scene {
+using util::Sha256;
+using util::sha256_hex;
 } // namespace relray::scene

@@ -1,11 +1,11 @@
-#include "relray/scene/decimal.h"
+#include "relray/util/decimal.h"
 
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 
-namespace relray::scene {
+namespace relray::util {
 
 namespace {
 
@@ -141,4 +141,4 @@ char* format_g17(char* out, double v) {
   return o;
 }
 
-} // namespace relray::scene
+} // namespace relray::util

@@ -2,13 +2,13 @@
 // fast: exact integer arithmetic where |v| is in [1e-22, 1e16) (the directions, Doppler
 // factors, distances and radiances a trace prints), std::to_chars (specified as printf's
 // conversion) elsewhere. The same characters as snprintf("%.17g") for every double
-// (tests/scene/decimal_test.cpp compares them over random bit patterns, every range and
+// (tests/util/decimal_test.cpp compares them over random bit patterns, every range and
 // the exact ties).
 #pragma once
 
 #include <string>
 
-namespace relray::scene {
+namespace relray::util {
 
 // Writes the characters at `out` (at most 32) and returns the end.
 char* format_g17(char* out, double v);
@@ -18,4 +18,11 @@ inline void append_g17(std::string& s, double v) {
   s.append(b, format_g17(b, v));
 }
 
+} // namespace relray::util
+
+// These were relray::scene's before the util module was split from scene (issue 28): the
+// callers that still name them scene:: keep working. New code says util::.
+namespace relray::scene {
+using util::append_g17;
+using util::format_g17;
 } // namespace relray::scene

@@ -1,6 +1,6 @@
 // The compressed-text encoding of large scene JSON in the EXR header: a zlib stream in
 // base64, checked against streams made by Python's zlib and base64 modules.
-#include "relray/scene/compressed_text.h"
+#include "relray/util/compressed_text.h"
 
 #include <gtest/gtest.h>
 #include <stdexcept>

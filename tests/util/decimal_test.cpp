@@ -1,8 +1,8 @@
-// scene::format_g17 (scene/decimal.h) prints what snprintf("%.17g") prints: over random bit
+// scene::format_g17 (util/decimal.h) prints what snprintf("%.17g") prints: over random bit
 // patterns (subnormals, infinities and NaNs included), uniform values of the ranges a
 // trace prints, integers and dyadic fractions (exact ties at the 18th digit), powers of
 // ten and the ends of the fast path.
-#include "relray/scene/decimal.h"
+#include "relray/util/decimal.h"
 
 #include <cmath>
 #include <cstdio>
