@@ -131,7 +131,7 @@ endfunction()
 relray_module(util PRIVATE_DEPS ZLIB::ZLIB OpenSSL::Crypto)
 relray_module(relativity DEPS relray_util glm::glm)
 relray_module(spectral DEPS relray_relativity)
-relray_module(scene SUBDIRS gltf DEPS relray_spectral nlohmann_json::nlohmann_json PRIVATE_DEPS TinyGLTF::TinyGLTF draco::draco
+relray_module(scene SUBDIRS json formats gltf DEPS relray_spectral nlohmann_json::nlohmann_json PRIVATE_DEPS TinyGLTF::TinyGLTF draco::draco
   meshoptimizer::meshoptimizer PkgConfig::STB)
 relray_module(geometry DEPS relray_scene PRIVATE_DEPS embree)
 relray_module(camera DEPS relray_geometry)

@@ -15,7 +15,7 @@
 // path's, word for word (scene_loader.cpp).
 #pragma once
 
-#include "json_reader.h"
+#include "json/json_reader.h"
 
 #include <cstddef>
 #include <string>

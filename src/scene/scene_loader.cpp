@@ -3,12 +3,12 @@
 #include "relray/scene/scene_loader.h"
 
 #include "inline_mesh_text.h"
-#include "json_text.h"
 #include "relray/scene/limits.h"
 #include "relray/util/memory_limit.h"
 #include "relray/util/sha256.h"
 #include "relray/util/text_file.h"
 #include "sections.h"
+#include "json/json_text.h"
 
 #include <cmath>
 #include <cstdio>

@@ -4,8 +4,8 @@
 // finish() rejects the keys its parser did not read (json_reader.h).
 #pragma once
 
-#include "json_reader.h"
 #include "relray/scene/scene.h"
+#include "json/json_reader.h"
 
 #include <array>
 #include <filesystem>

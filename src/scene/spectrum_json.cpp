@@ -2,11 +2,11 @@
 // `relray spectrum` accepts exactly the forms and bounds a scene file does.
 #include "relray/scene/spectrum_json.h"
 
-#include "json_text.h"
 #include "relray/scene/limits.h"
 #include "relray/scene/scene_error.h"
 #include "relray/util/text_file.h"
 #include "sections.h"
+#include "json/json_text.h"
 
 #include <functional>
 

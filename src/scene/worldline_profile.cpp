@@ -2,11 +2,11 @@
 // loader's validating JSON readers (json_reader.h): unread keys are errors.
 #include "relray/scene/worldline_profile.h"
 
-#include "json_text.h"
 #include "relray/relativity/units.h"
 #include "relray/scene/limits.h"
 #include "relray/util/text_file.h"
 #include "sections.h"
+#include "json/json_text.h"
 
 #include <cmath>
 #include <fstream>

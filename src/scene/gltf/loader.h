@@ -3,7 +3,7 @@
 // (docs/scene-format.md, "gltf").
 #pragma once
 
-#include "../json_reader.h"
+#include "../json/json_reader.h"
 #include "relray/scene/scene.h"
 
 #include <filesystem>

@@ -11,10 +11,10 @@
 #include "relray/scene/scene_error.h"
 
 #include <cstdint>
+#include <filesystem>
 #include <initializer_list>
 #include <limits>
 #include <optional>
-#include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>

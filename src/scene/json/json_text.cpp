@@ -1,6 +1,6 @@
 #include "json_text.h"
 
-#include "sections.h"
+#include "../sections.h"
 
 #include <algorithm>
 #include <cstddef>

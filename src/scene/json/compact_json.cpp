@@ -2,6 +2,7 @@
 // the effective JSON, compact, with long numeric arrays (inline mesh vertices and
 // triangles) replaced by a summary, so that the header grows with the scene's structure,
 // not with its meshes (issue 10 point 4).
+#include "../inline_mesh_text.h"
 #include "json_text.h"
 
 #include "relray/util/sha256.h"

@@ -1,7 +1,6 @@
 // Internal to the scene module: from text to a JSON document, and --set overrides.
 #pragma once
 
-#include "inline_mesh_text.h"
 #include "json_reader.h"
 
 #include <string>
