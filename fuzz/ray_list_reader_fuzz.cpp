@@ -1,10 +1,10 @@
-// libFuzzer target: the ray list reader of `relray trace` (scene/ray_list_file.h).
+// libFuzzer target: the ray list reader of `relray trace` (scene/formats/ray_list_file.h).
 //
 // The reader may only accept the list or throw RayListError with a one-line message. An
 // accepted list has at least one ray, each with finite event coordinates within 1e12 and
 // a unit, finite direction.
 #include "fuzz_check.h"
-#include "relray/scene/ray_list_file.h"
+#include "relray/scene/formats/ray_list_file.h"
 
 #include <cmath>
 #include <cstddef>

@@ -1,4 +1,4 @@
-// libFuzzer target: the spectrum table reader (scene/spectrum_table.h) and the spectrum it
+// libFuzzer target: the spectrum table reader (scene/formats/spectrum_table.h) and the spectrum it
 // builds (spectral/tabulated.h).
 //
 // The reader may only accept the table or throw SpectrumTableError with a one-line
@@ -6,7 +6,7 @@
 // wavelengths > 0 and finite values in [0, max]; the spectrum built from it is finite at
 // its rows, between them and beyond them (zero and clamp extrapolation).
 #include "fuzz_check.h"
-#include "relray/scene/spectrum_table.h"
+#include "relray/scene/formats/spectrum_table.h"
 #include "relray/spectral/tabulated.h"
 
 #include <cmath>
@@ -25,8 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const relray::scene::SpectrumTable t = relray::scene::parse_spectrum_table(text, "fuzz.csv", max_value);
     bool ok = t.nm.size() >= 2 && t.nm.size() == t.values.size();
     for (size_t i = 0; ok && i < t.nm.size(); ++i)
-      ok = std::isfinite(t.nm[i]) && t.nm[i] > 0 && (i == 0 || t.nm[i] > t.nm[i - 1]) && std::isfinite(t.values[i]) &&
-           t.values[i] >= 0 && t.values[i] <= max_value;
+      ok = std::isfinite(t.nm[i]) && t.nm[i] > 0 && (i == 0 || t.nm[i] > t.nm[i - 1]) &&
+           std::isfinite(t.values[i]) && t.values[i] >= 0 && t.values[i] <= max_value;
     if (!ok) {
       std::fprintf(stderr, "fuzz: an accepted table breaks its contract\n");
       std::abort();

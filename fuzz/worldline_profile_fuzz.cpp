@@ -1,11 +1,11 @@
 // libFuzzer target: the worldline profile reader of `relray worldline`
-// (scene/worldline_profile.h) and, for small profiles, the generator.
+// (scene/formats/worldline_profile.h) and, for small profiles, the generator.
 //
 // The reader may only accept the profile or throw SceneError with a one-line message.
 // An accepted profile of at most 64 segments and 4096 rows is generated: the generator
 // may refuse it (AccelerationProfileError, one line) or return rows that are all finite.
 #include "fuzz_check.h"
-#include "relray/scene/worldline_profile.h"
+#include "relray/scene/formats/worldline_profile.h"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 // An accepted worldline is sampled at its ends and in between: every sample must be
 // finite, with tau inside the worldline.
 #include "fuzz_check.h"
-#include "relray/scene/worldline_file.h"
+#include "relray/scene/formats/worldline_file.h"
 
 #include <cmath>
 #include <cstddef>

@@ -11,8 +11,8 @@
 #include "relray/camera/projection.h"
 #include "relray/io/exr.h"
 #include "relray/render/renderer.h"
+#include "relray/scene/formats/worldline_file.h"
 #include "relray/scene/scene_loader.h"
-#include "relray/scene/worldline_file.h"
 #include "relray/util/message_text.h"
 
 #include <algorithm>

@@ -4,8 +4,8 @@
 
 #include "relray/relativity/acceleration_profile.h"
 #include "relray/relativity/velocity.h"
-#include "relray/scene/worldline_file.h"
-#include "relray/scene/worldline_profile.h"
+#include "relray/scene/formats/worldline_file.h"
+#include "relray/scene/formats/worldline_profile.h"
 #include "relray/util/message_text.h"
 
 #include <cstdio>

@@ -15,10 +15,10 @@
 #include "relray/render/ray_query.h"
 #include "relray/render/render_plan.h"
 #include "relray/render/renderer.h"
+#include "relray/scene/formats/ray_list_file.h"
+#include "relray/scene/formats/worldline_profile.h"
 #include "relray/scene/limits.h"
-#include "relray/scene/ray_list_file.h"
 #include "relray/scene/scene_loader.h"
-#include "relray/scene/worldline_profile.h"
 #include "relray/util/message_text.h"
 #include "work_bounds.h"
 

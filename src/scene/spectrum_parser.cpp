@@ -6,8 +6,8 @@
 // that says so rather than as unknown keys.
 #include "sections.h"
 
+#include "relray/scene/formats/spectrum_table.h"
 #include "relray/scene/limits.h"
-#include "relray/scene/spectrum_table.h"
 #include "relray/spectral/data_path.h"
 #include "relray/spectral/rgb_upsampling.h"
 #include "relray/spectral/spectrum.h"

@@ -4,8 +4,8 @@
 // errors that render nothing.
 #include "e2e_util.h"
 #include "relray/relativity/worldline.h"
+#include "relray/scene/formats/worldline_file.h"
 #include "relray/scene/scene_loader.h"
-#include "relray/scene/worldline_file.h"
 
 #include <cstring>
 #include <sstream>

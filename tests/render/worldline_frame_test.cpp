@@ -4,8 +4,8 @@
 // prepared again (with the same rapidity bound for the spectral error bound).
 #include "relray/camera/observer.h"
 #include "relray/render/renderer.h"
+#include "relray/scene/formats/worldline_file.h"
 #include "relray/scene/scene_loader.h"
-#include "relray/scene/worldline_file.h"
 #include "support/image_compare.h"
 
 #include <algorithm>

@@ -1,7 +1,7 @@
-// The relray-rays/1 reader (scene/ray_list_file.h): a bad cell is quoted as itself with
+// The relray-rays/1 reader (scene/formats/ray_list_file.h): a bad cell is quoted as itself with
 // its line and column (number and name); a direction is normalised whatever its size
 // (its norm may overflow or underflow double), and a zero one quotes its cells (issue 24).
-#include "relray/scene/ray_list_file.h"
+#include "relray/scene/formats/ray_list_file.h"
 
 #include <cmath>
 #include <fstream>

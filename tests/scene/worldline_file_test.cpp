@@ -1,7 +1,7 @@
 // The relray-worldline/1 reader: the example file against the closed form it was written
 // from, a round trip of hyperbolic motion to rapidity 50 through text, and every kind of
 // bad file as a one-line error naming the file and the line.
-#include "relray/scene/worldline_file.h"
+#include "relray/scene/formats/worldline_file.h"
 
 #include <cmath>
 #include <cstdio>

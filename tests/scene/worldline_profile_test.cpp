@@ -1,7 +1,7 @@
 // The worldline profile reader (units, defaults, the velocity syntax, errors with file and
 // JSON path) and the worldline writer (round trip through the strict reader, atomic write).
-#include "relray/scene/worldline_file.h"
-#include "relray/scene/worldline_profile.h"
+#include "relray/scene/formats/worldline_file.h"
+#include "relray/scene/formats/worldline_profile.h"
 
 #include <cmath>
 #include <filesystem>

@@ -36,7 +36,7 @@
 namespace relray::relativity {
 
 // Thrown for rows that do not make a worldline; the message names the row (0-based) and
-// what was expected. The file reader (scene/worldline_file.h) reports file and line instead.
+// what was expected. The file reader (scene/formats/worldline_file.h) reports file and line instead.
 class WorldlineError : public std::invalid_argument {
 public:
   using std::invalid_argument::invalid_argument;

@@ -14,7 +14,7 @@
 
 #include "relray/render/prepared_scene.h"
 #include "relray/render/ray_query.h"
-#include "relray/scene/ray_list_file.h"
+#include "relray/scene/formats/ray_list_file.h"
 #include "relray/spectral/observation.h"
 
 #include <memory>

@@ -1,7 +1,7 @@
 // Writing `relray-worldline/1` CSV files (worldline_file.h; docs/worldlines.md).
 #include "relray/relativity/acceleration_profile.h"
+#include "relray/scene/formats/worldline_file.h"
 #include "relray/scene/limits.h"
-#include "relray/scene/worldline_file.h"
 #include "relray/util/atomic_file.h"
 #include "relray/util/memory_limit.h"
 

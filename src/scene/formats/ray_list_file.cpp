@@ -1,4 +1,4 @@
-#include "relray/scene/ray_list_file.h"
+#include "relray/scene/formats/ray_list_file.h"
 
 #include "relray/scene/limits.h"
 

@@ -1,12 +1,12 @@
 // The `relray-worldline-profile/1` reader (worldline_profile.h), built from the scene
 // loader's validating JSON readers (json_reader.h): unread keys are errors.
-#include "relray/scene/worldline_profile.h"
+#include "relray/scene/formats/worldline_profile.h"
 
+#include "../json/json_text.h"
+#include "../sections.h"
 #include "relray/relativity/units.h"
 #include "relray/scene/limits.h"
 #include "relray/util/text_file.h"
-#include "sections.h"
-#include "json/json_text.h"
 
 #include <cmath>
 #include <fstream>

@@ -1,4 +1,4 @@
-#include "relray/scene/spectrum_table.h"
+#include "relray/scene/formats/spectrum_table.h"
 
 #include "csv_text.h"
 #include "relray/util/text_file.h"

@@ -1,4 +1,4 @@
-#include "relray/scene/worldline_file.h"
+#include "relray/scene/formats/worldline_file.h"
 
 #include "relray/scene/limits.h"
 #include "relray/util/sha256.h"
