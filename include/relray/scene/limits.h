@@ -33,15 +33,13 @@ inline constexpr double kMaxTemperature = 1e12;
 // Illuminance (lux), emitter and background scales: a sanity bound that keeps the
 // spectral weights' products finite.
 inline constexpr double kMaxScale = 1e30;
-
-} // namespace relray::scene
-
 // Planes per scene: each is intersected analytically by every ray, beside the BVH, so
 // their number multiplies the cost of every ray (render time stays linear in
 // pixels x spp x lights only with a bounded count).
 inline constexpr int kMaxPlanes = 64;
-
 // Bytes of a scene or worldline file. Reading stops here instead of running out of memory
 // (a scene named /dev/zero, or a wrong file); the parsed JSON needs several times its text,
 // so 256 MiB of text (some 5 million inline mesh triangles) is already a large machine.
 inline constexpr std::uint64_t kMaxInputFileBytes = 256ull << 20;
+
+} // namespace relray::scene
