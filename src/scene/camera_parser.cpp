@@ -3,13 +3,24 @@
 
 #include "relray/scene/limits.h"
 
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <iterator>
 
 namespace relray::scene::detail {
 
-namespace {
+void replace_speed_keys(const std::string& parent_path, const std::string& key, const Json& value,
+                        Json& parent) {
+  if (parent_path != "camera.velocity" ||
+      std::find(std::begin(kSpeedKeys), std::end(kSpeedKeys), key) == std::end(kSpeedKeys))
+    return;
+  for (const char* k : kSpeedKeys)
+    if (key != k) parent.erase(k);
+  if (key == "proper_velocity" && value.is_array()) parent.erase("direction");
+}
 
+namespace {
 
 // "beta, gamma, rapidity, proper_velocity".
 std::string speed_key_list() {
@@ -88,8 +99,8 @@ CameraDesc parse_camera(const Context& ctx, const Json& v, const std::string& pa
     // Always the full sky: a field of view would be ignored, so it is an error.
     for (const char* k : {"fov_deg", "fov_axis"})
       if (r.has(k))
-        ctx.fail(r.path_of(k), "the equirect camera always covers the full sky (360 x 180 deg); remove " +
-                                   std::string(k));
+        ctx.fail(r.path_of(k),
+                 "the equirect camera always covers the full sky (360 x 180 deg); remove " + std::string(k));
   } else if (cam.model == "fisheye") {
     // Equidistant: up to the whole sphere (360 deg) across the inscribed circle.
     cam.fov_deg = r.number("fov_deg", Range{0.0, 360.0, true, false}, 180.0);

@@ -25,22 +25,6 @@ using detail::Json;
 
 constexpr const char* kFormat = "relray-scene/1";
 
-// The format key is checked before anything else, so that a JSON file that is not a
-// scene at all gets that message instead of a list of unknown keys.
-void check_format(const detail::Context& ctx, detail::ObjectReader& r) {
-  const Json* f = r.find("format");
-  if (!f)
-    ctx.fail("format",
-             std::string("missing required key (expected \"") + kFormat + "\"; is this a relray scene?)");
-  const std::string format = detail::read_string(ctx, *f, "format");
-  if (format.rfind("relray-scene/", 0) == 0 && format != kFormat)
-    ctx.fail("format",
-             "unsupported format version \"" + format + "\"; this relray reads \"" + kFormat + "\"");
-  if (format != kFormat)
-    ctx.fail("format", std::string("expected \"") + kFormat + "\", got " +
-                           Json(format).dump(-1, ' ', false, Json::error_handler_t::replace));
-}
-
 // The JSON document costs far more memory than its text: each value is a 16-byte node,
 // and arrays and objects add their element storage and the allocator's overhead (about 100
 // bytes per value measured for a mesh's index arrays, relray info under /usr/bin/time).
@@ -149,14 +133,14 @@ Scene build_scene(const std::string& text, const std::string& name, const std::f
   }
   std::vector<detail::AppliedOverride> applied;
   for (const std::string& o : overrides)
-    applied.push_back(detail::apply_override(root, o, name));
+    applied.push_back(detail::apply_override(root, o, name, detail::replace_speed_keys));
 
   detail::Context ctx(name, applied, base_dir);
   if (packed) ctx.set_inline_meshes(&meshes);
   if (!root.is_object())
     ctx.fail("", "expected a JSON object (a relray scene), got " + detail::describe_value(root));
   detail::ObjectReader r(ctx, root, "");
-  check_format(ctx, r);
+  detail::check_format_key(ctx, r, kFormat, "a relray scene", true);
   Scene scene;
   scene.overrides = overrides;
   scene.source_json = detail::compact_scene_json(root, packed ? &meshes : nullptr);

@@ -28,9 +28,14 @@ SpectrumDesc parse_spectrum(const Context& ctx, const Json& v, const std::string
 // camera_parser.cpp
 CameraDesc parse_camera(const Context& ctx, const Json& v, const std::string& path);
 relativity::Velocity parse_velocity(const Context& ctx, const Json& v, const std::string& path);
-// A velocity's speed keys: exactly one is given (and a --set of one replaces the others,
-// json_text.cpp).
+// A velocity's speed keys: exactly one is given (and a --set of one replaces the others:
+// replace_speed_keys).
 inline constexpr std::array<const char*, 4> kSpeedKeys = {"beta", "gamma", "rapidity", "proper_velocity"};
+// The --set hook of apply_override (json/json_text.h): setting one of camera.velocity's
+// speed keys removes the other speed keys, and a vector proper_velocity also removes the
+// direction (the vector carries it).
+void replace_speed_keys(const std::string& parent_path, const std::string& key, const Json& value,
+                        Json& parent);
 
 // lighting_parser.cpp
 std::vector<LightDesc> parse_lights(const Context& ctx, const Json& v, const std::string& path);

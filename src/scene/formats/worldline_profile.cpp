@@ -132,14 +132,7 @@ WorldlineProfile build(const std::string& text, const std::string& name) {
   if (!root.is_object())
     ctx.fail("", "expected a JSON object (a relray worldline profile), got " + detail::describe_value(root));
   ObjectReader r(ctx, root, "");
-  const Json* f = r.find("format");
-  if (!f)
-    ctx.fail("format", std::string("missing required key (expected \"") + kWorldlineProfileFormat +
-                           "\"; is this a relray worldline profile?)");
-  const std::string format = detail::read_string(ctx, *f, "format");
-  if (format != kWorldlineProfileFormat)
-    ctx.fail("format",
-             std::string("expected \"") + kWorldlineProfileFormat + "\", got " + Json(format).dump());
+  detail::check_format_key(ctx, r, kWorldlineProfileFormat, "a relray worldline profile", false);
 
   Units u;
   if (const Json* un = r.find("units")) u.si = detail::read_choice(ctx, *un, "units", {"c=1", "SI"}) == "SI";

@@ -364,4 +364,19 @@ glm::dvec3 ObjectReader::direction(const std::string& key, std::optional<glm::dv
   return fallback.value_or(kNoVector);
 }
 
+void check_format_key(const Context& ctx, ObjectReader& r, const std::string& expected,
+                      const std::string& kind, bool name_other_versions) {
+  const Json* f = r.find("format");
+  if (!f) ctx.fail("format", "missing required key (expected \"" + expected + "\"; is this " + kind + "?)");
+  const std::string format = read_string(ctx, *f, "format");
+  const std::string family = expected.substr(0, expected.rfind('/') + 1);
+  if (name_other_versions && format.rfind(family, 0) == 0 && format != expected)
+    ctx.fail("format",
+             "unsupported format version \"" + format + "\"; this relray reads \"" + expected + "\"");
+  // A --set value may be any bytes: replaced, not thrown on, if it is not UTF-8.
+  if (format != expected)
+    ctx.fail("format", "expected \"" + expected + "\", got " +
+                           Json(format).dump(-1, ' ', false, Json::error_handler_t::replace));
+}
+
 } // namespace relray::scene::detail

@@ -169,6 +169,14 @@ private:
   std::optional<std::pair<std::string, std::string>> missing_; // first missing key, expectation
 };
 
+// The document's "format" key, checked before any other key so that a JSON file of another
+// kind gets that message instead of a list of unknown keys. `kind` names what `expected`
+// is for the missing-key hint ("a relray scene"). With `name_other_versions`, a value of
+// the same family (up to the last '/' of `expected`, e.g. "relray-scene/2") is reported as
+// an unsupported version.
+void check_format_key(const Context& ctx, ObjectReader& r, const std::string& expected,
+                      const std::string& kind, bool name_other_versions);
+
 // Expectation texts shared by readers and the "missing required key" messages.
 std::string expect_number(const Range& range);
 std::string expect_integer(long long lo, long long hi);

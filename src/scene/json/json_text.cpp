@@ -1,7 +1,5 @@
 #include "json_text.h"
 
-#include "../sections.h"
-
 #include <algorithm>
 #include <cstddef>
 #include <variant>
@@ -191,7 +189,8 @@ Json parse_json_text(const std::string& text, const std::string& file) {
                    ": JSON syntax error: " + builder.error_what);
 }
 
-AppliedOverride apply_override(Json& root, const std::string& text, const std::string& file) {
+AppliedOverride apply_override(Json& root, const std::string& text, const std::string& file,
+                               const OverrideHook& before_set) {
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos) override_error(file, text, "expected path=value");
   const std::string path_text = text.substr(0, eq);
@@ -225,12 +224,7 @@ AppliedOverride apply_override(Json& root, const std::string& text, const std::s
         override_error(file, text,
                        (path.empty() ? "(top level)" : path) + " is " + describe_value(*node) +
                            ", not an object, so it has no key \"" + *key + "\"");
-      if (last && path == "camera.velocity" &&
-          std::find(std::begin(kSpeedKeys), std::end(kSpeedKeys), *key) != std::end(kSpeedKeys)) {
-        for (const char* k : kSpeedKeys)
-          if (*key != k) node->erase(k);
-        if (*key == "proper_velocity" && value.is_array()) node->erase("direction");
-      }
+      if (last && before_set) before_set(path, *key, value, *node);
       path = key_path(path, *key);
       node = &(*node)[*key];
     } else {

@@ -3,6 +3,7 @@
 
 #include "json_reader.h"
 
+#include <functional>
 #include <string>
 
 namespace relray::scene::detail {
@@ -12,12 +13,18 @@ namespace relray::scene::detail {
 // `file` and the line and column, or the JSON path for a duplicate key.
 Json parse_json_text(const std::string& text, const std::string& file);
 
+// Called just before an override sets `key` of the object `parent`, whose JSON path is
+// `parent_path`, to `value`: the format's own rules for keys that replace one another
+// (the scene loader's replace_speed_keys, sections.h), which this generic code does not know.
+using OverrideHook = std::function<void(const std::string& parent_path, const std::string& key,
+                                        const Json& value, Json& parent)>;
+
 // Applies one "path=value" override (the CLI's --set) to `root` and returns its
 // canonical path (for error attribution). The value is parsed as JSON and, failing that,
 // taken as a string. Missing parent objects are created; an array index must exist.
-// Setting one of camera.velocity's speed keys removes the other speed keys, and a
-// vector proper_velocity also removes the direction (the vector carries it).
-AppliedOverride apply_override(Json& root, const std::string& text, const std::string& file);
+// `before_set`, when given, sees the last key before it is set.
+AppliedOverride apply_override(Json& root, const std::string& text, const std::string& file,
+                               const OverrideHook& before_set = {});
 
 // Numeric arrays with more numbers than this are summarised in compact_scene_json.
 inline constexpr long long kMaxInlineNumbers = 64;
