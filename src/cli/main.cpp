@@ -5,7 +5,7 @@
 #include "display_command.h"
 #include "export_command.h"
 #include "info_command.h"
-#include "relray/scene/message_text.h"
+#include "relray/util/message_text.h"
 #include "render_command.h"
 #include "spectrum_command.h"
 #include "trace_command.h"

@@ -12,8 +12,8 @@
 #include "relray/render/prepared_scene.h"
 #include "relray/render/render_plan.h"
 #include "relray/render/renderer.h"
-#include "relray/scene/message_text.h"
 #include "relray/scene/scene_loader.h"
+#include "relray/util/message_text.h"
 
 #include <cstdio>
 #include <filesystem>

@@ -2,8 +2,8 @@
 
 #include "arguments.h"
 
-#include "relray/scene/message_text.h"
 #include "relray/scene/scene_loader.h"
+#include "relray/util/message_text.h"
 
 #include <cstdio>
 

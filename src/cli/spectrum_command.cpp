@@ -2,11 +2,11 @@
 
 #include "relray/io/display.h"
 #include "relray/render/shading.h"
-#include "relray/scene/atomic_file.h"
-#include "relray/scene/message_text.h"
 #include "relray/scene/spectrum_json.h"
 #include "relray/spectral/cmf.h"
 #include "relray/spectral/colour.h"
+#include "relray/util/atomic_file.h"
+#include "relray/util/message_text.h"
 
 #include <algorithm>
 #include <cctype>
