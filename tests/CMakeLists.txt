@@ -44,3 +44,10 @@ endif()
 add_test(NAME SlurmFrames.RealJobArrayOnLocalhost
   COMMAND bash ${PROJECT_SOURCE_DIR}/tools/slurm-check.sh --relray $<TARGET_FILE:relray>)
 set_tests_properties(SlurmFrames.RealJobArrayOnLocalhost PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The commands of README.md and docs/tutorial.md, run as written in a scratch folder, with
+# the files they write and the scene files the tutorial shows checked (tools/doc-commands.py
+# states the convention; docs/development.md).
+add_test(NAME docs.commands
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/doc-commands.py --build ${CMAKE_BINARY_DIR})
+set_tests_properties(docs.commands PROPERTIES TIMEOUT 600)
