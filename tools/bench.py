@@ -27,6 +27,7 @@ import time
 
 
 def speed(exe, reps, cli):
+    load0 = os.getloadavg()
     out = subprocess.run([exe, "--benchmark_filter=BM_Speed", "--benchmark_format=json",
                           f"--benchmark_repetitions={reps}", "--benchmark_enable_random_interleaving=true"],
                          check=True, capture_output=True, text=True).stdout
@@ -52,6 +53,43 @@ def speed(exe, reps, cli):
         print(f"{k:36s} {med[k]:8.2f} {min(v):6.2f} {max(v):6.2f} {len(v):3d}")
     print()
     report(med, extra, paired)
+    speed_table(med, extra, paired, reps, load0, os.getloadavg())
+
+
+def speed_table(med, extra, paired, reps, load0, load1):
+    # The same figures as one markdown table (docs/benchmarks.md), with the machine and its
+    # load (1-minute load average before and after the benchmark run).
+    print()
+    print(f"Machine: {machine()}; load average {load0[0]:.2f} before, {load1[0]:.2f} after (1-minute); "
+          f"medians of {reps} interleaved repetitions, Mrays/s unless stated.")
+    print()
+    print("| 1920x1080, 1 spp | default scene | 1M triangles |")
+    print("|---|---|---|")
+    cols = (0, 1)
+    g = lambda k: [med.get(k.format(m=m)) for m in cols]
+    def row(label, vals, fmt="{:.2f}"):
+        print(f"| {label} | " + " | ".join(fmt.format(v) if v is not None else "" for v in vals) + " |")
+    e = [extra.get(f"BM_SpeedRelrayFull/{m}/1", {}) for m in cols]
+    print("| rays (primary + shadow) | " + " | ".join(f"{int(x.get('primary', 0))} + {int(x.get('shadow', 0))}" for x in e) + " |")
+    width = int(e[0].get("packet_width", 0))
+    row("(a) Embree alone, single rays", g("BM_SpeedBaselineSingle/{m}"))
+    pk = [max(med.get(f"BM_SpeedBaselinePacket16/{m}", 0), med.get(f"BM_SpeedBaselinePacket8/{m}", 0)) for m in cols]
+    row(f"(a) Embree alone, packets of {width}", pk)
+    row("(b) relray, effects off, 1 thread", g("BM_SpeedRelrayEffectsOff/{m}/1"))
+    row("(c) relray, full, 1 thread", g("BM_SpeedRelrayFull/{m}/1"))
+    c1, c2 = g("BM_SpeedRelrayFull/{m}/1"), g("BM_SpeedRelrayFull/{m}/2")
+    print("| (c) relray, full, 2 threads | " + " | ".join(f"{b:.2f} (x{b / a:.2f})" for a, b in zip(c1, c2)) + " |")
+    a1, b1 = g("BM_SpeedBaselineSingle/{m}"), g("BM_SpeedRelrayEffectsOff/{m}/1")
+    row("c / a (single rays)", [c / a for c, a in zip(c1, a1)])
+    row(f"c / a (packets of {width})", [c / a for c, a in zip(c1, pk)])
+    row("time c / b", [b / c for b, c in zip(b1, c1)], "{:.3f}")
+    if all(m in paired for m in cols):
+        ca = [[p[0] for p in paired[m]] for m in cols]
+        cb = [[p[1] for p in paired[m]] for m in cols]
+        print("| c / a (single rays), paired | " + " | ".join(
+            f"{statistics.median(v):.2f} ({min(v):.2f}-{max(v):.2f})" for v in ca) + " |")
+        print("| time c / b, paired | " + " | ".join(
+            f"{statistics.median(v):.3f} ({min(v):.3f}-{max(v):.3f})" for v in cb) + " |")
 
 
 def report(med, extra, paired):

@@ -14,7 +14,10 @@
 #   that are already complete).
 # e.g.   sbatch --array=0-7 tools/slurm-frames.sh --frames 0:72 scenes/fig8_accelerating.json \
 #            --worldline scenes/fig8_worldline.csv --fps 8 -o out/fig8.%04d.exr
-#   (the 73 frames 0 to 72 that the worldline holds at 8 frames per unit of tau). A task
+#   (the 73 frames 0 to 72 that the worldline holds at 8 frames per unit of tau: task 0
+#   writes out/fig8.0000.exr to out/fig8.0008.exr, ..., task 7 out/fig8.0063.exr to
+#   out/fig8.0072.exr, each task's output going to relray-frames-<job id>_<task id>.log,
+#   run from the repository root after the README's build). A task
 #   starts in the folder sbatch was run from, so relative names resolve there: on a cluster
 #   of several nodes that folder, the inputs and the output folder must be shared by all.
 # tools/slurm-check.sh runs this script under a real one-node Slurm; the set-up for a
