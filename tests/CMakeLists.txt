@@ -47,7 +47,11 @@ set_tests_properties(SlurmFrames.RealJobArrayOnLocalhost PROPERTIES SKIP_RETURN_
 
 # The commands of README.md and docs/tutorial.md, run as written in a scratch folder, with
 # the files they write and the scene files the tutorial shows checked (tools/doc-commands.py
-# states the convention; docs/development.md).
-add_test(NAME docs.commands
-  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/doc-commands.py --build ${CMAKE_BINARY_DIR})
-set_tests_properties(docs.commands PROPERTIES TIMEOUT 600)
+# states the convention; docs/development.md). Not in the sanitizer build: its renders and
+# its video repeat what the end-to-end tests run sanitized (as FramesToVideo.* is left out
+# there), and the release build of the README's test command runs it.
+if(NOT RELRAY_SANITIZE)
+  add_test(NAME docs.commands
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/doc-commands.py --build ${CMAKE_BINARY_DIR})
+  set_tests_properties(docs.commands PROPERTIES TIMEOUT 600)
+endif()
