@@ -54,3 +54,14 @@ add_test(NAME PlotScripts.SpectrumCsvAndConvergencePlots
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/tmp/plot_check)
 set_tests_properties(PlotScripts.SpectrumCsvAndConvergencePlots PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
   ENVIRONMENT MPLBACKEND=Agg)
+
+# The commands of README.md and docs/tutorial.md, run as written in a scratch folder, with
+# the files they write and the scene files the tutorial shows checked (tools/doc-commands.py
+# states the convention; docs/development.md). Not in the sanitizer build: its renders and
+# its video repeat what the end-to-end tests run sanitized (as FramesToVideo.* is left out
+# there), and the release build of the README's test command runs it.
+if(NOT RELRAY_SANITIZE)
+  add_test(NAME docs.commands
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/doc-commands.py --build ${CMAKE_BINARY_DIR})
+  set_tests_properties(docs.commands PROPERTIES TIMEOUT 600)
+endif()
