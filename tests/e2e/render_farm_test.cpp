@@ -1,7 +1,7 @@
 // The render-farm and video tools of tools/ run as a user runs them: the Slurm array script
-// (its tasks simulated by setting the variables Slurm sets), the GNU parallel line of the
-// README with tools/frame-ranges.sh, and tools/frames-to-video.sh (ffmpeg, oiiotool). The
-// frames of the split runs must equal those of one run byte for byte.
+// (its tasks simulated by setting the variables Slurm sets), the GNU parallel line of
+// docs/worldlines.md with tools/frame-ranges.sh, and tools/frames-to-video.sh (ffmpeg,
+// oiiotool). The frames of the split runs must equal those of one run byte for byte.
 #include "e2e_util.h"
 
 #include <algorithm>
@@ -85,7 +85,7 @@ TEST(RenderFarm, FrameRangesSplitsContiguously) {
     EXPECT_EQ(run_command("bash " + kSource + "/tools/frame-ranges.sh " + bad).exit_code, 1) << bad;
 }
 
-// The README's GNU parallel line, with this test's scene arguments.
+// docs/worldlines.md's GNU parallel line, with this test's scene arguments.
 TEST(RenderFarm, GnuParallelChunksEqualOneRun) {
   if (!have("parallel")) GTEST_SKIP() << "GNU parallel is not installed (tools/install-deps.sh installs it)";
   const auto ref = one_run("farm_parallel");
