@@ -169,20 +169,17 @@ struct FrameContext {
   // pixel-centre AOVs. The samples go to the integrator in batches (primary and shadow
   // rays in Embree packets) and are added to each pixel in sample order, as one ray at a
   // time would add them. Writes only the tile's pixels, so tiles can run in any order.
-  TileReach tile(int x0, int y0, int x1, int y1, std::uint64_t seed, const ReplicatedPattern& sampler,
-                 Counters& c, Batch& b) const {
+  TileReach tile(int x0, int y0, int x1, int y1, PixelSampler& sampler, Counters& c, Batch& b) const {
     const bool centre_ray = film.needs_centre_ray();
-    const std::uint32_t per_replica = sampler.size(), spp = per_replica * sampler.replicas();
+    const std::uint32_t spp = sampler.spp();
     const CryptomatteFilm* crypto = film.cryptomatte();
-    if (spp == 1 && !centre_ray && !crypto) return tile_one_sample(x0, y0, x1, y1, seed, c, b);
+    if (spp == 1 && !centre_ray && !crypto) return tile_one_sample(x0, y0, x1, y1, sampler, c, b);
     CryptoPixel ids; // with Cryptomatte: the pixel's sample ids
     const int tw = x1 - x0;
     const std::uint32_t npix = std::uint32_t(tw * (y1 - y0));
     std::uint32_t next_pixel = 0, next_sample = 0; // where the next batch starts
-    std::uint32_t replica = 0, local = 0;          // next_sample's replica and index in it
     int px = x0, py = y0;                          // next_pixel's coordinates
     PixelEstimate e;                               // of the pixel being added to
-    std::uint32_t pattern = 0, scramble = 0;       // the pixel's pattern, its current replica's scramble
     while (next_pixel < npix) {
       if (stopped()) {
         // The pixel under way keeps the samples it has (its mean is theirs; render_frame
@@ -202,25 +199,14 @@ struct FrameContext {
       b.fx.clear();
       b.fy.clear();
       while (next_pixel < npix && b.entries.size() < kBatch) {
-        if (next_sample == 0) {
-          const size_t p = size_t(py) * size_t(film.width()) + size_t(px);
-          pattern = pixel_pattern(seed, p);
-        }
-        if (local == 0) scramble = replica_pattern(pattern, replica); // once per replica
-        const glm::dvec2 u = sampler.sample_scrambled(local, scramble);
-        b.fx.push_back(px + u.x);
-        b.fy.push_back(py + u.y);
-        const bool replica_end = local + 1 == per_replica;
-        b.entries.push_back({std::uint32_t(px), std::uint32_t(py), next_sample + 1 == spp, replica_end});
-        if (replica_end) {
-          local = 0;
-          ++replica;
-        } else {
-          ++local;
-        }
+        if (next_sample == 0) sampler.start_pixel(px, py); // (a pixel may span batches)
+        const glm::dvec2 f = sampler.film_point(next_sample);
+        b.fx.push_back(f.x);
+        b.fy.push_back(f.y);
+        b.entries.push_back(
+            {std::uint32_t(px), std::uint32_t(py), next_sample + 1 == spp, sampler.replica_end(next_sample)});
         if (++next_sample == spp) {
           next_sample = 0;
-          replica = 0;
           ++next_pixel;
           if (++px == x1) {
             px = x0;
@@ -256,11 +242,10 @@ struct FrameContext {
   // tile() at one sample per pixel without centre-ray AOVs: the same pixels, with the
   // batch's pixels implicit (whole tile rows, kBatch / tile width at a time) and each pixel's
   // sample added and committed at once.
-  TileReach tile_one_sample(int x0, int y0, int x1, int y1, std::uint64_t seed, Counters& c, Batch& b) const {
+  TileReach tile_one_sample(int x0, int y0, int x1, int y1, PixelSampler& sampler, Counters& c,
+                            Batch& b) const {
     const int tw = x1 - x0;
     const int rows = std::max(1, int(kBatch) / tw);
-    const size_t W = size_t(film.width());
-    const CmjPattern cmj(1);
     for (int yb = y0; yb < y1; yb += rows) {
       if (stopped()) {
         const std::uint32_t done = std::uint32_t(yb - y0) * std::uint32_t(tw);
@@ -274,10 +259,10 @@ struct FrameContext {
       size_t i = 0;
       for (int y = yb; y < ye; ++y)
         for (int x = x0; x < x1; ++x, ++i) {
-          const size_t p = size_t(y) * W + size_t(x);
-          const glm::dvec2 u = cmj.sample(0, pixel_pattern(seed, p));
-          b.fx[i] = x + u.x;
-          b.fy[i] = y + u.y;
+          sampler.start_pixel(x, y);
+          const glm::dvec2 f = sampler.film_point(0);
+          b.fx[i] = f.x;
+          b.fy[i] = f.y;
         }
       shade_points(c, b);
       i = 0;
@@ -298,10 +283,9 @@ struct FrameContext {
   // One pixel, one ray at a time, with a spectral image only (it needs each sample's terms,
   // not only their XYZ). The box-filtered mean of spp samples, its standard error, and the
   // pixel-centre AOVs. Writes only this pixel, so tiles can run in any order.
-  std::uint32_t pixel(int x, int y, std::uint64_t seed, const ReplicatedPattern& sampler, Counters& c) const {
-    const std::uint32_t spp = sampler.size() * sampler.replicas();
-    const size_t p = size_t(y) * size_t(film.width()) + size_t(x);
-    const std::uint32_t pattern = pixel_pattern(seed, p);
+  std::uint32_t pixel(int x, int y, PixelSampler& sampler, Counters& c) const {
+    const std::uint32_t spp = sampler.spp();
+    sampler.start_pixel(x, y);
     PixelEstimate e;
     // The samples' spectral radiance, summed over the same samples.
     const SpectralFilm* sf = film.spectral();
@@ -311,9 +295,9 @@ struct FrameContext {
     std::uint32_t s = 0;
     for (; s < spp; ++s) {
       if (s % kBatch == 0 && stopped()) break; // as often as the batched loop looks
-      const glm::dvec2 u = sampler.sample(s, pattern);
-      const bool replica_end = (s + 1) % sampler.size() == 0;
-      const std::optional<glm::dvec3> d = projection.direction(x + u.x, y + u.y);
+      const glm::dvec2 f = sampler.film_point(s);
+      const bool replica_end = sampler.replica_end(s);
+      const std::optional<glm::dvec3> d = projection.direction(f.x, f.y);
       if (!d) { // no ray through this film point: black, and counted out of the coverage
         film.add_no_ray(e);
         if (replica_end) film.end_replica(e);
@@ -341,7 +325,7 @@ struct FrameContext {
     CentreSample cs;
     if (film.needs_centre_ray()) centre(x, y, cs, c);
     film.commit(x, y, e, cs, &spectrum_sum);
-    if (crypto) crypto->commit(p, px);
+    if (crypto) crypto->commit(size_t(y) * size_t(film.width()) + size_t(x), px);
     return s;
   }
 
@@ -390,7 +374,8 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
                          moving && (fx.doppler || fx.searchlight),
                          opt.control};
 
-  const ReplicatedPattern sampler(opt.spp, opt.replicas);
+  // Copied per task (it keeps the pixel's scrambles): the points depend only on the pixel.
+  const PixelSampler sampler(opt.spp, opt.replicas, opt.seed, film.width());
   const int W = film.width(), H = film.height();
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
   // More threads than cores only oversubscribe; TBB would refuse the extra workers anyway.
@@ -407,6 +392,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
       Counters c;
+      PixelSampler pixel_sampler = sampler;
       thread_local FrameContext::Batch batch; // reused across tiles and frames
       for (int tile = r.begin(); tile != r.end(); ++tile) {
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
@@ -424,7 +410,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
               ctx.commit_empty(x0, y0, x1, i, npix);
               break;
             }
-            const std::uint32_t got = ctx.pixel(x0 + int(i % tw), y0 + int(i / tw), opt.seed, sampler, c);
+            const std::uint32_t got = ctx.pixel(x0 + int(i % tw), y0 + int(i / tw), pixel_sampler, c);
             if (got < opt.spp) { // stopped during the pixel
               reach = {i, got};
               ctx.commit_empty(x0, y0, x1, i + 1, npix);
@@ -432,7 +418,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
             }
           }
         } else {
-          reach = ctx.tile(x0, y0, x1, y1, opt.seed, sampler, c, batch);
+          reach = ctx.tile(x0, y0, x1, y1, pixel_sampler, c, batch);
         }
         if (!reaches.empty()) reaches[size_t(tile)] = reach;
         rendered += reach.full_pixels;

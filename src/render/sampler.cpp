@@ -5,11 +5,6 @@
 
 namespace relray::render {
 
-double uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
-  const std::uint64_t h = mix64(mix64(mix64(mix64(seed) ^ a) ^ b) ^ c);
-  return double(h >> 11) * 0x1.0p-53; // 53 random bits: exactly representable, < 1
-}
-
 namespace {
 // Kensler's hash-based permutation of [0, l) with cycle walking (section 3 of the
 // paper): a bijection chosen by `p`, evaluated without storing the permutation.

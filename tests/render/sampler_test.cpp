@@ -10,21 +10,6 @@
 namespace relray::render {
 namespace {
 
-TEST(Sampler, UniformIsDeterministicAndInRange) {
-  EXPECT_EQ(uniform(1, 2, 3, 4), uniform(1, 2, 3, 4));
-  EXPECT_NE(uniform(1, 2, 3, 4), uniform(2, 2, 3, 4));
-  double mean = 0.0;
-  const int n = 100000;
-  for (int i = 0; i < n; ++i) {
-    const double u = uniform(9, std::uint64_t(i), 0, 0);
-    ASSERT_GE(u, 0.0);
-    ASSERT_LT(u, 1.0);
-    mean += u;
-  }
-  // Mean of n uniforms: 0.5 with standard deviation 1/sqrt(12 n) ~ 0.0009; 5 sigma.
-  EXPECT_NEAR(mean / n, 0.5, 0.0046);
-}
-
 TEST(Sampler, CmjIsStratifiedForAnyCount) {
   for (std::uint32_t n : {1u, 2u, 3u, 4u, 5u, 7u, 16u, 17u, 63u, 64u, 100u}) {
     const std::uint32_t m = std::max<std::uint32_t>(1, std::uint32_t(std::sqrt(double(n))));
@@ -74,19 +59,23 @@ TEST(Sampler, ReplicaCountDividesTheSamples) {
 // Each replica is a whole CMJ pattern of spp / K points (stratified on its own), replica 0
 // is the pixel's plain pattern, and the replicas' scrambles differ.
 TEST(Sampler, ReplicasAreStratifiedPatternsOfTheirOwn) {
-  const std::uint32_t spp = 64, pattern = 0xabcdef;
-  const ReplicatedPattern rp(spp, 4);
-  ASSERT_EQ(rp.replicas(), 4u);
-  ASSERT_EQ(rp.size(), 16u);
+  const std::uint32_t spp = 64;
+  const int width = 10, x = 3, y = 2;
+  PixelSampler ps(spp, 4, 7, width);
+  ASSERT_EQ(ps.replicas(), 4u);
+  ASSERT_EQ(ps.replica_size(), 16u);
+  ASSERT_EQ(ps.spp(), spp);
+  ps.start_pixel(x, y);
+  const std::uint32_t pattern = ps.pattern();
+  EXPECT_EQ(pattern, pixel_pattern(7, std::uint64_t(y * width + x)));
   std::set<std::uint32_t> scrambles;
   for (std::uint32_t r = 0; r < 4; ++r) {
     scrambles.insert(replica_pattern(pattern, r));
     std::set<std::uint32_t> ys;
     for (std::uint32_t j = 0; j < 16; ++j) {
-      const glm::dvec2 p = rp.sample(r, j, pattern);
-      EXPECT_EQ(p, rp.sample(r * 16 + j, pattern));
-      EXPECT_EQ(p, cmj_sample(j, 16, replica_pattern(pattern, r)));
-      EXPECT_EQ(p, rp.sample_scrambled(j, replica_pattern(pattern, r)));
+      const glm::dvec2 p = cmj_sample(j, 16, replica_pattern(pattern, r));
+      EXPECT_EQ(ps.film_point(r * 16 + j), glm::dvec2(x, y) + p);
+      EXPECT_EQ(ps.replica_end(r * 16 + j), j == 15);
       ys.insert(std::uint32_t(p.y * 16));
     }
     EXPECT_EQ(ys.size(), 16u) << "replica " << r;
@@ -94,25 +83,41 @@ TEST(Sampler, ReplicasAreStratifiedPatternsOfTheirOwn) {
   EXPECT_EQ(scrambles.size(), 4u);
   EXPECT_EQ(replica_pattern(pattern, 0), pattern);
   // One replica is the plain pattern of all spp points.
-  const ReplicatedPattern one(spp, 1);
+  PixelSampler one(spp, 1, 7, width);
+  one.start_pixel(x, y);
   for (std::uint32_t s = 0; s < spp; ++s)
-    EXPECT_EQ(one.sample(s, pattern), cmj_sample(s, spp, pattern));
+    EXPECT_EQ(one.film_point(s), glm::dvec2(x, y) + cmj_sample(s, spp, pattern));
+}
+
+// A film point is a function of (seed, pixel, sample) alone: taken in any order, after any
+// other pixel, it is the same point.
+TEST(Sampler, FilmPointsDoNotDependOnTheOrderAsked) {
+  PixelSampler in_order(24, 4, 11, 8), shuffled(24, 4, 11, 8);
+  in_order.start_pixel(5, 1);
+  std::vector<glm::dvec2> points;
+  for (std::uint32_t s = 0; s < 24; ++s)
+    points.push_back(in_order.film_point(s));
+  shuffled.start_pixel(2, 0);
+  (void)shuffled.film_point(17);
+  shuffled.start_pixel(5, 1);
+  for (std::uint32_t s : {23u, 0u, 7u, 6u, 12u, 5u, 18u, 1u})
+    EXPECT_EQ(shuffled.film_point(s), points[s]) << s;
 }
 
 // The replica means of a pixel are independent: over many pixels the correlation of
 // replica 0's and replica 1's means of a function with an edge is near 0 (replicas that
 // reused one scramble would correlate perfectly).
 TEST(Sampler, ReplicaMeansAreUncorrelated) {
-  const ReplicatedPattern rp(16, 4);
+  const int pixels = 20000;
+  PixelSampler ps(16, 4, 7, pixels);
   const auto f = [](glm::dvec2 p) { return p.x + p.y * p.y > 0.7 ? 1.0 : 0.0; }; // an edge
   double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-  const int pixels = 20000;
   for (int px = 0; px < pixels; ++px) {
-    const std::uint32_t pattern = pixel_pattern(7, std::uint64_t(px));
+    ps.start_pixel(px, 0);
     double m[2] = {0, 0};
     for (std::uint32_t r = 0; r < 2; ++r)
       for (std::uint32_t j = 0; j < 4; ++j)
-        m[r] += f(rp.sample(r, j, pattern)) / 4.0;
+        m[r] += f(ps.film_point(r * 4 + j) - glm::dvec2(px, 0)) / 4.0;
     sa += m[0], sb += m[1], saa += m[0] * m[0], sbb += m[1] * m[1], sab += m[0] * m[1];
   }
   const double n = pixels, cov = sab / n - sa / n * sb / n;

@@ -70,7 +70,7 @@ const AovSpec& aov_spec(scene::Aov aov);
 std::vector<const AovSpec*> aov_specs(const std::vector<scene::Aov>& keys);
 
 // One pixel's estimate: the sum of its finite samples' RGB, and the spread of its replica
-// means (sampler.h, ReplicatedPattern: the spp samples are `replicas` independently
+// means (sampler.h, PixelSampler: the spp samples are `replicas` independently
 // scrambled CMJ patterns). The variance of the pixel mean is the sample variance of the K
 // replica means over K: unbiased, where a per-sample variance overstates the error of
 // stratified samples (docs/outputs.md, "Error estimate"). The luminance's variance comes

@@ -21,21 +21,18 @@ inline std::uint64_t mix64(std::uint64_t x) {
 inline std::uint32_t pixel_pattern(std::uint64_t seed, std::uint64_t p) {
   return std::uint32_t(mix64(seed ^ mix64(p)));
 }
-// Uniform double in [0, 1) from (seed, a, b, c).
-double uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c);
-
 // Sample s of n of a correlated multi-jittered pattern in [0, 1)^2 (Kensler 2013,
 // "Correlated Multi-Jittered Sampling"): stratified in x and y jointly and in each
 // dimension on its own, for any n. `pattern` selects an independent scramble.
 glm::dvec2 cmj_sample(std::uint32_t s, std::uint32_t n, std::uint32_t pattern);
 
-// The same pattern with its grid (m columns, k rows, from n) worked out once, for the
-// render loop: sample(s, pattern) == cmj_sample(s, n, pattern), bit for bit.
 // The jitter of sample s in a pattern scrambled by p: 53 hashed bits, in [0, 1).
 inline double cmj_jitter(std::uint32_t s, std::uint32_t p) {
   return double(mix64((std::uint64_t(p) << 32) | s) >> 11) * 0x1.0p-53;
 }
 
+// The same pattern with its grid (m columns, k rows, from n) worked out once, for the
+// render loop: sample(s, pattern) == cmj_sample(s, n, pattern), bit for bit.
 class CmjPattern {
 public:
   explicit CmjPattern(std::uint32_t n);
@@ -65,35 +62,58 @@ inline std::uint32_t replica_pattern(std::uint32_t pattern, std::uint32_t r) {
   return r == 0 ? pattern : std::uint32_t(mix64((std::uint64_t(pattern) << 32) ^ (0x5bd1e995ull + r)) >> 32);
 }
 
-// A pixel's spp film points as `replicas` independently scrambled CMJ patterns of
-// spp / replicas points each (sample s belongs to replica s / size()). Each replica's mean
-// is an unbiased estimate of the pixel's integral, independent of the others', so the
-// spread of the replica means gives the variance of the pixel mean without the bias a
-// per-sample variance has under stratification (which overstates it: stratified samples
-// are not independent).
-class ReplicatedPattern {
+// A pixel's spp film points (pbrt's sampler shape: start a pixel, then ask for its samples
+// by index), as `replicas` independently scrambled CMJ patterns of spp / replicas points
+// each (sample s belongs to replica s / replica_size()). Each replica's mean is an unbiased
+// estimate of the pixel's integral, independent of the others', so the spread of the
+// replica means gives the variance of the pixel mean without the bias a per-sample
+// variance has under stratification (which overstates it: stratified samples are not
+// independent). Every point is a pure function of (seed, pixel, sample); the object only
+// keeps the pixel's scrambles between calls. Header-inline, one per thread: the render
+// loop takes every sample from it.
+class PixelSampler {
 public:
-  ReplicatedPattern(std::uint32_t spp, std::uint32_t replicas)
-      : replicas_(replica_count(spp, replicas)), size_(spp / replicas_), cmj_(size_) {}
+  // `width`: the film's, for the pixel index p = y * width + x of pixel_pattern.
+  PixelSampler(std::uint32_t spp, std::uint32_t replicas, std::uint64_t seed, int width)
+      : seed_(seed), width_(std::uint64_t(width)), replicas_(replica_count(spp, replicas)),
+        size_(spp / replicas_), cmj_(size_) {}
+  std::uint32_t spp() const { return size_ * replicas_; }
   std::uint32_t replicas() const { return replicas_; }
-  std::uint32_t size() const { return size_; } // film points per replica
-  // Sample `local` of replica r of the pixel whose pattern is `pattern`.
-  glm::dvec2 sample(std::uint32_t r, std::uint32_t local, std::uint32_t pattern) const {
-    return sample_scrambled(local, replica_pattern(pattern, r));
+  std::uint32_t replica_size() const { return size_; } // film points per replica
+
+  // Makes (x, y) the pixel whose samples film_point gives.
+  void start_pixel(int x, int y) {
+    x_ = x;
+    y_ = y;
+    pattern_ = pixel_pattern(seed_, std::uint64_t(y) * width_ + std::uint64_t(x));
+    first_ = 0;
+    scramble_ = replica_pattern(pattern_, 0);
   }
-  // The same with the replica's scramble, replica_pattern(pattern, r), worked out once
-  // (the render loop takes every sample of a replica in a row).
-  glm::dvec2 sample_scrambled(std::uint32_t local, std::uint32_t scramble) const {
-    return cmj_.sample(local, scramble);
+  // Sample s of the pixel: a film point in [x, x + 1) x [y, y + 1). Any s < spp in any
+  // order; the render loops take them in order, so the replica's scramble is worked out
+  // once per replica.
+  glm::dvec2 film_point(std::uint32_t s) {
+    if (s - first_ >= size_) { // another replica (unsigned: also s < first_)
+      const std::uint32_t r = s / size_;
+      first_ = r * size_;
+      scramble_ = replica_pattern(pattern_, r);
+    }
+    const glm::dvec2 u = cmj_.sample(s - first_, scramble_);
+    return {x_ + u.x, y_ + u.y};
   }
-  // Sample s of the pixel's spp (the same point as sample(s / size(), s % size(), ...)).
-  glm::dvec2 sample(std::uint32_t s, std::uint32_t pattern) const {
-    return sample(s / size_, s % size_, pattern);
-  }
+  // Whether sample s is the last of its replica (where the film closes a replica mean).
+  bool replica_end(std::uint32_t s) const { return (s + 1) % size_ == 0; }
+  // The pixel's pattern (pixel_pattern of its index), for tests.
+  std::uint32_t pattern() const { return pattern_; }
 
 private:
+  std::uint64_t seed_, width_;
   std::uint32_t replicas_, size_;
   CmjPattern cmj_;
+  int x_ = 0, y_ = 0;
+  std::uint32_t pattern_ = 0;  // the pixel's
+  std::uint32_t first_ = 0;    // the first sample of the replica scramble_ belongs to
+  std::uint32_t scramble_ = 0; // replica_pattern(pattern_, first_ / size_)
 };
 
 } // namespace relray::render
