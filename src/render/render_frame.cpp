@@ -2,12 +2,14 @@
 
 #include "relray/render/integrator.h"
 #include "relray/render/ray_query.h"
+#include "relray/render/render_plan.h"
 #include "relray/render/sampler.h"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <limits>
+#include <mutex>
 #include <span>
 #include <stdexcept>
 #include <tbb/blocked_range.h>
@@ -26,12 +28,6 @@ const CentreSample kNoCentre{}; // what a film without centre-ray AOVs commits
 struct TileReach {
   std::uint32_t full_pixels = 0;
   std::uint32_t partial_samples = 0;
-};
-
-struct Counters {
-  IntegratorCounters in;
-  std::uint64_t nonfinite = 0, clamped = 0, aberrations = 0, dopplers = 0;
-  std::uint64_t cryptomatte = 0; // samples whose primary hit went to the Cryptomatte AOVs
 };
 
 // The per-frame constants of the loop: what the plan decided, read once.
@@ -58,7 +54,7 @@ struct FrameContext {
   }
 
   // World direction and D of an S' direction, as the plan says.
-  relativity::AberratedDirection to_world(const glm::dvec3& d_obs, Counters& c) const {
+  relativity::AberratedDirection to_world(const glm::dvec3& d_obs, FrameCounters& c) const {
     if (aberrate) {
       ++c.aberrations;
       return observer.aberration().to_world(d_obs);
@@ -72,7 +68,7 @@ struct FrameContext {
 
   // The same for a batch (Aberration's batch form: the same numbers as to_world).
   void to_world(std::span<const glm::dvec3> d_obs, std::span<glm::dvec3> dir, std::span<double> D,
-                Counters& c) const {
+                FrameCounters& c) const {
     const size_t n = d_obs.size();
     if (aberrate) {
       c.aberrations += n;
@@ -91,7 +87,7 @@ struct FrameContext {
   }
 
   // Counts what Film::add_sample did with a sample.
-  static void tally(SampleFate fate, Counters& c) {
+  static void tally(SampleFate fate, FrameCounters& c) {
     if (fate == SampleFate::Clamped) ++c.clamped;   // overflowed double: at the float maximum, reported
     if (fate == SampleFate::Dropped) ++c.nonfinite; // NaN: left out of the mean, reported
   }
@@ -121,7 +117,7 @@ struct FrameContext {
   // The XYZ of the batch's film points b.fx, b.fy: their directions (one call for the
   // batch), those with a ray in S' (b.ray: its index, or -1 where no ray passes through
   // the film point), then in S with their Doppler factors, then Li over the rays.
-  void shade_points(Counters& c, Batch& b) const {
+  void shade_points(FrameCounters& c, Batch& b) const {
     const size_t ns = b.fx.size();
     b.camera.resize(ns);
     b.has_ray.resize(ns);
@@ -155,7 +151,7 @@ struct FrameContext {
   // Sample i of the batch for the Cryptomatte AOVs: its primary ray's first hit, which the
   // batch's Li left in b.scratch.hits (its object, and its material where asked).
   void crypto_sample(const CryptomatteFilm& cf, const Batch& b, size_t i, CryptoPixel& px,
-                     Counters& c) const {
+                     FrameCounters& c) const {
     ++c.cryptomatte;
     if (b.ray[i] < 0) return px.add(-1, -1);
     const geometry::Hit& h = b.scratch.hits[size_t(b.ray[i])];
@@ -169,7 +165,7 @@ struct FrameContext {
   // pixel-centre AOVs. The samples go to the integrator in batches (primary and shadow
   // rays in Embree packets) and are added to each pixel in sample order, as one ray at a
   // time would add them. Writes only the tile's pixels, so tiles can run in any order.
-  TileReach tile(int x0, int y0, int x1, int y1, PixelSampler& sampler, Counters& c, Batch& b) const {
+  TileReach tile(int x0, int y0, int x1, int y1, PixelSampler& sampler, FrameCounters& c, Batch& b) const {
     const bool centre_ray = film.needs_centre_ray();
     const std::uint32_t spp = sampler.spp();
     const CryptomatteFilm* crypto = film.cryptomatte();
@@ -242,7 +238,7 @@ struct FrameContext {
   // tile() at one sample per pixel without centre-ray AOVs: the same pixels, with the
   // batch's pixels implicit (whole tile rows, kBatch / tile width at a time) and each pixel's
   // sample added and committed at once.
-  TileReach tile_one_sample(int x0, int y0, int x1, int y1, PixelSampler& sampler, Counters& c,
+  TileReach tile_one_sample(int x0, int y0, int x1, int y1, PixelSampler& sampler, FrameCounters& c,
                             Batch& b) const {
     const int tw = x1 - x0;
     const int rows = std::max(1, int(kBatch) / tw);
@@ -283,7 +279,7 @@ struct FrameContext {
   // One pixel, one ray at a time, with a spectral image only (it needs each sample's terms,
   // not only their XYZ). The box-filtered mean of spp samples, its standard error, and the
   // pixel-centre AOVs. Writes only this pixel, so tiles can run in any order.
-  std::uint32_t pixel(int x, int y, PixelSampler& sampler, Counters& c) const {
+  std::uint32_t pixel(int x, int y, PixelSampler& sampler, FrameCounters& c) const {
     const std::uint32_t spp = sampler.spp();
     sampler.start_pixel(x, y);
     PixelEstimate e;
@@ -329,7 +325,7 @@ struct FrameContext {
     return s;
   }
 
-  void centre(int x, int y, CentreSample& cs, Counters& c) const {
+  void centre(int x, int y, CentreSample& cs, FrameCounters& c) const {
     const std::optional<glm::dvec3> d = projection.direction(x + 0.5, y + 0.5);
     if (!d) return;
     cs.has_ray = true;
@@ -363,16 +359,15 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   if (opt.spp < 1) throw std::invalid_argument("render_frame: spp must be >= 1");
   if (replica_count(opt.spp, opt.replicas) > 1 && !film.noise_estimate())
     throw std::invalid_argument("render_frame: replicas > 1 on a film made without the noise estimate");
-  const relativity::Effects& fx = scene.effects();
-  const bool moving = !observer.at_rest();
-  const FrameContext ctx{scene,
-                         observer,
-                         projection,
-                         film,
-                         Integrator(scene),
-                         moving && fx.aberration,
-                         moving && (fx.doppler || fx.searchlight),
-                         opt.control};
+  const FrameDecisions decided = decide(scene, observer); // as make_plan reports them
+  const FrameContext ctx{.scene = scene,
+                         .observer = observer,
+                         .projection = projection,
+                         .film = film,
+                         .integrator = Integrator(scene),
+                         .aberrate = decided.aberrate,
+                         .doppler_factor = decided.doppler_factor,
+                         .control = opt.control};
 
   // Copied per task (it keeps the pixel's scrambles): the points depend only on the pixel.
   const PixelSampler sampler(opt.spp, opt.replicas, opt.seed, film.width());
@@ -381,8 +376,8 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   // More threads than cores only oversubscribe; TBB would refuse the extra workers anyway.
   const int cores = tbb::this_task_arena::max_concurrency();
   const int threads = opt.threads > 0 ? std::min(opt.threads, cores) : cores;
-  std::atomic<std::uint64_t> primary{0}, shadow{0}, aov{0}, nonfinite{0}, clamped{0}, aberrations{0},
-      dopplers{0}, spectral{0}, rendered{0}, cryptomatte{0};
+  FrameCounters total; // each task's counts, added once at its end
+  std::mutex total_mutex;
   FrameControl* control = opt.control;
   // Where each tile got, kept only for a frame that can be stopped (RenderStats::samples_reached).
   std::vector<TileReach> reaches(control ? size_t(tiles_x) * size_t(tiles_y) : 0);
@@ -391,7 +386,7 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
   tbb::task_arena arena(threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
-      Counters c;
+      FrameCounters c;
       PixelSampler pixel_sampler = sampler;
       thread_local FrameContext::Batch batch; // reused across tiles and frames
       for (int tile = r.begin(); tile != r.end(); ++tile) {
@@ -421,36 +416,19 @@ RenderStats render_frame(const PreparedScene& scene, const camera::Observer& obs
           reach = ctx.tile(x0, y0, x1, y1, pixel_sampler, c, batch);
         }
         if (!reaches.empty()) reaches[size_t(tile)] = reach;
-        rendered += reach.full_pixels;
+        c.pixels += reach.full_pixels;
         if (control) control->pixels_done.fetch_add(reach.full_pixels, std::memory_order_relaxed);
       }
-      // Integer sums: the totals do not depend on how TBB split the work.
-      primary += c.in.primary;
-      shadow += c.in.shadow;
-      aov += c.in.aov;
-      spectral += c.in.spectral;
-      nonfinite += c.nonfinite;
-      clamped += c.clamped;
-      aberrations += c.aberrations;
-      dopplers += c.dopplers;
-      cryptomatte += c.cryptomatte;
+      const std::lock_guard lock(total_mutex);
+      total += c;
     });
   });
   const auto t1 = std::chrono::steady_clock::now();
 
   RenderStats st;
-  st.primary_rays = primary;
-  st.shadow_rays = shadow;
-  st.aov_rays = aov;
-  st.nonfinite_samples = nonfinite;
-  st.clamped_samples = clamped;
-  st.aberrations = aberrations;
-  st.doppler_evaluations = dopplers;
-  st.spectral_evaluations = spectral;
-  st.cryptomatte_samples = cryptomatte;
+  st.add(total);
   st.seconds = std::chrono::duration<double>(t1 - t0).count();
   st.threads = threads;
-  st.pixels_rendered = rendered;
   st.pixels_total = std::uint64_t(W) * std::uint64_t(H);
   if (st.partial()) {
     st.samples_reached.assign(size_t(st.pixels_total), 0);

@@ -5,14 +5,23 @@
 
 namespace relray::render {
 
+FrameDecisions decide(const PreparedScene& scene, const camera::Observer& observer) {
+  const relativity::Effects& fx = scene.effects();
+  FrameDecisions d;
+  d.at_rest = observer.at_rest();
+  d.aberrate = !d.at_rest && fx.aberration;
+  d.doppler_factor = !d.at_rest && (fx.doppler || fx.searchlight);
+  return d;
+}
+
 RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observer,
                      const std::vector<scene::Aov>& aovs) {
   RenderPlan p;
   const relativity::Effects& fx = scene.effects();
-  // The same decisions render_frame takes from the same objects.
-  p.at_rest = observer.at_rest();
-  p.aberrate = !p.at_rest && fx.aberration;
-  p.doppler_factor = !p.at_rest && (fx.doppler || fx.searchlight);
+  const FrameDecisions d = decide(scene, observer); // the ones render_frame runs by
+  p.at_rest = d.at_rest;
+  p.aberrate = d.aberrate;
+  p.doppler_factor = d.doppler_factor;
   p.shadow_rays = scene.casts_shadow_rays();
   p.lambert_light_pairs = scene.lambert_light_pairs();
   p.background = scene.has_background();

@@ -22,6 +22,13 @@ namespace relray::render {
 struct IntegratorCounters {
   std::uint64_t primary = 0, shadow = 0, aov = 0;
   std::uint64_t spectral = 0; // observations of a radiance term (one per emitter hit, lit light, background)
+  IntegratorCounters& operator+=(const IntegratorCounters& o) {
+    primary += o.primary;
+    shadow += o.shadow;
+    aov += o.aov;
+    spectral += o.spectral;
+    return *this;
+  }
 };
 
 // One world-frame radiance term reaching the ray, with its scalar weight (cos theta of a

@@ -10,6 +10,7 @@
 #include "relray/camera/observer.h"
 #include "relray/camera/projection.h"
 #include "relray/render/film.h"
+#include "relray/render/integrator.h"
 #include "relray/render/prepared_scene.h"
 
 #include <atomic>
@@ -41,6 +42,25 @@ struct FrameOptions {
   std::uint32_t replicas = 4;
 };
 
+// The work one thread of the tile loop counted (integer sums: the frame's totals do not
+// depend on how the tiles were split between threads).
+struct FrameCounters {
+  IntegratorCounters in;
+  std::uint64_t nonfinite = 0, clamped = 0, aberrations = 0, dopplers = 0;
+  std::uint64_t cryptomatte = 0; // samples whose primary hit went to the Cryptomatte AOVs
+  std::uint64_t pixels = 0;      // pixels rendered with all their samples
+  FrameCounters& operator+=(const FrameCounters& o) {
+    in += o.in;
+    nonfinite += o.nonfinite;
+    clamped += o.clamped;
+    aberrations += o.aberrations;
+    dopplers += o.dopplers;
+    cryptomatte += o.cryptomatte;
+    pixels += o.pixels;
+    return *this;
+  }
+};
+
 struct RenderStats {
   std::uint64_t primary_rays = 0;
   std::uint64_t shadow_rays = 0;
@@ -66,6 +86,19 @@ struct RenderStats {
   double relative_noise = -1.0;
   int threads = 0;
   std::uint64_t rays() const { return primary_rays + shadow_rays + aov_rays; }
+  // Adds a frame's counters to the counts above (every one but pixels_total).
+  void add(const FrameCounters& c) {
+    primary_rays += c.in.primary;
+    shadow_rays += c.in.shadow;
+    aov_rays += c.in.aov;
+    spectral_evaluations += c.in.spectral;
+    nonfinite_samples += c.nonfinite;
+    clamped_samples += c.clamped;
+    aberrations += c.aberrations;
+    doppler_evaluations += c.dopplers;
+    cryptomatte_samples += c.cryptomatte;
+    pixels_rendered += c.pixels;
+  }
 };
 
 // Renders into `film` (whose size must be the projection's). Fills every counter but

@@ -53,6 +53,15 @@ struct RenderPlan {
   std::string describe() const;
 };
 
+// What the observer and the scene's effect switches decide for a frame: render_frame runs
+// by it and make_plan reports it (one function, so that the two cannot disagree).
+struct FrameDecisions {
+  bool at_rest = true;         // beta = 0: no relativistic work at all
+  bool aberrate = false;       // inverse-aberrate primary rays
+  bool doppler_factor = false; // compute D per sample (needed by Doppler or searchlight)
+};
+FrameDecisions decide(const PreparedScene& scene, const camera::Observer& observer);
+
 // `aovs`: the AOVs the frame's film has (no film need exist: `relray info` plans without
 // allocating one).
 RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observer,
