@@ -1,0 +1,350 @@
+// The tile loop's per-frame state and its three loops (render_frame.cpp runs them on TBB):
+// a tile in sample batches (primary and shadow rays in Embree packets), a tile at one
+// sample per pixel, and one pixel one ray at a time (a spectral image). Internal to
+// render_frame.cpp; in a header of its own so that the loop reads apart from the frame's
+// set-up, and header-inline because it is the hot loop.
+#pragma once
+
+#include "relray/render/integrator.h"
+#include "relray/render/ray_query.h"
+#include "relray/render/render_frame.h"
+#include "relray/render/sampler.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+namespace relray::render {
+
+inline const CentreSample kNoCentre{}; // what a film without centre-ray AOVs commits
+
+// How far a tile got: its first `full_pixels` pixels (row-major) have all their samples,
+// the next one `partial_samples` (when stopped during it), the rest none.
+struct TileReach {
+  std::uint32_t full_pixels = 0;
+  std::uint32_t partial_samples = 0;
+};
+
+// The per-frame constants of the loop: what the plan decided, read once.
+struct FrameContext {
+  const PreparedScene& scene;
+  const camera::Observer& observer;
+  const camera::Projection& projection;
+  Film& film;
+  Integrator integrator;
+  bool aberrate;               // inverse-aberrate primary rays
+  bool doppler_factor;         // D per sample (Doppler or searchlight on, observer moving)
+  const FrameControl* control; // nullptr: the frame cannot be stopped
+
+  // FrameControl::stop, read between sample batches (so that a render stops within one
+  // batch of 128 samples at any spp, not after a whole tile).
+  bool stopped() const { return control && control->stop.load(std::memory_order_relaxed); }
+
+  // Commits pixels [from, npix) of the tile (row-major from x0, y0) empty: 0, alpha 0, ids 0.
+  void commit_empty(int x0, int y0, int x1, std::uint32_t from, std::uint32_t npix) const {
+    const int tw = x1 - x0;
+    for (std::uint32_t i = from; i < npix; ++i)
+      film.commit(x0 + int(i % std::uint32_t(tw)), y0 + int(i / std::uint32_t(tw)), PixelEstimate{},
+                  CentreSample{});
+  }
+
+  // World direction and D of an S' direction, as the plan says.
+  relativity::AberratedDirection to_world(const glm::dvec3& d_obs, FrameCounters& c) const {
+    if (aberrate) {
+      ++c.aberrations;
+      return observer.aberration().to_world(d_obs);
+    }
+    // Aberration off or observer at rest: the world ray is the observer ray; D is still
+    // that of the observer direction (docs/physics.md section 3).
+    if (!doppler_factor) return {d_obs, 1.0};
+    ++c.dopplers;
+    return {d_obs, observer.aberration().doppler_from_observer(d_obs)};
+  }
+
+  // The same for a batch (Aberration's batch form: the same numbers as to_world).
+  void to_world(std::span<const glm::dvec3> d_obs, std::span<glm::dvec3> dir, std::span<double> D,
+                FrameCounters& c) const {
+    const size_t n = d_obs.size();
+    if (aberrate) {
+      c.aberrations += n;
+      observer.aberration().to_world(d_obs, dir, D);
+      return;
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const relativity::AberratedDirection w = to_world(d_obs[i], c);
+      dir[i] = w.direction;
+      D[i] = w.doppler;
+    }
+  }
+
+  geometry::Ray world_ray(const glm::dvec3& d) const {
+    return {observer.position(), d, 0.0, std::numeric_limits<double>::infinity()};
+  }
+
+  // Counts what Film::add_sample did with a sample.
+  static void tally(SampleFate fate, FrameCounters& c) {
+    if (fate == SampleFate::Clamped) ++c.clamped;   // overflowed double: at the float maximum, reported
+    if (fate == SampleFate::Dropped) ++c.nonfinite; // NaN: left out of the mean, reported
+  }
+
+  // Per-thread buffers of the tile loop.
+  struct Batch {
+    struct Entry {
+      std::uint32_t x, y; // the pixel
+      bool last;          // the pixel's last sample
+      bool replica_end;   // the last sample of one of its replicas
+    };
+    std::vector<Entry> entries;
+    std::vector<double> fx, fy;    // film points
+    std::vector<std::int32_t> ray; // per film point: index into world, or -1
+    // Directions: in camera axes; those with a ray (still in camera axes, turned into S'
+    // in place by to_frame only when aberration is off); in S (unit).
+    std::vector<glm::dvec3> camera, observed, world;
+    std::vector<char> has_ray;
+    std::vector<double> doppler;
+    std::vector<glm::dvec3> xyz;
+    BatchScratch scratch;
+  };
+  // Samples per batch: enough rays for Embree's packets and the shadow-ray batch, few
+  // enough to stay in cache. A pixel with more samples than this spans batches.
+  static constexpr std::size_t kBatch = 128;
+
+  // The XYZ of the batch's film points b.fx, b.fy: their directions (one call for the
+  // batch), those with a ray in S' (b.ray: its index, or -1 where no ray passes through
+  // the film point), then in S with their Doppler factors, then Li over the rays.
+  void shade_points(FrameCounters& c, Batch& b) const {
+    const size_t ns = b.fx.size();
+    b.camera.resize(ns);
+    b.has_ray.resize(ns);
+    projection.directions(b.fx, b.fy, b.camera, b.has_ray);
+    b.ray.resize(ns);
+    size_t nr = 0;
+    for (size_t i = 0; i < ns; ++i) {
+      b.ray[i] = b.has_ray[i] ? std::int32_t(nr) : -1;
+      nr += b.has_ray[i] ? 1 : 0;
+    }
+    if (nr == ns) { // every film point has a ray (pinhole, equirect): no compaction to copy
+      std::swap(b.camera, b.observed);
+    } else {
+      b.observed.resize(nr);
+      for (size_t i = 0; i < ns; ++i)
+        if (b.ray[i] >= 0) b.observed[size_t(b.ray[i])] = b.camera[i];
+    }
+    b.world.resize(nr);
+    b.doppler.resize(nr);
+    if (aberrate) { // camera axes to S' to S in one pass (the same numbers as the two steps)
+      c.aberrations += nr;
+      observer.to_world(b.observed, b.world, b.doppler);
+    } else {
+      observer.to_frame(b.observed);
+      to_world(b.observed, b.world, b.doppler, c);
+    }
+    b.xyz.resize(nr);
+    integrator.Li(observer.position(), b.world, b.doppler, b.xyz, c.in, b.scratch);
+  }
+
+  // Sample i of the batch for the Cryptomatte AOVs: its primary ray's first hit, which the
+  // batch's Li left in b.scratch.hits (its object, and its material where asked).
+  void crypto_sample(const CryptomatteFilm& cf, const Batch& b, size_t i, CryptoPixel& px,
+                     FrameCounters& c) const {
+    ++c.cryptomatte;
+    if (b.ray[i] < 0) return px.add(-1, -1);
+    const geometry::Hit& h = b.scratch.hits[size_t(b.ray[i])];
+    px.add(h.hit ? h.object : -1, h.hit && cf.materials() ? material_of(h) : -1);
+  }
+  int material_of(const geometry::Hit& h) const {
+    return h.surface ? h.surface->material : scene.objects()[size_t(h.object)].material_at(h.position);
+  }
+
+  // One tile: every pixel's box-filtered mean of spp samples, its standard error and its
+  // pixel-centre AOVs. The samples go to the integrator in batches (primary and shadow
+  // rays in Embree packets) and are added to each pixel in sample order, as one ray at a
+  // time would add them. Writes only the tile's pixels, so tiles can run in any order.
+  TileReach tile(int x0, int y0, int x1, int y1, PixelSampler& sampler, FrameCounters& c, Batch& b) const {
+    const bool centre_ray = film.needs_centre_ray();
+    const std::uint32_t spp = sampler.spp();
+    const CryptomatteFilm* crypto = film.cryptomatte();
+    if (spp == 1 && !centre_ray && !crypto) return tile_one_sample(x0, y0, x1, y1, sampler, c, b);
+    CryptoPixel ids; // with Cryptomatte: the pixel's sample ids
+    const int tw = x1 - x0;
+    const std::uint32_t npix = std::uint32_t(tw * (y1 - y0));
+    std::uint32_t next_pixel = 0, next_sample = 0; // where the next batch starts
+    int px = x0, py = y0;                          // next_pixel's coordinates
+    PixelEstimate e;                               // of the pixel being added to
+    while (next_pixel < npix) {
+      if (stopped()) {
+        // The pixel under way keeps the samples it has (its mean is theirs; render_frame
+        // states its count), the rest of the tile is empty.
+        TileReach reach{next_pixel, next_sample};
+        if (next_sample > 0) {
+          if (crypto) crypto->commit(size_t(py) * size_t(film.width()) + size_t(px), ids);
+          CentreSample cs;
+          if (centre_ray) centre(px, py, cs, c);
+          film.commit(px, py, e, cs);
+          ++next_pixel;
+        }
+        commit_empty(x0, y0, x1, next_pixel, npix);
+        return reach;
+      }
+      b.entries.clear();
+      b.fx.clear();
+      b.fy.clear();
+      while (next_pixel < npix && b.entries.size() < kBatch) {
+        if (next_sample == 0) sampler.start_pixel(px, py); // (a pixel may span batches)
+        const glm::dvec2 f = sampler.film_point(next_sample);
+        b.fx.push_back(f.x);
+        b.fy.push_back(f.y);
+        b.entries.push_back(
+            {std::uint32_t(px), std::uint32_t(py), next_sample + 1 == spp, sampler.replica_end(next_sample)});
+        if (++next_sample == spp) {
+          next_sample = 0;
+          ++next_pixel;
+          if (++px == x1) {
+            px = x0;
+            ++py;
+          }
+        }
+      }
+      shade_points(c, b);
+      for (size_t i = 0; i < b.entries.size(); ++i) {
+        const Batch::Entry& en = b.entries[i];
+        if (b.ray[i] < 0)
+          film.add_no_ray(e);
+        else
+          tally(film.add_sample(e, b.xyz[size_t(b.ray[i])]), c);
+        if (en.replica_end) film.end_replica(e);
+        if (crypto) crypto_sample(*crypto, b, i, ids, c);
+        if (!en.last) continue;
+        const int x = int(en.x), y = int(en.y);
+        if (crypto) crypto->commit(size_t(y) * size_t(film.width()) + size_t(x), ids);
+        if (centre_ray) {
+          CentreSample cs;
+          centre(x, y, cs, c);
+          film.commit(x, y, e, cs);
+        } else {
+          film.commit(x, y, e, kNoCentre);
+        }
+        e = PixelEstimate{};
+      }
+    }
+    return {npix, 0};
+  }
+
+  // tile() at one sample per pixel without centre-ray AOVs: the same pixels, with the
+  // batch's pixels implicit (whole tile rows, kBatch / tile width at a time) and each pixel's
+  // sample added and committed at once.
+  TileReach tile_one_sample(int x0, int y0, int x1, int y1, PixelSampler& sampler, FrameCounters& c,
+                            Batch& b) const {
+    const int tw = x1 - x0;
+    const int rows = std::max(1, int(kBatch) / tw);
+    for (int yb = y0; yb < y1; yb += rows) {
+      if (stopped()) {
+        const std::uint32_t done = std::uint32_t(yb - y0) * std::uint32_t(tw);
+        commit_empty(x0, y0, x1, done, std::uint32_t(tw) * std::uint32_t(y1 - y0));
+        return {done, 0};
+      }
+      const int ye = std::min(y1, yb + rows);
+      const size_t ns = size_t(tw) * size_t(ye - yb);
+      b.fx.resize(ns);
+      b.fy.resize(ns);
+      size_t i = 0;
+      for (int y = yb; y < ye; ++y)
+        for (int x = x0; x < x1; ++x, ++i) {
+          sampler.start_pixel(x, y);
+          const glm::dvec2 f = sampler.film_point(0);
+          b.fx[i] = f.x;
+          b.fy[i] = f.y;
+        }
+      shade_points(c, b);
+      i = 0;
+      for (int y = yb; y < ye; ++y)
+        for (int x = x0; x < x1; ++x, ++i) {
+          if (b.ray[i] >= 0) {
+            tally(film.commit_only_sample(x, y, b.xyz[size_t(b.ray[i])]), c);
+          } else {
+            PixelEstimate e;
+            film.add_no_ray(e);
+            film.commit(x, y, e, kNoCentre);
+          }
+        }
+    }
+    return {std::uint32_t(tw) * std::uint32_t(y1 - y0), 0};
+  }
+
+  // One pixel, one ray at a time, with a spectral image only (it needs each sample's terms,
+  // not only their XYZ). The box-filtered mean of spp samples, its standard error, and the
+  // pixel-centre AOVs. Writes only this pixel, so tiles can run in any order.
+  std::uint32_t pixel(int x, int y, PixelSampler& sampler, FrameCounters& c) const {
+    const std::uint32_t spp = sampler.spp();
+    sampler.start_pixel(x, y);
+    PixelEstimate e;
+    // The samples' spectral radiance, summed over the same samples.
+    const SpectralFilm* sf = film.spectral();
+    std::vector<double> spectrum_sum(sf->size(), 0.0), sample;
+    const CryptomatteFilm* crypto = film.cryptomatte();
+    CryptoPixel px;
+    std::uint32_t s = 0;
+    for (; s < spp; ++s) {
+      if (s % kBatch == 0 && stopped()) break; // as often as the batched loop looks
+      const glm::dvec2 f = sampler.film_point(s);
+      const bool replica_end = sampler.replica_end(s);
+      const std::optional<glm::dvec3> d = projection.direction(f.x, f.y);
+      if (!d) { // no ray through this film point: black, and counted out of the coverage
+        film.add_no_ray(e);
+        if (replica_end) film.end_replica(e);
+        if (crypto) px.add(-1, -1);
+        continue;
+      }
+      const relativity::AberratedDirection w = to_world(observer.to_frame(*d), c);
+      // The same terms Li observes, kept so that their spectra are evaluated too
+      // (render::query_ray's code): the XYZ is Li's.
+      const ShadedRay shaded = integrator.shade(world_ray(w.direction), c.in);
+      c.in.spectral += shaded.terms.size();
+      if (crypto) {
+        ++c.cryptomatte;
+        px.add(shaded.hit.hit ? shaded.hit.object : -1, shaded.material);
+      }
+      const SampleFate fate = film.add_sample(e, observe_terms(scene, shaded, w.doppler));
+      if (fate != SampleFate::Dropped) {
+        sample.assign(sf->size(), 0.0);
+        add_observed_spectral_radiance(scene, shaded, w.doppler, sf->wavelengths_nm(), sample);
+        sf->add_sample(spectrum_sum, sample);
+      }
+      tally(fate, c);
+      if (replica_end) film.end_replica(e);
+    }
+    CentreSample cs;
+    if (film.needs_centre_ray()) centre(x, y, cs, c);
+    film.commit(x, y, e, cs, &spectrum_sum);
+    if (crypto) crypto->commit(size_t(y) * size_t(film.width()) + size_t(x), px);
+    return s;
+  }
+
+  void centre(int x, int y, CentreSample& cs, FrameCounters& c) const {
+    const std::optional<glm::dvec3> d = projection.direction(x + 0.5, y + 0.5);
+    if (!d) return;
+    cs.has_ray = true;
+    const glm::dvec3 dc = observer.to_frame(*d);
+    relativity::AberratedDirection wc = to_world(dc, c);
+    // The D AOV is the physical Doppler factor even where the effect switches leave it unused.
+    if (!doppler_factor) {
+      ++c.dopplers;
+      wc.doppler = observer.aberration().doppler_from_observer(dc);
+    }
+    cs.doppler = wc.doppler;
+    cs.world_direction = wc.direction;
+    if (!film.needs_centre_trace()) return;
+    const geometry::Hit h = integrator.first_hit(world_ray(wc.direction), c.in);
+    cs.hit = h.hit;
+    cs.depth = h.t;
+    cs.normal = h.normal;
+    cs.object = h.object;
+    if (h.hit)
+      cs.material =
+          h.surface ? h.surface->material : scene.objects()[size_t(h.object)].material_at(h.position);
+  }
+};
+
+} // namespace relray::render
