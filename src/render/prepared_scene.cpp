@@ -1,13 +1,9 @@
 #include "relray/render/prepared_scene.h"
 
-#include "relray/camera/observer.h"
-#include "relray/camera/projection.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <glm/geometric.hpp>
-#include <numbers>
 #include <stdexcept>
 
 namespace relray::render {
@@ -46,49 +42,6 @@ std::string scene_name(const scene::Scene& sc) {
 }
 
 } // namespace
-
-// The Doppler factors the camera's pixels can see. D = e^-eta + 2 sinh(eta) sin^2(alpha / 2)
-// (aberration.h, with 1 - mu' = 2 sin^2(alpha / 2)) increases with the angle alpha between
-// the viewing direction (in S') and the direction of motion n, so the view's D range is
-// D(alpha_min) .. D(alpha_max). The angles are smooth in the film point, where ln D is not
-// (near n at eta = 700 it changes by hundreds between neighbouring pixels): they are taken on
-// a 65 x 65 grid of film points, edges included, and widened by twice the largest angle
-// between grid neighbours (a film point is within a cell diagonal of a grid point), then
-// mapped to D, computed without overflow to eta = 700 (sinh(700) ~ 5e303).
-static std::pair<double, double> camera_view_doppler_range(const scene::CameraDesc& cam) {
-  if (cam.velocity.at_rest()) return {1.0, 1.0};
-  const auto projection = camera::make_projection(cam);
-  const camera::Observer observer = camera::Observer::from_camera(cam);
-  const glm::dvec3 n = cam.velocity.direction();
-  const auto angle = [](const glm::dvec3& a, const glm::dvec3& b) {
-    return 2.0 * std::asin(std::min(1.0, 0.5 * glm::length(a - b))); // stable near 0 and pi
-  };
-  constexpr int kGrid = 64;
-  double lo = INFINITY, hi = -INFINITY, step = 0.0;
-  std::vector<std::optional<glm::dvec3>> prev(kGrid + 1);
-  for (int j = 0; j <= kGrid; ++j)
-    for (int i = 0; i <= kGrid; ++i) {
-      const double x = projection->width() * double(i) / kGrid, y = projection->height() * double(j) / kGrid;
-      std::optional<glm::dvec3> d = projection->direction(x, y);
-      if (d) {
-        d = observer.to_frame(*d);
-        const double a = angle(*d, n);
-        lo = std::min(lo, a);
-        hi = std::max(hi, a);
-        if (i > 0 && prev[size_t(i - 1)]) step = std::max(step, angle(*d, *prev[size_t(i - 1)]));
-        if (j > 0 && prev[size_t(i)]) step = std::max(step, angle(*d, *prev[size_t(i)]));
-      }
-      // prev[i - 1] is this row's left neighbour, prev[i] (before this write) the row above.
-      prev[size_t(i)] = d;
-    }
-  if (!(hi >= 0.0)) return {0.0, 0.0}; // no ray at all: the whole sphere
-  const double eta = cam.velocity.rapidity();
-  const auto doppler = [eta](double alpha) {
-    const double s = std::sin(0.5 * std::clamp(alpha, 0.0, std::numbers::pi));
-    return std::exp(-eta) + 2.0 * std::sinh(eta) * (s * s);
-  };
-  return {doppler(lo - 2.0 * step), doppler(hi + 2.0 * step)};
-}
 
 bool PreparedScene::spectral_bound_covers(const relativity::Velocity& v, const glm::dvec3& forward,
                                           const glm::dvec3& up) const {
