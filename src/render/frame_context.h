@@ -152,10 +152,7 @@ struct FrameContext {
     ++c.cryptomatte;
     if (b.ray[i] < 0) return px.add(-1, -1);
     const geometry::Hit& h = b.scratch.hits[size_t(b.ray[i])];
-    px.add(h.hit ? h.object : -1, h.hit && cf.materials() ? material_of(h) : -1);
-  }
-  int material_of(const geometry::Hit& h) const {
-    return h.surface ? h.surface->material : scene.objects()[size_t(h.object)].material_at(h.position);
+    px.add(h.hit ? h.object : -1, h.hit && cf.materials() ? scene.material_at(h) : -1);
   }
 
   // One tile: every pixel's box-filtered mean of spp samples, its standard error and its
@@ -341,9 +338,7 @@ struct FrameContext {
     cs.depth = h.t;
     cs.normal = h.normal;
     cs.object = h.object;
-    if (h.hit)
-      cs.material =
-          h.surface ? h.surface->material : scene.objects()[size_t(h.object)].material_at(h.position);
+    if (h.hit) cs.material = scene.material_at(h);
   }
 };
 

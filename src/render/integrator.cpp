@@ -33,8 +33,8 @@ glm::dvec3 shadow_origin(const geometry::Hit& hit, double eps, const glm::dvec3&
   return hit.position + hit.smooth_offset + side * hit.normal;
 }
 
-// What a surface hit gives before its lights (one rule for both forms of Li and for
-// shade): the material, the per-hit reflectance of a glTF base colour, and the emission.
+// What a surface hit gives before its lights: the material, the per-hit reflectance of a
+// glTF base colour, and the emission.
 struct SurfaceAtHit {
   int material = -1;
   const PreparedMaterial* m = nullptr;
@@ -65,46 +65,66 @@ struct SurfaceAtHit {
 
 inline SurfaceAtHit surface_at(const PreparedScene& scene, const geometry::Hit& hit) {
   SurfaceAtHit s;
-  s.material =
-      hit.surface ? hit.surface->material : scene.objects()[size_t(hit.object)].material_at(hit.position);
+  s.material = scene.material_at(hit);
   s.m = &scene.shading().materials[size_t(s.material)];
   if (s.m->per_hit_reflectance || s.m->per_hit_emission) per_hit_colours(*s.m, hit, s);
   return s;
 }
 
-// The shading of a world ray (docs/physics.md section 3): calls visit(term, weight, alone)
-// for each radiance term the ray brings back; `alone` marks the single term of an
-// emitter or background, whose observation is the result as it is. One implementation
-// for Li (in the render loop, no allocation) and shade (for ray queries).
+// The shading rule of a primary ray's first hit (docs/physics.md section 3), the one rule
+// of both forms of Li and of shade. A miss: the background alone, if any. An emitter: its
+// emission alone. Otherwise a glTF emission (where it has one), then each light the shading
+// normal faces, in light order. term(t, weight, alone, rho) takes a term that counts as it
+// is (`alone`: the single term of an emitter or the background, whose observation is the
+// result as it is; rho: a per-hit reflectance, or null); lit(l, t, cos_theta, rho, from)
+// takes light l's term, which counts only where the shadow ray from `from` toward the light
+// is not blocked (the caller traces it: at once, or with the batch's). Returns the
+// material (-1 on a miss). Templates, inlined: no call per term.
+template <class Term, class Lit>
+inline int shade_hit(const PreparedScene& scene, const glm::dvec3& origin, const geometry::Hit& hit,
+                     Term&& term, Lit&& lit) {
+  const ShadingModel& shading = scene.shading();
+  if (!hit.hit) {
+    if (shading.has_background) term(shading.background, 1.0, true, nullptr);
+    return -1;
+  }
+  const SurfaceAtHit s = surface_at(scene, hit);
+  const PreparedMaterial& m = *s.m;
+  if (m.emitter) {
+    term(m.emission, 1.0, true, nullptr);
+    return s.material;
+  }
+  if (m.emits && s.emission_weight > 0.0)
+    term(m.emission, s.emission_weight, false, s.emission_rho ? &s.erho : nullptr);
+  const double eps = shadow_offset(origin, hit);
+  for (size_t l = 0; l < shading.lights.size(); ++l) {
+    const glm::dvec3& to_light = shading.lights[l].to_light;
+    const double cos_theta = glm::dot(hit.shading_normal, to_light);
+    if (cos_theta <= 0.0) continue;
+    lit(l, m.per_light[l], cos_theta, m.per_hit_reflectance ? &s.rho : nullptr,
+        shadow_origin(hit, eps, to_light));
+  }
+  return s.material;
+}
+
+// One ray at a time (Li, shade): calls visit(term, weight, alone, rho) for each radiance
+// term the ray brings back, tracing each shadow ray at once. No allocation (Li runs it in
+// the render loop's spectral-image form).
 template <class Visit>
 geometry::Hit visit_terms(const PreparedScene& scene, const geometry::Ray& ray, IntegratorCounters& c,
                           int& material, Visit&& visit) {
-  const ShadingModel& shading = scene.shading();
   ++c.primary;
   const geometry::Hit hit = scene.geometry().intersect(ray);
-  if (!hit.hit) {
-    if (shading.has_background) visit(shading.background, 1.0, true, nullptr);
-    return hit;
-  }
-  const SurfaceAtHit s = surface_at(scene, hit);
-  material = s.material;
-  const PreparedMaterial& m = *s.m;
-  if (m.emitter) {
-    visit(m.emission, 1.0, true, nullptr);
-    return hit;
-  }
-  if (m.emits && s.emission_weight > 0.0)
-    visit(m.emission, s.emission_weight, false, s.emission_rho ? &s.erho : nullptr);
-  const double eps = shadow_offset(ray.origin, hit);
-  for (size_t l = 0; l < shading.lights.size(); ++l) {
-    const double cos_theta = glm::dot(hit.shading_normal, shading.lights[l].to_light);
-    if (cos_theta <= 0.0) continue;
-    const geometry::Ray sray{shadow_origin(hit, eps, shading.lights[l].to_light), shading.lights[l].to_light,
-                             0.0, std::numeric_limits<double>::infinity()};
-    ++c.shadow;
-    if (scene.geometry().occluded(sray)) continue;
-    visit(m.per_light[l], cos_theta, false, m.per_hit_reflectance ? &s.rho : nullptr);
-  }
+  const std::vector<PreparedLight>& lights = scene.shading().lights;
+  material = shade_hit(
+      scene, ray.origin, hit, visit,
+      [&](size_t l, const RadianceTerm& t, double cos_theta, const spectral::SigmoidPolynomial* rho,
+          const glm::dvec3& from) {
+        const geometry::Ray sray{from, lights[l].to_light, 0.0, std::numeric_limits<double>::infinity()};
+        ++c.shadow;
+        if (scene.geometry().occluded(sray)) return;
+        visit(t, cos_theta, false, rho);
+      });
   return hit;
 }
 
@@ -185,47 +205,35 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
   for (std::vector<glm::dvec3>& o : b.shadow)
     o.clear();
   b.lit.clear();
-  // As visit_terms does per ray: the emitter or background alone, or the lit lights in
-  // order (their shadow rays traced together below, then summed in the same order).
+  // shade_hit per ray, as visit_terms: the terms that count as they are summed at once (the
+  // emission before the lights, the order visit_terms sums them in), the lit lights kept
+  // (their shadow rays traced together below, then summed in the same order).
   for (size_t i = 0; i < n; ++i) {
-    const geometry::Hit& hit = b.hits[i];
     xyz[i] = glm::dvec3(0.0);
-    if (!hit.hit) {
-      if (shading.has_background) {
-        ++c.spectral;
-        xyz[i] = sensor.observe(shading.background, D[i]);
-      }
-      continue;
-    }
-    const SurfaceAtHit s = surface_at(scene_, hit);
-    const PreparedMaterial& m = *s.m;
-    if (m.emitter) {
-      ++c.spectral;
-      xyz[i] = sensor.observe(m.emission, D[i]);
-      continue;
-    }
-    // The emission first, then the lit lights: the order visit_terms sums them in.
-    if (m.emits && s.emission_weight > 0.0) {
-      ++c.spectral;
-      xyz[i] = s.emission_weight * (s.emission_rho ? sensor.observe_reflected(m.emission, s.erho, D[i])
-                                                   : sensor.observe(m.emission, D[i]));
-    }
-    const double eps = shadow_offset(origin, hit);
-    for (size_t l = 0; l < nl; ++l) {
-      const double cos_theta = glm::dot(hit.shading_normal, shading.lights[l].to_light);
-      if (cos_theta <= 0.0) continue;
-      // Written field by field into the vector's own element: a Lit built on the stack and
-      // copied stalls on store forwarding (its 16-byte copies span the 8-byte stores).
-      BatchScratch::Lit& lit = b.lit.emplace_back();
-      lit.sample = std::uint32_t(i);
-      lit.light = std::uint32_t(l);
-      lit.ray = std::uint32_t(b.shadow[l].size());
-      lit.term = &m.per_light[l];
-      lit.weight = cos_theta;
-      lit.textured = m.per_hit_reflectance;
-      if (lit.textured) lit.rho = s.rho;
-      b.shadow[l].push_back(shadow_origin(hit, eps, shading.lights[l].to_light));
-    }
+    shade_hit(
+        scene_, origin, b.hits[i],
+        [&](const RadianceTerm& t, double weight, bool alone, const spectral::SigmoidPolynomial* rho) {
+          // (The sample's first term, so assigned; weight 1 alone: 1 * x is x, bit for bit.)
+          ++c.spectral;
+          if (alone)
+            xyz[i] = sensor.observe(t, D[i]);
+          else
+            xyz[i] = weight * (rho ? sensor.observe_reflected(t, *rho, D[i]) : sensor.observe(t, D[i]));
+        },
+        [&](size_t l, const RadianceTerm& t, double cos_theta, const spectral::SigmoidPolynomial* rho,
+            const glm::dvec3& from) {
+          // Written field by field into the vector's own element: a Lit built on the stack and
+          // copied stalls on store forwarding (its 16-byte copies span the 8-byte stores).
+          BatchScratch::Lit& lit = b.lit.emplace_back();
+          lit.sample = std::uint32_t(i);
+          lit.light = std::uint32_t(l);
+          lit.ray = std::uint32_t(b.shadow[l].size());
+          lit.term = &t;
+          lit.weight = cos_theta;
+          lit.textured = rho != nullptr;
+          if (rho) lit.rho = *rho;
+          b.shadow[l].push_back(from);
+        });
   }
   // Each light's shadow rays share its direction: traced together (one packet loop per
   // light), then summed in the lit order above.

@@ -6,8 +6,10 @@
 #pragma once
 
 #include "relray/geometry/embree_scene.h"
+#include "relray/geometry/ray.h"
 #include "relray/relativity/effects.h"
 #include "relray/render/shading.h"
+#include "relray/scene/mesh.h"
 #include "relray/scene/scene.h"
 #include "relray/spectral/cmf.h"
 
@@ -62,6 +64,11 @@ public:
   const geometry::SceneGeometry& geometry() const { return *geometry_; }
   const std::vector<ObjectShading>& objects() const { return objects_; }
   const relativity::Effects& effects() const { return effects_; }
+  // The material of a surface hit: its glTF primitive's, else its object's (a checkered
+  // plane's square: ObjectShading::material_at). Inline: the render loop asks per hit.
+  int material_at(const geometry::Hit& hit) const {
+    return hit.surface ? hit.surface->material : objects_[size_t(hit.object)].material_at(hit.position);
+  }
   const SceneInfo& info() const { return info_; }
   // Material names, in the order of shading().materials (for the plan's spectral lines).
   const std::vector<std::string>& material_names() const { return material_names_; }
