@@ -33,7 +33,8 @@ bool add_observed_spectral_radiance(const PreparedScene& scene, const ShadedRay&
   const relativity::Effects& fx = scene.effects();
   const spectral::SmoothTransform tr = spectral::smooth_transform(D, fx);
   // log(tr.factor) without forming the factor, which can overflow (D^-5 at D = 1e-70).
-  const double log_factor = fx.searchlight ? (fx.doppler ? -5.0 : -4.0) * std::log(D) : 0.0;
+  const int p = fx.radiance_exponent();
+  const double log_factor = p != 0 ? double(p) * std::log(D) : 0.0;
   const bool moderate = spectral::moderate_doppler(D);
   bool lines = false;
   for (const TermContribution& tc : s.terms) {

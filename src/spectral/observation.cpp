@@ -55,7 +55,7 @@ class PlanckObservation final : public Observation {
 public:
   PlanckObservation(const PlanckSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx)
       : doppler_(fx.doppler) {
-    power_ = fx.doppler ? (fx.searchlight ? 0 : 5) : (fx.searchlight ? -4 : 0);
+    power_ = fx.radiance_exponent() + (fx.doppler ? 5 : 0); // q = 5 (Effects::radiance_exponent)
     const std::vector<double>& l = q.wavelengths_m();
     for (size_t j = 0; j < l.size(); ++j) {
       // log(s 2hc^2 lambda^-5): a cold light normalised to its illuminance has a scale
@@ -135,7 +135,7 @@ public:
   PlanckTableObservation(const PlanckSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx)
       : table_(q.planck_table()), doppler_(fx.doppler), log_s_(s.log_scale()),
         log_t_(std::log(s.temperature())), inv_t_(1.0 / s.temperature()) {
-    power_ = fx.doppler ? (fx.searchlight ? 0 : 5) : (fx.searchlight ? -4 : 0);
+    power_ = fx.radiance_exponent() + (fx.doppler ? 5 : 0); // q = 5 (Effects::radiance_exponent)
   }
   // The part of the table over T' = T / D for D in [d_lo, d_hi] only (T alone without the
   // Doppler switch): a few dozen nodes for a sequence job instead of the whole T' range.
@@ -145,7 +145,7 @@ public:
                                    std::log(s.temperature()) - (fx.doppler ? std::log(d_lo) : 0.0))),
         doppler_(fx.doppler), log_s_(s.log_scale()), log_t_(std::log(s.temperature())),
         inv_t_(1.0 / s.temperature()) {
-    power_ = fx.doppler ? (fx.searchlight ? 0 : 5) : (fx.searchlight ? -4 : 0);
+    power_ = fx.radiance_exponent() + (fx.doppler ? 5 : 0); // q = 5 (Effects::radiance_exponent)
   }
   glm::dvec3 xyz(double D) const override {
     const glm::dvec3 l = log_xyz(D);
@@ -191,7 +191,7 @@ public:
     for (size_t j = 0; j < quad.wavelengths_m().size(); ++j)
       rest_ += quad.weights()[j] * s.value(quad.wavelengths_m()[j]);
     // L(lambda'/D) = D^q L(lambda') for L ~ lambda^-q.
-    power_ = (fx.doppler ? q : 0) + (fx.searchlight ? (fx.doppler ? -5 : -4) : 0);
+    power_ = fx.radiance_exponent() + (fx.doppler ? q : 0);
   }
   glm::dvec3 xyz(double D) const override { return scaled(rest_, D, power_); }
   glm::dvec3 log_xyz(double D) const override {

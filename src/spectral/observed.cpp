@@ -11,18 +11,12 @@ namespace relray::spectral {
 namespace {
 
 // The exponent p of the radiance factor D^p for smooth spectra under the switches.
-double smooth_exponent(const relativity::Effects& fx) {
-  if (fx.doppler && fx.searchlight) return -5.0;
-  if (fx.searchlight) return -4.0;
-  return 0.0;
-}
+double smooth_exponent(const relativity::Effects& fx) { return double(fx.radiance_exponent()); }
 
-// The exponent for a line's weight: D^-4 with the searchlight (D^-5 times the delta
-// function's Jacobian D when shifted), D with Doppler alone, 1 with neither.
+// The exponent for a line's weight: the delta function's Jacobian D on top when shifted
+// (q = 1): D^-4 with the searchlight, D with Doppler alone, 1 with neither.
 double line_exponent(const relativity::Effects& fx) {
-  if (fx.searchlight) return -4.0;
-  if (fx.doppler) return 1.0;
-  return 0.0;
+  return double(fx.radiance_exponent() + (fx.doppler ? 1 : 0));
 }
 
 // Per-thread buffer for the node arguments and values of direct quadrature: grown to
