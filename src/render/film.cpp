@@ -30,138 +30,103 @@ constexpr glm::dvec3 kLuminanceRow(0.2126, 0.7152, 0.0722);
 // 65504; depth and ids need float32's exactness.
 const std::vector<AovSpec>& aov_table() {
   static const std::vector<AovSpec> table = {
-      {scene::Aov::Doppler,
-       {"doppler.D"},
-       "1",
-       "Doppler factor of the pixel-centre ray (lambda_obs = D lambda_world)",
-       false,
-       false,
-       false,
-       false,
-       [](const CentreSample& c, const PixelEstimate&, int) { return c.doppler; }},
+      {.aov = scene::Aov::Doppler,
+       .channels = {"doppler.D"},
+       .unit = "1",
+       .doc = "Doppler factor of the pixel-centre ray (lambda_obs = D lambda_world)",
+       .value = [](const CentreSample& c, const PixelEstimate&, int) { return c.doppler; }},
       // D itself leaves float32 past |ln D| ~ 87 (subnormal, then 0, forward; clamped
       // backward); its logarithm, taken in double, is exact over the whole accepted range
       // (|ln D| <= 700.7 at the loader's eta cap).
-      {scene::Aov::LogDoppler,
-       {"doppler.lnD"},
-       "1",
-       "natural logarithm of the centre ray's Doppler factor, exact where D leaves float32",
-       false,
-       false,
-       false,
-       false,
-       [](const CentreSample& c, const PixelEstimate&, int) {
-         return c.has_ray ? std::log(c.doppler) : 0.0;
-       }},
-      {scene::Aov::Depth,
-       {"Z"},
-       "scene units",
-       "world-frame distance to the first hit along the centre ray (+inf = no hit)",
-       true,
-       false,
-       false,
-       false,
+      {.aov = scene::Aov::LogDoppler,
+       .channels = {"doppler.lnD"},
+       .unit = "1",
+       .doc = "natural logarithm of the centre ray's Doppler factor, exact where D leaves float32",
+       .value = [](const CentreSample& c, const PixelEstimate&,
+                   int) { return c.has_ray ? std::log(c.doppler) : 0.0; }},
+      {.aov = scene::Aov::Depth,
+       .channels = {"Z"},
+       .unit = "scene units",
+       .doc = "world-frame distance to the first hit along the centre ray (+inf = no hit)",
+       .needs_trace = true,
        // +infinity where nothing is hit, so that a depth composite puts the sky behind
        // everything (the convention of OpenEXR's deep and Z compositing: larger is farther).
-       [](const CentreSample& c, const PixelEstimate&, int) {
-         return c.hit ? c.depth : std::numeric_limits<double>::infinity();
-       }},
-      {scene::Aov::WorldDirection,
-       {"world_dir.X", "world_dir.Y", "world_dir.Z"},
-       "unit vector",
-       "world-frame centre direction",
-       false,
-       false,
-       false,
-       true,
-       [](const CentreSample& c, const PixelEstimate&, int k) { return c.world_direction[k]; }},
-      {scene::Aov::Normal,
-       {"N.X", "N.Y", "N.Z"},
-       "unit vector",
-       "world normal facing the viewer (0 = no hit)",
-       true,
-       false,
-       false,
-       true,
-       [](const CentreSample& c, const PixelEstimate&, int k) { return c.hit ? c.normal[k] : 0.0; }},
+       .value = [](const CentreSample& c, const PixelEstimate&,
+                   int) { return c.hit ? c.depth : std::numeric_limits<double>::infinity(); }},
+      {.aov = scene::Aov::WorldDirection,
+       .channels = {"world_dir.X", "world_dir.Y", "world_dir.Z"},
+       .unit = "unit vector",
+       .doc = "world-frame centre direction",
+       .half_ok = true,
+       .value = [](const CentreSample& c, const PixelEstimate&, int k) { return c.world_direction[k]; }},
+      {.aov = scene::Aov::Normal,
+       .channels = {"N.X", "N.Y", "N.Z"},
+       .unit = "unit vector",
+       .doc = "world normal facing the viewer (0 = no hit)",
+       .needs_trace = true,
+       .half_ok = true,
+       .value = [](const CentreSample& c, const PixelEstimate&, int k) { return c.hit ? c.normal[k] : 0.0; }},
       // Ids are whole numbers in FLOAT channels: 0 = no hit, otherwise 1 + the index, so that
       // a compositor's 0 is the background. At most 2^24 (kMaxExactId), where every integer is
       // a float32; the render plan refuses scenes with more objects or materials.
-      {scene::Aov::ObjectId,
-       {"object_id"},
-       "1 + index",
-       "1 + index into objects of the centre ray's first hit (0 = no hit)",
-       true,
-       false,
-       true,
-       false,
-       [](const CentreSample& c, const PixelEstimate&, int) { return c.hit ? double(c.object) + 1.0 : 0.0; }},
-      {scene::Aov::MaterialId,
-       {"material_id"},
-       "1 + index",
-       "1 + index of the hit material in the order of materials (a checker's square's own; 0 = no hit)",
-       true,
-       false,
-       true,
-       false,
-       [](const CentreSample& c, const PixelEstimate&, int) {
-         return c.hit && c.material >= 0 ? double(c.material) + 1.0 : 0.0;
-       }},
+      {.aov = scene::Aov::ObjectId,
+       .channels = {"object_id"},
+       .unit = "1 + index",
+       .doc = "1 + index into objects of the centre ray's first hit (0 = no hit)",
+       .needs_trace = true,
+       .integer = true,
+       .value = [](const CentreSample& c, const PixelEstimate&,
+                   int) { return c.hit ? double(c.object) + 1.0 : 0.0; }},
+      {.aov = scene::Aov::MaterialId,
+       .channels = {"material_id"},
+       .unit = "1 + index",
+       .doc =
+           "1 + index of the hit material in the order of materials (a checker's square's own; 0 = no hit)",
+       .needs_trace = true,
+       .integer = true,
+       .value = [](const CentreSample& c, const PixelEstimate&,
+                   int) { return c.hit && c.material >= 0 ? double(c.material) + 1.0 : 0.0; }},
       // From the spread of the replica means (sampler.h); stderr.Y from the replica means'
       // luminances (channel covariances included): the per-pixel term of the image's
       // relative_noise.
-      {scene::Aov::Stderr,
-       {"stderr.R", "stderr.G", "stderr.B", "stderr.Y"},
-       "as R, G, B; Y in cd/m^2",
-       "standard error of the pixel mean per channel, and of its luminance, from the spread of "
-       "relray:replicas "
-       "independent replica means",
-       false,
-       true,
-       false,
-       false,
-       [](const CentreSample&, const PixelEstimate& e, int k) {
-         return k < 3 ? e.standard_error()[k] : std::sqrt(e.luminance_variance());
-       }},
+      {.aov = scene::Aov::Stderr,
+       .channels = {"stderr.R", "stderr.G", "stderr.B", "stderr.Y"},
+       .unit = "as R, G, B; Y in cd/m^2",
+       .doc = "standard error of the pixel mean per channel, and of its luminance, from the spread of "
+              "relray:replicas "
+              "independent replica means",
+       .from_samples = true,
+       .value = [](const CentreSample&, const PixelEstimate& e,
+                   int k) { return k < 3 ? e.standard_error()[k] : std::sqrt(e.luminance_variance()); }},
       // The per-sample spread over sqrt(n), as if the samples were independent: stratified
       // samples are not, so this overstates the error of a pixel with an edge (by 2x at
       // 16 spp), but it cannot be fooled by replicas that agree because each drew the same
       // strata of a small feature. relray diff's per-pixel test uses it (docs/diff.md).
-      {scene::Aov::SampleStderr,
-       {"sample_stderr.R", "sample_stderr.G", "sample_stderr.B"},
-       "as R, G, B",
-       "sample standard deviation of the pixel's samples over sqrt(spp): the standard error were they "
-       "independent "
-       "(an upper bound under stratification)",
-       false,
-       true,
-       false,
-       false,
-       [](const CentreSample&, const PixelEstimate& e, int k) { return e.sample_standard_error()[k]; }},
+      {.aov = scene::Aov::SampleStderr,
+       .channels = {"sample_stderr.R", "sample_stderr.G", "sample_stderr.B"},
+       .unit = "as R, G, B",
+       .doc = "sample standard deviation of the pixel's samples over sqrt(spp): the standard error were they "
+              "independent "
+              "(an upper bound under stratification)",
+       .from_samples = true,
+       .value = [](const CentreSample&, const PixelEstimate& e,
+                   int k) { return e.sample_standard_error()[k]; }},
       // Cryptomatte (render/cryptomatte.h): no channels here, as their number follows
       // output.cryptomatte_depth; Film::add_cryptomatte adds them and the render loop
       // writes them from each sample's primary hit.
-      {scene::Aov::CryptoObject,
-       {},
-       "id, coverage",
-       "Cryptomatte of object names (CryptoObject00.R, G, B, A = id and coverage of ranks 0 and 1, "
-       "CryptoObject01 ranks 2 and 3, ...): MurmurHash3 ids, coverage the fraction of samples hitting "
-       "the object",
-       false,
-       true,
-       false,
-       false,
-       nullptr},
-      {scene::Aov::CryptoMaterial,
-       {},
-       "id, coverage",
-       "Cryptomatte of material names (CryptoMaterial00.R, G, B, A = id and coverage of ranks 0 and "
-       "1, ...), as CryptoObject",
-       false,
-       true,
-       false,
-       false,
-       nullptr},
+      {.aov = scene::Aov::CryptoObject,
+       .channels = {},
+       .unit = "id, coverage",
+       .doc = "Cryptomatte of object names (CryptoObject00.R, G, B, A = id and coverage of ranks 0 and 1, "
+              "CryptoObject01 ranks 2 and 3, ...): MurmurHash3 ids, coverage the fraction of samples hitting "
+              "the object",
+       .from_samples = true},
+      {.aov = scene::Aov::CryptoMaterial,
+       .channels = {},
+       .unit = "id, coverage",
+       .doc = "Cryptomatte of material names (CryptoMaterial00.R, G, B, A = id and coverage of ranks 0 and "
+              "1, ...), as CryptoObject",
+       .from_samples = true},
   };
   return table;
 }

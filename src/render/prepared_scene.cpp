@@ -37,10 +37,6 @@ std::vector<ObjectShading> prepare_objects(const scene::Scene& sc) {
   return out;
 }
 
-std::string scene_name(const scene::Scene& sc) {
-  return sc.file.empty() ? std::string("scene") : sc.file.string();
-}
-
 } // namespace
 
 bool PreparedScene::spectral_bound_covers(const relativity::Velocity& v, const glm::dvec3& forward,
@@ -88,6 +84,7 @@ int ObjectShading::material_at(const glm::dvec3& p) const {
 
 PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity, double job_rapidity)
     : info_{sc.file,
+            sc.display_name(),
             sc.file_sha256,
             sc.source_json,
             sc.overrides,
@@ -122,7 +119,7 @@ PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity, double
   try {
     shading_ = prepare_shading(sc, *sensor_);
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(scene_name(sc) + ": " + e.what());
+    throw std::runtime_error(sc.display_name() + ": " + e.what());
   }
   sensor_->bind(shading_);
   for (const scene::MaterialDesc& m : sc.materials)

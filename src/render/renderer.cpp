@@ -26,8 +26,7 @@ void check_stderr_aov(const std::vector<scene::Aov>& aovs, std::uint32_t spp, st
 RenderResult render_observer(const PreparedScene& scene, const camera::Observer& observer,
                              const camera::Projection& projection, const std::vector<scene::Aov>& aovs,
                              const FrameOptions& options, bool reproducible) {
-  check_stderr_aov(aovs, options.spp, options.replicas,
-                   scene.info().file.empty() ? "scene" : scene.info().file.string());
+  check_stderr_aov(aovs, options.spp, options.replicas, scene.info().display_name);
   // One replica (one sample per pixel, say) has no variance to estimate: the film leaves
   // its arrays out.
   Film film(projection.width(), projection.height(), aovs, scene.info().colorspace,
@@ -68,7 +67,7 @@ RenderResult render_observer(const PreparedScene& scene, const camera::Observer&
 RenderResult render(const scene::Scene& sc, const RenderSettings& settings) {
   // Checked before the (longer) preparation, as the loader would if it could.
   check_stderr_aov(sc.output.aovs, std::uint32_t(sc.render.spp), std::uint32_t(sc.render.replicas),
-                   sc.file.empty() ? std::string("scene") : sc.file.string());
+                   sc.display_name());
   const PreparedScene prepared(sc);
   const camera::Observer observer = camera::Observer::from_camera(sc.camera);
   const std::unique_ptr<const camera::Projection> projection = camera::make_projection(sc.camera);

@@ -44,17 +44,19 @@ struct CentreSample {
 
 struct PixelEstimate;
 
-// One row of the AOV table.
+// One row of the AOV table (film.cpp writes each with designated initializers: the flags
+// that are not false, by name).
 struct AovSpec {
   scene::Aov aov;                    // its output.aovs key: scene::to_string(aov)
   std::vector<const char*> channels; // EXR channel names (none for Cryptomatte: Film::add_cryptomatte)
   const char* unit;                  // for docs and `relray info`
   const char* doc;                   // meaning, as written into the metadata
-  bool needs_trace;                  // needs the centre ray's first hit
-  bool from_samples;                 // filled from the samples, not the centre ray
-  bool integer;                      // an id: whole numbers < 2^24, exact in a float32 channel
-  bool half_ok;                      // output.half_aovs may write it as HALF (|v| <= 1, unit vectors)
-  double (*value)(const CentreSample&, const PixelEstimate&, int k); // channel k's value (nullptr: none)
+  bool needs_trace = false;          // needs the centre ray's first hit
+  bool from_samples = false;         // filled from the samples, not the centre ray
+  bool integer = false;              // an id: whole numbers < 2^24, exact in a float32 channel
+  bool half_ok = false;              // output.half_aovs may write it as HALF (|v| <= 1, unit vectors)
+  // Channel k's value (nullptr: none).
+  double (*value)(const CentreSample&, const PixelEstimate&, int k) = nullptr;
 };
 const std::vector<AovSpec>& aov_table();
 

@@ -36,6 +36,7 @@ struct ObjectShading {
 // The scene's identity and options as they go into each frame's metadata.
 struct SceneInfo {
   std::filesystem::path file;
+  std::string display_name; // scene::Scene::display_name
   std::string file_sha256;
   std::string source_json;
   std::vector<std::string> overrides;

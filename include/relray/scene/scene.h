@@ -207,6 +207,9 @@ struct Scene {
   std::vector<MeshPtr> meshes;
   std::vector<TexturePtr> textures;
   std::vector<std::string> warnings;
+
+  // What messages call the scene: its file as given, "scene" for a scene from a string.
+  std::string display_name() const { return file.empty() ? std::string("scene") : file.string(); }
 };
 
 } // namespace relray::scene
