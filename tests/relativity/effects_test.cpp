@@ -1,8 +1,9 @@
-// Effects::radiance_exponent against what the switches mean for the radiance integrated
-// over wavelength (docs/physics.md section 3): the searchlight scales it by D^-4, nothing
-// else changes it. Observed per unit wavelength, L'(lambda') = D^p L(lambda' / D), whose
-// integral over lambda' is D^(p + 1) times the rest one when Doppler shifts the argument
-// (lambda' = D lambda) and D^p times it when not.
+// Effects::radiance_exponent against what the switches mean (docs/physics.md section 3).
+// Observed per unit wavelength, L'(lambda') = D^p L(lambda' / D) with Doppler (the
+// argument unshifted without it). The searchlight is the D^-4 of the radiance integrated
+// over wavelength, whose integral over lambda' picks up the Jacobian D of
+// lambda' = D lambda when Doppler shifts it; without the searchlight the values per unit
+// wavelength are left as they are (Doppler alone only moves the spectrum).
 #include "relray/relativity/effects.h"
 
 #include <gtest/gtest.h>
@@ -15,8 +16,10 @@ TEST(EffectSwitches, RadianceExponentGivesTheIntegratedRadianceItsSearchlightFac
     for (bool doppler : {false, true})
       for (bool searchlight : {false, true}) {
         const Effects fx{aberration, doppler, searchlight};
-        const int integrated = fx.radiance_exponent() + (doppler ? 1 : 0);
-        EXPECT_EQ(integrated, searchlight ? -4 : 0) << fx.to_string();
+        if (searchlight)
+          EXPECT_EQ(fx.radiance_exponent() + (doppler ? 1 : 0), -4) << fx.to_string();
+        else
+          EXPECT_EQ(fx.radiance_exponent(), 0) << fx.to_string();
       }
 }
 
