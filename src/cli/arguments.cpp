@@ -28,7 +28,7 @@ CLI::Validator positive_number() {
         const bool whole = !s.empty() && end == s.c_str() + s.size();
         return whole && std::isfinite(v) && v > 0.0
                    ? std::string()
-                   : "expected a finite number > 0, got '" + scene::clip_utf8(s, 40) + "'";
+                   : "expected a finite number > 0, got '" + util::clip_utf8(s, 40) + "'";
       },
       "", "positive");
 }
@@ -66,7 +66,7 @@ CLI::Validator number_in(double lo, double hi) {
         double v = 0.0;
         return whole_double(s, v) && std::isfinite(v) && v >= lo && v <= hi
                    ? std::string()
-                   : "expected a number in " + range + ", got '" + scene::clip_utf8(s, 40) + "'";
+                   : "expected a number in " + range + ", got '" + util::clip_utf8(s, 40) + "'";
       },
       "in " + range, "number_in");
 }
@@ -80,7 +80,7 @@ CLI::Validator whole_number_in(long long lo, long long hi) {
         const bool whole = !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
         return whole && v >= lo && v <= hi
                    ? std::string()
-                   : "expected a whole number in " + range + ", got '" + scene::clip_utf8(s, 40) + "'";
+                   : "expected a whole number in " + range + ", got '" + util::clip_utf8(s, 40) + "'";
       },
       "in " + range, "whole_number_in");
 }
@@ -90,7 +90,7 @@ CLI::Validator seed_value() {
       [](std::string& s) {
         const std::string expected =
             "expected a whole number from 0 to 2^64 - 1 (18446744073709551615), got '" +
-            scene::clip_utf8(s, 40) + "'";
+            util::clip_utf8(s, 40) + "'";
         if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) return expected;
         errno = 0;
         (void)std::strtoull(s.c_str(), nullptr, 10);

@@ -60,7 +60,7 @@ int run_diff(const DiffArgs& args) {
                                          "; image means against stderr (" +
                                          (r.replicas ? "replicas" : "spp") + " - 1 = " + count(r.dof_a) +
                                          ", " + count(r.dof_b) + ")" + (r.exchangeable ? "; sign test" : "");
-    std::printf("%s vs %s: %dx%d, %s\n", scene::printable(args.a).c_str(), scene::printable(args.b).c_str(),
+    std::printf("%s vs %s: %dx%d, %s\n", util::printable(args.a).c_str(), util::printable(args.b).c_str(),
                 r.width, r.height, method.c_str());
     std::printf("%-10s %13s %13s %13s %13s %13s %13s\n", "channel", "mean A", "mean B", "mean B-A", "rms B-A",
                 "max rel err", "frac > thr");
@@ -71,7 +71,7 @@ int run_diff(const DiffArgs& args) {
     if (!args.diff_image.empty()) {
       io::write_diff_image(r, args.scale, args.diff_image);
       std::printf("difference image (full colour at %g) -> %s\n", args.scale,
-                  scene::printable(args.diff_image).c_str());
+                  util::printable(args.diff_image).c_str());
     }
     return r.pass ? 0 : 1;
   } catch (const std::exception& e) {

@@ -95,7 +95,7 @@ void finish_display(const DisplayJob& job, const render::Image& rendered) {
   const render::Image image = as_rec709(rendered);
   const io::DisplayImage d = io::make_display(image, job.transform, job.settings);
   io::write_display(d, job.output, &image);
-  std::printf("%s\n", d.stats.summary(scene::printable(job.output)).c_str());
+  std::printf("%s\n", d.stats.summary(util::printable(job.output)).c_str());
 }
 
 int run_display(const DisplayArgs& a) {
@@ -103,7 +103,7 @@ int run_display(const DisplayArgs& a) {
   const render::Image image = as_rec709(io::read_exr(a.input));
   const io::DisplayImage d = io::make_display(image, job->transform, job->settings, a.input);
   io::write_display(d, job->output, &image);
-  std::printf("%s\n", d.stats.summary(scene::printable(job->output)).c_str());
+  std::printf("%s\n", d.stats.summary(util::printable(job->output)).c_str());
   return 0;
 }
 

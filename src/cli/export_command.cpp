@@ -29,7 +29,7 @@ CLI::App* add_export_subcommand(CLI::App& app, ExportArgs& a) {
               c = char(std::tolower(static_cast<unsigned char>(c)));
             return ext == ".glb" || ext == ".gltf"
                        ? std::string()
-                       : "expected a file name ending in .glb or .gltf, got " + scene::message_line(v);
+                       : "expected a file name ending in .glb or .gltf, got " + util::message_line(v);
           },
           "a .glb or .gltf file name");
   cmd->add_option("--set", a.sets, "Override a scene key: path=value; repeatable")->take_all();
@@ -50,14 +50,14 @@ int run_export(const ExportArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
     const scene::Scene sc = scene::load_scene_file(a.scene, a.sets);
     for (const std::string& w : sc.warnings)
-      std::fprintf(stderr, "relray: warning: %s\n", scene::message_line(w).c_str());
+      std::fprintf(stderr, "relray: warning: %s\n", util::message_line(w).c_str());
     const auto t1 = std::chrono::steady_clock::now();
     const io::GltfExportStats s = io::export_gltf(sc, a.output, a.options);
     const auto t2 = std::chrono::steady_clock::now();
     const auto secs = [](auto d) { return std::chrono::duration<double>(d).count(); };
     std::printf("exported %s -> %s: %zu nodes, %zu meshes, %zu primitives, %zu triangles, %zu vertices, "
                 "%zu materials, %zu lights; %zu bytes (JSON %zu, binary %zu); load %s, export %s\n",
-                scene::printable(a.scene).c_str(), scene::printable(a.output).c_str(), s.nodes, s.meshes,
+                util::printable(a.scene).c_str(), util::printable(a.output).c_str(), s.nodes, s.meshes,
                 s.primitives, s.triangles, s.vertices, s.materials, s.lights, s.file_bytes, s.json_bytes,
                 s.binary_bytes, duration_text(secs(t1 - t0)).c_str(), duration_text(secs(t2 - t1)).c_str());
     for (const std::string& n : s.notes)
@@ -66,7 +66,7 @@ int run_export(const ExportArgs& a) {
   } catch (const std::exception& e) {
     // The scene, the file system: input and runtime errors (command-line errors are
     // CLI11's, exit 2, before this runs).
-    std::fprintf(stderr, "relray: error: %s\n", scene::message_line(e.what()).c_str());
+    std::fprintf(stderr, "relray: error: %s\n", util::message_line(e.what()).c_str());
     return 1;
   }
 }

@@ -22,7 +22,7 @@ static_assert(std::atomic<render::FrameControl*>::is_always_lock_free);
 // remove_unfinished_files), write(2) and _exit(2).
 extern "C" void on_signal(int sig) {
   if (g_signal != 0) {
-    scene::remove_unfinished_files();
+    util::remove_unfinished_files();
     const char msg[] = "\nrelray: interrupted again: stopped at once, nothing written\n";
     [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
     ::_exit(128 + sig);
@@ -85,7 +85,7 @@ int finish_interrupted(render::RenderResult& r, const std::filesystem::path& exr
     write_render(r, exr, write, spectral_exr);
     std::fprintf(stderr,
                  "relray: interrupted (%s) after the render had finished: wrote the complete image -> %s\n",
-                 name.c_str(), scene::printable(exr.string()).c_str());
+                 name.c_str(), util::printable(exr.string()).c_str());
   } else if (discard || std::all_of(st.samples_reached.begin(), st.samples_reached.end(),
                                     [](std::uint32_t n) { return n == 0; })) {
     std::fprintf(stderr, "relray: interrupted (%s): %s rendered, nothing written%s\n", name.c_str(),
@@ -99,7 +99,7 @@ int finish_interrupted(render::RenderResult& r, const std::filesystem::path& exr
     std::fprintf(stderr,
                  "relray: interrupted (%s): wrote what was finished (%s; channel spp gives each pixel's), "
                  "marked partial (relray:partial) -> %s\n",
-                 name.c_str(), counts.c_str(), scene::printable(exr.string()).c_str());
+                 name.c_str(), counts.c_str(), util::printable(exr.string()).c_str());
   }
   return 128 + sig;
 }

@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
 
   // CLI11 would say "A subcommand is required" for a misspelt one.
   if (const std::string bad = relray::cli::unknown_subcommand(app, argc, argv); !bad.empty()) {
-    std::fprintf(stderr, "relray: error: %s (see relray --help)\n", relray::scene::message_line(bad).c_str());
+    std::fprintf(stderr, "relray: error: %s (see relray --help)\n", relray::util::message_line(bad).c_str());
     return 2;
   }
   try {
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // One line, like every other relray error; --help explains the options.
     std::fprintf(stderr, "relray: error: %s (see relray --help)\n",
-                 relray::scene::message_line(e.what()).c_str());
+                 relray::util::message_line(e.what()).c_str());
     return 2;
   }
   try {
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     return 2; // require_subcommand(1): not reached
   } catch (const relray::cli::UsageError& e) {
     std::fprintf(stderr, "relray: error: %s (see relray --help)\n",
-                 relray::scene::message_line(e.what()).c_str());
+                 relray::util::message_line(e.what()).c_str());
     return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr,
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const std::exception& e) {
     // One printable line, whatever the message quotes from the input (message_line).
-    std::fprintf(stderr, "relray: error: %s\n", relray::scene::message_line(e.what()).c_str());
+    std::fprintf(stderr, "relray: error: %s\n", relray::util::message_line(e.what()).c_str());
     return 1;
   }
 }

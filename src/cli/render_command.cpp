@@ -116,7 +116,7 @@ int render_image(const RenderArgs& a, const SceneOptions& o) {
     return std::filesystem::weakly_canonical(x) == std::filesystem::weakly_canonical(y);
   };
   if (!sc.output.spectral_exr.empty() && same_file(sc.output.spectral_exr, sc.output.exr))
-    throw UsageError("the spectral EXR " + scene::message_line(sc.output.spectral_exr.string()) +
+    throw UsageError("the spectral EXR " + util::message_line(sc.output.spectral_exr.string()) +
                      " is the RGB EXR's name too: give --spectral-exr (output.spectral_exr) another name");
   check_memory(sc, display.has_value()); // before anything large is allocated
   // Prepared once; each frame is one render_observer call on it (one frame today).
@@ -177,11 +177,11 @@ int render_image(const RenderArgs& a, const SceneOptions& o) {
   std::printf("rendered %dx%d, %d spp, %s, %.2f Mrays/s (%llu primary, %llu shadow), %d threads, %s -> %s\n",
               r.image.width, r.image.height, sc.render.spp, duration_text(st.seconds).c_str(), mrays,
               (unsigned long long)st.primary_rays, (unsigned long long)st.shadow_rays, st.threads, noise,
-              scene::printable(exr_shown).c_str());
+              util::printable(exr_shown).c_str());
   if (r.spectral)
     std::printf("spectral image: %zu wavelengths, %g to %g nm -> %s\n",
                 sc.output.spectral_wavelengths_nm.size(), sc.output.spectral_wavelengths_nm.front(),
-                sc.output.spectral_wavelengths_nm.back(), scene::printable(spectral_shown).c_str());
+                sc.output.spectral_wavelengths_nm.back(), util::printable(spectral_shown).c_str());
   if (st.nonfinite_samples > 0)
     std::fprintf(stderr,
                  "relray: warning: %llu samples were NaN and were left out of their pixels; see "

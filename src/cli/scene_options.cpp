@@ -28,7 +28,7 @@ scene::Scene load_scene(const SceneOptions& o) {
   scene::Scene sc = scene::load_scene_file(o.scene, overrides);
   // What a glTF loader ignored (skins, unsupported material features): one line each.
   for (const std::string& w : sc.warnings)
-    std::fprintf(stderr, "relray: warning: %s\n", scene::message_line(w).c_str());
+    std::fprintf(stderr, "relray: warning: %s\n", util::message_line(w).c_str());
   return sc;
 }
 

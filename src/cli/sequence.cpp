@@ -37,7 +37,7 @@ namespace {
 std::string checked_pattern(const std::string& p) {
   const std::regex one(R"(^[^%]*%0?[1-9]?d[^%]*$)");
   if (!std::regex_match(p, one))
-    throw UsageError("'" + scene::message_line(p) +
+    throw UsageError("'" + util::message_line(p) +
                      "': a sequence needs an output name with one frame number field, %d or " +
                      "%0Nd (N at most 9), such as out.%04d.exr");
   return p;
@@ -115,7 +115,7 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
     key = o.key_frame >= 0 ? std::int64_t(o.key_frame) : frames.worldline_last() / 2;
     if (key > frames.worldline_last())
       throw UsageError("--key-frame " + std::to_string(key) + ": the worldline " +
-                       scene::printable(o.worldline) + " has frames 0 to " +
+                       util::printable(o.worldline) + " has frames 0 to " +
                        std::to_string(frames.worldline_last()) + " at this --fps");
     std::error_code ec;
     const std::filesystem::path f = frames.file(key);
@@ -220,13 +220,13 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
         if (display) display->write(kept, k);
         if (!o.quiet)
           std::printf("frame %lld: %s is complete, skipped (--resume)\n", (long long)k,
-                      scene::printable(frames.name(k)).c_str());
+                      util::printable(frames.name(k)).c_str());
         ++done;
         continue;
       }
       // Said even with -q: a file that is there is replaced.
       std::printf("frame %lld: %s is not this frame of this job: %s; rendering it again (--resume)\n",
-                  (long long)k, scene::printable(frames.name(k)).c_str(), why.c_str());
+                  (long long)k, util::printable(frames.name(k)).c_str(), why.c_str());
       std::fflush(stdout);
     }
     relativity::WorldlineSample s;
@@ -251,8 +251,8 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
     std::printf("frame %lld (%lld/%lld), tau %.6g, beta %.9g: %s, about %s left -> %s%s\n", (long long)k,
                 (long long)done, (long long)total, tau, s.velocity.beta(),
                 duration_text(r->stats.seconds).c_str(), duration_text(left).c_str(),
-                scene::printable(frames.name(k)).c_str(),
-                display ? (" + " + scene::printable(display->name(k))).c_str() : "");
+                util::printable(frames.name(k)).c_str(),
+                display ? (" + " + util::printable(display->name(k))).c_str() : "");
     std::fflush(stdout);
   }
   // The one line -q keeps: what was written and kept, the time, and where (the pattern as
@@ -260,8 +260,8 @@ int run_sequence(const scene::Scene& sc, const SequenceOptions& o) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("sequence: %lld frames, %lld rendered, %lld kept (--resume), %s -> %s%s\n", (long long)total,
               (long long)rendered, (long long)(done - rendered), duration_text(elapsed).c_str(),
-              scene::printable(pattern).c_str(),
-              display ? (" + " + scene::printable(o.display.output)).c_str() : "");
+              util::printable(pattern).c_str(),
+              display ? (" + " + util::printable(o.display.output)).c_str() : "");
   return 0;
 }
 

@@ -43,7 +43,7 @@ SequenceDisplay::SequenceDisplay(const DisplayArgs& a, std::int64_t first, std::
   const std::regex one(R"(^([^%]*)%0?[1-9]?d([^%]*)$)");
   std::smatch m;
   if (!std::regex_match(pattern_, m, one))
-    throw UsageError("--display '" + scene::message_line(pattern_) +
+    throw UsageError("--display '" + util::message_line(pattern_) +
                      "': a sequence needs a display name with one frame number field, %d or %0Nd (N at "
                      "most 9), such as frames.%04d.png");
   io::check_display_name(file(first));
@@ -103,11 +103,11 @@ std::string SequenceDisplay::record(const std::string& worldline, const std::str
   j += "  \"worldline\": " + quoted(worldline) + ",\n";
   j += "  \"worldline_sha256\": " + quoted(worldline_sha256) + ",\n";
   j += "  \"scene_sha256\": " + quoted(scene_sha256) + "\n}\n";
-  scene::write_text_file(sidecar_, j);
+  util::write_text_file(sidecar_, j);
   char b[96];
   std::snprintf(b, sizeof b, "display: view %s, exposure EV %.4f (", settings_.view.c_str(), exposure_ev());
-  return b + source_ + ") for every frame -> " + scene::printable(pattern_) + ", recorded in " +
-         scene::printable(sidecar_name_);
+  return b + source_ + ") for every frame -> " + util::printable(pattern_) + ", recorded in " +
+         util::printable(sidecar_name_);
 }
 
 void SequenceDisplay::write(const render::Image& rendered, std::int64_t k) const {

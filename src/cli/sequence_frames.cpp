@@ -38,7 +38,7 @@ std::string count_text(double n) {
   return b;
 }
 
-std::string clipped(const std::string& s) { return scene::clip_utf8(scene::message_line(s), 60); }
+std::string clipped(const std::string& s) { return util::clip_utf8(util::message_line(s), 60); }
 
 } // namespace
 
@@ -53,7 +53,7 @@ FrameList::FrameList(const relativity::Worldline& w, const std::string& name, do
     // be 1e300, or overflow to inf), and only a product below the limit becomes an integer.
     const double product = span * fps * (1.0 + 1e-12);
     if (!(product < double(kMaxSequenceFrames)))
-      throw UsageError("--fps " + shortest(fps) + ": the worldline " + scene::printable(name) + " spans " +
+      throw UsageError("--fps " + shortest(fps) + ": the worldline " + util::printable(name) + " spans " +
                        shortest(span) + " of proper time (tau " + shortest(w.tau_begin()) + " to " +
                        shortest(w.tau_end()) + "), which at " + shortest(fps) +
                        " frames per unit of proper time makes " + count_text(std::floor(product) + 1.0) +
@@ -69,7 +69,7 @@ FrameList::FrameList(const relativity::Worldline& w, const std::string& name, do
     std::smatch m;
     if (!std::regex_match(frames, m, re) || std::stoll(m[1]) > std::stoll(m[2]))
       throw UsageError("--frames: expected A:B with whole numbers 0 <= A <= B, got '" +
-                       scene::clip_utf8(frames, 40) + "'");
+                       util::clip_utf8(frames, 40) + "'");
     first_ = std::stoll(m[1]);
     last_ = std::stoll(m[2]);
   }
@@ -79,7 +79,7 @@ FrameList::FrameList(const relativity::Worldline& w, const std::string& name, do
                              : w.tau_begin() + double(k) / fps;
     if (!(k <= worldline_last_ && t >= w.tau_begin() && t <= w.tau_end() * (1.0 + 1e-15) + 1e-300))
       throw UsageError("--frames: frame " + std::to_string(k) + " (tau " + std::to_string(t) +
-                       ") is outside the worldline " + scene::printable(name) + " (tau " +
+                       ") is outside the worldline " + util::printable(name) + " (tau " +
                        std::to_string(w.tau_begin()) + " to " + std::to_string(w.tau_end()) +
                        ", frames 0 to " + std::to_string(worldline_last_) + ")");
   }
@@ -142,7 +142,7 @@ FrameIdentity FrameIdentity::of(const scene::Scene& sc, const std::string& world
   if (sc.source_json.size() <= render::kMaxHeaderSceneJson)
     id.common.emplace_back("relray:scene_json", sc.source_json);
   else
-    id.common.emplace_back("relray:scene_json_z", scene::deflate_base64(sc.source_json));
+    id.common.emplace_back("relray:scene_json_z", util::deflate_base64(sc.source_json));
   return id;
 }
 

@@ -58,7 +58,7 @@ CLI::Validator doppler_factor() {
         if (doppler_of(s)) return std::string();
         return "expected a Doppler factor D from e^-700 (9.86e-305) to e^700 (1.01e304) (|ln D| <= 700, "
                "relray's rapidity cap), got '" +
-               scene::clip_utf8(s, 40) + "'";
+               util::clip_utf8(s, 40) + "'";
       },
       "D", "doppler");
 }
@@ -297,7 +297,7 @@ void write_csv(const PlotData& p, const scene::SpectrumDesc& desc, std::optional
       t += nm_text(Plot::nm_of(i, p.world.size())) + "," + shortest(p.world[i]) +
            (D ? "," + shortest(p.observed[i]) : std::string()) + "\n";
   }
-  scene::write_text_file(out, t);
+  util::write_text_file(out, t);
 }
 
 bool is_csv(const std::string& name) {
@@ -407,13 +407,13 @@ int run_spectrum(const SpectrumArgs& a) {
     if (is_csv(a.plot)) {
       write_csv(data, desc, D, a.reflectance, a.plot);
       std::printf("plot data: %s (draw it with tools/plot-spectrum.py %s out.png)\n",
-                  scene::printable(a.plot).c_str(), scene::printable(a.plot).c_str());
+                  util::printable(a.plot).c_str(), util::printable(a.plot).c_str());
     } else {
       write_plot(data, D, a.plot);
       // The picture has no text: the CSV and the script give axes, units and a legend.
       std::printf("plot: %s (without labels; -o NAME.csv and tools/plot-spectrum.py draw a labelled "
                   "one)\n",
-                  scene::printable(a.plot).c_str());
+                  util::printable(a.plot).c_str());
     }
   }
   return 0;

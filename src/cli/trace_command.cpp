@@ -44,7 +44,7 @@ std::vector<double> parse_wavelengths(const std::string& s) {
 }
 
 // "%.17g" (util/decimal.h: the same characters as printf, faster).
-void put(std::string& s, double v) { scene::append_g17(s, v); }
+void put(std::string& s, double v) { util::append_g17(s, v); }
 
 std::string g17(double v) {
   std::string s;
@@ -175,7 +175,7 @@ int run_trace(const TraceArgs& args) {
   watch_interrupts(&control);
   try {
     const ProgressBar bar(control, ec ? 0 : std::uint64_t(list_bytes), progress_wanted(args.quiet), "trace ");
-    scene::write_file_atomically(out, [&](scene::OutputFile& f) {
+    util::write_file_atomically(out, [&](util::OutputFile& f) {
       f.write(head);
       std::size_t next = 0;
       bool ended = false;
@@ -243,7 +243,7 @@ int run_trace(const TraceArgs& args) {
       });
       if (interrupted) throw std::runtime_error("interrupted"); // the temporary is removed
     });
-  } catch (const scene::FileError& e) {
+  } catch (const util::FileError& e) {
     watch_interrupts(nullptr);
     if (interrupted) {
       std::fprintf(stderr, "relray: interrupted (%s): nothing written\n",
@@ -258,7 +258,7 @@ int run_trace(const TraceArgs& args) {
               "within %.2g of direct quadrature%s) -> %s\n",
               (unsigned long long)count, (long long)scene::kMaxSpectralSamples, tracer.closed_form_terms(),
               tracer.smooth_terms(), tracer.error_bound(),
-              wavelengths.empty() ? "" : "; with spectral radiance", scene::printable(args.output).c_str());
+              wavelengths.empty() ? "" : "; with spectral radiance", util::printable(args.output).c_str());
   return 0;
 }
 

@@ -17,7 +17,7 @@ int aov_channels(scene::Aov a, int cryptomatte_depth) {
   return int(render::aov_spec(a).channels.size());
 }
 
-std::string gib(std::uint64_t b) { return scene::format_bytes(b); }
+std::string gib(std::uint64_t b) { return util::format_bytes(b); }
 
 } // namespace
 
@@ -60,7 +60,7 @@ std::string MemoryEstimate::describe() const {
 
 void check_memory(const scene::Scene& sc, bool display) {
   const MemoryEstimate e = estimate_memory(sc, display);
-  const scene::MemoryLimit m = scene::available_memory();
+  const util::MemoryLimit m = util::available_memory();
   if (m.bytes == 0 || e.total() <= m.bytes) return;
   const std::string name = sc.file.empty() ? std::string("scene") : sc.file.string();
   throw std::runtime_error(name + ": the render needs about " + e.describe() + ", more than the " +

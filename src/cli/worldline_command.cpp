@@ -64,8 +64,7 @@ int run_worldline(const WorldlineArgs& a) {
               "%.9g]%s; estimated error %.2g (event, relative), %.2g (four-velocity, of gamma), %.2g rad "
               "(orientation) -> %s\n",
               g.rows.size(), end.tau, v.gamma(), v.rapidity(), end.event.t, end.event.x.x, end.event.x.y,
-              end.event.x.z, si, err.event, err.velocity, err.orientation,
-              scene::printable(a.output).c_str());
+              end.event.x.z, si, err.event, err.velocity, err.orientation, util::printable(a.output).c_str());
   double far = 0.0;
   for (const auto& r : g.rows)
     far = std::max({far, std::abs(r.event.x.x), std::abs(r.event.x.y), std::abs(r.event.x.z)});

@@ -294,7 +294,7 @@ void write_display(const DisplayImage& img, const std::filesystem::path& path, c
   if (jpeg) attrs.push_back({"CompressionQuality", RelrayPluginAttribute::Int, nullptr, 95, 0.0});
   const char* format = png ? "png" : jpeg ? "jpeg" : "tiff";
   const std::string bytes = encode_image(format, img.width, img.height, img.rgb.data(), attrs);
-  write_file_atomically(path, [&](scene::OutputFile& f) { f.write(bytes); });
+  write_file_atomically(path, [&](util::OutputFile& f) { f.write(bytes); });
 }
 
 } // namespace relray::io

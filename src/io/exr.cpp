@@ -263,7 +263,7 @@ std::unique_ptr<PreparedExr> prepare_exr(const render::Image& img, const std::fi
   return p;
 }
 
-void write_prepared(scene::OutputFile& f, const PreparedExr& p, int threads) {
+void write_prepared(util::OutputFile& f, const PreparedExr& p, int threads) {
   ExrStream stream(f);
   {
     Imf::OutputFile out(stream, p.header, threads);
@@ -289,11 +289,11 @@ void write_exrs(const std::vector<std::pair<const render::Image*, std::filesyste
   const int nt = options.threads > 1 ? options.threads : 0;
   if (nt > 0 && Imf::globalThreadCount() != nt) Imf::setGlobalThreadCount(nt);
   try {
-    scene::AtomicFileSet set;
+    util::AtomicFileSet set;
     for (std::size_t i = 0; i < files.size(); ++i)
-      set.add(files[i].second, [&](scene::OutputFile& f) { write_prepared(f, *prepared[i], nt); });
+      set.add(files[i].second, [&](util::OutputFile& f) { write_prepared(f, *prepared[i], nt); });
     set.commit();
-  } catch (const scene::FileError& e) {
+  } catch (const util::FileError& e) {
     throw IoError(e.what());
   }
 }
@@ -307,7 +307,7 @@ void check_writable(const std::filesystem::path& path) {
   const fs::path parent = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   if (fs::is_directory(parent, ec)) {
     // Probe with a real file: permissions, read-only mounts and quotas all show up here.
-    const fs::path probe = scene::temp_path_for(path);
+    const fs::path probe = util::temp_path_for(path);
     const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0)
       throw IoError(path.string() + ": cannot write in " + parent.string() + ": " + std::strerror(errno));
@@ -397,7 +397,7 @@ render::Image read_exr(const std::filesystem::path& path) {
     throw IoError(path.string() + ": cannot read: " + e.what());
   } catch (const std::exception& e) {
     // Imf's messages can quote the file's bytes (an attribute name, a type): one printable line.
-    throw IoError(path.string() + ": cannot read: " + scene::message_line(e.what()));
+    throw IoError(path.string() + ": cannot read: " + util::message_line(e.what()));
   }
   return img;
 }

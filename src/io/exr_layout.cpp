@@ -51,7 +51,7 @@ public:
   // `what`, with what the core library said: escaped and clipped, as it may quote the
   // file's bytes (an attribute name that is no text).
   [[noreturn]] void fail(const std::string& what) const {
-    const std::string m = scene::message_line(message_, 60, 240);
+    const std::string m = util::message_line(message_, 60, 240);
     throw IoError(what + (m.empty() ? "" : " (OpenEXR: " + m + ")"));
   }
   void check(exr_result_t rv, const std::string& what) const {
@@ -67,7 +67,7 @@ private:
 std::string size_text(std::uint64_t bytes) {
   if (bytes < 10 * 1024) return std::to_string(bytes) + " bytes";
   if (bytes < (1u << 20)) return std::to_string(bytes / 1024) + " KiB";
-  return scene::format_bytes(bytes);
+  return util::format_bytes(bytes);
 }
 
 // Decompresses each compressed chunk (into the pipeline's own buffers; nothing is
@@ -137,10 +137,10 @@ void check_exr_layout(const std::filesystem::path& path, std::uint64_t file_size
     throw IoError("it has " + std::to_string(nch) + " channels; relray reads at most " +
                   std::to_string(scene::kMaxSpectralWavelengths + 64));
   const std::uint64_t need = std::uint64_t(w) * std::uint64_t(h) * nch * 8;
-  if (const scene::MemoryLimit m = scene::available_memory(); m.bytes > 0 && need > m.bytes)
+  if (const util::MemoryLimit m = util::available_memory(); m.bytes > 0 && need > m.bytes)
     throw IoError("reading its " + std::to_string(w) + "x" + std::to_string(h) + " pixels of " +
-                  std::to_string(nch) + " channels needs " + scene::format_bytes(need) + ", more than the " +
-                  scene::format_bytes(m.bytes) + " available (" + m.source + ")");
+                  std::to_string(nch) + " channels needs " + util::format_bytes(need) + ", more than the " +
+                  util::format_bytes(m.bytes) + " available (" + m.source + ")");
 
   // Every chunk takes 8 bytes in its part's offset table and a header in the file (8
   // bytes for a scanline block, 20 for a tile, 4 more in a multi-part file): a header

@@ -5,18 +5,18 @@
 namespace relray::io {
 
 void write_file_atomically(const std::filesystem::path& path,
-                           const std::function<void(scene::OutputFile&)>& write) {
+                           const std::function<void(util::OutputFile&)>& write) {
   try {
-    scene::write_file_atomically(path, write);
-  } catch (const scene::FileError& e) {
+    util::write_file_atomically(path, write);
+  } catch (const util::FileError& e) {
     throw IoError(e.what());
   }
 }
 
 void check_file_name_length(const std::filesystem::path& path) {
   try {
-    scene::check_file_name_length(path);
-  } catch (const scene::FileError& e) {
+    util::check_file_name_length(path);
+  } catch (const util::FileError& e) {
     throw IoError(e.what());
   }
 }

@@ -13,11 +13,11 @@
 
 namespace relray::io {
 
-// scene::write_file_atomically, throwing IoError.
+// util::write_file_atomically, throwing IoError.
 void write_file_atomically(const std::filesystem::path& path,
-                           const std::function<void(scene::OutputFile&)>& write);
+                           const std::function<void(util::OutputFile&)>& write);
 
-// scene::check_file_name_length, throwing IoError.
+// util::check_file_name_length, throwing IoError.
 void check_file_name_length(const std::filesystem::path& path);
 
 // An Imf::OStream writing to an OutputFile. OpenEXR writes its line-offset table from the
@@ -25,14 +25,14 @@ void check_file_name_length(const std::filesystem::path& path);
 // rethrow_error() can report it once the Imf::OutputFile is gone.
 class ExrStream : public Imf::OStream {
 public:
-  explicit ExrStream(scene::OutputFile& f) : Imf::OStream(f.temp_path().c_str()), f_(f) {}
+  explicit ExrStream(util::OutputFile& f) : Imf::OStream(f.temp_path().c_str()), f_(f) {}
   void write(const char c[], int n) override;
   uint64_t tellp() override { return f_.position(); }
   void seekp(uint64_t pos) override;
   void rethrow_error() const;
 
 private:
-  scene::OutputFile& f_;
+  util::OutputFile& f_;
   std::string error_;
 };
 

@@ -511,7 +511,7 @@ GltfExportStats export_gltf(const scene::Scene& scene, const std::filesystem::pa
   stats.json_bytes = json.size();
   stats.binary_bytes = bin.size();
   stats.file_bytes = bytes.size();
-  write_file_atomically(out, [&](scene::OutputFile& f) { f.write(bytes); });
+  write_file_atomically(out, [&](util::OutputFile& f) { f.write(bytes); });
   return stats;
 }
 

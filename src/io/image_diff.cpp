@@ -352,7 +352,7 @@ void write_diff_image(const DiffResult& r, double full_scale, const std::filesys
     rgb[3 * i + (v > 0 ? 0 : 2)] = level;
   }
   const std::string bytes = encode_image("png", r.width, r.height, rgb.data());
-  write_file_atomically(path, [&](scene::OutputFile& f) { f.write(bytes); });
+  write_file_atomically(path, [&](util::OutputFile& f) { f.write(bytes); });
 }
 
 } // namespace relray::io

@@ -71,7 +71,7 @@ PyObject*& warning_class() {
 
 void warn(const std::string& text) {
   py::module_::import("warnings")
-      .attr("warn")(scene::message_line(text), py::reinterpret_borrow<py::object>(warning_class()), 2);
+      .attr("warn")(util::message_line(text), py::reinterpret_borrow<py::object>(warning_class()), 2);
 }
 
 std::shared_ptr<const scene::Scene> load(const std::string& path, const std::vector<std::string>& sets) {
@@ -388,7 +388,7 @@ PYBIND11_MODULE(_core, m) {
     } catch (const py::error_already_set&) {
       throw;
     } catch (const std::runtime_error& e) {
-      PyErr_SetString(scene_error.ptr(), scene::message_line(e.what()).c_str());
+      PyErr_SetString(scene_error.ptr(), util::message_line(e.what()).c_str());
     }
   });
 

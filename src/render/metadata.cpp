@@ -112,7 +112,7 @@ std::vector<Attribute> make_metadata(const PreparedScene& scene, const camera::O
     a.push_back(Attribute::str("relray:scene_json",
                                "compressed: " + std::to_string(sc.source_json.size()) +
                                    " bytes of JSON in relray:scene_json_z (zlib, base64; docs/outputs.md)"));
-    a.push_back(Attribute::str("relray:scene_json_z", scene::deflate_base64(sc.source_json)));
+    a.push_back(Attribute::str("relray:scene_json_z", util::deflate_base64(sc.source_json)));
   }
   std::string ov;
   for (const std::string& o : sc.overrides)

@@ -358,7 +358,7 @@ private:
   const char* p_;
   const char* end_;
   std::string text_;
-  Sha256 sha_;
+  util::Sha256 sha_;
 
   bool eat(char c) {
     if (p_ < end_ && *p_ == c) {

@@ -52,10 +52,10 @@ void check_parse_memory(const std::string& text, const std::string& name,
   const std::uint64_t values = in_document + in_vectors;
   const std::uint64_t need = text.size() + 100 * in_document + vector_bytes;
   if (need < (64ull << 20)) return; // any machine relray runs on has that (and fuzzing stays fast)
-  const MemoryLimit m = available_memory();
+  const util::MemoryLimit m = util::available_memory();
   if (m.bytes > 0 && need > m.bytes)
-    throw SceneError(name + ": reading the scene needs about " + format_bytes(need) + " (" +
-                     std::to_string(values) + " JSON values), more than the " + format_bytes(m.bytes) +
+    throw SceneError(name + ": reading the scene needs about " + util::format_bytes(need) + " (" +
+                     std::to_string(values) + " JSON values), more than the " + util::format_bytes(m.bytes) +
                      " available (" + m.source + ")");
 }
 
@@ -227,7 +227,7 @@ Scene load_scene_file(const std::filesystem::path& file, const std::vector<std::
 
     Scene scene = build_scene(bytes, name, file.parent_path(), overrides);
     scene.file = file;
-    scene.file_sha256 = sha256_hex(bytes);
+    scene.file_sha256 = util::sha256_hex(bytes);
     return scene;
   });
 }

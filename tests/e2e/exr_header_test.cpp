@@ -243,13 +243,13 @@ TEST(ExrHeader, InlineMeshesAreSummarisedNotCopied) {
   EXPECT_EQ(mesh["vertices"]["elided"], "numeric array");
   EXPECT_EQ(mesh["vertices"]["length"], (n + 1) * (n + 1));
   EXPECT_EQ(mesh["vertices"]["numbers"], 3 * (n + 1) * (n + 1));
-  EXPECT_EQ(mesh["vertices"]["sha256"], scene::sha256_hex(vertices.dump()));
+  EXPECT_EQ(mesh["vertices"]["sha256"], util::sha256_hex(vertices.dump()));
   EXPECT_EQ(mesh["triangles"]["length"], 2 * n * n);
-  EXPECT_EQ(mesh["triangles"]["sha256"], scene::sha256_hex(triangles.dump()));
+  EXPECT_EQ(mesh["triangles"]["sha256"], util::sha256_hex(triangles.dump()));
   // Short arrays stay inline.
   EXPECT_EQ(got["objects"][1]["center"], nlohmann::json({0, 1, 3}));
   EXPECT_EQ(in.header().typedAttribute<Imf::StringAttribute>("relray:scene_sha256").value(),
-            scene::sha256_hex(read_bytes(file)));
+            util::sha256_hex(read_bytes(file)));
 }
 
 // A scene whose compact JSON passes 64 KiB (thousands of objects) is stored compressed,

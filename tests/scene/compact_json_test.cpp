@@ -27,7 +27,7 @@ TEST(CompactSceneJson, LongNumericArraysAreSummarisedShortOnesKept) {
   EXPECT_EQ(v["elided"], "numeric array");
   EXPECT_EQ(v["length"], 22);
   EXPECT_EQ(v["numbers"], 66);
-  EXPECT_EQ(v["sha256"], sha256_hex(fan(20)["vertices"].dump()));
+  EXPECT_EQ(v["sha256"], util::sha256_hex(fan(20)["vertices"].dump()));
   EXPECT_EQ(j["objects"][2]["triangles"], fan(20)["triangles"]); // 60 numbers: kept
   EXPECT_EQ(j["objects"][0]["center"], Json({0, 0, 5}));
 }

@@ -154,10 +154,10 @@ TEST(InlineMeshFastPath, SameNumbersBitForBitAsNlohmann) {
       for (std::size_t i = 0; i < tj.size(); ++i)
         ASSERT_EQ(obj.triangles[i], triangle_of(tj[i])) << "trial " << trial << " triangle " << i;
       // The header's summaries: nlohmann's compact text of the arrays, hashed here.
-      EXPECT_EQ(compact["objects"][o]["vertices"]["sha256"], sha256_hex(vj.dump()));
+      EXPECT_EQ(compact["objects"][o]["vertices"]["sha256"], util::sha256_hex(vj.dump()));
       EXPECT_EQ(compact["objects"][o]["vertices"]["length"], 81);
       EXPECT_EQ(compact["objects"][o]["vertices"]["numbers"], 243);
-      EXPECT_EQ(compact["objects"][o]["triangles"]["sha256"], sha256_hex(tj.dump()));
+      EXPECT_EQ(compact["objects"][o]["triangles"]["sha256"], util::sha256_hex(tj.dump()));
       EXPECT_EQ(compact["objects"][o]["triangles"]["length"], 128);
     }
     // The generic path (an override that reaches into the objects turns the fast path

@@ -64,7 +64,7 @@ TEST(SceneLoader, FullSceneFromFile) {
   const Scene s = load_scene_file(path);
 
   EXPECT_EQ(s.file, path);
-  EXPECT_EQ(s.file_sha256, sha256_hex(kFullScene));
+  EXPECT_EQ(s.file_sha256, util::sha256_hex(kFullScene));
   EXPECT_TRUE(s.overrides.empty());
   EXPECT_DOUBLE_EQ(s.length_m, 0.5);
 

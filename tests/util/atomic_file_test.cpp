@@ -9,7 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-namespace relray::scene {
+namespace relray::util {
 namespace {
 
 std::filesystem::path fresh_dir(const std::string& name) {
@@ -148,4 +148,4 @@ TEST(AtomicFile, TemporaryNamesFitTheFolderLimitForLongNames) {
 }
 
 } // namespace
-} // namespace relray::scene
+} // namespace relray::util

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 #include <stdexcept>
 
-namespace relray::scene {
+namespace relray::util {
 namespace {
 
 TEST(CompressedText, DecodesStreamsMadeByPythonZlib) {
@@ -39,4 +39,4 @@ TEST(CompressedText, RefusesWhatIsNotSuchAStream) {
 }
 
 } // namespace
-} // namespace relray::scene
+} // namespace relray::util

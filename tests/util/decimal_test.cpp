@@ -1,4 +1,4 @@
-// scene::format_g17 (util/decimal.h) prints what snprintf("%.17g") prints: over random bit
+// util::format_g17 (util/decimal.h) prints what snprintf("%.17g") prints: over random bit
 // patterns (subnormals, infinities and NaNs included), uniform values of the ranges a
 // trace prints, integers and dyadic fractions (exact ties at the 18th digit), powers of
 // ten and the ends of the fast path.
@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 #include <random>
 
-namespace relray::scene {
+namespace relray::util {
 namespace {
 
 void expect_printf(double v) {
@@ -65,4 +65,4 @@ TEST(Decimal, FormatG17IsPrintfsPercent17g) {
 }
 
 } // namespace
-} // namespace relray::scene
+} // namespace relray::util

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-namespace relray::scene {
+namespace relray::util {
 namespace {
 
 TEST(MessageText, ControlCharactersAndInvalidUtf8AreEscaped) {
@@ -50,8 +50,8 @@ TEST(MessageText, LongQuotedPartsAndLongMessagesAreBounded) {
   EXPECT_EQ(h.substr(h.size() - 4), " end");
   EXPECT_NE(h.find("[... "), std::string::npos);
   // SceneError applies it.
-  EXPECT_EQ(std::string(SceneError("a\nb").what()), "a\\nb");
+  EXPECT_EQ(std::string(scene::SceneError("a\nb").what()), "a\\nb");
 }
 
 } // namespace
-} // namespace relray::scene
+} // namespace relray::util

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-namespace relray::scene {
+namespace relray::util {
 namespace {
 
 TEST(Sha256, Abc) {
@@ -69,4 +69,4 @@ TEST(Sha256, PiecewiseUpdatesGiveTheOneShotDigest) {
 }
 
 } // namespace
-} // namespace relray::scene
+} // namespace relray::util

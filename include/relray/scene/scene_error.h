@@ -12,7 +12,7 @@ class SceneError : public std::runtime_error {
 public:
   // The message is made one printable line of bounded length (message_line): it can hold
   // strings from the scene file and the command line.
-  explicit SceneError(const std::string& message) : std::runtime_error(message_line(message)) {}
+  explicit SceneError(const std::string& message) : std::runtime_error(util::message_line(message)) {}
 };
 
 } // namespace relray::scene

@@ -109,17 +109,3 @@ int remove_stale_temporaries(const std::filesystem::path& target);
 void remove_unfinished_files() noexcept;
 
 } // namespace relray::util
-
-// These were relray::scene's before the util module was split from scene (issue 28): the
-// callers that still name them scene:: keep working. New code says util::.
-namespace relray::scene {
-using util::AtomicFileSet;
-using util::check_file_name_length;
-using util::FileError;
-using util::OutputFile;
-using util::remove_stale_temporaries;
-using util::remove_unfinished_files;
-using util::temp_path_for;
-using util::write_file_atomically;
-using util::write_text_file;
-} // namespace relray::scene

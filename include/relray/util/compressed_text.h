@@ -15,10 +15,3 @@ std::string deflate_base64(std::string_view text);
 std::string inflate_base64(std::string_view encoded);
 
 } // namespace relray::util
-
-// These were relray::scene's before the util module was split from scene (issue 28): the
-// callers that still name them scene:: keep working. New code says util::.
-namespace relray::scene {
-using util::deflate_base64;
-using util::inflate_base64;
-} // namespace relray::scene

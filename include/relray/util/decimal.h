@@ -19,10 +19,3 @@ inline void append_g17(std::string& s, double v) {
 }
 
 } // namespace relray::util
-
-// These were relray::scene's before the util module was split from scene (issue 28): the
-// callers that still name them scene:: keep working. New code says util::.
-namespace relray::scene {
-using util::append_g17;
-using util::format_g17;
-} // namespace relray::scene

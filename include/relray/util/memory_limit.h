@@ -21,11 +21,3 @@ MemoryLimit available_memory();
 std::string format_bytes(std::uint64_t bytes);
 
 } // namespace relray::util
-
-// These were relray::scene's before the util module was split from scene (issue 28): the
-// callers that still name them scene:: keep working. New code says util::.
-namespace relray::scene {
-using util::available_memory;
-using util::format_bytes;
-using util::MemoryLimit;
-} // namespace relray::scene

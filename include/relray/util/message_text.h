@@ -27,11 +27,3 @@ std::string clip_utf8(std::string_view s, std::size_t max_bytes);
 std::string message_line(std::string_view s, std::size_t max_quoted = 80, std::size_t max_total = 1000);
 
 } // namespace relray::util
-
-// These were relray::scene's before the util module was split from scene (issue 28): the
-// callers that still name them scene:: keep working. New code says util::.
-namespace relray::scene {
-using util::clip_utf8;
-using util::message_line;
-using util::printable;
-} // namespace relray::scene

@@ -29,10 +29,3 @@ private:
 };
 
 } // namespace relray::util
-
-// These were relray::scene's before the util module was split from scene (issue 28): the
-// callers that still name them scene:: keep working. New code says util::.
-namespace relray::scene {
-using util::Sha256;
-using util::sha256_hex;
-} // namespace relray::scene

@@ -15,6 +15,8 @@ inline std::string trim_csv(const std::string& s) {
 }
 
 // What was found, quoted for a one-line message: printable, at most 40 bytes.
-inline std::string shown_csv(const std::string& s) { return "'" + printable(clip_utf8(s, 40)) + "'"; }
+inline std::string shown_csv(const std::string& s) {
+  return "'" + util::printable(util::clip_utf8(s, 40)) + "'";
+}
 
 } // namespace relray::scene::detail

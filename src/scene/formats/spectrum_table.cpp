@@ -57,7 +57,9 @@ SpectrumTable parse_spectrum_table(const std::string& text, const std::string& n
     first = false;
     // A line that is not a row of this table (the file may be anything: a wrong path such
     // as a system file) is described, and only a short token of it is shown.
-    const auto token = [](const std::string& t) { return "'" + printable(clip_utf8(t, 12)) + "'"; };
+    const auto token = [](const std::string& t) {
+      return "'" + util::printable(util::clip_utf8(t, 12)) + "'";
+    };
     if (!two)
       fail("expected two values, wavelength_nm,value; got a line of " +
            std::to_string(1 + std::count(l.begin(), l.end(), ',')) +

@@ -191,7 +191,7 @@ relativity::Worldline load_worldline_file(const std::filesystem::path& file, std
   std::string bytes;
   const std::string err = util::read_text_file(file, kMaxInputFileBytes, bytes);
   if (!err.empty()) throw WorldlineFileError(name + ": cannot open the worldline file: " + err);
-  sha256 = sha256_hex(bytes);
+  sha256 = util::sha256_hex(bytes);
   return load_worldline_string(bytes, name, initial_orientation);
 }
 

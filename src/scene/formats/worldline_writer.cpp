@@ -68,9 +68,9 @@ void write_worldline_file(const std::filesystem::path& file,
   // relray's readers take at most kMaxInputFileBytes: a larger file would be written only
   // to be refused by `relray render --worldline`.
   if (text.size() > kMaxInputFileBytes)
-    throw WorldlineFileError(name + ": refusing to write a worldline file of " + format_bytes(text.size()) +
-                             " (" + std::to_string(rows.size()) + " rows): relray reads at most " +
-                             format_bytes(kMaxInputFileBytes));
+    throw WorldlineFileError(name + ": refusing to write a worldline file of " +
+                             util::format_bytes(text.size()) + " (" + std::to_string(rows.size()) +
+                             " rows): relray reads at most " + util::format_bytes(kMaxInputFileBytes));
   // The reader's verdict first, on the exact text: a file relray would refuse is not written.
   try {
     (void)load_worldline_string(text, name);
@@ -79,8 +79,8 @@ void write_worldline_file(const std::filesystem::path& file,
                              e.what());
   }
   try {
-    write_text_file(file, text);
-  } catch (const FileError& e) {
+    util::write_text_file(file, text);
+  } catch (const util::FileError& e) {
     throw WorldlineFileError(e.what());
   }
 }

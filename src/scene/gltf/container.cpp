@@ -30,7 +30,7 @@ nlohmann::json parse_json(const std::string& text, const GltfFail& fail) {
   } catch (const TooDeep&) {
     fail("", "cannot read the glTF: JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
   } catch (const nlohmann::json::exception& e) {
-    fail("", "cannot read the glTF: not valid JSON: " + printable(e.what()));
+    fail("", "cannot read the glTF: not valid JSON: " + util::printable(e.what()));
   }
   return nlohmann::json(); // not reached: `fail` throws
 }
@@ -102,7 +102,7 @@ void check_version(const nlohmann::json& j, const GltfFail& fail, const GltfWarn
     // glTF 1.0 files name their version "1.0" or "1.0.1"; anything else is unknown.
     const std::string s = (*a)["version"].is_string() ? (*a)["version"].get<std::string>() : "";
     if (s.rfind("1.", 0) == 0) fail("asset.version", "glTF 1.0 is not supported: relray reads glTF 2.0");
-    fail("asset.version", "expected \"<major>.<minor>\", got " + printable((*a)["version"].dump()));
+    fail("asset.version", "expected \"<major>.<minor>\", got " + util::printable((*a)["version"].dump()));
   }
   if (major == 1) fail("asset.version", "glTF 1.0 is not supported: relray reads glTF 2.0");
   if (major != 2)
@@ -111,7 +111,7 @@ void check_version(const nlohmann::json& j, const GltfFail& fail, const GltfWarn
   if (const auto mv = a->find("minVersion"); mv != a->end()) {
     long mmaj = 0, mmin = 0;
     if (!parse_version(*mv, mmaj, mmin))
-      fail("asset.minVersion", "expected \"<major>.<minor>\", got " + printable(mv->dump()));
+      fail("asset.minVersion", "expected \"<major>.<minor>\", got " + util::printable(mv->dump()));
     if (mmaj > major || (mmaj == major && mmin > minor))
       fail("asset.minVersion", "the minimum version " + mv->get<std::string>() + " is above the version " +
                                    (*a)["version"].get<std::string>());

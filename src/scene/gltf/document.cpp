@@ -121,7 +121,7 @@ std::string one_line(std::string s) {
     s.pop_back();
   for (std::size_t i = 0; (i = s.find('\n', i)) != std::string::npos;)
     s.replace(i, 1, "; ");
-  return printable(s);
+  return util::printable(s);
 }
 
 // tinygltf 2.7 refuses a primitive whose indices accessor has no buffer view ("invalid
@@ -276,11 +276,11 @@ void Document::prepare_buffers(nlohmann::json& j, std::vector<unsigned char>& bi
         fail(bp,
              binary ? "expected a \"uri\" (only buffer 0 of a .glb may have none)" : "expected a \"uri\"");
       // Bounded like any decoded data: by memory, and by 4 GiB where memory is unknown.
-      const MemoryLimit lim = available_memory();
+      const util::MemoryLimit lim = util::available_memory();
       if (length > (lim.bytes != 0 ? lim.bytes : 4ull << 30))
         fail(bp + ".byteLength",
-             "the placeholder buffer of " + format_bytes(length) + " is more than the " +
-                 (lim.bytes != 0 ? format_bytes(lim.bytes) + " available (" + lim.source + ")"
+             "the placeholder buffer of " + util::format_bytes(length) + " is more than the " +
+                 (lim.bytes != 0 ? util::format_bytes(lim.bytes) + " available (" + lim.source + ")"
                                  : std::string("4 GiB relray allocates without a known memory limit")));
       data.assign(std::size_t(length), 0);
     } else {
@@ -290,7 +290,7 @@ void Document::prepare_buffers(nlohmann::json& j, std::vector<unsigned char>& bi
       // A file longer than byteLength is allowed (section 3.6.1.1: the buffer is its
       // first byteLength bytes); a shorter one is not.
       if (data.size() < length)
-        fail(bp, "\"" + printable(u) + "\" (resolved to " + printable(path.string()) + ") has " +
+        fail(bp, "\"" + util::printable(u) + "\" (resolved to " + util::printable(path.string()) + ") has " +
                      std::to_string(data.size()) + " bytes, fewer than the buffer's byteLength " +
                      std::to_string(length));
       data.resize(std::size_t(length));

@@ -44,7 +44,8 @@ void check_extensions(const nlohmann::json& j, const GltfFail& fail, const GltfW
     const std::string& e = required[i];
     const std::string where = "extensionsRequired[" + std::to_string(i) + "]";
     if (!implemented_extension(e))
-      fail(where, "the file requires the extension " + printable(e) + ", which relray does not implement");
+      fail(where,
+           "the file requires the extension " + util::printable(e) + ", which relray does not implement");
     if (e != "KHR_texture_basisu") continue;
     // Required basisu means that some texture may have only a KTX2 image; relray reads
     // the file only if every such texture still names a fallback `source`.
@@ -61,7 +62,7 @@ void check_extensions(const nlohmann::json& j, const GltfFail& fail, const GltfW
     }
   }
   for (const std::string& e : names(j, "extensionsUsed", fail))
-    if (!implemented_extension(e)) warn(printable(e));
+    if (!implemented_extension(e)) warn(util::printable(e));
 }
 
 nlohmann::json to_json(const tinygltf::Value& v) {

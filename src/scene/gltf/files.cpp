@@ -10,7 +10,7 @@ namespace relray::scene::detail::gltf {
 
 namespace {
 
-std::string quoted(const std::string& uri) { return "\"" + printable(uri) + "\""; }
+std::string quoted(const std::string& uri) { return "\"" + util::printable(uri) + "\""; }
 
 int hex(char c) {
   if (c >= '0' && c <= '9') return c - '0';
@@ -51,7 +51,7 @@ std::filesystem::path resolve_uri(const std::string& uri, const std::filesystem:
   if (uri.empty()) fail(where, "expected a file name or a data: URI, got an empty string");
   if (has_scheme(uri))
     fail(where, quoted(uri) + ": relray reads only files named relative to the model (and data: URIs), not " +
-                    printable(uri.substr(0, uri.find(':') + 1)) + " URIs");
+                    util::printable(uri.substr(0, uri.find(':') + 1)) + " URIs");
   // Percent-decoding (RFC 3986 section 2.1); a "?" or "#" would start a query or a
   // fragment, which a file has not, so they stay part of the name only when encoded.
   std::string name;
@@ -76,8 +76,8 @@ std::filesystem::path resolve_uri(const std::string& uri, const std::filesystem:
       std::filesystem::weakly_canonical(base / std::filesystem::path(name), ec);
   if (ec) fail(where, quoted(uri) + ": cannot resolve the name (" + ec.message() + ")");
   if (!allow_outside && !inside(path, base))
-    fail(where, quoted(uri) + " lies outside the model's folder " + printable(base.string()) +
-                    " (resolved to " + printable(path.string()) +
+    fail(where, quoted(uri) + " lies outside the model's folder " + util::printable(base.string()) +
+                    " (resolved to " + util::printable(path.string()) +
                     "); the gltf object's \"allow_outside_folder\": true allows it");
   return path;
 }
@@ -86,11 +86,12 @@ std::vector<unsigned char> read_uri_file(const std::filesystem::path& path, cons
                                          const std::string& where, const GltfFail& fail) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
-    fail(where, quoted(uri) + " not found (resolved to " + printable(path.string()) + ")");
+    fail(where, quoted(uri) + " not found (resolved to " + util::printable(path.string()) + ")");
   std::string bytes;
   const std::string why = util::read_text_file(path, kMaxInputFileBytes, bytes);
   if (!why.empty())
-    fail(where, "cannot read " + quoted(uri) + " (resolved to " + printable(path.string()) + "): " + why);
+    fail(where,
+         "cannot read " + quoted(uri) + " (resolved to " + util::printable(path.string()) + "): " + why);
   return std::vector<unsigned char>(bytes.begin(), bytes.end());
 }
 

@@ -50,15 +50,15 @@ DecodedImage decode_image(const unsigned char* bytes, std::size_t size, const st
     fail(where, called + " is " + dims + ", more than the 8192x8192 texels (67 megatexels) relray decodes");
   const std::uint64_t need = image_decode_bytes(std::uint64_t(w), std::uint64_t(h), comp, bits);
   const std::string label = image_label(name, w, h, comp, bits);
-  const MemoryLimit lim = available_memory();
+  const util::MemoryLimit lim = util::available_memory();
   if (lim.bytes != 0 && need > lim.bytes)
-    fail(where, label + " needs about " + format_bytes(need) + " to decode, more than the " +
-                    format_bytes(lim.bytes) + " available (" + lim.source + ")");
+    fail(where, label + " needs about " + util::format_bytes(need) + " to decode, more than the " +
+                    util::format_bytes(lim.bytes) + " available (" + lim.source + ")");
   // The check above reads the memory there is now; an allocation can still fail (other
   // processes, overcommit refused): that is this image's failure, said so, not the
   // render's ("lower camera.resolution" would send the user the wrong way).
   const std::string out_of_memory =
-      "out of memory while decoding " + label + ": it needs about " + format_bytes(need);
+      "out of memory while decoding " + label + ": it needs about " + util::format_bytes(need);
   // The channels as stored (req_comp 0): grey, grey + alpha, RGB or RGBA.
   int dw = 0, dh = 0, dc = 0;
   void* pixels = wide ? static_cast<void*>(stbi_load_16_from_memory(bytes, int(size), &dw, &dh, &dc, 0))

@@ -91,7 +91,7 @@ private:
     if (!on_path.insert(ni).second) fail(where, "node " + std::to_string(ni) + " is its own ancestor");
     const tinygltf::Node& n = model_.nodes[std::size_t(ni)];
     const std::string np = "nodes[" + std::to_string(ni) + "]";
-    const std::string label = n.name.empty() ? np : printable(n.name);
+    const std::string label = n.name.empty() ? np : util::printable(n.name);
     for (double x : n.matrix)
       if (!std::isfinite(x)) fail(np + ".matrix", "expected finite numbers");
     for (const auto* v : {&n.translation, &n.rotation, &n.scale})
@@ -213,7 +213,7 @@ private:
     const std::string type =
         l.Has("type") && l.Get("type").IsString() ? l.Get("type").Get<std::string>() : "";
     const std::string name =
-        l.Has("name") && l.Get("name").IsString() ? printable(l.Get("name").Get<std::string>()) : lp;
+        l.Has("name") && l.Get("name").IsString() ? util::printable(l.Get("name").Get<std::string>()) : lp;
     if (type != "directional") {
       warn("point and spot lights are not imported (relray has directional lights only)",
            name + " (" + type + ")");
@@ -280,7 +280,7 @@ private:
           (req_.camera_name && n.name == *req_.camera_name))
         found = &c;
       have += (have.empty() ? "" : ", ") + std::to_string(c.node) +
-              (n.name.empty() ? "" : " \"" + printable(n.name) + "\"");
+              (n.name.empty() ? "" : " \"" + util::printable(n.name) + "\"");
     }
     if (!found)
       ctx_.fail(req_.camera_path,
@@ -293,7 +293,7 @@ private:
     const tinygltf::Camera& gc = model_.cameras[ci];
     const std::string cp = "cameras[" + std::to_string(ci) + "]";
     if (gc.type != "perspective")
-      fail(cp, "only perspective cameras can be the scene camera (got \"" + printable(gc.type) + "\")");
+      fail(cp, "only perspective cameras can be the scene camera (got \"" + util::printable(gc.type) + "\")");
     const double yfov = gc.perspective.yfov;
     if (!(yfov > 0.0 && yfov < 3.14159265358979))
       fail(cp + ".perspective.yfov", "expected radians in (0, pi)");
@@ -318,7 +318,7 @@ private:
            format_double(gc.perspective.aspectRatio));
     scene_.camera_source = req_.camera_path + ": " + req_.file.string() + ": nodes[" +
                            std::to_string(found->node) + "]" +
-                           (n.name.empty() ? "" : " \"" + printable(n.name) + "\"") + ", " + cp;
+                           (n.name.empty() ? "" : " \"" + util::printable(n.name) + "\"") + ", " + cp;
   }
 
   // Rays are traced in single precision: placed vertices must stay within kMaxCoordinate.

@@ -68,7 +68,7 @@ MaterialDesc Materials::make(int index, bool vertex_colours, const std::string& 
   }
   const tinygltf::Material& gm = doc_.model().materials[std::size_t(index)];
   const std::string mp = "materials[" + std::to_string(index) + "]";
-  const std::string name = gm.name.empty() ? mp : printable(gm.name);
+  const std::string name = gm.name.empty() ? mp : util::printable(gm.name);
   m.name = doc_.request().object_name + "/" + name + suffix;
   const auto& pbr = gm.pbrMetallicRoughness;
 
@@ -228,7 +228,7 @@ int Materials::decoded_texture(int index, const std::string& where) {
     // resolution and AOVs).
     doc_.fail(ip, "out of memory while making the linear RGB texture of " +
                       image_label(image_name, im.width, im.height, im.channels, im.bits) + ": it needs " +
-                      format_bytes(std::uint64_t(texels) * 12));
+                      util::format_bytes(std::uint64_t(texels) * 12));
   }
   const std::size_t bytes_per = std::size_t(im.bits / 8);
   const double full = im.bits == 8 ? 255.0 : 65535.0;

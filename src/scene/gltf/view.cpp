@@ -134,12 +134,12 @@ View::View(const tinygltf::Model& m, int index, const std::string& where,
   // size, so it is bounded by memory before allocating.
   if (a.bufferView < 0 || a.sparse.isSparse) {
     const std::uint64_t need = std::uint64_t(count_) * std::uint64_t(comps_) * sizeof(double);
-    const MemoryLimit lim = available_memory();
+    const util::MemoryLimit lim = util::available_memory();
     if (count_ > std::numeric_limits<std::uint32_t>::max() || (lim.bytes != 0 && need > lim.bytes))
-      fail(ap + ".count",
-           num(count_) + " elements need " + format_bytes(need) +
-               (lim.bytes ? ", more than the " + format_bytes(lim.bytes) + " available (" + lim.source + ")"
-                          : ""));
+      fail(ap + ".count", num(count_) + " elements need " + util::format_bytes(need) +
+                              (lim.bytes ? ", more than the " + util::format_bytes(lim.bytes) +
+                                               " available (" + lim.source + ")"
+                                         : ""));
     dense_.assign(count_ * std::size_t(comps_), 0.0);
     if (base_)
       for (std::size_t i = 0; i < count_; ++i)

@@ -42,7 +42,7 @@ Json summarise(const Json& j) {
   if (!j.is_array()) return j;
   const long long numbers = numeric_count(j);
   if (numbers > kMaxInlineNumbers) {
-    return summary(j.size(), numbers, sha256_hex(j.dump()));
+    return summary(j.size(), numbers, util::sha256_hex(j.dump()));
   }
   Json out = Json::array();
   for (const Json& e : j)

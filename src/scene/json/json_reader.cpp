@@ -118,7 +118,7 @@ std::string describe_value(const Json& value) {
     // Quoted and escaped; long strings cut at a character boundary, never inside UTF-8.
     const std::string s = value.dump(-1, ' ', false, Json::error_handler_t::replace);
     if (s.size() <= 60) return "the string " + s;
-    return "the string " + clip_utf8(std::string_view(s).substr(0, s.size() - 1), 56) + "\"";
+    return "the string " + util::clip_utf8(std::string_view(s).substr(0, s.size() - 1), 56) + "\"";
   }
   case Json::value_t::object:
     return value.empty() ? "an empty object" : "an object";

@@ -19,7 +19,7 @@ namespace relray::scene {
 class WorldlineFileError : public std::runtime_error {
 public:
   // One printable line of bounded length (message_line): the file's text is echoed.
-  explicit WorldlineFileError(const std::string& message) : std::runtime_error(message_line(message)) {}
+  explicit WorldlineFileError(const std::string& message) : std::runtime_error(util::message_line(message)) {}
 };
 
 // The first line of every worldline file, exactly (trailing spaces aside).
