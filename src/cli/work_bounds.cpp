@@ -62,7 +62,7 @@ void check_memory(const scene::Scene& sc, bool display) {
   const MemoryEstimate e = estimate_memory(sc, display);
   const util::MemoryLimit m = util::available_memory();
   if (m.bytes == 0 || e.total() <= m.bytes) return;
-  const std::string name = sc.file.empty() ? std::string("scene") : sc.file.string();
+  const std::string name = sc.display_name();
   throw std::runtime_error(name + ": the render needs about " + e.describe() + ", more than the " +
                            gib(m.bytes) + " available (" + m.source +
                            "); lower camera.resolution, drop AOVs from output.aovs or simplify the meshes");

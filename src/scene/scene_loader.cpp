@@ -208,8 +208,7 @@ template <class F> Scene guarded(const std::string& name, F&& f) {
 
 void check_spectral_coverage(const Scene& scene, double max_rapidity, const std::string& what) {
   if (const auto p = coverage_problem(scene, max_rapidity, what))
-    throw SceneError((scene.file.empty() ? std::string("scene") : scene.file.string()) + ": " + p->first +
-                     ": " + p->second);
+    throw SceneError(scene.display_name() + ": " + p->first + ": " + p->second);
 }
 
 Scene load_scene_string(const std::string& json_text, const std::string& name,
