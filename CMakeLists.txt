@@ -89,6 +89,8 @@ pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # MurmurHash3 (libmurmurhash-dev), for the render module's Cryptomatte ids only.
 pkg_check_modules(MURMURHASH REQUIRED IMPORTED_TARGET libmurmurhash)
+# libdeflate (libdeflate-dev), the EXR writer's ZIP encoder (util/deflate.h).
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 
 # Debian's OpenImageIO target names /usr/include/opencv4, which only exists with
 # libopencv-core-dev; drop include directories that do not exist so generation works.
@@ -128,7 +130,7 @@ function(relray_module name)
 endfunction()
 
 # util: text, file and digest helpers that know nothing of relray's physics or scenes.
-relray_module(util PRIVATE_DEPS ZLIB::ZLIB OpenSSL::Crypto)
+relray_module(util PRIVATE_DEPS ZLIB::ZLIB OpenSSL::Crypto PkgConfig::LIBDEFLATE)
 relray_module(relativity DEPS relray_util glm::glm)
 relray_module(spectral DEPS relray_relativity)
 relray_module(scene SUBDIRS json formats gltf DEPS relray_spectral nlohmann_json::nlohmann_json PRIVATE_DEPS TinyGLTF::TinyGLTF draco::draco

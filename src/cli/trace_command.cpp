@@ -15,9 +15,12 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <sstream>
+#include <string_view>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
@@ -44,18 +47,10 @@ std::vector<double> parse_wavelengths(const std::string& s) {
 }
 
 // "%.17g" (util/decimal.h: the same characters as printf, faster).
-void put(std::string& s, double v) { util::append_g17(s, v); }
-
 std::string g17(double v) {
   std::string s;
-  put(s, v);
+  util::append_g17(s, v);
   return s;
-}
-
-void put(std::string& s, long long v) {
-  char b[24];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  s.append(b, r.ptr);
 }
 
 // CSV field: quoted, with quotes doubled (names are the scene's own strings).
@@ -68,35 +63,68 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
-// One output row.
-void put_row(std::string& s, const scene::ObserverRay& r, const render::RayAnswer& a,
-             const std::vector<std::string>& objects, const std::vector<std::string>& materials) {
-  put(s, (long long)r.line);
-  for (double v : {r.t, r.position.x, r.position.y, r.position.z, r.direction.x, r.direction.y, r.direction.z,
-                   a.world.direction.x, a.world.direction.y, a.world.direction.z, a.world.doppler}) {
-    s += ',';
-    put(s, v);
+// The output rows of a chunk, written through a pointer into a buffer sized once per chunk
+// (an append per number cost a copy and a length check each: a tenth of the command's CPU).
+class RowText {
+public:
+  // `row_bound`: at most this many characters per row (RowText::bound).
+  void start(std::size_t rows, std::size_t row_bound) {
+    const std::size_t need = rows * row_bound;
+    if (need > capacity_) {
+      data_ = std::make_unique<char[]>(need);
+      capacity_ = need;
+    }
+    end_ = data_.get();
   }
-  s += a.hit ? ",1," : ",0,";
-  put(s, a.distance);
-  s += ',';
-  put(s, (long long)a.object);
-  s += ',';
-  s += a.object >= 0 ? objects[size_t(a.object)] : "\"\"";
-  s += ',';
-  put(s, (long long)a.material);
-  s += ',';
-  s += a.material >= 0 ? materials[size_t(a.material)] : "\"\"";
-  for (double v : {a.xyz.x, a.xyz.y, a.xyz.z}) {
-    s += ',';
-    put(s, v);
+  std::string_view text() const { return {data_.get(), std::size_t(end_ - data_.get())}; }
+
+  // A row's characters: 27 per number (%.17g writes at most 24, an integer at most 20,
+  // and its comma) and the longest quoted names, object and material.
+  static std::size_t bound(std::size_t wavelengths, std::size_t longest_names) {
+    return 27 * (20 + wavelengths) + longest_names + 8;
   }
-  for (double v : a.spectral_radiance) {
-    s += ',';
-    put(s, v);
+
+  void row(const scene::ObserverRay& r, const render::RayAnswer& a, const std::vector<std::string>& objects,
+           const std::vector<std::string>& materials) {
+    integer(r.line, true);
+    for (double v :
+         {r.t, r.position.x, r.position.y, r.position.z, r.direction.x, r.direction.y, r.direction.z,
+          a.world.direction.x, a.world.direction.y, a.world.direction.z, a.world.doppler})
+      number(v);
+    put(a.hit ? ",1" : ",0");
+    number(a.distance);
+    integer(a.object);
+    *end_++ = ',';
+    put(a.object >= 0 ? objects[size_t(a.object)] : "\"\"");
+    integer(a.material);
+    *end_++ = ',';
+    put(a.material >= 0 ? materials[size_t(a.material)] : "\"\"");
+    for (double v : {a.xyz.x, a.xyz.y, a.xyz.z})
+      number(v);
+    for (double v : a.spectral_radiance)
+      number(v);
+    *end_++ = '\n';
   }
-  s += '\n';
-}
+
+private:
+  // "%.17g" (util/decimal.h: the same characters as printf, faster), after a comma.
+  void number(double v) {
+    *end_++ = ',';
+    end_ = util::format_g17(end_, v);
+  }
+  // An integer, after a comma unless it is the row's first column.
+  void integer(long long v, bool first = false) {
+    if (!first) *end_++ = ',';
+    end_ = std::to_chars(end_, end_ + 24, v).ptr;
+  }
+  void put(std::string_view t) {
+    std::memcpy(end_, t.data(), t.size());
+    end_ += t.size();
+  }
+  std::unique_ptr<char[]> data_;
+  std::size_t capacity_ = 0;
+  char* end_ = nullptr;
+};
 
 // Rows per task within a batch (TraceArgs::batch_rows: per batch read, answered and
 // written at a time, the memory bound: a few MB of text at the default).
@@ -140,6 +168,12 @@ int run_trace(const TraceArgs& args) {
     objects.push_back(quoted(o.name));
   for (const scene::MaterialDesc& m : sc.materials)
     materials.push_back(quoted(m.name));
+  std::size_t longest_names = 2; // "" (names are held quoted)
+  for (const std::string& o : objects)
+    longest_names = std::max(longest_names, o.size());
+  for (const std::string& m : materials)
+    longest_names = std::max(longest_names, m.size());
+  const std::size_t row_bound = RowText::bound(wavelengths.size(), 2 * longest_names);
   std::string head = "# relray-trace/1 scene " + args.scene + "; observer velocity: rapidity " +
                      g17(sc.camera.velocity.rapidity()) + " along [" + g17(sc.camera.velocity.direction().x) +
                      ", " + g17(sc.camera.velocity.direction().y) + ", " +
@@ -163,7 +197,8 @@ int run_trace(const TraceArgs& args) {
   // memory holds at most `tokens` batches whatever the list's length.
   struct Batch {
     scene::RayListReader::Rows rows;
-    std::vector<std::string> text, error;          // per chunk: its rows' output, its first bad row
+    std::vector<RowText> text;                     // per chunk: its rows' output
+    std::vector<std::string> error;                // per chunk: its first bad row
     std::optional<scene::RayListError> read_error; // the reader's, after these rows
     std::uint64_t bytes_read = 0;
   };
@@ -211,16 +246,17 @@ int run_trace(const TraceArgs& args) {
               // Each row's text depends on its ray alone: the same bytes on any
               // thread count and in any batch.
               tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
-                std::string& s = b->text[c];
-                s.clear();
+                const std::size_t first = c * kChunkRows, last = std::min(n, first + kChunkRows);
+                RowText& text = b->text[c];
+                text.start(last - first, row_bound);
                 b->error[c].clear();
                 scene::ObserverRay ray;
-                for (std::size_t i = c * kChunkRows; i < std::min(n, (c + 1) * kChunkRows); ++i) {
+                for (std::size_t i = first; i < last; ++i) {
                   if (std::string why = reader.parse(b->rows, i, ray); !why.empty()) {
                     b->error[c] = std::move(why);
                     return;
                   }
-                  put_row(s, ray, tracer.answer(ray), objects, materials);
+                  text.row(ray, tracer.answer(ray), objects, materials);
                 }
               });
               return b;
@@ -236,7 +272,7 @@ int run_trace(const TraceArgs& args) {
                 throw *bad;
               }
               for (std::size_t c = 0; c < chunks; ++c)
-                f.write(b->text[c]);
+                f.write(b->text[c].text());
               count += b->rows.size();
               control.pixels_done.store(b->bytes_read);
             }));

@@ -6,6 +6,7 @@
 #include "relray/io/exr.h"
 
 #include "exr_layout.h"
+#include "exr_zip_writer.h"
 #include "file_output.h"
 #include "relray/scene/limits.h"
 #include "relray/util/memory_limit.h"
@@ -263,7 +264,12 @@ std::unique_ptr<PreparedExr> prepare_exr(const render::Image& img, const std::fi
   return p;
 }
 
-void write_prepared(util::OutputFile& f, const PreparedExr& p, int threads) {
+void write_prepared(util::OutputFile& f, const PreparedExr& p, int threads, bool openexr_zlib) {
+  const Imf::Compression c = p.header.compression();
+  if (!openexr_zlib && (c == Imf::ZIP_COMPRESSION || c == Imf::ZIPS_COMPRESSION)) {
+    write_zip_exr(f, p.header, p.fb, threads, util::DeflateEncoder::Libdeflate);
+    return;
+  }
   ExrStream stream(f);
   {
     Imf::OutputFile out(stream, p.header, threads);
@@ -291,7 +297,7 @@ void write_exrs(const std::vector<std::pair<const render::Image*, std::filesyste
   try {
     util::AtomicFileSet set;
     for (std::size_t i = 0; i < files.size(); ++i)
-      set.add(files[i].second, [&](util::OutputFile& f) { write_prepared(f, *prepared[i], nt); });
+      set.add(files[i].second, [&](util::OutputFile& f) { write_prepared(f, *prepared[i], nt, options.openexr_zlib); });
     set.commit();
   } catch (const util::FileError& e) {
     throw IoError(e.what());

@@ -24,13 +24,26 @@ RayTracer::RayTracer(const PreparedScene& scene, const relativity::Velocity& vel
                      std::vector<double> wavelengths_nm)
     : scene_(scene), velocity_(velocity), aberration_(velocity), wavelengths_(std::move(wavelengths_nm)) {
   const SpectralSensor& sensor = scene.sensor();
+  const double d_hi = std::exp(std::abs(velocity.rapidity()));
   auto bind = [&](const RadianceTerm& t) {
     if (!t.smooth || fast_.count(&t)) return;
     ++smooth_;
     // The same nodes as the term's direct quadrature (SpectralSensor::observe).
     const spectral::SpectralQuadrature& q = t.nodes > 0 ? sensor.quadrature(t.nodes) : sensor.quadrature();
-    std::unique_ptr<const spectral::Observation> o = t.smooth->closed_form(q, scene.effects());
-    if (!o) return;
+    // A Planck term builds only the part of its table over the Doppler factors a ray can
+    // have, D in [e^-eta, e^eta] (docs/physics.md section 3), stating the bound measured on
+    // that part: a few dozen nodes instead of the whole ln T' range (0.2 s of set-up at
+    // 4096 nodes, which a short list paid in full). Rounding at the ends is covered by the
+    // part's margin and, beyond it, by direct evaluation.
+    spectral::ObservationRange range;
+    if (std::isfinite(d_hi)) {
+      range.part_d_lo = 1.0 / d_hi;
+      range.part_d_hi = d_hi;
+      range.part_own_bound = true;
+    }
+    std::unique_ptr<const spectral::Observation> o =
+        spectral::make_observation(t.smooth, q, scene.effects(), true, range);
+    if (o->direct()) return; // no closed form: the sensor's own sum
     bound_ = std::max(bound_, o->error_bound());
     ++closed_;
     fast_.emplace(&t, Fast{std::move(o), sensor.observe(t, 1.0)});

@@ -41,6 +41,7 @@ public:
   glm::dvec3 xyz(double D) const override { return observed_xyz(*s_, D, fx_, q_); }
   glm::dvec3 log_xyz(double D) const override { return observed_log_xyz(*s_, D, fx_, q_); }
   std::string method() const override { return "direct quadrature"; }
+  bool direct() const override { return true; }
 
 private:
   SpectrumPtr s_;
@@ -140,9 +141,10 @@ public:
   // The part of the table over T' = T / D for D in [d_lo, d_hi] only (T alone without the
   // Doppler switch): a few dozen nodes for a sequence job instead of the whole T' range.
   PlanckTableObservation(const PlanckSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx,
-                         double d_lo, double d_hi)
+                         double d_lo, double d_hi, bool own_bound)
       : table_(q.planck_table_part(std::log(s.temperature()) - (fx.doppler ? std::log(d_hi) : 0.0),
-                                   std::log(s.temperature()) - (fx.doppler ? std::log(d_lo) : 0.0))),
+                                   std::log(s.temperature()) - (fx.doppler ? std::log(d_lo) : 0.0),
+                                   own_bound)),
         doppler_(fx.doppler), log_s_(s.log_scale()), log_t_(std::log(s.temperature())),
         inv_t_(1.0 / s.temperature()) {
     power_ = fx.radiance_exponent() + (fx.doppler ? 5 : 0); // q = 5 (Effects::radiance_exponent)
@@ -253,7 +255,8 @@ std::unique_ptr<const Observation> make_observation(const SpectrumPtr& spectrum,
     if (const auto* p = dynamic_cast<const PlanckSpectrum*>(spectrum.get());
         p && range.part_d_hi > 0.0 && range.part_d_lo > 0.0 && p->temperature() > 0.0 &&
         std::isfinite(p->temperature()) && std::isfinite(p->log_scale()))
-      return std::make_unique<PlanckTableObservation>(*p, q, fx, range.part_d_lo, range.part_d_hi);
+      return std::make_unique<PlanckTableObservation>(*p, q, fx, range.part_d_lo, range.part_d_hi,
+                                                      range.part_own_bound);
     if (std::unique_ptr<const Observation> exact = spectrum->closed_form(q, fx)) return exact;
     if (range.d_hi > 0.0 && q.size() >= kMinTableNodes && range.expected_samples > 0.0)
       if (std::unique_ptr<const Observation> table =

@@ -115,7 +115,7 @@ PlanckTable::PlanckTable(const SpectralQuadrature& q, double step) : h_(step), i
   bound_ = build(0, t_.size() - 1);
 }
 
-PlanckTable::PlanckTable(const SpectralQuadrature& q, double t_a, double t_b, double step)
+PlanckTable::PlanckTable(const SpectralQuadrature& q, double t_a, double t_b, double step, bool own_bound)
     : h_(step), inv_h_(1.0 / step) {
   if (!(step > 0.0)) throw std::invalid_argument("PlanckTable: step must be positive");
   if (!(t_a <= t_b)) throw std::invalid_argument("PlanckTable: expected t_a <= t_b");
@@ -130,7 +130,7 @@ PlanckTable::PlanckTable(const SpectralQuadrature& q, double t_a, double t_b, do
   // The stated bound, the same for every part of every table on the node ladder (tested on
   // whole tables), so that tables built for different ranges report the same bound; a part
   // above it (never met) reports its own.
-  bound_ = std::max(kStatedBound, measured);
+  bound_ = own_bound ? measured : std::max(kStatedBound, measured);
 }
 
 void PlanckTable::exact(const Component& cp, int c, double t, double& g, double& dg) const {

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 namespace relray::spectral {
 
@@ -16,7 +17,7 @@ struct SpectralQuadrature::Lazy {
   std::once_flag once;
   std::unique_ptr<const PlanckTable> planck;
   std::mutex parts_mutex;
-  std::map<std::pair<double, double>, std::unique_ptr<const PlanckTable>> parts; // by (t_a, t_b)
+  std::map<std::tuple<double, double, bool>, std::unique_ptr<const PlanckTable>> parts; // by (t_a, t_b, own)
 };
 
 SpectralQuadrature::SpectralQuadrature(const ColorMatchingFunctions& cmf, int nodes)
@@ -58,10 +59,10 @@ SpectralQuadrature::SpectralQuadrature(const ColorMatchingFunctions& cmf, int no
   }
 }
 
-const PlanckTable& SpectralQuadrature::planck_table_part(double t_a, double t_b) const {
+const PlanckTable& SpectralQuadrature::planck_table_part(double t_a, double t_b, bool own_bound) const {
   const std::lock_guard<std::mutex> lock(lazy_->parts_mutex);
-  std::unique_ptr<const PlanckTable>& p = lazy_->parts[{t_a, t_b}];
-  if (!p) p = std::make_unique<const PlanckTable>(*this, t_a, t_b);
+  std::unique_ptr<const PlanckTable>& p = lazy_->parts[{t_a, t_b, own_bound}];
+  if (!p) p = std::make_unique<const PlanckTable>(*this, t_a, t_b, 1.0 / 32.0, own_bound);
   return *p;
 }
 

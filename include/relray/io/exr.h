@@ -30,6 +30,10 @@ struct WriteOptions {
   // on a 1080p render). Not a scene option; the benchmarks compare levels with it.
   int zip_level = kDefaultZipLevel;
   static constexpr int kDefaultZipLevel = 1;
+  // The encoder of ZIP and ZIPS blocks: libdeflate (relray's own block writer,
+  // src/io/exr_zip_writer.h), or zlib through OpenEXR's Imf::OutputFile (the file OpenEXR
+  // itself writes; for comparison in tests and benchmarks).
+  bool openexr_zlib = false;
 };
 
 // The options the scene's output section asks for.

@@ -46,6 +46,8 @@ public:
   // same nodes: 0 for the exact rearrangements (to rounding), the table's stated bound
   // for the Planck table (planck_table.h) and the ln D table (log_doppler_table.h).
   virtual double error_bound() const { return 0.0; }
+  // Whether this is direct quadrature itself (no closed form or table was found).
+  virtual bool direct() const { return false; }
 };
 
 // The spectrum's closed form when it has one and `closed_forms` is true (method "auto"),
@@ -65,6 +67,9 @@ struct ObservationRange {
   // lookups give the whole table's bits: jobs that split a sequence differently render
   // the same frames the same.
   double part_d_lo = 0.0, part_d_hi = 0.0;
+  // The part states the bound measured on its own intervals, not the bound every part
+  // states (planck_table.h): for a process whose figures need not agree with other jobs'.
+  bool part_own_bound = false;
 };
 
 // As above; a smooth term without a closed form (method "auto") is tabulated over ln D

@@ -45,8 +45,11 @@ public:
   // (a sequence job builds the part its frames' Doppler factors need; issue 27 item 1). A
   // lookup beyond them computes ln G directly. Its bound is kStatedBound, checked on the
   // built intervals as the whole table's is computed, so that parts for different ranges
-  // state the same bound (a part that measures more states its own).
-  PlanckTable(const SpectralQuadrature& q, double t_a, double t_b, double step = 1.0 / 32.0);
+  // state the same bound (a part that measures more states its own). With `own_bound`, the
+  // part states the bound measured on its own intervals instead (a single process that
+  // reports its own accuracy, such as `relray trace`, and need not agree with other jobs).
+  PlanckTable(const SpectralQuadrature& q, double t_a, double t_b, double step = 1.0 / 32.0,
+              bool own_bound = false);
   // ln F_c(T') for t = ln T' and inv_t = 1 / T' (-inf where the component has no weight).
   glm::dvec3 log_xyz(double log_t, double inv_t) const;
   // The stated bound on |F_table / F_direct - 1| per component (interpolation, asymptotes

@@ -33,8 +33,9 @@ public:
   const PlanckTable& planck_table() const;
   // The part of it over t = ln T' in [t_a, t_b] (planck_table.h), built on first use for
   // that range (thread-safe) and shared by the Planck terms that need the same part (the
-  // terms of one light's temperature in a sequence job).
-  const PlanckTable& planck_table_part(double t_a, double t_b) const;
+  // terms of one light's temperature in a sequence job). `own_bound`: the part states the
+  // bound measured on its intervals (PlanckTable's part constructor).
+  const PlanckTable& planck_table_part(double t_a, double t_b, bool own_bound = false) const;
 
 private:
   struct Lazy; // quadrature.cpp; shared by copies (same nodes, same table)
