@@ -142,7 +142,10 @@ void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::Fr
       pk.size = raw.size();
     }
   };
-  if (threads > 1) {
+  // Threads only where there is enough to share: below a couple of MiB (a 320x180 frame of
+  // a sequence is 1.4 MB) waking a second thread costs more CPU than it saves wall time.
+  constexpr std::size_t kParallelBytes = std::size_t(2) << 20;
+  if (threads > 1 && std::size_t(height) * line_bytes >= kParallelBytes) {
     tbb::task_arena arena(threads);
     arena.execute([&] { tbb::parallel_for(std::size_t(0), nblocks, pack); });
   } else {

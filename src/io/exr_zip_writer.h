@@ -22,7 +22,8 @@ namespace relray::io {
 // Writes `header` (compression ZIP_COMPRESSION or ZIPS_COMPRESSION, its zlib level
 // header.zipCompressionLevel()) and the pixels of `fb` (one planar FLOAT or HALF slice per
 // channel of the header: x stride the value's size, y stride the width's) to `f`, blocks
-// compressed on up to `threads` threads (0 or 1: this one); the bytes do not depend on it.
+// compressed on up to `threads` threads (0 or 1, or an image below 2 MiB: this one); the
+// bytes do not depend on it.
 // With DeflateEncoder::Zlib the file is the one Imf::OutputFile writes, byte for byte
 // (tests/io/exr_zip_writer_test.cpp).
 void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::FrameBuffer& fb, int threads,

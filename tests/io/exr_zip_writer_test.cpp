@@ -130,7 +130,8 @@ void expect_same_pixels(const std::filesystem::path& p, const Planes& im) {
 TEST(ExrZipWriter, LibdeflateBlocksReadBackBitForBit) {
   const auto d = dir("zip_writer_libdeflate");
   for (Imf::Compression c : {Imf::ZIP_COMPRESSION, Imf::ZIPS_COMPRESSION})
-    for (auto [w, h] : {std::pair{1, 1}, {37, 33}, {300, 40}})
+    // 1024 x 100: 2.5 MiB, above the size the writer shares between threads.
+    for (auto [w, h] : {std::pair{1, 1}, {37, 33}, {300, 40}, {1024, 100}})
       for (bool noise : {false, true}) {
         const Planes im(w, h, c, 1, noise);
         write_ours(d / "one.exr", im, 1, util::DeflateEncoder::Libdeflate);
