@@ -25,9 +25,9 @@ struct WriteOptions {
   // > 1: the line blocks are compressed on that many of OpenEXR's threads; the bytes are
   // the same for any count.
   int threads = 1;
-  // zlib's level for ZIP and ZIPS, 1-9: 1 by default, where OpenEXR 3.1's own default is
-  // 4 (docs/outputs.md, "Compression and half floats": 12 % less CPU for 0.6 % more bytes
-  // on a 1080p render). Not a scene option; the benchmarks compare levels with it.
+  // The deflate level of ZIP and ZIPS, 1-9: 1 by default, where OpenEXR 3.1's own default
+  // is zlib's 4 (docs/outputs.md, "Compression and half floats"). Not a scene option; the
+  // benchmarks compare levels with it.
   int zip_level = kDefaultZipLevel;
   static constexpr int kDefaultZipLevel = 1;
   // The encoder of ZIP and ZIPS blocks: libdeflate (relray's own block writer,
