@@ -4,6 +4,7 @@
 // RELRAY_SCAN_OUTPUTS=1; run on its own, without that variable, it is skipped.
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -12,13 +13,34 @@
 
 namespace {
 
+// Every regular file under `root`. A folder that vanishes while the walk is in it (one a
+// test's leftover child process removes) is skipped, and the walk goes on with the rest:
+// the recursive iterator would end at the first such folder.
+std::vector<std::filesystem::path> files_under(const std::filesystem::path& root) {
+  std::vector<std::filesystem::path> files, dirs = {root};
+  while (!dirs.empty()) {
+    const std::filesystem::path d = dirs.back();
+    dirs.pop_back();
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(d, ec), end; !ec && it != end; it.increment(ec)) {
+      std::error_code fe;
+      if (it->is_directory(fe) && !it->is_symlink(fe))
+        dirs.push_back(it->path());
+      else if (it->is_regular_file(fe))
+        files.push_back(it->path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 TEST(OutputScan, EveryImageTheSuiteWroteIsFinite) {
   if (!std::getenv("RELRAY_SCAN_OUTPUTS")) GTEST_SKIP() << "run by ctest after the other tests";
   const std::filesystem::path root = RELRAY_TEST_TMP;
   if (!std::filesystem::exists(root)) GTEST_SKIP() << "no test output yet";
   size_t files = 0, values = 0;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
-    if (!e.is_regular_file()) continue;
+  for (const std::filesystem::path& path : files_under(root)) {
+    const std::filesystem::directory_entry e(path);
     std::string ext = e.path().extension().string();
     for (char& c : ext)
       c = char(std::tolower(static_cast<unsigned char>(c)));
