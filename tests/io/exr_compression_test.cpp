@@ -4,6 +4,7 @@
 // coverage, HALF is used only for channels marked half_ok, and the id range check.
 #include "relray/io/exr.h"
 #include "relray/render/film.h"
+#include "support/test_files.h"
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -17,12 +18,7 @@
 namespace relray::io {
 namespace {
 
-std::filesystem::path dir(const std::string& name) {
-  const auto d = std::filesystem::path(RELRAY_TEST_TMP) / "io" / name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
+std::filesystem::path dir(const std::string& name) { return test::fresh_dir("io", name); }
 
 // Noisy colour, a depth with +inf misses, an id, and a unit-vector channel.
 render::Image image(int w, int h) {

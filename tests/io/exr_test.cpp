@@ -2,6 +2,7 @@
 // OpenEXR library itself (not our reader), ids as FLOAT channels, the atomic write (no
 // temporary left behind, an existing file untouched on failure), and our reader.
 #include "relray/io/exr.h"
+#include "support/test_files.h"
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfChromaticitiesAttribute.h>
@@ -21,12 +22,7 @@
 namespace relray::io {
 namespace {
 
-std::filesystem::path dir(const std::string& name) {
-  const auto d = std::filesystem::path(RELRAY_TEST_TMP) / "io" / name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
+std::filesystem::path dir(const std::string& name) { return test::fresh_dir("io", name); }
 
 const std::vector<double> kMatrix = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16.5};
 
@@ -195,11 +191,6 @@ TEST(Exr, ReadingANonExrFileIsOneLineNamingIt) {
 namespace relray::io {
 namespace {
 
-std::string file_bytes(const std::filesystem::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
-
 // Compression on OpenEXR's threads: the same bytes as on one, for an image of many line
 // blocks (ZIP packs 16 lines per block) with noisy values that do not compress trivially.
 TEST(Exr, ThreadedCompressionWritesTheSameBytes) {
@@ -219,10 +210,10 @@ TEST(Exr, ThreadedCompressionWritesTheSameBytes) {
   write_exr(img, d / "one.exr", 1);
   write_exr(img, d / "two.exr", 2);
   write_exr(img, d / "eight.exr", 8);
-  const std::string one = file_bytes(d / "one.exr");
+  const std::string one = test::file_bytes(d / "one.exr");
   EXPECT_GT(one.size(), 100000u);
-  EXPECT_EQ(one, file_bytes(d / "two.exr"));
-  EXPECT_EQ(one, file_bytes(d / "eight.exr"));
+  EXPECT_EQ(one, test::file_bytes(d / "two.exr"));
+  EXPECT_EQ(one, test::file_bytes(d / "eight.exr"));
 }
 
 } // namespace

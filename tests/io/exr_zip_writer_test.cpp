@@ -6,6 +6,7 @@
 #include "relray/io/exr.h"
 #include "relray/render/film.h"
 #include "relray/util/atomic_file.h"
+#include "support/test_files.h"
 
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
@@ -25,17 +26,7 @@
 namespace relray::io {
 namespace {
 
-std::filesystem::path dir(const std::string& name) {
-  const auto d = std::filesystem::path(RELRAY_TEST_TMP) / "io" / name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
-
-std::string bytes(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+std::filesystem::path dir(const std::string& name) { return test::fresh_dir("io", name); }
 
 // Planar channels of a w x h image: smooth, noisy (incompressible: blocks stored raw when
 // the whole block is noise), constant, depth with +inf (the one non-finite value relray writes,
@@ -100,7 +91,7 @@ TEST(ExrZipWriter, WithZlibTheBytesAreOpenExrsOwn) {
           write_imf(d / "imf.exr", im);
           for (int threads : {1, 2}) {
             write_ours(d / "ours.exr", im, threads, util::DeflateEncoder::Zlib);
-            EXPECT_EQ(bytes(d / "imf.exr"), bytes(d / "ours.exr"))
+            EXPECT_EQ(test::file_bytes(d / "imf.exr"), test::file_bytes(d / "ours.exr"))
                 << "compression " << int(c) << " level " << level << " " << w << "x" << h << " noise "
                 << noise << " threads " << threads;
           }
@@ -136,11 +127,13 @@ TEST(ExrZipWriter, LibdeflateBlocksReadBackBitForBit) {
         const Planes im(w, h, c, 1, noise);
         write_ours(d / "one.exr", im, 1, util::DeflateEncoder::Libdeflate);
         write_ours(d / "two.exr", im, 2, util::DeflateEncoder::Libdeflate);
-        EXPECT_EQ(bytes(d / "one.exr"), bytes(d / "two.exr")) << "thread count changed the bytes";
+        EXPECT_EQ(test::file_bytes(d / "one.exr"), test::file_bytes(d / "two.exr"))
+            << "thread count changed the bytes";
         expect_same_pixels(d / "one.exr", im);
         // Compressible data is compressed: below the Imf file's size at the same level plus 2 %.
         write_imf(d / "imf.exr", im);
-        EXPECT_LE(double(bytes(d / "one.exr").size()), 1.02 * double(bytes(d / "imf.exr").size()) + 64.0);
+        EXPECT_LE(double(test::file_bytes(d / "one.exr").size()),
+                  1.02 * double(test::file_bytes(d / "imf.exr").size()) + 64.0);
       }
 }
 
