@@ -58,8 +58,10 @@ char* format_g17(char* out, double v) {
   const int e2 = biased - 1075; // |v| = m 2^e2, m in [2^52, 2^53)
   const int s = -e2;            // in [1, 126]
   // The decimal exponent k of the first digit: log10|v| is in [(e2 + 52) log10(2),
-  // (e2 + 53) log10(2)), so this floor is k or k - 1.
-  int k = int(std::floor(double(e2 + 52) * 0.30102999566398120));
+  // (e2 + 53) log10(2)), so floor((e2 + 52) log10 2) is k or k - 1. In integers:
+  // 78913 / 2^18 is log10 2 to 2.6e-6 relative, which gives the same floor for
+  // |e2 + 52| < 1650 (here it is in [-74, 52]); >> of a negative int rounds down (C++20).
+  int k = ((e2 + 52) * 78913) >> 18;
   const int p = 16 - k; // n = |v| 10^p in [1e16, 1e18)
   if (p < 0 || p > 38) {
     const auto r = std::to_chars(out, out + 32, v, std::chars_format::general, 17);
