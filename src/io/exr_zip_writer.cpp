@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -79,7 +80,7 @@ private:
 } // namespace
 
 void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::FrameBuffer& fb, int threads,
-                   util::DeflateEncoder encoder) {
+                   util::DeflateEncoder encoder, std::size_t window_bytes) {
   header.sanityCheck(); // what Imf::OutputFile checks before it writes
   const Imf::Compression comp = header.compression();
   if (comp != Imf::ZIP_COMPRESSION && comp != Imf::ZIPS_COMPRESSION)
@@ -108,16 +109,34 @@ void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::Fr
   if (std::size_t(lines) * line_bytes > std::size_t(INT32_MAX))
     throw IoError("write_zip_exr: a line block of " + std::to_string(std::size_t(lines) * line_bytes) +
                   " bytes does not fit the format's 32-bit block size");
-  // The blocks, compressed independently (each one's bytes depend on its lines alone).
+  // Magic, version, header (Imf's own serialisation), then the offset table, filled in at
+  // the end (as Imf::OutputFile fills in its own), then the blocks.
   const std::size_t nblocks = std::size_t((height + lines - 1) / lines);
-  // Each block's stream in a buffer of its bound, not zero-filled (a zero-filled one cost as
-  // much as a fifth of the compression).
+  MemoryStream head;
+  {
+    std::vector<char> mv;
+    put_le<std::int32_t>(mv, Imf::MAGIC);
+    put_le<std::int32_t>(mv, Imf::EXR_VERSION | (uses_long_names(header) ? Imf::LONG_NAMES_FLAG : 0));
+    head.write(mv.data(), int(mv.size()));
+  }
+  header.writeTo(head);
+  const std::uint64_t table_at = f.position() + head.bytes.size();
+  f.write(head.bytes.data(), head.bytes.size());
+  f.write(std::vector<char>(8 * nblocks, 0).data(), 8 * nblocks);
+
+  // The blocks, compressed independently (each one's bytes depend on its lines alone), a
+  // window of them at a time, so that the compressed copy held in memory stays near
+  // window_bytes at any image size. Each stream goes to a buffer of its bound, not
+  // zero-filled (a zero-filled one cost as much as a fifth of the compression).
+  // window_bytes: kZipWindowBytes but in tests.
   struct Packed {
     std::unique_ptr<unsigned char[]> data;
     std::size_t size = 0;
   };
-  std::vector<Packed> packed(nblocks);
-  auto pack = [&](std::size_t b) {
+  const std::size_t block_bytes = std::size_t(lines) * line_bytes;
+  const std::size_t window = std::max<std::size_t>(1, window_bytes / block_bytes);
+  std::vector<Packed> packed(std::min(window, nblocks));
+  auto pack = [&](std::size_t b, Packed& pk) {
     thread_local std::vector<unsigned char> raw, predicted;
     const int y0 = int(b) * lines, n = std::min(lines, height - y0);
     raw.resize(std::size_t(n) * line_bytes);
@@ -132,7 +151,6 @@ void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::Fr
       }
     reorder_and_predict(raw.data(), raw.size(), predicted);
     const std::size_t bound = util::zlib_bound(raw.size(), encoder);
-    Packed& pk = packed[b];
     pk.data = std::make_unique_for_overwrite<unsigned char[]>(std::max(bound, raw.size()));
     pk.size = util::zlib_compress(predicted.data(), predicted.size(), level, encoder, pk.data.get(), bound);
     // Not smaller: the block is stored as it is (readers take a block whose size equals
@@ -145,38 +163,31 @@ void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::Fr
   // Threads only where there is enough to share: below a couple of MiB (a 320x180 frame of
   // a sequence is 1.4 MB) waking a second thread costs more CPU than it saves wall time.
   constexpr std::size_t kParallelBytes = std::size_t(2) << 20;
-  if (threads > 1 && std::size_t(height) * line_bytes >= kParallelBytes) {
-    tbb::task_arena arena(threads);
-    arena.execute([&] { tbb::parallel_for(std::size_t(0), nblocks, pack); });
-  } else {
-    for (std::size_t b = 0; b < nblocks; ++b)
-      pack(b);
-  }
-
-  // Magic, version, header (Imf's own serialisation), the offset table, the blocks.
-  MemoryStream head;
-  {
-    std::vector<char> mv;
-    put_le<std::int32_t>(mv, Imf::MAGIC);
-    put_le<std::int32_t>(mv, Imf::EXR_VERSION | (uses_long_names(header) ? Imf::LONG_NAMES_FLAG : 0));
-    head.write(mv.data(), int(mv.size()));
-  }
-  header.writeTo(head);
+  std::optional<tbb::task_arena> arena;
+  if (threads > 1 && std::size_t(height) * line_bytes >= kParallelBytes) arena.emplace(threads);
   std::vector<char> table;
-  std::uint64_t at = head.bytes.size() + 8 * nblocks;
-  for (std::size_t b = 0; b < nblocks; ++b) {
-    put_le<std::uint64_t>(table, at);
-    at += 8 + packed[b].size;
+  for (std::size_t first = 0; first < nblocks; first += window) {
+    const std::size_t count = std::min(window, nblocks - first);
+    const auto run = [&](std::size_t i) { pack(first + i, packed[i]); };
+    if (arena)
+      arena->execute([&] { tbb::parallel_for(std::size_t(0), count, run); });
+    else
+      for (std::size_t i = 0; i < count; ++i)
+        run(i);
+    for (std::size_t i = 0; i < count; ++i) {
+      put_le<std::uint64_t>(table, f.position());
+      std::vector<char> prefix;
+      put_le<std::int32_t>(prefix, dw.min.y + int(first + i) * lines);
+      put_le<std::int32_t>(prefix, std::int32_t(packed[i].size));
+      f.write(prefix.data(), prefix.size());
+      f.write(packed[i].data.get(), packed[i].size);
+      packed[i] = Packed{};
+    }
   }
-  f.write(head.bytes.data(), head.bytes.size());
+  const std::uint64_t end = f.position();
+  f.seek(table_at);
   f.write(table.data(), table.size());
-  for (std::size_t b = 0; b < nblocks; ++b) {
-    std::vector<char> prefix;
-    put_le<std::int32_t>(prefix, dw.min.y + int(b) * lines);
-    put_le<std::int32_t>(prefix, std::int32_t(packed[b].size));
-    f.write(prefix.data(), prefix.size());
-    f.write(packed[b].data.get(), packed[b].size);
-  }
+  f.seek(end);
 }
 
 } // namespace relray::io

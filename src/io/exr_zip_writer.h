@@ -16,6 +16,7 @@
 
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
+#include <cstddef>
 
 namespace relray::io {
 
@@ -26,7 +27,10 @@ namespace relray::io {
 // bytes do not depend on it.
 // With DeflateEncoder::Zlib the file is the one Imf::OutputFile writes, byte for byte
 // (tests/io/exr_zip_writer_test.cpp).
+// The blocks are compressed a window of about `window_bytes` of pixel data at a time (at
+// least one block), so the compressed copy in memory stays near that at any image size.
+inline constexpr std::size_t kZipWindowBytes = std::size_t(32) << 20;
 void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::FrameBuffer& fb, int threads,
-                   util::DeflateEncoder encoder);
+                   util::DeflateEncoder encoder, std::size_t window_bytes = kZipWindowBytes);
 
 } // namespace relray::io

@@ -76,9 +76,10 @@ void write_imf(const std::filesystem::path& p, const Planes& im) {
   out.writePixels(im.h);
 }
 
-void write_ours(const std::filesystem::path& p, const Planes& im, int threads, util::DeflateEncoder e) {
-  util::write_file_atomically(p,
-                              [&](util::OutputFile& f) { write_zip_exr(f, im.header, im.fb, threads, e); });
+void write_ours(const std::filesystem::path& p, const Planes& im, int threads, util::DeflateEncoder e,
+                std::size_t window = kZipWindowBytes) {
+  util::write_file_atomically(
+      p, [&](util::OutputFile& f) { write_zip_exr(f, im.header, im.fb, threads, e, window); });
 }
 
 TEST(ExrZipWriter, WithZlibTheBytesAreOpenExrsOwn) {
@@ -90,10 +91,13 @@ TEST(ExrZipWriter, WithZlibTheBytesAreOpenExrsOwn) {
           const Planes im(w, h, c, level, noise);
           write_imf(d / "imf.exr", im);
           for (int threads : {1, 2}) {
-            write_ours(d / "ours.exr", im, threads, util::DeflateEncoder::Zlib);
-            EXPECT_EQ(test::file_bytes(d / "imf.exr"), test::file_bytes(d / "ours.exr"))
-                << "compression " << int(c) << " level " << level << " " << w << "x" << h << " noise "
-                << noise << " threads " << threads;
+            // Windows of one block (1 byte), of three blocks, and the whole image at once.
+            for (std::size_t window : {std::size_t(1), 3 * 16 * std::size_t(w) * 26, kZipWindowBytes}) {
+              write_ours(d / "ours.exr", im, threads, util::DeflateEncoder::Zlib, window);
+              EXPECT_EQ(test::file_bytes(d / "imf.exr"), test::file_bytes(d / "ours.exr"))
+                  << "compression " << int(c) << " level " << level << " " << w << "x" << h << " noise "
+                  << noise << " threads " << threads << " window " << window;
+            }
           }
         }
 }
