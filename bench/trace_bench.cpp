@@ -1,17 +1,17 @@
 // `relray trace` (issue 26 items 6-7; tools/bench.py --trace prints the table): on the
 // default scene, 500,000 rays from its eye in directions spread over the sphere,
 //   (a) a baseline casting exactly the rays relray casts through Embree and doing nothing
-//       else: each world ray (relray's inverse aberration, computed before timing) with
-//       rtcIntersect1, bounded by its floor-plane hit (relray intersects planes in double
-//       beside Embree), and the shadow ray of each lit Lambert hit with rtcOccluded1;
+//       else (bench_rays.h): each world ray (relray's inverse aberration, computed before
+//       timing), bounded by its floor-plane hit (relray intersects planes in double beside
+//       Embree), and the shadow ray of each lit Lambert hit; one at a time
+//       (rtcIntersect1 / rtcOccluded1) and in packets of 16;
 //   (b) relray's answers alone (render::RayTracer::answer per ray, no text);
 //   (c) the whole command, cli::run_trace: read the list, parse, trace, shade, observe,
 //       format and write the CSV through the atomic writer, set-up included;
 // (a) and (b) in this thread's CPU time on one thread, (c) in process CPU time on one
 // thread and wall time on two (counter cpu_s: its process CPU time), counted in rays; and
 // (c) on a list of one ray, its set-up alone.
-#include "relray/geometry/embree_scene.h"
-#include "relray/geometry/fp_mode.h"
+#include "bench_rays.h"
 #include "relray/render/prepared_scene.h"
 #include "relray/render/ray_batch.h"
 #include "relray/scene/scene_loader.h"
@@ -28,28 +28,14 @@
 #include <glm/geometric.hpp>
 #include <limits>
 #include <memory>
-#include <sys/resource.h>
-#include <time.h>
 #include <unistd.h>
 
 namespace {
 
 using namespace relray;
 
-constexpr int kRays = 500000;
-
-double process_cpu() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-double thread_cpu() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
+// 500,000 in the full run, 2,000 in the smoke run (bench_rays.h).
+const int kRays = bench::smoke() ? 2000 : 500000;
 
 std::string scene_path() { return std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json"; }
 
@@ -59,19 +45,9 @@ struct TraceSet {
   scene::Scene scene;
   std::unique_ptr<render::PreparedScene> prepared;
   std::unique_ptr<render::RayTracer> tracer;
-  std::vector<RTCRay> primary, shadow; // (a)'s rays
+  bench::RaySet baseline; // (a)'s rays
+  std::unique_ptr<bench::Packets16> packets;
 };
-
-RTCRay to_rtc(const glm::dvec3& o, const glm::dvec3& d, double tfar) {
-  RTCRay e{};
-  e.org_x = float(o.x), e.org_y = float(o.y), e.org_z = float(o.z);
-  e.dir_x = float(d.x), e.dir_y = float(d.y), e.dir_z = float(d.z);
-  e.tnear = 0.0f;
-  e.tfar = tfar >= double(std::numeric_limits<float>::max()) ? std::numeric_limits<float>::infinity()
-                                                             : float(tfar);
-  e.mask = 0xFFFFFFFFu;
-  return e;
-}
 
 const TraceSet& trace_set() {
   static std::unique_ptr<TraceSet> ts;
@@ -97,68 +73,33 @@ const TraceSet& trace_set() {
   ts->prepared = std::make_unique<render::PreparedScene>(ts->scene, ts->scene.camera.velocity.rapidity());
   ts->tracer =
       std::make_unique<render::RayTracer>(*ts->prepared, ts->scene.camera.velocity, std::vector<double>{});
-  const render::PreparedScene& ps = *ts->prepared;
-  const render::ShadingModel& sh = ps.shading();
-  for (const scene::ObserverRay& r : ts->rays) {
-    // The world ray relray traces (RayTracer::answer), and its hit.
-    const render::RayAnswer a = ts->tracer->answer(r);
-    const geometry::Ray ray{r.position, a.world.direction, 0.0, std::numeric_limits<double>::infinity()};
-    const geometry::Hit hit = ps.geometry().intersect(ray);
-    const bool plane =
-        hit.hit && ts->scene.objects[size_t(hit.object)].type == scene::ObjectDesc::Type::Plane;
-    ts->primary.push_back(to_rtc(ray.origin, ray.direction, plane ? hit.t : ray.tfar));
-    if (!hit.hit) continue;
-    const int m = ps.objects()[size_t(hit.object)].material_at(hit.position);
-    if (sh.materials[size_t(m)].emitter) continue;
-    const double mag =
-        std::max({std::abs(hit.position.x), std::abs(hit.position.y), std::abs(hit.position.z),
-                  std::abs(ray.origin.x), std::abs(ray.origin.y), std::abs(ray.origin.z), hit.t});
-    const double eps = 64.0 * 0x1.0p-24 * std::max(mag, 1e-30);
-    for (const render::PreparedLight& l : sh.lights)
-      if (glm::dot(hit.normal, l.to_light) > 0.0)
-        ts->shadow.push_back(
-            to_rtc(hit.position + eps * hit.normal, l.to_light, std::numeric_limits<double>::infinity()));
-  }
+  for (const scene::ObserverRay& r : ts->rays) // the world ray relray traces (RayTracer::answer)
+    ts->baseline.add(
+        *ts->prepared, ts->scene,
+        {r.position, ts->tracer->answer(r).world.direction, 0.0, std::numeric_limits<double>::infinity()});
+  ts->packets = std::make_unique<bench::Packets16>(ts->baseline);
   return *ts;
 }
 
+// range(0): 1 for one ray at a time, 16 for packets of 16.
 void BM_TraceBaselineEmbree(benchmark::State& state) {
   const TraceSet& ts = trace_set();
-  RTCScene scene = static_cast<RTCScene>(ts.prepared->geometry().embree_scene());
-  for (auto _ : state) {
-    const double t0 = thread_cpu();
-    {
-      const geometry::ScopedTraceFpMode fp;
-      RTCIntersectContext ctx;
-      rtcInitIntersectContext(&ctx);
-      for (const RTCRay& r : ts.primary) {
-        RTCRayHit rh;
-        rh.ray = r;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(scene, &ctx, &rh);
-        benchmark::DoNotOptimize(rh.hit.geomID);
-      }
-      for (const RTCRay& r0 : ts.shadow) {
-        RTCRay r = r0;
-        rtcOccluded1(scene, &ctx, &r);
-        benchmark::DoNotOptimize(r.tfar);
-      }
-    }
-    state.SetIterationTime(thread_cpu() - t0);
-  }
+  RTCScene scene = bench::embree(*ts.prepared);
+  for (auto _ : state)
+    state.SetIterationTime(state.range(0) == 16 ? ts.packets->pass(scene)
+                                                : bench::single_pass(scene, ts.baseline));
   state.SetItemsProcessed(state.iterations() * kRays);
-  state.counters["primary"] = double(ts.primary.size());
-  state.counters["shadow"] = double(ts.shadow.size());
+  state.counters["primary"] = double(ts.baseline.primary.size());
+  state.counters["shadow"] = double(ts.baseline.shadow.size());
 }
 
 void BM_TraceAnswers(benchmark::State& state) {
   const TraceSet& ts = trace_set();
   for (auto _ : state) {
-    const double t0 = thread_cpu();
+    const double t0 = bench::thread_cpu();
     for (const scene::ObserverRay& r : ts.rays)
       benchmark::DoNotOptimize(ts.tracer->answer(r).xyz);
-    state.SetIterationTime(thread_cpu() - t0);
+    state.SetIterationTime(bench::thread_cpu() - t0);
   }
   state.SetItemsProcessed(state.iterations() * kRays);
 }
@@ -195,14 +136,14 @@ void BM_TraceCli(benchmark::State& state) {
   args.threads = threads;
   args.quiet = true;
   for (auto _ : state) {
-    const double c0 = process_cpu();
+    const double c0 = bench::process_cpu();
     const auto w0 = std::chrono::steady_clock::now();
     {
       const QuietStdout q;
       cli::run_trace(args);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    const double cpu = process_cpu() - c0;
+    const double cpu = bench::process_cpu() - c0;
     state.SetIterationTime(threads == 1 ? cpu : wall);
     state.counters["wall_s"] = wall;
     state.counters["cpu_s"] = cpu;
@@ -212,7 +153,12 @@ void BM_TraceCli(benchmark::State& state) {
   std::filesystem::remove(args.output);
 }
 
-BENCHMARK(BM_TraceBaselineEmbree)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_TraceBaselineEmbree)
+    ->Arg(1)
+    ->Arg(16)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 BENCHMARK(BM_TraceAnswers)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_TraceCli)
     ->Args({1, 0})

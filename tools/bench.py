@@ -1,23 +1,30 @@
 #!/usr/bin/env python3
-"""Runs the relray benchmark target and prints per-item costs and ratios of medians
-against the baseline measured in the same run (raw Embree tracing of the same primary
-rays). Usage: tools/bench.py [build/bench/relray_bench] [repetitions]
+"""Runs the relray benchmark target (build/bench/relray_bench, Google Benchmark, bench/) and
+prints its figures as ratios of medians against baselines measured in the same run.
 
-tools/bench.py --speed [build/bench/relray_bench] [repetitions] [build/relray]: issue 10's
-table instead: raw Embree on relray's own primary and shadow rays (single rays and
-packets) against relray with effects off and in full, default scene and a 1M-triangle
-scene at 1920x1080, 1 spp; medians of interleaved repetitions, and the medians of ratios
-taken within each repetition of a, c, b, a run back to back (BM_SpeedPaired); thread
-scaling; start-up; the load rate of a 1M-triangle inline mesh.
+tools/bench.py --all [build/bench/relray_bench] [repetitions] [--no-write]: issue 26's table,
+the one in docs/benchmarks.md, which it replaces there (between its markers) unless
+--no-write: relray's render loop against raw Embree on the same rays (bench/speed_bench.cpp,
+BM_SpeedPaired) on the default, fig. 7, Duck and 1M-triangle scenes at 1 spp (1920x1080)
+and 16 spp (960x540), effects on and off; `relray trace` against raw Embree on the same
+rays (bench/trace_bench.cpp); the EXR write's share of a 1080p 1-spp render
+(bench/render_write_bench.cpp); each issue-26 target beside its value, met or not; the
+machine, its load average before and after, the repetitions (3 by default), medians and
+ranges.
 
-tools/bench.py --trace [build/bench/relray_bench] [repetitions]: issue 26's table (the one
-in docs/benchmarks.md), in markdown: `relray trace` on 500,000 rays of the default scene
-against raw Embree on the same rays, and the EXR write's share of a 1080p 1-spp render per
-compression, zip level and thread count; medians of interleaved repetitions, with the
-machine and its load (os.getloadavg before and after) stated."""
+tools/bench.py --speed [exe] [repetitions] [build/relray]: the render rows alone (printed,
+not written), then start-up times and the load rate of a 1M-triangle inline mesh.
+tools/bench.py --trace [exe] [repetitions]: the `relray trace` and EXR-write rows alone.
+tools/bench.py --smoke [exe]: the whole table at tiny sizes (RELRAY_BENCH_SMOKE=1), one
+repetition, not written; exits 1 unless every baseline cast relray's own rays (ctest
+bench.smoke).
+tools/bench.py [exe] [repetitions]: the other benchmarks (per-item costs against one Embree
+query per primary ray, frame sequences)."""
+import datetime
 import json
 import os
 import platform
+import re
 import resource
 import statistics
 import subprocess
@@ -25,105 +32,242 @@ import sys
 import tempfile
 import time
 
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DOC = os.path.join(ROOT, "docs", "benchmarks.md")
+BEGIN = "<!-- tools/bench.py --all writes from here to the end marker; a rerun replaces it -->"
+END = "<!-- end of tools/bench.py --all -->"
 
-def speed(exe, reps, cli):
-    load0 = os.getloadavg()
-    out = subprocess.run([exe, "--benchmark_filter=BM_Speed", "--benchmark_format=json",
-                          f"--benchmark_repetitions={reps}", "--benchmark_enable_random_interleaving=true"],
-                         check=True, capture_output=True, text=True).stdout
-    # Each run's time is its manual time (bench/speed_bench.cpp): the process's CPU time for
-    # the Embree baselines, the loop thread's CPU time for relray on one thread (so that
-    # other work on a shared machine does not count), the loop's wall time on two threads.
+# bench/speed_bench.cpp's SceneId, in the table's column order.
+SCENES = ((0, "default"), (2, "fig. 7"), (3, "Duck"), (1, "1M triangles"))
+SPPS = (1, 16)
+
+
+def run(exe, filt, reps, env=None, interleave=False):
+    """The iterations of the benchmarks matching `filt`, by name (without /iterations:1 and
+    /manual_time), each a list of its repetitions' JSON objects."""
+    cmd = [exe, f"--benchmark_filter={filt}", "--benchmark_format=json", f"--benchmark_repetitions={reps}"]
+    if interleave:
+        cmd.append("--benchmark_enable_random_interleaving=true")
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=env).stdout
     runs = {}
-    extra = {}
-    paired = {}
     for b in json.loads(out)["benchmarks"]:
         if b.get("run_type") != "iteration":
             continue
         name = b["run_name"].replace("/iterations:1", "").replace("/manual_time", "")
-        if name.startswith("BM_SpeedPaired/"):
-            paired.setdefault(int(name.split("/")[1]), []).append((b["c_over_a"], b["time_c_over_b"]))
+        runs.setdefault(name, []).append(b)
+    return runs
+
+
+def machine():
+    model = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return f"{model}, {os.cpu_count()} logical cores"
+
+
+def commit():
+    try:
+        head = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], check=True,
+                              capture_output=True, text=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"],
+                               check=True, capture_output=True, text=True).stdout.strip()
+        return head + (" with uncommitted changes" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown commit"
+
+
+class Stat:
+    """Median and range of one counter over a benchmark's repetitions."""
+
+    def __init__(self, values):
+        self.v = list(values)
+        self.med = statistics.median(self.v) if self.v else None
+
+    def fmt(self, f="{:.2f}"):
+        if self.med is None:
+            return ""
+        if len(self.v) == 1:
+            return f.format(self.med)
+        return f"{f.format(self.med)} ({f.format(min(self.v))}-{f.format(max(self.v))})"
+
+
+def speed_runs(exe, reps, env=None):
+    # One process per scene and spp: each holds one group's rays (up to 12.8 M rays at 16
+    # spp), and each repetition's passes run back to back (BM_SpeedPaired).
+    groups = {}
+    for spp in SPPS:
+        for sid, _ in SCENES:
+            r = run(exe, f"^BM_SpeedPaired/{sid}/{spp}/", reps, env)
+            groups[(sid, spp)] = r[f"BM_SpeedPaired/{sid}/{spp}"]
+    return groups
+
+
+def trace_runs(exe, reps, env=None):
+    return run(exe, "BM_Trace|BM_RenderThenWrite", reps, env, interleave=True)
+
+
+def verdict(ok, stretch=None):
+    s = "**met**" if ok else "**not met**"
+    if ok and stretch is not None:
+        s += ", stretch met" if stretch else ", stretch not met"
+    return s
+
+
+def speed_rows(groups):
+    """The render rows: one section per spp, one column per scene."""
+    rows = []
+    for spp in SPPS:
+        g = {sid: groups[(sid, spp)] for sid, _ in SCENES if (sid, spp) in groups}
+        if not g:
             continue
-        runs.setdefault(name, []).append(b["items_per_second"] / 1e6)
-        extra[name] = b
-    med = {k: statistics.median(v) for k, v in runs.items()}
-    print(f"{'run':36s} {'Mrays/s':>8s} {'min':>6s} {'max':>6s} {'n':>3s}")
-    for k in sorted(runs):
-        v = runs[k]
-        print(f"{k:36s} {med[k]:8.2f} {min(v):6.2f} {max(v):6.2f} {len(v):3d}")
-    print()
-    report(med, extra, paired)
-    speed_table(med, extra, paired, reps, load0, os.getloadavg())
+        first = next(iter(g.values()))[0]
+        w, h = int(first["width"]), int(first["height"])
+        st = lambda key: {sid: Stat(b[key] for b in runs) for sid, runs in g.items()}
+        cells = lambda d, f="{:.2f}": [d[sid].fmt(f) if sid in d else "" for sid, _ in SCENES]
+        rows.append([f"**{spp} spp, {w}x{h}, 1 thread unless stated; M rays/s**"] + [""] * (len(SCENES) + 1))
+        rows.append(["rays per frame: primary + shadow (effects off: all)"] +
+                    [f"{int(g[sid][0]['primary'])} + {int(g[sid][0]['shadow'])} ({int(g[sid][0]['off_rays'])})"
+                     if sid in g else "" for sid, _ in SCENES] + [""])
+        rows.append(["(a1) Embree alone, the same rays, one at a time"] + cells(st("a1")) + [""])
+        rows.append(["(a16) Embree alone, the same rays, packets of 16"] + cells(st("a16")) + [""])
+        rows.append(["(b) relray, effects off"] + cells(st("b")) + [""])
+        rows.append(["(c) relray, full"] + cells(st("c")) + [""])
+        rows.append(["(c) relray, full, 2 threads (wall time)"] + cells(st("c2")) + [""])
+        ca1, ca16, cb = st("c_over_a1"), st("c_over_a16"), st("time_c_over_b")
+        t1 = t16 = tb = ""
+        if spp == 16:
+            duck = ca1.get(3)
+            if duck and duck.med is not None:
+                t1 = (f"item 4: Duck within 1.5x of single-ray Embree (c/a1 >= 0.667): "
+                      f"{verdict(duck.med >= 1 / 1.5)} ({duck.med:.2f})")
+            m = [ca16[s].med for s in (0, 2) if s in ca16]
+            if len(m) == 2:
+                t16 = (f"item 4: >= 0.75 on default and fig. 7 (stretch 0.85): "
+                       f"{verdict(min(m) >= 0.75, min(m) >= 0.85)} ({m[0]:.2f}, {m[1]:.2f})")
+        m = [cb[s].med for s in (0, 1) if s in cb]
+        if len(m) == 2:
+            tb = (f"item 3: <= 1.10 on default and 1M triangles: {verdict(max(m) <= 1.10)} "
+                  f"({m[0]:.3f}, {m[1]:.3f})")
+        rows.append(["c/a1: relray full's rays/s over single-ray Embree's, paired"] + cells(ca1) + [t1])
+        rows.append(["c/a16: relray full's rays/s over 16-packet Embree's, paired"] + cells(ca16) + [t16])
+        rows.append(["time c/b: relray full's CPU per frame over effects off's, paired"] +
+                    cells(cb, "{:.3f}") + [tb])
+        same = all(b["same_rays"] == 1 for runs in g.values() for b in runs)
+        if not same:
+            rows.append(["**the baseline's rays differ from relray's (same_rays 0): the ratios are void**"] +
+                        [str(int(g[sid][0]["same_rays"])) if sid in g else "" for sid, _ in SCENES] + [""])
+    return rows
 
 
-def speed_table(med, extra, paired, reps, load0, load1):
-    # The same figures as one markdown table (docs/benchmarks.md), with the machine and its
-    # load (1-minute load average before and after the benchmark run).
-    print()
-    print(f"Machine: {machine()}; load average {load0[0]:.2f} before, {load1[0]:.2f} after (1-minute); "
-          f"medians of {reps} interleaved repetitions, Mrays/s unless stated.")
-    print()
-    print("| 1920x1080, 1 spp | default scene | 1M triangles |")
-    print("|---|---|---|")
-    cols = (0, 1)
-    g = lambda k: [med.get(k.format(m=m)) for m in cols]
-    def row(label, vals, fmt="{:.2f}"):
-        print(f"| {label} | " + " | ".join(fmt.format(v) if v is not None else "" for v in vals) + " |")
-    e = [extra.get(f"BM_SpeedRelrayFull/{m}/1", {}) for m in cols]
-    print("| rays (primary + shadow) | " + " | ".join(f"{int(x.get('primary', 0))} + {int(x.get('shadow', 0))}" for x in e) + " |")
-    width = int(e[0].get("packet_width", 0))
-    row("(a) Embree alone, single rays", g("BM_SpeedBaselineSingle/{m}"))
-    pk = [max(med.get(f"BM_SpeedBaselinePacket16/{m}", 0), med.get(f"BM_SpeedBaselinePacket8/{m}", 0)) for m in cols]
-    row(f"(a) Embree alone, packets of {width}", pk)
-    row("(b) relray, effects off, 1 thread", g("BM_SpeedRelrayEffectsOff/{m}/1"))
-    row("(c) relray, full, 1 thread", g("BM_SpeedRelrayFull/{m}/1"))
-    c1, c2 = g("BM_SpeedRelrayFull/{m}/1"), g("BM_SpeedRelrayFull/{m}/2")
-    print("| (c) relray, full, 2 threads | " + " | ".join(f"{b:.2f} (x{b / a:.2f})" for a, b in zip(c1, c2)) + " |")
-    a1, b1 = g("BM_SpeedBaselineSingle/{m}"), g("BM_SpeedRelrayEffectsOff/{m}/1")
-    row("c / a (single rays)", [c / a for c, a in zip(c1, a1)])
-    row(f"c / a (packets of {width})", [c / a for c, a in zip(c1, pk)])
-    row("time c / b", [b / c for b, c in zip(b1, c1)], "{:.3f}")
-    if all(m in paired for m in cols):
-        ca = [[p[0] for p in paired[m]] for m in cols]
-        cb = [[p[1] for p in paired[m]] for m in cols]
-        print("| c / a (single rays), paired | " + " | ".join(
-            f"{statistics.median(v):.2f} ({min(v):.2f}-{max(v):.2f})" for v in ca) + " |")
-        print("| time c / b, paired | " + " | ".join(
-            f"{statistics.median(v):.3f} ({min(v):.3f}-{max(v):.3f})" for v in cb) + " |")
+def trace_rows(runs, smoke=False):
+    rows = []
+    blank = [""] * (len(SCENES) - 1)
+    row = lambda label, value, target="": rows.append([label, value] + blank + [target])
+    mr = lambda name, key="items_per_second": Stat(b[key] / 1e6 for b in runs[name])
+    e = runs["BM_TraceBaselineEmbree/1"][0]
+    n = int(e["items_per_second"] * e["real_time"] / 1e3 + 0.5)
+    a1, a16, b = mr("BM_TraceBaselineEmbree/1"), mr("BM_TraceBaselineEmbree/16"), mr("BM_TraceAnswers")
+    c1, c2 = mr("BM_TraceCli/1/0"), mr("BM_TraceCli/2/0")
+    setup = statistics.median(x["cpu_s"] for x in runs["BM_TraceCli/1/1"])
+    c2cpu = statistics.median(x["cpu_s"] for x in runs["BM_TraceCli/2/0"])
+    rows.append([f"**`relray trace`, default scene: {n} rays from its eye over the sphere "
+                 f"({int(e['shadow'])} shadow rays); M rays/s**"] + [""] * (len(SCENES) + 1))
+    row("(a1) Embree alone, the same rays, one at a time, 1 thread", a1.fmt("{:.3f}"))
+    row("(a16) Embree alone, the same rays, packets of 16, 1 thread", a16.fmt("{:.3f}"))
+    row(f"(b) relray's answers (RayTracer::answer), 1 thread; b/a1 {b.med / a1.med:.3f}", b.fmt("{:.3f}"))
+    row(f"(c) `relray trace` whole (read, answer, write; set-up included), 1 thread, per second of CPU; "
+        f"c/a1 {c1.med / a1.med:.3f}", c1.fmt("{:.3f}"))
+    nos = n / (n / (c1.med * 1e6) - setup) / 1e6
+    row(f"(c) the same without its set-up ({setup * 1e3:.0f} ms of CPU: a list of one ray); c/a1 "
+        f"{nos / a1.med:.3f}", f"{nos:.3f}")
+    row("(c) `relray trace` whole, 2 threads, per second of wall time", c2.fmt("{:.3f}"),
+        f"item 6: >= 1.0 on 2 threads: {verdict(c2.med >= 1.0)} ({c2.med:.3f})")
+    row("(c) the same, per second of process CPU (both threads)", f"{n / c2cpu / 1e6:.3f}")
+    names = sorted((k for k in runs if k.startswith("BM_RenderThenWrite1080p")),
+                   key=lambda k: (not k.startswith("BM_RenderThenWrite1080p/-1"), k))
+    if names:
+        res = "64x36 (smoke)" if smoke else "1920x1080"
+        rows.append([f"**the EXR write of a {res} 1-spp render of the default scene (its 6 channels): "
+                     f"its share of render + write CPU**"] + [""] * (len(SCENES) + 1))
+    for name in names:
+        rs = runs[name]
+        med = lambda key: statistics.median(x[key] for x in rs)
+        share = Stat(100 * x["write_share"] for x in rs)
+        target = ""
+        label = rs[0].get("label", name)
+        if name.startswith("BM_RenderThenWrite1080p/-1"):
+            target = (f"item 5: <= 15 % at the default compression: {verdict(share.med <= 15)} "
+                      f"({share.med:.1f} %)")
+            label += f"; wall-time share {100 * med('write_wall_share'):.1f} %"
+        row(f"{label} (write {med('write_cpu_s') * 1e3:.0f} ms, render {med('render_cpu_s') * 1e3:.0f} ms "
+            f"of CPU; {med('size_MiB'):.2f} MiB), %", share.fmt("{:.1f}"), target)
+    return rows
 
 
-def report(med, extra, paired):
-    for mesh, label in ((0, "default scene"), (1, "1M-triangle scene")):
-        a1 = med.get(f"BM_SpeedBaselineSingle/{mesh}")
-        a16 = max(med.get(f"BM_SpeedBaselinePacket16/{mesh}", 0), med.get(f"BM_SpeedBaselinePacket8/{mesh}", 0))
-        b = med.get(f"BM_SpeedRelrayEffectsOff/{mesh}/1")
-        c = med.get(f"BM_SpeedRelrayFull/{mesh}/1")
-        c2 = med.get(f"BM_SpeedRelrayFull/{mesh}/2")
-        e = extra.get(f"BM_SpeedRelrayFull/{mesh}/1", {})
-        print(f"{label}, 1920x1080, 1 spp, 1 thread: {int(e.get('primary', 0))} primary + "
-              f"{int(e.get('shadow', 0))} shadow rays (baseline the same rays: {bool(e.get('same_rays'))}), "
-              f"packets of {int(e.get('packet_width', 0))}")
-        print(f"  (a) Embree alone, single rays {a1:.2f} Mrays/s; best packets {a16:.2f}")
-        print(f"  (b) relray effects off {b:.2f};  (c) relray full {c:.2f};  2 threads {c2:.2f} "
-              f"(x{c2 / c:.2f}, wall time against 1 thread's CPU time)")
-        print(f"  c/a(single) = {c / a1:.2f}   c/a(packets) = {c / a16:.2f}   "
-              f"time c/b = {b / c:.3f} (target <= 1.15)")
-        if mesh in paired:
-            ca = [p[0] for p in paired[mesh]]
-            cb = [p[1] for p in paired[mesh]]
-            print(f"  paired (a, c, b, a back to back, {len(ca)} repetitions): c/a(single) median "
-                  f"{statistics.median(ca):.2f} (min {min(ca):.2f}, max {max(ca):.2f}); time c/b median "
-                  f"{statistics.median(cb):.3f} (min {min(cb):.3f}, max {max(cb):.3f})")
+def markdown(rows):
+    head = ["measurement"] + [name for _, name in SCENES] + ["target (issue 26)"]
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    out += ["| " + " | ".join(r) + " |" for r in rows]
+    return out
+
+
+def preamble(reps, load0, load1, seconds, groups):
+    when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    pw = next(iter(groups.values()))[0]["packet_width"] if groups else 0
+    return [
+        f"Run {when} on {commit()}: machine {machine()}; load average (1, 5, 15 minutes) "
+        f"{load0[0]:.2f}, {load0[1]:.2f}, {load0[2]:.2f} before and {load1[0]:.2f}, {load1[1]:.2f}, "
+        f"{load1[2]:.2f} after; {reps} repetitions, each cell their median (range in brackets); "
+        f"`tools/bench.py --all` took {seconds / 60:.1f} minutes. relray's Embree packets: "
+        f"{int(pw)} wide. Scenes without AOVs (`output.aovs=[]`); the 1M-triangle scene is the "
+        "default one with a 1M-triangle sheet behind its sphere (bench/speed_bench.cpp).",
+        "",
+    ]
+
+
+def write_doc(lines):
+    with open(DOC) as f:
+        text = f.read()
+    block = BEGIN + "\n\n" + "\n".join(lines) + "\n\n" + END
+    if BEGIN in text and END in text:
+        i, j = text.index(BEGIN), text.index(END) + len(END)
+        text = text[:i] + block + text[j:]
+    else:
+        text = text.rstrip("\n") + "\n\n" + block + "\n"
+    with open(DOC, "w") as f:
+        f.write(text)
+
+
+def all_mode(exe, reps, write, smoke=False):
+    env = dict(os.environ, RELRAY_BENCH_SMOKE="1") if smoke else None
+    t0 = time.monotonic()
+    load0 = os.getloadavg()
+    groups = speed_runs(exe, reps, env)
+    trace = trace_runs(exe, reps, env)
+    load1 = os.getloadavg()
+    lines = preamble(reps, load0, load1, time.monotonic() - t0, groups) + markdown(
+        speed_rows(groups) + trace_rows(trace, smoke))
+    print("\n".join(lines))
+    if write:
+        write_doc(lines)
+        print(f"\n(written to {os.path.relpath(DOC)})")
+    same = all(b["same_rays"] == 1 for runs in groups.values() for b in runs)
+    if not same:
+        print("the baseline's rays differ from relray's: same_rays 0", file=sys.stderr)
+    return same
 
 
 def mesh_load(exe, reps):
     # Issue 10 point 5: loading the 1M-triangle inline mesh scene (bench/mesh_load_bench.cpp).
-    out = subprocess.run([exe, "--benchmark_filter=BM_InlineMeshLoad", "--benchmark_format=json",
-                          f"--benchmark_repetitions={reps}"], check=True, capture_output=True, text=True).stdout
     runs = {}
-    for b in json.loads(out)["benchmarks"]:
-        if b.get("run_type") == "iteration":
-            runs.setdefault(b["run_name"].split("/")[1], []).append(b)
+    for name, b in run(exe, "BM_InlineMeshLoad", reps).items():
+        runs[name.split("/")[1]] = b
     med = lambda k, f: statistics.median(f(b) for b in runs[k])
     print(f"inline mesh load, 1M triangles ({med('0', lambda b: b['text_MiB']):.1f} MiB of text): "
           f"{med('0', lambda b: b['items_per_second']) / 1e6:.2f} M triangles/s parsed and checked, "
@@ -145,123 +289,74 @@ def startup(reps, cli):
             r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
             cpu.append((r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime))
         return statistics.median(cpu) * 1e3, statistics.median(wall) * 1e3
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     with tempfile.TemporaryDirectory() as d:
         v = child([cli, "--version"])
-        one = child([cli, "render", os.path.join(root, "scenes", "default.json"), "--set",
+        one = child([cli, "render", os.path.join(ROOT, "scenes", "default.json"), "--set",
                      "camera.resolution=[1,1]", "--spp", "1", "--set", "output.aovs=[]", "-o",
                      os.path.join(d, "one.exr")])
     print(f"start-up: relray --version {v[0]:.0f} ms CPU ({v[1]:.0f} ms wall); 1-pixel render "
           f"{one[0]:.0f} ms CPU ({one[1]:.0f} ms wall) (medians of {reps})")
 
 
-def machine():
-    model = platform.processor() or "unknown CPU"
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    return f"{model}, {os.cpu_count()} logical cores"
-
-
-def trace_table(exe, reps):
-    # Issue 26 items 5-7 (bench/trace_bench.cpp, bench/render_write_bench.cpp).
-    load0 = os.getloadavg()
-    out = subprocess.run([exe, "--benchmark_filter=BM_Trace|BM_RenderThenWrite", "--benchmark_format=json",
-                          f"--benchmark_repetitions={reps}", "--benchmark_enable_random_interleaving=true"],
+def micro(exe, reps):
+    out = subprocess.run([exe, "--benchmark_filter=-BM_Speed|BM_InlineMeshLoad|BM_Trace|BM_RenderThenWrite",
+                          "--benchmark_format=json", f"--benchmark_repetitions={reps}",
+                          "--benchmark_report_aggregates_only=true"],
                          check=True, capture_output=True, text=True).stdout
-    load1 = os.getloadavg()
-    runs = {}
+    rows, counters, sequences = {}, {}, {}
     for b in json.loads(out)["benchmarks"]:
-        if b.get("run_type") != "iteration":
+        if b.get("aggregate_name") != "median":
             continue
-        name = b["run_name"].replace("/iterations:1", "").replace("/manual_time", "")
-        runs.setdefault(name, []).append(b)
-    med = lambda name, key: statistics.median(b[key] for b in runs[name])
-    rng = lambda name, key, f: f"{f(min(b[key] for b in runs[name]))}-{f(max(b[key] for b in runs[name]))}"
-    mr = lambda v: f"{v / 1e6:.3f}"
-    a = med("BM_TraceBaselineEmbree", "items_per_second")
-    b = med("BM_TraceAnswers", "items_per_second")
-    c1 = med("BM_TraceCli/1/0", "items_per_second")
-    c2 = med("BM_TraceCli/2/0", "items_per_second")
-    c2cpu = med("BM_TraceCli/2/0", "cpu_s")
-    setup = med("BM_TraceCli/1/1", "cpu_s")
-    n = int(runs["BM_TraceCli/1/0"][0]["items_per_second"] * runs["BM_TraceCli/1/0"][0]["real_time"] / 1e3 + 0.5)
-    e = runs["BM_TraceBaselineEmbree"][0]
-    print(f"Machine: {machine()}; load average {load0[0]:.2f} before, {load1[0]:.2f} after "
-          f"(1-minute); medians of {reps} interleaved repetitions, ranges in brackets.")
-    print()
-    print("| measurement | median | range | ratio |")
-    print("|---|---|---|---|")
-    print(f"| **`relray trace`, default scene: {int(e['primary'])} rays ({int(e['shadow'])} shadow rays)** | | | |")
-    print(f"| (a) Embree alone, the same rays, 1 thread, M rays/s | {mr(a)} | "
-          f"{rng('BM_TraceBaselineEmbree', 'items_per_second', mr)} | 1 |")
-    print(f"| (b) relray's answers (RayTracer::answer), 1 thread, M rays/s | {mr(b)} | "
-          f"{rng('BM_TraceAnswers', 'items_per_second', mr)} | b/a {b / a:.3f} |")
-    print(f"| (c) `relray trace` whole (read, answer, write; set-up included), 1 thread, M rays/s of CPU | "
-          f"{mr(c1)} | {rng('BM_TraceCli/1/0', 'items_per_second', mr)} | c/a {c1 / a:.3f} |")
-    print(f"| (c) the same without its set-up ({setup * 1e3:.0f} ms of CPU: a list of one ray), M rays/s of CPU | "
-          f"{mr(n / (n / c1 - setup))} | | c/a {n / (n / c1 - setup) / a:.3f} |")
-    print(f"| (c) `relray trace` whole, 2 threads, M rays/s of wall time | {mr(c2)} | "
-          f"{rng('BM_TraceCli/2/0', 'items_per_second', mr)} | x{c2 / c1:.2f} of 1 thread |")
-    print(f"| (c) the same, M rays/s of process CPU time (both threads) | {mr(n / c2cpu)} | | |")
-    names = sorted(k for k in runs if k.startswith("BM_RenderThenWrite1080p"))
-    before = med("BM_RenderThenWrite1080p/3/4/1", "write_cpu_s") if "BM_RenderThenWrite1080p/3/4/1" in runs else None
-    print(f"| **1920x1080 1-spp render of the default scene + its EXR (6 channels)** | | | |")
-    for name in names:
-        label = runs[name][0].get("label", name)
-        w = med(name, "write_cpu_s")
-        ratio = f"write CPU x{w / before:.2f} of ZIP level 4" if before else ""
-        print(f"| {label}: the write's share of CPU (write {w * 1e3:.0f} ms, render "
-              f"{med(name, 'render_cpu_s') * 1e3:.0f} ms; {med(name, 'size_MiB'):.2f} MiB) | "
-              f"{100 * med(name, 'write_share'):.1f} % | {rng(name, 'write_share', lambda v: f'{100 * v:.1f}')} % | "
-              f"{ratio} |")
+        name = b["run_name"]
+        ips = b.get("items_per_second")
+        rows[name] = 1e9 / ips if ips else None  # ns per item
+        if "later_over_first" in b:
+            counters[name] = (b["later_over_first"], b["later_overhead_ms"])
+        if "sequence_over_100_loops" in b:
+            sequences[name] = (b["sequence_over_100_loops"], b["sequence_s"], b["hundred_loops_s"], b["wall_ratio"])
+    base = rows.get("BM_BaselineEmbreePrimary")
+    print(f"{'benchmark':40s} {'ns/item (median)':>18s} {'x baseline':>12s}")
+    for name, ns in rows.items():
+        ratio = f"{ns / base:12.2f}" if (ns and base) else " " * 12
+        print(f"{name:40s} {ns:18.1f} {ratio}")
+    print("baseline: BM_BaselineEmbreePrimary = one Embree closest-hit query per primary ray, no shading")
+    for name, (ratio, over) in counters.items():
+        print(f"{name}: frames 2..10, whole frame / frame 1's tile loop = {ratio:.2f} (median); "
+              f"time outside the tile loop {over:.3f} ms per frame")
+    for name, (ratio, seq, loops, wall) in sequences.items():
+        print(f"{name}: 100-frame sequence (set-up, EXR writes) / 100 x one frame = {ratio:.3f} in CPU time "
+              f"(median; {seq:.2f} s vs {loops:.2f} s; target <= 1.1), {wall:.3f} in wall time")
 
-if len(sys.argv) > 1 and sys.argv[1] == "--trace":
-    a = sys.argv[2:]
-    trace_table(a[0] if len(a) > 0 else "build/bench/relray_bench", a[1] if len(a) > 1 else "5")
-    sys.exit(0)
 
-if len(sys.argv) > 1 and sys.argv[1] == "--speed":
-    a = sys.argv[2:]
-    speed(a[0] if len(a) > 0 else "build/bench/relray_bench", a[1] if len(a) > 1 else "5",
-          a[2] if len(a) > 2 else "build/relray")
-    startup(a[1] if len(a) > 1 else "5", a[2] if len(a) > 2 else "build/relray")
-    mesh_load(a[0] if len(a) > 0 else "build/bench/relray_bench", a[1] if len(a) > 1 else "5")
-    sys.exit(0)
+def main(argv):
+    flags = {a for a in argv if a.startswith("--")}
+    pos = [a for a in argv if not a.startswith("--")]
+    exe = pos[0] if pos else "build/bench/relray_bench"
+    reps = pos[1] if len(pos) > 1 else ("3" if "--all" in flags else "5")
+    if "--smoke" in flags:
+        return 0 if all_mode(exe, "1", False, smoke=True) else 1
+    if "--all" in flags:
+        return 0 if all_mode(exe, reps, "--no-write" not in flags) else 1
+    if "--speed" in flags:
+        t0, load0 = time.monotonic(), os.getloadavg()
+        groups = speed_runs(exe, reps)
+        lines = preamble(reps, load0, os.getloadavg(), time.monotonic() - t0, groups)
+        print("\n".join(lines[:1] + [""] + markdown(speed_rows(groups))).replace("--all` took", "--speed` took"))
+        print()
+        startup(reps, pos[2] if len(pos) > 2 else "build/relray")
+        mesh_load(exe, reps)
+        return 0
+    if "--trace" in flags:
+        t0, load0 = time.monotonic(), os.getloadavg()
+        runs = trace_runs(exe, reps)
+        print(f"Machine {machine()}; load average {load0[0]:.2f} before, {os.getloadavg()[0]:.2f} after "
+              f"(1-minute); {reps} repetitions, interleaved, medians (ranges in brackets); "
+              f"{(time.monotonic() - t0) / 60:.1f} minutes.\n")
+        print("\n".join(markdown(trace_rows(runs))))
+        return 0
+    micro(exe, reps)
+    return 0
 
-exe = sys.argv[1] if len(sys.argv) > 1 else "build/bench/relray_bench"
-reps = sys.argv[2] if len(sys.argv) > 2 else "5"
-out = subprocess.run([exe, "--benchmark_filter=-BM_Speed|BM_InlineMeshLoad|BM_Trace|BM_RenderThenWrite", "--benchmark_format=json", f"--benchmark_repetitions={reps}",
-                      "--benchmark_report_aggregates_only=true"],
-                     check=True, capture_output=True, text=True).stdout
-rows = {}
-counters = {}
-sequences = {}
-for b in json.loads(out)["benchmarks"]:
-    if b.get("aggregate_name") != "median":
-        continue
-    name = b["run_name"]
-    ips = b.get("items_per_second")
-    rows[name] = 1e9 / ips if ips else None  # ns per item
-    if "later_over_first" in b:
-        counters[name] = (b["later_over_first"], b["later_overhead_ms"])
-    if "sequence_over_100_loops" in b:
-        sequences[name] = (b["sequence_over_100_loops"], b["sequence_s"], b["hundred_loops_s"], b["wall_ratio"])
 
-base = rows.get("BM_BaselineEmbreePrimary")
-print(f"{'benchmark':40s} {'ns/item (median)':>18s} {'x baseline':>12s}")
-for name, ns in rows.items():
-    ratio = f"{ns / base:12.2f}" if (ns and base) else " " * 12
-    print(f"{name:40s} {ns:18.1f} {ratio}")
-print("baseline: BM_BaselineEmbreePrimary = one Embree closest-hit query per primary ray, no shading")
-for name, (ratio, over) in counters.items():
-    print(f"{name}: frames 2..10, whole frame / frame 1's tile loop = {ratio:.2f} (median); "
-          f"time outside the tile loop {over:.3f} ms per frame")
-for name, (ratio, seq, loops, wall) in sequences.items():
-    print(f"{name}: 100-frame sequence (set-up, EXR writes) / 100 x one frame = {ratio:.3f} in CPU time "
-          f"(median; {seq:.2f} s vs {loops:.2f} s; target <= 1.1), {wall:.3f} in wall time")
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
