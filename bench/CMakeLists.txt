@@ -13,4 +13,5 @@ if(RELRAY_BUILD_TESTS)
   add_test(NAME bench.smoke
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/bench.py --smoke $<TARGET_FILE:relray_bench>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench.smoke PROPERTIES TIMEOUT 300)
 endif()

@@ -1,5 +1,5 @@
 // `relray trace` (issue 26 items 6-7; tools/bench.py --trace prints the table): on the
-// default scene, 500,000 rays from its eye in directions spread over the sphere,
+// default scene, 1,000,000 rays from its eye in directions spread over the sphere,
 //   (a) a baseline casting exactly the rays relray casts through Embree and doing nothing
 //       else (bench_rays.h): each world ray (relray's inverse aberration, computed before
 //       timing), bounded by its floor-plane hit (relray intersects planes in double beside
@@ -34,8 +34,9 @@ namespace {
 
 using namespace relray;
 
-// 500,000 in the full run, 2,000 in the smoke run (bench_rays.h).
-const int kRays = bench::smoke() ? 2000 : 500000;
+// 1e6 in the full run (issue 26 item 6 states its target for lists of millions), 2,000 in
+// the smoke run (bench_rays.h).
+const int kRays = bench::smoke() ? 2000 : 1000000;
 
 std::string scene_path() { return std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json"; }
 

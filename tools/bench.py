@@ -98,8 +98,8 @@ class Stat:
 
 
 def speed_runs(exe, reps, env=None):
-    # One process per scene and spp: each holds one group's rays (up to 12.8 M rays at 16
-    # spp), and each repetition's passes run back to back (BM_SpeedPaired).
+    # One process per scene and spp: each holds one group's rays (up to 13.7 M rays at 16
+    # spp, 2 GB), and each repetition's passes run back to back (BM_SpeedPaired).
     groups = {}
     for spp in SPPS:
         for sid, _ in SCENES:
@@ -217,11 +217,14 @@ def markdown(rows):
     return out
 
 
-def preamble(reps, load0, load1, seconds, groups):
-    when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+def now():
+    return datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+
+
+def preamble(reps, load0, load1, seconds, groups, when):
     pw = next(iter(groups.values()))[0]["packet_width"] if groups else 0
     return [
-        f"Run {when} on {commit()}: machine {machine()}; load average (1, 5, 15 minutes) "
+        f"Run from {when} on {commit()}: machine {machine()}; load average (1, 5, 15 minutes) "
         f"{load0[0]:.2f}, {load0[1]:.2f}, {load0[2]:.2f} before and {load1[0]:.2f}, {load1[1]:.2f}, "
         f"{load1[2]:.2f} after; {reps} repetitions, each cell their median (range in brackets); "
         f"`tools/bench.py --all` took {seconds / 60:.1f} minutes. relray's Embree packets: "
@@ -246,12 +249,12 @@ def write_doc(lines):
 
 def all_mode(exe, reps, write, smoke=False):
     env = dict(os.environ, RELRAY_BENCH_SMOKE="1") if smoke else None
-    t0 = time.monotonic()
+    t0, when = time.monotonic(), now()
     load0 = os.getloadavg()
     groups = speed_runs(exe, reps, env)
     trace = trace_runs(exe, reps, env)
     load1 = os.getloadavg()
-    lines = preamble(reps, load0, load1, time.monotonic() - t0, groups) + markdown(
+    lines = preamble(reps, load0, load1, time.monotonic() - t0, groups, when) + markdown(
         speed_rows(groups) + trace_rows(trace, smoke))
     print("\n".join(lines))
     if write:
@@ -338,9 +341,9 @@ def main(argv):
     if "--all" in flags:
         return 0 if all_mode(exe, reps, "--no-write" not in flags) else 1
     if "--speed" in flags:
-        t0, load0 = time.monotonic(), os.getloadavg()
+        t0, load0, when = time.monotonic(), os.getloadavg(), now()
         groups = speed_runs(exe, reps)
-        lines = preamble(reps, load0, os.getloadavg(), time.monotonic() - t0, groups)
+        lines = preamble(reps, load0, os.getloadavg(), time.monotonic() - t0, groups, when)
         print("\n".join(lines[:1] + [""] + markdown(speed_rows(groups))).replace("--all` took", "--speed` took"))
         print()
         startup(reps, pos[2] if len(pos) > 2 else "build/relray")
