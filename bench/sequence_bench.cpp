@@ -7,9 +7,9 @@
 // film, develop, metadata, EXR write). Counter `sequence_over_100_loops`: target <= 1.1.
 // Both sides are measured in process CPU time (getrusage), which other programs on a
 // shared machine do not inflate the way they inflate wall time; `wall_ratio` is beside it.
-// Arguments: threads, and the EXR compression (0: the scene's, ZIP; 1: none), so that the
-// cost of zlib (about 16 ms per 1.4 MB frame here, at any level) is shown apart from the
-// rest of the per-frame work.
+// Arguments: threads, and the EXR compression (0: the scene's, ZIP, through libdeflate;
+// 1: none), so that the cost of deflate is shown apart from the rest of the per-frame work
+// (zlib took about 16 ms per 1.4 MB frame here, at any level; libdeflate about half).
 #include "relray/camera/observer.h"
 #include "relray/camera/projection.h"
 #include "relray/render/renderer.h"
