@@ -126,7 +126,7 @@ RTCRay to_rtc(const geometry::Ray& r, double tfar) {
   return e;
 }
 
-// relray full's primary and shadow rays (1 spp: sample 0 of each pixel's pattern).
+// relray full's primary and shadow rays (1 spp: each pixel's PixelSampler point).
 struct RaySet {
   std::vector<RTCRay> primary, shadow;
 };
@@ -140,12 +140,12 @@ const RaySet& rays(bool mesh) {
   const render::PreparedScene& ps = *p.prepared;
   const render::ShadingModel& sh = ps.shading();
   const std::uint64_t seed = p.scene.render.seed;
+  render::PixelSampler sampler(1, 1, seed, kW);
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x) {
-      const size_t px = size_t(y) * size_t(kW) + size_t(x);
-      const std::uint32_t pattern = render::pixel_pattern(seed, px);
-      const glm::dvec2 u = render::cmj_sample(0, 1, pattern);
-      const auto d = p.projection->direction(x + u.x, y + u.y);
+      sampler.start_pixel(x, y);
+      const glm::dvec2 f = sampler.film_point(0);
+      const auto d = p.projection->direction(f.x, f.y);
       if (!d) continue;
       const auto w = p.observer->aberration().to_world(p.observer->to_frame(*d));
       const geometry::Ray ray{p.observer->position(), w.direction, 0.0,

@@ -190,12 +190,22 @@ struct FrameContext {
       b.fy.clear();
       while (next_pixel < npix && b.entries.size() < kBatch) {
         if (next_sample == 0) sampler.start_pixel(px, py); // (a pixel may span batches)
-        const glm::dvec2 f = sampler.film_point(next_sample);
-        b.fx.push_back(f.x);
-        b.fy.push_back(f.y);
-        b.entries.push_back(
-            {std::uint32_t(px), std::uint32_t(py), next_sample + 1 == spp, sampler.replica_end(next_sample)});
-        if (++next_sample == spp) {
+        // The pixel's next samples, as many as the batch takes, in one call.
+        const std::uint32_t count = std::min(spp - next_sample, std::uint32_t(kBatch - b.entries.size()));
+        const size_t at = b.fx.size();
+        b.fx.resize(at + count);
+        b.fy.resize(at + count);
+        sampler.film_points(next_sample, count, b.fx.data() + at, b.fy.data() + at);
+        // Where replicas end (PixelSampler::replica_end), by a counter.
+        const std::uint32_t n = sampler.replica_size();
+        std::uint32_t in_replica = next_sample % n;
+        for (std::uint32_t i = 0; i < count; ++i) {
+          if (++in_replica == n) in_replica = 0;
+          b.entries.push_back(
+              {std::uint32_t(px), std::uint32_t(py), next_sample + i + 1 == spp, in_replica == 0});
+        }
+        next_sample += count;
+        if (next_sample == spp) {
           next_sample = 0;
           ++next_pixel;
           if (++px == x1) {

@@ -1,39 +1,56 @@
-// The sampler's contract: deterministic counter-based numbers, and correlated
-// multi-jittered points stratified in y over n strata and in x over m*k substrata.
+// The sampler's contract (render/sampler.h): film points that are a pure function of
+// (seed, pixel, sample), each replica a correlated multi-jittered pattern of its own
+// (stratified in y over n strata, in x over m k substrata, one point per cell of the m x k
+// grid where n = m k), replicas independent and unbiased, and the batched film_points
+// equal to film_point bit for bit.
 #include "relray/render/sampler.h"
 
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <set>
+#include <stdexcept>
 #include <vector>
 
 namespace relray::render {
 namespace {
 
-TEST(Sampler, CmjIsStratifiedForAnyCount) {
-  for (std::uint32_t n : {1u, 2u, 3u, 4u, 5u, 7u, 16u, 17u, 63u, 64u, 100u}) {
-    const std::uint32_t m = std::max<std::uint32_t>(1, std::uint32_t(std::sqrt(double(n))));
-    const std::uint32_t k = (n + m - 1) / m;
-    for (std::uint32_t pattern : {0u, 1u, 12345u}) {
-      std::set<std::uint32_t> ys, xs;
-      for (std::uint32_t s = 0; s < n; ++s) {
-        const glm::dvec2 p = cmj_sample(s, n, pattern);
-        ASSERT_GE(p.x, 0.0);
-        ASSERT_LT(p.x, 1.0);
-        ASSERT_GE(p.y, 0.0);
-        ASSERT_LT(p.y, 1.0);
-        ys.insert(std::uint32_t(p.y * n));
-        xs.insert(std::uint32_t(p.x * m * k));
-      }
-      EXPECT_EQ(ys.size(), n) << "y strata, n = " << n;    // one sample in each of n rows
-      EXPECT_EQ(xs.size(), n) << "x substrata, n = " << n; // never two in one column
-    }
-  }
+// Columns and rows of a replica of n points (Kensler's arbitrary-n CMJ).
+std::uint32_t columns(std::uint32_t n) {
+  return std::max<std::uint32_t>(1, std::uint32_t(std::sqrt(double(n))));
 }
+std::uint32_t rows(std::uint32_t n) { return (n + columns(n) - 1) / columns(n); }
 
-TEST(Sampler, PatternsDiffer) {
-  const glm::dvec2 a = cmj_sample(0, 16, 1), b = cmj_sample(0, 16, 2);
-  EXPECT_TRUE(a.x != b.x || a.y != b.y);
+TEST(Sampler, EveryReplicaIsStratifiedForAnyCount) {
+  for (std::uint32_t spp : {1u, 2u, 3u, 4u, 5u, 7u, 16u, 17u, 34u, 63u, 64u, 100u, 256u, 1024u})
+    for (std::uint32_t requested : {1u, 4u})
+      for (std::uint64_t seed : {0ull, 7ull}) {
+        const int width = 9, x = 4, y = 3;
+        PixelSampler ps(spp, requested, seed, width);
+        const std::uint32_t n = ps.replica_size(), m = columns(n), k = rows(n);
+        ASSERT_EQ(ps.replicas() * n, spp);
+        ps.start_pixel(x, y);
+        for (std::uint32_t r = 0; r < ps.replicas(); ++r) {
+          std::set<std::uint32_t> ys, xs, cells;
+          for (std::uint32_t j = 0; j < n; ++j) {
+            const glm::dvec2 f = ps.film_point(r * n + j);
+            ASSERT_GE(f.x, x);
+            ASSERT_LT(f.x, x + 1);
+            ASSERT_GE(f.y, y);
+            ASSERT_LT(f.y, y + 1);
+            const double u = f.x - x, v = f.y - y;
+            EXPECT_EQ(std::uint32_t(v * n), j) << "y stratum j holds point j";
+            ys.insert(std::uint32_t(v * n));
+            xs.insert(std::uint32_t(u * m * k));
+            cells.insert(std::uint32_t(u * m) * k + std::uint32_t(v * k));
+          }
+          EXPECT_EQ(ys.size(), n) << "y strata, spp " << spp << " replica " << r;
+          EXPECT_EQ(xs.size(), n) << "x substrata, spp " << spp << " replica " << r;
+          if (n == m * k) {
+            EXPECT_EQ(cells.size(), n) << "grid cells, spp " << spp << " replica " << r;
+          }
+        }
+      }
 }
 
 // render.replicas: K = the largest divisor of spp up to the request (spp itself where none
@@ -56,43 +73,43 @@ TEST(Sampler, ReplicaCountDividesTheSamples) {
     }
 }
 
-// Each replica is a whole CMJ pattern of spp / K points (stratified on its own), replica 0
-// is the pixel's plain pattern, and the replicas' scrambles differ.
-TEST(Sampler, ReplicasAreStratifiedPatternsOfTheirOwn) {
-  const std::uint32_t spp = 64;
-  const int width = 10, x = 3, y = 2;
-  PixelSampler ps(spp, 4, 7, width);
-  ASSERT_EQ(ps.replicas(), 4u);
-  ASSERT_EQ(ps.replica_size(), 16u);
-  ASSERT_EQ(ps.spp(), spp);
-  ps.start_pixel(x, y);
-  const std::uint32_t pattern = ps.pattern();
-  EXPECT_EQ(pattern, pixel_pattern(7, std::uint64_t(y * width + x)));
-  std::set<std::uint32_t> scrambles;
-  for (std::uint32_t r = 0; r < 4; ++r) {
-    scrambles.insert(replica_pattern(pattern, r));
-    std::set<std::uint32_t> ys;
-    for (std::uint32_t j = 0; j < 16; ++j) {
-      const glm::dvec2 p = cmj_sample(j, 16, replica_pattern(pattern, r));
-      EXPECT_EQ(ps.film_point(r * 16 + j), glm::dvec2(x, y) + p);
-      EXPECT_EQ(ps.replica_end(r * 16 + j), j == 15);
-      ys.insert(std::uint32_t(p.y * 16));
+TEST(Sampler, ReplicaEndsCloseEachReplica) {
+  PixelSampler ps(24, 4, 3, 8);
+  ASSERT_EQ(ps.replica_size(), 6u);
+  for (std::uint32_t s = 0; s < 24; ++s)
+    EXPECT_EQ(ps.replica_end(s), s % 6 == 5) << s;
+}
+
+// film_points(s, count) is film_point(s + i), bit for bit, for any split of a pixel's
+// samples into calls (across replicas, rows and pixels), small replicas (listed cells)
+// and large ones (rows of the grid).
+TEST(Sampler, BatchedPointsEqualSinglePoints) {
+  for (std::uint32_t spp : {1u, 2u, 3u, 5u, 12u, 16u, 17u, 34u, 64u, 100u, 300u})
+    for (std::uint32_t requested : {1u, 4u}) {
+      PixelSampler one(spp, requested, 5, 7), batched(spp, requested, 5, 7);
+      for (int px : {0, 6, 3}) {
+        one.start_pixel(px, 2);
+        std::vector<glm::dvec2> want;
+        for (std::uint32_t s = 0; s < spp; ++s)
+          want.push_back(one.film_point(s));
+        for (std::uint32_t chunk : {1u, 3u, 7u, 128u}) {
+          batched.start_pixel(px, 2);
+          std::vector<double> fx(spp), fy(spp);
+          for (std::uint32_t s = 0; s < spp; s += chunk)
+            batched.film_points(s, std::min(chunk, spp - s), fx.data() + s, fy.data() + s);
+          for (std::uint32_t s = 0; s < spp; ++s) {
+            ASSERT_EQ(fx[s], want[s].x) << spp << " " << requested << " " << chunk << " " << s;
+            ASSERT_EQ(fy[s], want[s].y) << spp << " " << requested << " " << chunk << " " << s;
+          }
+        }
+      }
     }
-    EXPECT_EQ(ys.size(), 16u) << "replica " << r;
-  }
-  EXPECT_EQ(scrambles.size(), 4u);
-  EXPECT_EQ(replica_pattern(pattern, 0), pattern);
-  // One replica is the plain pattern of all spp points.
-  PixelSampler one(spp, 1, 7, width);
-  one.start_pixel(x, y);
-  for (std::uint32_t s = 0; s < spp; ++s)
-    EXPECT_EQ(one.film_point(s), glm::dvec2(x, y) + cmj_sample(s, spp, pattern));
 }
 
 // A film point is a function of (seed, pixel, sample) alone: taken in any order, after any
-// other pixel, it is the same point.
-TEST(Sampler, FilmPointsDoNotDependOnTheOrderAsked) {
-  PixelSampler in_order(24, 4, 11, 8), shuffled(24, 4, 11, 8);
+// other pixel, it is the same point; another seed or pixel gives other points.
+TEST(Sampler, FilmPointsArePureFunctionsOfSeedPixelAndSample) {
+  PixelSampler in_order(24, 4, 11, 8), shuffled(24, 4, 11, 8), other_seed(24, 4, 12, 8);
   in_order.start_pixel(5, 1);
   std::vector<glm::dvec2> points;
   for (std::uint32_t s = 0; s < 24; ++s)
@@ -102,6 +119,45 @@ TEST(Sampler, FilmPointsDoNotDependOnTheOrderAsked) {
   shuffled.start_pixel(5, 1);
   for (std::uint32_t s : {23u, 0u, 7u, 6u, 12u, 5u, 18u, 1u})
     EXPECT_EQ(shuffled.film_point(s), points[s]) << s;
+  other_seed.start_pixel(5, 1);
+  in_order.start_pixel(4, 1);
+  for (std::uint32_t s = 0; s < 24; ++s) {
+    EXPECT_NE(other_seed.film_point(s), points[s]) << s;
+    EXPECT_NE(in_order.film_point(s) + glm::dvec2(1, 0), points[s]) << s;
+  }
+}
+
+// Each replica's mean is an unbiased estimate: over many pixels, the mean of replica r's
+// means of a function with an edge is its integral within 4 standard errors, for square,
+// non-square and one-point replicas.
+TEST(Sampler, ReplicaMeansAreUnbiased) {
+  const auto f = [](glm::dvec2 p) { return (p.x + p.y * p.y > 0.7 ? 1.0 : 0.0) + p.x * p.y; };
+  // Integral over the unit square: area where x > 0.7 - y^2, plus 1/4.
+  double area = 0.0;
+  const int steps = 200000;
+  for (int i = 0; i < steps; ++i) {
+    const double y = (i + 0.5) / steps;
+    area += std::clamp(1.0 - (0.7 - y * y), 0.0, 1.0) / steps;
+  }
+  const double integral = area + 0.25;
+  const int pixels = 20000;
+  for (auto [spp, requested] : {std::pair{16u, 4u}, {5u, 1u}, {34u, 4u}, {5u, 4u}, {1u, 1u}}) {
+    PixelSampler ps(spp, requested, 9, pixels);
+    const std::uint32_t n = ps.replica_size();
+    for (std::uint32_t r = 0; r < std::min(ps.replicas(), 2u); ++r) {
+      double sum = 0, sum2 = 0;
+      for (int px = 0; px < pixels; ++px) {
+        ps.start_pixel(px, 0);
+        double mean = 0;
+        for (std::uint32_t j = 0; j < n; ++j)
+          mean += f(ps.film_point(r * n + j) - glm::dvec2(px, 0)) / n;
+        sum += mean;
+        sum2 += mean * mean;
+      }
+      const double mean = sum / pixels, se = std::sqrt((sum2 / pixels - mean * mean) / pixels);
+      EXPECT_NEAR(mean, integral, 4 * se + 1e-12) << "spp " << spp << " replica " << r;
+    }
+  }
 }
 
 // The replica means of a pixel are independent: over many pixels the correlation of
@@ -109,20 +165,50 @@ TEST(Sampler, FilmPointsDoNotDependOnTheOrderAsked) {
 // reused one scramble would correlate perfectly).
 TEST(Sampler, ReplicaMeansAreUncorrelated) {
   const int pixels = 20000;
-  PixelSampler ps(16, 4, 7, pixels);
-  const auto f = [](glm::dvec2 p) { return p.x + p.y * p.y > 0.7 ? 1.0 : 0.0; }; // an edge
-  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-  for (int px = 0; px < pixels; ++px) {
-    ps.start_pixel(px, 0);
-    double m[2] = {0, 0};
-    for (std::uint32_t r = 0; r < 2; ++r)
-      for (std::uint32_t j = 0; j < 4; ++j)
-        m[r] += f(ps.film_point(r * 4 + j) - glm::dvec2(px, 0)) / 4.0;
-    sa += m[0], sb += m[1], saa += m[0] * m[0], sbb += m[1] * m[1], sab += m[0] * m[1];
+  for (auto [spp, requested] : {std::pair{16u, 4u}, {64u, 4u}, {5u, 4u}}) {
+    PixelSampler ps(spp, requested, 7, pixels);
+    const std::uint32_t n = ps.replica_size();
+    const auto f = [](glm::dvec2 p) { return p.x + p.y * p.y > 0.7 ? 1.0 : 0.0; }; // an edge
+    double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+    for (int px = 0; px < pixels; ++px) {
+      ps.start_pixel(px, 0);
+      double m[2] = {0, 0};
+      for (std::uint32_t r = 0; r < 2; ++r)
+        for (std::uint32_t j = 0; j < n; ++j)
+          m[r] += f(ps.film_point(r * n + j) - glm::dvec2(px, 0)) / n;
+      sa += m[0], sb += m[1], saa += m[0] * m[0], sbb += m[1] * m[1], sab += m[0] * m[1];
+    }
+    const double N = pixels, cov = sab / N - sa / N * sb / N;
+    const double corr = cov / std::sqrt((saa / N - sa * sa / N / N) * (sbb / N - sb * sb / N / N));
+    EXPECT_NEAR(corr, 0.0, 0.03) << "spp " << spp; // 1/sqrt(20000) = 0.007: over 4 sigma
   }
-  const double n = pixels, cov = sab / n - sa / n * sb / n;
-  const double corr = cov / std::sqrt((saa / n - sa * sa / n / n) * (sbb / n - sb * sb / n / n));
-  EXPECT_NEAR(corr, 0.0, 0.03); // 1/sqrt(20000) = 0.007: over 4 sigma
+}
+
+// The largest spp (scene::kMaxSpp = 2^24) in one replica and in four: no overflow in the
+// hash index, the grid or the fixed-point jitter (points stay in their y stratum and in
+// the pixel); one more is refused.
+TEST(Sampler, HugeSampleCountsStayInTheirStrata) {
+  const std::uint32_t spp = 1u << 24;
+  for (std::uint32_t requested : {1u, 4u}) {
+    PixelSampler ps(spp, requested, 1, 4000);
+    const std::uint32_t n = ps.replica_size();
+    ps.start_pixel(3999, 2999);
+    std::vector<double> fx(64), fy(64);
+    ps.film_points(spp - 64, 64, fx.data(), fy.data());
+    for (std::uint32_t i = 0; i < 64; ++i) {
+      const std::uint32_t s = spp - 64 + i;
+      const glm::dvec2 f = ps.film_point(s);
+      EXPECT_EQ(f.x, fx[i]);
+      EXPECT_EQ(f.y, fy[i]);
+      ASSERT_GE(f.x, 3999.0);
+      ASSERT_LT(f.x, 4000.0);
+      ASSERT_GE(f.y, 2999.0);
+      ASSERT_LT(f.y, 3000.0);
+      EXPECT_EQ(std::uint32_t((f.y - 2999.0) * n), s % n) << s;
+    }
+    EXPECT_TRUE(ps.replica_end(spp - 1));
+  }
+  EXPECT_THROW(PixelSampler(spp + 1, 4, 1, 10), std::invalid_argument);
 }
 
 } // namespace

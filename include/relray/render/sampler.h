@@ -1,53 +1,29 @@
 // Deterministic, counter-based sampling: every random number is a pure function of
-// (seed, pixel, sample, dimension), so an image does not depend on the thread count or
-// the order in which tiles run.
+// (seed, pixel, sample), so an image does not depend on the thread count or the order in
+// which tiles run.
 #pragma once
 
 #include <cstdint>
 #include <glm/vec2.hpp>
+#include <vector>
 
 namespace relray::render {
 
-// 64-bit mixing hash of a key (the SplitMix64 / MurmurHash3 finaliser). Inline: the
-// render loop hashes every pixel and sample.
+// 64-bit mixing hash of a key (the SplitMix64 / MurmurHash3 finaliser).
 inline std::uint64_t mix64(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ull;
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   return x ^ (x >> 31);
 }
-// The scramble of pixel p's CMJ pattern (p = y * width + x) under a render seed: every
-// loop that samples pixel p takes its pattern from here.
-inline std::uint32_t pixel_pattern(std::uint64_t seed, std::uint64_t p) {
-  return std::uint32_t(mix64(seed ^ mix64(p)));
+// wyrand (Wang Yi, the generator of wyhash; Go's runtime uses it): a Weyl counter, state
+// += kWyIncrement, and this output function, so its stream from state `key` is
+// wymix(key + i kWyIncrement), i = 1, 2, ...: any element in 5 instructions.
+inline constexpr std::uint64_t kWyIncrement = 0xa0761d6478bd642full;
+inline std::uint64_t wymix(std::uint64_t state) {
+  const unsigned __int128 t = static_cast<unsigned __int128>(state) * (state ^ 0xe7037ed1a0b428dbull);
+  return std::uint64_t(t >> 64) ^ std::uint64_t(t);
 }
-// Sample s of n of a correlated multi-jittered pattern in [0, 1)^2 (Kensler 2013,
-// "Correlated Multi-Jittered Sampling"): stratified in x and y jointly and in each
-// dimension on its own, for any n. `pattern` selects an independent scramble.
-glm::dvec2 cmj_sample(std::uint32_t s, std::uint32_t n, std::uint32_t pattern);
-
-// The jitter of sample s in a pattern scrambled by p: 53 hashed bits, in [0, 1).
-inline double cmj_jitter(std::uint32_t s, std::uint32_t p) {
-  return double(mix64((std::uint64_t(p) << 32) | s) >> 11) * 0x1.0p-53;
-}
-
-// The same pattern with its grid (m columns, k rows, from n) worked out once, for the
-// render loop: sample(s, pattern) == cmj_sample(s, n, pattern), bit for bit.
-class CmjPattern {
-public:
-  explicit CmjPattern(std::uint32_t n);
-  glm::dvec2 sample(std::uint32_t s, std::uint32_t pattern) const {
-    // One sample per pixel: s = sx = sy = 0 and the divisions are by 1, so the point is
-    // (0 + (0 + jx)) and (0 + jy): the jitters themselves (in [0, 1), where 0 + j is j).
-    // Inline: the render loop takes one per pixel.
-    if (n_ == 1) return {cmj_jitter(0, pattern * 0x967a889bu), cmj_jitter(0, pattern * 0x368cc8b7u)};
-    return stratified(s, pattern);
-  }
-
-private:
-  glm::dvec2 stratified(std::uint32_t s, std::uint32_t pattern) const; // n > 1
-  std::uint32_t n_, m_, k_;                                            // samples, columns, rows
-};
 
 // How many independent replicas a pixel's spp samples are split into (docs/outputs.md,
 // "Error estimate"): the largest divisor of spp that is at most `requested`, so that the
@@ -55,65 +31,108 @@ private:
 // sample per replica). 1 for spp = 1 or requested = 1 (one pattern: no noise estimate).
 std::uint32_t replica_count(std::uint32_t spp, std::uint32_t requested);
 
-// The scramble of replica r of a pixel whose pattern is `pattern`: replica 0 keeps the
-// pixel's own (so one replica is the plain CMJ pattern of spp samples), the others are
-// independent hashes of (pattern, r).
-inline std::uint32_t replica_pattern(std::uint32_t pattern, std::uint32_t r) {
-  return r == 0 ? pattern : std::uint32_t(mix64((std::uint64_t(pattern) << 32) ^ (0x5bd1e995ull + r)) >> 32);
-}
-
 // A pixel's spp film points (pbrt's sampler shape: start a pixel, then ask for its samples
-// by index), as `replicas` independently scrambled CMJ patterns of spp / replicas points
-// each (sample s belongs to replica s / replica_size()). Each replica's mean is an unbiased
-// estimate of the pixel's integral, independent of the others', so the spread of the
+// by index), as `replicas` independently scrambled correlated multi-jittered patterns
+// (Kensler 2013, "Correlated Multi-Jittered Sampling", for any n) of n = spp / replicas
+// points each; sample s belongs to replica s / n. Point j of a replica, with m = floor(
+// sqrt n) columns, k = ceil(n / m) rows, c = j % m and r = j / m:
+//   x = (X[c] k + Y[r] + jx) / (m k),   y = (j + jy) / n,
+// X and Y random permutations of [0, m) and [0, k) drawn per replica, jx and jy jitters
+// uniform in [0, 1). So y is stratified over n strata and x over m k substrata (never two
+// points in one), and for n = m k each cell of the m x k grid has one point. Kensler's
+// outer permutation of j over n is left out: it only reorders a replica's points, and its
+// mean is over all of them (a pixel stopped during a replica keeps that replica's first
+// y strata: docs/outputs.md). Each point is uniform in x and uniform in its y stratum, so
+// each replica's mean is an unbiased estimate of the pixel's integral, independent of the
+// others' (their permutations and jitters hash different inputs); the spread of the
 // replica means gives the variance of the pixel mean without the bias a per-sample
 // variance has under stratification (which overstates it: stratified samples are not
-// independent). Every point is a pure function of (seed, pixel, sample); the object only
-// keeps the pixel's scrambles between calls. Header-inline, one per thread: the render
-// loop takes every sample from it.
+// independent).
+//
+// Every number is a wyrand output at an index of its own: sample s of pixel p (p = y width
+// + x) has wymix(K + (p 2^24 + s + 1) kWyIncrement), its high bits the jitter in x and its
+// low bits in y; replica r's permutations are drawn from wymix(K' + (p 2^24 + r + 1)
+// kWyIncrement), K and K' hashes of the seed. The object keeps the pixel's index
+// and its current replica's permutations (drawn when a sample of another replica is asked
+// for: once per n samples in the render loops, which take them in order), so a sample
+// costs one hash, two table reads and a few multiply-adds (tools/sampler-instructions.sh).
+// One per thread (copy it): the render loops take every sample from it.
 class PixelSampler {
 public:
-  // `width`: the film's, for the pixel index p = y * width + x of pixel_pattern.
-  PixelSampler(std::uint32_t spp, std::uint32_t replicas, std::uint64_t seed, int width)
-      : seed_(seed), width_(std::uint64_t(width)), replicas_(replica_count(spp, replicas)),
-        size_(spp / replicas_), cmj_(size_) {}
-  std::uint32_t spp() const { return size_ * replicas_; }
+  // At most 2^24 samples per pixel (scene::kMaxSpp): s < 2^24 in the hash index, and at
+  // most 2^25 cells for the fixed-point jitter (point()). `width`: the film's, for the
+  // pixel index p = y * width + x.
+  PixelSampler(std::uint32_t spp, std::uint32_t replicas, std::uint64_t seed, int width);
+  std::uint32_t spp() const { return n_ * replicas_; }
   std::uint32_t replicas() const { return replicas_; }
-  std::uint32_t replica_size() const { return size_; } // film points per replica
+  std::uint32_t replica_size() const { return n_; } // film points per replica
 
   // Makes (x, y) the pixel whose samples film_point gives.
   void start_pixel(int x, int y) {
-    x_ = x;
-    y_ = y;
-    pattern_ = pixel_pattern(seed_, std::uint64_t(y) * width_ + std::uint64_t(x));
+    x_ = double(x);
+    y_ = double(y);
+    index_ = (std::uint64_t(y) * width_ + std::uint64_t(x)) << kSampleBits;
+    sample_key_ = seed_key_ + (index_ + 1) * kWyIncrement;
     first_ = 0;
-    scramble_ = replica_pattern(pattern_, 0);
+    if (cells_ > 1) shuffle(0);
   }
   // Sample s of the pixel: a film point in [x, x + 1) x [y, y + 1). Any s < spp in any
-  // order; the render loops take them in order, so the replica's scramble is worked out
-  // once per replica.
+  // order (the same point whatever was asked before).
   glm::dvec2 film_point(std::uint32_t s) {
-    if (s - first_ >= size_) { // another replica (unsigned: also s < first_)
-      const std::uint32_t r = s / size_;
-      first_ = r * size_;
-      scramble_ = replica_pattern(pattern_, r);
+    const std::uint64_t h = wymix(sample_key_ + std::uint64_t(s) * kWyIncrement);
+    if (cells_ == 1) return point(0, 0, h); // one point per replica, no permutation
+    std::uint32_t j = s - first_;
+    if (j >= n_) [[unlikely]] { // another replica (unsigned: also s < first_)
+      start_replica(s);
+      j = s - first_;
     }
-    const glm::dvec2 u = cmj_.sample(s - first_, scramble_);
-    return {x_ + u.x, y_ + u.y};
+    if (n_ <= kListed) return point(cell_list_[j], j, h);
+    std::uint32_t c = 0, r = j; // j's column and row: j / m by a multiplication (div_)
+    if (m_ > 1) {
+      r = std::uint32_t((static_cast<unsigned __int128>(div_) * j) >> 64);
+      c = j - r * m_;
+    }
+    return point(std::uint64_t(x_cells_[c]) + y_cells_[r], j, h);
   }
+  // Samples s, ..., s + count - 1 of the pixel, film_point(s + i) into fx[i] and fy[i]
+  // (bit for bit), without a division per sample: the render loops' batches.
+  void film_points(std::uint32_t s, std::uint32_t count, double* fx, double* fy);
   // Whether sample s is the last of its replica (where the film closes a replica mean).
-  bool replica_end(std::uint32_t s) const { return (s + 1) % size_ == 0; }
-  // The pixel's pattern (pixel_pattern of its index), for tests.
-  std::uint32_t pattern() const { return pattern_; }
+  bool replica_end(std::uint32_t s) const { return (s + 1) % n_ == 0; }
 
 private:
-  std::uint64_t seed_, width_;
-  std::uint32_t replicas_, size_;
-  CmjPattern cmj_;
-  int x_ = 0, y_ = 0;
-  std::uint32_t pattern_ = 0;  // the pixel's
-  std::uint32_t first_ = 0;    // the first sample of the replica scramble_ belongs to
-  std::uint32_t scramble_ = 0; // replica_pattern(pattern_, first_ / size_)
+  static constexpr unsigned kSampleBits = 24, kJitterBits = 27;
+  static constexpr std::uint64_t kJitterMask = (std::uint64_t(1) << kJitterBits) - 1;
+  // The point of fine x cell `cell` (X[c] k + Y[r]) and y stratum j with jitter hash h. The
+  // jitters are h's top and bottom 27 bits below the stratum's index as a fixed-point
+  // number: i 2^27 + jitter < N 2^27 <= 2^52 (N = m k <= 2^25 strata in x, n in y), exact
+  // in a double, and times fl(2^-27 / N) at most (1 - 2^-52) (1 + 2^-53) < 1 - 2^-53, so
+  // below 1 after rounding. (Signed conversions: one instruction each.)
+  glm::dvec2 point(std::uint64_t cell, std::uint32_t j, std::uint64_t h) const {
+    const std::uint64_t fx = (cell << kJitterBits) | (h >> (64 - kJitterBits));
+    const std::uint64_t fy = (std::uint64_t(j) << kJitterBits) | (h & kJitterMask);
+    return {x_ + double(std::int64_t(fx)) * x_scale_, y_ + double(std::int64_t(fy)) * y_scale_};
+  }
+  // Makes s's replica the current one: its first sample and its permutations.
+  void start_replica(std::uint32_t s);
+  // Draws replica `replica`'s permutations into x_cells_ (times k) and y_cells_, or for
+  // small replicas (n <= kListed) each point's x cell X[j % m] k + Y[j / m] into
+  // cell_list_.
+  void shuffle(std::uint32_t replica);
+  static constexpr std::uint32_t kListed = 16;
+
+  std::uint64_t seed_key_, table_key_, width_;
+  std::uint32_t replicas_, n_, m_, k_;           // replicas, points per replica, columns, rows
+  std::uint64_t cells_;                          // m k
+  std::uint64_t div_;                            // floor(2^64 / m) + 1: j / m = (div_ j) >> 64 (Lemire 2019)
+  double x_scale_, y_scale_;                     // 2^-27 / (m k), 2^-27 / n
+  std::vector<std::uint32_t> x_cells_, y_cells_; // X[c] k and Y[r] of the current replica
+  std::uint32_t cell_list_[kListed] = {};        // X[j % m] k + Y[j / m] for n <= kListed
+  double x_ = 0, y_ = 0;
+  std::uint64_t index_ = 0;      // the pixel's index times 2^24
+  std::uint64_t sample_key_ = 0; // seed_key_ + (index_ + 1) kWyIncrement
+  std::uint32_t first_ = 0;      // the first sample of the replica the permutations belong to
+  std::uint32_t replica_ = 0;    // first_ / n
 };
 
 } // namespace relray::render
