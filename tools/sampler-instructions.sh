@@ -2,7 +2,9 @@
 # Instructions per film point of PixelSampler (render/sampler.h), measured with callgrind:
 # tools/sampler_instructions.cpp takes every point of a film 64 pixels wide in a
 # [[gnu::noinline]] function, take_all, and this divides that function's inclusive
-# instruction count (Ir) by the number of samples, for each spp and replica count
+# instruction count (Ir) by the number of samples, for each spp and replica count; the
+# same loops and sums without the sampler's calls ("null") give the harness's own share,
+# and the difference is the sampler's
 # (`replicas` requested, K used: replica_count).
 # Usage: tools/sampler-instructions.sh [SOURCE_ROOT] [SAMPLES]
 #   SOURCE_ROOT: the tree whose sampler is measured (default: this one; e.g. /work/main
@@ -16,14 +18,19 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 ${CXX:-g++} -std=c++20 -O3 -DNDEBUG -I"$root/include" "$here/tools/sampler_instructions.cpp" \
   "$root/src/render/sampler.cpp" -o "$work/sampler_instructions"
-printf '%-6s %-9s %-5s %-9s %s\n' spp replicas K samples Ir/sample
+printf '%-6s %-9s %-5s %-9s %-9s %-9s %s\n' spp replicas K samples total harness sampler
 for spp in 1 2 3 4 5 16 34 64 100 256 1024 4096; do
   for replicas in 1 4; do
-    valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" --toggle-collect='*take_all*' \
-      "$work/sampler_instructions" "$spp" "$replicas" "$samples" >"$work/stdout" 2>/dev/null
+    measure() { # Ir of take_all, args as the driver's
+      valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" --toggle-collect='*take_all*' \
+        "$work/sampler_instructions" "$@" >"$work/stdout" 2>/dev/null
+      awk '/^summary:/ {print $2}' "$work/cg.out"
+    }
+    null=$(measure "$spp" "$replicas" "$samples" null)
+    ir=$(measure "$spp" "$replicas" "$samples")
     n=$(cut -d' ' -f1 "$work/stdout")
-    ir=$(awk '/^summary:/ {print $2}' "$work/cg.out")
     k=$(cut -d' ' -f2 "$work/stdout")
-    printf '%-6s %-9s %-5s %-9s %.1f\n' "$spp" "$replicas" "$k" "$n" "$(echo "$ir / $n" | bc -l)"
+    printf '%-6s %-9s %-5s %-9s %-9.1f %-9.1f %.1f\n' "$spp" "$replicas" "$k" "$n" \
+      "$(echo "$ir / $n" | bc -l)" "$(echo "$null / $n" | bc -l)" "$(echo "($ir - $null) / $n" | bc -l)"
   done
 done

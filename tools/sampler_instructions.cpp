@@ -21,22 +21,36 @@ constexpr std::uint32_t kBatch = 128; // as render/frame_context.h's batches
 // PixelSampler::film_points (this tree's sampler), up to kBatch points of a pixel at a
 // time into arrays and the replica ends by a counter (tile); without it (main's sampler),
 // film_point and replica_end per sample (main's tile).
-[[gnu::noinline]] double take_all(PixelSampler& ps, int width, int height) {
+//
+// With `null`, the same loops and sums without the sampler's calls (the arrays keep what
+// they hold, an empty asm statement stands for each call), so that take_all's count with
+// and without the sampler gives the sampler's own cost.
+[[gnu::noinline]] double take_all(PixelSampler& ps, int width, int height, bool null) {
   double sum = 0.0;
   std::uint32_t ends = 0;
   const std::uint32_t spp = ps.spp(), n = ps.replica_size();
-  [[maybe_unused]] double fx[kBatch], fy[kBatch];
+  double fx[kBatch] = {}, fy[kBatch] = {};
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
-      ps.start_pixel(x, y);
+      if (null)
+        asm volatile("" ::: "memory");
+      else
+        ps.start_pixel(x, y);
       if (spp == 1) {
-        const glm::dvec2 p = ps.film_point(0);
+        glm::dvec2 p{fx[0], fy[0]};
+        if (null)
+          asm volatile("" : "+x"(p.x), "+x"(p.y));
+        else
+          p = ps.film_point(0);
         sum += p.x + p.y;
       } else if constexpr (requires { ps.film_points(0, 1, fx, fy); }) {
         std::uint32_t in_replica = 0;
         for (std::uint32_t s = 0; s < spp; s += kBatch) {
           const std::uint32_t count = std::min(kBatch, spp - s);
-          ps.film_points(s, count, fx, fy);
+          if (null)
+            asm volatile("" ::: "memory");
+          else
+            ps.film_points(s, count, fx, fy);
           for (std::uint32_t i = 0; i < count; ++i) {
             sum += fx[i] + fy[i];
             if (++in_replica == n) {
@@ -47,9 +61,16 @@ constexpr std::uint32_t kBatch = 128; // as render/frame_context.h's batches
         }
       } else {
         for (std::uint32_t s = 0; s < spp; ++s) {
-          const glm::dvec2 p = ps.film_point(s);
+          glm::dvec2 p{fx[0], fy[0]};
+          bool end = false;
+          if (null) {
+            asm volatile("" : "+x"(p.x), "+x"(p.y), "+r"(end));
+          } else {
+            p = ps.film_point(s);
+            end = ps.replica_end(s);
+          }
           sum += p.x + p.y;
-          ends += ps.replica_end(s);
+          ends += end;
         }
       }
     }
@@ -58,8 +79,8 @@ constexpr std::uint32_t kBatch = 128; // as render/frame_context.h's batches
 } // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: %s SPP REPLICAS SAMPLES\n", argv[0]);
+  if (argc != 4 && argc != 5) {
+    std::fprintf(stderr, "usage: %s SPP REPLICAS SAMPLES [null]\n", argv[0]);
     return 2;
   }
   const std::uint32_t spp = std::uint32_t(std::strtoul(argv[1], nullptr, 10));
@@ -69,7 +90,7 @@ int main(int argc, char** argv) {
   const int width = 64;
   const int height = int(std::max<unsigned long>(1, wanted / spp / width));
   PixelSampler ps(spp, replicas, 1, width);
-  const double sum = take_all(ps, width, height);
+  const double sum = take_all(ps, width, height, argc == 5);
   std::printf("%llu %u %.17g\n", (unsigned long long)(std::uint64_t(width) * std::uint64_t(height) * spp),
               ps.replicas(), sum);
   return 0;

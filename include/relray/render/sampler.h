@@ -3,6 +3,7 @@
 // which tiles run.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <glm/vec2.hpp>
 #include <vector>
@@ -74,7 +75,11 @@ public:
     index_ = (std::uint64_t(y) * width_ + std::uint64_t(x)) << kSampleBits;
     sample_key_ = seed_key_ + (index_ + 1) * kWyIncrement;
     first_ = 0;
-    if (cells_ > 1) shuffle(0);
+    if (cells_ == 1) return;
+    if (n_ <= kListed)
+      pick(0);
+    else
+      shuffle(0);
   }
   // Sample s of the pixel: a film point in [x, x + 1) x [y, y + 1). Any s < spp in any
   // order (the same point whatever was asked before).
@@ -86,7 +91,7 @@ public:
       start_replica(s);
       j = s - first_;
     }
-    if (n_ <= kListed) return point(cell_list_[j], j, h);
+    if (n_ <= kListed) return point(listed_[list_at_ + j], j, h);
     std::uint32_t c = 0, r = j; // j's column and row: j / m by a multiplication (div_)
     if (m_ > 1) {
       r = std::uint32_t((static_cast<unsigned __int128>(div_) * j) >> 64);
@@ -95,8 +100,43 @@ public:
     return point(std::uint64_t(x_cells_[c]) + y_cells_[r], j, h);
   }
   // Samples s, ..., s + count - 1 of the pixel, film_point(s + i) into fx[i] and fy[i]
-  // (bit for bit), without a division per sample: the render loops' batches.
-  void film_points(std::uint32_t s, std::uint32_t count, double* fx, double* fy);
+  // (bit for bit), without a division per sample: the render loops' batches. Inline for
+  // replicas of up to kListed points (where a replica's set-up is a hash and a table
+  // index: the per-call and per-replica cost then matters), the grid's rows out of line.
+  void film_points(std::uint32_t s, std::uint32_t count, double* fx, double* fy) {
+    if (n_ > kListed) return film_points_grid(s, count, fx, fy);
+    // The members the loops read, as locals: the stores through fx and fy could otherwise
+    // alias them.
+    const double x0 = x_, y0 = y_, x_scale = x_scale_, y_scale = y_scale_;
+    std::uint64_t key = sample_key_ + std::uint64_t(s) * kWyIncrement;
+    if (cells_ == 1) { // one point per replica, no permutation
+      for (std::uint32_t i = 0; i < count; ++i, key += kWyIncrement)
+        put(0, 0, wymix(key), x0, y0, x_scale, y_scale, fx[i], fy[i]);
+      return;
+    }
+    const std::uint32_t n = n_;
+    std::uint32_t j = s - first_;
+    if (j >= n) [[unlikely]] {
+      start_replica(s);
+      j = s - first_;
+    }
+    const std::uint8_t* const listed = listed_.data();
+    for (;;) {
+      // This replica's samples j, ..., j + take - 1.
+      const std::uint32_t take = std::min(count, n - j);
+      const std::uint8_t* const list = listed + list_at_ + j;
+      std::uint64_t y_fixed = std::uint64_t(j) << kJitterBits;
+      for (std::uint32_t i = 0; i < take; ++i, key += kWyIncrement, y_fixed += kStratum)
+        put(list[i], y_fixed, wymix(key), x0, y0, x_scale, y_scale, fx[i], fy[i]);
+      fx += take;
+      fy += take;
+      count -= take;
+      if (count == 0) return;
+      first_ += n; // the next replica
+      pick(replica_ + 1);
+      j = 0;
+    }
+  }
   // Whether sample s is the last of its replica (where the film closes a replica mean).
   bool replica_end(std::uint32_t s) const { return (s + 1) % n_ == 0; }
 
@@ -113,12 +153,31 @@ private:
     const std::uint64_t fy = (std::uint64_t(j) << kJitterBits) | (h & kJitterMask);
     return {x_ + double(std::int64_t(fx)) * x_scale_, y_ + double(std::int64_t(fy)) * y_scale_};
   }
+  static constexpr std::uint64_t kStratum = std::uint64_t(1) << kJitterBits; // one y stratum, fixed point
+  // point() for y_fixed = j 2^27 with the pixel's numbers in locals, into x and y.
+  static void put(std::uint64_t cell, std::uint64_t y_fixed, std::uint64_t h, double x0, double y0,
+                  double x_scale, double y_scale, double& x, double& y) {
+    const std::uint64_t ix = (cell << kJitterBits) | (h >> (64 - kJitterBits));
+    const std::uint64_t iy = y_fixed | (h & kJitterMask);
+    x = x0 + double(std::int64_t(ix)) * x_scale;
+    y = y0 + double(std::int64_t(iy)) * y_scale;
+  }
+  // film_points for replicas above kListed points: a row of the grid at a time.
+  void film_points_grid(std::uint32_t s, std::uint32_t count, double* fx, double* fy);
   // Makes s's replica the current one: its first sample and its permutations.
   void start_replica(std::uint32_t s);
-  // Draws replica `replica`'s permutations into x_cells_ (times k) and y_cells_, or for
-  // small replicas (n <= kListed) each point's x cell X[j % m] k + Y[j / m] into
-  // cell_list_.
+  // For n <= kListed: replica `replica`'s permutation pair, one of all m! k! by 32 bits of
+  // its hash (multiply-shift: bias below m! k! / 2^32).
+  void pick(std::uint32_t replica) {
+    replica_ = replica;
+    const std::uint64_t bits = wymix(table_key_ + (index_ + replica + 1) * kWyIncrement);
+    list_at_ = std::uint32_t(((bits >> 32) * pairs_) >> 32) * n_;
+  }
+  // Draws replica `replica`'s permutations: into x_cells_ (times k) and y_cells_, or for
+  // small replicas (n <= kListed) as list_at_, the x cells X[j % m] k + Y[j / m] of one
+  // permutation pair, chosen among all m! k! of them (listed_).
   void shuffle(std::uint32_t replica);
+  // Up to 16 points: m <= 4, k <= 5, at most 720 pairs (n = 13 to 15: 3! 5!), 11 KB.
   static constexpr std::uint32_t kListed = 16;
 
   std::uint64_t seed_key_, table_key_, width_;
@@ -127,7 +186,10 @@ private:
   std::uint64_t div_;                            // floor(2^64 / m) + 1: j / m = (div_ j) >> 64 (Lemire 2019)
   double x_scale_, y_scale_;                     // 2^-27 / (m k), 2^-27 / n
   std::vector<std::uint32_t> x_cells_, y_cells_; // X[c] k and Y[r] of the current replica
-  std::uint32_t cell_list_[kListed] = {};        // X[j % m] k + Y[j / m] for n <= kListed
+  // For n <= kListed: every permutation pair's cells, n a pair, and the current pair's.
+  std::vector<std::uint8_t> listed_;
+  std::uint64_t pairs_ = 0;   // m! k!
+  std::uint32_t list_at_ = 0; // the current pair's first cell in listed_
   double x_ = 0, y_ = 0;
   std::uint64_t index_ = 0;      // the pixel's index times 2^24
   std::uint64_t sample_key_ = 0; // seed_key_ + (index_ + 1) kWyIncrement
