@@ -25,7 +25,8 @@ constexpr std::uint32_t kBatch = 128; // as render/frame_context.h's batches
 // With `null`, the same loops and sums without the sampler's calls (the arrays keep what
 // they hold, an empty asm statement stands for each call), so that take_all's count with
 // and without the sampler gives the sampler's own cost.
-[[gnu::noinline]] double take_all(PixelSampler& ps, int width, int height, bool null) {
+// (A template, so that the branch for the other tree's sampler is discarded.)
+template <class Sampler> [[gnu::noinline]] double take_all(Sampler& ps, int width, int height, bool null) {
   double sum = 0.0;
   std::uint32_t ends = 0;
   const std::uint32_t spp = ps.spp(), n = ps.replica_size();
