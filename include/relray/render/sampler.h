@@ -56,7 +56,9 @@ std::uint32_t replica_count(std::uint32_t spp, std::uint32_t requested);
 // kWyIncrement), K and K' hashes of the seed. The object keeps the pixel's index
 // and its current replica's permutations (drawn when a sample of another replica is asked
 // for: once per n samples in the render loops, which take them in order), so a sample
-// costs one hash, two table reads and a few multiply-adds (tools/sampler-instructions.sh).
+// costs one hash, a table read or two and a few multiply-adds; for n <= 16 a replica's
+// permutation pair is one of all m! k!, listed once per sampler, so its set-up is one
+// hash (tools/sampler-instructions.sh measures it).
 // One per thread (copy it): the render loops take every sample from it.
 class PixelSampler {
 public:
