@@ -62,7 +62,8 @@ RenderPlan make_plan(const PreparedScene& scene, const camera::Observer& observe
   auto add = [&](const RadianceTerm& t, const std::string& what) {
     if (t.smooth)
       p.spectral_terms.push_back({what, t.nodes, t.error.relative, t.error.at_doppler, t.within_tolerance,
-                                  t.observation ? t.observation->method() : std::string()});
+                                  (t.observation ? t.observation->method() : std::string()) +
+                                      (t.reflected ? "; " + t.reflected->method() : std::string())});
   };
   for (size_t i = 0; i < m.materials.size(); ++i) {
     const std::string name =

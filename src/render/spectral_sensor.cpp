@@ -35,6 +35,12 @@ private:
 
 glm::dvec3 SpectralSensor::observe_reflected(const RadianceTerm& t, const spectral::SigmoidPolynomial& rho,
                                              double D) const {
+  // The kernel table where it covers D (bind built it: method "auto"); its sum is finite for
+  // finite coefficients, else (or outside its range) direct quadrature.
+  if (t.reflected && t.reflected->covers(D)) {
+    const glm::dvec3 r = t.reflected->xyz(rho, D);
+    if (std::isfinite(r.x + r.y + r.z)) return r;
+  }
   const HitReflected s(rho, *t.smooth);
   // The term's quadrature exists (bind built it), so this lookup only reads the map.
   return spectral::observed_xyz(s, D, effects_, quadrature(t.nodes > 0 ? t.nodes : policy_.samples));
@@ -94,7 +100,7 @@ double SpectralSensor::log_luminous(const spectral::SmoothSpectrum& s, int nodes
 }
 
 void SpectralSensor::bind(ShadingModel& m) const {
-  auto bind_term = [&](RadianceTerm& t, int min_nodes) {
+  auto bind_term = [&](RadianceTerm& t, int min_nodes, bool per_hit) {
     if (t.is_lines()) {
       if (closed_forms_ && t.modulation) {
         // observed_xyz(lines, modulation) forms K_m * (w_i * modulation(lambda_i)).
@@ -128,15 +134,29 @@ void SpectralSensor::bind(ShadingModel& m) const {
     // A fast path's own bound against direct quadrature adds to the quadrature's.
     t.error.relative += t.observation->error_bound();
     t.within_tolerance = t.error.relative <= policy_.tolerance;
+    if (per_hit && closed_forms_) {
+      // A per-hit colour multiplies this term (observe_reflected): its kernel over the D
+      // this process renders, where the build costs at most a quarter of the direct
+      // quadratures the render is expected to take (make_observation's rule); its own
+      // bound adds to the term's.
+      const double lo = range.part_d_hi > 0.0 ? range.part_d_lo : range.d_lo;
+      const double hi = range.part_d_hi > 0.0 ? range.part_d_hi : range.d_hi;
+      const double budget = 0.25 * policy_.expected_samples * double(c.nodes);
+      t.reflected = spectral::ReflectedKernel::build(t.smooth, quadrature(c.nodes), effects_, lo, hi, budget);
+      if (t.reflected) {
+        t.error.relative += t.reflected->error_bound();
+        t.within_tolerance = t.error.relative <= policy_.tolerance;
+      }
+    }
   };
   for (PreparedMaterial& pm : m.materials) {
-    bind_term(pm.emission, 0);
+    bind_term(pm.emission, 0, pm.per_hit_emission);
     // A lit term has at least its light's nodes, so that at rest it reproduces the light's
     // normalisation (grey rho facing E lux gives Y = rho E / pi).
     for (size_t l = 0; l < pm.per_light.size(); ++l)
-      bind_term(pm.per_light[l], l < m.lights.size() ? m.lights[l].nodes : 0);
+      bind_term(pm.per_light[l], l < m.lights.size() ? m.lights[l].nodes : 0, pm.per_hit_reflectance);
   }
-  if (m.has_background) bind_term(m.background, 0);
+  if (m.has_background) bind_term(m.background, 0, false);
 }
 
 glm::dvec3 SpectralSensor::observe(const RadianceTerm& t, double D) const {

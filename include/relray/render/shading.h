@@ -17,6 +17,7 @@
 #include "relray/spectral/observation.h"
 #include "relray/spectral/quadrature.h"
 #include "relray/spectral/quadrature_error.h"
+#include "relray/spectral/reflected_kernel.h"
 #include "relray/spectral/rgb_upsampling.h"
 #include "relray/spectral/spectrum.h"
 
@@ -42,6 +43,10 @@ struct RadianceTerm {
   // The smooth spectrum bound to the render's quadrature (SpectralSensor::bind): its exact
   // closed form where one exists, else direct quadrature.
   std::shared_ptr<const spectral::Observation> observation;
+  // For a term of a material with a per-hit reflectance or emission colour (method "auto"):
+  // its kernel over ln D, so that a hit evaluates the sigmoid, not the light, per node
+  // (spectral/reflected_kernel.h); null where it does not apply (direct quadrature).
+  std::shared_ptr<const spectral::ReflectedKernel> reflected;
   // The wavelength nodes its observation uses and their estimated relative error over the
   // render's Doppler range (SpectralSensor::choose; 0 nodes for lines, which are exact).
   int nodes = 0;

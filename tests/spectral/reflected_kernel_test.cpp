@@ -1,0 +1,127 @@
+// The per-hit reflectance kernel (spectral/reflected_kernel.h) against direct quadrature of
+// rho(lambda) L(lambda) over the same nodes (observed_xyz, what --spectral exact and the
+// kernel's fallback compute): for upsampled RGB colours drawn at random from the whole
+// cube, the saturated corners and the greys (black and white included), Doppler factors
+// drawn log-uniformly over each prepared range and its ends, and every Doppler/searchlight
+// setting, the actual relative error per component is within the kernel's stated bound,
+// and the bound within 1e-5; a tabulated light (kinks in ln D) is refused.
+#include "relray/spectral/observed.h"
+#include "relray/spectral/reflected_kernel.h"
+#include "relray/spectral/rgb_upsampling.h"
+#include "relray/spectral/tabulated.h"
+#include "support/spectral_fixtures.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace relray::spectral;
+using relray::relativity::Effects;
+using relray_test::spectral::cmf;
+using relray_test::spectral::fx;
+
+// rho(lambda) times a light, as the sensor's direct path forms it.
+class Reflected final : public SmoothSpectrum {
+public:
+  Reflected(const SigmoidPolynomial& rho, const SpectrumPtr& lit) : rho_(rho), lit_(lit) {}
+  double value(double lambda_m) const override { return rho_(lambda_m * 1e9) * lit_->value(lambda_m); }
+  std::string describe() const override { return "rho x light"; }
+
+private:
+  SigmoidPolynomial rho_;
+  SpectrumPtr lit_;
+};
+
+std::vector<SigmoidPolynomial> colours() {
+  const RgbToSpectrumTable& table = RgbToSpectrumTable::shared();
+  std::vector<SigmoidPolynomial> out;
+  for (const glm::dvec3 c : {glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1), glm::dvec3(1, 1, 0),
+                             glm::dvec3(0, 1, 1), glm::dvec3(1, 0, 1), glm::dvec3(0.02, 0.9, 0.01),
+                             glm::dvec3(0, 0, 0), glm::dvec3(1, 1, 1), glm::dvec3(0.5, 0.5, 0.5)})
+    out.push_back(table.lookup(c));
+  std::mt19937_64 rng(26);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 40; ++i)
+    out.push_back(table.lookup({u(rng), u(rng), u(rng)}));
+  return out;
+}
+
+struct Range {
+  double lo, hi;
+};
+
+// The largest |kernel / direct - 1| per component over the colours and Doppler factors.
+double worst_error(const ReflectedKernel& k, const SpectrumPtr& light, const SpectralQuadrature& q,
+                   const Effects& e, Range r, const std::vector<SigmoidPolynomial>& rhos) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(std::log(r.lo), std::log(r.hi));
+  std::vector<double> ds{r.lo, r.hi};
+  for (int i = 0; i < 30; ++i)
+    ds.push_back(std::min(r.hi, std::max(r.lo, std::exp(u(rng)))));
+  double worst = 0.0;
+  for (double D : ds) {
+    EXPECT_TRUE(k.covers(D));
+    for (const SigmoidPolynomial& rho : rhos) {
+      const glm::dvec3 got = k.xyz(rho, D);
+      const glm::dvec3 want = observed_xyz(Reflected(rho, light), D, e, q);
+      for (int c = 0; c < 3; ++c) {
+        if (want[c] == 0.0) {
+          EXPECT_EQ(got[c], 0.0) << "D = " << D;
+          continue;
+        }
+        worst = std::max(worst, std::abs(got[c] / want[c] - 1.0));
+      }
+    }
+  }
+  return worst;
+}
+
+TEST(ReflectedKernel, WithinItsBoundAgainstDirectQuadrature) {
+  const SpectralQuadrature q96(cmf(), 96), q385(cmf(), 385);
+  const std::vector<SigmoidPolynomial> rhos = colours();
+  struct Light {
+    std::string name;
+    SpectrumPtr s;
+  };
+  const std::vector<Light> lights{{"Planck 5800 K", std::make_shared<PlanckSpectrum>(5800.0, 3e-3)},
+                                  {"Planck 2500 K", std::make_shared<PlanckSpectrum>(2500.0, 1.0)},
+                                  {"Planck 30000 K", std::make_shared<PlanckSpectrum>(30000.0, 1.0)},
+                                  {"RGB white", rgb_white_spectrum()}};
+  // The Duck's view (beta 0.8), a moderate sphere, a strong one (which may be refused: then
+  // the render stays on direct quadrature), at rest.
+  const std::vector<Range> ranges{{0.855, 2.48}, {0.5, 2.0}, {1e-3, 1e3}, {1.0, 1.0}};
+  for (const SpectralQuadrature* q : {&q96, &q385})
+    for (const Light& l : lights)
+      for (const Effects& e : {fx(true, true), fx(true, false), fx(false, true)})
+        for (const Range& r : ranges) {
+          const auto k = ReflectedKernel::build(l.s, *q, e, r.lo, r.hi, 1e12);
+          const std::string what = l.name + ", " + std::to_string(q->size()) + " nodes, D in [" +
+                                   std::to_string(r.lo) + ", " + std::to_string(r.hi) + "], doppler " +
+                                   std::to_string(e.doppler) + " searchlight " + std::to_string(e.searchlight);
+          if (r.hi <= 2.5) ASSERT_TRUE(k) << what; // moderate ranges must be tabulated
+          if (!k) continue;
+          EXPECT_LE(k->error_bound(), 1e-5) << what;
+          const double err = worst_error(*k, l.s, *q, e, r, rhos);
+          EXPECT_LE(err, k->error_bound()) << what;
+          EXPECT_FALSE(k->covers(r.lo * 0.99)) << what;
+          EXPECT_FALSE(k->covers(r.hi * 1.01)) << what;
+        }
+}
+
+TEST(ReflectedKernel, RefusesTabulatedLightsAndTooSmallBudgets) {
+  const SpectralQuadrature q(cmf(), 96);
+  const auto table =
+      std::make_shared<TabulatedSpectrum>(std::vector<double>{400e-9, 500e-9, 600e-9, 700e-9},
+                                          std::vector<double>{1.0, 2.0, 1.5, 1.0}, Extrapolation::Clamp, "t");
+  EXPECT_FALSE(ReflectedKernel::build(table, q, fx(true, true), 0.8, 1.25, 1e12));
+  const SpectrumPtr planck = std::make_shared<PlanckSpectrum>(5800.0, 1.0);
+  EXPECT_FALSE(ReflectedKernel::build(planck, q, fx(true, true), 0.8, 1.25, 100.0));
+  EXPECT_TRUE(ReflectedKernel::build(planck, q, fx(true, true), 0.8, 1.25, 1e12));
+}
+
+} // namespace
