@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -89,6 +90,7 @@ ShadingModel prepare_shading(const scene::Scene& sc, const SpectralSensor& senso
     b.ref = ref;
     return b;
   };
+  std::map<std::pair<size_t, double>, SpectrumPtr> grey_terms; // (light, grey value)
   for (const scene::MaterialDesc& mat : sc.materials) {
     PreparedMaterial pm;
     if (mat.per_hit_colour() && mat.type == scene::MaterialDesc::Type::Lambert) {
@@ -132,9 +134,15 @@ ShadingModel prepare_shading(const scene::Scene& sc, const SpectralSensor& senso
           // one; no product, one call per node). Scaling the unit-scale shape by
           // scale * rho / pi keeps the light's scale the one product it always was.
           // (In logarithms where the light's scale is held as one.)
-          t.smooth = pl.in_logs
+          // Materials of one grey value under one light share the spectrum (the same
+          // object, the same values), so that the sensor builds one per-hit kernel for all
+          // the textured materials of a light (SpectralSensor::bind).
+          SpectrumPtr& shared = grey_terms[{li, *grey}];
+          if (!shared)
+            shared = pl.in_logs
                          ? sc.lights[li].spectrum.smooth->scaled_log(pl.log_scale + std::log(*grey * inv_pi))
                          : sc.lights[li].spectrum.smooth->scaled(pl.scale * *grey * inv_pi);
+          t.smooth = shared;
         } else {
           t.smooth = std::make_shared<spectral::ProductSpectrum>(mat.spectrum.smooth, pl.irradiance, inv_pi);
         }

@@ -100,6 +100,8 @@ double SpectralSensor::log_luminous(const spectral::SmoothSpectrum& s, int nodes
 }
 
 void SpectralSensor::bind(ShadingModel& m) const {
+  std::map<std::pair<const spectral::SmoothSpectrum*, int>, std::shared_ptr<const spectral::ReflectedKernel>>
+      kernels;
   auto bind_term = [&](RadianceTerm& t, int min_nodes, bool per_hit) {
     if (t.is_lines()) {
       if (closed_forms_ && t.modulation) {
@@ -135,14 +137,20 @@ void SpectralSensor::bind(ShadingModel& m) const {
     t.error.relative += t.observation->error_bound();
     t.within_tolerance = t.error.relative <= policy_.tolerance;
     if (per_hit && closed_forms_) {
-      // A per-hit colour multiplies this term (observe_reflected): its kernel over the D
-      // this process renders, where the build costs at most a quarter of the direct
-      // quadratures the render is expected to take (make_observation's rule); its own
-      // bound adds to the term's.
-      const double lo = range.part_d_hi > 0.0 ? range.part_d_lo : range.d_lo;
-      const double hi = range.part_d_hi > 0.0 ? range.part_d_hi : range.d_hi;
+      // A per-hit colour multiplies this term (observe_reflected): its kernel over the
+      // prepared D range (for a sequence job the whole worldline's, not its part's: jobs
+      // that split a sequence differently must build the same grid, hence the same bits),
+      // where the build costs at most a quarter of the direct quadratures the render is
+      // expected to take (make_observation's rule); its own bound adds to the term's.
+      const double lo = range.d_lo, hi = range.d_hi;
       const double budget = 0.25 * policy_.expected_samples * double(c.nodes);
-      t.reflected = spectral::ReflectedKernel::build(t.smooth, quadrature(c.nodes), effects_, lo, hi, budget);
+      // One kernel per spectrum object and node count: the textured materials of a light
+      // share their term's spectrum (prepare_shading), so they share its kernel.
+      auto [it, fresh] = kernels.try_emplace({t.smooth.get(), c.nodes});
+      if (fresh)
+        it->second =
+            spectral::ReflectedKernel::build(t.smooth, quadrature(c.nodes), effects_, lo, hi, budget);
+      t.reflected = it->second;
       if (t.reflected) {
         t.error.relative += t.reflected->error_bound();
         t.within_tolerance = t.error.relative <= policy_.tolerance;

@@ -16,8 +16,8 @@ constexpr double kStartStep = 0.05; // the first grid step in ln D, halved until
 // P_cj(D) = D^p W_cj L(lambda_j a(D)) at every node, as direct quadrature forms it
 // (observed.cpp: the factor times the sum of weights times values). Written into
 // out[c * n + j]; false where a value is not finite or negative.
-bool exact_kernel(const SmoothSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx, double D,
-                  std::vector<double>& args, std::vector<double>& values, double* out) {
+bool exact_kernel(const SmoothSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx,
+                  double D, std::vector<double>& args, std::vector<double>& values, double* out) {
   const std::size_t n = q.wavelengths_m().size();
   const SmoothTransform t = smooth_transform(D, fx);
   for (std::size_t j = 0; j < n; ++j)
@@ -45,9 +45,10 @@ void lagrange(double s, double w[4]) {
 
 } // namespace
 
-std::unique_ptr<const ReflectedKernel> ReflectedKernel::build(const SpectrumPtr& s, const SpectralQuadrature& q,
-                                                             const relativity::Effects& fx, double d_lo,
-                                                             double d_hi, double max_evaluations) {
+std::unique_ptr<const ReflectedKernel> ReflectedKernel::build(const SpectrumPtr& s,
+                                                              const SpectralQuadrature& q,
+                                                              const relativity::Effects& fx, double d_lo,
+                                                              double d_hi, double max_evaluations) {
   // Analytic spectra only: a breakpoint list, empty (tabulated rows are kinks in u).
   const std::optional<std::vector<double>> breaks = s->breakpoints_m();
   if (!breaks || !breaks->empty()) return nullptr;
@@ -103,8 +104,8 @@ std::unique_ptr<const ReflectedKernel> ReflectedKernel::build(const SpectrumPtr&
           const double top = *std::max_element(e, e + n);
           for (int j = 0; j < n; ++j) {
             const double a = interp[std::size_t(j)][c];
-            const double err = top > 0.0 ? std::abs(a - e[j]) / std::max(e[j], kFloor * top)
-                                         : (a == 0.0 ? 0.0 : INFINITY);
+            const double err =
+                top > 0.0 ? std::abs(a - e[j]) / std::max(e[j], kFloor * top) : (a == 0.0 ? 0.0 : INFINITY);
             worst = std::max(worst, err);
           }
         }
@@ -212,8 +213,8 @@ glm::dvec3 ReflectedKernel::xyz(const SigmoidPolynomial& rho, double D) const {
 std::string ReflectedKernel::method() const {
   std::ostringstream s;
   s.precision(3);
-  s << "per-hit reflectance: ln D kernel table (" << rows_ << " rows x " << n_ << " nodes over D in [" << d_lo_
-    << ", " << d_hi_ << "], interpolation error <= " << bound_ << ")";
+  s << "per-hit reflectance: ln D kernel table (" << rows_ << " rows x " << n_ << " nodes over D in ["
+    << d_lo_ << ", " << d_hi_ << "], interpolation error <= " << bound_ << ")";
   return s.str();
 }
 

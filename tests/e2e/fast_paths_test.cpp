@@ -2,8 +2,8 @@
 // - Embree packets (the default) against single rays (RELRAY_SINGLE_RAYS=1): the same
 //   image to the float tolerance of Embree's packet kernels (below);
 // - spectral method "auto" (the Planck table, the power laws, the ln D table, premodulated
-//   lines) against "exact" (direct quadrature everywhere): within the tables' stated bounds.
-//   RGB = M XYZ with M the XYZ -> Rec.709 matrix, so |dRGB|_inf <= |M|_inf |dXYZ|_inf <=
+//   lines, the per-hit reflectance kernel) against "exact" (direct quadrature everywhere): within the tables'
+//   stated bounds. RGB = M XYZ with M the XYZ -> Rec.709 matrix, so |dRGB|_inf <= |M|_inf |dXYZ|_inf <=
 //   |M|_inf B |XYZ|_inf <= |M|_inf |M^-1|_inf B |RGB|_inf ~ 5.8 B |RGB|_inf, for B the
 //   largest relative error of one term (every term is positive, so a pixel's sum keeps it),
 //   plus float32 rounding of both images.
@@ -12,6 +12,7 @@
 #include "relray/spectral/log_doppler_table.h"
 #include "relray/spectral/planck_table.h"
 #include "relray/spectral/quadrature.h"
+#include "relray/spectral/reflected_kernel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -101,6 +102,8 @@ TEST(FastPaths, SpectralAutoAgreesWithExactWithinTheTableBoundOnEveryScene) {
     bound = std::max(bound, spectral::SpectralQuadrature(cmf, n).planck_table().relative_error_bound());
   // The ln D table's bound (coloured terms) is at most 2 kTarget + kRounding by construction.
   bound = std::max(bound, 2.0 * spectral::LogDopplerTable::kTarget + spectral::LogDopplerTable::kRounding);
+  // So is the per-hit reflectance kernel's (textured glTF materials and emission).
+  bound = std::max(bound, 2.0 * spectral::ReflectedKernel::kTarget + spectral::ReflectedKernel::kRounding);
   ASSERT_LE(bound, 1e-5);
   const double tol = 5.8 * bound + 4.0 * 0x1.0p-24;
   const auto dir = test_dir("spectral_fast");
@@ -124,6 +127,48 @@ TEST(FastPaths, SpectralAutoAgreesWithExactWithinTheTableBoundOnEveryScene) {
     std::printf("%s: auto vs exact, worst |dRGB| / |RGB|_inf %.3g (allowed %.3g)\n", name.c_str(), worst,
                 tol);
   }
+}
+
+// The textured scenes at a size where the per-hit reflectance kernel pays (at 32 x 16 its
+// build would cost more than the frame's direct sums, so the test above sees direct
+// quadrature there), moving and at rest: auto, which then uses the kernel for every
+// textured term (named in the metadata), against exact within the kernel's bound.
+TEST(FastPaths, PerHitReflectanceKernelAgreesWithExactOnTheTexturedScenes) {
+  const double tol = 5.8 * (2.0 * spectral::ReflectedKernel::kTarget + spectral::ReflectedKernel::kRounding) +
+                     4.0 * 0x1.0p-24;
+  const auto dir = test_dir("spectral_kernel");
+  for (const char* scene : {"duck", "gltf_features"})
+    for (const std::string v : {"--set camera.velocity.beta=0", "--set camera.velocity.beta=0.5"}) {
+      const fs::path s = fs::path(RELRAY_SOURCE_DIR) / "scenes" / (std::string(scene) + ".json");
+      Exr img[2];
+      std::string plan;
+      int k = 0;
+      for (const char* method : {"auto", "exact"}) {
+        const fs::path out = dir / (std::string(scene) + "_" + method + ".exr");
+        const RunResult r = run_command(std::string(RELRAY_CLI) + " render " + s.string() +
+                                        " --set 'camera.resolution=[160,120]' --spp 1 --threads 2 -v " + v +
+                                        " --set render.spectral.method=" + method + " -o " + out.string());
+        ASSERT_EQ(r.exit_code, 0) << r.output;
+        if (k == 0) plan = r.output; // -v: the render plan names each term's method
+        img[k++] = read_exr(out);
+      }
+      const std::string what = std::string(scene) + " " + v;
+      EXPECT_NE(plan.find("per-hit reflectance: ln D kernel table"), std::string::npos)
+          << what << ": the kernel was not used";
+      const size_t n = img[0].channels.at("R").size();
+      size_t lit = 0;
+      for (size_t i = 0; i < n; ++i) {
+        double peak = 0.0;
+        for (const char* ch : {"R", "G", "B"})
+          peak = std::max(peak, double(std::abs(img[1].channels.at(ch)[i])));
+        lit += peak > 0.0;
+        for (const char* ch : {"R", "G", "B"})
+          ASSERT_LE(std::abs(double(img[0].channels.at(ch)[i]) - double(img[1].channels.at(ch)[i])),
+                    tol * peak + 1e-38)
+              << what << " channel " << ch << " pixel " << i;
+      }
+      EXPECT_GT(lit, n / 4) << what;
+    }
 }
 
 } // namespace

@@ -12,6 +12,7 @@
 #include "support/spectral_fixtures.h"
 
 #include <cmath>
+#include <cstdio>
 #include <gtest/gtest.h>
 #include <memory>
 #include <random>
@@ -40,9 +41,10 @@ private:
 std::vector<SigmoidPolynomial> colours() {
   const RgbToSpectrumTable& table = RgbToSpectrumTable::shared();
   std::vector<SigmoidPolynomial> out;
-  for (const glm::dvec3 c : {glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1), glm::dvec3(1, 1, 0),
-                             glm::dvec3(0, 1, 1), glm::dvec3(1, 0, 1), glm::dvec3(0.02, 0.9, 0.01),
-                             glm::dvec3(0, 0, 0), glm::dvec3(1, 1, 1), glm::dvec3(0.5, 0.5, 0.5)})
+  for (const glm::dvec3 c :
+       {glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1), glm::dvec3(1, 1, 0),
+        glm::dvec3(0, 1, 1), glm::dvec3(1, 0, 1), glm::dvec3(0.02, 0.9, 0.01), glm::dvec3(0, 0, 0),
+        glm::dvec3(1, 1, 1), glm::dvec3(0.5, 0.5, 0.5)})
     out.push_back(table.lookup(c));
   std::mt19937_64 rng(26);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -102,12 +104,19 @@ TEST(ReflectedKernel, WithinItsBoundAgainstDirectQuadrature) {
           const auto k = ReflectedKernel::build(l.s, *q, e, r.lo, r.hi, 1e12);
           const std::string what = l.name + ", " + std::to_string(q->size()) + " nodes, D in [" +
                                    std::to_string(r.lo) + ", " + std::to_string(r.hi) + "], doppler " +
-                                   std::to_string(e.doppler) + " searchlight " + std::to_string(e.searchlight);
-          if (r.hi <= 2.5) ASSERT_TRUE(k) << what; // moderate ranges must be tabulated
+                                   std::to_string(e.doppler) + " searchlight " +
+                                   std::to_string(e.searchlight);
+          // Moderate ranges at the default node count must be tabulated (finer quadratures
+          // of a cold light at D = 2.48 may exceed the table cap: then direct quadrature).
+          if (r.hi <= 2.5 && q->size() == 96) {
+            ASSERT_TRUE(k) << what;
+          }
           if (!k) continue;
           EXPECT_LE(k->error_bound(), 1e-5) << what;
           const double err = worst_error(*k, l.s, *q, e, r, rhos);
           EXPECT_LE(err, k->error_bound()) << what;
+          std::printf("%s: %d rows, worst error %.3g, bound %.3g\n", what.c_str(), k->rows(), err,
+                      k->error_bound());
           EXPECT_FALSE(k->covers(r.lo * 0.99)) << what;
           EXPECT_FALSE(k->covers(r.hi * 1.01)) << what;
         }

@@ -70,8 +70,8 @@ private:
   // The row index k and the four Lagrange weights for u.
   int weights(double D, double w[4]) const;
 
-  int n_ = 0;                    // nodes
-  int rows_ = 0;                 // rows, two of them padding beyond the range
+  int n_ = 0;    // nodes
+  int rows_ = 0; // rows, two of them padding beyond the range
   double d_lo_ = 0.0, d_hi_ = 0.0;
   double u0_ = 0.0, inv_du_ = 0.0; // u of row 1 (= ln d_lo), 1 / step
   bool doppler_ = true;            // rho at lambda_j / D (else at lambda_j)
