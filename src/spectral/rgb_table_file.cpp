@@ -81,7 +81,16 @@ RgbToSpectrumTable RgbToSpectrumTable::load(const std::filesystem::path& file) {
   const std::string what = file.string() + ": not a valid RGB upsampling table (";
   std::ifstream f(file, std::ios::binary);
   if (!f) throw std::runtime_error(file.string() + ": cannot open the RGB upsampling table");
-  const std::string in((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  // In one read, not byte by byte through stream iterators (which cost ~12 ms of a short
+  // render's CPU for the 2.4 MB file).
+  std::string in;
+  f.seekg(0, std::ios::end);
+  const std::streamoff size = f.tellg();
+  f.seekg(0, std::ios::beg);
+  if (size < 0 || !f) throw std::runtime_error(file.string() + ": cannot read the RGB upsampling table");
+  in.resize(std::size_t(size));
+  if (!f.read(in.data(), size))
+    throw std::runtime_error(file.string() + ": cannot read the RGB upsampling table");
   if (in.size() != kFileBytes)
     throw std::runtime_error(what + std::to_string(in.size()) + " bytes, expected " +
                              std::to_string(kFileBytes) +
