@@ -73,9 +73,11 @@ public:
   // overflowing sample keeps its colour from these: render/integrator.cpp).
   glm::dvec3 observe_log(const RadianceTerm& t, double D) const;
   // A per-hit reflectance rho (a textured glTF base colour, RGB-upsampled) times a lit term
-  // of reflectance 1 (t.smooth = E / pi): rho(lambda) t(lambda) observed at D by direct
-  // quadrature at the term's nodes. Exact for that quadrature, just slower than the
-  // prepared terms; it cannot be prepared, rho changing per hit.
+  // of reflectance 1 (t.smooth = E / pi): rho(lambda) t(lambda) observed at D at the term's
+  // nodes. Through the term's kernel table over ln D where bind built one and it covers D
+  // (spectral/reflected_kernel.h: the sigmoid per node, not the light; within its stated
+  // bound, added to the term's), else by direct quadrature (exact for that quadrature).
+  // The logarithmic form is always direct quadrature (the rare overflowing sample).
   glm::dvec3 observe_reflected(const RadianceTerm& t, const spectral::SigmoidPolynomial& rho, double D) const;
   glm::dvec3 observe_reflected_log(const RadianceTerm& t, const spectral::SigmoidPolynomial& rho,
                                    double D) const;
