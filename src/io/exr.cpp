@@ -290,14 +290,16 @@ void write_exrs(const std::vector<std::pair<const render::Image*, std::filesyste
   std::vector<std::unique_ptr<PreparedExr>> prepared;
   for (const auto& [img, path] : files)
     prepared.push_back(prepare_exr(*img, path, options));
-  // OpenEXR compresses line blocks on its global thread pool; each block is compressed on
-  // its own and the blocks are written in order, so the file does not depend on it.
+  // Line blocks are compressed on `nt` threads (relray's ZIP writer on a TBB arena, the
+  // other methods on OpenEXR's global thread pool); each block is compressed on its own
+  // and the blocks are written in order, so the file does not depend on the count.
   const int nt = options.threads > 1 ? options.threads : 0;
   if (nt > 0 && Imf::globalThreadCount() != nt) Imf::setGlobalThreadCount(nt);
   try {
     util::AtomicFileSet set;
     for (std::size_t i = 0; i < files.size(); ++i)
-      set.add(files[i].second, [&](util::OutputFile& f) { write_prepared(f, *prepared[i], nt, options.openexr_zlib); });
+      set.add(files[i].second,
+              [&](util::OutputFile& f) { write_prepared(f, *prepared[i], nt, options.openexr_zlib); });
     set.commit();
   } catch (const util::FileError& e) {
     throw IoError(e.what());
