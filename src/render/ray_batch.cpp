@@ -43,7 +43,7 @@ RayTracer::RayTracer(const PreparedScene& scene, const relativity::Velocity& vel
     }
     std::unique_ptr<const spectral::Observation> o =
         spectral::make_observation(t.smooth, q, scene.effects(), true, range);
-    if (o->direct()) return; // no closed form: the sensor's own sum
+    if (o->is_direct_quadrature()) return; // no closed form: the sensor's own sum
     bound_ = std::max(bound_, o->error_bound());
     ++closed_;
     fast_.emplace(&t, Fast{std::move(o), sensor.observe(t, 1.0)});

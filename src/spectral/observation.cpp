@@ -41,7 +41,7 @@ public:
   glm::dvec3 xyz(double D) const override { return observed_xyz(*s_, D, fx_, q_); }
   glm::dvec3 log_xyz(double D) const override { return observed_log_xyz(*s_, D, fx_, q_); }
   std::string method() const override { return "direct quadrature"; }
-  bool direct() const override { return true; }
+  bool is_direct_quadrature() const override { return true; }
 
 private:
   SpectrumPtr s_;

@@ -47,7 +47,7 @@ public:
   // for the Planck table (planck_table.h) and the ln D table (log_doppler_table.h).
   virtual double error_bound() const { return 0.0; }
   // Whether this is direct quadrature itself (no closed form or table was found).
-  virtual bool direct() const { return false; }
+  virtual bool is_direct_quadrature() const { return false; }
 };
 
 // The spectrum's closed form when it has one and `closed_forms` is true (method "auto"),
