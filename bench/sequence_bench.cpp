@@ -23,6 +23,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <stdexcept>
 #include <string>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -62,37 +64,70 @@ std::filesystem::path write_inertial_worldline(const std::filesystem::path& dir,
   return f;
 }
 
+relray::scene::Scene bench_scene(bool compress) {
+  std::vector<std::string> overrides = {"camera.resolution=[320,180]"};
+  if (!compress) overrides.push_back("output.compression=none");
+  return relray::scene::load_scene_file(std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json", overrides);
+}
+
+// The thread counts the benchmark is registered with.
+constexpr int kThreadCounts[] = {1, 2};
+
+// One frame's tile loop as a plain `relray render` runs it: the median of three, in CPU and
+// wall seconds.
+struct LoopReference {
+  double cpu_s = 0.0;
+  double wall_s = 0.0;
+};
+
+LoopReference measure_loop(const relray::scene::Scene& sc, int threads) {
+  const relray::render::PreparedScene prepared(sc);
+  const auto proj = relray::camera::make_projection(sc.camera);
+  const auto obs = relray::camera::Observer::from_camera(sc.camera);
+  std::vector<double> cpu, wall;
+  for (int i = 0; i < 3; ++i) {
+    const double c0 = cpu_seconds();
+    const auto r = relray::render::render_observer(
+        prepared, obs, *proj, sc.output.aovs, {std::uint32_t(sc.render.spp), sc.render.seed, threads}, true);
+    cpu.push_back(cpu_seconds() - c0);
+    wall.push_back(r.stats.seconds);
+  }
+  std::sort(cpu.begin(), cpu.end());
+  std::sort(wall.begin(), wall.end());
+  return {cpu[1], wall[1]};
+}
+
+// The references of every thread count, measured once, before the process runs its first
+// sequence: `run_sequence` raises glibc's mmap and trim thresholds for good (it keeps each
+// frame's freed buffers in the heap for the next frame: src/cli/sequence.cpp), which a plain
+// render never does, and a tile loop measured after that is about 15 % cheaper than a plain
+// render's (measured: 100 loops 3.7-4.1 s before, 3.3-3.4 s after). Measuring them first makes
+// the ratio the same whichever arguments run, and in whatever order; the reference is still
+// not a cold process (the second and third of the three loops reuse the first's heap).
+const LoopReference& loop_reference(int threads) {
+  static const std::vector<LoopReference> refs = [] {
+    const relray::scene::Scene sc = bench_scene(true);
+    std::vector<LoopReference> r;
+    for (int t : kThreadCounts)
+      r.push_back(measure_loop(sc, t));
+    return r;
+  }();
+  for (std::size_t i = 0; i < std::size(kThreadCounts); ++i)
+    if (kThreadCounts[i] == threads) return refs[i];
+  throw std::logic_error("sequence_bench: no reference for " + std::to_string(threads) + " threads");
+}
+
 void BM_HundredFrameSequence(benchmark::State& state) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("relray_bench_seq_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  std::vector<std::string> overrides = {"camera.resolution=[320,180]"};
-  if (state.range(1) == 1) overrides.push_back("output.compression=none");
-  const auto sc =
-      relray::scene::load_scene_file(std::string(RELRAY_SOURCE_DIR) + "/scenes/default.json", overrides);
-  const std::filesystem::path worldline = write_inertial_worldline(dir, sc.camera);
   const int threads = int(state.range(0));
-  double ratio = 0.0, wall_ratio = 0.0, seq_s = 0.0, loop_s = 0.0;
+  const LoopReference& ref = loop_reference(threads);
+  std::filesystem::create_directories(dir);
+  const relray::scene::Scene sc = bench_scene(state.range(1) == 0);
+  const std::filesystem::path worldline = write_inertial_worldline(dir, sc.camera);
+  const double loop_s = kFrames * ref.cpu_s;
+  double ratio = 0.0, wall_ratio = 0.0, seq_s = 0.0;
   for (auto _ : state) {
-    // 100 x the tile loop of one frame: the median of three single frames, times 100.
-    {
-      const relray::render::PreparedScene prepared(sc);
-      const auto proj = relray::camera::make_projection(sc.camera);
-      const auto obs = relray::camera::Observer::from_camera(sc.camera);
-      std::vector<double> cpu, wall;
-      for (int i = 0; i < 3; ++i) {
-        const double c0 = cpu_seconds();
-        const auto r =
-            relray::render::render_observer(prepared, obs, *proj, sc.output.aovs,
-                                            {std::uint32_t(sc.render.spp), sc.render.seed, threads}, true);
-        cpu.push_back(cpu_seconds() - c0);
-        wall.push_back(r.stats.seconds);
-      }
-      std::sort(cpu.begin(), cpu.end());
-      std::sort(wall.begin(), wall.end());
-      loop_s = kFrames * cpu[1];
-      wall_ratio = kFrames * wall[1];
-    }
     relray::cli::SequenceOptions o;
     o.worldline = worldline.string();
     o.per_row = true;
@@ -104,7 +139,8 @@ void BM_HundredFrameSequence(benchmark::State& state) {
     const auto t0 = std::chrono::steady_clock::now();
     relray::cli::run_sequence(sc, o);
     seq_s = cpu_seconds() - c0;
-    wall_ratio = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / wall_ratio;
+    wall_ratio =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / (kFrames * ref.wall_s);
     ratio = seq_s / loop_s;
   }
   state.counters["sequence_over_100_loops"] = ratio;
