@@ -3,6 +3,7 @@
 #include "arguments.h"
 
 #include "relray/util/atomic_file.h"
+#include "relray/util/decimal.h"
 #include "relray/util/message_text.h"
 
 #include <cstdio>
@@ -12,11 +13,7 @@ namespace relray::cli {
 
 namespace {
 
-std::string g17(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+using util::g17;
 
 // A JSON string literal (the names are the user's: quotes, backslashes, control bytes).
 std::string quoted(const std::string& s) {

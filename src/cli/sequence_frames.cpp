@@ -5,6 +5,7 @@
 #include "relray/io/exr.h"
 #include "relray/render/metadata.h"
 #include "relray/util/compressed_text.h"
+#include "relray/util/decimal.h"
 #include "relray/util/message_text.h"
 
 #include <charconv>
@@ -17,17 +18,13 @@ namespace relray::cli {
 
 namespace {
 
+using util::g17;
+
 // The shortest text that reads back as the same double (to_chars), as numbers are quoted.
 std::string shortest(double v) {
   char b[40];
   const auto r = std::to_chars(b, b + sizeof b, v);
   return std::string(b, r.ptr);
-}
-
-std::string g17(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
 }
 
 // A frame count as a whole number while it is one a reader can take in, else "about 1e+300".

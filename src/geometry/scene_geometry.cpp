@@ -11,6 +11,7 @@
 #include <glm/matrix.hpp>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 namespace relray::geometry {
 
@@ -793,62 +794,67 @@ void SceneGeometry::occluded_along(const glm::dvec3& direction, std::span<const 
   }
 }
 
-void SceneGeometry::intersect(std::span<const Ray> rays, std::span<Hit> hits) const {
-  switch (packet_width_) {
+namespace {
+
+// Calls f with the packet width as a constant (std::integral_constant), 1 for single rays:
+// the one place the device's width picks a template.
+template <class F> void with_packet_width(int width, F&& f) {
+  switch (width) {
   case 16:
-    return intersect_packets<16>(rays, hits);
+    return f(std::integral_constant<int, 16>{});
   case 8:
-    return intersect_packets<8>(rays, hits);
+    return f(std::integral_constant<int, 8>{});
   case 4:
-    return intersect_packets<4>(rays, hits);
+    return f(std::integral_constant<int, 4>{});
   default:
-    for (size_t i = 0; i < rays.size(); ++i)
-      hits[i] = intersect(rays[i]);
+    return f(std::integral_constant<int, 1>{});
   }
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+} // namespace
+
+void SceneGeometry::intersect(std::span<const Ray> rays, std::span<Hit> hits) const {
+  with_packet_width(packet_width_, [&](auto n) {
+    if constexpr (n == 1)
+      for (size_t i = 0; i < rays.size(); ++i)
+        hits[i] = intersect(rays[i]);
+    else
+      intersect_packets<n>(rays, hits);
+  });
 }
 
 void SceneGeometry::intersect(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
                               std::span<Hit> hits) const {
-  switch (packet_width_) {
-  case 16:
-    return intersect_from<16>(origin, directions, hits);
-  case 8:
-    return intersect_from<8>(origin, directions, hits);
-  case 4:
-    return intersect_from<4>(origin, directions, hits);
-  default:
-    for (size_t i = 0; i < directions.size(); ++i)
-      hits[i] = intersect(Ray{origin, directions[i], 0.0, std::numeric_limits<double>::infinity()});
-  }
+  with_packet_width(packet_width_, [&](auto n) {
+    if constexpr (n == 1)
+      for (size_t i = 0; i < directions.size(); ++i)
+        hits[i] = intersect(Ray{origin, directions[i], 0.0, kInf});
+    else
+      intersect_from<n>(origin, directions, hits);
+  });
 }
 
 void SceneGeometry::occluded(std::span<const Ray> rays, std::span<char> blocked) const {
-  switch (packet_width_) {
-  case 16:
-    return occluded_packets<16>(rays, blocked);
-  case 8:
-    return occluded_packets<8>(rays, blocked);
-  case 4:
-    return occluded_packets<4>(rays, blocked);
-  default:
-    for (size_t i = 0; i < rays.size(); ++i)
-      blocked[i] = occluded(rays[i]) ? 1 : 0;
-  }
+  with_packet_width(packet_width_, [&](auto n) {
+    if constexpr (n == 1)
+      for (size_t i = 0; i < rays.size(); ++i)
+        blocked[i] = occluded(rays[i]) ? 1 : 0;
+    else
+      occluded_packets<n>(rays, blocked);
+  });
 }
 
 void SceneGeometry::occluded(const glm::dvec3& direction, std::span<const glm::dvec3> origins,
                              std::span<char> blocked) const {
-  switch (packet_width_) {
-  case 16:
-    return occluded_along<16>(direction, origins, blocked);
-  case 8:
-    return occluded_along<8>(direction, origins, blocked);
-  case 4:
-    return occluded_along<4>(direction, origins, blocked);
-  default:
-    for (size_t i = 0; i < origins.size(); ++i)
-      blocked[i] = occluded(Ray{origins[i], direction, 0.0, std::numeric_limits<double>::infinity()}) ? 1 : 0;
-  }
+  with_packet_width(packet_width_, [&](auto n) {
+    if constexpr (n == 1)
+      for (size_t i = 0; i < origins.size(); ++i)
+        blocked[i] = occluded(Ray{origins[i], direction, 0.0, kInf}) ? 1 : 0;
+    else
+      occluded_along<n>(direction, origins, blocked);
+  });
 }
 
 } // namespace relray::geometry

@@ -19,6 +19,7 @@
 #include "relray/scene/formats/worldline_profile.h"
 #include "relray/scene/limits.h"
 #include "relray/scene/scene_loader.h"
+#include "relray/util/decimal.h"
 #include "relray/util/message_text.h"
 #include "work_bounds.h"
 
@@ -43,6 +44,8 @@ namespace py = pybind11;
 using namespace relray;
 
 namespace {
+
+using util::g17;
 
 // A loaded scene and what it was loaded from: render() and trace() load it again with
 // their own overrides added, as the CLI's --spp, --seed and `relray trace` do.
@@ -214,12 +217,6 @@ py::dict scene_info(const PyScene& s) {
       },
       unused);
   return python::info_dict(*s.scene, *plan, text);
-}
-
-std::string g17(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
 }
 
 py::dict trace(const PyScene& s, const py::object& rays_in, const py::object& wavelengths_in,

@@ -6,6 +6,7 @@
 #include "relray/render/sampler.h"
 #include "relray/spectral/colour.h"
 #include "relray/util/compressed_text.h"
+#include "relray/util/decimal.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -17,11 +18,8 @@
 namespace relray::render {
 
 namespace {
-std::string g17(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+
+using util::g17;
 Attribute v3d(std::string name, const glm::dvec3& v) {
   return Attribute::v3d(std::move(name), v.x, v.y, v.z);
 }

@@ -10,14 +10,6 @@ namespace relray::util {
 
 namespace {
 
-std::string describe_mode(mode_t m) {
-  if (S_ISDIR(m)) return "it is a directory";
-  if (S_ISFIFO(m)) return "it is a FIFO (named pipe), not a regular file";
-  if (S_ISCHR(m) || S_ISBLK(m)) return "it is a device, not a regular file";
-  if (S_ISSOCK(m)) return "it is a socket, not a regular file";
-  return "it is not a regular file";
-}
-
 std::string mib(std::uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
 
 struct Fd {
@@ -29,10 +21,18 @@ struct Fd {
 
 } // namespace
 
+std::string describe_file_kind(mode_t m) {
+  if (S_ISDIR(m)) return "it is a directory";
+  if (S_ISFIFO(m)) return "it is a FIFO (named pipe), not a regular file";
+  if (S_ISCHR(m) || S_ISBLK(m)) return "it is a device, not a regular file";
+  if (S_ISSOCK(m)) return "it is a socket, not a regular file";
+  return "it is not a regular file";
+}
+
 std::string read_text_file(const std::filesystem::path& file, std::uint64_t max_bytes, std::string& bytes) {
   struct stat st {};
   if (::stat(file.c_str(), &st) != 0) return std::strerror(errno);
-  if (!S_ISREG(st.st_mode)) return describe_mode(st.st_mode);
+  if (!S_ISREG(st.st_mode)) return describe_file_kind(st.st_mode);
   if (std::uint64_t(st.st_size) > max_bytes)
     return "it is " + mib(std::uint64_t(st.st_size)) + ", larger than the " + mib(max_bytes) +
            " relray reads";
@@ -41,7 +41,7 @@ std::string read_text_file(const std::filesystem::path& file, std::uint64_t max_
   Fd f{::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
   if (f.fd < 0) return std::strerror(errno);
   if (::fstat(f.fd, &st) != 0) return std::strerror(errno);
-  if (!S_ISREG(st.st_mode)) return describe_mode(st.st_mode);
+  if (!S_ISREG(st.st_mode)) return describe_file_kind(st.st_mode);
   bytes.clear();
   bytes.reserve(std::size_t(st.st_size));
   char buf[1 << 16];

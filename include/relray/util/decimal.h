@@ -18,4 +18,10 @@ inline void append_g17(std::string& s, double v) {
   s.append(b, format_g17(b, v));
 }
 
+// The same as a string: the round-trip text of a double in metadata, messages and files.
+inline std::string g17(double v) {
+  char b[32];
+  return std::string(b, format_g17(b, v));
+}
+
 } // namespace relray::util

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <sys/types.h>
 
 namespace relray::util {
 
@@ -12,5 +13,9 @@ namespace relray::util {
 // nothing blocks for ever or reads without end, and so is a file larger than `max_bytes`.
 // Returns "" on success, else the reason (for "<file>: cannot read the <what>: <reason>").
 std::string read_text_file(const std::filesystem::path& file, std::uint64_t max_bytes, std::string& bytes);
+
+// Why a file of stat() mode `m` that is not a regular file is refused ("it is a directory",
+// "it is a FIFO (named pipe), not a regular file", ...), for the same messages everywhere.
+std::string describe_file_kind(mode_t m);
 
 } // namespace relray::util

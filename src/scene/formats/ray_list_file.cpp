@@ -1,6 +1,8 @@
 #include "relray/scene/formats/ray_list_file.h"
 
 #include "relray/scene/limits.h"
+#include "relray/util/decimal.h"
+#include "relray/util/text_file.h"
 
 #include "csv_text.h"
 
@@ -21,6 +23,8 @@ namespace relray::scene {
 
 namespace {
 
+using util::g17;
+
 constexpr const char* kColumns = "t,x,y,z,dx,dy,dz";
 
 // "column 2 (x)": the position in the row, counted from 1 as a spreadsheet shows it, and the name.
@@ -37,12 +41,6 @@ glm::dvec3 unit_direction(const glm::dvec3& d) {
   if (!(m > 0.0)) return glm::dvec3(0.0);
   const glm::dvec3 unit = d / m;
   return unit / glm::length(unit);
-}
-
-std::string g17(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
 }
 
 } // namespace
@@ -109,14 +107,6 @@ std::string parse_row(std::string_view l, ObserverRay& ray) {
 constexpr std::size_t kReadBytes = 1 << 20;
 constexpr std::size_t kMaxLineBytes = 1 << 20;
 
-std::string describe_mode(mode_t m) {
-  if (S_ISDIR(m)) return "it is a directory";
-  if (S_ISFIFO(m)) return "it is a FIFO (named pipe), not a regular file";
-  if (S_ISCHR(m) || S_ISBLK(m)) return "it is a device, not a regular file";
-  if (S_ISSOCK(m)) return "it is a socket, not a regular file";
-  return "it is not a regular file";
-}
-
 } // namespace
 
 RayListReader::RayListReader(std::string text, std::string name) : name_(std::move(name)), eof_(true) {
@@ -133,11 +123,11 @@ RayListReader::RayListReader(const std::filesystem::path& file) : name_(file.str
   };
   struct stat st {};
   if (::stat(file.c_str(), &st) != 0) refuse(std::strerror(errno));
-  if (!S_ISREG(st.st_mode)) refuse(describe_mode(st.st_mode));
+  if (!S_ISREG(st.st_mode)) refuse(util::describe_file_kind(st.st_mode));
   fd_ = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) refuse(std::strerror(errno));
   if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
-    const std::string why = S_ISREG(st.st_mode) ? std::strerror(errno) : describe_mode(st.st_mode);
+    const std::string why = S_ISREG(st.st_mode) ? std::strerror(errno) : util::describe_file_kind(st.st_mode);
     ::close(fd_);
     fd_ = -1;
     refuse(why);
