@@ -106,6 +106,16 @@ struct FrameContext {
     std::vector<double> doppler;
     std::vector<glm::dvec3> xyz;
     BatchScratch scratch;
+    // The centre rays of the pixels that end in the batch (centres()): film points, camera
+    // directions and whether there is a ray, the S' (or camera) directions of those with
+    // one and their index among the pixels, world directions, D, first hits; the samples.
+    std::vector<double> cfx, cfy;
+    std::vector<glm::dvec3> ccamera, cobserved, cworld;
+    std::vector<char> chas_ray;
+    std::vector<std::uint32_t> cpixel;
+    std::vector<double> cdoppler;
+    std::vector<geometry::Hit> chits;
+    std::vector<CentreSample> centres;
   };
   // Samples per batch: enough rays for Embree's packets and the shadow-ray batch, few
   // enough to stay in cache. A pixel with more samples than this spans batches.
@@ -215,6 +225,8 @@ struct FrameContext {
         }
       }
       shade_points(c, b);
+      if (centre_ray) centres(c, b);
+      size_t ended = 0; // pixels of the batch committed so far: index into b.centres
       for (size_t i = 0; i < b.entries.size(); ++i) {
         const Batch::Entry& en = b.entries[i];
         if (b.ray[i] < 0)
@@ -227,9 +239,7 @@ struct FrameContext {
         const int x = int(en.x), y = int(en.y);
         if (crypto) crypto->commit(size_t(y) * size_t(film.width()) + size_t(x), ids);
         if (centre_ray) {
-          CentreSample cs;
-          centre(x, y, cs, c);
-          film.commit(x, y, e, cs);
+          film.commit(x, y, e, b.centres[ended++]);
         } else {
           film.commit(x, y, e, kNoCentre);
         }
@@ -327,6 +337,67 @@ struct FrameContext {
     film.commit(x, y, e, cs, &spectrum_sum);
     if (crypto) crypto->commit(size_t(y) * size_t(film.width()) + size_t(x), px);
     return s;
+  }
+
+  // centre() for every pixel whose last sample is in the batch (in entry order, into
+  // b.centres), with the batch forms of the projection, the aberration and Embree's
+  // packets: the same numbers as centre() one pixel at a time (as shade_points' are Li's).
+  void centres(FrameCounters& c, Batch& b) const {
+    b.cfx.clear();
+    b.cfy.clear();
+    for (const Batch::Entry& en : b.entries)
+      if (en.last) {
+        b.cfx.push_back(double(en.x) + 0.5);
+        b.cfy.push_back(double(en.y) + 0.5);
+      }
+    const size_t n = b.cfx.size();
+    b.centres.assign(n, CentreSample{});
+    if (n == 0) return;
+    b.ccamera.resize(n);
+    b.chas_ray.resize(n);
+    projection.directions(b.cfx, b.cfy, b.ccamera, b.chas_ray);
+    b.cobserved.clear();
+    b.cpixel.clear();
+    for (size_t i = 0; i < n; ++i)
+      if (b.chas_ray[i]) {
+        b.cobserved.push_back(b.ccamera[i]);
+        b.cpixel.push_back(std::uint32_t(i));
+      }
+    const size_t nr = b.cobserved.size();
+    b.cworld.resize(nr);
+    b.cdoppler.resize(nr);
+    if (!doppler_factor) { // D from the S' direction itself, as centre() (rare: one at a time)
+      for (size_t k = 0; k < nr; ++k) {
+        const glm::dvec3 dc = observer.to_frame(b.cobserved[k]);
+        b.cworld[k] = to_world(dc, c).direction;
+        ++c.dopplers;
+        b.cdoppler[k] = observer.aberration().doppler_from_observer(dc);
+      }
+    } else if (aberrate) {
+      c.aberrations += nr;
+      observer.to_world(b.cobserved, b.cworld, b.cdoppler);
+    } else {
+      observer.to_frame(b.cobserved);
+      to_world(b.cobserved, b.cworld, b.cdoppler, c);
+    }
+    for (size_t k = 0; k < nr; ++k) {
+      CentreSample& cs = b.centres[b.cpixel[k]];
+      cs.has_ray = true;
+      cs.doppler = b.cdoppler[k];
+      cs.world_direction = b.cworld[k];
+    }
+    if (!film.needs_centre_trace() || nr == 0) return;
+    b.chits.resize(nr);
+    integrator.first_hits(observer.position(), b.cworld, b.chits, c.in);
+    for (size_t k = 0; k < nr; ++k) {
+      const geometry::Hit& h = b.chits[k];
+      CentreSample& cs = b.centres[b.cpixel[k]];
+      cs.hit = h.hit;
+      cs.depth = h.t;
+      cs.normal = h.normal;
+      cs.object = h.object;
+      if (h.hit) cs.material = scene.material_at(h);
+    }
   }
 
   void centre(int x, int y, CentreSample& cs, FrameCounters& c) const {

@@ -271,4 +271,10 @@ geometry::Hit Integrator::first_hit(const geometry::Ray& ray, IntegratorCounters
   return scene_.geometry().intersect(ray);
 }
 
+void Integrator::first_hits(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
+                            std::span<geometry::Hit> hits, IntegratorCounters& c) const {
+  c.aov += directions.size();
+  scene_.geometry().intersect(origin, directions, hits);
+}
+
 } // namespace relray::render

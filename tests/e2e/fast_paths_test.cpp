@@ -78,14 +78,31 @@ TEST(FastPaths, PacketsAndSingleRaysGiveTheSameImageOnEveryScene) {
         if (peak > 0.0) worst = std::max(worst, d / peak);
       }
     }
-    // The AOVs come from single rays at the pixel centres either way: bitwise equal.
-    for (const auto& [ch, v] : packets.channels)
-      if (ch.find('.') != std::string::npos && ch.rfind("stderr", 0) != 0) {
-        const auto& w = single.channels.at(ch);
-        for (size_t i = 0; i < v.size(); ++i)
-          ASSERT_TRUE(v[i] == w[i] || (std::isnan(v[i]) && std::isnan(w[i])))
+    // The AOVs: the centre rays' first hits are traced in packets too, so their distance and
+    // normal (Z, N.*) agree to the same tolerance as the shading; what does not depend on
+    // traversal (D, ln D, the world direction) and the ids and Cryptomatte of the objects
+    // hit are bitwise equal.
+    size_t aovs = 0;
+    for (const auto& [ch, v] : packets.channels) {
+      if (ch == "R" || ch == "G" || ch == "B" || ch == "A" || ch.find("stderr") != std::string::npos)
+        continue;
+      ++aovs;
+      const bool traced = ch == "Z" || ch.rfind("N.", 0) == 0;
+      const auto& w = single.channels.at(ch);
+      for (size_t i = 0; i < v.size(); ++i) {
+        const bool equal = v[i] == w[i] || (std::isnan(v[i]) && std::isnan(w[i]));
+        if (traced && !equal) {
+          ASSERT_LE(std::abs(double(v[i]) - double(w[i])),
+                    kPacketTolerance * std::max(1.0, std::abs(double(w[i]))))
               << name << " " << ch << " " << i;
+        } else {
+          ASSERT_TRUE(equal) << name << " " << ch << " " << i << ": " << v[i] << " vs " << w[i];
+        }
       }
+    }
+    if (name == "default") {
+      EXPECT_GE(aovs, 2u) << "its doppler and depth AOVs are compared";
+    }
     EXPECT_GT(lit, 0u) << name << ": a black image would prove nothing";
     EXPECT_GE(double(identical), 0.5 * double(n)) << name;
     std::printf(

@@ -99,6 +99,10 @@ public:
   ShadedRay shade(const geometry::Ray& ray, IntegratorCounters& c) const;
   // The first hit of a world ray, for AOVs.
   geometry::Hit first_hit(const geometry::Ray& ray, IntegratorCounters& c) const;
+  // The same for many rays from one origin (tnear 0, tfar infinite), in Embree packets:
+  // hits[i] = first_hit(Ray{origin, directions[i]}).
+  void first_hits(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
+                  std::span<geometry::Hit> hits, IntegratorCounters& c) const;
 
 private:
   const PreparedScene& scene_;
