@@ -91,6 +91,8 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(MURMURHASH REQUIRED IMPORTED_TARGET libmurmurhash)
 # libdeflate (libdeflate-dev), the EXR writer's ZIP encoder (util/deflate.h).
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+# Intel ISA-L (libisal-dev), the ZIP encoder at level 1, relray's default (util/deflate.h).
+pkg_check_modules(LIBISAL REQUIRED IMPORTED_TARGET libisal)
 
 # Debian's OpenImageIO target names /usr/include/opencv4, which only exists with
 # libopencv-core-dev; drop include directories that do not exist so generation works.
@@ -130,7 +132,7 @@ function(relray_module name)
 endfunction()
 
 # util: text, file and digest helpers that know nothing of relray's physics or scenes.
-relray_module(util PRIVATE_DEPS ZLIB::ZLIB OpenSSL::Crypto PkgConfig::LIBDEFLATE)
+relray_module(util PRIVATE_DEPS ZLIB::ZLIB OpenSSL::Crypto PkgConfig::LIBDEFLATE PkgConfig::LIBISAL)
 relray_module(relativity DEPS relray_util glm::glm)
 relray_module(spectral DEPS relray_relativity)
 relray_module(scene SUBDIRS json formats gltf DEPS relray_spectral nlohmann_json::nlohmann_json PRIVATE_DEPS TinyGLTF::TinyGLTF draco::draco

@@ -52,8 +52,22 @@ const Frame& frame() {
 
 // range(0): output.compression (ExrCompression's order: None, Rle, Zips, Zip, Piz), or -1
 // for the command's choice (range(1), range(2), range(3) unused); range(1): zip level;
-// range(2): render and write threads; range(3): ZIP/ZIPS encoder, 0 relray's (libdeflate),
-// 1 OpenEXR's own zlib (Imf::OutputFile, the write before relray wrote its own blocks).
+// range(2): render and write threads; range(3): ZIP/ZIPS encoder, 0 relray's (ISA-L at
+// level 1, libdeflate above), 1 OpenEXR's own zlib (Imf::OutputFile, the write before relray
+// wrote its own blocks), 2 libdeflate at every level (relray's encoder before ISA-L).
+io::WriteOptions::ZipEncoder encoder_of(std::int64_t arg) {
+  using E = io::WriteOptions::ZipEncoder;
+  return arg == 1 ? E::OpenExrZlib : arg == 2 ? E::Libdeflate : E::Relray;
+}
+
+std::string encoder_name(const io::WriteOptions& wo) {
+  if (wo.zip_encoder == io::WriteOptions::ZipEncoder::OpenExrZlib) return " (OpenEXR's zlib)";
+  if (wo.zip_encoder == io::WriteOptions::ZipEncoder::Libdeflate || wo.zip_level != 1 ||
+      wo.compression != scene::ExrCompression::Zip)
+    return " (libdeflate)";
+  return " (ISA-L)";
+}
+
 void BM_RenderThenWrite1080p(benchmark::State& state) {
   const Frame& f = frame();
   const bool command = state.range(0) < 0;
@@ -72,7 +86,7 @@ void BM_RenderThenWrite1080p(benchmark::State& state) {
     const auto w1 = clock::now();
     wo = command ? io::write_options(f.scene.output, r.stats.threads)
                  : io::WriteOptions{scene::ExrCompression(state.range(0)), false, threads,
-                                    int(state.range(1)), state.range(3) == 1};
+                                    int(state.range(1)), encoder_of(state.range(3))};
     io::write_exr(r.image, path, wo);
     const double t2 = process_cpu();
     const auto w2 = clock::now();
@@ -92,18 +106,17 @@ void BM_RenderThenWrite1080p(benchmark::State& state) {
   state.counters["write_wall_share"] = write_w / (render_w + write_w);
   state.counters["size_MiB"] = double(std::filesystem::file_size(path)) / double(1 << 20);
   const bool zlib = compression == scene::ExrCompression::Zip || compression == scene::ExrCompression::Zips;
-  state.SetLabel(
-      std::string(command ? "as relray render writes it: " : "") + scene::to_string(compression) +
-      (zlib ? (wo.openexr_zlib ? " (OpenEXR's zlib) level " : " (libdeflate) level ") + std::to_string(level)
-            : "") +
-      ", " + std::to_string(wo.threads) + (wo.threads == 1 ? " thread" : " threads"));
+  state.SetLabel(std::string(command ? "as relray render writes it: " : "") + scene::to_string(compression) +
+                 (zlib ? encoder_name(wo) + " level " + std::to_string(level) : "") + ", " +
+                 std::to_string(wo.threads) + (wo.threads == 1 ? " thread" : " threads"));
   std::filesystem::remove(path);
 }
 BENCHMARK(BM_RenderThenWrite1080p)
     ->Args({-1, 0, 0, 0}) // relray render's own: the scene's output options, all cores
     ->Args({3, 4, 1, 1})  // ZIP through OpenEXR's zlib at its default level: before issue 26
     ->Args({3, 1, 1, 1})  // ZIP through OpenEXR's zlib at level 1: before relray's own blocks
-    ->Args({3, 1, 1, 0})  // ZIP, libdeflate level 1: relray's default
+    ->Args({3, 1, 1, 2})  // ZIP, libdeflate level 1: relray's default before ISA-L
+    ->Args({3, 1, 1, 0})  // ZIP, ISA-L level 1: relray's default
     ->Args({3, 1, 2, 0})
     ->Args({2, 1, 1, 0}) // ZIPS
     ->Args({4, 1, 1, 0}) // PIZ

@@ -34,7 +34,9 @@
 # - zlib1g-dev: zlib, which compresses a large scene's JSON in the EXR header (OpenEXR
 #   links it too, but relray uses it directly).
 # - libdeflate-dev: libdeflate, the encoder of the EXR outputs' ZIP and ZIPS line blocks
-#   (util/deflate.h; about twice zlib's speed at the same size).
+#   (util/deflate.h; about twice zlib's speed at the same size), at zip levels 2-9.
+# - libisal-dev: Intel ISA-L, whose igzip encodes them at level 1, relray's default (about
+#   4 times libdeflate's speed for 2 % more bytes).
 # - libssl-dev: OpenSSL's libcrypto, for the SHA-256 of scene files and of long arrays in
 #   the header's compact scene.
 # - libmurmurhash-dev: MurmurHash3_x86_32, the hash of the Cryptomatte AOVs' names (found
@@ -55,7 +57,7 @@ packages=(
   build-essential cmake pkg-config
   libembree-dev libtbb-dev libglm-dev nlohmann-json3-dev libcli11-dev libtinygltf-dev
   libstb-dev libdraco-dev libmeshoptimizer-dev
-  libopenimageio-dev openimageio-tools libopenexr-dev zlib1g-dev libdeflate-dev libssl-dev libmurmurhash-dev libopencolorio-dev opencolorio-tools
+  libopenimageio-dev openimageio-tools libopenexr-dev zlib1g-dev libdeflate-dev libisal-dev libssl-dev libmurmurhash-dev libopencolorio-dev opencolorio-tools
   libgtest-dev libbenchmark-dev
   python3 python3-openimageio python3-numpy python3-mpmath
   pybind11-dev python3-dev python3-pytest python3-matplotlib ffmpeg parallel fonts-dejavu-core

@@ -264,10 +264,17 @@ std::unique_ptr<PreparedExr> prepare_exr(const render::Image& img, const std::fi
   return p;
 }
 
-void write_prepared(util::OutputFile& f, const PreparedExr& p, int threads, bool openexr_zlib) {
+void write_prepared(util::OutputFile& f, const PreparedExr& p, int threads,
+                    WriteOptions::ZipEncoder encoder) {
   const Imf::Compression c = p.header.compression();
-  if (!openexr_zlib && (c == Imf::ZIP_COMPRESSION || c == Imf::ZIPS_COMPRESSION)) {
-    write_zip_exr(f, p.header, p.fb, threads, util::DeflateEncoder::Libdeflate);
+  if (encoder != WriteOptions::ZipEncoder::OpenExrZlib &&
+      (c == Imf::ZIP_COMPRESSION || c == Imf::ZIPS_COMPRESSION)) {
+    // ISA-L for ZIP at level 1: about 4 times libdeflate's speed for 4-5 % more bytes; not
+    // for ZIPS, whose one-line blocks it compresses up to 41 % worse (docs/outputs.md).
+    const bool isal = encoder == WriteOptions::ZipEncoder::Relray && c == Imf::ZIP_COMPRESSION &&
+                      p.header.zipCompressionLevel() == 1;
+    write_zip_exr(f, p.header, p.fb, threads,
+                  isal ? util::DeflateEncoder::Isal : util::DeflateEncoder::Libdeflate);
     return;
   }
   ExrStream stream(f);
@@ -299,7 +306,7 @@ void write_exrs(const std::vector<std::pair<const render::Image*, std::filesyste
     util::AtomicFileSet set;
     for (std::size_t i = 0; i < files.size(); ++i)
       set.add(files[i].second,
-              [&](util::OutputFile& f) { write_prepared(f, *prepared[i], nt, options.openexr_zlib); });
+              [&](util::OutputFile& f) { write_prepared(f, *prepared[i], nt, options.zip_encoder); });
     set.commit();
   } catch (const util::FileError& e) {
     throw IoError(e.what());

@@ -5,13 +5,13 @@
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfVersion.h>
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstring>
 #include <memory>
-#include <optional>
 #include <string>
-#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 #include <vector>
 
@@ -28,17 +28,23 @@ struct Plane {
 // OpenEXR's ZIP pre-processing (ImfZip.cpp): the bytes reordered, even positions first,
 // then the odd ones, then each byte replaced by its difference to the one before, plus 128
 // (mod 256), so that the smooth high bytes of neighbouring values become runs for deflate.
-void reorder_and_predict(const unsigned char* raw, std::size_t n, std::vector<unsigned char>& out) {
-  out.resize(n);
-  unsigned char* t1 = out.data();
-  unsigned char* t2 = out.data() + (n + 1) / 2;
-  for (std::size_t i = 0; i + 1 < n; i += 2) {
-    *t1++ = raw[i];
-    *t2++ = raw[i + 1];
-  }
-  if (n % 2) *t1 = raw[n - 1];
-  for (std::size_t i = n; i-- > 1;)
-    out[i] = static_cast<unsigned char>(out[i] - out[i - 1] + 128);
+// In one pass from the raw bytes: in the reordered buffer t (h = ceil(n / 2) even bytes,
+// then the odd ones), t[k] - t[k - 1] is raw[2k] - raw[2k - 2] in the first half,
+// raw[2k + 1] - raw[2k - 1] in the second, and raw[1] - raw[2h - 2] where they meet; plain
+// loops over restrict pointers, which the compiler vectorises.
+void reorder_and_predict(const unsigned char* __restrict raw, std::size_t n, std::vector<unsigned char>& v) {
+  v.resize(n);
+  if (n == 0) return;
+  unsigned char* __restrict out = v.data();
+  const std::size_t h = (n + 1) / 2, odd = n / 2;
+  out[0] = raw[0];
+  for (std::size_t k = 1; k < h; ++k)
+    out[k] = static_cast<unsigned char>(raw[2 * k] - raw[2 * k - 2] + 128);
+  if (odd == 0) return;
+  out[h] = static_cast<unsigned char>(raw[1] - raw[2 * h - 2] + 128);
+  unsigned char* __restrict o2 = out + h;
+  for (std::size_t k = 1; k < odd; ++k)
+    o2[k] = static_cast<unsigned char>(raw[2 * k + 1] - raw[2 * k - 1] + 128);
 }
 
 // Little-endian, as the file stores every integer (x86 and ARM Linux are little-endian;
@@ -76,6 +82,14 @@ public:
 private:
   std::size_t pos_ = 0;
 };
+
+// The offset table, filled in at the end (as Imf::OutputFile fills in its own).
+void finish(util::OutputFile& f, std::uint64_t table_at, const std::vector<char>& table) {
+  const std::uint64_t end = f.position();
+  f.seek(table_at);
+  f.write(table.data(), table.size());
+  f.seek(end);
+}
 
 } // namespace
 
@@ -124,19 +138,15 @@ void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::Fr
   f.write(head.bytes.data(), head.bytes.size());
   f.write(std::vector<char>(8 * nblocks, 0).data(), 8 * nblocks);
 
-  // The blocks, compressed independently (each one's bytes depend on its lines alone), a
-  // window of them at a time, so that the compressed copy held in memory stays near
-  // window_bytes at any image size. Each stream goes to a buffer of its bound, not
-  // zero-filled (a zero-filled one cost as much as a fifth of the compression).
-  // window_bytes: kZipWindowBytes but in tests.
-  struct Packed {
-    std::unique_ptr<unsigned char[]> data;
-    std::size_t size = 0;
-  };
-  const std::size_t block_bytes = std::size_t(lines) * line_bytes;
-  const std::size_t window = std::max<std::size_t>(1, window_bytes / block_bytes);
-  std::vector<Packed> packed(std::min(window, nblocks));
-  auto pack = [&](std::size_t b, Packed& pk) {
+  // The blocks, compressed independently (each one's bytes depend on its lines alone),
+  // each gathered and predicted in buffers of the thread that compresses it and compressed
+  // into an output buffer that is reused from block to block: fresh buffers of a block's
+  // bound for every block cost a page fault per 4 KiB (measured: 7.5 % of a 1080p render
+  // and write in the kernel's page clearing). On one thread each block is written as soon
+  // as it is compressed; on several, through a pipeline (read in order, compress in
+  // parallel, write in order) of at most `tokens` blocks in flight, each with an output
+  // buffer of its own, so that memory stays a few blocks' at any image size.
+  const auto compress_block = [&](std::size_t b, std::vector<unsigned char>& packed) {
     thread_local std::vector<unsigned char> raw, predicted;
     const int y0 = int(b) * lines, n = std::min(lines, height - y0);
     raw.resize(std::size_t(n) * line_bytes);
@@ -150,44 +160,65 @@ void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::Fr
         o += p.bytes * std::size_t(width);
       }
     reorder_and_predict(raw.data(), raw.size(), predicted);
-    const std::size_t bound = util::zlib_bound(raw.size(), encoder);
-    pk.data = std::make_unique_for_overwrite<unsigned char[]>(std::max(bound, raw.size()));
-    pk.size = util::zlib_compress(predicted.data(), predicted.size(), level, encoder, pk.data.get(), bound);
+    const std::size_t bound = std::max(util::zlib_bound(raw.size(), encoder), raw.size());
+    if (packed.size() < bound) packed.resize(bound);
+    const std::size_t size =
+        util::zlib_compress(predicted.data(), predicted.size(), level, encoder, packed.data(), bound);
     // Not smaller: the block is stored as it is (readers take a block whose size equals
     // its raw size as uncompressed).
-    if (pk.size >= raw.size()) {
-      std::memcpy(pk.data.get(), raw.data(), raw.size());
-      pk.size = raw.size();
-    }
+    if (size < raw.size()) return size;
+    std::memcpy(packed.data(), raw.data(), raw.size());
+    return raw.size();
+  };
+  std::vector<char> table;
+  const auto put_block = [&](std::size_t b, const unsigned char* data, std::size_t size) {
+    put_le<std::uint64_t>(table, f.position());
+    char prefix[8];
+    const std::int32_t first_line = dw.min.y + int(b) * lines, bytes = std::int32_t(size);
+    std::memcpy(prefix, &first_line, 4); // little-endian (put_le checks the host)
+    std::memcpy(prefix + 4, &bytes, 4);
+    f.write(prefix, 8);
+    f.write(data, size);
   };
   // Threads only where there is enough to share: below a couple of MiB (a 320x180 frame of
   // a sequence is 1.4 MB) waking a second thread costs more CPU than it saves wall time.
   constexpr std::size_t kParallelBytes = std::size_t(2) << 20;
-  std::optional<tbb::task_arena> arena;
-  if (threads > 1 && std::size_t(height) * line_bytes >= kParallelBytes) arena.emplace(threads);
-  std::vector<char> table;
-  for (std::size_t first = 0; first < nblocks; first += window) {
-    const std::size_t count = std::min(window, nblocks - first);
-    const auto run = [&](std::size_t i) { pack(first + i, packed[i]); };
-    if (arena)
-      arena->execute([&] { tbb::parallel_for(std::size_t(0), count, run); });
-    else
-      for (std::size_t i = 0; i < count; ++i)
-        run(i);
-    for (std::size_t i = 0; i < count; ++i) {
-      put_le<std::uint64_t>(table, f.position());
-      std::vector<char> prefix;
-      put_le<std::int32_t>(prefix, dw.min.y + int(first + i) * lines);
-      put_le<std::int32_t>(prefix, std::int32_t(packed[i].size));
-      f.write(prefix.data(), prefix.size());
-      f.write(packed[i].data.get(), packed[i].size);
-      packed[i] = Packed{};
-    }
+  if (threads <= 1 || std::size_t(height) * line_bytes < kParallelBytes) {
+    thread_local std::vector<unsigned char> packed;
+    for (std::size_t b = 0; b < nblocks; ++b)
+      put_block(b, packed.data(), compress_block(b, packed));
+    return finish(f, table_at, table);
   }
-  const std::uint64_t end = f.position();
-  f.seek(table_at);
-  f.write(table.data(), table.size());
-  f.seek(end);
+  struct Slot {
+    std::size_t block = 0, size = 0;
+    std::vector<unsigned char> data;
+  };
+  const std::size_t block_bytes = std::size_t(lines) * line_bytes;
+  const std::size_t tokens = std::clamp<std::size_t>(window_bytes / block_bytes, 1, 4 * std::size_t(threads));
+  // Token k uses slot k mod tokens: at most `tokens` are in flight, and the last stage
+  // finishes them in order, so token k - tokens has left the pipeline when token k enters.
+  std::vector<Slot> slots(tokens);
+  std::size_t next = 0;
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_pipeline(
+        tokens,
+        tbb::make_filter<void, Slot*>(tbb::filter_mode::serial_in_order, [&](tbb::flow_control& fc) -> Slot* {
+          if (next == nblocks) {
+            fc.stop();
+            return nullptr;
+          }
+          Slot* s = &slots[next % tokens];
+          s->block = next++;
+          return s;
+        }) & tbb::make_filter<Slot*, Slot*>(tbb::filter_mode::parallel, [&](Slot* s) {
+          s->size = compress_block(s->block, s->data);
+          return s;
+        }) & tbb::make_filter<Slot*, void>(tbb::filter_mode::serial_in_order, [&](Slot* s) {
+          put_block(s->block, s->data.data(), s->size);
+        }));
+  });
+  finish(f, table_at, table);
 }
 
 } // namespace relray::io

@@ -27,8 +27,9 @@ namespace relray::io {
 // bytes do not depend on it.
 // With DeflateEncoder::Zlib the file is the one Imf::OutputFile writes, byte for byte
 // (tests/io/exr_zip_writer_test.cpp).
-// The blocks are compressed a window of about `window_bytes` of pixel data at a time (at
-// least one block), so the compressed copy in memory stays near that at any image size.
+// On several threads at most window_bytes / (a block's bytes) blocks, between 1 and 4 per
+// thread, are in flight at once (each with its own buffers), so memory stays a few blocks'
+// at any image size; tests make it small to exercise the pipeline.
 inline constexpr std::size_t kZipWindowBytes = std::size_t(32) << 20;
 void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::FrameBuffer& fb, int threads,
                    util::DeflateEncoder encoder, std::size_t window_bytes = kZipWindowBytes);

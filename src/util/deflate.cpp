@@ -1,9 +1,13 @@
 #include "relray/util/deflate.h"
 
+#include <algorithm>
+#include <cstdint>
+#include <isa-l/igzip_lib.h>
 #include <libdeflate.h>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 #include <zlib.h>
 
 namespace relray::util {
@@ -24,12 +28,39 @@ libdeflate_compressor& compressor(int level) {
   return *c;
 }
 
+// ISA-L's level 1 with its default work buffer, one per thread (its size is part of what
+// decides the bytes: a fixed constant of the header). ISA-L picks its code path by the
+// CPU's instruction set; at level 1 its AVX-512 and AVX2 paths give the same bytes
+// (checked on this project's machine: the same blocks compressed natively and under
+// valgrind, which hides AVX-512 from it). Its SSE4.2 and plain C paths are not checked
+// here; where bytes differ they are equally valid zlib streams of the same pixels.
+std::size_t isal_compress(const unsigned char* in, std::size_t n, unsigned char* out, std::size_t capacity) {
+  thread_local std::vector<std::uint8_t> level_buf(ISAL_DEF_LVL1_DEFAULT);
+  isal_zstream s;
+  isal_deflate_stateless_init(&s);
+  s.level = 1;
+  s.level_buf = level_buf.data();
+  s.level_buf_size = std::uint32_t(level_buf.size());
+  s.gzip_flag = IGZIP_ZLIB;
+  s.end_of_stream = 1;
+  s.flush = NO_FLUSH;
+  s.next_in = const_cast<std::uint8_t*>(in); // (ISA-L's field is not const; it only reads)
+  s.avail_in = std::uint32_t(n);
+  s.next_out = out;
+  s.avail_out = std::uint32_t(std::min<std::size_t>(capacity, UINT32_MAX));
+  const int rc = isal_deflate_stateless(&s);
+  if (rc == COMP_OK) return s.total_out;
+  if (rc == STATELESS_OVERFLOW) return 0; // not within the bound: the caller uses libdeflate
+  throw std::runtime_error("ISA-L: isal_deflate_stateless failed (" + std::to_string(rc) + ")");
+}
+
 } // namespace
 
 std::size_t zlib_bound(std::size_t n, DeflateEncoder encoder) {
   // libdeflate's bound does not depend on the compressor (a null one is allowed).
-  return encoder == DeflateEncoder::Libdeflate ? libdeflate_zlib_compress_bound(nullptr, n)
-                                               : std::size_t(compressBound(uLong(n)));
+  // ISA-L's blocks are kept only where they fit libdeflate's bound (else libdeflate's).
+  return encoder == DeflateEncoder::Zlib ? std::size_t(compressBound(uLong(n)))
+                                         : libdeflate_zlib_compress_bound(nullptr, n);
 }
 
 std::size_t zlib_compress(const unsigned char* in, std::size_t n, int level, DeflateEncoder encoder,
@@ -38,7 +69,13 @@ std::size_t zlib_compress(const unsigned char* in, std::size_t n, int level, Def
     throw std::invalid_argument("zlib level " + std::to_string(level) + " is not in 1-9");
   if (capacity < zlib_bound(n, encoder))
     throw std::invalid_argument("zlib_compress: capacity below zlib_bound");
-  if (encoder == DeflateEncoder::Libdeflate) {
+  if (encoder == DeflateEncoder::Isal && level != 1)
+    throw std::invalid_argument("ISA-L: level " + std::to_string(level) + " is not 1, the one relray uses");
+  if (encoder == DeflateEncoder::Isal && n <= std::size_t(UINT32_MAX)) {
+    const std::size_t got = isal_compress(in, n, out, capacity);
+    if (got > 0) return got;
+  }
+  if (encoder != DeflateEncoder::Zlib) {
     const std::size_t got = libdeflate_zlib_compress(&compressor(level), in, n, out, capacity);
     if (got == 0) throw std::runtime_error("libdeflate: the stream did not fit its own bound");
     return got;

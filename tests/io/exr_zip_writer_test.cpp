@@ -102,6 +102,22 @@ TEST(ExrZipWriter, WithZlibTheBytesAreOpenExrsOwn) {
         }
 }
 
+// Above the size the writer shares between threads (2 MiB), windows of one block, of
+// three blocks and the whole image: still OpenEXR's bytes with zlib.
+TEST(ExrZipWriter, ThreadedWindowsKeepOpenExrsBytes) {
+  const auto d = dir("zip_writer_windows");
+  for (Imf::Compression c : {Imf::ZIP_COMPRESSION, Imf::ZIPS_COMPRESSION})
+    for (bool noise : {false, true}) {
+      const Planes im(1024, 100, c, 1, noise);
+      write_imf(d / "imf.exr", im);
+      for (std::size_t window : {std::size_t(1), 3 * 16 * std::size_t(1024) * 26, kZipWindowBytes}) {
+        write_ours(d / "ours.exr", im, 2, util::DeflateEncoder::Zlib, window);
+        EXPECT_EQ(test::file_bytes(d / "imf.exr"), test::file_bytes(d / "ours.exr"))
+            << "compression " << int(c) << " noise " << noise << " window " << window;
+      }
+    }
+}
+
 // Every value read back by OpenEXR equals the written one, bit for bit.
 void expect_same_pixels(const std::filesystem::path& p, const Planes& im) {
   Imf::InputFile in(p.c_str());
@@ -122,23 +138,32 @@ void expect_same_pixels(const std::filesystem::path& p, const Planes& im) {
   EXPECT_EQ(std::memcmp(gh.data(), im.hv.data(), 2 * n), 0);
 }
 
-TEST(ExrZipWriter, LibdeflateBlocksReadBackBitForBit) {
+// ISA-L (relray's default at level 1) and libdeflate: every value read back bit for bit by
+// OpenEXR, the same bytes on 1 and 2 threads, and compressed about as well as zlib.
+TEST(ExrZipWriter, IsalAndLibdeflateBlocksReadBackBitForBit) {
   const auto d = dir("zip_writer_libdeflate");
-  for (Imf::Compression c : {Imf::ZIP_COMPRESSION, Imf::ZIPS_COMPRESSION})
-    // 1024 x 100: 2.5 MiB, above the size the writer shares between threads.
-    for (auto [w, h] : {std::pair{1, 1}, {37, 33}, {300, 40}, {1024, 100}})
-      for (bool noise : {false, true}) {
-        const Planes im(w, h, c, 1, noise);
-        write_ours(d / "one.exr", im, 1, util::DeflateEncoder::Libdeflate);
-        write_ours(d / "two.exr", im, 2, util::DeflateEncoder::Libdeflate);
-        EXPECT_EQ(test::file_bytes(d / "one.exr"), test::file_bytes(d / "two.exr"))
-            << "thread count changed the bytes";
-        expect_same_pixels(d / "one.exr", im);
-        // Compressible data is compressed: below the Imf file's size at the same level plus 2 %.
-        write_imf(d / "imf.exr", im);
-        EXPECT_LE(double(test::file_bytes(d / "one.exr").size()),
-                  1.02 * double(test::file_bytes(d / "imf.exr").size()) + 64.0);
-      }
+  for (util::DeflateEncoder e : {util::DeflateEncoder::Isal, util::DeflateEncoder::Libdeflate})
+    for (Imf::Compression c : {Imf::ZIP_COMPRESSION, Imf::ZIPS_COMPRESSION})
+      // 1024 x 100: 2.5 MiB, above the size the writer shares between threads.
+      for (auto [w, h] : {std::pair{1, 1}, {37, 33}, {300, 40}, {1024, 100}})
+        for (bool noise : {false, true}) {
+          const Planes im(w, h, c, 1, noise);
+          write_ours(d / "one.exr", im, 1, e);
+          write_ours(d / "two.exr", im, 2, e);
+          EXPECT_EQ(test::file_bytes(d / "one.exr"), test::file_bytes(d / "two.exr"))
+              << "thread count changed the bytes";
+          expect_same_pixels(d / "one.exr", im);
+          // Compressible data is compressed: below the Imf file's size at the same level plus
+          // 2 % (libdeflate) or 8 % (ISA-L's faster level 1; measured up to 5.9 % here, 4-5 %
+          // on 1080p renders). relray does not use ISA-L for ZIPS, whose one-line blocks it
+          // compresses up to 41 % worse than zlib here (the read-back above still holds).
+          if (e == util::DeflateEncoder::Isal && c == Imf::ZIPS_COMPRESSION) continue;
+          write_imf(d / "imf.exr", im);
+          const double slack = e == util::DeflateEncoder::Isal ? 1.08 : 1.02;
+          EXPECT_LE(double(test::file_bytes(d / "one.exr").size()),
+                    slack * double(test::file_bytes(d / "imf.exr").size()) + 64.0)
+              << int(e) << " " << w << "x" << h;
+        }
 }
 
 TEST(ExrZipWriter, RefusesWhatItDoesNotWrite) {

@@ -1,7 +1,7 @@
 # Checks the module order util -> relativity -> spectral -> scene -> geometry -> camera ->
 # render -> io -> cli -> python: a file of module M (include/relray/M/ or src/M/) may include
 # relray headers of M and of the modules before it only (so util includes nothing else of
-# relray's). Only util includes zlib, libdeflate or OpenSSL (compressed text, EXR line blocks, SHA-256); only geometry includes Embree; only io includes
+# relray's). Only util includes zlib, libdeflate, ISA-L or OpenSSL (compressed text, EXR line blocks, SHA-256); only geometry includes Embree; only io includes
 # OpenImageIO, OpenEXR or OpenColorIO; only scene includes tinygltf, Draco, meshoptimizer
 # or stb_image (the glTF loader); only render includes
 # murmurhash.h (the Cryptomatte ids); only python (the Python module) includes pybind11. Run: cmake -DROOT=<repo> -P check_module_order.cmake
@@ -22,8 +22,8 @@ foreach(m IN LISTS order)
           list(APPEND violations "${f}: module ${m} includes ${dep} (above it): ${l}")
         endif()
       endif()
-      if(l MATCHES "(<zlib\\.h>|<libdeflate\\.h>|openssl/)" AND NOT m STREQUAL "util")
-        list(APPEND violations "${f}: only util may include zlib, libdeflate or OpenSSL: ${l}")
+      if(l MATCHES "(<zlib\\.h>|<libdeflate\\.h>|isa-l|openssl/)" AND NOT m STREQUAL "util")
+        list(APPEND violations "${f}: only util may include zlib, libdeflate, ISA-L or OpenSSL: ${l}")
       endif()
       if(l MATCHES "embree[34]/" AND NOT m STREQUAL "geometry")
         list(APPEND violations "${f}: only geometry may include Embree: ${l}")

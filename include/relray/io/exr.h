@@ -30,10 +30,13 @@ struct WriteOptions {
   // benchmarks compare levels with it.
   int zip_level = kDefaultZipLevel;
   static constexpr int kDefaultZipLevel = 1;
-  // The encoder of ZIP and ZIPS blocks: libdeflate (relray's own block writer,
-  // src/io/exr_zip_writer.h), or zlib through OpenEXR's Imf::OutputFile (the file OpenEXR
-  // itself writes; for comparison in tests and benchmarks).
-  bool openexr_zlib = false;
+  // The encoder of ZIP and ZIPS blocks. Relray: relray's own block writer
+  // (src/io/exr_zip_writer.h) with Intel ISA-L for ZIP at level 1 (the default) and
+  // libdeflate for ZIPS and at levels 2-9; Libdeflate: the same writer with libdeflate at every level;
+  // OpenExrZlib: zlib through OpenEXR's Imf::OutputFile (the file OpenEXR itself writes). The last two are
+  // for comparison in tests and benchmarks; every one gives the same pixels.
+  enum class ZipEncoder { Relray, Libdeflate, OpenExrZlib };
+  ZipEncoder zip_encoder = ZipEncoder::Relray;
 };
 
 // The options the scene's output section asks for.
