@@ -4,7 +4,9 @@
 #include "relray/spectral/observed.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 namespace relray::spectral {
@@ -168,7 +170,13 @@ void hit_chunk(std::size_t m, const double* __restrict lambda, double arg, doubl
     const double a = std::abs(x);
     const double h = std::sqrt(1.0 + a * a);
     const double t = 0.5 / (h * (h + a));
-    rho[i] = x >= 0.0 ? 1.0 - t : t;
+    // S = 1 - t for x >= 0, t for x < 0, as a bitwise select on x's sign: GCC vectorises
+    // neither `x >= 0 ? 1 - t : t` nor its arithmetic forms under -ftrapping-math (it will
+    // not speculate 1 - t), and a branch on a sign that flips within a hit mispredicts.
+    // (x = -0 gives t = 1 - t = 1/2.)
+    const std::uint64_t neg = std::uint64_t(std::int64_t(std::bit_cast<std::uint64_t>(x)) >> 63);
+    rho[i] = std::bit_cast<double>((std::bit_cast<std::uint64_t>(t) & neg) |
+                                   (std::bit_cast<std::uint64_t>(1.0 - t) & ~neg));
   }
   const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
   for (std::size_t i = 0; i < m; ++i) {
