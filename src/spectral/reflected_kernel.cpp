@@ -15,23 +15,23 @@ namespace {
 
 constexpr double kStartStep = 0.05; // the first grid step in ln D, halved until the target holds
 
-// P_cj(D) = D^p W_cj L(lambda_j a(D)) at every node, as direct quadrature forms it
-// (observed.cpp: the factor times the sum of weights times values). Written into
-// out[c * n + j]; false where a value is not finite or negative.
-bool exact_kernel(const SmoothSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx,
-                  double D, std::vector<double>& args, std::vector<double>& values, double* out) {
+// The light part of the kernel, L'_j(D) = D^p L(lambda_j a(D)), at every node (P_cj =
+// W_cj L'_j: observed.cpp's factor and values). Written into out[j]; false where a value, or
+// a product with a weight, is not finite or is negative.
+bool light_row(const SmoothSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx, double D,
+               std::vector<double>& args, std::vector<double>& values, double* out) {
   const std::size_t n = q.wavelengths_m().size();
   const SmoothTransform t = smooth_transform(D, fx);
   for (std::size_t j = 0; j < n; ++j)
     args[j] = q.wavelengths_m()[j] * t.arg_scale;
   s.sample(args, values);
   for (std::size_t j = 0; j < n; ++j) {
+    const double v = t.factor * values[j];
     const glm::dvec3& w = q.weights()[j];
-    for (int c = 0; c < 3; ++c) {
-      const double v = t.factor * (w[c] * values[j]);
-      if (!std::isfinite(v) || v < 0.0) return false;
-      out[std::size_t(c) * n + j] = v;
-    }
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(w[c] * v) || !(w[c] >= 0.0)) return false;
+    if (!std::isfinite(v) || v < 0.0) return false;
+    out[j] = v;
   }
   return true;
 }
@@ -63,13 +63,17 @@ std::unique_ptr<const ReflectedKernel> ReflectedKernel::build(const SpectrumPtr&
   k->doppler_ = fx.doppler;
   for (double l : q.wavelengths_m())
     k->lambda_nm_.push_back(l * 1e9);
+  k->w_.resize(3 * std::size_t(n));
+  for (int c = 0; c < 3; ++c)
+    for (int j = 0; j < n; ++j)
+      k->w_[std::size_t(c) * std::size_t(n) + std::size_t(j)] = q.weights()[std::size_t(j)][c];
   std::vector<double> args(static_cast<std::size_t>(n)), values(static_cast<std::size_t>(n));
-  const std::size_t row = 3 * std::size_t(n);
+  const std::size_t row = std::size_t(n);
   if (d_lo == d_hi) {
     // One Doppler factor (at rest, or a view across the motion): its exact kernel.
     k->rows_ = 1;
     k->p_.resize(row);
-    if (!exact_kernel(*s, q, fx, d_lo, args, values, k->p_.data())) return nullptr;
+    if (!light_row(*s, q, fx, d_lo, args, values, k->p_.data())) return nullptr;
     k->bound_ = kRounding;
     return k;
   }
@@ -91,23 +95,26 @@ std::unique_ptr<const ReflectedKernel> ReflectedKernel::build(const SpectrumPtr&
     for (long r = 0; r < rows; ++r) {
       // The range's ends exactly (no exp/log round trip), the other rows on the grid.
       const double D = r == 1 ? d_lo : r == rows - 2 ? d_hi : std::exp(u_a + double(r - 1) * du);
-      if (!moderate_doppler(D) || !exact_kernel(*s, q, fx, D, args, values, &k->p_[std::size_t(r) * row]))
+      if (!moderate_doppler(D) || !light_row(*s, q, fx, D, args, values, &k->p_[std::size_t(r) * row]))
         return nullptr;
     }
-    // The interpolation error, per node and component, at three points of every interval.
+    // The interpolation error of P_cj = W_cj L'_j, per node and component (as a hit forms
+    // the products), at three points of every interval.
     double worst = 0.0;
     for (long i = 0; i < intervals && worst <= kTarget; ++i)
       for (double f : {0.25, 0.5, 0.75}) {
         const double D = std::exp(u_a + (double(i) + f) * du);
-        if (!exact_kernel(*s, q, fx, D, args, values, exact.data())) return nullptr;
+        if (!light_row(*s, q, fx, D, args, values, exact.data())) return nullptr;
         k->kernel(D, interp);
         for (int c = 0; c < 3; ++c) {
-          const double* e = &exact[std::size_t(c) * std::size_t(n)];
-          const double top = *std::max_element(e, e + n);
-          for (int j = 0; j < n; ++j) {
-            const double a = interp[std::size_t(j)][c];
+          const double* w = &k->w_[std::size_t(c) * row];
+          double top = 0.0;
+          for (std::size_t j = 0; j < row; ++j)
+            top = std::max(top, w[j] * exact[j]);
+          for (std::size_t j = 0; j < row; ++j) {
+            const double e = w[j] * exact[j], a = interp[j][c];
             const double err =
-                top > 0.0 ? std::abs(a - e[j]) / std::max(e[j], kFloor * top) : (a == 0.0 ? 0.0 : INFINITY);
+                top > 0.0 ? std::abs(a - e) / std::max(e, kFloor * top) : (a == 0.0 ? 0.0 : INFINITY);
             worst = std::max(worst, err);
           }
         }
@@ -136,13 +143,17 @@ int ReflectedKernel::weights(double D, double w[4]) const {
 void ReflectedKernel::kernel(double D, std::vector<glm::dvec3>& out) const {
   double w[4];
   const int k = weights(D, w);
-  const std::size_t n = std::size_t(n_), row = 3 * n;
+  const std::size_t n = std::size_t(n_);
   out.assign(n, glm::dvec3(0.0));
   const int used = rows_ == 1 ? 1 : 4;
-  for (int m = 0; m < used; ++m)
+  for (std::size_t j = 0; j < n; ++j) {
+    // As hit_chunk associates it: the four rows' sum, then the weight W_cj.
+    double l = 0.0;
+    for (int m = 0; m < used; ++m)
+      l += w[m] * p_[std::size_t(k + m) * n + j];
     for (int c = 0; c < 3; ++c)
-      for (std::size_t j = 0; j < n; ++j)
-        out[j][c] += w[m] * p_[std::size_t(k + m) * row + std::size_t(c) * n + j];
+      out[j][c] = w_[std::size_t(c) * n + j] * l;
+  }
 }
 
 namespace {
@@ -154,14 +165,18 @@ namespace {
 // bits (the same IEEE operations in the same order, no FMA: CMakeLists.txt's
 // -ffp-contract=off; as relativity/aberration.cpp's batch). The sigmoid S(x) = 1 - t(|x|)
 // for x >= 0 and t(|x|) for x < 0, t(a) = 1 / (2 h (h + a)) with h = sqrt(1 + a^2): no
-// cancellation where S is small, and S -> 0 or 1 (not NaN) where a^2 overflows.
+// cancellation where S is small, and S -> 0 or 1 (not NaN) where a^2 overflows. Per node
+// the light part L'_j is interpolated once (four rows), multiplied by rho_j, and then by
+// the three weights W_cj: 8 multiplies and 7 loads per node, not 15 and 12 as with a
+// table per component.
 constexpr std::size_t kChunk = 64;
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))
 #endif
 void hit_chunk(std::size_t m, const double* __restrict lambda, double arg, double c0, double c1, double c2,
                const double* __restrict w, const double* __restrict r0, const double* __restrict r1,
-               const double* __restrict r2, const double* __restrict r3, std::size_t n, double* __restrict sx,
+               const double* __restrict r2, const double* __restrict r3, const double* __restrict wx,
+               const double* __restrict wy, const double* __restrict wz, double* __restrict sx,
                double* __restrict sy, double* __restrict sz) {
   double rho[kChunk], vx[kChunk], vy[kChunk], vz[kChunk];
   for (std::size_t i = 0; i < m; ++i) {
@@ -180,9 +195,10 @@ void hit_chunk(std::size_t m, const double* __restrict lambda, double arg, doubl
   }
   const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
   for (std::size_t i = 0; i < m; ++i) {
-    vx[i] = rho[i] * (((w0 * r0[i] + w1 * r1[i]) + w2 * r2[i]) + w3 * r3[i]);
-    vy[i] = rho[i] * (((w0 * r0[n + i] + w1 * r1[n + i]) + w2 * r2[n + i]) + w3 * r3[n + i]);
-    vz[i] = rho[i] * (((w0 * r0[2 * n + i] + w1 * r1[2 * n + i]) + w2 * r2[2 * n + i]) + w3 * r3[2 * n + i]);
+    const double v = rho[i] * (((w0 * r0[i] + w1 * r1[i]) + w2 * r2[i]) + w3 * r3[i]);
+    vx[i] = wx[i] * v;
+    vy[i] = wy[i] * v;
+    vz[i] = wz[i] * v;
   }
   std::size_t i = 0;
   for (; i + 4 <= m; i += 4)
@@ -203,17 +219,18 @@ void hit_chunk(std::size_t m, const double* __restrict lambda, double arg, doubl
 glm::dvec3 ReflectedKernel::xyz(const SigmoidPolynomial& rho, double D) const {
   double w[4];
   const int k = weights(D, w);
-  const std::size_t n = std::size_t(n_), row = 3 * n;
+  const std::size_t n = std::size_t(n_), row = n;
   // A single row: the same loop with rows 1-3 weighted 0 would read past it.
   const double* r0 = &p_[std::size_t(k) * row];
   const double* r1 = rows_ == 1 ? r0 : r0 + row;
   const double* r2 = rows_ == 1 ? r0 : r0 + 2 * row;
   const double* r3 = rows_ == 1 ? r0 : r0 + 3 * row;
+  const double* wx = w_.data();
   const double arg = doppler_ ? 1.0 / D : 1.0;
   double sx[4] = {0.0, 0.0, 0.0, 0.0}, sy[4] = {0.0, 0.0, 0.0, 0.0}, sz[4] = {0.0, 0.0, 0.0, 0.0};
   for (std::size_t j = 0; j < n; j += kChunk)
     hit_chunk(std::min(kChunk, n - j), lambda_nm_.data() + j, arg, rho.c0, rho.c1, rho.c2, w, r0 + j, r1 + j,
-              r2 + j, r3 + j, n, sx, sy, sz);
+              r2 + j, r3 + j, wx + j, wx + n + j, wx + 2 * n + j, sx, sy, sz);
   return {(sx[0] + sx[1]) + (sx[2] + sx[3]), (sy[0] + sy[1]) + (sy[2] + sy[3]),
           (sz[0] + sz[1]) + (sz[2] + sz[3])};
 }

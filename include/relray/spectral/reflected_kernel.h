@@ -76,7 +76,8 @@ private:
   double u0_ = 0.0, inv_du_ = 0.0; // u of row 1 (= ln d_lo), 1 / step
   bool doppler_ = true;            // rho at lambda_j / D (else at lambda_j)
   std::vector<double> lambda_nm_;  // the nodes in nm
-  std::vector<double> p_;          // [row][component][node]
+  std::vector<double> p_;          // L'_j = D^p L(lambda_j a(D)): [row][node]
+  std::vector<double> w_;          // the quadrature weights W_cj: [component][node]
   double bound_ = 0.0, measured_ = 0.0;
 };
 
