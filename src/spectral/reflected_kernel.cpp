@@ -161,9 +161,10 @@ namespace {
 // One chunk of at most kChunk nodes of a hit's sum, added into four lanes of partial sums
 // per component (lane l takes the nodes j = l mod 4: a fixed order, so the result does not
 // depend on the vector width). Plain loops over arrays, so that they run in SIMD lanes:
-// compiled for x86-64's baseline (SSE2) and for AVX2, chosen at load time, with the same
-// bits (the same IEEE operations in the same order, no FMA: CMakeLists.txt's
-// -ffp-contract=off; as relativity/aberration.cpp's batch). The sigmoid S(x) = 1 - t(|x|)
+// compiled for x86-64's baseline (SSE2), for AVX2 and for AVX-512F (8 lanes: a hit's sqrt
+// and division per node are most of its cost), chosen at load time, with the same bits
+// (the same IEEE operations in the same order, no FMA: CMakeLists.txt's -ffp-contract=off;
+// as relativity/aberration.cpp's batch). The sigmoid S(x) = 1 - t(|x|)
 // for x >= 0 and t(|x|) for x < 0, t(a) = 1 / (2 h (h + a)) with h = sqrt(1 + a^2): no
 // cancellation where S is small, and S -> 0 or 1 (not NaN) where a^2 overflows. Per node
 // the light part L'_j is interpolated once (four rows), multiplied by rho_j, and then by
@@ -171,7 +172,7 @@ namespace {
 // table per component.
 constexpr std::size_t kChunk = 64;
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
 void hit_chunk(std::size_t m, const double* __restrict lambda, double arg, double c0, double c1, double c2,
                const double* __restrict w, const double* __restrict r0, const double* __restrict r1,
