@@ -1,7 +1,8 @@
 // The per-hit reflectance kernel (spectral/reflected_kernel.h) against direct quadrature of
 // rho(lambda) L(lambda) over the same nodes (observed_xyz, what --spectral exact and the
 // kernel's fallback compute): for upsampled RGB colours drawn at random from the whole
-// cube, the saturated corners and the greys (black and white included), Doppler factors
+// cube, the saturated corners and the greys (black and white included), steep sigmoids
+// beyond the table's (both sides of S at one hit, S down to 1e-17), Doppler factors
 // drawn log-uniformly over each prepared range and its ends, and every Doppler/searchlight
 // setting, the actual relative error per component is within the kernel's stated bound,
 // and the bound within 1e-5; a tabulated light (kinks in ln D) is refused.
@@ -50,6 +51,17 @@ std::vector<SigmoidPolynomial> colours() {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < 40; ++i)
     out.push_back(table.lookup({u(rng), u(rng), u(rng)}));
+  // Steep sigmoids beyond the table's: a step up or down at 550 nm (|x| up to 1e5, S down
+  // to ~1e-11 on the small side, which the kernel must not lose to cancellation), a
+  // parabola whose sign flips twice within the nodes, one with |x| ~ 1e8 (S ~ 1e-17: the
+  // sign select and t = 1 / (2 h (h + a)) at every node, both sides in one hit), and x =
+  // +0 and -0 (S = 1/2).
+  for (const SigmoidPolynomial& p :
+       {SigmoidPolynomial{0.0, 100.0, -55000.0}, SigmoidPolynomial{0.0, -100.0, 55000.0},
+        SigmoidPolynomial{-0.01, 11.0, -3000.0}, SigmoidPolynomial{1e3, 0.0, -3e8},
+        SigmoidPolynomial{-1e3, 0.0, 3e8}, SigmoidPolynomial{0.0, 0.0, 0.0},
+        SigmoidPolynomial{0.0, 0.0, -0.0}})
+    out.push_back(p);
   return out;
 }
 
