@@ -4,11 +4,12 @@
 //
 // Direct quadrature of rho(lambda) L(lambda) at D is X_c(D) = sum_j P_cj(D) rho(lambda_j a(D)),
 // with the kernel P_cj(D) = D^p W_cj L(lambda_j a(D)) (a = 1/D with Doppler, else 1;
-// observed.h). The kernel does not depend on the hit: only rho does. So the kernel is
-// tabulated once per term over u = ln D for the render's Doppler range, on a uniform grid,
-// and a hit evaluates rho at the N nodes (the sigmoid, no hypot) and the kernel by cubic
-// Lagrange interpolation in u through the four rows around u: no light spectrum (Planck:
-// expm1) per hit. The same nodes and weights as direct quadrature, so the only new error is
+// observed.h). The kernel does not depend on the hit: only rho does. So its light part
+// L'_j(D) = D^p L(lambda_j a(D)) (P_cj = W_cj L'_j) is tabulated once per term over u = ln D
+// for the render's Doppler range, on a uniform grid, and a hit evaluates rho at the N nodes
+// (the sigmoid, no hypot), L'_j by cubic Lagrange interpolation in u through the four rows
+// around u, and the products with the weights W_cj: no light spectrum (Planck: expm1) per
+// hit. The same nodes and weights as direct quadrature, so the only new error is
 // the kernel's interpolation in u.
 //
 // The error is measured, not assumed: the build compares the interpolated kernel with the
@@ -46,7 +47,7 @@ public:
   static constexpr double kTarget = 1e-6;      // measured interpolation error to reach
   static constexpr double kFloor = 1e-30;      // node values below this fraction of the largest
   static constexpr double kRounding = 1e-12;   // allowance for the sums' rounding
-  static constexpr long kMaxValues = 1L << 19; // the table size cap (4 MB of doubles)
+  static constexpr long kMaxValues = 1L << 19; // the table size cap (rows x nodes, 4 MB)
 
   // The kernel of `s` under `fx` with quadrature `q` for D in [d_lo, d_hi], or nullptr (see
   // above). `max_evaluations`: the most spectrum evaluations the build may spend.
