@@ -106,7 +106,9 @@ KhronosRender render_khronos(const std::string& name) {
     k.log = name + ".json: the test projects points with a pinhole at rest whose fov spans the width";
     return k;
   }
-  const auto dir = test_dir("gltf_khronos_" + name);
+  // A folder per test, not per model: ctest runs tests of the same model in parallel.
+  const auto dir = test_dir("gltf_khronos_" + name + "_" +
+                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
   const auto out = dir / (name + ".exr");
   // -o keeps the render in the test folder; the scene's own output is for people.
   const RunResult r = run_relray("render " + scene_file.string() + " -q -o " + out.string());
