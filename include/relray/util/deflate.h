@@ -1,7 +1,7 @@
 // The zlib format (RFC 1950: a deflate stream with its header and Adler-32), as OpenEXR's
 // ZIP and ZIPS compressions store each line block, from one of three encoders: Intel's
 // ISA-L (igzip, its level 1: about 4 times libdeflate's speed at level 1 on relray's EXR
-// data for 2 % more bytes), libdeflate (whole-buffer, about twice zlib's speed at level 1
+// data for 4-5 % more bytes), libdeflate (whole-buffer, about twice zlib's speed at level 1
 // for the same size) or zlib itself (what OpenEXR 3.1 calls, for comparison); measured in
 // docs/outputs.md, "Compression and half floats".
 #pragma once
