@@ -150,10 +150,13 @@ void BM_HundredFrameSequence(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kFrames * 320 * 180);
   std::filesystem::remove_all(dir);
 }
+// One thread first: a one-thread sequence run after a two-thread one in the same process
+// took 10-40 % more CPU (measured: 3.3-4.1 s against 2.9 s without compression; the cause
+// is not found), while the references are measured before both.
 BENCHMARK(BM_HundredFrameSequence)
     ->Args({1, 0})
-    ->Args({2, 0})
     ->Args({1, 1})
+    ->Args({2, 0})
     ->Args({2, 1})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
