@@ -7,10 +7,15 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace relray::render {
 
 namespace {
+constexpr std::uint64_t kTwo52 = 0x4330000000000000ull; // the bits of 2^52
+
 // Every permutation of [0, l) for l <= 5 (120 of 5), each packed three bits an entry.
 struct SmallPermutations {
   std::array<std::uint16_t, 120> perms[6]{};
@@ -37,7 +42,7 @@ inline std::uint32_t draw(std::uint32_t bits, std::uint64_t l) { return std::uin
 // of the listed ones from 32 bits (`bits`' low half), above that a Fisher-Yates shuffle
 // from a 64-bit LCG (Knuth's MMIX constants) seeded by `bits`, each step's high half
 // drawing the swap partner.
-inline void permutation(std::uint32_t* t, std::uint32_t l, std::uint32_t scale, std::uint64_t bits) {
+inline void permutation(std::uint64_t* t, std::uint32_t l, std::uint64_t scale, std::uint64_t bits) {
   if (l <= 5) {
     // (q shifted along: a loop the vectoriser leaves alone, at most 5 short steps.)
     std::uint32_t q = kSmall.perms[l][draw(std::uint32_t(bits), kFactorial[l])];
@@ -62,7 +67,7 @@ PixelSampler::PixelSampler(std::uint32_t spp, std::uint32_t replicas, std::uint6
       div_(m_ > 1 ? ~std::uint64_t(0) / m_ + 1 : 0),
       x_scale_(std::ldexp(1.0 / double(cells_), -int(kJitterBits))),
       y_scale_(std::ldexp(1.0 / double(std::max(n_, 1u)), -int(kJitterBits))), x_cells_(m_, 0),
-      y_cells_(k_, 0) {
+      y_cells_(k_, 0), replica_cells_(n_ > kListed && n_ <= kRowMajor ? n_ : 0) {
   if (spp == 0 || spp > std::uint64_t(scene::kMaxSpp))
     throw std::invalid_argument("PixelSampler: spp " + std::to_string(spp) + " is not in [1, 2^24]");
   if (n_ > kListed || cells_ == 1) return;
@@ -74,7 +79,7 @@ PixelSampler::PixelSampler(std::uint32_t spp, std::uint32_t replicas, std::uint6
       for (std::uint32_t j = 0; j < n_; ++j, ++at) {
         const std::uint32_t x = (kSmall.perms[m_][qx] >> (3 * (j % m_))) & 7;
         const std::uint32_t y = (kSmall.perms[k_][qy] >> (3 * (j / m_))) & 7;
-        listed_[at] = std::uint8_t(x * k_ + y);
+        listed_[at] = (x * k_ + y) << kJitterBits;
       }
 }
 
@@ -89,32 +94,154 @@ void PixelSampler::shuffle(std::uint32_t replica) {
   const std::uint64_t bits = wymix(table_key_ + (index_ + replica + 1) * kWyIncrement);
   // x from `bits`, y from a second output: the LCG streams of two seeds one LCG step apart
   // would be one stream.
-  permutation(x_cells_.data(), m_, k_, bits);
-  permutation(y_cells_.data(), k_, 1, wymix(bits));
+  permutation(x_cells_.data(), m_, std::uint64_t(k_) << kJitterBits, bits);
+  permutation(y_cells_.data(), k_, kStratum, wymix(bits));
+  if (n_ > kRowMajor) return;
+  // The replica's cells in sample order, with 2^52's exponent bits (film_points' pairs).
+  std::uint64_t* to = replica_cells_.data();
+  for (std::uint32_t r = 0, j = 0; j < n_; ++r) {
+    const std::uint32_t row = std::min(m_, n_ - j);
+    const std::uint64_t y = y_cells_[r] | kTwo52;
+    for (std::uint32_t c = 0; c < row; ++c)
+      to[c] = x_cells_[c] + y;
+    to += row;
+    j += row;
+  }
 }
 
-void PixelSampler::film_points_grid(std::uint32_t s, std::uint32_t count, double* fx, double* fy) {
-  const double x0 = x_, y0 = y_, x_scale = x_scale_, y_scale = y_scale_; // (see film_points)
+// The pixel's numbers for film_points' loops (plain doubles: as one object in memory
+// they would be stored for every call).
+struct PixelSampler::Pair {
+  double x, y, xs, ys;
+};
+
+#if defined(__SSE2__)
+namespace {
+// Two film points at a time: both x (and both y) in one register. A fixed-point value v <
+// 2^52 with 2^52's exponent bits is the double 2^52 + v exactly, so subtracting 2^52 gives
+// double(v) exactly (what a conversion gives), and the multiply and add round as the
+// scalar ones do: the same bits as PixelSampler::point.
+inline void put_two(__m128i ix, __m128i iy, __m128d x0, __m128d y0, __m128d xs, __m128d ys, double* fx,
+                    double* fy) {
+  const __m128d two52 = _mm_castsi128_pd(_mm_set1_epi64x(std::int64_t(kTwo52)));
+  _mm_storeu_pd(fx, _mm_add_pd(x0, _mm_mul_pd(_mm_sub_pd(_mm_castsi128_pd(ix), two52), xs)));
+  _mm_storeu_pd(fy, _mm_add_pd(y0, _mm_mul_pd(_mm_sub_pd(_mm_castsi128_pd(iy), two52), ys)));
+}
+} // namespace
+#endif
+
+// `count` points of one replica from y stratum y_fixed / 2^27 on, the i-th in x cell bits
+// cells(i) ((X[c] k + Y[r]) 2^27; `Cells` also gives two at once with 2^52's exponent bits,
+// pair(i)): two a step, an odd last one by put().
+template <class Cells>
+inline void PixelSampler::run(const Pair& p, std::uint64_t& key, std::uint64_t y_fixed, std::uint32_t count,
+                              const Cells& cells, double* fx, double* fy) const {
+  std::uint32_t i = 0;
+#if defined(__SSE2__)
+  const __m128d x0 = _mm_set1_pd(p.x), y0 = _mm_set1_pd(p.y), xs = _mm_set1_pd(p.xs), ys = _mm_set1_pd(p.ys);
+  const __m128i mask = _mm_set1_epi64x(std::int64_t(kJitterMask)),
+                two_strata = _mm_set1_epi64x(std::int64_t(2 * kStratum));
+  __m128i y_pair =
+      _mm_set_epi64x(std::int64_t((y_fixed + kStratum) | kTwo52), std::int64_t(y_fixed | kTwo52));
+  for (; i + 2 <= count; i += 2) {
+    const std::uint64_t h0 = wymix(key), h1 = wymix(key + kWyIncrement);
+    key += 2 * kWyIncrement;
+    const __m128i h = _mm_set_epi64x(std::int64_t(h1), std::int64_t(h0));
+    const __m128i ix = _mm_or_si128(cells.pair(i), _mm_srli_epi64(h, 64 - kJitterBits));
+    const __m128i iy = _mm_or_si128(_mm_and_si128(h, mask), y_pair);
+    y_pair = _mm_add_epi64(y_pair, two_strata);
+    put_two(ix, iy, x0, y0, xs, ys, fx + i, fy + i);
+  }
+  y_fixed += std::uint64_t(i) << kJitterBits;
+#endif
+  for (; i < count; ++i, key += kWyIncrement, y_fixed += kStratum) {
+    const std::uint64_t h = wymix(key);
+    const std::uint64_t ix = cells(i) | (h >> (64 - kJitterBits)), iy = y_fixed | (h & kJitterMask);
+    fx[i] = p.x + double(std::int64_t(ix)) * p.xs;
+    fy[i] = p.y + double(std::int64_t(iy)) * p.ys;
+  }
+}
+
+namespace {
+struct ListedCells { // a replica's cells from its listed permutation pair (32 bits each)
+  const std::uint32_t* at;
+  std::uint64_t operator()(std::uint32_t i) const { return at[i]; }
+#if defined(__SSE2__)
+  __m128i pair(std::uint32_t i) const { // two 32-bit cells, 2^52's exponent in their high halves
+    return _mm_unpacklo_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(at + i)),
+                              _mm_set1_epi32(std::int32_t(kTwo52 >> 32)));
+  }
+#endif
+};
+struct ReplicaCells { // a replica's cells in sample order, with 2^52's exponent bits
+  const std::uint64_t* at;
+  std::uint64_t operator()(std::uint32_t i) const { return at[i] ^ kTwo52; }
+#if defined(__SSE2__)
+  __m128i pair(std::uint32_t i) const { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(at + i)); }
+#endif
+};
+struct RowCells { // a grid row's cells: X[c] k 2^27 + Y[r] 2^27
+  const std::uint64_t* x;
+  std::uint64_t y;
+  std::uint64_t operator()(std::uint32_t i) const { return x[i] + y; }
+#if defined(__SSE2__)
+  __m128i pair(std::uint32_t i) const {
+    return _mm_add_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(x + i)),
+                         _mm_set1_epi64x(std::int64_t(y | kTwo52)));
+  }
+#endif
+};
+} // namespace
+
+void PixelSampler::film_point_pairs(std::uint32_t s, std::uint32_t count, double* fx, double* fy) {
   std::uint64_t key = sample_key_ + std::uint64_t(s) * kWyIncrement;
+  const Pair p{x_, y_, x_scale_, y_scale_};
+  if (cells_ == 1) return run_one_point(p, key, count, fx, fy); // one point per replica
   std::uint32_t j = s - first_;
   if (j >= n_) {
     start_replica(s);
     j = s - first_;
   }
+  if (n_ <= kListed) {
+    // This replica's samples j, ..., j + take - 1, then whole replicas (from y stratum 0,
+    // a constant), each its own pair's cells.
+    std::uint32_t take = std::min(count, n_ - j);
+    run(p, key, std::uint64_t(j) << kJitterBits, take, ListedCells{listed_.data() + list_at_ + j}, fx, fy);
+    while ((count -= take) != 0) {
+      fx += take;
+      fy += take;
+      first_ += n_;
+      pick(replica_ + 1);
+      take = std::min(count, n_);
+      run(p, key, 0, take, ListedCells{listed_.data() + list_at_}, fx, fy);
+    }
+    return;
+  }
+  if (n_ <= kRowMajor) { // (the same with the replica's cells in sample order)
+    std::uint32_t take = std::min(count, n_ - j);
+    run(p, key, std::uint64_t(j) << kJitterBits, take, ReplicaCells{replica_cells_.data() + j}, fx, fy);
+    while ((count -= take) != 0) {
+      fx += take;
+      fy += take;
+      first_ += n_;
+      shuffle(replica_ + 1);
+      take = std::min(count, n_);
+      run(p, key, 0, take, ReplicaCells{replica_cells_.data()}, fx, fy);
+    }
+    return;
+  }
   for (;;) {
-    // This replica's samples j, ..., j + take - 1: column c of row r, the row's Y[r] read
-    // when a row starts.
-    const std::uint32_t* const x_cells = x_cells_.data();
-    const std::uint32_t* y_cell = y_cells_.data() + j / m_;
-    const std::uint32_t m = m_, take = std::min(count, n_ - j);
-    std::uint32_t c = j % m;
-    std::uint64_t y_fixed = std::uint64_t(j) << kJitterBits;
-    for (std::uint32_t i = 0; i < take; ++i, key += kWyIncrement, y_fixed += kStratum) {
-      put(std::uint64_t(x_cells[c]) + *y_cell, y_fixed, wymix(key), x0, y0, x_scale, y_scale, fx[i], fy[i]);
-      if (++c == m) {
-        c = 0;
-        ++y_cell;
-      }
+    // This replica's samples j, ..., j + take - 1, a grid row at a time: column c of row r,
+    // the row's Y[r] added to each X[c] k.
+    const std::uint32_t take = std::min(count, n_ - j);
+    std::uint32_t r = j / m_, c = j - r * m_, done = 0;
+    while (done < take) {
+      const std::uint32_t row = std::min(take - done, m_ - c);
+      run(p, key, std::uint64_t(j + done) << kJitterBits, row, RowCells{x_cells_.data() + c, y_cells_[r]},
+          fx + done, fy + done);
+      done += row;
+      c = 0;
+      ++r;
     }
     fx += take;
     fy += take;
@@ -123,6 +250,29 @@ void PixelSampler::film_points_grid(std::uint32_t s, std::uint32_t count, double
     first_ += n_; // the next replica
     shuffle(replica_ + 1);
     j = 0;
+  }
+}
+
+void PixelSampler::run_one_point(const Pair& p, std::uint64_t key, std::uint32_t count, double* fx,
+                                 double* fy) const {
+  std::uint32_t i = 0;
+#if defined(__SSE2__)
+  const __m128d x0 = _mm_set1_pd(p.x), y0 = _mm_set1_pd(p.y), xs = _mm_set1_pd(p.xs), ys = _mm_set1_pd(p.ys);
+  const __m128i mask = _mm_set1_epi64x(std::int64_t(kJitterMask));
+  const __m128i two52 = _mm_set1_epi64x(std::int64_t(kTwo52));
+  for (; i + 2 <= count; i += 2) {
+    const std::uint64_t h0 = wymix(key), h1 = wymix(key + kWyIncrement);
+    key += 2 * kWyIncrement;
+    const __m128i h = _mm_set_epi64x(std::int64_t(h1), std::int64_t(h0));
+    const __m128i ix = _mm_or_si128(two52, _mm_srli_epi64(h, 64 - kJitterBits));
+    const __m128i iy = _mm_or_si128(_mm_and_si128(h, mask), two52);
+    put_two(ix, iy, x0, y0, xs, ys, fx + i, fy + i);
+  }
+#endif
+  for (; i < count; ++i, key += kWyIncrement) {
+    const std::uint64_t h = wymix(key);
+    fx[i] = p.x + double(std::int64_t(h >> (64 - kJitterBits))) * p.xs;
+    fy[i] = p.y + double(std::int64_t(h & kJitterMask)) * p.ys;
   }
 }
 

@@ -22,8 +22,16 @@ inline std::uint64_t mix64(std::uint64_t x) {
 // wymix(key + i kWyIncrement), i = 1, 2, ...: any element in 5 instructions.
 inline constexpr std::uint64_t kWyIncrement = 0xa0761d6478bd642full;
 inline std::uint64_t wymix(std::uint64_t state) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  // The same product by one mulq: GCC 12 spills an unsigned __int128's halves to the stack
+  // inside the sampler's loops (three instructions a sample).
+  std::uint64_t lo = state ^ 0xe7037ed1a0b428dbull, hi;
+  asm("mulq %2" : "+a"(lo), "=d"(hi) : "r"(state) : "cc");
+  return hi ^ lo;
+#else
   const unsigned __int128 t = static_cast<unsigned __int128>(state) * (state ^ 0xe7037ed1a0b428dbull);
   return std::uint64_t(t >> 64) ^ std::uint64_t(t);
+#endif
 }
 
 // How many independent replicas a pixel's spp samples are split into (docs/outputs.md,
@@ -99,16 +107,16 @@ public:
       r = std::uint32_t((static_cast<unsigned __int128>(div_) * j) >> 64);
       c = j - r * m_;
     }
-    return point(std::uint64_t(x_cells_[c]) + y_cells_[r], j, h);
+    return point(x_cells_[c] + y_cells_[r], j, h);
   }
   // Samples s, ..., s + count - 1 of the pixel, film_point(s + i) into fx[i] and fy[i]
-  // (bit for bit), without a division per sample: the render loops' batches. Inline for
-  // replicas of up to kListed points (where a replica's set-up is a hash and a table
-  // index: the per-call and per-replica cost then matters), the grid's rows out of line.
+  // (bit for bit): the render loops' batches. Two points at a time (SSE2: both x in one
+  // register, converted by the 2^52 trick, sampler.cpp), a replica or a grid row a loop.
   void film_points(std::uint32_t s, std::uint32_t count, double* fx, double* fy) {
-    if (n_ > kListed) return film_points_grid(s, count, fx, fy);
-    // The members the loops read, as locals: the stores through fx and fy could otherwise
-    // alias them.
+    if (count >= kPairsFrom || n_ > kListed) return film_point_pairs(s, count, fx, fy);
+    // A few points (a pixel of low spp): inline, one at a time, the pair loops' set-up
+    // would cost more. The members the loop reads as locals: the stores through fx and fy
+    // could otherwise alias them.
     const double x0 = x_, y0 = y_, x_scale = x_scale_, y_scale = y_scale_;
     std::uint64_t key = sample_key_ + std::uint64_t(s) * kWyIncrement;
     if (cells_ == 1) { // one point per replica, no permutation
@@ -116,27 +124,19 @@ public:
         put(0, 0, wymix(key), x0, y0, x_scale, y_scale, fx[i], fy[i]);
       return;
     }
-    const std::uint32_t n = n_;
     std::uint32_t j = s - first_;
-    if (j >= n) [[unlikely]] {
+    if (j >= n_) [[unlikely]] {
       start_replica(s);
       j = s - first_;
     }
-    const std::uint8_t* const listed = listed_.data();
-    for (;;) {
-      // This replica's samples j, ..., j + take - 1.
-      const std::uint32_t take = std::min(count, n - j);
-      const std::uint8_t* const list = listed + list_at_ + j;
-      std::uint64_t y_fixed = std::uint64_t(j) << kJitterBits;
-      for (std::uint32_t i = 0; i < take; ++i, key += kWyIncrement, y_fixed += kStratum)
-        put(list[i], y_fixed, wymix(key), x0, y0, x_scale, y_scale, fx[i], fy[i]);
-      fx += take;
-      fy += take;
-      count -= take;
-      if (count == 0) return;
-      first_ += n; // the next replica
-      pick(replica_ + 1);
-      j = 0;
+    for (std::uint32_t i = 0; i < count; ++i, ++j, key += kWyIncrement) {
+      if (j == n_) { // the next replica
+        first_ += n_;
+        pick(replica_ + 1);
+        j = 0;
+      }
+      put(listed_[list_at_ + j], std::uint64_t(j) << kJitterBits, wymix(key), x0, y0, x_scale, y_scale, fx[i],
+          fy[i]);
     }
   }
   // Whether sample s is the last of its replica (where the film closes a replica mean).
@@ -145,29 +145,37 @@ public:
 private:
   static constexpr unsigned kSampleBits = 24, kJitterBits = 27;
   static constexpr std::uint64_t kJitterMask = (std::uint64_t(1) << kJitterBits) - 1;
-  // The point of fine x cell `cell` (X[c] k + Y[r]) and y stratum j with jitter hash h. The
-  // jitters are h's top and bottom 27 bits below the stratum's index as a fixed-point
-  // number: i 2^27 + jitter < N 2^27 <= 2^52 (N = m k <= 2^25 strata in x, n in y), exact
-  // in a double, and times fl(2^-27 / N) at most (1 - 2^-52) (1 + 2^-53) < 1 - 2^-53, so
-  // below 1 after rounding. (Signed conversions: one instruction each.)
+  static constexpr std::uint64_t kStratum = std::uint64_t(1) << kJitterBits; // one y stratum, fixed point
+  // The point of x cell bits `cell` ((X[c] k + Y[r]) 2^27) and y stratum j with jitter hash
+  // h. The jitters are h's top and bottom 27 bits below the stratum's index as a
+  // fixed-point number: i 2^27 + jitter < N 2^27 <= 2^52 (N = m k <= 2^25 strata in x, n in
+  // y), exact in a double, and times fl(2^-27 / N) at most (1 - 2^-52) (1 + 2^-53) <
+  // 1 - 2^-53, so below 1 after rounding. (Signed conversions: one instruction each.)
   glm::dvec2 point(std::uint64_t cell, std::uint32_t j, std::uint64_t h) const {
-    const std::uint64_t fx = (cell << kJitterBits) | (h >> (64 - kJitterBits));
+    const std::uint64_t fx = cell | (h >> (64 - kJitterBits));
     const std::uint64_t fy = (std::uint64_t(j) << kJitterBits) | (h & kJitterMask);
     return {x_ + double(std::int64_t(fx)) * x_scale_, y_ + double(std::int64_t(fy)) * y_scale_};
   }
-  static constexpr std::uint64_t kStratum = std::uint64_t(1) << kJitterBits; // one y stratum, fixed point
-  // point() for y_fixed = j 2^27 with the pixel's numbers in locals, into x and y.
+  // point() for the pixel's numbers in locals, into x and y.
   static void put(std::uint64_t cell, std::uint64_t y_fixed, std::uint64_t h, double x0, double y0,
                   double x_scale, double y_scale, double& x, double& y) {
-    const std::uint64_t ix = (cell << kJitterBits) | (h >> (64 - kJitterBits));
+    const std::uint64_t ix = cell | (h >> (64 - kJitterBits));
     const std::uint64_t iy = y_fixed | (h & kJitterMask);
     x = x0 + double(std::int64_t(ix)) * x_scale;
     y = y0 + double(std::int64_t(iy)) * y_scale;
   }
-  // film_points for replicas above kListed points: a row of the grid at a time.
-  void film_points_grid(std::uint32_t s, std::uint32_t count, double* fx, double* fy);
+  // film_points two points at a time (sampler.cpp), from kPairsFrom points on.
+  void film_point_pairs(std::uint32_t s, std::uint32_t count, double* fx, double* fy);
+  static constexpr std::uint32_t kPairsFrom = 8;
   // Makes s's replica the current one: its first sample and its permutations.
   void start_replica(std::uint32_t s);
+  // film_points' loops: `count` points of one replica (or of a grid row) whose x cells
+  // `cells` gives, from y stratum y_fixed / 2^27 on; and points of one-point replicas.
+  struct Pair; // the pixel's numbers, also two at a time (sampler.cpp)
+  template <class Cells>
+  void run(const Pair& p, std::uint64_t& key, std::uint64_t y_fixed, std::uint32_t count, const Cells& cells,
+           double* fx, double* fy) const;
+  void run_one_point(const Pair& p, std::uint64_t key, std::uint32_t count, double* fx, double* fy) const;
   // For n <= kListed: replica `replica`'s permutation pair, one of all m! k! by 32 bits of
   // its hash (multiply-shift: bias below m! k! / 2^32).
   void pick(std::uint32_t replica) {
@@ -175,21 +183,25 @@ private:
     const std::uint64_t bits = wymix(table_key_ + (index_ + replica + 1) * kWyIncrement);
     list_at_ = std::uint32_t(((bits >> 32) * pairs_) >> 32) * n_;
   }
-  // Draws replica `replica`'s permutations: into x_cells_ (times k) and y_cells_, or for
-  // small replicas (n <= kListed) as list_at_, the x cells X[j % m] k + Y[j / m] of one
+  // Draws replica `replica`'s permutations: into x_cells_ and y_cells_, or for small
+  // replicas (n <= kListed) as list_at_, the x cells X[j % m] k + Y[j / m] of one
   // permutation pair, chosen among all m! k! of them (listed_).
   void shuffle(std::uint32_t replica);
-  // Up to 16 points: m <= 4, k <= 5, at most 720 pairs (n = 13 to 15: 3! 5!), 11 KB.
+  // Up to 16 points: m <= 4, k <= 5, at most 720 pairs (n = 13 to 15: 3! 5!), 43 KB.
   static constexpr std::uint32_t kListed = 16;
+  // Above that, up to 4096 points: the current replica's cells in sample order (32 KB).
+  static constexpr std::uint32_t kRowMajor = 4096;
 
   std::uint64_t seed_key_, table_key_, width_;
   std::uint32_t replicas_, n_, m_, k_;           // replicas, points per replica, columns, rows
   std::uint64_t cells_;                          // m k
   std::uint64_t div_;                            // floor(2^64 / m) + 1: j / m = (div_ j) >> 64 (Lemire 2019)
   double x_scale_, y_scale_;                     // 2^-27 / (m k), 2^-27 / n
-  std::vector<std::uint32_t> x_cells_, y_cells_; // X[c] k and Y[r] of the current replica
-  // For n <= kListed: every permutation pair's cells, n a pair, and the current pair's.
-  std::vector<std::uint8_t> listed_;
+  std::vector<std::uint64_t> x_cells_, y_cells_; // X[c] k 2^27 and Y[r] 2^27 of the current replica
+  std::vector<std::uint64_t> replica_cells_;     // for n <= kRowMajor: X[c] k 2^27 + Y[r] 2^27 + 2^52's bits
+  // For n <= kListed: every permutation pair's x cells (X[j % m] k + Y[j / m]) 2^27, n a
+  // pair (below 2^32: at most 19 2^27).
+  std::vector<std::uint32_t> listed_;
   std::uint64_t pairs_ = 0;   // m! k!
   std::uint32_t list_at_ = 0; // the current pair's first cell in listed_
   double x_ = 0, y_ = 0;
