@@ -19,7 +19,7 @@ trap 'rm -rf "$work"' EXIT
 ${CXX:-g++} -std=c++20 -O3 -DNDEBUG -I"$root/include" "$here/tools/sampler_instructions.cpp" \
   "$root/src/render/sampler.cpp" -o "$work/sampler_instructions"
 printf '%-6s %-9s %-5s %-9s %-9s %-9s %s\n' spp replicas K samples total harness sampler
-for spp in 1 2 3 4 5 16 34 64 100 256 1024 4096; do
+for spp in 1 2 3 4 5 6 7 8 12 16 17 24 34 48 64 100 128 256 1000 1024 4096; do
   for replicas in 1 4; do
     measure() { # Ir of take_all, args as the driver's
       valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" --toggle-collect='*take_all*' \

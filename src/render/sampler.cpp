@@ -44,10 +44,13 @@ inline std::uint32_t draw(std::uint32_t bits, std::uint64_t l) { return std::uin
 // drawing the swap partner.
 inline void permutation(std::uint64_t* t, std::uint32_t l, std::uint64_t scale, std::uint64_t bits) {
   if (l <= 5) {
-    // (q shifted along: a loop the vectoriser leaves alone, at most 5 short steps.)
-    std::uint32_t q = kSmall.perms[l][draw(std::uint32_t(bits), kFactorial[l])];
-    for (std::uint32_t i = 0; i < l; ++i, q >>= 3)
-      t[i] = (q & 7) * scale;
+    // All five entries, unrolled (t has room for 5; those from l on are 0, unused).
+    const std::uint32_t q = kSmall.perms[l][draw(std::uint32_t(bits), kFactorial[l])];
+    t[0] = (q & 7) * scale;
+    t[1] = ((q >> 3) & 7) * scale;
+    t[2] = ((q >> 6) & 7) * scale;
+    t[3] = ((q >> 9) & 7) * scale;
+    t[4] = ((q >> 12) & 7) * scale;
     return;
   }
   for (std::uint32_t i = 0; i < l; ++i)
@@ -66,8 +69,8 @@ PixelSampler::PixelSampler(std::uint32_t spp, std::uint32_t replicas, std::uint6
       k_(std::uint32_t((std::uint64_t(n_) + m_ - 1) / m_)), cells_(std::uint64_t(m_) * k_),
       div_(m_ > 1 ? ~std::uint64_t(0) / m_ + 1 : 0),
       x_scale_(std::ldexp(1.0 / double(cells_), -int(kJitterBits))),
-      y_scale_(std::ldexp(1.0 / double(std::max(n_, 1u)), -int(kJitterBits))), x_cells_(m_, 0),
-      y_cells_(k_, 0), replica_cells_(n_ > kListed && n_ <= kRowMajor ? n_ : 0) {
+      y_scale_(std::ldexp(1.0 / double(std::max(n_, 1u)), -int(kJitterBits))), x_cells_(std::max(m_, 5u), 0),
+      y_cells_(std::max(k_, 5u), 0), replica_cells_(n_ > kListed && n_ <= kRowMajor ? n_ : 0) {
   if (spp == 0 || spp > std::uint64_t(scene::kMaxSpp))
     throw std::invalid_argument("PixelSampler: spp " + std::to_string(spp) + " is not in [1, 2^24]");
   if (n_ > kListed || cells_ == 1) return;
@@ -98,14 +101,24 @@ void PixelSampler::shuffle(std::uint32_t replica) {
   permutation(y_cells_.data(), k_, kStratum, wymix(bits));
   if (n_ > kRowMajor) return;
   // The replica's cells in sample order, with 2^52's exponent bits (film_points' pairs).
+  // (Locals: the stores could alias the members. Two at a time by hand: GCC's vectorised
+  // loop costs twice as much on rows of 4.)
   std::uint64_t* to = replica_cells_.data();
-  for (std::uint32_t r = 0, j = 0; j < n_; ++r) {
-    const std::uint32_t row = std::min(m_, n_ - j);
-    const std::uint64_t y = y_cells_[r] | kTwo52;
-    for (std::uint32_t c = 0; c < row; ++c)
-      to[c] = x_cells_[c] + y;
-    to += row;
-    j += row;
+  const std::uint64_t* const x = x_cells_.data();
+  const std::uint64_t* y = y_cells_.data();
+  const std::uint32_t m = m_, full_rows = n_ / m, last = n_ - full_rows * m, rows = full_rows + (last != 0);
+  for (std::uint32_t r = 0; r < rows; ++r, ++y, to += m) {
+    const std::uint32_t row = r < full_rows ? m : last;
+    const std::uint64_t yr = *y | kTwo52;
+    std::uint32_t c = 0;
+#if defined(__SSE2__)
+    const __m128i y2 = _mm_set1_epi64x(std::int64_t(yr));
+    for (; c + 2 <= row; c += 2)
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(to + c),
+                       _mm_add_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(x + c)), y2));
+#endif
+    for (; c < row; ++c)
+      to[c] = x[c] + yr;
   }
 }
 

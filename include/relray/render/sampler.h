@@ -113,7 +113,10 @@ public:
   // (bit for bit): the render loops' batches. Two points at a time (SSE2: both x in one
   // register, converted by the 2^52 trick, sampler.cpp), a replica or a grid row a loop.
   void film_points(std::uint32_t s, std::uint32_t count, double* fx, double* fy) {
-    if (count >= kPairsFrom || n_ > kListed) return film_point_pairs(s, count, fx, fy);
+    // (Pairs from kPairsFrom points on, but not for replicas of 2 or 3 points: their set-up
+    // per replica would cost more.)
+    if (n_ > kListed || (count >= kPairsFrom && (cells_ == 1 || n_ >= 4)))
+      return film_point_pairs(s, count, fx, fy);
     // A few points (a pixel of low spp): inline, one at a time, the pair loops' set-up
     // would cost more. The members the loop reads as locals: the stores through fx and fy
     // could otherwise alias them.
@@ -197,7 +200,7 @@ private:
   std::uint64_t cells_;                          // m k
   std::uint64_t div_;                            // floor(2^64 / m) + 1: j / m = (div_ j) >> 64 (Lemire 2019)
   double x_scale_, y_scale_;                     // 2^-27 / (m k), 2^-27 / n
-  std::vector<std::uint64_t> x_cells_, y_cells_; // X[c] k 2^27 and Y[r] 2^27 of the current replica
+  std::vector<std::uint64_t> x_cells_, y_cells_; // X[c] k 2^27, Y[r] 2^27 of the current replica (at least 5)
   std::vector<std::uint64_t> replica_cells_;     // for n <= kRowMajor: X[c] k 2^27 + Y[r] 2^27 + 2^52's bits
   // For n <= kListed: every permutation pair's x cells (X[j % m] k + Y[j / m]) 2^27, n a
   // pair (below 2^32: at most 19 2^27).
