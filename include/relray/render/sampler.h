@@ -64,9 +64,12 @@ std::uint32_t replica_count(std::uint32_t spp, std::uint32_t requested);
 // kWyIncrement), K and K' hashes of the seed. The object keeps the pixel's index
 // and its current replica's permutations (drawn when a sample of another replica is asked
 // for: once per n samples in the render loops, which take them in order), so a sample
-// costs one hash, a table read or two and a few multiply-adds; for n <= 16 a replica's
+// costs one hash, a table read and a few multiply-adds; for n <= 16 a replica's
 // permutation pair is one of all m! k!, listed once per sampler, so its set-up is one
-// hash (tools/sampler-instructions.sh measures it).
+// hash, and up to 4096 points a replica's cells are laid out in sample order when it is
+// drawn. film_points takes batches of 8 or more two points at a time (SSE2), fewer or
+// replicas of 2 or 3 points inline one at a time: 24 to 51 instructions a point, up
+// to 68 for pixels of 2 to 5 points in one replica (tools/sampler-instructions.sh).
 // One per thread (copy it): the render loops take every sample from it.
 class PixelSampler {
 public:
