@@ -84,7 +84,10 @@ TEST(Sampler, ReplicaEndsCloseEachReplica) {
 // samples into calls (across replicas, rows and pixels), small replicas (listed cells)
 // and large ones (rows of the grid).
 TEST(Sampler, BatchedPointsEqualSinglePoints) {
-  for (std::uint32_t spp : {1u, 2u, 3u, 5u, 12u, 16u, 17u, 34u, 64u, 100u, 300u})
+  // (Every path of film_points: one-point replicas, replicas of 2 and 3 whole or not, the
+  // pair loops over listed pairs, laid-out cells and grid rows above 4096 points, batches
+  // of fewer than 8 points and more, even and odd.)
+  for (std::uint32_t spp : {1u, 2u, 3u, 5u, 8u, 12u, 16u, 17u, 24u, 34u, 64u, 100u, 300u, 5000u})
     for (std::uint32_t requested : {1u, 4u}) {
       PixelSampler one(spp, requested, 5, 7), batched(spp, requested, 5, 7);
       for (int px : {0, 6, 3}) {
@@ -92,7 +95,7 @@ TEST(Sampler, BatchedPointsEqualSinglePoints) {
         std::vector<glm::dvec2> want;
         for (std::uint32_t s = 0; s < spp; ++s)
           want.push_back(one.film_point(s));
-        for (std::uint32_t chunk : {1u, 3u, 7u, 128u}) {
+        for (std::uint32_t chunk : {1u, 2u, 3u, 7u, 8u, 9u, 128u}) {
           batched.start_pixel(px, 2);
           std::vector<double> fx(spp), fy(spp);
           for (std::uint32_t s = 0; s < spp; s += chunk)

@@ -135,6 +135,9 @@ public:
       start_replica(s);
       j = s - first_;
     }
+    // Whole replicas of 2 or 3 points (the usual call at 2, 3, 6, 8 and 12 spp), unrolled.
+    if (j == 0 && n_ == 2 && count % 2 == 0) return whole<2>(key, count, x0, y0, x_scale, y_scale, fx, fy);
+    if (j == 0 && n_ == 3 && count % 3 == 0) return whole<3>(key, count, x0, y0, x_scale, y_scale, fx, fy);
     for (std::uint32_t i = 0; i < count; ++i, ++j, key += kWyIncrement) {
       if (j == n_) { // the next replica
         first_ += n_;
@@ -169,6 +172,20 @@ private:
     const std::uint64_t iy = y_fixed | (h & kJitterMask);
     x = x0 + double(std::int64_t(ix)) * x_scale;
     y = y0 + double(std::int64_t(iy)) * y_scale;
+  }
+  // film_points for count / N whole replicas of N points from the current one on.
+  template <std::uint32_t N>
+  void whole(std::uint64_t key, std::uint32_t count, double x0, double y0, double x_scale, double y_scale,
+             double* fx, double* fy) {
+    for (std::uint32_t i = 0;;) {
+      const std::uint32_t* const cells = listed_.data() + list_at_;
+      for (std::uint32_t t = 0; t < N; ++t, key += kWyIncrement)
+        put(cells[t], std::uint64_t(t) << kJitterBits, wymix(key), x0, y0, x_scale, y_scale, fx[i + t],
+            fy[i + t]);
+      if ((i += N) == count) return;
+      first_ += N;
+      pick(replica_ + 1);
+    }
   }
   // film_points two points at a time (sampler.cpp), from kPairsFrom points on.
   void film_point_pairs(std::uint32_t s, std::uint32_t count, double* fx, double* fy);
