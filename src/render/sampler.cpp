@@ -70,7 +70,8 @@ PixelSampler::PixelSampler(std::uint32_t spp, std::uint32_t replicas, std::uint6
       div_(m_ > 1 ? ~std::uint64_t(0) / m_ + 1 : 0),
       x_scale_(std::ldexp(1.0 / double(cells_), -int(kJitterBits))),
       y_scale_(std::ldexp(1.0 / double(std::max(n_, 1u)), -int(kJitterBits))), x_cells_(std::max(m_, 5u), 0),
-      y_cells_(std::max(k_, 5u), 0), replica_cells_(n_ > kListed && n_ <= kRowMajor ? n_ : 0) {
+      y_cells_(std::max(k_, 5u), 0),
+      replica_cells_(n_ > kListed && n_ <= kRowMajor ? std::size_t(m_) * k_ : 0) {
   if (spp == 0 || spp > std::uint64_t(scene::kMaxSpp))
     throw std::invalid_argument("PixelSampler: spp " + std::to_string(spp) + " is not in [1, 2^24]");
   if (n_ > kListed || cells_ == 1) return;
@@ -107,6 +108,18 @@ void PixelSampler::shuffle(std::uint32_t replica) {
   const std::uint64_t* const x = x_cells_.data();
   const std::uint64_t* y = y_cells_.data();
   const std::uint32_t m = m_, full_rows = n_ / m, last = n_ - full_rows * m, rows = full_rows + (last != 0);
+#if defined(__SSE2__)
+  if (m == 4) { // (n = 17 to 24: whole rows of two pairs, the last row's extra cells unused)
+    const __m128i x01 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(x)),
+                  x23 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(x + 2));
+    for (std::uint32_t r = 0; r < rows; ++r, to += 4) {
+      const __m128i y2 = _mm_set1_epi64x(std::int64_t(y[r] | kTwo52));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(to), _mm_add_epi64(x01, y2));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(to + 2), _mm_add_epi64(x23, y2));
+    }
+    return;
+  }
+#endif
   for (std::uint32_t r = 0; r < rows; ++r, ++y, to += m) {
     const std::uint32_t row = r < full_rows ? m : last;
     const std::uint64_t yr = *y | kTwo52;
