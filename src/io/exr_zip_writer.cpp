@@ -185,8 +185,10 @@ void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::Fr
   constexpr std::size_t kParallelBytes = std::size_t(2) << 20;
   if (threads <= 1 || std::size_t(height) * line_bytes < kParallelBytes) {
     thread_local std::vector<unsigned char> packed;
-    for (std::size_t b = 0; b < nblocks; ++b)
-      put_block(b, packed.data(), compress_block(b, packed));
+    for (std::size_t b = 0; b < nblocks; ++b) {
+      const std::size_t size = compress_block(b, packed); // (first: it may reallocate packed)
+      put_block(b, packed.data(), size);
+    }
     return finish(f, table_at, table);
   }
   struct Slot {
