@@ -25,27 +25,43 @@ struct Plane {
   std::size_t bytes;
 };
 
-// OpenEXR's ZIP pre-processing (ImfZip.cpp): the bytes reordered, even positions first,
-// then the odd ones, then each byte replaced by its difference to the one before, plus 128
-// (mod 256), so that the smooth high bytes of neighbouring values become runs for deflate.
-// In one pass from the raw bytes: in the reordered buffer t (h = ceil(n / 2) even bytes,
-// then the odd ones), t[k] - t[k - 1] is raw[2k] - raw[2k - 2] in the first half,
-// raw[2k + 1] - raw[2k - 1] in the second, and raw[1] - raw[2h - 2] where they meet; plain
-// loops over restrict pointers, which the compiler vectorises.
-void reorder_and_predict(const unsigned char* __restrict raw, std::size_t n, std::vector<unsigned char>& v) {
-  v.resize(n);
-  if (n == 0) return;
-  unsigned char* __restrict out = v.data();
-  const std::size_t h = (n + 1) / 2, odd = n / 2;
-  out[0] = raw[0];
-  for (std::size_t k = 1; k < h; ++k)
-    out[k] = static_cast<unsigned char>(raw[2 * k] - raw[2 * k - 2] + 128);
-  if (odd == 0) return;
-  out[h] = static_cast<unsigned char>(raw[1] - raw[2 * h - 2] + 128);
-  unsigned char* __restrict o2 = out + h;
-  for (std::size_t k = 1; k < odd; ++k)
-    o2[k] = static_cast<unsigned char>(raw[2 * k + 1] - raw[2 * k - 1] + 128);
-}
+// OpenEXR's ZIP pre-processing (ImfZip.cpp) of a block's raw bytes (its lines one after
+// another, each line the rows of its channels in the header's order): the bytes reordered,
+// those at even offsets first (E), then those at odd offsets (O), then each byte of t = E ++ O
+// replaced by its difference to the one before, plus 128 (mod 256), so that the smooth high
+// bytes of neighbouring values become runs for deflate: out[0] = t[0], out[k] = t[k] -
+// t[k - 1] + 128. Done straight from the channels' rows, without gathering the raw block
+// first: every row holds an even number of bytes (2 or 4 per value), so each row gives one
+// contiguous run of E and one of O, and only the byte before each run (the previous row's
+// last even or odd byte; for O's first, E's last) crosses rows. Plain loops over restrict
+// pointers, which the compiler vectorises.
+class BlockPredictor {
+public:
+  // `n`: the block's raw size (even); `last_even`: the block's last byte at an even offset.
+  BlockPredictor(unsigned char* out, std::size_t n, unsigned char last_even)
+      : e_(out), o_(out + n / 2), carry_o_(last_even) {}
+  void add_row(const unsigned char* __restrict row, std::size_t bytes) {
+    const std::size_t half = bytes / 2;
+    unsigned char* __restrict e = e_;
+    unsigned char* __restrict o = o_;
+    e[0] = static_cast<unsigned char>(row[0] - carry_e_ + 128);
+    for (std::size_t i = 1; i < half; ++i)
+      e[i] = static_cast<unsigned char>(row[2 * i] - row[2 * i - 2] + 128);
+    o[0] = static_cast<unsigned char>(row[1] - carry_o_ + 128);
+    for (std::size_t i = 1; i < half; ++i)
+      o[i] = static_cast<unsigned char>(row[2 * i + 1] - row[2 * i - 1] + 128);
+    carry_e_ = row[bytes - 2];
+    carry_o_ = row[bytes - 1];
+    e_ += half;
+    o_ += half;
+  }
+
+private:
+  unsigned char* e_;
+  unsigned char* o_;
+  unsigned char carry_e_ = 128; // t[0] is kept as it is: t[0] - 128 + 128
+  unsigned char carry_o_;
+};
 
 // Little-endian, as the file stores every integer (x86 and ARM Linux are little-endian;
 // OpenEXR's Xdr writes the same bytes).
@@ -146,29 +162,37 @@ void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::Fr
   // as it is compressed; on several, through a pipeline (read in order, compress in
   // parallel, write in order) of at most `tokens` blocks in flight, each with an output
   // buffer of its own, so that memory stays a few blocks' at any image size.
+  // A block's row of channel `p` at line y (slice bases are for pixel (0, 0) of the data
+  // window's coordinates: row dw.min.y + y).
+  const auto row_of = [&](const Plane& p, int y) {
+    return reinterpret_cast<const unsigned char*>(p.base) +
+           (std::ptrdiff_t(dw.min.y + y) * width + dw.min.x) * std::ptrdiff_t(p.bytes);
+  };
   const auto compress_block = [&](std::size_t b, std::vector<unsigned char>& packed) {
-    thread_local std::vector<unsigned char> raw, predicted;
+    thread_local std::vector<unsigned char> predicted;
     const int y0 = int(b) * lines, n = std::min(lines, height - y0);
-    raw.resize(std::size_t(n) * line_bytes);
-    unsigned char* o = raw.data();
+    const std::size_t raw_size = std::size_t(n) * line_bytes;
+    predicted.resize(raw_size);
+    const Plane& last = planes.back();
+    BlockPredictor predict(predicted.data(), raw_size,
+                           row_of(last, y0 + n - 1)[last.bytes * std::size_t(width) - 2]);
     for (int y = y0; y < y0 + n; ++y)
-      for (const Plane& p : planes) {
-        // Slice bases are for pixel (0, 0) of the data window's coordinates: row dw.min.y + y.
-        const char* row =
-            p.base + (std::ptrdiff_t(dw.min.y + y) * width + dw.min.x) * std::ptrdiff_t(p.bytes);
-        std::memcpy(o, row, p.bytes * std::size_t(width));
-        o += p.bytes * std::size_t(width);
-      }
-    reorder_and_predict(raw.data(), raw.size(), predicted);
-    const std::size_t bound = std::max(util::zlib_bound(raw.size(), encoder), raw.size());
+      for (const Plane& p : planes)
+        predict.add_row(row_of(p, y), p.bytes * std::size_t(width));
+    const std::size_t bound = std::max(util::zlib_bound(raw_size, encoder), raw_size);
     if (packed.size() < bound) packed.resize(bound);
     const std::size_t size =
-        util::zlib_compress(predicted.data(), predicted.size(), level, encoder, packed.data(), bound);
+        util::zlib_compress(predicted.data(), raw_size, level, encoder, packed.data(), bound);
     // Not smaller: the block is stored as it is (readers take a block whose size equals
     // its raw size as uncompressed).
-    if (size < raw.size()) return size;
-    std::memcpy(packed.data(), raw.data(), raw.size());
-    return raw.size();
+    if (size < raw_size) return size;
+    unsigned char* o = packed.data();
+    for (int y = y0; y < y0 + n; ++y)
+      for (const Plane& p : planes) {
+        std::memcpy(o, row_of(p, y), p.bytes * std::size_t(width));
+        o += p.bytes * std::size_t(width);
+      }
+    return raw_size;
   };
   std::vector<char> table;
   const auto put_block = [&](std::size_t b, const unsigned char* data, std::size_t size) {
