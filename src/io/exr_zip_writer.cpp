@@ -134,6 +134,7 @@ void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::Fr
     planes.push_back({s->base, bytes});
     line_bytes += bytes * std::size_t(width);
   }
+  if (planes.empty()) throw IoError("write_zip_exr: the header has no channels");
 
   // A block's size is a 32-bit field of the file.
   if (std::size_t(lines) * line_bytes > std::size_t(INT32_MAX))
@@ -155,13 +156,14 @@ void write_zip_exr(util::OutputFile& f, const Imf::Header& header, const Imf::Fr
   f.write(std::vector<char>(8 * nblocks, 0).data(), 8 * nblocks);
 
   // The blocks, compressed independently (each one's bytes depend on its lines alone),
-  // each gathered and predicted in buffers of the thread that compresses it and compressed
-  // into an output buffer that is reused from block to block: fresh buffers of a block's
-  // bound for every block cost a page fault per 4 KiB (measured: 7.5 % of a 1080p render
-  // and write in the kernel's page clearing). On one thread each block is written as soon
-  // as it is compressed; on several, through a pipeline (read in order, compress in
-  // parallel, write in order) of at most `tokens` blocks in flight, each with an output
-  // buffer of its own, so that memory stays a few blocks' at any image size.
+  // each predicted straight from the channels' rows into a buffer of the thread that
+  // compresses it (BlockPredictor) and compressed into an output buffer that is reused from block to block:
+  // fresh buffers of a block's bound for every block cost a page fault per 4 KiB (measured: 7.5 % of a 1080p
+  // render and write in the kernel's page clearing). On one thread each block is written as soon as it is
+  // compressed; on several, through a pipeline (read in order, compress in parallel, write in order) of at
+  // most `tokens` blocks in flight, each with an output buffer of its own, so that memory stays a few blocks'
+  // at any image size.
+
   // A block's row of channel `p` at line y (slice bases are for pixel (0, 0) of the data
   // window's coordinates: row dw.min.y + y).
   const auto row_of = [&](const Plane& p, int y) {

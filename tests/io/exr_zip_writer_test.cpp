@@ -172,6 +172,19 @@ TEST(ExrZipWriter, RefusesWhatItDoesNotWrite) {
   // The atomic writer reports the writer's error with the file name (util::FileError).
   EXPECT_THROW(write_ours(d / "a.exr", im, 1, util::DeflateEncoder::Libdeflate), util::FileError);
   EXPECT_FALSE(std::filesystem::exists(d / "a.exr"));
+  // A header without channels (Imf::Header::sanityCheck refuses it, and so would the writer).
+  Imf::Header empty(4, 4);
+  empty.compression() = Imf::ZIP_COMPRESSION;
+  const Imf::FrameBuffer none;
+  try {
+    util::write_file_atomically(d / "b.exr", [&](util::OutputFile& f) {
+      write_zip_exr(f, empty, none, 1, util::DeflateEncoder::Isal);
+    });
+    ADD_FAILURE() << "a header without channels was written";
+  } catch (const util::FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("channel"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(d / "b.exr"));
 }
 
 } // namespace
