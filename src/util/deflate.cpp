@@ -30,10 +30,9 @@ libdeflate_compressor& compressor(int level) {
 
 // ISA-L's level 1 with its default work buffer, one per thread (its size is part of what
 // decides the bytes: a fixed constant of the header). ISA-L picks its code path by the
-// CPU's instruction set; at level 1 its AVX-512 and AVX2 paths give the same bytes
-// (checked on this project's machine: the same blocks compressed natively and under
-// valgrind, which hides AVX-512 from it). Its SSE4.2 and plain C paths are not checked
-// here; where bytes differ they are equally valid zlib streams of the same pixels.
+// CPU's instruction set; at level 1 its AVX-512, AVX2 and SSE4.2 paths give the same bytes,
+// its plain path (no SSE4.2) other valid streams of the same input (docs/outputs.md: checked
+// natively, under valgrind and under qemu-user's CPU models).
 std::size_t isal_compress(const unsigned char* in, std::size_t n, unsigned char* out, std::size_t capacity) {
   thread_local std::vector<std::uint8_t> level_buf(ISAL_DEF_LVL1_DEFAULT);
   isal_zstream s;
