@@ -89,9 +89,10 @@ pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # MurmurHash3 (libmurmurhash-dev), for the render module's Cryptomatte ids only.
 pkg_check_modules(MURMURHASH REQUIRED IMPORTED_TARGET libmurmurhash)
-# libdeflate (libdeflate-dev), the EXR writer's ZIP encoder (util/deflate.h).
+# libdeflate (libdeflate-dev), the EXR writer's ZIP and ZIPS encoder (util/deflate.h).
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
-# Intel ISA-L (libisal-dev), the ZIP encoder at level 1, relray's default (util/deflate.h).
+# Intel ISA-L (libisal-dev): util/deflate.h's comparison encoder for the benchmark and tests,
+# not relray's (its bytes vary between runs: docs/outputs.md, "Why not Intel ISA-L").
 pkg_check_modules(LIBISAL REQUIRED IMPORTED_TARGET libisal)
 
 # Debian's OpenImageIO target names /usr/include/opencv4, which only exists with

@@ -52,20 +52,20 @@ const Frame& frame() {
 
 // range(0): output.compression (ExrCompression's order: None, Rle, Zips, Zip, Piz), or -1
 // for the command's choice (range(1), range(2), range(3) unused); range(1): zip level;
-// range(2): render and write threads; range(3): ZIP/ZIPS encoder, 0 relray's (ISA-L at
-// level 1, libdeflate above), 1 OpenEXR's own zlib (Imf::OutputFile, the write before relray
-// wrote its own blocks), 2 libdeflate at every level (relray's encoder before ISA-L).
+// range(2): render and write threads; range(3): ZIP/ZIPS encoder, 0 relray's (libdeflate),
+// 1 OpenEXR's own zlib (Imf::OutputFile, the write before relray wrote its own blocks), 2
+// ISA-L at level 1 (relray's encoder in stop 36, dropped: its bytes vary between runs).
 io::WriteOptions::ZipEncoder encoder_of(std::int64_t arg) {
   using E = io::WriteOptions::ZipEncoder;
-  return arg == 1 ? E::OpenExrZlib : arg == 2 ? E::Libdeflate : E::Relray;
+  return arg == 1 ? E::OpenExrZlib : arg == 2 ? E::IsalLevel1 : E::Relray;
 }
 
 std::string encoder_name(const io::WriteOptions& wo) {
   if (wo.zip_encoder == io::WriteOptions::ZipEncoder::OpenExrZlib) return " (OpenEXR's zlib)";
-  if (wo.zip_encoder == io::WriteOptions::ZipEncoder::Libdeflate || wo.zip_level != 1 ||
-      wo.compression != scene::ExrCompression::Zip)
-    return " (libdeflate)";
-  return " (ISA-L)";
+  if (wo.zip_encoder == io::WriteOptions::ZipEncoder::IsalLevel1 && wo.zip_level == 1 &&
+      wo.compression == scene::ExrCompression::Zip)
+    return " (ISA-L, not relray's: bytes vary between runs)";
+  return " (libdeflate)";
 }
 
 void BM_RenderThenWrite1080p(benchmark::State& state) {
@@ -115,8 +115,8 @@ BENCHMARK(BM_RenderThenWrite1080p)
     ->Args({-1, 0, 0, 0}) // relray render's own: the scene's output options, all cores
     ->Args({3, 4, 1, 1})  // ZIP through OpenEXR's zlib at its default level: before issue 26
     ->Args({3, 1, 1, 1})  // ZIP through OpenEXR's zlib at level 1: before relray's own blocks
-    ->Args({3, 1, 1, 2})  // ZIP, libdeflate level 1: relray's default before ISA-L
-    ->Args({3, 1, 1, 0})  // ZIP, ISA-L level 1: relray's default
+    ->Args({3, 1, 1, 2})  // ZIP, ISA-L level 1: faster, but not reproducible (docs/outputs.md)
+    ->Args({3, 1, 1, 0})  // ZIP, libdeflate level 1: relray's default
     ->Args({3, 1, 2, 0})
     ->Args({2, 1, 1, 0}) // ZIPS
     ->Args({4, 1, 1, 0}) // PIZ

@@ -33,10 +33,11 @@
 # - libmeshoptimizer-dev: meshoptimizer, to decode EXT_meshopt_compression buffer views.
 # - zlib1g-dev: zlib, which compresses a large scene's JSON in the EXR header (OpenEXR
 #   links it too, but relray uses it directly).
-# - libdeflate-dev: libdeflate, the encoder of the EXR outputs' ZIPS line blocks and of ZIP
-#   at levels 2-9 (util/deflate.h; about twice zlib's speed at the same size).
-# - libisal-dev: Intel ISA-L, whose igzip encodes ZIP at level 1, relray's default (about
-#   4 times libdeflate's speed for 4-5 % more bytes).
+# - libdeflate-dev: libdeflate, the encoder of the EXR outputs' ZIP and ZIPS blocks
+#   (util/deflate.h; about 2.4 times zlib's speed at the same size).
+# - libisal-dev: Intel ISA-L's igzip, kept as the benchmark's and tests' comparison encoder
+#   only: faster than libdeflate, but its streams vary from run to run in relray's process
+#   (docs/outputs.md, "Why not Intel ISA-L").
 # - libssl-dev: OpenSSL's libcrypto, for the SHA-256 of scene files and of long arrays in
 #   the header's compact scene.
 # - libmurmurhash-dev: MurmurHash3_x86_32, the hash of the Cryptomatte AOVs' names (found

@@ -269,9 +269,11 @@ void write_prepared(util::OutputFile& f, const PreparedExr& p, int threads,
   const Imf::Compression c = p.header.compression();
   if (encoder != WriteOptions::ZipEncoder::OpenExrZlib &&
       (c == Imf::ZIP_COMPRESSION || c == Imf::ZIPS_COMPRESSION)) {
-    // ISA-L for ZIP at level 1: about 4 times libdeflate's speed for 4-5 % more bytes; not
-    // for ZIPS, whose one-line blocks it compresses up to 41 % worse (docs/outputs.md).
-    const bool isal = encoder == WriteOptions::ZipEncoder::Relray && c == Imf::ZIP_COMPRESSION &&
+    // libdeflate: its streams are a function of the block alone. ISA-L, about 3.4 times as
+    // fast at level 1, is not relray's encoder: in relray's process the same block
+    // sometimes compresses to another valid stream (docs/outputs.md), so the same render
+    // would not always write the same bytes.
+    const bool isal = encoder == WriteOptions::ZipEncoder::IsalLevel1 && c == Imf::ZIP_COMPRESSION &&
                       p.header.zipCompressionLevel() == 1;
     write_zip_exr(f, p.header, p.fb, threads,
                   isal ? util::DeflateEncoder::Isal : util::DeflateEncoder::Libdeflate);

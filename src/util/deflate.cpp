@@ -28,14 +28,17 @@ libdeflate_compressor& compressor(int level) {
   return *c;
 }
 
-// ISA-L's level 1 with its default work buffer, one per thread (its size is part of what
-// decides the bytes: a fixed constant of the header). ISA-L picks its code path by the
-// CPU's instruction set; at level 1 its AVX-512, AVX2 and SSE4.2 paths give the same bytes,
-// its plain path (no SSE4.2) other valid streams of the same input (docs/outputs.md: checked
-// natively, under valgrind and under qemu-user's CPU models).
+// ISA-L's level 1 with its default work buffer, one per thread: the benchmark's and the
+// tests' comparison encoder, not the EXR writer's. In relray's process about one block in
+// 3000 compressed to another valid stream of the same bytes than the same call made again
+// at once, so files would not be reproducible (docs/outputs.md, "Why not Intel ISA-L").
 std::size_t isal_compress(const unsigned char* in, std::size_t n, unsigned char* out, std::size_t capacity) {
   thread_local std::vector<std::uint8_t> level_buf(ISAL_DEF_LVL1_DEFAULT);
-  isal_zstream s;
+  // Zeroed first: isal_deflate_stateless_init sets only some of the stream's fields, and
+  // ISA-L 2.30's stateless deflate reads others (valgrind: "conditional jump depends on
+  // uninitialised value", from this stack variable). This did not make its streams
+  // reproducible (above).
+  isal_zstream s{};
   isal_deflate_stateless_init(&s);
   s.level = 1;
   s.level_buf = level_buf.data();

@@ -150,13 +150,17 @@ TEST(ExrZipWriter, IsalAndLibdeflateBlocksReadBackBitForBit) {
           const Planes im(w, h, c, 1, noise);
           write_ours(d / "one.exr", im, 1, e);
           write_ours(d / "two.exr", im, 2, e);
-          EXPECT_EQ(test::file_bytes(d / "one.exr"), test::file_bytes(d / "two.exr"))
-              << "thread count changed the bytes";
+          // (ISA-L's streams are not always the same from call to call: docs/outputs.md.)
+          if (e == util::DeflateEncoder::Libdeflate) {
+            EXPECT_EQ(test::file_bytes(d / "one.exr"), test::file_bytes(d / "two.exr"))
+                << "thread count changed the bytes";
+          }
           expect_same_pixels(d / "one.exr", im);
+          expect_same_pixels(d / "two.exr", im);
           // Compressible data is compressed: below the Imf file's size at the same level plus
           // 2 % (libdeflate) or 8 % (ISA-L's faster level 1; measured up to 5.9 % here, 4-5 %
-          // on 1080p renders). relray does not use ISA-L for ZIPS, whose one-line blocks it
-          // compresses up to 41 % worse than zlib here (the read-back above still holds).
+          // on 1080p renders). ISA-L's one-line ZIPS blocks are up to 41 % larger than zlib's
+          // here (the read-back above still holds).
           if (e == util::DeflateEncoder::Isal && c == Imf::ZIPS_COMPRESSION) continue;
           write_imf(d / "imf.exr", im);
           const double slack = e == util::DeflateEncoder::Isal ? 1.08 : 1.02;

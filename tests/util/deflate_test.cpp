@@ -1,6 +1,7 @@
 // util::zlib_compress's three encoders (ISA-L, libdeflate, zlib): every stream is a zlib
-// stream that zlib itself (the reader OpenEXR uses) inflates to the input, the same bytes
-// on every call and thread, on data from empty to incompressible.
+// stream that zlib itself (the reader OpenEXR uses) inflates to the input, on data from
+// empty to incompressible; libdeflate's the same bytes on every call and thread (ISA-L's
+// are not always: docs/outputs.md, "Why not Intel ISA-L").
 #include "relray/util/deflate.h"
 
 #include <cstdint>
@@ -66,17 +67,19 @@ TEST(Deflate, EveryEncoderWritesZlibStreamsOfTheInput) {
       }
 }
 
-TEST(Deflate, IsalIsDeterministicOnEveryThreadAndNearLibdeflatesSize) {
+TEST(Deflate, LibdeflateIsDeterministicOnEveryThreadAndIsalNearItsSize) {
   const std::vector<Bytes> in = inputs();
   std::vector<Bytes> here, there;
   for (const Bytes& b : in)
-    here.push_back(compress(b, 1, DeflateEncoder::Isal));
+    here.push_back(compress(b, 1, DeflateEncoder::Libdeflate));
   std::thread t([&] {
     for (const Bytes& b : in)
-      there.push_back(compress(b, 1, DeflateEncoder::Isal));
+      there.push_back(compress(b, 1, DeflateEncoder::Libdeflate));
   });
   t.join();
   EXPECT_EQ(here, there);
+  for (std::size_t i = 0; i < in.size(); ++i)
+    here[i] = compress(in[i], 1, DeflateEncoder::Isal);
   // The float-like input: ISA-L's level 1 within 10 % of libdeflate's level 1 (measured on
   // relray's EXR blocks: 2 %, docs/outputs.md).
   const Bytes& floats = in[3];

@@ -31,11 +31,13 @@ struct WriteOptions {
   int zip_level = kDefaultZipLevel;
   static constexpr int kDefaultZipLevel = 1;
   // The encoder of ZIP and ZIPS blocks. Relray: relray's own block writer
-  // (src/io/exr_zip_writer.h) with Intel ISA-L for ZIP at level 1 (the default) and
-  // libdeflate for ZIPS and at levels 2-9; Libdeflate: the same writer with libdeflate at every level;
-  // OpenExrZlib: zlib through OpenEXR's Imf::OutputFile (the file OpenEXR itself writes). The last two are
-  // for comparison in tests and benchmarks; every one gives the same pixels.
-  enum class ZipEncoder { Relray, Libdeflate, OpenExrZlib };
+  // (src/io/exr_zip_writer.h) with libdeflate at every level; IsalLevel1: the same writer
+  // with Intel ISA-L for ZIP at level 1, about 3.4 times as fast, but not relray's: in
+  // relray's process its streams vary from run to run for the same pixels (about one block
+  // in 3000; docs/outputs.md), so files would not be reproducible; OpenExrZlib: zlib through
+  // OpenEXR's Imf::OutputFile (the file OpenEXR itself writes). The last two are for
+  // comparison in tests and benchmarks; every one gives the same pixels.
+  enum class ZipEncoder { Relray, IsalLevel1, OpenExrZlib };
   ZipEncoder zip_encoder = ZipEncoder::Relray;
 };
 
