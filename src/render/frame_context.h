@@ -199,9 +199,31 @@ struct FrameContext {
       b.fx.clear();
       b.fy.clear();
       while (next_pixel < npix && b.entries.size() < kBatch) {
-        if (next_sample == 0) sampler.start_pixel(px, py); // (a pixel may span batches)
+        const std::uint32_t room = std::uint32_t(kBatch - b.entries.size());
+        if (next_sample == 0 && room >= spp) {
+          // The whole pixels of this tile row that the batch takes, in one call.
+          const std::uint32_t pixels = std::min(room / spp, std::uint32_t(x1 - px));
+          const size_t at = b.fx.size();
+          b.fx.resize(at + size_t(pixels) * spp);
+          b.fy.resize(at + size_t(pixels) * spp);
+          sampler.pixel_row_points(px, py, pixels, b.fx.data() + at, b.fy.data() + at);
+          const std::uint32_t n = sampler.replica_size();
+          for (std::uint32_t q = 0; q < pixels; ++q)
+            for (std::uint32_t i = 0, in_replica = 0; i < spp; ++i) {
+              if (++in_replica == n) in_replica = 0;
+              b.entries.push_back({std::uint32_t(px) + q, std::uint32_t(py), i + 1 == spp, in_replica == 0});
+            }
+          next_pixel += pixels;
+          px += int(pixels);
+          if (px == x1) {
+            px = x0;
+            ++py;
+          }
+          continue;
+        }
+        if (next_sample == 0) sampler.start_pixel(px, py); // (a pixel that the batch splits)
         // The pixel's next samples, as many as the batch takes, in one call.
-        const std::uint32_t count = std::min(spp - next_sample, std::uint32_t(kBatch - b.entries.size()));
+        const std::uint32_t count = std::min(spp - next_sample, room);
         const size_t at = b.fx.size();
         b.fx.resize(at + count);
         b.fy.resize(at + count);

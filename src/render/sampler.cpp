@@ -71,7 +71,8 @@ PixelSampler::PixelSampler(std::uint32_t spp, std::uint32_t replicas, std::uint6
       x_scale_(std::ldexp(1.0 / double(cells_), -int(kJitterBits))),
       y_scale_(std::ldexp(1.0 / double(std::max(n_, 1u)), -int(kJitterBits))), x_cells_(std::max(m_, 5u), 0),
       y_cells_(std::max(k_, 5u), 0),
-      replica_cells_(n_ > kListed && n_ <= kRowMajor ? std::size_t(m_) * k_ : 0) {
+      replica_cells_(n_ > kListed && n_ <= kRowMajor ? std::size_t(m_) * k_ : 0),
+      row_(row_function(n_, cells_)) {
   if (spp == 0 || spp > std::uint64_t(scene::kMaxSpp))
     throw std::invalid_argument("PixelSampler: spp " + std::to_string(spp) + " is not in [1, 2^24]");
   if (n_ > kListed || cells_ == 1) return;
@@ -88,8 +89,9 @@ PixelSampler::PixelSampler(std::uint32_t spp, std::uint32_t replicas, std::uint6
 }
 
 void PixelSampler::start_replica(std::uint32_t s) {
-  first_ = s - s % n_;
-  if (cells_ > 1) shuffle(s / n_);
+  const std::uint32_t replica = s < n_ ? 0 : s / n_; // (a pixel's first: no division)
+  first_ = replica * n_;
+  if (cells_ > 1) shuffle(replica);
 }
 
 void PixelSampler::shuffle(std::uint32_t replica) {
@@ -219,6 +221,24 @@ struct RowCells { // a grid row's cells: X[c] k 2^27 + Y[r] 2^27
 };
 } // namespace
 
+// film_point_pairs for replicas whose cells are a view (cells(i): the current replica's
+// from its sample i on): this replica's samples j, ..., j + take - 1, then whole replicas
+// (from y stratum 0, a constant), each drawn by next().
+template <class View, class Next>
+inline void PixelSampler::replicas_from(const Pair& p, std::uint64_t key, std::uint32_t j,
+                                        std::uint32_t count, double* fx, double* fy, View cells, Next next) {
+  std::uint32_t take = std::min(count, n_ - j);
+  run(p, key, std::uint64_t(j) << kJitterBits, take, cells(j), fx, fy);
+  while ((count -= take) != 0) {
+    fx += take;
+    fy += take;
+    first_ += n_;
+    next();
+    take = std::min(count, n_);
+    run(p, key, 0, take, cells(0), fx, fy);
+  }
+}
+
 void PixelSampler::film_point_pairs(std::uint32_t s, std::uint32_t count, double* fx, double* fy) {
   std::uint64_t key = sample_key_ + std::uint64_t(s) * kWyIncrement;
   const Pair p{x_, y_, x_scale_, y_scale_};
@@ -228,34 +248,17 @@ void PixelSampler::film_point_pairs(std::uint32_t s, std::uint32_t count, double
     start_replica(s);
     j = s - first_;
   }
-  if (n_ <= kListed) {
-    // This replica's samples j, ..., j + take - 1, then whole replicas (from y stratum 0,
-    // a constant), each its own pair's cells.
-    std::uint32_t take = std::min(count, n_ - j);
-    run(p, key, std::uint64_t(j) << kJitterBits, take, ListedCells{listed_.data() + list_at_ + j}, fx, fy);
-    while ((count -= take) != 0) {
-      fx += take;
-      fy += take;
-      first_ += n_;
-      pick(replica_ + 1);
-      take = std::min(count, n_);
-      run(p, key, 0, take, ListedCells{listed_.data() + list_at_}, fx, fy);
-    }
-    return;
-  }
-  if (n_ <= kRowMajor) { // (the same with the replica's cells in sample order)
-    std::uint32_t take = std::min(count, n_ - j);
-    run(p, key, std::uint64_t(j) << kJitterBits, take, ReplicaCells{replica_cells_.data() + j}, fx, fy);
-    while ((count -= take) != 0) {
-      fx += take;
-      fy += take;
-      first_ += n_;
-      shuffle(replica_ + 1);
-      take = std::min(count, n_);
-      run(p, key, 0, take, ReplicaCells{replica_cells_.data()}, fx, fy);
-    }
-    return;
-  }
+  // Listed pairs' cells or the replica's laid out in sample order; the next replica's
+  // permutations picked from the list or drawn.
+  if (n_ <= kListed)
+    return replicas_from(
+        p, key, j, count, fx, fy,
+        [this](std::uint32_t i) { return ListedCells{listed_.data() + list_at_ + i}; },
+        [this] { pick(replica_ + 1); });
+  if (n_ <= kRowMajor)
+    return replicas_from(
+        p, key, j, count, fx, fy, [this](std::uint32_t i) { return ReplicaCells{replica_cells_.data() + i}; },
+        [this] { shuffle(replica_ + 1); });
   for (;;) {
     // This replica's samples j, ..., j + take - 1, a grid row at a time: column c of row r,
     // the row's Y[r] added to each X[c] k.
@@ -300,6 +303,138 @@ void PixelSampler::run_one_point(const Pair& p, std::uint64_t key, std::uint32_t
     fx[i] = p.x + double(std::int64_t(h >> (64 - kJitterBits))) * p.xs;
     fy[i] = p.y + double(std::int64_t(h & kJitterMask)) * p.ys;
   }
+}
+
+// pixel_row_points. Pixel p's keys: sample_key_ = K + (p 2^24 + 1) kWyIncrement and its
+// replica r's permutation key K' + (p 2^24 + r + 1) kWyIncrement (pick, shuffle), so the
+// next pixel's are kPixelStep on (mod 2^64), and its x, double(x) + 1 (exact).
+namespace {
+constexpr std::uint64_t kPixelStep = kWyIncrement << 24; // (PixelSampler::kSampleBits)
+} // namespace
+
+#if defined(__SSE2__)
+// Replicas of N <= kListed points: each replica its pick (one hash, as pick()) and its N
+// points unrolled, two at a time as run() takes them (the same bits as point()).
+template <std::uint32_t N>
+void PixelSampler::row_listed(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy) {
+  const std::uint64_t first = ((std::uint64_t(y) * ps.width_ + std::uint64_t(x)) << kSampleBits) + 1;
+  std::uint64_t key = ps.seed_key_ + first * kWyIncrement, table = ps.table_key_ + first * kWyIncrement;
+  const std::uint32_t replicas = ps.replicas_;
+  const std::uint32_t* const listed = ps.listed_.data();
+  const std::uint64_t pairs = ps.pairs_;
+  const double xs1 = ps.x_scale_, ys1 = ps.y_scale_;
+  const __m128d xs = _mm_set1_pd(xs1), ys = _mm_set1_pd(ys1), y0 = _mm_set1_pd(double(y)),
+                one = _mm_set1_pd(1.0);
+  const __m128i mask = _mm_set1_epi64x(std::int64_t(kJitterMask)),
+                high = _mm_set1_epi32(std::int32_t(kTwo52 >> 32));
+  __m128d x0 = _mm_set1_pd(double(x));
+  for (std::uint32_t q = 0; q < pixels;
+       ++q, key += kPixelStep, table += kPixelStep, x0 = _mm_add_pd(x0, one)) {
+    std::uint64_t k = key, t = table;
+    for (std::uint32_t r = 0; r < replicas; ++r, t += kWyIncrement, fx += N, fy += N, k += N * kWyIncrement) {
+      const std::uint64_t bits = wymix(t);
+      const std::uint32_t* const cells = listed + std::uint32_t(((bits >> 32) * pairs) >> 32) * N;
+#pragma GCC unroll 16
+      for (std::uint32_t i = 0; i + 2 <= N; i += 2) {
+        const std::uint64_t h0 = wymix(k + i * kWyIncrement), h1 = wymix(k + (i + 1) * kWyIncrement);
+        const __m128i h = _mm_set_epi64x(std::int64_t(h1), std::int64_t(h0));
+        const __m128i c =
+            _mm_unpacklo_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(cells + i)), high);
+        const __m128i ix = _mm_or_si128(c, _mm_srli_epi64(h, 64 - kJitterBits));
+        const __m128i iy =
+            _mm_or_si128(_mm_and_si128(h, mask),
+                         _mm_set_epi64x(std::int64_t((std::uint64_t(i + 1) << kJitterBits) | kTwo52),
+                                        std::int64_t((std::uint64_t(i) << kJitterBits) | kTwo52)));
+        put_two(ix, iy, x0, y0, xs, ys, fx + i, fy + i);
+      }
+      if constexpr (N % 2 == 1) {
+        const std::uint64_t h = wymix(k + (N - 1) * kWyIncrement);
+        const std::uint64_t ix = cells[N - 1] | (h >> (64 - kJitterBits));
+        const std::uint64_t iy = (std::uint64_t(N - 1) << kJitterBits) | (h & kJitterMask);
+        fx[N - 1] = _mm_cvtsd_f64(x0) + double(std::int64_t(ix)) * xs1;
+        fy[N - 1] = double(y) + double(std::int64_t(iy)) * ys1;
+      }
+    }
+  }
+}
+
+// One-point replicas (no permutation): each pixel's points as run_one_point takes them.
+void PixelSampler::row_one_point(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx,
+                                 double* fy) {
+  const std::uint64_t first = ((std::uint64_t(y) * ps.width_ + std::uint64_t(x)) << kSampleBits) + 1;
+  std::uint64_t key = ps.seed_key_ + first * kWyIncrement;
+  const std::uint32_t spp = ps.spp();
+  const double xs1 = ps.x_scale_, ys1 = ps.y_scale_, y1 = double(y);
+  const __m128d xs = _mm_set1_pd(xs1), ys = _mm_set1_pd(ys1), y0 = _mm_set1_pd(y1), one = _mm_set1_pd(1.0);
+  const __m128i mask = _mm_set1_epi64x(std::int64_t(kJitterMask)),
+                two52 = _mm_set1_epi64x(std::int64_t(kTwo52));
+  __m128d x0 = _mm_set1_pd(double(x));
+  for (std::uint32_t q = 0; q < pixels;
+       ++q, key += kPixelStep, x0 = _mm_add_pd(x0, one), fx += spp, fy += spp) {
+    std::uint64_t k = key;
+    std::uint32_t i = 0;
+    for (; i + 2 <= spp; i += 2, k += 2 * kWyIncrement) {
+      const std::uint64_t h0 = wymix(k), h1 = wymix(k + kWyIncrement);
+      const __m128i h = _mm_set_epi64x(std::int64_t(h1), std::int64_t(h0));
+      const __m128i ix = _mm_or_si128(two52, _mm_srli_epi64(h, 64 - kJitterBits));
+      const __m128i iy = _mm_or_si128(_mm_and_si128(h, mask), two52);
+      put_two(ix, iy, x0, y0, xs, ys, fx + i, fy + i);
+    }
+    if (i < spp) {
+      const std::uint64_t h = wymix(k);
+      fx[i] = _mm_cvtsd_f64(x0) + double(std::int64_t(h >> (64 - kJitterBits))) * xs1;
+      fy[i] = y1 + double(std::int64_t(h & kJitterMask)) * ys1;
+    }
+  }
+}
+#endif
+
+// Replicas of kListed < n <= kRowMajor points: each replica drawn (shuffle, which lays its
+// cells out in sample order) and its points taken by run(), as film_point_pairs takes them,
+// the pixel's numbers in registers. (shuffle reads index_: the pixel's, as start_pixel's.)
+void PixelSampler::row_laid_out(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx,
+                                double* fy) {
+  const std::uint32_t n = ps.n_, replicas = ps.replicas_;
+  std::uint64_t index = (std::uint64_t(y) * ps.width_ + std::uint64_t(x)) << kSampleBits;
+  std::uint64_t key = ps.seed_key_ + (index + 1) * kWyIncrement;
+  Pair p{double(x), double(y), ps.x_scale_, ps.y_scale_};
+  for (std::uint32_t q = 0; q < pixels;
+       ++q, index += std::uint64_t(1) << kSampleBits, key += kPixelStep, p.x += 1.0) {
+    ps.index_ = index;
+    std::uint64_t k = key;
+    for (std::uint32_t r = 0; r < replicas; ++r, fx += n, fy += n) {
+      ps.shuffle(r);
+      ps.run(p, k, 0, n, ReplicaCells{ps.replica_cells_.data()}, fx, fy);
+    }
+  }
+  ps.first_ = kNoReplica; // (no pixel's replica: start_pixel comes next)
+}
+
+// Any other pixel: start_pixel and film_points each.
+void PixelSampler::row_any(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy) {
+  const std::uint32_t spp = ps.spp();
+  for (std::uint32_t q = 0; q < pixels; ++q, fx += spp, fy += spp) {
+    ps.start_pixel(x + int(q), y);
+    ps.film_points(0, spp, fx, fy);
+  }
+}
+
+PixelSampler::RowFunction PixelSampler::row_function(std::uint32_t n, std::uint64_t cells) {
+#if defined(__SSE2__)
+  if (cells == 1) return row_one_point;
+  // (n = 2 to kListed = 16.)
+  constexpr RowFunction listed[] = {
+      nullptr,        nullptr,        row_listed<2>,  row_listed<3>,  row_listed<4>,  row_listed<5>,
+      row_listed<6>,  row_listed<7>,  row_listed<8>,  row_listed<9>,  row_listed<10>, row_listed<11>,
+      row_listed<12>, row_listed<13>, row_listed<14>, row_listed<15>, row_listed<16>};
+  static_assert(std::size(listed) == kListed + 1);
+  if (n <= kListed) return listed[n];
+  if (n <= kRowMajor) return row_laid_out;
+#else
+  (void)n;
+  (void)cells;
+#endif
+  return row_any;
 }
 
 std::uint32_t replica_count(std::uint32_t spp, std::uint32_t requested) {

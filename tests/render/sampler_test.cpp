@@ -109,6 +109,95 @@ TEST(Sampler, BatchedPointsEqualSinglePoints) {
     }
 }
 
+// pixel_row_points(x, y, pixels) is start_pixel(x + q, y) and film_point(s) for every pixel
+// and sample, bit for bit, on every path (one-point replicas, listed replicas of 2 to 16
+// points, laid-out replicas up to 4096, grid rows above), for rows of any length, and
+// leaves film_point correct after a start_pixel.
+TEST(Sampler, RowPointsEqualSinglePoints) {
+  std::vector<std::uint32_t> spps;
+  for (std::uint32_t spp = 1; spp <= 40; ++spp)
+    spps.push_back(spp);
+  for (std::uint32_t spp : {48u, 64u, 100u, 128u, 300u, 5000u})
+    spps.push_back(spp);
+  for (std::uint32_t spp : spps)
+    for (std::uint32_t requested : {1u, 3u, 4u}) {
+      const int width = 23, y = 5;
+      PixelSampler one(spp, requested, 17, width), rows(spp, requested, 17, width);
+      for (std::uint32_t pixels : {1u, 2u, 7u}) {
+        const int x = 3 + int(pixels);
+        std::vector<double> fx(std::size_t(spp) * pixels), fy(fx.size());
+        rows.pixel_row_points(x, y, pixels, fx.data(), fy.data());
+        for (std::uint32_t q = 0; q < pixels; ++q) {
+          one.start_pixel(x + int(q), y);
+          for (std::uint32_t s = 0; s < spp; ++s) {
+            const glm::dvec2 f = one.film_point(s);
+            ASSERT_EQ(fx[q * spp + s], f.x)
+                << spp << " " << requested << " " << pixels << " " << q << " " << s;
+            ASSERT_EQ(fy[q * spp + s], f.y)
+                << spp << " " << requested << " " << pixels << " " << q << " " << s;
+          }
+        }
+      }
+      rows.start_pixel(2, 1);
+      one.start_pixel(2, 1);
+      for (std::uint32_t s = 0; s < spp; s += 1 + spp / 7)
+        ASSERT_EQ(rows.film_point(s), one.film_point(s)) << spp << " " << requested << " " << s;
+    }
+}
+
+// The points against the formula of render/sampler.h, computed here from its parts: sample
+// s of pixel p has the hash h = wymix(mix64(seed) + (p 2^24 + s + 1) kWyIncrement); its y
+// is y + (j 2^27 + (h mod 2^27)) fl(2^-27 / n), j = s mod n; its x is x + (c 2^27 + h / 2^37)
+// fl(2^-27 / (m k)) with c = X[j mod m] k + Y[j / m] for permutations X of [0, m) and Y of
+// [0, k) of its replica (c found among all m k, then X and Y checked to be permutations).
+// Through pixel_row_points, for square, non-square, one-point and laid-out replicas.
+TEST(Sampler, RowPointsFollowTheFormula) {
+  for (std::uint32_t spp : {1u, 2u, 3u, 5u, 6u, 7u, 8u, 12u, 16u, 17u, 20u, 34u, 100u})
+    for (std::uint32_t requested : {1u, 4u}) {
+      const std::uint64_t seed = 23;
+      const int width = 11, x0 = 4, y = 6, pixels = 5;
+      PixelSampler ps(spp, requested, seed, width);
+      const std::uint32_t n = ps.replica_size(), m = columns(n), k = rows(n);
+      const double xs = std::ldexp(1.0 / double(m * k), -27), ys = std::ldexp(1.0 / double(n), -27);
+      std::vector<double> fx(std::size_t(spp) * pixels), fy(fx.size());
+      ps.pixel_row_points(x0, y, pixels, fx.data(), fy.data());
+      for (int q = 0; q < pixels; ++q) {
+        const std::uint64_t p = std::uint64_t(y) * width + std::uint64_t(x0 + q);
+        for (std::uint32_t r = 0; r < ps.replicas(); ++r) {
+          std::vector<int> column(m, -1), row(k, -1); // X[c] and Y[r] as found
+          for (std::uint32_t j = 0; j < n; ++j) {
+            const std::uint32_t s = r * n + j;
+            const std::uint64_t h = wymix(mix64(seed) + ((p << 24) + s + 1) * kWyIncrement);
+            const std::uint64_t fixed_y = (std::uint64_t(j) << 27) | (h & ((1u << 27) - 1));
+            const double want_y = double(y) + double(std::int64_t(fixed_y)) * ys;
+            ASSERT_EQ(fy[q * spp + s], want_y) << spp << " " << requested << " " << s;
+            int cell = -1;
+            for (std::uint32_t c = 0; c < m * k; ++c) {
+              const std::uint64_t fixed_x = (std::uint64_t(c) << 27) | (h >> 37);
+              if (double(x0 + q) + double(std::int64_t(fixed_x)) * xs == fx[q * spp + s]) cell = int(c);
+            }
+            ASSERT_GE(cell, 0) << "x jitter is h / 2^37: spp " << spp << " " << requested << " " << s;
+            const int X = cell / int(k), Y = cell % int(k);
+            const std::uint32_t c = j % m, rr = j / m;
+            if (column[c] < 0) column[c] = X;
+            if (row[rr] < 0) row[rr] = Y;
+            EXPECT_EQ(column[c], X) << "one X per column: spp " << spp << " " << s;
+            EXPECT_EQ(row[rr], Y) << "one Y per row: spp " << spp << " " << s;
+          }
+          std::vector<int> xs_seen(column), ys_seen;
+          for (std::uint32_t i = 0; i < k; ++i)
+            if (row[i] >= 0) ys_seen.push_back(row[i]);
+          std::sort(xs_seen.begin(), xs_seen.end());
+          std::sort(ys_seen.begin(), ys_seen.end());
+          for (std::uint32_t i = 0; i < xs_seen.size(); ++i)
+            EXPECT_EQ(xs_seen[i], int(i)) << "X a permutation: spp " << spp;
+          for (std::uint32_t i = 0; i + 1 < ys_seen.size(); ++i)
+            EXPECT_LT(ys_seen[i], ys_seen[i + 1]) << "Y distinct: spp " << spp;
+        }
+      }
+    }
+}
+
 // A film point is a function of (seed, pixel, sample) alone: taken in any order, after any
 // other pixel, it is the same point; another seed or pixel gives other points.
 TEST(Sampler, FilmPointsArePureFunctionsOfSeedPixelAndSample) {

@@ -82,18 +82,25 @@ public:
   std::uint32_t replicas() const { return replicas_; }
   std::uint32_t replica_size() const { return n_; } // film points per replica
 
-  // Makes (x, y) the pixel whose samples film_point gives.
+  // Makes (x, y) the pixel whose samples film_point gives. (Its first replica's
+  // permutations are drawn when one of its samples is first asked for: first_ names no
+  // replica, so j = s - first_ >= n.)
   void start_pixel(int x, int y) {
     x_ = double(x);
     y_ = double(y);
     index_ = (std::uint64_t(y) * width_ + std::uint64_t(x)) << kSampleBits;
     sample_key_ = seed_key_ + (index_ + 1) * kWyIncrement;
-    first_ = 0;
-    if (cells_ == 1) return;
-    if (n_ <= kListed)
-      pick(0);
-    else
-      shuffle(0);
+    first_ = kNoReplica;
+  }
+  // Every film point of the `pixels` pixels (x, y), (x + 1, y), ...: start_pixel(x + q, y)
+  // and film_points(0, spp(), fx + q spp(), fy + q spp()) for each q < pixels, bit for
+  // bit (the render loops' whole pixels of a tile row). One call for them all, so that a
+  // pixel's set-up is a few additions to keys in registers (the next pixel's keys are
+  // 2^24 kWyIncrement on) and, for replicas of up to 16 points, a replica's points are
+  // unrolled with its permutation pick (sampler.cpp). Afterwards call start_pixel before
+  // film_point or film_points.
+  void pixel_row_points(int x, int y, std::uint32_t pixels, double* fx, double* fy) {
+    row_(*this, x, y, pixels, fx, fy);
   }
   // Sample s of the pixel: a film point in [x, x + 1) x [y, y + 1). Any s < spp in any
   // order (the same point whatever was asked before).
@@ -154,6 +161,17 @@ public:
 
 private:
   static constexpr unsigned kSampleBits = 24, kJitterBits = 27;
+  // first_ before a pixel's first replica is drawn: s - kNoReplica >= 2^31 > n for s < 2^24.
+  static constexpr std::uint32_t kNoReplica = std::uint32_t(1) << 31;
+  // pixel_row_points' loops (sampler.cpp): replicas of N listed points, one-point replicas,
+  // and any other pixel (start_pixel and film_points each).
+  using RowFunction = void (*)(PixelSampler&, int, int, std::uint32_t, double*, double*);
+  template <std::uint32_t N>
+  static void row_listed(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
+  static void row_one_point(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
+  static void row_laid_out(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
+  static void row_any(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
+  static RowFunction row_function(std::uint32_t n, std::uint64_t cells);
   static constexpr std::uint64_t kJitterMask = (std::uint64_t(1) << kJitterBits) - 1;
   static constexpr std::uint64_t kStratum = std::uint64_t(1) << kJitterBits; // one y stratum, fixed point
   // The point of x cell bits `cell` ((X[c] k + Y[r]) 2^27) and y stratum j with jitter hash
@@ -200,6 +218,9 @@ private:
   void run(const Pair& p, std::uint64_t& key, std::uint64_t y_fixed, std::uint32_t count, const Cells& cells,
            double* fx, double* fy) const;
   void run_one_point(const Pair& p, std::uint64_t key, std::uint32_t count, double* fx, double* fy) const;
+  template <class View, class Next>
+  void replicas_from(const Pair& p, std::uint64_t key, std::uint32_t j, std::uint32_t count, double* fx,
+                     double* fy, View cells, Next next);
   // For n <= kListed: replica `replica`'s permutation pair, one of all m! k! by 32 bits of
   // its hash (multiply-shift: bias below m! k! / 2^32).
   void pick(std::uint32_t replica) {
@@ -233,6 +254,7 @@ private:
   std::uint64_t sample_key_ = 0; // seed_key_ + (index_ + 1) kWyIncrement
   std::uint32_t first_ = 0;      // the first sample of the replica the permutations belong to
   std::uint32_t replica_ = 0;    // first_ / n
+  RowFunction row_;              // pixel_row_points' loop for this n
 };
 
 } // namespace relray::render
