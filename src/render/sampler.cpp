@@ -53,8 +53,16 @@ inline void permutation(std::uint64_t* t, std::uint32_t l, std::uint64_t scale, 
     t[4] = ((q >> 12) & 7) * scale;
     return;
   }
+#if defined(__SSE2__)
+  // (Two entries at a time: t has room for l + 1.)
+  const __m128i step = _mm_set1_epi64x(std::int64_t(2 * scale));
+  __m128i v = _mm_set_epi64x(std::int64_t(scale), 0);
+  for (std::uint32_t i = 0; i < l; i += 2, v = _mm_add_epi64(v, step))
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(t + i), v);
+#else
   for (std::uint32_t i = 0; i < l; ++i)
     t[i] = i * scale;
+#endif
   for (std::uint32_t i = l - 1; i > 0; --i) {
     bits = bits * 6364136223846793005ull + 1442695040888963407ull;
     std::swap(t[i], t[draw(std::uint32_t(bits >> 32), i + 1)]);
@@ -69,8 +77,8 @@ PixelSampler::PixelSampler(std::uint32_t spp, std::uint32_t replicas, std::uint6
       k_(std::uint32_t((std::uint64_t(n_) + m_ - 1) / m_)), cells_(std::uint64_t(m_) * k_),
       div_(m_ > 1 ? ~std::uint64_t(0) / m_ + 1 : 0),
       x_scale_(std::ldexp(1.0 / double(cells_), -int(kJitterBits))),
-      y_scale_(std::ldexp(1.0 / double(std::max(n_, 1u)), -int(kJitterBits))), x_cells_(std::max(m_, 5u), 0),
-      y_cells_(std::max(k_, 5u), 0),
+      y_scale_(std::ldexp(1.0 / double(std::max(n_, 1u)), -int(kJitterBits))),
+      x_cells_(std::max(m_, 5u) + 1, 0), y_cells_(std::max(k_, 5u) + 1, 0),
       replica_cells_(n_ > kListed && n_ <= kRowMajor ? std::size_t(m_) * k_ : 0),
       row_(row_function(n_, cells_)) {
   if (spp == 0 || spp > std::uint64_t(scene::kMaxSpp))
@@ -94,6 +102,28 @@ void PixelSampler::start_replica(std::uint32_t s) {
   if (cells_ > 1) shuffle(replica);
 }
 
+#if defined(__SSE2__)
+namespace {
+// shuffle's layout for m = M columns: `rows` whole rows of M cells X[c] k 2^27 + Y[r] 2^27
+// with 2^52's exponent bits (to has room: rows <= k).
+template <std::uint32_t M>
+inline void lay_out_rows(std::uint64_t* to, const std::uint64_t* x, const std::uint64_t* y,
+                         std::uint32_t rows) {
+  __m128i xp[M / 2];
+  for (std::uint32_t c = 0; c < M / 2; ++c)
+    xp[c] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(x + 2 * c));
+  const std::uint64_t x_last = x[M - 1];
+  for (std::uint32_t r = 0; r < rows; ++r, to += M) {
+    const std::uint64_t yr = y[r] | kTwo52;
+    const __m128i y2 = _mm_set1_epi64x(std::int64_t(yr));
+    for (std::uint32_t c = 0; c < M / 2; ++c)
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(to + 2 * c), _mm_add_epi64(xp[c], y2));
+    if constexpr (M % 2 == 1) to[M - 1] = x_last + yr;
+  }
+}
+} // namespace
+#endif
+
 void PixelSampler::shuffle(std::uint32_t replica) {
   if (n_ <= kListed) return pick(replica);
   replica_ = replica;
@@ -111,15 +141,19 @@ void PixelSampler::shuffle(std::uint32_t replica) {
   const std::uint64_t* y = y_cells_.data();
   const std::uint32_t m = m_, full_rows = n_ / m, last = n_ - full_rows * m, rows = full_rows + (last != 0);
 #if defined(__SSE2__)
-  if (m == 4) { // (n = 17 to 24: whole rows of two pairs, the last row's extra cells unused)
-    const __m128i x01 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(x)),
-                  x23 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(x + 2));
-    for (std::uint32_t r = 0; r < rows; ++r, to += 4) {
-      const __m128i y2 = _mm_set1_epi64x(std::int64_t(y[r] | kTwo52));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(to), _mm_add_epi64(x01, y2));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(to + 2), _mm_add_epi64(x23, y2));
-    }
-    return;
+  switch (m) { // (n = 17 to 80: whole rows, x's pairs in registers; the last row's extra cells unused)
+  case 4:
+    return lay_out_rows<4>(to, x, y, rows);
+  case 5:
+    return lay_out_rows<5>(to, x, y, rows);
+  case 6:
+    return lay_out_rows<6>(to, x, y, rows);
+  case 7:
+    return lay_out_rows<7>(to, x, y, rows);
+  case 8:
+    return lay_out_rows<8>(to, x, y, rows);
+  default:
+    break;
   }
 #endif
   for (std::uint32_t r = 0; r < rows; ++r, ++y, to += m) {
@@ -171,6 +205,7 @@ inline void PixelSampler::run(const Pair& p, std::uint64_t& key, std::uint64_t y
                 two_strata = _mm_set1_epi64x(std::int64_t(2 * kStratum));
   __m128i y_pair =
       _mm_set_epi64x(std::int64_t((y_fixed + kStratum) | kTwo52), std::int64_t(y_fixed | kTwo52));
+#pragma GCC unroll 2
   for (; i + 2 <= count; i += 2) {
     const std::uint64_t h0 = wymix(key), h1 = wymix(key + kWyIncrement);
     key += 2 * kWyIncrement;

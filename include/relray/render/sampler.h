@@ -238,12 +238,13 @@ private:
   static constexpr std::uint32_t kRowMajor = 4096;
 
   std::uint64_t seed_key_, table_key_, width_;
-  std::uint32_t replicas_, n_, m_, k_;           // replicas, points per replica, columns, rows
-  std::uint64_t cells_;                          // m k
-  std::uint64_t div_;                            // floor(2^64 / m) + 1: j / m = (div_ j) >> 64 (Lemire 2019)
-  double x_scale_, y_scale_;                     // 2^-27 / (m k), 2^-27 / n
-  std::vector<std::uint64_t> x_cells_, y_cells_; // X[c] k 2^27, Y[r] 2^27 of the current replica (at least 5)
-  std::vector<std::uint64_t> replica_cells_;     // for n <= kRowMajor: X[c] k 2^27 + Y[r] 2^27 + 2^52's bits
+  std::uint32_t replicas_, n_, m_, k_; // replicas, points per replica, columns, rows
+  std::uint64_t cells_;                // m k
+  std::uint64_t div_;                  // floor(2^64 / m) + 1: j / m = (div_ j) >> 64 (Lemire 2019)
+  double x_scale_, y_scale_;           // 2^-27 / (m k), 2^-27 / n
+  std::vector<std::uint64_t> x_cells_,
+      y_cells_; // X[c] k 2^27, Y[r] 2^27 of the current replica (at least 5, and one spare)
+  std::vector<std::uint64_t> replica_cells_; // for n <= kRowMajor: X[c] k 2^27 + Y[r] 2^27 + 2^52's bits
   // For n <= kListed: every permutation pair's x cells (X[j % m] k + Y[j / m]) 2^27, n a
   // pair (below 2^32: at most 19 2^27).
   std::vector<std::uint32_t> listed_;
