@@ -68,9 +68,12 @@ std::uint32_t replica_count(std::uint32_t spp, std::uint32_t requested);
 // permutation pair is one of all m! k!, listed once per sampler, so its set-up is one
 // hash, and up to 4096 points a replica's cells are laid out in sample order when it is
 // drawn. film_points takes batches of 8 or more two points at a time (SSE2), fewer or
-// replicas of 2 or 3 points inline one at a time (whole replicas unrolled): 24 to 41
-// instructions a point, 43 to 61 for pixels of 2 to 7 points in one replica
-// (tools/sampler-instructions.sh, GCC 12).
+// replicas of 2 or 3 points inline one at a time (whole replicas unrolled). The render
+// loops take a tile row's whole pixels that fit in a batch by one pixel_row_points call (a
+// pixel's set-up a few additions; replicas of up to 16 points unrolled with their pick)
+// and only the pixels a batch splits by start_pixel and film_points: at most 40
+// instructions a point at any spp and replica count (tools/sampler-instructions.sh,
+// GCC 12; table in docs/architecture.md).
 // One per thread (copy it): the render loops take every sample from it.
 class PixelSampler {
 public:
