@@ -80,7 +80,7 @@ PixelSampler::PixelSampler(std::uint32_t spp, std::uint32_t replicas, std::uint6
       y_scale_(std::ldexp(1.0 / double(std::max(n_, 1u)), -int(kJitterBits))),
       x_cells_(std::max(m_, 5u) + 1, 0), y_cells_(std::max(k_, 5u) + 1, 0),
       replica_cells_(n_ > kListed && n_ <= kRowMajor ? std::size_t(m_) * k_ : 0),
-      row_(row_function(n_, cells_)) {
+      row_(row_function(n_, m_, cells_)) {
   if (spp == 0 || spp > std::uint64_t(scene::kMaxSpp))
     throw std::invalid_argument("PixelSampler: spp " + std::to_string(spp) + " is not in [1, 2^24]");
   if (n_ > kListed || cells_ == 1) return;
@@ -445,6 +445,71 @@ void PixelSampler::row_laid_out(PixelSampler& ps, int x, int y, std::uint32_t pi
   ps.first_ = kNoReplica; // (no pixel's replica: start_pixel comes next)
 }
 
+#if defined(__SSE2__)
+// Replicas of m = 4 columns (n = 17 to 24 points): shuffle's two permutations, the same
+// draws (permutation()), into locals, and each grid row's four points as two pairs with
+// the row's cells X[c] k 2^27 + Y[r] 2^27 in registers: the points run() gives from
+// shuffle's laid-out cells, without laying them out.
+void PixelSampler::row_four_columns(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx,
+                                    double* fy) {
+  const std::uint32_t n = ps.n_, k = ps.k_, replicas = ps.replicas_, full_rows = n / 4, rest = n % 4;
+  const std::uint64_t column_scale = std::uint64_t(k) << kJitterBits;
+  const std::uint64_t first = ((std::uint64_t(y) * ps.width_ + std::uint64_t(x)) << kSampleBits) + 1;
+  std::uint64_t key = ps.seed_key_ + first * kWyIncrement, table = ps.table_key_ + first * kWyIncrement;
+  const double xs1 = ps.x_scale_, ys1 = ps.y_scale_, y1 = double(y);
+  const __m128d xs = _mm_set1_pd(xs1), ys = _mm_set1_pd(ys1), y0 = _mm_set1_pd(y1), one = _mm_set1_pd(1.0);
+  const __m128i mask = _mm_set1_epi64x(std::int64_t(kJitterMask)),
+                two52 = _mm_set1_epi64x(std::int64_t(kTwo52)),
+                two_strata = _mm_set1_epi64x(std::int64_t(2 * kStratum));
+  __m128d x0 = _mm_set1_pd(double(x));
+  // Two points j and j + 1 in cells `cells` (with 2^52's bits), y strata y_pair.
+  const auto two = [&](std::uint64_t k0, __m128i cells, __m128i y_pair, double* to_x, double* to_y) {
+    const std::uint64_t h0 = wymix(k0), h1 = wymix(k0 + kWyIncrement);
+    const __m128i h = _mm_set_epi64x(std::int64_t(h1), std::int64_t(h0));
+    put_two(_mm_or_si128(cells, _mm_srli_epi64(h, 64 - kJitterBits)),
+            _mm_or_si128(_mm_and_si128(h, mask), y_pair), x0, y0, xs, ys, to_x, to_y);
+  };
+  for (std::uint32_t q = 0; q < pixels;
+       ++q, key += kPixelStep, table += kPixelStep, x0 = _mm_add_pd(x0, one)) {
+    std::uint64_t k0 = key, t = table;
+    for (std::uint32_t r = 0; r < replicas; ++r, t += kWyIncrement) {
+      std::uint64_t xc[6], yc[8]; // (permutation writes max(l, 5) + 1 entries at most)
+      const std::uint64_t bits = wymix(t);
+      permutation(xc, 4, column_scale, bits);
+      permutation(yc, k, kStratum, wymix(bits));
+      const __m128i x01 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(xc)),
+                    x23 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(xc + 2));
+      __m128i y_pair = _mm_set_epi64x(std::int64_t(kStratum | kTwo52), std::int64_t(kTwo52));
+      for (std::uint32_t row = 0; row < full_rows; ++row, k0 += 4 * kWyIncrement, fx += 4, fy += 4) {
+        const __m128i y2 = _mm_or_si128(_mm_set1_epi64x(std::int64_t(yc[row])), two52);
+        two(k0, _mm_add_epi64(x01, y2), y_pair, fx, fy);
+        y_pair = _mm_add_epi64(y_pair, two_strata);
+        two(k0 + 2 * kWyIncrement, _mm_add_epi64(x23, y2), y_pair, fx + 2, fy + 2);
+        y_pair = _mm_add_epi64(y_pair, two_strata);
+      }
+      if (rest == 0) continue;
+      // The last row's 1 to 3 points: a pair, then one point as run() takes an odd last.
+      const std::uint64_t yr = yc[full_rows];
+      std::uint32_t c = 0;
+      if (rest >= 2) {
+        two(k0, _mm_add_epi64(x01, _mm_or_si128(_mm_set1_epi64x(std::int64_t(yr)), two52)), y_pair, fx, fy);
+        c = 2;
+      }
+      if (c < rest) {
+        const std::uint64_t h = wymix(k0 + c * kWyIncrement);
+        const std::uint64_t ix = (xc[c] + yr) | (h >> (64 - kJitterBits));
+        const std::uint64_t iy = ((std::uint64_t(4 * full_rows + c)) << kJitterBits) | (h & kJitterMask);
+        fx[c] = _mm_cvtsd_f64(x0) + double(std::int64_t(ix)) * xs1;
+        fy[c] = y1 + double(std::int64_t(iy)) * ys1;
+      }
+      k0 += rest * kWyIncrement;
+      fx += rest;
+      fy += rest;
+    }
+  }
+}
+#endif
+
 // Any other pixel: start_pixel and film_points each.
 void PixelSampler::row_any(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy) {
   const std::uint32_t spp = ps.spp();
@@ -454,7 +519,8 @@ void PixelSampler::row_any(PixelSampler& ps, int x, int y, std::uint32_t pixels,
   }
 }
 
-PixelSampler::RowFunction PixelSampler::row_function(std::uint32_t n, std::uint64_t cells) {
+PixelSampler::RowFunction PixelSampler::row_function(std::uint32_t n, std::uint32_t columns,
+                                                     std::uint64_t cells) {
 #if defined(__SSE2__)
   if (cells == 1) return row_one_point;
   // (n = 2 to kListed = 16.)
@@ -464,9 +530,11 @@ PixelSampler::RowFunction PixelSampler::row_function(std::uint32_t n, std::uint6
       row_listed<12>, row_listed<13>, row_listed<14>, row_listed<15>, row_listed<16>};
   static_assert(std::size(listed) == kListed + 1);
   if (n <= kListed) return listed[n];
+  if (columns == 4) return row_four_columns; // (n = 17 to 24)
   if (n <= kRowMajor) return row_laid_out;
 #else
   (void)n;
+  (void)columns;
   (void)cells;
 #endif
   return row_any;

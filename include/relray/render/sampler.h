@@ -172,9 +172,10 @@ private:
   template <std::uint32_t N>
   static void row_listed(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
   static void row_one_point(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
+  static void row_four_columns(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
   static void row_laid_out(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
   static void row_any(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
-  static RowFunction row_function(std::uint32_t n, std::uint64_t cells);
+  static RowFunction row_function(std::uint32_t n, std::uint32_t columns, std::uint64_t cells);
   static constexpr std::uint64_t kJitterMask = (std::uint64_t(1) << kJitterBits) - 1;
   static constexpr std::uint64_t kStratum = std::uint64_t(1) << kJitterBits; // one y stratum, fixed point
   // The point of x cell bits `cell` ((X[c] k + Y[r]) 2^27) and y stratum j with jitter hash
