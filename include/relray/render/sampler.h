@@ -70,10 +70,10 @@ std::uint32_t replica_count(std::uint32_t spp, std::uint32_t requested);
 // drawn. film_points takes batches of 8 or more two points at a time (SSE2), fewer or
 // replicas of 2 or 3 points inline one at a time (whole replicas unrolled). The render
 // loops take a tile row's whole pixels that fit in a batch by one pixel_row_points call (a
-// pixel's set-up a few additions; replicas of up to 16 points unrolled with their pick)
-// and only the pixels a batch splits by start_pixel and film_points: at most 40
-// instructions a point at any spp and replica count (tools/sampler-instructions.sh,
-// GCC 12; table in docs/architecture.md).
+// pixel's set-up a few additions; replicas of up to 16 points unrolled with their pick, of
+// 17 to 24 points a grid row at a time from cells in registers) and only the pixels a
+// batch splits by start_pixel and film_points: at most 40 instructions a point at any spp
+// and replica count (tools/sampler-instructions.sh, GCC 12; docs/architecture.md).
 // One per thread (copy it): the render loops take every sample from it.
 class PixelSampler {
 public:
