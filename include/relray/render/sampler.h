@@ -68,9 +68,12 @@ std::uint32_t replica_count(std::uint32_t spp, std::uint32_t requested);
 // permutation pair is one of all m! k!, listed once per sampler, so its set-up is one
 // hash, and up to 4096 points a replica's cells are laid out in sample order when it is
 // drawn. film_points takes batches of 8 or more two points at a time (SSE2), fewer or
-// replicas of 2 or 3 points inline one at a time (whole replicas unrolled): 24 to 41
-// instructions a point, 43 to 61 for pixels of 2 to 7 points in one replica
-// (tools/sampler-instructions.sh, GCC 12).
+// replicas of 2 or 3 points inline one at a time (whole replicas unrolled). The render
+// loops take a tile row's whole pixels that fit in a batch by one pixel_row_points call (a
+// pixel's set-up a few additions; replicas of up to 16 points unrolled with their pick, of
+// 17 to 24 points a grid row at a time from cells in registers) and only the pixels a
+// batch splits by start_pixel and film_points: at most 40 instructions a point at any spp
+// and replica count (tools/sampler-instructions.sh, GCC 12; docs/architecture.md).
 // One per thread (copy it): the render loops take every sample from it.
 class PixelSampler {
 public:
@@ -82,18 +85,25 @@ public:
   std::uint32_t replicas() const { return replicas_; }
   std::uint32_t replica_size() const { return n_; } // film points per replica
 
-  // Makes (x, y) the pixel whose samples film_point gives.
+  // Makes (x, y) the pixel whose samples film_point gives. (Its first replica's
+  // permutations are drawn when one of its samples is first asked for: first_ names no
+  // replica, so j = s - first_ >= n.)
   void start_pixel(int x, int y) {
     x_ = double(x);
     y_ = double(y);
     index_ = (std::uint64_t(y) * width_ + std::uint64_t(x)) << kSampleBits;
     sample_key_ = seed_key_ + (index_ + 1) * kWyIncrement;
-    first_ = 0;
-    if (cells_ == 1) return;
-    if (n_ <= kListed)
-      pick(0);
-    else
-      shuffle(0);
+    first_ = kNoReplica;
+  }
+  // Every film point of the `pixels` pixels (x, y), (x + 1, y), ...: start_pixel(x + q, y)
+  // and film_points(0, spp(), fx + q spp(), fy + q spp()) for each q < pixels, bit for
+  // bit (the render loops' whole pixels of a tile row). One call for them all, so that a
+  // pixel's set-up is a few additions to keys in registers (the next pixel's keys are
+  // 2^24 kWyIncrement on) and, for replicas of up to 16 points, a replica's points are
+  // unrolled with its permutation pick (sampler.cpp). Afterwards call start_pixel before
+  // film_point or film_points.
+  void pixel_row_points(int x, int y, std::uint32_t pixels, double* fx, double* fy) {
+    row_(*this, x, y, pixels, fx, fy);
   }
   // Sample s of the pixel: a film point in [x, x + 1) x [y, y + 1). Any s < spp in any
   // order (the same point whatever was asked before).
@@ -154,6 +164,18 @@ public:
 
 private:
   static constexpr unsigned kSampleBits = 24, kJitterBits = 27;
+  // first_ before a pixel's first replica is drawn: s - kNoReplica >= 2^31 > n for s < 2^24.
+  static constexpr std::uint32_t kNoReplica = std::uint32_t(1) << 31;
+  // pixel_row_points' loops (sampler.cpp): replicas of N listed points, one-point replicas,
+  // and any other pixel (start_pixel and film_points each).
+  using RowFunction = void (*)(PixelSampler&, int, int, std::uint32_t, double*, double*);
+  template <std::uint32_t N>
+  static void row_listed(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
+  static void row_one_point(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
+  static void row_four_columns(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
+  static void row_laid_out(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
+  static void row_any(PixelSampler& ps, int x, int y, std::uint32_t pixels, double* fx, double* fy);
+  static RowFunction row_function(std::uint32_t n, std::uint32_t columns, std::uint64_t cells);
   static constexpr std::uint64_t kJitterMask = (std::uint64_t(1) << kJitterBits) - 1;
   static constexpr std::uint64_t kStratum = std::uint64_t(1) << kJitterBits; // one y stratum, fixed point
   // The point of x cell bits `cell` ((X[c] k + Y[r]) 2^27) and y stratum j with jitter hash
@@ -200,6 +222,9 @@ private:
   void run(const Pair& p, std::uint64_t& key, std::uint64_t y_fixed, std::uint32_t count, const Cells& cells,
            double* fx, double* fy) const;
   void run_one_point(const Pair& p, std::uint64_t key, std::uint32_t count, double* fx, double* fy) const;
+  template <class View, class Next>
+  void replicas_from(const Pair& p, std::uint64_t key, std::uint32_t j, std::uint32_t count, double* fx,
+                     double* fy, View cells, Next next);
   // For n <= kListed: replica `replica`'s permutation pair, one of all m! k! by 32 bits of
   // its hash (multiply-shift: bias below m! k! / 2^32).
   void pick(std::uint32_t replica) {
@@ -217,12 +242,13 @@ private:
   static constexpr std::uint32_t kRowMajor = 4096;
 
   std::uint64_t seed_key_, table_key_, width_;
-  std::uint32_t replicas_, n_, m_, k_;           // replicas, points per replica, columns, rows
-  std::uint64_t cells_;                          // m k
-  std::uint64_t div_;                            // floor(2^64 / m) + 1: j / m = (div_ j) >> 64 (Lemire 2019)
-  double x_scale_, y_scale_;                     // 2^-27 / (m k), 2^-27 / n
-  std::vector<std::uint64_t> x_cells_, y_cells_; // X[c] k 2^27, Y[r] 2^27 of the current replica (at least 5)
-  std::vector<std::uint64_t> replica_cells_;     // for n <= kRowMajor: X[c] k 2^27 + Y[r] 2^27 + 2^52's bits
+  std::uint32_t replicas_, n_, m_, k_; // replicas, points per replica, columns, rows
+  std::uint64_t cells_;                // m k
+  std::uint64_t div_;                  // floor(2^64 / m) + 1: j / m = (div_ j) >> 64 (Lemire 2019)
+  double x_scale_, y_scale_;           // 2^-27 / (m k), 2^-27 / n
+  std::vector<std::uint64_t> x_cells_,
+      y_cells_; // X[c] k 2^27, Y[r] 2^27 of the current replica (at least 5, and one spare)
+  std::vector<std::uint64_t> replica_cells_; // for n <= kRowMajor: X[c] k 2^27 + Y[r] 2^27 + 2^52's bits
   // For n <= kListed: every permutation pair's x cells (X[j % m] k + Y[j / m]) 2^27, n a
   // pair (below 2^32: at most 19 2^27).
   std::vector<std::uint32_t> listed_;
@@ -233,6 +259,7 @@ private:
   std::uint64_t sample_key_ = 0; // seed_key_ + (index_ + 1) kWyIncrement
   std::uint32_t first_ = 0;      // the first sample of the replica the permutations belong to
   std::uint32_t replica_ = 0;    // first_ / n
+  RowFunction row_;              // pixel_row_points' loop for this n
 };
 
 } // namespace relray::render
