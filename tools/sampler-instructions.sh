@@ -14,6 +14,7 @@
 #   SAMPLES: about how many samples per measurement (default 1048576).
 #   SPPS (environment): the spp values measured (default the list below), e.g.
 #   SPPS="$(seq -s' ' 1 20)" tools/sampler-instructions.sh . 262144
+#   REPLICAS (environment): the render.replicas values measured (default "1 4").
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 root=${1:-$here}
@@ -24,7 +25,7 @@ ${CXX:-g++} -std=c++20 -O3 -DNDEBUG -I"$root/include" "$here/tools/sampler_instr
   "$root/src/render/sampler.cpp" -o "$work/sampler_instructions"
 printf '%-6s %-9s %-5s %-9s %-9s %-9s %s\n' spp replicas K samples total harness sampler
 for spp in ${SPPS:-1 2 3 4 5 6 7 8 12 16 17 24 34 48 64 100 128 256 1000 1024 4096}; do
-  for replicas in 1 4; do
+  for replicas in ${REPLICAS:-1 4}; do
     measure() { # Ir of take_all, args as the driver's
       valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" --toggle-collect='*take_all*' \
         "$work/sampler_instructions" "$@" >"$work/stdout" 2>/dev/null
