@@ -155,6 +155,12 @@ set_target_properties(relray_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBI
 add_library(relray_engine INTERFACE)
 target_link_libraries(relray_engine INTERFACE relray_io)
 
+# The Planck batch's SIMD loops (spectral/planck_table_batch.cpp) select on comparisons
+# (util/simd_math.h's special cases), which GCC will not if-convert into SIMD lanes while
+# comparisons may trap. relray never reads the floating-point exception flags, and the flag
+# changes no result (IEEE operations, rounding and NaN/inf are as before).
+set_source_files_properties(src/spectral/planck_table_batch.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+
 # The command line: its subcommands as a library (the benchmarks run the real frame-sequence
 # code) and main.cpp as the executable.
 file(GLOB _cli_src CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp")

@@ -139,6 +139,47 @@ glm::dvec3 recompute_in_logs(const Integrator& integrator, const PreparedScene& 
   return overflowed_sample(observe_terms_log(scene, integrator.shade(ray, again), D));
 }
 
+// The requests b.req_term[r] at b.req_d[r], observed by term: gathered per term (counting
+// sort by first appearance), one SpectralSensor batch call per term (the Planck table's in
+// SIMD lanes), each request's result at b.group_xyz[b.req_slot[r]]. The same bits as
+// observing each request on its own (SpectralSensor::observe's batch form).
+void observe_batch(const SpectralSensor& sensor, BatchScratch& b) {
+  const size_t nr = b.req_term.size();
+  b.groups.clear();
+  b.req_slot.resize(nr);
+  // Group of each request (held in req_slot for now): a batch meets few terms (its
+  // materials x lights), found by a linear search from the last one met.
+  size_t last = 0;
+  for (size_t r = 0; r < nr; ++r) {
+    const RadianceTerm* t = b.req_term[r];
+    if (last >= b.groups.size() || b.groups[last] != t) {
+      last = size_t(std::find(b.groups.begin(), b.groups.end(), t) - b.groups.begin());
+      if (last == b.groups.size()) b.groups.push_back(t);
+    }
+    b.req_slot[r] = std::uint32_t(last);
+  }
+  const size_t ng = b.groups.size();
+  b.group_start.assign(ng + 1, 0);
+  for (size_t r = 0; r < nr; ++r)
+    ++b.group_start[b.req_slot[r] + 1];
+  for (size_t g = 0; g < ng; ++g)
+    b.group_start[g + 1] += b.group_start[g];
+  b.group_d.resize(nr);
+  b.group_xyz.resize(nr);
+  for (size_t r = 0; r < nr; ++r) { // group_start[g] advances past g's filled slots here
+    const std::uint32_t slot = b.group_start[b.req_slot[r]]++;
+    b.group_d[slot] = b.req_d[r];
+    b.req_slot[r] = slot;
+  }
+  size_t begin = 0; // group g now spans [group_start[g - 1], group_start[g]) (0 for g = 0)
+  for (size_t g = 0; g < ng; ++g) {
+    const size_t end = b.group_start[g];
+    sensor.observe(*b.groups[g], std::span<const double>(b.group_d.data() + begin, end - begin),
+                   std::span<glm::dvec3>(b.group_xyz.data() + begin, end - begin));
+    begin = end;
+  }
+}
+
 } // namespace
 
 glm::dvec3 observe_terms_log(const PreparedScene& scene, const ShadedRay& shaded, double D) {
@@ -205,9 +246,11 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
   for (std::vector<glm::dvec3>& o : b.shadow)
     o.clear();
   b.lit.clear();
-  // shade_hit per ray, as visit_terms: the terms that count as they are summed at once (the
-  // emission before the lights, the order visit_terms sums them in), the lit lights kept
-  // (their shadow rays traced together below, then summed in the same order).
+  b.first.clear();
+  // shade_hit per ray, as visit_terms: the terms that count as they are (the emission before
+  // the lights, the order visit_terms sums them in) and the lit lights kept (their shadow
+  // rays traced together below), then all observed by term (observe_batch) and summed in
+  // that order.
   for (size_t i = 0; i < n; ++i) {
     xyz[i] = glm::dvec3(0.0);
     shade_hit(
@@ -215,10 +258,10 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
         [&](const RadianceTerm& t, double weight, bool alone, const spectral::SigmoidPolynomial* rho) {
           // (The sample's first term, so assigned; weight 1 alone: 1 * x is x, bit for bit.)
           ++c.spectral;
-          if (alone)
-            xyz[i] = sensor.observe(t, D[i]);
+          if (rho)
+            xyz[i] = weight * sensor.observe_reflected(t, *rho, D[i]);
           else
-            xyz[i] = weight * (rho ? sensor.observe_reflected(t, *rho, D[i]) : sensor.observe(t, D[i]));
+            b.first.push_back({std::uint32_t(i), alone, &t, weight});
         },
         [&](size_t l, const RadianceTerm& t, double cos_theta, const spectral::SigmoidPolynomial* rho,
             const glm::dvec3& from) {
@@ -243,12 +286,31 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
     scene_.geometry().occluded(shading.lights[l].to_light, b.shadow[l],
                                std::span<char>(b.blocked[l].data(), b.blocked[l].size()));
   }
+  // The observations of the first terms, then of the unblocked lit terms (request r of the
+  // first's is r, of lit k the next in lit order), by term.
+  b.req_term.clear();
+  b.req_d.clear();
+  for (const BatchScratch::First& f : b.first) {
+    b.req_term.push_back(f.term);
+    b.req_d.push_back(D[f.sample]);
+  }
+  for (const BatchScratch::Lit& l : b.lit)
+    if (!l.textured && !b.blocked[l.light][l.ray]) {
+      b.req_term.push_back(l.term);
+      b.req_d.push_back(D[l.sample]);
+    }
+  observe_batch(sensor, b);
+  size_t r = 0;
+  for (const BatchScratch::First& f : b.first) {
+    const glm::dvec3& v = b.group_xyz[b.req_slot[r++]];
+    xyz[f.sample] = f.alone ? v : f.weight * v;
+  }
   for (size_t k = 0; k < b.lit.size(); ++k) {
     if (b.blocked[b.lit[k].light][b.lit[k].ray]) continue;
     const BatchScratch::Lit& l = b.lit[k];
     ++c.spectral;
     xyz[l.sample] += l.weight * (l.textured ? sensor.observe_reflected(*l.term, l.rho, D[l.sample])
-                                            : sensor.observe(*l.term, D[l.sample]));
+                                            : b.group_xyz[b.req_slot[r++]]);
   }
   for (size_t i = 0; i < n; ++i)
     if (!finite(xyz[i]))

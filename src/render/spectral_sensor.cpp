@@ -175,6 +175,13 @@ glm::dvec3 SpectralSensor::observe(const RadianceTerm& t, double D) const {
   return t.line_scale * spectral::observed_xyz(t.lines, t.modulation.get(), D, effects_, cmf_);
 }
 
+void SpectralSensor::observe(const RadianceTerm& t, std::span<const double> D,
+                             std::span<glm::dvec3> out) const {
+  if (t.observation) return t.observation->xyz_batch(D, out);
+  for (size_t i = 0; i < D.size(); ++i)
+    out[i] = observe(t, D[i]);
+}
+
 glm::dvec3 SpectralSensor::observe_log(const RadianceTerm& t, double D) const {
   if (t.observation) return t.observation->log_xyz(D);
   if (t.smooth) return spectral::observed_log_xyz(*t.smooth, D, effects_, quadrature());

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <span>
 #include <vector>
 
 namespace relray::spectral {
@@ -134,10 +135,7 @@ class PlanckTableObservation final : public Observation {
 public:
   // The quadrature's whole table, shared by its Planck terms.
   PlanckTableObservation(const PlanckSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx)
-      : table_(q.planck_table()), doppler_(fx.doppler), log_s_(s.log_scale()),
-        log_t_(std::log(s.temperature())), inv_t_(1.0 / s.temperature()) {
-    power_ = fx.radiance_exponent() + (fx.doppler ? 5 : 0); // q = 5 (Effects::radiance_exponent)
-  }
+      : table_(q.planck_table()), light_(light(s, fx)) {}
   // The part of the table over T' = T / D for D in [d_lo, d_hi] only (T alone without the
   // Doppler switch): a few dozen nodes for a sequence job instead of the whole T' range.
   PlanckTableObservation(const PlanckSpectrum& s, const SpectralQuadrature& q, const relativity::Effects& fx,
@@ -145,42 +143,45 @@ public:
       : table_(q.planck_table_part(std::log(s.temperature()) - (fx.doppler ? std::log(d_hi) : 0.0),
                                    std::log(s.temperature()) - (fx.doppler ? std::log(d_lo) : 0.0),
                                    own_bound)),
-        doppler_(fx.doppler), log_s_(s.log_scale()), log_t_(std::log(s.temperature())),
-        inv_t_(1.0 / s.temperature()) {
-    power_ = fx.radiance_exponent() + (fx.doppler ? 5 : 0); // q = 5 (Effects::radiance_exponent)
-  }
+        light_(light(s, fx)) {}
+  // One sample through the batch (the same bits as a sample of a batch: every path that
+  // observes this term agrees).
   glm::dvec3 xyz(double D) const override {
-    const glm::dvec3 l = log_xyz(D);
-    return glm::dvec3(std::exp(l.x), std::exp(l.y), std::exp(l.z));
+    glm::dvec3 v;
+    table_.observed_xyz(light_, std::span<const double>(&D, 1), std::span<glm::dvec3>(&v, 1));
+    return v;
+  }
+  void xyz_batch(std::span<const double> D, std::span<glm::dvec3> out) const override {
+    table_.observed_xyz(light_, D, out);
   }
   glm::dvec3 log_xyz(double D) const override {
-    const double ld = D == 1.0 ? 0.0 : std::log(D);
-    double lt = log_t_, inv = inv_t_;
-    if (doppler_ && D != 1.0) {
-      lt = log_t_ - ld;
-      inv = inv_t_ * D; // 1 / T' = D / T
-      if (!std::isfinite(inv) || inv < std::numeric_limits<double>::min()) inv = std::exp(-lt);
-    }
-    const glm::dvec3 lf = table_.log_xyz(lt, inv);
-    const double lp = log_s_ + (power_ == 0 ? 0.0 : double(power_) * ld);
-    return lf + lp;
+    return table_.observed_log_xyz(light_, D, D == 1.0 ? 0.0 : std::log(D));
   }
   std::string method() const override { return "planck table F(T/D)"; }
   // The table's bound, plus the rounding of ln s + ln F: where the product is an ordinary
   // number the two are of one size, |ln s| (e^17340 for a 1 K light at 1000 lux), each
   // rounded to a few ulps of it, so exp of their sum is off by ~eps |ln s| relative:
   // 3e-11 at 1 K, 3e-5 at 1e-6 K, where a light that cold is no longer rendered within
-  // the tolerance (and its bound says so).
+  // the tolerance (and its bound says so). Plus the batch's own rounding (its exp and log:
+  // PlanckTable::batch_rounding_bound).
   double error_bound() const override {
-    return table_.relative_error_bound() + kLogRounding * std::abs(log_s_);
+    return table_.relative_error_bound() + kLogRounding * std::abs(light_.log_s) +
+           table_.batch_rounding_bound(light_.power);
   }
 
 private:
+  static PlanckTable::Light light(const PlanckSpectrum& s, const relativity::Effects& fx) {
+    PlanckTable::Light l;
+    l.log_s = s.log_scale();
+    l.log_t = std::log(s.temperature());
+    l.inv_t = 1.0 / s.temperature();
+    l.doppler = fx.doppler;
+    l.power = fx.radiance_exponent() + (fx.doppler ? 5 : 0); // q = 5 (Effects::radiance_exponent)
+    return l;
+  }
   static constexpr double kLogRounding = 8.0 * std::numeric_limits<double>::epsilon();
   const PlanckTable& table_;
-  bool doppler_;
-  int power_ = 0;
-  double log_s_, log_t_, inv_t_;
+  PlanckTable::Light light_;
 };
 
 // L = s lambda^-q (Rayleigh-Jeans: q = 4) or a constant (q = 0): every switch setting
@@ -209,6 +210,11 @@ private:
 };
 
 } // namespace
+
+void Observation::xyz_batch(std::span<const double> D, std::span<glm::dvec3> out) const {
+  for (size_t i = 0; i < D.size(); ++i)
+    out[i] = xyz(D[i]);
+}
 
 glm::dvec3 Observation::log_xyz(double D) const {
   const glm::dvec3 v = xyz(D);

@@ -90,8 +90,10 @@ double PlanckTable::build(size_t ia, size_t ib) {
     if (cp.zero) continue;
     cp.g.assign(t_.size(), 0.0);
     cp.dg.assign(t_.size(), 0.0);
-    for (size_t i = ia; i <= ib; ++i)
+    for (size_t i = ia; i <= ib; ++i) {
       exact(cp, c, t_[i], cp.g[i], cp.dg[i]);
+      max_slope_ = std::max(max_slope_, std::abs(cp.dg[i]));
+    }
   }
   double worst = 0.0;
   for (int c = 0; c < 3; ++c) {

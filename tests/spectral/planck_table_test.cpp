@@ -52,9 +52,11 @@ TEST(PlanckTable, WithinItsBoundOverTheDopplerAndTemperatureSweep) {
           const auto fast = make_observation(s, q, fx, true);
           ASSERT_EQ(fast->method().rfind("planck table", 0), 0u) << fast->method();
           // The table's bound, plus the rounding of ln s (a few ulps of |ln s|:
-          // observation.cpp, PlanckTableObservation::error_bound).
+          // observation.cpp, PlanckTableObservation::error_bound) and the batch's own
+          // exp and log (PlanckTable::batch_rounding_bound, |p'| <= 5).
           ASSERT_GE(fast->error_bound(), bound);
-          ASSERT_LE(fast->error_bound(), bound + 2e-15 * std::abs(std::log(scale)));
+          ASSERT_LE(fast->error_bound(),
+                    bound + 2e-15 * std::abs(std::log(scale)) + q.planck_table().batch_rounding_bound(5));
           for (double ld = -6.0; ld <= 6.0 + 1e-9; ld += 0.1) { // D = 1e-6 .. 1e6
             const double D = std::pow(10.0, ld);
             bool ok = true;

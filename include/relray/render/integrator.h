@@ -68,6 +68,21 @@ struct BatchScratch {
     spectral::SigmoidPolynomial rho;
   };
   std::vector<Lit> lit;
+  // The samples' first terms (emission or background, without a per-hit colour), observed
+  // with the lit terms after the shadow rays: sample, term, weight, whether it is alone.
+  struct First {
+    std::uint32_t sample;
+    bool alone;
+    const RadianceTerm* term;
+    double weight;
+  };
+  std::vector<First> first;
+  // The batch's observations grouped by term (one SpectralSensor batch call per term):
+  // per request its term's group and its place in the gathered arrays.
+  std::vector<const RadianceTerm*> req_term, groups;
+  std::vector<double> req_d, group_d;
+  std::vector<std::uint32_t> req_slot, group_start;
+  std::vector<glm::dvec3> group_xyz;
 };
 
 // ln X, ln Y, ln Z of a shaded ray's terms observed at D (each term's

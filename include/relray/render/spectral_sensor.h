@@ -15,6 +15,7 @@
 #include <glm/vec3.hpp>
 #include <map>
 #include <memory>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -69,6 +70,9 @@ public:
   // not thread-safe: it may build quadratures).
   void bind(ShadingModel& model) const;
   glm::dvec3 observe(const RadianceTerm& t, double D) const;
+  // observe(t, D[i]) into out[i] for every i, with the same bits: the term's observation
+  // over the whole batch at once (the Planck table's in SIMD lanes: spectral/planck_table.h).
+  void observe(const RadianceTerm& t, std::span<const double> D, std::span<glm::dvec3> out) const;
   // ln of observe's X, Y, Z (-inf for zero), finite where they overflow double (an
   // overflowing sample keeps its colour from these: render/integrator.cpp).
   glm::dvec3 observe_log(const RadianceTerm& t, double D) const;

@@ -26,6 +26,7 @@
 
 #include <glm/vec3.hpp>
 #include <memory>
+#include <span>
 #include <string>
 
 namespace relray::spectral {
@@ -35,6 +36,9 @@ public:
   virtual ~Observation() = default;
   // XYZ (Y in cd/m^2) seen at Doppler factor D under the effect switches.
   virtual glm::dvec3 xyz(double D) const = 0;
+  // xyz(D[i]) into out[i] for every i, with the same bits (D and out of one size). The
+  // Planck table's runs in SIMD lanes (planck_table.h); the default calls xyz per sample.
+  virtual void xyz_batch(std::span<const double> D, std::span<glm::dvec3> out) const;
   // ln X, ln Y, ln Z at D (-inf for a zero component), finite where xyz(D) overflows
   // double: what a sample beyond double keeps of its colour (render/integrator.cpp). The
   // default takes the logarithms of xyz(D); the forms that can work in logarithms do.

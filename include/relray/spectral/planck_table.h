@@ -23,9 +23,13 @@
 #pragma once
 
 #include "relray/spectral/quadrature.h"
+#include "relray/util/simd.h"
 
 #include <array>
+#include <cmath>
 #include <glm/vec3.hpp>
+#include <limits>
+#include <span>
 #include <vector>
 
 namespace relray::spectral {
@@ -52,6 +56,33 @@ public:
               bool own_bound = false);
   // ln F_c(T') for t = ln T' and inv_t = 1 / T' (-inf where the component has no weight).
   glm::dvec3 log_xyz(double log_t, double inv_t) const;
+  // A Planck light of scale s and temperature T as its observation sees it
+  // (spectral/observation.cpp): XYZ_c = s F_c(T') D^p', T' = T / D with the Doppler switch
+  // (T otherwise), p' the power of D the effect switches leave.
+  struct Light {
+    double log_s = 0.0, log_t = 0.0, inv_t = 1.0; // ln s, ln T, 1 / T
+    bool doppler = true;
+    int power = 0;
+  };
+  // ln XYZ_c = ln s + ln F_c(T') + p' ln D, given ld = ln D (-inf for a zero component):
+  // finite where XYZ overflows double.
+  glm::dvec3 observed_log_xyz(const Light& light, double D, double ld) const;
+  // XYZ at each D[i] into out[i]: exp of observed_log_xyz with ln D and the exps taken by
+  // util/simd_math.h, in SIMD lanes of the given level's compilation (every level gives the
+  // same bits; planck_table_batch.cpp). The per-sample cost of a Planck term in the render.
+  void observed_xyz(const Light& light, std::span<const double> D, std::span<glm::dvec3> out,
+                    util::SimdLevel level = util::simd_best()) const;
+  // The batch's own rounding beyond observed_log_xyz's, relative, for the power p': ln D
+  // from util/simd_math.h is within 1 ulp of glibc's, so off by at most 2 ulps of |ln D| <=
+  // 745.2 (D within double, subnormals included); that error moves ln T' (so ln G, by its
+  // slope, at most twice the largest |d ln G / dt| at the built nodes, a margin for the
+  // Hermite's slope between them) and p' ln D; exp adds 2 ulps.
+  double batch_rounding_bound(int power) const {
+    constexpr double eps = std::numeric_limits<double>::epsilon();
+    return (2.0 * max_slope_ + std::abs(double(power))) * (2.0 * 745.2 * eps) + 2.0 * eps;
+  }
+  // The largest |d ln G_c / dt| over the built nodes and components.
+  double max_slope() const { return max_slope_; }
   // The stated bound on |F_table / F_direct - 1| per component (interpolation, asymptotes
   // and the rounding of combining logarithms up to |ln F| ~ 1e3).
   double relative_error_bound() const { return bound_; }
@@ -77,7 +108,7 @@ private:
   std::vector<glm::dvec3> log_a_; // ln A_jc (-inf for zero weights)
   std::array<Component, 3> comp_;
   std::vector<double> t_;
-  double t_lo_ = 0.0, t_hi_ = 0.0, h_ = 0.0, inv_h_ = 0.0, bound_ = 0.0;
+  double t_lo_ = 0.0, t_hi_ = 0.0, h_ = 0.0, inv_h_ = 0.0, bound_ = 0.0, max_slope_ = 0.0;
   size_t built_a_ = 0, built_b_ = 0;
 };
 
