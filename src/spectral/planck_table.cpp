@@ -18,6 +18,12 @@ constexpr double kRounding = 1e-12;
 // x_max <= 9e-4 (the series' next term, x^4/720 relative, is then below 1e-15).
 constexpr double kWienResidual = 1e-15;
 constexpr double kRayleighJeansX = 9e-4;
+// The stated bound on |d ln G_c / dt| (max_slope(), which batch_rounding_bound and so every
+// Planck term's error bound use): above the largest measured at the nodes of whole tables,
+// 7.9 (16 nodes) to 8.29 (1000 nodes); one value for every table and part, so that a
+// sequence job's part table states the whole table's bound (its frames' metadata the same
+// however the sequence is split). A table measuring more states its own (tested).
+constexpr double kStatedSlope = 10.0;
 } // namespace
 
 // The nodes, weights, asymptotes and the grid t_lo_ + i h, all of which depend on the
@@ -107,6 +113,7 @@ double PlanckTable::build(size_t ia, size_t ib) {
       worst = std::max(worst, std::abs(g - hermite));
     }
   }
+  max_slope_ = std::max(kStatedSlope, max_slope_);
   // |ln error| = d gives a relative error e^d - 1 <= 1.01 d for d << 1.
   return 2.02 * worst + kWienResidual + kRounding;
 }

@@ -162,4 +162,20 @@ TEST(PlanckTableBatch, AgreesWithTheScalarPathToItsStatedRounding) {
   std::printf("batch against the scalar path: worst relative gap %.3g\n", worst);
 }
 
+// The slope bound in batch_rounding_bound is one stated value (10) for every whole table on
+// the node ladder and for every part, so that a sequence job's Planck terms state the whole
+// table's error bound (frames equal however a sequence is split): the measured slopes are
+// below it, else max_slope() would state them.
+TEST(PlanckTableBatch, TheSlopeBoundIsOneValueForEveryTableAndPart) {
+  for (int nodes : {16, 31, 61, 96, 121, 128, 191, 241, 381, 761, 1521}) {
+    const SpectralQuadrature q(f::cmf(), nodes);
+    EXPECT_EQ(q.planck_table().max_slope(), 10.0) << nodes;
+    for (double T : {2.0, 300.0, 5800.0, 1e5, 1e9}) {
+      const PlanckTable part(q, std::log(T) - 0.5, std::log(T) + 0.3);
+      EXPECT_EQ(part.max_slope(), 10.0) << nodes << " nodes, part at " << T << " K";
+      EXPECT_EQ(part.batch_rounding_bound(5), q.planck_table().batch_rounding_bound(5));
+    }
+  }
+}
+
 } // namespace

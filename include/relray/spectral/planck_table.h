@@ -75,13 +75,13 @@ public:
   // The batch's own rounding beyond observed_log_xyz's, relative, for the power p': ln D
   // from util/simd_math.h is within 1 ulp of glibc's, so off by at most 2 ulps of |ln D| <=
   // 745.2 (D within double, subnormals included); that error moves ln T' (so ln G, by its
-  // slope, at most twice the largest |d ln G / dt| at the built nodes, a margin for the
-  // Hermite's slope between them) and p' ln D; exp adds 2 ulps.
+  // slope, at most twice max_slope(): a margin for the Hermite's slope between nodes) and
+  // p' ln D; exp adds 2 ulps.
   double batch_rounding_bound(int power) const {
     constexpr double eps = std::numeric_limits<double>::epsilon();
     return (2.0 * max_slope_ + std::abs(double(power))) * (2.0 * 745.2 * eps) + 2.0 * eps;
   }
-  // The largest |d ln G_c / dt| over the built nodes and components.
+  // A bound on |d ln G_c / dt|, the same for every table and part (planck_table.cpp).
   double max_slope() const { return max_slope_; }
   // The stated bound on |F_table / F_direct - 1| per component (interpolation, asymptotes
   // and the rounding of combining logarithms up to |ln F| ~ 1e3).
