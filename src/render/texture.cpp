@@ -23,13 +23,34 @@ int wrap_index(long long i, int n, scene::TextureDesc::Wrap mode) {
   return int(((i % n) + n) % n);
 }
 
+// The wrapped indices of texels i and i + 1 (i any integer). Inside the image (the usual
+// case) neither needs wrapping: no integer division per lookup.
+struct WrappedPair {
+  int first, second;
+};
+WrappedPair wrap_pair(long long i, int n, scene::TextureDesc::Wrap mode) {
+  if (i >= 0 && i + 1 < n) return {int(i), int(i) + 1};
+  if (mode == scene::TextureDesc::Wrap::Repeat) {
+    // (i + 1) mod n from i mod n, without a second division.
+    const int a = wrap_index(i, n, mode);
+    return {a, a + 1 == n ? 0 : a + 1};
+  }
+  return {wrap_index(i, n, mode), wrap_index(i + 1, n, mode)};
+}
+
 // Texel coordinates are kept within +-2^40 texels so that floor() and the casts stay exact
 // for any finite UV (a repeat of 2^40 periods is the same texel to float precision).
 double bounded(double x) { return std::isfinite(x) ? std::clamp(x, -0x1p40, 0x1p40) : 0.0; }
 
-} // namespace
+// floor(x) for x within +-2^40 (bounded()'s range), without a library call: x truncates
+// exactly to a 64-bit integer t, and floor(x) = t - (t > x).
+double floor_bounded(double x) {
+  const long long t = (long long)x;
+  return double(t - (double(t) > x ? 1 : 0));
+}
 
-glm::dvec2 hit_uv(const geometry::Hit& hit, int set) {
+// hit_uv's body, inlined into BoundTexture::at (a call per hit otherwise).
+[[gnu::always_inline]] inline glm::dvec2 uv_at(const geometry::Hit& hit, int set) {
   const scene::MeshPrimitive* p = hit.surface;
   const std::vector<float>* uvs = p ? (set == 1 ? &p->uv1 : &p->uv0) : nullptr;
   if (!uvs || uvs->empty()) return glm::dvec2(0.0);
@@ -41,6 +62,10 @@ glm::dvec2 hit_uv(const geometry::Hit& hit, int set) {
   }
   return uv;
 }
+
+} // namespace
+
+glm::dvec2 hit_uv(const geometry::Hit& hit, int set) { return uv_at(hit, set); }
 
 glm::dvec3 hit_colour(const geometry::Hit& hit) {
   const scene::MeshPrimitive* p = hit.surface;
@@ -55,7 +80,7 @@ glm::dvec3 hit_colour(const geometry::Hit& hit) {
 }
 
 glm::dvec3 BoundTexture::at(const geometry::Hit& hit) const {
-  glm::dvec2 uv = hit_uv(hit, ref.texcoord);
+  glm::dvec2 uv = uv_at(hit, ref.texcoord);
   if (ref.transformed) {
     const double* m = ref.m;
     uv = glm::dvec2(m[0] * uv.x + m[2] * uv.y + m[4], m[1] * uv.x + m[3] * uv.y + m[5]);
@@ -72,16 +97,26 @@ glm::dvec3 HitColour::at(const geometry::Hit& hit) const {
 
 glm::dvec3 sample_bilinear(const scene::TextureDesc& t, const glm::dvec2& uv) {
   const double x = bounded(uv.x * t.width - 0.5), y = bounded(uv.y * t.height - 0.5);
-  const double fx = std::floor(x), fy = std::floor(y);
+  const double fx = floor_bounded(x), fy = floor_bounded(y);
   const double ax = x - fx, ay = y - fy;
   const long long x0 = (long long)fx, y0 = (long long)fy;
-  auto texel = [&](long long i, long long j) {
-    const std::size_t at = 3 * (std::size_t(wrap_index(j, t.height, t.wrap_t)) * std::size_t(t.width) +
-                                std::size_t(wrap_index(i, t.width, t.wrap_s)));
-    return glm::dvec3(t.rgb[at], t.rgb[at + 1], t.rgb[at + 2]);
-  };
-  return (1 - ay) * ((1 - ax) * texel(x0, y0) + ax * texel(x0 + 1, y0)) +
-         ay * ((1 - ax) * texel(x0, y0 + 1) + ax * texel(x0 + 1, y0 + 1));
+  // The two columns and rows of the 2 x 2 neighbourhood, each wrapped once.
+  const WrappedPair i = wrap_pair(x0, t.width, t.wrap_s), j = wrap_pair(y0, t.height, t.wrap_t);
+  const std::size_t w = std::size_t(t.width);
+  const float* row0 = t.rgb.data() + 3 * (std::size_t(j.first) * w);
+  const float* row1 = t.rgb.data() + 3 * (std::size_t(j.second) * w);
+  const float* t00 = row0 + 3 * std::size_t(i.first);
+  const float* t10 = row0 + 3 * std::size_t(i.second);
+  const float* t01 = row1 + 3 * std::size_t(i.first);
+  const float* t11 = row1 + 3 * std::size_t(i.second);
+  // Per component, the same products and sums in the same order as
+  // (1 - ay) ((1 - ax) t00 + ax t10) + ay ((1 - ax) t01 + ax t11) in glm's vector form.
+  const double bx = 1 - ax, by = 1 - ay;
+  glm::dvec3 out;
+  for (int c = 0; c < 3; ++c)
+    out[c] =
+        by * (bx * double(t00[c]) + ax * double(t10[c])) + ay * (bx * double(t01[c]) + ax * double(t11[c]));
+  return out;
 }
 
 } // namespace relray::render

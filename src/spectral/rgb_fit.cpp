@@ -119,12 +119,6 @@ FitData make_fit_data() {
 
 } // namespace
 
-SigmoidPolynomial to_nm(const Coefficients& c) {
-  const double w = kFitSpanNm, l0 = kFitFirstNm;
-  const double a = c[0] / (w * w), b = c[1] / w;
-  return {a, b - 2.0 * a * l0, a * l0 * l0 - b * l0 + c[2]};
-}
-
 const FitData& FitData::shared() {
   static const FitData d = make_fit_data(); // thread-safe initialisation (C++11)
   return d;

@@ -19,7 +19,12 @@ using Coefficients = std::array<double, 3>;
 inline constexpr double kFitFirstNm = 360.0, kFitSpanNm = 470.0;
 
 // Coefficients in t to coefficients in nm: x = a ((l - l0) / w)^2 + b (l - l0) / w + c.
-SigmoidPolynomial to_nm(const Coefficients& c);
+// Inline: RgbToSpectrumTable::lookup converts per hit.
+inline SigmoidPolynomial to_nm(const Coefficients& c) {
+  const double w = kFitSpanNm, l0 = kFitFirstNm;
+  const double a = c[0] / (w * w), b = c[1] / w;
+  return {a, b - 2.0 * a * l0, a * l0 * l0 - b * l0 + c[2]};
+}
 
 struct FitData {
   double first_nm = kFitFirstNm;
