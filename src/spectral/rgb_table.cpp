@@ -110,13 +110,12 @@ SigmoidPolynomial RgbToSpectrumTable::lookup(glm::dvec3 rgb) const {
   const double z = rgb[block]; // > 0: not all components are equal
   const double x = rgb[(block + 1) % 3] / z * (R - 1), y = rgb[(block + 2) % 3] / z * (R - 1);
   const int xi = std::min(int(x), R - 2), yi = std::min(int(y), R - 2);
-  // The last grid value <= z (upper_bound's answer less one), by a branchless binary search:
-  // z_[0] = 0 < z, and the steps 16 + 8 + 4 + 2 + 1 reach every index up to R - 1 = 31.
-  // (A branching search mispredicts on most of its five steps: colours vary per hit.)
-  static_assert(R == 32);
+  // The last grid value <= z (upper_bound's answer less one): the number of grid values
+  // after z_[0] = 0 < z that are <= z, counted in one pass (comparisons that run in SIMD
+  // lanes, with no chain of dependent loads or branches as in a binary search).
   int zl = 0;
-  for (int step = R / 2; step > 0; step /= 2)
-    zl = z_[std::size_t(zl + step)] <= z ? zl + step : zl;
+  for (int k = 1; k < R; ++k)
+    zl += z_[std::size_t(k)] <= z ? 1 : 0;
   const int zi = std::min(zl, R - 2);
   const double fx = x - xi, fy = y - yi, fz = (z - z_[zi]) / (z_[zi + 1] - z_[zi]);
   detail::Coefficients c{0.0, 0.0, 0.0};

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <gtest/gtest.h>
 #include <random>
 
@@ -52,8 +53,13 @@ SigmoidPolynomial reference_lookup(const RgbToSpectrumTable& table, glm::dvec3 r
 }
 
 // The sigmoid's argument at a few visible wavelengths, which is what a render uses: the
-// polynomials agree to rounding of the coefficients' size there.
+// polynomials agree to rounding of the coefficients' size there. (The reference takes the
+// same operations in the same order, so they agree bit for bit unless the cell search
+// differs: counted in `exact` and printed.)
+int exact = 0, compared = 0;
 void expect_same(const SigmoidPolynomial& got, const SigmoidPolynomial& want, const glm::dvec3& rgb) {
+  ++compared;
+  if (got.c0 == want.c0 && got.c1 == want.c1 && got.c2 == want.c2) ++exact;
   for (const double nm : {380.0, 450.0, 550.0, 650.0, 780.0}) {
     const double g = (got.c0 * nm + got.c1) * nm + got.c2, w = (want.c0 * nm + want.c1) * nm + want.c2;
     const double scale = std::abs(want.c0) * nm * nm + std::abs(want.c1) * nm + std::abs(want.c2);
@@ -86,6 +92,7 @@ TEST(RgbTableLookup, FindsTheCellOnAndBesideEveryZGridValue) {
         expect_same(table.lookup(rgb), reference_lookup(table, rgb), rgb);
       }
     }
+  std::printf("lookup: %d of %d colours bit for bit the reference's\n", exact, compared);
 }
 
 } // namespace
