@@ -169,8 +169,10 @@ namespace {
 // cancellation where S is small, and S -> 0 or 1 (not NaN) where a^2 overflows. Per node
 // the light part L'_j is interpolated once (four rows), multiplied by rho_j, and then by
 // the three weights W_cj: 8 multiplies and 7 loads per node, not 15 and 12 as with a
-// table per component.
-constexpr std::size_t kChunk = 64;
+// table per component. Chunks of 128 nodes: the usual 96 in one call (a call and its
+// set-up per hit, not two; the lanes' order is the same for any chunk size that is a
+// multiple of 4, so the same bits).
+constexpr std::size_t kChunk = 128;
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
