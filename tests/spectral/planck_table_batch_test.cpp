@@ -98,7 +98,7 @@ TEST(PlanckTableBatch, EverySimdLevelGivesTheBaselineBits) {
     std::printf("level %d: digest %016llx over %zu observations (baseline %016llx)\n", int(level),
                 (unsigned long long)ho, cs.size() * d.size(), (unsigned long long)hb);
   }
-  if (levels == 0) GTEST_SKIP() << "this CPU runs only the baseline compilation";
+  if (levels == 0) GTEST_SKIP() << "this CPU or build runs only the baseline compilation (clang builds: util/simd.cpp)";
 }
 
 // A batch of any length, split anywhere, gives each sample's own bits (the render's batch
