@@ -173,6 +173,7 @@ struct FrameContext {
     const bool centre_ray = film.needs_centre_ray();
     const std::uint32_t spp = sampler.spp();
     const CryptomatteFilm* crypto = film.cryptomatte();
+    b.scratch.keep_hits = crypto != nullptr; // (crypto_sample reads them)
     if (spp == 1 && !centre_ray && !crypto) return tile_one_sample(x0, y0, x1, y1, sampler, c, b);
     CryptoPixel ids; // with Cryptomatte: the pixel's sample ids
     const int tw = x1 - x0;

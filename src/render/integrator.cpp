@@ -234,6 +234,7 @@ glm::dvec3 Integrator::Li(const geometry::Ray& ray, double D, IntegratorCounters
 void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
                     std::span<const double> D, std::span<glm::dvec3> xyz, IntegratorCounters& c,
                     BatchScratch& b) const {
+  if (li_lean(origin, directions, D, xyz, c, b)) return;
   const SpectralSensor& sensor = scene_.sensor();
   const ShadingModel& shading = scene_.shading();
   const size_t n = directions.size();

@@ -63,25 +63,6 @@ void ObjectShading::set_checker_size(double size) {
   if (std::isfinite(inverse)) checker_inverse = inverse;
 }
 
-int ObjectShading::material_at(const glm::dvec3& p) const {
-  if (checker_material < 0) return material;
-  const glm::dvec3 q = p - origin;
-  // Parity of floor(u) + floor(v), for every double: below 2^53 in magnitude x truncates
-  // exactly to a 64-bit integer t, floor(x) = t - (t > x), and its low bit is the parity
-  // (no library floor: this runs per hit); from 2^53 on doubles are even integers, and
-  // non-finite cells (NaN fails the test too) count as even.
-  auto odd = [](double x) {
-    if (!(std::abs(x) < 0x1p53)) return false;
-    const std::int64_t t = std::int64_t(x);
-    const std::int64_t f = t - (double(t) > x ? 1 : 0);
-    return (f & 1) != 0;
-  };
-  const double qu = glm::dot(q, u), qv = glm::dot(q, v);
-  const bool a = odd(checker_inverse > 0.0 ? qu * checker_inverse : qu / checker_size);
-  const bool b = odd(checker_inverse > 0.0 ? qv * checker_inverse : qv / checker_size);
-  return a != b ? checker_material : material;
-}
-
 PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity, double job_rapidity)
     : info_{sc.file,
             sc.display_name(),

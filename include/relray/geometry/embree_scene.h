@@ -76,6 +76,19 @@ public:
   // the same hits, with what depends only on the shared origin (its rounding to float, each
   // plane's numerator, its range checks) worked out once.
   void intersect(const glm::dvec3& origin, std::span<const glm::dvec3> directions, std::span<Hit> hits) const;
+  // The batch shading's lean form of intersect(origin, directions, hits), for a scene and
+  // origin where lean_from(origin) holds: the same hits in arrays, only what the shading of
+  // such a scene reads (no glTF instances: no surface, no shading normal or smooth offset
+  // of a hit's own; traceable() leaves the origin alone). Ray i's hit: object[i] (-1 for a
+  // miss, when the other arrays' element i is not written), t[i], the point p*[i] and the
+  // unit normal n*[i], each the bits intersect() gives. No Hit structs to clear and fill.
+  struct HitArrays {
+    double *t, *px, *py, *pz, *nx, *ny, *nz;
+    int* object;
+  };
+  bool lean_from(const glm::dvec3& origin) const;
+  void intersect_lean(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
+                      const HitArrays& out) const;
   void occluded(std::span<const Ray> rays, std::span<char> blocked) const;
   // Shadow rays toward a directional light: blocked[i] = occluded(Ray{origins[i], direction})
   // (tnear 0, tfar infinite), with what depends only on the shared direction (its rounding
@@ -138,6 +151,9 @@ private:
   template <int N>
   void intersect_from(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
                       std::span<Hit> hits) const;
+  template <int N>
+  void intersect_lean_n(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
+                        const HitArrays& out) const;
   template <int N> void occluded_packets(std::span<const Ray> rays, std::span<char> blocked) const;
   template <int N>
   void occluded_along(const glm::dvec3& direction, std::span<const glm::dvec3> origins,

@@ -55,7 +55,23 @@ struct ShadedRay {
 // Per-thread buffers of Integrator::Li over many rays, kept between calls so that the
 // render loop allocates only while they grow.
 struct BatchScratch {
-  std::vector<geometry::Hit> hits; // after Li: hits[i] is ray i's first hit (the Cryptomatte AOVs read it)
+  // After Li with keep_hits: hits[i] is ray i's first hit (the Cryptomatte AOVs read it).
+  // Without, Li may take its lean path (a scene without glTF instances or per-hit colours:
+  // the hits in arrays, below) and leave `hits` as it was.
+  bool keep_hits = true;
+  std::vector<geometry::Hit> hits;
+  // The lean path's: the hits (geometry::SceneGeometry::intersect_lean), per light its lit
+  // samples (sample, cos theta, the term's id and the observation's slot; the shadow rays
+  // are `shadow` and `blocked` below), the samples whose term counts alone (an emitter or
+  // the background), and the count of each term id.
+  std::vector<double> ht, hpx, hpy, hpz, hnx, hny, hnz;
+  std::vector<int> hobject;
+  struct LightLits {
+    std::vector<std::uint32_t> sample, id, slot;
+    std::vector<double> cos;
+  };
+  std::vector<LightLits> lits;
+  std::vector<std::uint32_t> alone_sample, alone_id, alone_slot, id_start;
   // Per light: the shadow rays' origins (all along its direction) and their answers.
   std::vector<std::vector<glm::dvec3>> shadow;
   std::vector<std::vector<char>> blocked;
@@ -120,6 +136,10 @@ public:
                   std::span<geometry::Hit> hits, IntegratorCounters& c) const;
 
 private:
+  // The batch Li's lean path (integrator_lean.cpp): false, with nothing done, where it does
+  // not apply (BatchScratch::keep_hits, glTF instances, per-hit colours, a far origin).
+  bool li_lean(const glm::dvec3& origin, std::span<const glm::dvec3> directions, std::span<const double> D,
+               std::span<glm::dvec3> xyz, IntegratorCounters& c, BatchScratch& scratch) const;
   const PreparedScene& scene_;
 };
 

@@ -13,6 +13,9 @@
 #include "relray/scene/scene.h"
 #include "relray/spectral/cmf.h"
 
+#include <cmath>
+#include <cstdint>
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 #include <memory>
 #include <optional>
@@ -29,9 +32,29 @@ struct ObjectShading {
   double checker_inverse = 0.0;       // 1 / checker_size where that is exact (a power of two), else 0
   void set_checker_size(double size); // sets both
   glm::dvec3 origin{0.0}, u{1, 0, 0}, v{0, 0, 1};
-  // The material at world point p (the checker's squares: docs/scene-format.md).
+  // The material at world point p (the checker's squares: docs/scene-format.md). Inline:
+  // the render loop asks per hit.
   int material_at(const glm::dvec3& p) const;
 };
+
+inline int ObjectShading::material_at(const glm::dvec3& p) const {
+  if (checker_material < 0) return material;
+  const glm::dvec3 q = p - origin;
+  // Parity of floor(u) + floor(v), for every double: below 2^53 in magnitude x truncates
+  // exactly to a 64-bit integer t, floor(x) = t - (t > x), and its low bit is the parity
+  // (no library floor: this runs per hit); from 2^53 on doubles are even integers, and
+  // non-finite cells (NaN fails the test too) count as even.
+  auto odd = [](double x) {
+    if (!(std::abs(x) < 0x1p53)) return false;
+    const std::int64_t t = std::int64_t(x);
+    const std::int64_t f = t - (double(t) > x ? 1 : 0);
+    return (f & 1) != 0;
+  };
+  const double qu = glm::dot(q, u), qv = glm::dot(q, v);
+  const bool a = odd(checker_inverse > 0.0 ? qu * checker_inverse : qu / checker_size);
+  const bool b = odd(checker_inverse > 0.0 ? qv * checker_inverse : qv / checker_size);
+  return a != b ? checker_material : material;
+}
 
 // The scene's identity and options as they go into each frame's metadata.
 struct SceneInfo {
