@@ -23,7 +23,6 @@ constexpr double kNear = 1e12; // traceable(): origins within it are traced as t
 constexpr size_t kPlanes = 16; // intersect_from's numerators kept on the stack
 
 // As scene_geometry.cpp's: every test evaluated, no branch taken.
-bool any_of3(bool a, bool b, bool c) { return (int(a) | int(b) | int(c)) != 0; }
 bool all_of3(bool a, bool b, bool c) { return (int(a) & int(b) & int(c)) != 0; }
 
 template <int N>
@@ -31,6 +30,56 @@ void embree_intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCR
   if constexpr (N == 4) rtcIntersect4(valid, s, c, reinterpret_cast<RTCRayHit4*>(rh));
   if constexpr (N == 8) rtcIntersect8(valid, s, c, reinterpret_cast<RTCRayHit8*>(rh));
   if constexpr (N == 16) rtcIntersect16(valid, s, c, reinterpret_cast<RTCRayHit16*>(rh));
+}
+
+constexpr size_t kChunk = 64; // rays per plane pass
+
+// intersect_from's nearest plane for m rays (directions dx, dy, dz), in SIMD lanes: per
+// ray the direction rounded to float as nearest_plane() rounds it (not where a component
+// is below float's normal range), then per plane (unit normals pn[3 j..], numerators
+// num[j]) t = num / dot(normal, d), kept where it is in [0, best] (denominator 0: none):
+// best_t[i] that t (infinity for none), best_j[i] the plane (-1 for none). The same
+// operations as the per-ray loop, the selects branch-free. Compiled for x86-64's baseline
+// and AVX2, chosen at load time (no FMA in either: the same bits).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void nearest_planes(size_t m, size_t np, const double* pn, const double* num, const double* __restrict dx,
+                    const double* __restrict dy, const double* __restrict dz, double* __restrict best_t,
+                    double* __restrict best_j) {
+  constexpr double fmin = double(std::numeric_limits<float>::min());
+  double rx[kChunk], ry[kChunk], rz[kChunk], small[kChunk];
+  // (Three loops, each in SIMD lanes: a select of the float rounding, or a store
+  // conditional on a lane, keeps GCC from vectorising one.)
+  for (size_t i = 0; i < m; ++i) {
+    rx[i] = double(float(dx[i]));
+    ry[i] = double(float(dy[i]));
+    rz[i] = double(float(dz[i]));
+    best_t[i] = std::numeric_limits<double>::infinity();
+    best_j[i] = -1.0;
+  }
+  // small[i] > 0: some |component| in (0, fmin) (NaN is not below fmin, as in nearest_plane()).
+  for (size_t i = 0; i < m; ++i) {
+    const double ax = std::abs(dx[i]), ay = std::abs(dy[i]), az = std::abs(dz[i]);
+    const double sx = ax < fmin ? ax : 0.0, sy = ay < fmin ? ay : 0.0, sz = az < fmin ? az : 0.0;
+    small[i] = (sx + sy) + sz;
+  }
+  for (size_t i = 0; i < m; ++i)
+    if (small[i] > 0.0) [[unlikely]] { // such a direction stays in double
+      rx[i] = dx[i];
+      ry[i] = dy[i];
+      rz[i] = dz[i];
+    }
+  for (size_t j = 0; j < np; ++j) {
+    const double nx = pn[3 * j], ny = pn[3 * j + 1], nz = pn[3 * j + 2], nj = num[j], jj = double(j);
+    for (size_t i = 0; i < m; ++i) {
+      const double denom = (nx * rx[i] + ny * ry[i]) + nz * rz[i];
+      const double t = nj / denom;
+      const bool ok = (denom != 0.0) & (t >= 0.0) & (t <= best_t[i]);
+      best_t[i] = ok ? t : best_t[i];
+      best_j[i] = ok ? jj : best_j[i];
+    }
+  }
 }
 
 } // namespace
@@ -64,18 +113,22 @@ void SceneGeometry::intersect_lean_n(const glm::dvec3& origin, std::span<const g
   const float ox = float(origin.x), oy = float(origin.y), oz = float(origin.z); // to_embree's
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  alignas(64) RTCRayHitNt<N> rh;
-  alignas(64) int valid[N];
-  for (int k = 0; k < N; ++k) {
-    rh.ray.org_x[k] = ox;
-    rh.ray.org_y[k] = oy;
-    rh.ray.org_z[k] = oz;
-    rh.ray.tnear[k] = 0.0f;
-    rh.ray.time[k] = 0.0f;
-    rh.ray.mask[k] = 0xFFFFFFFFu;
-    rh.ray.id[k] = 0;
-    rh.ray.flags[k] = 0;
-  }
+  // A chunk's packets, traced one after another within one FTZ/DAZ scope (MXCSR writes
+  // stall the pipeline: one pair per chunk, not per packet), read back after it.
+  constexpr size_t kPackets = kChunk / size_t(N);
+  alignas(64) RTCRayHitNt<N> rh[kPackets];
+  alignas(64) int valid[kPackets][N];
+  for (size_t q = 0; q < kPackets; ++q)
+    for (int k = 0; k < N; ++k) {
+      rh[q].ray.org_x[k] = ox;
+      rh[q].ray.org_y[k] = oy;
+      rh[q].ray.org_z[k] = oz;
+      rh[q].ray.tnear[k] = 0.0f;
+      rh[q].ray.time[k] = 0.0f;
+      rh[q].ray.mask[k] = 0xFFFFFFFFu;
+      rh[q].ray.id[k] = 0;
+      rh[q].ray.flags[k] = 0;
+    }
   const auto put = [&](size_t i, double t, const glm::dvec3& p, const glm::dvec3& n, int object) {
     out.t[i] = t;
     out.px[i] = p.x;
@@ -86,81 +139,89 @@ void SceneGeometry::intersect_lean_n(const glm::dvec3& origin, std::span<const g
     out.nz[i] = n.z;
     out.object[i] = object;
   };
-  for (size_t base = 0; base < dirs.size(); base += N) {
-    const int m = int(std::min<size_t>(N, dirs.size() - base));
-    bool any = false;
-    for (int k = 0; k < N; ++k) {
-      valid[k] = 0;
-      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-      rh.ray.dir_x[k] = 0.0f; // (an idle lane: a harmless ray)
-      rh.ray.dir_y[k] = 0.0f;
-      rh.ray.dir_z[k] = 1.0f;
-      rh.ray.tfar[k] = 0.0f;
-      if (k >= m) continue;
-      const size_t i = base + size_t(k);
-      const glm::dvec3& dir = dirs[i];
-      out.object[i] = -1;
-      const double ax = std::abs(dir.x), ay = std::abs(dir.y), az = std::abs(dir.z);
-      double tfar = std::numeric_limits<double>::infinity();
-      if (!planes_.empty()) { // intersect_from's nearest plane, then plane_hit's record
-        constexpr double fmin = double(std::numeric_limits<float>::min());
-        const bool small = any_of3(ax < fmin, ay < fmin, az < fmin);
-        const bool tiny =
-            small && ((ax < fmin && ax != 0.0) || (ay < fmin && ay != 0.0) || (az < fmin && az != 0.0));
-        const glm::dvec3 d = tiny ? dir : glm::dvec3(glm::vec3(dir));
-        double best_t = tfar;
-        const Plane* best = nullptr;
-        for (size_t j = 0; j < planes_.size(); ++j) {
-          const double denom = glm::dot(planes_[j].normal, d);
-          if (denom == 0.0) continue;
-          const double t = num[j] / denom;
-          if (t >= 0.0 && t <= best_t) {
-            best_t = t;
-            best = &planes_[j];
-          }
-        }
-        if (best) {
-          const double tf =
-              best_t < double(std::numeric_limits<float>::max()) ? double(float(best_t)) : best_t;
-          const glm::dvec3 n = glm::dot(best->normal, dir) > 0.0 ? -best->normal : best->normal;
-          put(i, tf, origin + tf * dir, n, best->object);
-          tfar = tf;
-        }
-      }
-      if (bvh_empty_) continue;
-      constexpr double dmax = std::numeric_limits<double>::max();
-      if (!all_of3(ax <= dmax, ay <= dmax, az <= dmax)) // NaN fails the test too
-        (void)intersect(Ray{origin, dir});              // throws, with check_ray's message
-      rh.ray.dir_x[k] = float(dir.x);
-      rh.ray.dir_y[k] = float(dir.y);
-      rh.ray.dir_z[k] = float(dir.z);
-      rh.ray.tfar[k] = tfar >= double(std::numeric_limits<float>::max())
-                           ? std::numeric_limits<float>::infinity()
-                           : float(tfar);
-      valid[k] = -1;
-      any = true;
+  const size_t np = planes_.size();
+  double pn[3 * kPlanes];
+  for (size_t j = 0; j < np; ++j)
+    for (int a = 0; a < 3; ++a)
+      pn[3 * j + size_t(a)] = planes_[j].normal[a];
+  // Per chunk of rays: the planes' pass over all of them, then the packets.
+  alignas(64) double dx[kChunk], dy[kChunk], dz[kChunk], best_t[kChunk], best_j[kChunk];
+  float tfar[kChunk];
+  for (size_t chunk = 0; chunk < dirs.size(); chunk += kChunk) {
+    const size_t cm = std::min(kChunk, dirs.size() - chunk);
+    for (size_t i = 0; i < cm; ++i) {
+      const glm::dvec3& dir = dirs[chunk + i];
+      dx[i] = dir.x;
+      dy[i] = dir.y;
+      dz[i] = dir.z;
     }
-    if (!any) continue;
+    if (np > 0) nearest_planes(cm, np, pn, num, dx, dy, dz, best_t, best_j);
+    for (size_t i = 0; i < cm; ++i) {
+      const size_t r = chunk + i;
+      const glm::dvec3& dir = dirs[r];
+      out.object[r] = -1;
+      tfar[i] = std::numeric_limits<float>::infinity();
+      if (np == 0 || best_j[i] < 0.0) continue;
+      // plane_hit's record
+      const Plane& pl = planes_[size_t(best_j[i])];
+      const double bt = best_t[i];
+      const double tf = bt < double(std::numeric_limits<float>::max()) ? double(float(bt)) : bt;
+      const glm::dvec3 n = glm::dot(pl.normal, dir) > 0.0 ? -pl.normal : pl.normal;
+      put(r, tf, origin + tf * dir, n, pl.object);
+      tfar[i] = tf >= double(std::numeric_limits<float>::max()) ? std::numeric_limits<float>::infinity()
+                                                                : float(tf);
+    }
+    if (bvh_empty_) continue;
+    for (size_t i = 0; i < cm; ++i) {
+      constexpr double dmax = std::numeric_limits<double>::max();
+      if (!all_of3(std::abs(dx[i]) <= dmax, std::abs(dy[i]) <= dmax,
+                   std::abs(dz[i]) <= dmax))           // NaN fails too
+        (void)intersect(Ray{origin, dirs[chunk + i]}); // throws, with check_ray's message
+    }
+    // Every ray of the chunk is traced (intersect_from makes every lane of a non-empty BVH
+    // valid); the last packet's idle lanes carry a harmless ray.
+    const size_t packets = (cm + size_t(N) - 1) / size_t(N);
+    for (size_t q = 0; q < packets; ++q)
+      for (int k = 0; k < N; ++k) {
+        const size_t i = q * size_t(N) + size_t(k);
+        RTCRayHitNt<N>& r = rh[q];
+        r.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        r.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+        if (i >= cm) [[unlikely]] {
+          valid[q][k] = 0;
+          r.ray.dir_x[k] = 0.0f;
+          r.ray.dir_y[k] = 0.0f;
+          r.ray.dir_z[k] = 1.0f;
+          r.ray.tfar[k] = 0.0f;
+          continue;
+        }
+        r.ray.dir_x[k] = float(dx[i]);
+        r.ray.dir_y[k] = float(dy[i]);
+        r.ray.dir_z[k] = float(dz[i]);
+        r.ray.tfar[k] = tfar[i];
+        valid[q][k] = -1;
+      }
     {
       const ScopedTraceFpMode fp;
-      embree_intersect<N>(valid, static_cast<RTCScene>(scene_), &ctx, &rh);
+      for (size_t q = 0; q < packets; ++q)
+        embree_intersect<N>(valid[q], static_cast<RTCScene>(scene_), &ctx, &rh[q]);
     }
     // end_intersect's record of an Embree hit (no instance: shift 0, the top geometry the
     // hit's own, never culled).
-    for (int k = 0; k < m; ++k) {
-      const unsigned g = rh.hit.geomID[k];
-      if (!valid[k] || g == RTC_INVALID_GEOMETRY_ID) continue;
-      const size_t i = base + size_t(k);
-      const glm::dvec3& dir = dirs[i];
-      const double t = double(rh.ray.tfar[k]) + 0.0;
+    for (size_t i = 0; i < cm; ++i) {
+      const RTCRayHitNt<N>& r = rh[i / size_t(N)];
+      const int k = int(i % size_t(N));
+      const unsigned g = r.hit.geomID[k];
+      if (g == RTC_INVALID_GEOMETRY_ID) continue;
+      const glm::dvec3& dir = dirs[chunk + i];
+      const double t = double(r.ray.tfar[k]) + 0.0;
       const glm::dvec3 p = origin + t * dir;
       glm::dvec3 n =
-          is_sphere_[g] ? p - sphere_center_[g] : glm::dvec3(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
+          is_sphere_[g] ? p - sphere_center_[g] : glm::dvec3(r.hit.Ng_x[k], r.hit.Ng_y[k], r.hit.Ng_z[k]);
       const double len = glm::length(n);
       n = len > 0.0 ? n / len : -dir;
       if (glm::dot(n, dir) > 0.0) n = -n;
-      put(i, t, p, n, object_of_geom_[g]);
+      put(chunk + i, t, p, n, object_of_geom_[g]);
     }
   }
 }

@@ -250,12 +250,22 @@ struct FrameContext {
       shade_points(c, b);
       if (centre_ray) centres(c, b);
       size_t ended = 0; // pixels of the batch committed so far: index into b.centres
-      for (size_t i = 0; i < b.entries.size(); ++i) {
-        const Batch::Entry& en = b.entries[i];
-        if (b.ray[i] < 0)
+      const size_t ns = b.entries.size();
+      for (size_t i = 0; i < ns; ++i) {
+        if (b.ray[i] < 0) {
           film.add_no_ray(e);
-        else
+        } else if (crypto) {
           tally(film.add_sample(e, b.xyz[size_t(b.ray[i])]), c);
+        } else {
+          // The samples up to the replica's or the pixel's end, or to a film point without
+          // a ray, in one call (their rays' indices are consecutive).
+          const size_t from = i;
+          while (!b.entries[i].replica_end && !b.entries[i].last && i + 1 < ns && b.ray[i + 1] >= 0)
+            ++i;
+          film.add_samples(e, &b.xyz[size_t(b.ray[from])], std::uint32_t(i - from + 1), c.clamped,
+                           c.nonfinite);
+        }
+        const Batch::Entry& en = b.entries[i];
         if (en.replica_end) film.end_replica(e);
         if (crypto) crypto_sample(*crypto, b, i, ids, c);
         if (!en.last) continue;

@@ -168,6 +168,42 @@ public:
     accumulate(e, rgb);
     return SampleFate::Added;
   }
+  // add_sample for `count` samples in a row, xyz[0] .. xyz[count - 1], of one replica (no
+  // end_replica between them): the same sums, with the replica's sum and count kept in
+  // registers between samples. Adds the samples clamped and dropped (SampleFate) to the
+  // counts given.
+  void add_samples(PixelEstimate& e, const glm::dvec3* xyz, std::uint32_t count, std::uint64_t& clamped,
+                   std::uint64_t& dropped) const {
+    const auto tally = [&](SampleFate f) {
+      clamped += f == SampleFate::Clamped ? 1 : 0;
+      dropped += f == SampleFate::Dropped ? 1 : 0;
+    };
+    if (sample_spread_) {
+      for (std::uint32_t k = 0; k < count; ++k)
+        tally(add_sample(e, xyz[k]));
+      return;
+    }
+    const std::uint32_t taken = e.taken;
+    glm::dvec3 sum = e.replica_sum;
+    std::uint32_t n = e.replica_n;
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const glm::dvec3 rgb = xyz_to_rgb_ * xyz[k];
+      if (finite(xyz[k]) && finite(rgb)) [[likely]] {
+        sum += rgb;
+        ++n;
+        continue;
+      }
+      e.replica_sum = sum; // add_sample's unusual path, on e as it would be now
+      e.replica_n = n;
+      e.taken = taken + k;
+      tally(add_sample(e, xyz[k]));
+      sum = e.replica_sum;
+      n = e.replica_n;
+    }
+    e.replica_sum = sum;
+    e.replica_n = n;
+    e.taken = taken + count;
+  }
   // A pixel's only sample, added and committed at once (the 1-spp render loop): the same
   // pixel as add_sample on a fresh estimate, then commit without a centre sample. A plain
   // film (no AOVs, noise estimate or spectral image) with a finite sample writes its
