@@ -82,6 +82,49 @@ void nearest_planes(size_t m, size_t np, const double* pn, const double* num, co
   }
 }
 
+template <int N> void embree_occluded(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayNt<N>* r) {
+  if constexpr (N == 4) rtcOccluded4(valid, s, c, reinterpret_cast<RTCRay4*>(r));
+  if constexpr (N == 8) rtcOccluded8(valid, s, c, reinterpret_cast<RTCRay8*>(r));
+  if constexpr (N == 16) rtcOccluded16(valid, s, c, reinterpret_cast<RTCRay16*>(r));
+}
+
+// occluded_along's plane test for m shadow-ray origins (ox, oy, oz) along one direction
+// (planes' points pp[3 j..], unit normals pn[3 j..], denominators denom[j]), in SIMD lanes:
+// per origin its rounding to float (not beyond |o| = 1e30, as nearest_plane() rounds it),
+// then hit[i] = 1 where some plane has t = dot(point - o, normal) / denom in [0, inf]
+// (denominator 0: none), else 0. The same operations as the per-ray loop.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void shadow_planes(size_t m, size_t np, const double* pp, const double* pn, const double* denom,
+                   const double* __restrict ox, const double* __restrict oy, const double* __restrict oz,
+                   double* __restrict hit) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double rx[kChunk], ry[kChunk], rz[kChunk], mag[kChunk];
+  for (size_t i = 0; i < m; ++i) {
+    rx[i] = double(float(ox[i]));
+    ry[i] = double(float(oy[i]));
+    rz[i] = double(float(oz[i]));
+    mag[i] = (ox[i] * ox[i] + oy[i] * oy[i]) + oz[i] * oz[i]; // glm::dot(o, o)
+    hit[i] = 0.0;
+  }
+  for (size_t i = 0; i < m; ++i)
+    if (!(mag[i] < 1e60)) [[unlikely]] { // such an origin stays in double
+      rx[i] = ox[i];
+      ry[i] = oy[i];
+      rz[i] = oz[i];
+    }
+  for (size_t j = 0; j < np; ++j) {
+    const double px = pp[3 * j], py = pp[3 * j + 1], pz = pp[3 * j + 2];
+    const double nx = pn[3 * j], ny = pn[3 * j + 1], nz = pn[3 * j + 2], dj = denom[j];
+    for (size_t i = 0; i < m; ++i) {
+      const double t = (((px - rx[i]) * nx + (py - ry[i]) * ny) + (pz - rz[i]) * nz) / dj;
+      const bool h = (dj != 0.0) & (t >= 0.0) & (t <= inf);
+      hit[i] = h ? 1.0 : hit[i];
+    }
+  }
+}
+
 } // namespace
 
 bool SceneGeometry::lean_from(const glm::dvec3& origin) const {
@@ -98,6 +141,112 @@ void SceneGeometry::intersect_lean(const glm::dvec3& origin, std::span<const glm
     return intersect_lean_n<8>(origin, directions, out);
   default:
     return intersect_lean_n<4>(origin, directions, out);
+  }
+}
+
+void SceneGeometry::occluded_lean(const glm::dvec3& direction, std::span<const glm::dvec3> origins,
+                                  std::span<char> blocked) const {
+  switch (packet_width_) {
+  case 16:
+    return occluded_lean_n<16>(direction, origins, blocked);
+  case 8:
+    return occluded_lean_n<8>(direction, origins, blocked);
+  default:
+    return occluded_lean_n<4>(direction, origins, blocked);
+  }
+}
+
+template <int N>
+void SceneGeometry::occluded_lean_n(const glm::dvec3& direction, std::span<const glm::dvec3> origins,
+                                    std::span<char> blocked) const {
+  // (A direction that is not finite, or an origin traceable() would move: occluded_along,
+  // which throws or moves it.)
+  bool general = planes_.size() > kPlanes ||
+                 !(std::isfinite(direction.x) && std::isfinite(direction.y) && std::isfinite(direction.z));
+  for (const glm::dvec3& o : origins)
+    general |= !all_of3(std::abs(o.x) <= kNear, std::abs(o.y) <= kNear, std::abs(o.z) <= kNear);
+  if (general) return occluded(direction, origins, blocked);
+  // occluded_along's direction and its denominators dot(normal, d).
+  constexpr double fmin = double(std::numeric_limits<float>::min());
+  const auto tiny = [](double c) { return c != 0.0 && std::abs(c) < fmin; };
+  const bool dir_in_float = !(tiny(direction.x) || tiny(direction.y) || tiny(direction.z));
+  const glm::dvec3 d = dir_in_float ? glm::dvec3(glm::vec3(direction)) : direction;
+  const size_t np = planes_.size();
+  double denom[kPlanes], pp[3 * kPlanes], pn[3 * kPlanes];
+  for (size_t j = 0; j < np; ++j) {
+    denom[j] = glm::dot(planes_[j].normal, d);
+    for (int a = 0; a < 3; ++a) {
+      pp[3 * j + size_t(a)] = planes_[j].point[a];
+      pn[3 * j + size_t(a)] = planes_[j].normal[a];
+    }
+  }
+  const float fdx = float(direction.x), fdy = float(direction.y), fdz = float(direction.z); // to_embree's
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  constexpr size_t kPackets = kChunk / size_t(N);
+  alignas(64) RTCRayNt<N> r[kPackets];
+  alignas(64) int valid[kPackets][N];
+  for (size_t q = 0; q < kPackets; ++q)
+    for (int k = 0; k < N; ++k) {
+      r[q].time[k] = 0.0f;
+      r[q].id[k] = 0;
+      r[q].flags[k] = 0;
+      r[q].tnear[k] = 0.0f;
+    }
+  alignas(64) double ox[kChunk], oy[kChunk], oz[kChunk], hit[kChunk];
+  for (size_t chunk = 0; chunk < origins.size(); chunk += kChunk) {
+    const size_t cm = std::min(kChunk, origins.size() - chunk);
+    for (size_t i = 0; i < cm; ++i) {
+      ox[i] = origins[chunk + i].x;
+      oy[i] = origins[chunk + i].y;
+      oz[i] = origins[chunk + i].z;
+      hit[i] = 0.0;
+    }
+    if (np > 0) shadow_planes(cm, np, pp, pn, denom, ox, oy, oz, hit);
+    if (bvh_empty_) {
+      for (size_t i = 0; i < cm; ++i)
+        blocked[chunk + i] = hit[i] != 0.0 ? 1 : 0;
+      continue;
+    }
+    const size_t packets = (cm + size_t(N) - 1) / size_t(N);
+    bool any[kPackets];
+    for (size_t q = 0; q < packets; ++q) {
+      any[q] = false;
+      for (int k = 0; k < N; ++k) {
+        const size_t i = q * size_t(N) + size_t(k);
+        RTCRayNt<N>& rq = r[q];
+        if (i >= cm ||
+            hit[i] != 0.0) { // (an idle lane: a harmless ray; its mask 0 passes through everything)
+          valid[q][k] = 0;
+          rq.org_x[k] = rq.org_y[k] = rq.org_z[k] = 0.0f;
+          rq.dir_x[k] = rq.dir_y[k] = 0.0f;
+          rq.dir_z[k] = 1.0f;
+          rq.tfar[k] = 0.0f;
+          rq.mask[k] = 0;
+          continue;
+        }
+        rq.org_x[k] = float(ox[i]);
+        rq.org_y[k] = float(oy[i]);
+        rq.org_z[k] = float(oz[i]);
+        rq.dir_x[k] = fdx;
+        rq.dir_y[k] = fdy;
+        rq.dir_z[k] = fdz;
+        rq.tfar[k] = std::numeric_limits<float>::infinity();
+        rq.mask[k] = 0xFFFFFFFFu;
+        valid[q][k] = -1;
+        any[q] = true;
+      }
+    }
+    {
+      const ScopedTraceFpMode fp;
+      for (size_t q = 0; q < packets; ++q)
+        if (any[q]) embree_occluded<N>(valid[q], static_cast<RTCScene>(scene_), &ctx, &r[q]);
+    }
+    for (size_t i = 0; i < cm; ++i) {
+      const size_t q = i / size_t(N);
+      const int k = int(i % size_t(N));
+      blocked[chunk + i] = hit[i] != 0.0 ? 1 : (r[q].tfar[k] < 0.0f ? 1 : 0);
+    }
   }
 }
 

@@ -117,8 +117,8 @@ bool Integrator::li_lean(const glm::dvec3& origin, std::span<const glm::dvec3> d
   for (size_t l = 0; l < nl; ++l) {
     c.shadow += count[l];
     b.blocked[l].resize(count[l]);
-    geo.occluded(shading.lights[l].to_light, std::span<const glm::dvec3>(b.shadow[l].data(), count[l]),
-                 std::span<char>(b.blocked[l].data(), count[l]));
+    geo.occluded_lean(shading.lights[l].to_light, std::span<const glm::dvec3>(b.shadow[l].data(), count[l]),
+                      std::span<char>(b.blocked[l].data(), count[l]));
   }
   // The observations by term id (a counting sort: group g's slots follow group g - 1's),
   // then one SpectralSensor batch call per term met.

@@ -89,6 +89,12 @@ public:
   bool lean_from(const glm::dvec3& origin) const;
   void intersect_lean(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
                       const HitArrays& out) const;
+  // occluded(direction, origins, blocked) where lean_from holds for the primary rays'
+  // origin: the same answers, the planes' tests over a chunk in SIMD lanes and a chunk's
+  // packets traced in one FTZ/DAZ scope (origins beyond traceable()'s range, or a direction
+  // that is not finite, go through occluded itself).
+  void occluded_lean(const glm::dvec3& direction, std::span<const glm::dvec3> origins,
+                     std::span<char> blocked) const;
   void occluded(std::span<const Ray> rays, std::span<char> blocked) const;
   // Shadow rays toward a directional light: blocked[i] = occluded(Ray{origins[i], direction})
   // (tnear 0, tfar infinite), with what depends only on the shared direction (its rounding
@@ -154,6 +160,9 @@ private:
   template <int N>
   void intersect_lean_n(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
                         const HitArrays& out) const;
+  template <int N>
+  void occluded_lean_n(const glm::dvec3& direction, std::span<const glm::dvec3> origins,
+                       std::span<char> blocked) const;
   template <int N> void occluded_packets(std::span<const Ray> rays, std::span<char> blocked) const;
   template <int N>
   void occluded_along(const glm::dvec3& direction, std::span<const glm::dvec3> origins,
