@@ -16,6 +16,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <type_traits>
 
 namespace relray::render {
 
@@ -26,8 +27,6 @@ bool per_hit_colours(const ShadingModel& s) {
     if (m.per_hit_reflectance || m.per_hit_emission || m.emits) return true;
   return false;
 }
-
-bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 } // namespace
 
@@ -72,47 +71,61 @@ bool Integrator::li_lean(const glm::dvec3& origin, std::span<const glm::dvec3> d
     count = lit_count_big.data();
   }
   std::fill(count, count + nl, 0u);
-  b.alone_sample.clear();
-  b.alone_id.clear();
+  b.alone_sample.resize(n);
+  b.alone_id.resize(n);
+  size_t na = 0; // samples whose term counts alone
   // shade_hit per ray: the term that counts alone, or the lights the normal faces with
   // their shadow rays' origins (shadow_offset and shadow_origin in integrator.cpp; the
-  // shading normal is the normal and the smooth offset 0 here).
-  for (size_t i = 0; i < n; ++i) {
-    xyz[i] = glm::dvec3(0.0);
-    const int obj = b.hobject[i];
-    if (obj < 0) {
-      if (shading.has_background) {
-        b.alone_sample.push_back(std::uint32_t(i));
-        b.alone_id.push_back(std::uint32_t(background_id));
+  // shading normal is the normal and the smooth offset 0 here). The arrays through local
+  // pointers (stores to one would otherwise reload the others' data()), and the loop
+  // compiled apart for one light (both scenes of the speed benchmark have one).
+  const double* __restrict ht = b.ht.data();
+  const double *hpx = b.hpx.data(), *hpy = b.hpy.data(), *hpz = b.hpz.data();
+  const double *hnx = b.hnx.data(), *hny = b.hny.data(), *hnz = b.hnz.data();
+  const int* hobject = b.hobject.data();
+  std::uint32_t *alone_sample = b.alone_sample.data(), *alone_id = b.alone_id.data();
+  const auto shade_rays = [&](auto one_light) {
+    const size_t lights = one_light ? 1 : nl;
+    for (size_t i = 0; i < n; ++i) {
+      xyz[i] = glm::dvec3(0.0);
+      const int obj = hobject[i];
+      if (obj < 0) {
+        if (shading.has_background) {
+          alone_sample[na] = std::uint32_t(i);
+          alone_id[na++] = std::uint32_t(background_id);
+        }
+        continue;
       }
-      continue;
+      const glm::dvec3 p(hpx[i], hpy[i], hpz[i]);
+      const int mi = objects[size_t(obj)].material_at(p);
+      if (shading.materials[size_t(mi)].emitter) {
+        alone_sample[na] = std::uint32_t(i);
+        alone_id[na++] = std::uint32_t(emission_id + size_t(mi));
+        continue;
+      }
+      const double mag = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), std::abs(origin.x),
+                                   std::abs(origin.y), std::abs(origin.z), ht[i]});
+      const double eps = 64.0 * 0x1.0p-24 * std::max(mag, 1e-30);
+      const glm::dvec3 nrm(hnx[i], hny[i], hnz[i]);
+      const glm::dvec3 from = p + glm::dvec3(0.0); // + the smooth offset, as shadow_origin adds it
+      for (size_t l = 0; l < lights; ++l) {
+        const glm::dvec3& to_light = shading.lights[l].to_light;
+        const double cos_theta = glm::dot(nrm, to_light);
+        if (cos_theta <= 0.0) continue;
+        const double side = cos_theta >= 0.0 ? eps : -eps;
+        const std::uint32_t k = count[l]++;
+        BatchScratch::LightLits& lits = b.lits[l];
+        lits.sample[k] = std::uint32_t(i);
+        lits.id[k] = std::uint32_t(size_t(mi) * lights + l);
+        lits.cos[k] = cos_theta;
+        b.shadow[l][k] = from + side * nrm;
+      }
     }
-    const glm::dvec3 p(b.hpx[i], b.hpy[i], b.hpz[i]);
-    const int mi = objects[size_t(obj)].material_at(p);
-    const PreparedMaterial& m = shading.materials[size_t(mi)];
-    if (m.emitter) {
-      b.alone_sample.push_back(std::uint32_t(i));
-      b.alone_id.push_back(std::uint32_t(emission_id + size_t(mi)));
-      continue;
-    }
-    const double mag = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), std::abs(origin.x),
-                                 std::abs(origin.y), std::abs(origin.z), b.ht[i]});
-    const double eps = 64.0 * 0x1.0p-24 * std::max(mag, 1e-30);
-    const glm::dvec3 nrm(b.hnx[i], b.hny[i], b.hnz[i]);
-    const glm::dvec3 from = p + glm::dvec3(0.0); // + the smooth offset, as shadow_origin adds it
-    for (size_t l = 0; l < nl; ++l) {
-      const glm::dvec3& to_light = shading.lights[l].to_light;
-      const double cos_theta = glm::dot(nrm, to_light);
-      if (cos_theta <= 0.0) continue;
-      const double side = cos_theta >= 0.0 ? eps : -eps;
-      const std::uint32_t k = count[l]++;
-      BatchScratch::LightLits& lits = b.lits[l];
-      lits.sample[k] = std::uint32_t(i);
-      lits.id[k] = std::uint32_t(size_t(mi) * nl + l);
-      lits.cos[k] = cos_theta;
-      b.shadow[l][k] = from + side * nrm;
-    }
-  }
+  };
+  if (nl == 1)
+    shade_rays(std::true_type{});
+  else
+    shade_rays(std::false_type{});
   // Each light's shadow rays, traced together.
   for (size_t l = 0; l < nl; ++l) {
     c.shadow += count[l];
@@ -123,7 +136,6 @@ bool Integrator::li_lean(const glm::dvec3& origin, std::span<const glm::dvec3> d
   // The observations by term id (a counting sort: group g's slots follow group g - 1's),
   // then one SpectralSensor batch call per term met.
   b.id_start.assign(nid + 1, 0);
-  const size_t na = b.alone_sample.size();
   for (size_t r = 0; r < na; ++r)
     ++b.id_start[b.alone_id[r] + 1];
   for (size_t l = 0; l < nl; ++l)
@@ -162,24 +174,32 @@ bool Integrator::li_lean(const glm::dvec3& origin, std::span<const glm::dvec3> d
     begin = end;
   }
   // The sums: the alone terms as they are; the lit terms from 0 in light order.
-  c.spectral += na;
+  std::uint64_t spectral = na;
+  const glm::dvec3* __restrict gx = b.group_xyz.data();
   for (size_t r = 0; r < na; ++r)
-    xyz[b.alone_sample[r]] = b.group_xyz[b.alone_slot[r]];
+    xyz[alone_sample[r]] = gx[b.alone_slot[r]];
   for (size_t l = 0; l < nl; ++l) {
     const BatchScratch::LightLits& lits = b.lits[l];
+    const std::uint32_t *sample = lits.sample.data(), *slot = lits.slot.data();
+    const double* cos = lits.cos.data();
+    const char* blocked = b.blocked[l].data();
     for (std::uint32_t k = 0; k < count[l]; ++k) {
-      if (b.blocked[l][k]) continue;
-      ++c.spectral;
-      xyz[lits.sample[k]] += lits.cos[k] * b.group_xyz[lits.slot[k]];
+      if (blocked[k]) continue;
+      ++spectral;
+      xyz[sample[k]] += cos[k] * gx[slot[k]];
     }
   }
-  // A sum that is not finite: its terms again, in logarithms (recompute_in_logs).
-  for (size_t i = 0; i < n; ++i)
-    if (!finite(xyz[i])) {
-      IntegratorCounters again;
-      const geometry::Ray ray{origin, directions[i], 0.0, std::numeric_limits<double>::infinity()};
-      xyz[i] = overflowed_sample(observe_terms_log(scene_, shade(ray, again), D[i]));
-    }
+  c.spectral += spectral;
+  // A sum that is not finite (v - v is 0 for finite v, else NaN: one test for all three):
+  // its terms again, in logarithms (recompute_in_logs).
+  for (size_t i = 0; i < n; ++i) {
+    const glm::dvec3 f = xyz[i] - xyz[i];
+    if (f.x + f.y + f.z == 0.0) [[likely]]
+      continue;
+    IntegratorCounters again;
+    const geometry::Ray ray{origin, directions[i], 0.0, std::numeric_limits<double>::infinity()};
+    xyz[i] = overflowed_sample(observe_terms_log(scene_, shade(ray, again), D[i]));
+  }
   return true;
 }
 

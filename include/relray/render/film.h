@@ -186,9 +186,12 @@ public:
     const std::uint32_t taken = e.taken;
     glm::dvec3 sum = e.replica_sum;
     std::uint32_t n = e.replica_n;
+    const glm::dmat3 m = xyz_to_rgb_; // (in registers: e's stores may alias the film's)
     for (std::uint32_t k = 0; k < count; ++k) {
-      const glm::dvec3 rgb = xyz_to_rgb_ * xyz[k];
-      if (finite(xyz[k]) && finite(rgb)) [[likely]] {
+      const glm::dvec3 rgb = m * xyz[k];
+      // (v - v is +0 for finite v and NaN otherwise: one test for all six components.)
+      const glm::dvec3 f = (xyz[k] - xyz[k]) + (rgb - rgb);
+      if (f.x + f.y + f.z == 0.0) [[likely]] {
         sum += rgb;
         ++n;
         continue;
