@@ -209,10 +209,15 @@ struct FrameContext {
           b.fy.resize(at + size_t(pixels) * spp);
           sampler.pixel_row_points(px, py, pixels, b.fx.data() + at, b.fy.data() + at);
           const std::uint32_t n = sampler.replica_size();
+          // (Written through a pointer into room made at once: push_back's growth checks
+          // and the vector's end reloaded per sample cost more than the entries themselves.)
+          const size_t e0 = b.entries.size();
+          b.entries.resize(e0 + size_t(pixels) * spp);
+          Batch::Entry* out = b.entries.data() + e0;
           for (std::uint32_t q = 0; q < pixels; ++q)
             for (std::uint32_t i = 0, in_replica = 0; i < spp; ++i) {
               if (++in_replica == n) in_replica = 0;
-              b.entries.push_back({std::uint32_t(px) + q, std::uint32_t(py), i + 1 == spp, in_replica == 0});
+              *out++ = {std::uint32_t(px) + q, std::uint32_t(py), i + 1 == spp, in_replica == 0};
             }
           next_pixel += pixels;
           px += int(pixels);
