@@ -304,16 +304,14 @@ struct FrameContext {
       const size_t ns = size_t(tw) * size_t(ye - yb);
       b.fx.resize(ns);
       b.fy.resize(ns);
-      size_t i = 0;
-      for (int y = yb; y < ye; ++y)
-        for (int x = x0; x < x1; ++x, ++i) {
-          sampler.start_pixel(x, y);
-          const glm::dvec2 f = sampler.film_point(0);
-          b.fx[i] = f.x;
-          b.fy[i] = f.y;
-        }
+      // Each tile row's film points in one call (pixel_row_points: start_pixel and
+      // film_point(0) per pixel, bit for bit).
+      for (int y = yb; y < ye; ++y) {
+        const size_t row = size_t(y - yb) * size_t(tw);
+        sampler.pixel_row_points(x0, y, std::uint32_t(tw), b.fx.data() + row, b.fy.data() + row);
+      }
       shade_points(c, b);
-      i = 0;
+      size_t i = 0;
       for (int y = yb; y < ye; ++y)
         for (int x = x0; x < x1; ++x, ++i) {
           if (b.ray[i] >= 0) {
