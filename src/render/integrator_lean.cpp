@@ -173,11 +173,18 @@ bool Integrator::li_lean(const glm::dvec3& origin, std::span<const glm::dvec3> d
                    std::span<glm::dvec3>(b.group_xyz.data() + begin, end - begin));
     begin = end;
   }
-  // The sums: the alone terms as they are; the lit terms from 0 in light order.
+  // The sums: the alone terms as they are; the lit terms from 0 in light order. With one
+  // light each sum is final where it is written, and `bad` (a sum of v - v, which is 0 for
+  // finite v and NaN otherwise) finds a sum that is not finite without a pass of its own.
   std::uint64_t spectral = na;
+  double bad = 0.0;
   const glm::dvec3* __restrict gx = b.group_xyz.data();
-  for (size_t r = 0; r < na; ++r)
-    xyz[alone_sample[r]] = gx[b.alone_slot[r]];
+  for (size_t r = 0; r < na; ++r) {
+    const glm::dvec3 v = gx[b.alone_slot[r]];
+    xyz[alone_sample[r]] = v;
+    const glm::dvec3 f = v - v;
+    bad += (f.x + f.y) + f.z;
+  }
   for (size_t l = 0; l < nl; ++l) {
     const BatchScratch::LightLits& lits = b.lits[l];
     const std::uint32_t *sample = lits.sample.data(), *slot = lits.slot.data();
@@ -186,12 +193,16 @@ bool Integrator::li_lean(const glm::dvec3& origin, std::span<const glm::dvec3> d
     for (std::uint32_t k = 0; k < count[l]; ++k) {
       if (blocked[k]) continue;
       ++spectral;
-      xyz[sample[k]] += cos[k] * gx[slot[k]];
+      const glm::dvec3 v = xyz[sample[k]] + cos[k] * gx[slot[k]];
+      xyz[sample[k]] = v;
+      const glm::dvec3 f = v - v;
+      bad += (f.x + f.y) + f.z;
     }
   }
   c.spectral += spectral;
-  // A sum that is not finite (v - v is 0 for finite v, else NaN: one test for all three):
-  // its terms again, in logarithms (recompute_in_logs).
+  if (nl <= 1 && bad == 0.0) return true;
+  // A sum that is not finite (one test for all three components): its terms again, in
+  // logarithms (recompute_in_logs).
   for (size_t i = 0; i < n; ++i) {
     const glm::dvec3 f = xyz[i] - xyz[i];
     if (f.x + f.y + f.z == 0.0) [[likely]]
