@@ -4,7 +4,8 @@
 // and fills Embree's lanes itself, and must not change an answer. Cases: origins in front
 // of, behind and on spheres, boxes, a mesh and planes; batch sizes that are not a multiple
 // of the packet width; directions with components below float's normal range; origins
-// beyond 1e12 (traceable(), the general path); more planes than the fast path keeps.
+// beyond 1e12 (traceable(), the general path); more planes than the fast path keeps. The
+// lean form (SceneGeometry::occluded_lean) answers the same.
 #include "relray/geometry/embree_scene.h"
 #include "support/object_scene.h"
 
@@ -48,10 +49,13 @@ size_t check(const SceneGeometry& g, const glm::dvec3& direction, const std::vec
     std::vector<char> along(n, 7), span(n, 7);
     g.occluded(direction, std::span<const glm::dvec3>(orgs.data(), n), along);
     g.occluded(std::span<const Ray>(rays.data(), n), span);
+    std::vector<char> lean(n, 7); // the lean form's (SceneGeometry::occluded_lean)
+    g.occluded_lean(direction, std::span<const glm::dvec3>(orgs.data(), n), lean);
     for (size_t i = 0; i < n; ++i) {
       EXPECT_EQ(int(along[i]), int(span[i])) << "origin " << i << " direction (" << direction.x << ", "
                                              << direction.y << ", " << direction.z << ")";
       EXPECT_TRUE(along[i] == 0 || along[i] == 1) << "origin " << i;
+      EXPECT_EQ(int(lean[i]), int(span[i])) << "origin " << i << " (lean)";
     }
     if (n == orgs.size())
       for (char b : span)
@@ -130,6 +134,7 @@ TEST(SharedDirection, ANonFiniteDirectionIsAnError) {
   const std::vector<glm::dvec3> orgs = {{0.0, 1.0, 0.0}, {1.0, 1.0, 1.0}};
   std::vector<char> out(orgs.size());
   EXPECT_THROW(g.occluded(bad, orgs, out), GeometryError);
+  EXPECT_THROW(g.occluded_lean(bad, orgs, out), GeometryError);
 }
 
 } // namespace

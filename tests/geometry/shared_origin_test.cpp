@@ -3,7 +3,8 @@
 // rounding and each plane's numerator once, and must not change a bit. Cases: planes hit, missed and grazed,
 // spheres, boxes and a mesh, directions with components below float's normal range, an
 // origin beyond 1e12 (the general path, traceable()) and more planes than the fast path
-// keeps (the general path again).
+// keeps (the general path again). The lean form (SceneGeometry::intersect_lean) gives the same
+// hits where it applies.
 #include "relray/geometry/embree_scene.h"
 #include "support/object_scene.h"
 
@@ -11,6 +12,7 @@
 #include <cstring>
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -69,6 +71,23 @@ void check(const SceneGeometry& g, const glm::dvec3& origin, const std::vector<g
   // The cases are not all misses (or all hits): both branches are compared.
   EXPECT_GT(hits, 0u);
   EXPECT_LT(hits, dirs.size());
+  // The lean form (the batch shading's, where it applies): the same hits in arrays.
+  if (!g.lean_from(origin)) return;
+  const size_t n = dirs.size();
+  std::vector<double> t(n), px(n), py(n), pz(n), nx(n), ny(n), nz(n);
+  std::vector<int> object(n, 7);
+  g.intersect_lean(
+      origin, dirs,
+      {t.data(), px.data(), py.data(), pz.data(), nx.data(), ny.data(), nz.data(), object.data()});
+  for (size_t i = 0; i < n; ++i) {
+    const Hit& h = packets[i];
+    EXPECT_EQ(object[i], h.hit ? h.object : -1) << "ray " << i;
+    if (!h.hit) continue;
+    EXPECT_TRUE(same(t[i], h.t)) << "ray " << i;
+    EXPECT_TRUE(same(glm::dvec3(px[i], py[i], pz[i]), h.position)) << "ray " << i;
+    EXPECT_TRUE(same(glm::dvec3(nx[i], ny[i], nz[i]), h.normal)) << "ray " << i;
+    EXPECT_TRUE(same(h.shading_normal, h.normal) && h.surface == nullptr) << "ray " << i;
+  }
 }
 
 constexpr const char* kObjects = relray_test::kMixedObjects;
@@ -84,6 +103,23 @@ TEST(SharedOrigin, BatchEqualsOneRayAtATime) {
   for (int i = 0; i < 64; ++i)
     back.push_back(glm::normalize(glm::dvec3(-1.0, -1e-12 * i, 1e-13 * i)));
   check(g, {2e12, 0.5, 0.0}, back);
+}
+
+TEST(SharedOrigin, ANonFiniteDirectionIsAnErrorInTheLeanFormToo) {
+  const Device dev;
+  const SceneGeometry g(dev, load(kObjects));
+  const glm::dvec3 origin(0.1, 1.2, -0.3);
+  ASSERT_TRUE(g.lean_from(origin));
+  const std::vector<glm::dvec3> dirs = {{0.0, 0.0, 1.0},
+                                        {std::numeric_limits<double>::quiet_NaN(), 0.0, 1.0}};
+  std::vector<Hit> hits(dirs.size());
+  EXPECT_THROW(g.intersect(origin, dirs, hits), GeometryError);
+  std::vector<double> a(2 * 7);
+  std::vector<int> object(2);
+  EXPECT_THROW(g.intersect_lean(origin, dirs,
+                                {a.data(), a.data() + 2, a.data() + 4, a.data() + 6, a.data() + 8,
+                                 a.data() + 10, a.data() + 12, object.data()}),
+               GeometryError);
 }
 
 TEST(SharedOrigin, ManyPlanesTakeTheGeneralPath) {
