@@ -173,6 +173,7 @@ struct FrameContext {
     const bool centre_ray = film.needs_centre_ray();
     const std::uint32_t spp = sampler.spp();
     const CryptomatteFilm* crypto = film.cryptomatte();
+    b.scratch.keep_hits = crypto != nullptr; // (crypto_sample reads them)
     if (spp == 1 && !centre_ray && !crypto) return tile_one_sample(x0, y0, x1, y1, sampler, c, b);
     CryptoPixel ids; // with Cryptomatte: the pixel's sample ids
     const int tw = x1 - x0;
@@ -208,10 +209,15 @@ struct FrameContext {
           b.fy.resize(at + size_t(pixels) * spp);
           sampler.pixel_row_points(px, py, pixels, b.fx.data() + at, b.fy.data() + at);
           const std::uint32_t n = sampler.replica_size();
+          // (Written through a pointer into room made at once: push_back's growth checks
+          // and the vector's end reloaded per sample cost more than the entries themselves.)
+          const size_t e0 = b.entries.size();
+          b.entries.resize(e0 + size_t(pixels) * spp);
+          Batch::Entry* out = b.entries.data() + e0;
           for (std::uint32_t q = 0; q < pixels; ++q)
             for (std::uint32_t i = 0, in_replica = 0; i < spp; ++i) {
               if (++in_replica == n) in_replica = 0;
-              b.entries.push_back({std::uint32_t(px) + q, std::uint32_t(py), i + 1 == spp, in_replica == 0});
+              *out++ = {std::uint32_t(px) + q, std::uint32_t(py), i + 1 == spp, in_replica == 0};
             }
           next_pixel += pixels;
           px += int(pixels);
@@ -249,12 +255,22 @@ struct FrameContext {
       shade_points(c, b);
       if (centre_ray) centres(c, b);
       size_t ended = 0; // pixels of the batch committed so far: index into b.centres
-      for (size_t i = 0; i < b.entries.size(); ++i) {
-        const Batch::Entry& en = b.entries[i];
-        if (b.ray[i] < 0)
+      const size_t ns = b.entries.size();
+      for (size_t i = 0; i < ns; ++i) {
+        if (b.ray[i] < 0) {
           film.add_no_ray(e);
-        else
+        } else if (crypto) {
           tally(film.add_sample(e, b.xyz[size_t(b.ray[i])]), c);
+        } else {
+          // The samples up to the replica's or the pixel's end, or to a film point without
+          // a ray, in one call (their rays' indices are consecutive).
+          const size_t from = i;
+          while (!b.entries[i].replica_end && !b.entries[i].last && i + 1 < ns && b.ray[i + 1] >= 0)
+            ++i;
+          film.add_samples(e, &b.xyz[size_t(b.ray[from])], std::uint32_t(i - from + 1), c.clamped,
+                           c.nonfinite);
+        }
+        const Batch::Entry& en = b.entries[i];
         if (en.replica_end) film.end_replica(e);
         if (crypto) crypto_sample(*crypto, b, i, ids, c);
         if (!en.last) continue;
@@ -288,16 +304,14 @@ struct FrameContext {
       const size_t ns = size_t(tw) * size_t(ye - yb);
       b.fx.resize(ns);
       b.fy.resize(ns);
-      size_t i = 0;
-      for (int y = yb; y < ye; ++y)
-        for (int x = x0; x < x1; ++x, ++i) {
-          sampler.start_pixel(x, y);
-          const glm::dvec2 f = sampler.film_point(0);
-          b.fx[i] = f.x;
-          b.fy[i] = f.y;
-        }
+      // Each tile row's film points in one call (pixel_row_points: start_pixel and
+      // film_point(0) per pixel, bit for bit).
+      for (int y = yb; y < ye; ++y) {
+        const size_t row = size_t(y - yb) * size_t(tw);
+        sampler.pixel_row_points(x0, y, std::uint32_t(tw), b.fx.data() + row, b.fy.data() + row);
+      }
       shade_points(c, b);
-      i = 0;
+      size_t i = 0;
       for (int y = yb; y < ye; ++y)
         for (int x = x0; x < x1; ++x, ++i) {
           if (b.ray[i] >= 0) {
