@@ -40,7 +40,15 @@ glm::dvec3 cell_rgb(int block, double z, double x, double y) {
 } // namespace
 
 RgbToSpectrumTable::RgbToSpectrumTable()
-    : z_(z_grid()), coefficients_(std::size_t(3) * R * R * R, {0.0, 0.0, 0.0}) {}
+    : z_(z_grid()), coefficients_(std::size_t(3) * R * R * R, {0.0, 0.0, 0.0}) {
+  for (int b = 0; b <= kZBuckets; ++b) {
+    const double lo = double(b) / kZBuckets;
+    int n = 0;
+    for (int k = 1; k < R; ++k)
+      n += z_[std::size_t(k)] <= lo ? 1 : 0;
+    z_start_[std::size_t(b)] = std::uint8_t(n);
+  }
+}
 
 // One column (block, y, x): fitted from z_start outward in both directions, each cell
 // starting from its neighbour's solution. Columns are independent, so the table is the same
@@ -111,11 +119,12 @@ SigmoidPolynomial RgbToSpectrumTable::lookup(glm::dvec3 rgb) const {
   const double x = rgb[(block + 1) % 3] / z * (R - 1), y = rgb[(block + 2) % 3] / z * (R - 1);
   const int xi = std::min(int(x), R - 2), yi = std::min(int(y), R - 2);
   // The last grid value <= z (upper_bound's answer less one): the number of grid values
-  // after z_[0] = 0 < z that are <= z, counted in one pass (comparisons that run in SIMD
-  // lanes, with no chain of dependent loads or branches as in a binary search).
-  int zl = 0;
-  for (int k = 1; k < R; ++k)
-    zl += z_[std::size_t(k)] <= z ? 1 : 0;
+  // after z_[0] = 0 < z that are <= z. The grid increases strictly, so they are z_[1..zl]:
+  // from those <= z's bucket's lower end (z kZBuckets is exact, so that end is <= z), a walk
+  // up over the few in its bucket (three at most, in the first: the grid is dense near 0).
+  int zl = z_start_[std::size_t(z * kZBuckets)];
+  while (zl + 1 < R && z_[std::size_t(zl) + 1] <= z)
+    ++zl;
   const int zi = std::min(zl, R - 2);
   const double fx = x - xi, fy = y - yi, fz = (z - z_[zi]) / (z_[zi + 1] - z_[zi]);
   detail::Coefficients c{0.0, 0.0, 0.0};

@@ -26,6 +26,7 @@
 #include "relray/spectral/spectrum.h"
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <glm/vec3.hpp>
 #include <memory>
@@ -101,7 +102,12 @@ public:
 
 private:
   RgbToSpectrumTable();
-  std::array<double, kResolution> z_;               // the z grid
+  std::array<double, kResolution> z_; // the z grid
+  // The z cell search's start: z_start_[b] is how many of z_[1..] are <= b / kZBuckets, so
+  // that for z in [b, b + 1) / kZBuckets (b = z kZBuckets, exact: a power of two) a walk
+  // up from it finds the cell in a step or two, not a pass over the whole grid per lookup.
+  static constexpr int kZBuckets = 256;
+  std::array<std::uint8_t, kZBuckets + 1> z_start_{};
   std::vector<std::array<double, 3>> coefficients_; // [block][z][y][x], normalised t
 };
 
