@@ -46,11 +46,13 @@ struct SurfaceAtHit {
   spectral::SigmoidPolynomial erho;
 };
 
-// The per-hit colours of a glTF material (the rare path, kept out of line).
-[[gnu::noinline]] void per_hit_colours(const PreparedMaterial& m, const geometry::Hit& hit, SurfaceAtHit& s) {
+// The per-hit colours of a glTF material (the rare path, kept out of line); `rho`: the base
+// colour's reflectance where the caller has looked it up already, else null.
+[[gnu::noinline]] void per_hit_colours(const PreparedMaterial& m, const geometry::Hit& hit,
+                                       const spectral::SigmoidPolynomial* rho, SurfaceAtHit& s) {
   const spectral::RgbToSpectrumTable& table = spectral::RgbToSpectrumTable::shared();
   // The base colour's upsampling (linear Rec.709, clamped to [0, 1] by the lookup).
-  if (m.per_hit_reflectance) s.rho = table.lookup(m.base.at(hit));
+  if (m.per_hit_reflectance) s.rho = rho ? *rho : table.lookup(m.base.at(hit));
   if (m.per_hit_emission) {
     // The RGB radiance of c: max(c) x (the chromaticity c / max(c) upsampled) x white's.
     const glm::dvec3 c = m.emission_colour.at(hit);
@@ -63,11 +65,13 @@ struct SurfaceAtHit {
   }
 }
 
-inline SurfaceAtHit surface_at(const PreparedScene& scene, const geometry::Hit& hit) {
+// `material`: scene.material_at(hit); `rho`: as per_hit_colours takes it.
+inline SurfaceAtHit surface_at(const PreparedScene& scene, const geometry::Hit& hit, int material,
+                               const spectral::SigmoidPolynomial* rho) {
   SurfaceAtHit s;
-  s.material = scene.material_at(hit);
+  s.material = material;
   s.m = &scene.shading().materials[size_t(s.material)];
-  if (s.m->per_hit_reflectance || s.m->per_hit_emission) per_hit_colours(*s.m, hit, s);
+  if (s.m->per_hit_reflectance || s.m->per_hit_emission) per_hit_colours(*s.m, hit, rho, s);
   return s;
 }
 
@@ -79,16 +83,17 @@ inline SurfaceAtHit surface_at(const PreparedScene& scene, const geometry::Hit& 
 // result as it is; rho: a per-hit reflectance, or null); lit(l, t, cos_theta, rho, from)
 // takes light l's term, which counts only where the shadow ray from `from` toward the light
 // is not blocked (the caller traces it: at once, or with the batch's). Returns the
-// material (-1 on a miss). Templates, inlined: no call per term.
+// material (-1 on a miss). Templates, inlined: no call per term. `material`, `rho`: as
+// surface_at takes them (material ignored on a miss).
 template <class Term, class Lit>
 inline int shade_hit(const PreparedScene& scene, const glm::dvec3& origin, const geometry::Hit& hit,
-                     Term&& term, Lit&& lit) {
+                     int material, const spectral::SigmoidPolynomial* rho, Term&& term, Lit&& lit) {
   const ShadingModel& shading = scene.shading();
   if (!hit.hit) {
     if (shading.has_background) term(shading.background, 1.0, true, nullptr);
     return -1;
   }
-  const SurfaceAtHit s = surface_at(scene, hit);
+  const SurfaceAtHit s = surface_at(scene, hit, material, rho);
   const PreparedMaterial& m = *s.m;
   if (m.emitter) {
     term(m.emission, 1.0, true, nullptr);
@@ -117,7 +122,7 @@ geometry::Hit visit_terms(const PreparedScene& scene, const geometry::Ray& ray, 
   const geometry::Hit hit = scene.geometry().intersect(ray);
   const std::vector<PreparedLight>& lights = scene.shading().lights;
   material = shade_hit(
-      scene, ray.origin, hit, visit,
+      scene, ray.origin, hit, hit.hit ? scene.material_at(hit) : -1, nullptr, visit,
       [&](size_t l, const RadianceTerm& t, double cos_theta, const spectral::SigmoidPolynomial* rho,
           const glm::dvec3& from) {
         const geometry::Ray sray{from, lights[l].to_light, 0.0, std::numeric_limits<double>::infinity()};
@@ -176,6 +181,48 @@ void observe_batch(const SpectralSensor& sensor, BatchScratch& b) {
     const size_t end = b.group_start[g];
     sensor.observe(*b.groups[g], std::span<const double>(b.group_d.data() + begin, end - begin),
                    std::span<glm::dvec3>(b.group_xyz.data() + begin, end - begin));
+    begin = end;
+  }
+}
+
+// observe_batch's textured counterpart: the unblocked textured lit terms b.tex_term[r]
+// (with b.tex_rho[r] at b.tex_d[r]) gathered per term in the same way, one
+// SpectralSensor::observe_reflected batch call per term, each request's result at
+// b.tex_group_xyz[b.tex_slot[r]]. The same bits as observing each request on its own.
+void observe_textured(const SpectralSensor& sensor, BatchScratch& b) {
+  const size_t nr = b.tex_term.size();
+  b.tex_groups.clear();
+  b.tex_slot.resize(nr);
+  size_t last = 0;
+  for (size_t r = 0; r < nr; ++r) {
+    const RadianceTerm* t = b.tex_term[r];
+    if (last >= b.tex_groups.size() || b.tex_groups[last] != t) {
+      last = size_t(std::find(b.tex_groups.begin(), b.tex_groups.end(), t) - b.tex_groups.begin());
+      if (last == b.tex_groups.size()) b.tex_groups.push_back(t);
+    }
+    b.tex_slot[r] = std::uint32_t(last);
+  }
+  const size_t ng = b.tex_groups.size();
+  b.tex_group_start.assign(ng + 1, 0);
+  for (size_t r = 0; r < nr; ++r)
+    ++b.tex_group_start[b.tex_slot[r] + 1];
+  for (size_t g = 0; g < ng; ++g)
+    b.tex_group_start[g + 1] += b.tex_group_start[g];
+  b.tex_group_d.resize(nr);
+  b.tex_group_rho.resize(nr);
+  b.tex_group_xyz.resize(nr);
+  for (size_t r = 0; r < nr; ++r) { // tex_group_start[g] advances past g's filled slots here
+    const std::uint32_t slot = b.tex_group_start[b.tex_slot[r]]++;
+    b.tex_group_d[slot] = b.tex_d[r];
+    b.tex_group_rho[slot] = b.tex_rho[r];
+    b.tex_slot[r] = slot;
+  }
+  size_t begin = 0; // group g spans [tex_group_start[g - 1], tex_group_start[g])
+  for (size_t g = 0; g < ng; ++g) {
+    const size_t end = b.tex_group_start[g], m = end - begin;
+    sensor.observe_reflected(*b.tex_groups[g], std::span(b.tex_group_rho.data() + begin, m),
+                             std::span<const double>(b.tex_group_d.data() + begin, m),
+                             std::span(b.tex_group_xyz.data() + begin, m));
     begin = end;
   }
 }
@@ -247,6 +294,30 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
     o.clear();
   b.lit.clear();
   b.first.clear();
+  // The hits' materials, and the base colours' reflectances of those that have one: their
+  // texture lookups, then their table lookups, each hit's independent of the others' (so
+  // that their loads overlap, rather than each waiting at the head of its hit's shading).
+  b.material.resize(n);
+  b.rho.resize(n);
+  b.colour_hit.clear();
+  b.colour.clear();
+  const std::vector<PreparedMaterial>& materials = shading.materials;
+  for (size_t i = 0; i < n; ++i) {
+    const geometry::Hit& hit = b.hits[i];
+    if (!hit.hit) continue;
+    const int mi = scene_.material_at(hit);
+    b.material[i] = mi;
+    const PreparedMaterial& m = materials[size_t(mi)];
+    if (m.per_hit_reflectance) {
+      b.colour_hit.push_back(std::uint32_t(i));
+      b.colour.push_back(m.base.at(hit));
+    }
+  }
+  if (!b.colour_hit.empty()) {
+    const spectral::RgbToSpectrumTable& table = spectral::RgbToSpectrumTable::shared();
+    for (size_t k = 0; k < b.colour_hit.size(); ++k)
+      b.rho[b.colour_hit[k]] = table.lookup(b.colour[k]);
+  }
   // shade_hit per ray, as visit_terms: the terms that count as they are (the emission before
   // the lights, the order visit_terms sums them in) and the lit lights kept (their shadow
   // rays traced together below), then all observed by term (observe_batch) and summed in
@@ -254,7 +325,7 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
   for (size_t i = 0; i < n; ++i) {
     xyz[i] = glm::dvec3(0.0);
     shade_hit(
-        scene_, origin, b.hits[i],
+        scene_, origin, b.hits[i], b.material[i], &b.rho[i],
         [&](const RadianceTerm& t, double weight, bool alone, const spectral::SigmoidPolynomial* rho) {
           // (The sample's first term, so assigned; weight 1 alone: 1 * x is x, bit for bit.)
           ++c.spectral;
@@ -300,7 +371,17 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
       b.req_d.push_back(D[l.sample]);
     }
   observe_batch(sensor, b);
-  size_t r = 0;
+  b.tex_term.clear();
+  b.tex_rho.clear();
+  b.tex_d.clear();
+  for (const BatchScratch::Lit& l : b.lit)
+    if (l.textured && !b.blocked[l.light][l.ray]) {
+      b.tex_term.push_back(l.term);
+      b.tex_rho.push_back(l.rho);
+      b.tex_d.push_back(D[l.sample]);
+    }
+  observe_textured(sensor, b);
+  size_t r = 0, tr = 0;
   for (const BatchScratch::First& f : b.first) {
     const glm::dvec3& v = b.group_xyz[b.req_slot[r++]];
     xyz[f.sample] = f.alone ? v : f.weight * v;
@@ -309,8 +390,8 @@ void Integrator::Li(const glm::dvec3& origin, std::span<const glm::dvec3> direct
     if (b.blocked[b.lit[k].light][b.lit[k].ray]) continue;
     const BatchScratch::Lit& l = b.lit[k];
     ++c.spectral;
-    xyz[l.sample] += l.weight * (l.textured ? sensor.observe_reflected(*l.term, l.rho, D[l.sample])
-                                            : b.group_xyz[b.req_slot[r++]]);
+    xyz[l.sample] +=
+        l.weight * (l.textured ? b.tex_group_xyz[b.tex_slot[tr++]] : b.group_xyz[b.req_slot[r++]]);
   }
   for (size_t i = 0; i < n; ++i)
     if (!finite(xyz[i]))

@@ -46,6 +46,17 @@ glm::dvec3 SpectralSensor::observe_reflected(const RadianceTerm& t, const spectr
   return spectral::observed_xyz(s, D, effects_, quadrature(t.nodes > 0 ? t.nodes : policy_.samples));
 }
 
+void SpectralSensor::observe_reflected(const RadianceTerm& t,
+                                       std::span<const spectral::SigmoidPolynomial> rho,
+                                       std::span<const double> D, std::span<glm::dvec3> out) const {
+  if (t.reflected) t.reflected->xyz(rho, D, out);
+  // Where the table does not cover D or its sum is not finite, the single form (which
+  // then takes direct quadrature, as it does on its own).
+  for (size_t i = 0; i < D.size(); ++i)
+    if (!t.reflected || !std::isfinite(out[i].x + out[i].y + out[i].z))
+      out[i] = observe_reflected(t, rho[i], D[i]);
+}
+
 glm::dvec3 SpectralSensor::observe_reflected_log(const RadianceTerm& t,
                                                  const spectral::SigmoidPolynomial& rho, double D) const {
   const HitReflected s(rho, *t.smooth);

@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 
 namespace relray::spectral {
@@ -222,6 +223,25 @@ void hit_chunk(std::size_t m, const double* __restrict lambda, double arg, doubl
 glm::dvec3 ReflectedKernel::xyz(const SigmoidPolynomial& rho, double D) const {
   double w[4];
   const int k = weights(D, w);
+  return sum(rho, D, k, w);
+}
+
+void ReflectedKernel::xyz(std::span<const SigmoidPolynomial> rho, std::span<const double> D,
+                          std::span<glm::dvec3> out) const {
+  constexpr std::size_t kRun = 64;
+  int k[kRun];
+  double w[kRun][4];
+  for (std::size_t b = 0; b < D.size(); b += kRun) {
+    const std::size_t m = std::min(kRun, D.size() - b);
+    for (std::size_t i = 0; i < m; ++i)
+      k[i] = covers(D[b + i]) ? weights(D[b + i], w[i]) : -1;
+    for (std::size_t i = 0; i < m; ++i)
+      out[b + i] = k[i] >= 0 ? sum(rho[b + i], D[b + i], k[i], w[i])
+                             : glm::dvec3(std::numeric_limits<double>::quiet_NaN());
+  }
+}
+
+glm::dvec3 ReflectedKernel::sum(const SigmoidPolynomial& rho, double D, int k, const double w[4]) const {
   const std::size_t n = std::size_t(n_), row = n;
   // A single row: the same loop with rows 1-3 weighted 0 would read past it.
   const double* r0 = &p_[std::size_t(k) * row];

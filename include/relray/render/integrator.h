@@ -83,6 +83,21 @@ struct BatchScratch {
   std::vector<double> req_d, group_d;
   std::vector<std::uint32_t> req_slot, group_start;
   std::vector<glm::dvec3> group_xyz;
+  // Ahead of shading, per hit its material (-1 on a miss) and, where the material has a
+  // per-hit base colour, its upsampled reflectance (rho[i]); the hits that have one and
+  // their colours.
+  std::vector<int> material;
+  std::vector<spectral::SigmoidPolynomial> rho;
+  std::vector<std::uint32_t> colour_hit;
+  std::vector<glm::dvec3> colour;
+  // The unblocked textured lit terms, in lit order (term, rho, D), observed by term as
+  // req_term is (SpectralSensor::observe_reflected's batch form), each request's result at
+  // tex_group_xyz[tex_slot[r]].
+  std::vector<const RadianceTerm*> tex_term, tex_groups;
+  std::vector<spectral::SigmoidPolynomial> tex_rho, tex_group_rho;
+  std::vector<double> tex_d, tex_group_d;
+  std::vector<std::uint32_t> tex_slot, tex_group_start;
+  std::vector<glm::dvec3> tex_group_xyz;
 };
 
 // ln X, ln Y, ln Z of a shaded ray's terms observed at D (each term's

@@ -83,6 +83,10 @@ public:
   // bound, added to the term's), else by direct quadrature (exact for that quadrature).
   // The logarithmic form is always direct quadrature (the rare overflowing sample).
   glm::dvec3 observe_reflected(const RadianceTerm& t, const spectral::SigmoidPolynomial& rho, double D) const;
+  // observe_reflected(t, rho[i], D[i]) into out[i] for every i, with the same bits: the
+  // kernel table's batch form (ReflectedKernel::xyz) where it covers D[i].
+  void observe_reflected(const RadianceTerm& t, std::span<const spectral::SigmoidPolynomial> rho,
+                         std::span<const double> D, std::span<glm::dvec3> out) const;
   glm::dvec3 observe_reflected_log(const RadianceTerm& t, const spectral::SigmoidPolynomial& rho,
                                    double D) const;
   // The base quadrature (render.spectral.samples nodes).

@@ -37,6 +37,7 @@
 
 #include <glm/vec3.hpp>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,12 @@ public:
   bool covers(double D) const { return D >= d_lo_ && D <= d_hi_; }
   // XYZ of rho x the term at D, for D that covers() accepts.
   glm::dvec3 xyz(const SigmoidPolynomial& rho, double D) const;
+  // xyz(rho[i], D[i]) into out[i], with the same bits, for every i whose D[i] covers()
+  // accepts (NaN for the others): the interpolation weights of a run of hits first (their
+  // logarithms and divisions independent of one another, not each a chain ahead of its
+  // sum), then each hit's sum.
+  void xyz(std::span<const SigmoidPolynomial> rho, std::span<const double> D,
+           std::span<glm::dvec3> out) const;
   // The kernel at D by the table's interpolation (tests and the build's checks).
   void kernel(double D, std::vector<glm::dvec3>& out) const;
   // "per-hit reflectance: ln D kernel table (M rows over D in [a, b])".
@@ -70,6 +77,8 @@ private:
   ReflectedKernel() = default;
   // The row index k and the four Lagrange weights for u.
   int weights(double D, double w[4]) const;
+  // The sum of xyz at D from weights(D)'s k and w.
+  glm::dvec3 sum(const SigmoidPolynomial& rho, double D, int k, const double w[4]) const;
 
   int n_ = 0;    // nodes
   int rows_ = 0; // rows, two of them padding beyond the range
