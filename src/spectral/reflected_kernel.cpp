@@ -182,7 +182,10 @@ void hit_chunk(std::size_t m, const double* __restrict lambda, double arg, doubl
                const double* __restrict r2, const double* __restrict r3, const double* __restrict wx,
                const double* __restrict wy, const double* __restrict wz, double* __restrict sx,
                double* __restrict sy, double* __restrict sz) {
-  double rho[kChunk], vx[kChunk], vy[kChunk], vz[kChunk];
+  double vx[kChunk], vy[kChunk], vz[kChunk];
+  const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
+  // One loop for the sigmoid and the products (not one storing rho for the next): the
+  // products' multiplies and loads run while the node's sqrt and division are in flight.
   for (std::size_t i = 0; i < m; ++i) {
     const double mu = lambda[i] * arg;
     const double x = (c0 * mu + c1) * mu + c2;
@@ -194,12 +197,9 @@ void hit_chunk(std::size_t m, const double* __restrict lambda, double arg, doubl
     // not speculate 1 - t), and a branch on a sign that flips within a hit mispredicts.
     // (x = -0 gives t = 1 - t = 1/2.)
     const std::uint64_t neg = std::uint64_t(std::int64_t(std::bit_cast<std::uint64_t>(x)) >> 63);
-    rho[i] = std::bit_cast<double>((std::bit_cast<std::uint64_t>(t) & neg) |
-                                   (std::bit_cast<std::uint64_t>(1.0 - t) & ~neg));
-  }
-  const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
-  for (std::size_t i = 0; i < m; ++i) {
-    const double v = rho[i] * (((w0 * r0[i] + w1 * r1[i]) + w2 * r2[i]) + w3 * r3[i]);
+    const double rho = std::bit_cast<double>((std::bit_cast<std::uint64_t>(t) & neg) |
+                                             (std::bit_cast<std::uint64_t>(1.0 - t) & ~neg));
+    const double v = rho * (((w0 * r0[i] + w1 * r1[i]) + w2 * r2[i]) + w3 * r3[i]);
     vx[i] = wx[i] * v;
     vy[i] = wy[i] * v;
     vz[i] = wz[i] * v;
