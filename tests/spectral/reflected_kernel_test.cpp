@@ -12,11 +12,14 @@
 #include "relray/spectral/tabulated.h"
 #include "support/spectral_fixtures.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <memory>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -143,6 +146,44 @@ TEST(ReflectedKernel, RefusesTabulatedLightsAndTooSmallBudgets) {
   const SpectrumPtr planck = std::make_shared<PlanckSpectrum>(5800.0, 1.0);
   EXPECT_FALSE(ReflectedKernel::build(planck, q, fx(true, true), 0.8, 1.25, 100.0));
   EXPECT_TRUE(ReflectedKernel::build(planck, q, fx(true, true), 0.8, 1.25, 1e12));
+}
+
+// The batch form (what Integrator::Li calls) gives xyz's bits for every hit it covers, in
+// runs longer and shorter than its internal one, and NaN for D outside the table.
+TEST(ReflectedKernel, BatchFormHasTheSingleFormsBits) {
+  const SpectralQuadrature q(cmf(), 96);
+  const SpectrumPtr planck = std::make_shared<PlanckSpectrum>(5800.0, 3e-3);
+  const std::vector<SigmoidPolynomial> rhos = colours();
+  for (const Effects& e : {fx(true, true), fx(false, true)})
+    for (const Range r : {Range{0.855, 2.48}, Range{1.0, 1.0}}) {
+      const auto k = ReflectedKernel::build(planck, q, e, r.lo, r.hi, 1e12);
+      ASSERT_TRUE(k);
+      std::mt19937_64 rng(5);
+      std::uniform_real_distribution<double> u(std::log(r.lo) - 0.05, std::log(r.hi) + 0.05);
+      std::vector<SigmoidPolynomial> rho;
+      std::vector<double> D;
+      for (int i = 0; i < 300; ++i) {
+        rho.push_back(rhos[std::size_t(i) % rhos.size()]);
+        D.push_back(i % 7 == 0 ? r.lo : i % 11 == 0 ? r.hi : std::exp(u(rng)));
+      }
+      D[3] = std::nan("");
+      D[4] = 0.0;
+      for (const std::size_t n :
+           {std::size_t(1), std::size_t(63), std::size_t(64), std::size_t(65), D.size()}) {
+        std::vector<glm::dvec3> out(n);
+        k->xyz(std::span(rho.data(), n), std::span<const double>(D.data(), n), out);
+        for (std::size_t i = 0; i < n; ++i) {
+          if (!k->covers(D[i])) {
+            EXPECT_TRUE(std::isnan(out[i].x) && std::isnan(out[i].y) && std::isnan(out[i].z)) << i;
+            continue;
+          }
+          const glm::dvec3 want = k->xyz(rho[i], D[i]);
+          for (int c = 0; c < 3; ++c)
+            EXPECT_EQ(std::bit_cast<std::uint64_t>(out[i][c]), std::bit_cast<std::uint64_t>(want[c]))
+                << "hit " << i << " of " << n << ", D = " << D[i];
+        }
+      }
+    }
 }
 
 } // namespace
