@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 
 namespace relray::spectral {
@@ -181,7 +182,10 @@ void hit_chunk(std::size_t m, const double* __restrict lambda, double arg, doubl
                const double* __restrict r2, const double* __restrict r3, const double* __restrict wx,
                const double* __restrict wy, const double* __restrict wz, double* __restrict sx,
                double* __restrict sy, double* __restrict sz) {
-  double rho[kChunk], vx[kChunk], vy[kChunk], vz[kChunk];
+  double vx[kChunk], vy[kChunk], vz[kChunk];
+  const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
+  // One loop for the sigmoid and the products (not one storing rho for the next): the
+  // products' multiplies and loads run while the node's sqrt and division are in flight.
   for (std::size_t i = 0; i < m; ++i) {
     const double mu = lambda[i] * arg;
     const double x = (c0 * mu + c1) * mu + c2;
@@ -193,12 +197,9 @@ void hit_chunk(std::size_t m, const double* __restrict lambda, double arg, doubl
     // not speculate 1 - t), and a branch on a sign that flips within a hit mispredicts.
     // (x = -0 gives t = 1 - t = 1/2.)
     const std::uint64_t neg = std::uint64_t(std::int64_t(std::bit_cast<std::uint64_t>(x)) >> 63);
-    rho[i] = std::bit_cast<double>((std::bit_cast<std::uint64_t>(t) & neg) |
-                                   (std::bit_cast<std::uint64_t>(1.0 - t) & ~neg));
-  }
-  const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
-  for (std::size_t i = 0; i < m; ++i) {
-    const double v = rho[i] * (((w0 * r0[i] + w1 * r1[i]) + w2 * r2[i]) + w3 * r3[i]);
+    const double rho = std::bit_cast<double>((std::bit_cast<std::uint64_t>(t) & neg) |
+                                             (std::bit_cast<std::uint64_t>(1.0 - t) & ~neg));
+    const double v = rho * (((w0 * r0[i] + w1 * r1[i]) + w2 * r2[i]) + w3 * r3[i]);
     vx[i] = wx[i] * v;
     vy[i] = wy[i] * v;
     vz[i] = wz[i] * v;
@@ -222,6 +223,25 @@ void hit_chunk(std::size_t m, const double* __restrict lambda, double arg, doubl
 glm::dvec3 ReflectedKernel::xyz(const SigmoidPolynomial& rho, double D) const {
   double w[4];
   const int k = weights(D, w);
+  return sum(rho, D, k, w);
+}
+
+void ReflectedKernel::xyz(std::span<const SigmoidPolynomial> rho, std::span<const double> D,
+                          std::span<glm::dvec3> out) const {
+  constexpr std::size_t kRun = 64;
+  int k[kRun];
+  double w[kRun][4];
+  for (std::size_t b = 0; b < D.size(); b += kRun) {
+    const std::size_t m = std::min(kRun, D.size() - b);
+    for (std::size_t i = 0; i < m; ++i)
+      k[i] = covers(D[b + i]) ? weights(D[b + i], w[i]) : -1;
+    for (std::size_t i = 0; i < m; ++i)
+      out[b + i] = k[i] >= 0 ? sum(rho[b + i], D[b + i], k[i], w[i])
+                             : glm::dvec3(std::numeric_limits<double>::quiet_NaN());
+  }
+}
+
+glm::dvec3 ReflectedKernel::sum(const SigmoidPolynomial& rho, double D, int k, const double w[4]) const {
   const std::size_t n = std::size_t(n_), row = n;
   // A single row: the same loop with rows 1-3 weighted 0 would read past it.
   const double* r0 = &p_[std::size_t(k) * row];
