@@ -144,86 +144,71 @@ glm::dvec3 recompute_in_logs(const Integrator& integrator, const PreparedScene& 
   return overflowed_sample(observe_terms_log(scene, integrator.shade(ray, again), D));
 }
 
-// The requests b.req_term[r] at b.req_d[r], observed by term: gathered per term (counting
-// sort by first appearance), one SpectralSensor batch call per term (the Planck table's in
-// SIMD lanes), each request's result at b.group_xyz[b.req_slot[r]]. The same bits as
-// observing each request on its own (SpectralSensor::observe's batch form).
-void observe_batch(const SpectralSensor& sensor, BatchScratch& b) {
-  const size_t nr = b.req_term.size();
-  b.groups.clear();
-  b.req_slot.resize(nr);
-  // Group of each request (held in req_slot for now): a batch meets few terms (its
-  // materials x lights), found by a linear search from the last one met.
+// Requests grouped by term for one SpectralSensor batch call per term (the Planck table's and
+// the reflected kernel's in SIMD lanes): groups[g] is the g-th term met among terms[r], the
+// requests are counting-sorted by group (in request order within each), request r goes to
+// slot[r] of the sorted order, and group g spans [start[g], start[g + 1]). A batch meets few
+// terms (its materials x lights), found by a linear search from the last one met.
+void group_by_term(const std::vector<const RadianceTerm*>& terms, std::vector<const RadianceTerm*>& groups,
+                   std::vector<std::uint32_t>& slot, std::vector<std::uint32_t>& start) {
+  const size_t nr = terms.size();
+  groups.clear();
+  slot.resize(nr);
   size_t last = 0;
-  for (size_t r = 0; r < nr; ++r) {
-    const RadianceTerm* t = b.req_term[r];
-    if (last >= b.groups.size() || b.groups[last] != t) {
-      last = size_t(std::find(b.groups.begin(), b.groups.end(), t) - b.groups.begin());
-      if (last == b.groups.size()) b.groups.push_back(t);
+  for (size_t r = 0; r < nr; ++r) { // slot holds each request's group for now
+    const RadianceTerm* t = terms[r];
+    if (last >= groups.size() || groups[last] != t) {
+      last = size_t(std::find(groups.begin(), groups.end(), t) - groups.begin());
+      if (last == groups.size()) groups.push_back(t);
     }
-    b.req_slot[r] = std::uint32_t(last);
+    slot[r] = std::uint32_t(last);
   }
-  const size_t ng = b.groups.size();
-  b.group_start.assign(ng + 1, 0);
+  const size_t ng = groups.size();
+  start.assign(ng + 2, 0); // counts at g + 2, so that start[g + 1] is g's cursor below
   for (size_t r = 0; r < nr; ++r)
-    ++b.group_start[b.req_slot[r] + 1];
-  for (size_t g = 0; g < ng; ++g)
-    b.group_start[g + 1] += b.group_start[g];
+    ++start[slot[r] + 2];
+  for (size_t g = 1; g < ng + 1; ++g)
+    start[g + 1] += start[g];
+  for (size_t r = 0; r < nr; ++r) // start[g + 1] advances past g's slots: g's end when done
+    slot[r] = start[slot[r] + 1]++;
+  start.pop_back();
+}
+
+// The requests b.req_term[r] at b.req_d[r], observed by term (group_by_term), each result at
+// b.group_xyz[b.req_slot[r]]: the same bits as observing each request on its own
+// (SpectralSensor::observe's batch form).
+void observe_batch(const SpectralSensor& sensor, BatchScratch& b) {
+  group_by_term(b.req_term, b.groups, b.req_slot, b.group_start);
+  const size_t nr = b.req_term.size();
   b.group_d.resize(nr);
   b.group_xyz.resize(nr);
-  for (size_t r = 0; r < nr; ++r) { // group_start[g] advances past g's filled slots here
-    const std::uint32_t slot = b.group_start[b.req_slot[r]]++;
-    b.group_d[slot] = b.req_d[r];
-    b.req_slot[r] = slot;
-  }
-  size_t begin = 0; // group g now spans [group_start[g - 1], group_start[g]) (0 for g = 0)
-  for (size_t g = 0; g < ng; ++g) {
-    const size_t end = b.group_start[g];
-    sensor.observe(*b.groups[g], std::span<const double>(b.group_d.data() + begin, end - begin),
-                   std::span<glm::dvec3>(b.group_xyz.data() + begin, end - begin));
-    begin = end;
+  for (size_t r = 0; r < nr; ++r)
+    b.group_d[b.req_slot[r]] = b.req_d[r];
+  for (size_t g = 0; g < b.groups.size(); ++g) {
+    const size_t begin = b.group_start[g], m = b.group_start[g + 1] - begin;
+    sensor.observe(*b.groups[g], std::span<const double>(b.group_d.data() + begin, m),
+                   std::span<glm::dvec3>(b.group_xyz.data() + begin, m));
   }
 }
 
-// observe_batch's textured counterpart: the unblocked textured lit terms b.tex_term[r]
-// (with b.tex_rho[r] at b.tex_d[r]) gathered per term in the same way, one
-// SpectralSensor::observe_reflected batch call per term, each request's result at
-// b.tex_group_xyz[b.tex_slot[r]]. The same bits as observing each request on its own.
+// observe_batch's textured counterpart: the unblocked textured lit terms b.tex_term[r], with
+// b.tex_rho[r] at b.tex_d[r], by term (SpectralSensor::observe_reflected's batch form), each
+// result at b.tex_group_xyz[b.tex_slot[r]]; the same bits as observing each on its own.
 void observe_textured(const SpectralSensor& sensor, BatchScratch& b) {
+  group_by_term(b.tex_term, b.tex_groups, b.tex_slot, b.tex_group_start);
   const size_t nr = b.tex_term.size();
-  b.tex_groups.clear();
-  b.tex_slot.resize(nr);
-  size_t last = 0;
-  for (size_t r = 0; r < nr; ++r) {
-    const RadianceTerm* t = b.tex_term[r];
-    if (last >= b.tex_groups.size() || b.tex_groups[last] != t) {
-      last = size_t(std::find(b.tex_groups.begin(), b.tex_groups.end(), t) - b.tex_groups.begin());
-      if (last == b.tex_groups.size()) b.tex_groups.push_back(t);
-    }
-    b.tex_slot[r] = std::uint32_t(last);
-  }
-  const size_t ng = b.tex_groups.size();
-  b.tex_group_start.assign(ng + 1, 0);
-  for (size_t r = 0; r < nr; ++r)
-    ++b.tex_group_start[b.tex_slot[r] + 1];
-  for (size_t g = 0; g < ng; ++g)
-    b.tex_group_start[g + 1] += b.tex_group_start[g];
   b.tex_group_d.resize(nr);
   b.tex_group_rho.resize(nr);
   b.tex_group_xyz.resize(nr);
-  for (size_t r = 0; r < nr; ++r) { // tex_group_start[g] advances past g's filled slots here
-    const std::uint32_t slot = b.tex_group_start[b.tex_slot[r]]++;
-    b.tex_group_d[slot] = b.tex_d[r];
-    b.tex_group_rho[slot] = b.tex_rho[r];
-    b.tex_slot[r] = slot;
+  for (size_t r = 0; r < nr; ++r) {
+    b.tex_group_d[b.tex_slot[r]] = b.tex_d[r];
+    b.tex_group_rho[b.tex_slot[r]] = b.tex_rho[r];
   }
-  size_t begin = 0; // group g spans [tex_group_start[g - 1], tex_group_start[g])
-  for (size_t g = 0; g < ng; ++g) {
-    const size_t end = b.tex_group_start[g], m = end - begin;
+  for (size_t g = 0; g < b.tex_groups.size(); ++g) {
+    const size_t begin = b.tex_group_start[g], m = b.tex_group_start[g + 1] - begin;
     sensor.observe_reflected(*b.tex_groups[g], std::span(b.tex_group_rho.data() + begin, m),
                              std::span<const double>(b.tex_group_d.data() + begin, m),
                              std::span(b.tex_group_xyz.data() + begin, m));
-    begin = end;
   }
 }
 
