@@ -154,6 +154,15 @@ void group_by_term(const std::vector<const RadianceTerm*>& terms, std::vector<co
   const size_t nr = terms.size();
   groups.clear();
   slot.resize(nr);
+  // One term only (one light on one material, the common case): the order as it is.
+  if (nr > 0 &&
+      std::all_of(terms.begin(), terms.end(), [&](const RadianceTerm* t) { return t == terms[0]; })) {
+    groups.push_back(terms[0]);
+    for (size_t r = 0; r < nr; ++r)
+      slot[r] = std::uint32_t(r);
+    start.assign({0, std::uint32_t(nr)});
+    return;
+  }
   size_t last = 0;
   for (size_t r = 0; r < nr; ++r) { // slot holds each request's group for now
     const RadianceTerm* t = terms[r];
