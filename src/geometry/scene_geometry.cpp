@@ -336,73 +336,7 @@ double SceneGeometry::plane_hit(const glm::dvec3& origin, const glm::dvec3& dire
   return tf;
 }
 
-bool SceneGeometry::end_intersect(const glm::dvec3& origin, const glm::dvec3& direction, double shift,
-                                  const EmbreeHit& e, Hit& h) const {
-  if (e.geom_id == RTC_INVALID_GEOMETRY_ID) return false;
-  h.hit = true;
-  h.t = double(e.tfar) + shift;
-  h.position = origin + h.t * direction;
-  const unsigned top = e.inst_id != RTC_INVALID_GEOMETRY_ID ? e.inst_id : e.geom_id;
-  h.object = object_of_geom_[top];
-  // Spheres: the exact normal in double from the centre; others: Embree's Ng (in the
-  // instanced mesh's own coordinates for glTF: placed by the normal matrix).
-  glm::dvec3 n = is_sphere_[top] ? h.position - sphere_center_[top] : glm::dvec3(e.ng[0], e.ng[1], e.ng[2]);
-  const Instance* inst =
-      top < instance_of_geom_.size() && instance_of_geom_[top].mesh ? &instance_of_geom_[top] : nullptr;
-  if (inst) n = inst->normal_matrix * n;
-  // A single-sided primitive's back: Embree's Ng faces the side from which the triangle
-  // is counter-clockwise, glTF's front (a test triangle seen from behind checks the sign:
-  // tests/e2e/gltf_shading_test.cpp); the normal matrix (inverse transpose) keeps the
-  // front of a mirrored instance, whose winding glTF reverses.
-  const bool culled = inst && !inst->mesh->primitives[e.geom_id].double_sided && glm::dot(n, direction) > 0.0;
-  const double len = glm::length(n);
-  n = len > 0.0 ? n / len : -direction;
-  if (glm::dot(n, direction) > 0.0) n = -n; // face the viewer: surfaces are two-sided
-  h.normal = n;
-  h.shading_normal = n;
-  if (inst) {
-    const scene::MeshPrimitive& prim = inst->mesh->primitives[e.geom_id];
-    h.surface = &prim;
-    h.primitive = e.prim_id;
-    h.u = e.u;
-    h.v = e.v;
-    if (!prim.normals.empty()) {
-      glm::dvec3 s(0.0);
-      const double w[3] = {1.0 - h.u - h.v, h.u, h.v};
-      std::size_t vi[3];
-      for (int k = 0; k < 3; ++k) {
-        vi[k] = prim.indices[3 * std::size_t(h.primitive) + std::size_t(k)];
-        s += w[k] *
-             glm::dvec3(prim.normals[3 * vi[k]], prim.normals[3 * vi[k] + 1], prim.normals[3 * vi[k] + 2]);
-      }
-      const glm::dvec3 placed = inst->normal_matrix * s;
-      const double sl = glm::length(placed);
-      if (sl > 0.0 && std::isfinite(sl)) {
-        const bool flip = glm::dot(placed, n) < 0.0;
-        h.shading_normal = flip ? -placed / sl : placed / sl;
-        // Hanika's smooth point (Hit::smooth_offset), in the mesh's own coordinates: the
-        // hit p lifted along each vertex normal n_k by the depth of p below that vertex's
-        // tangent plane, max(0, -(p - p_k).n_k), weighted by its barycentric coordinate;
-        // the normals on the viewer's side, as the shading normal is. On a flat region
-        // (normals equal to the face's) every depth is 0 and the hit stays where it is.
-        glm::dvec3 p(0.0), lift(0.0);
-        for (int k = 0; k < 3; ++k)
-          p += w[k] * glm::dvec3(prim.positions[3 * vi[k]], prim.positions[3 * vi[k] + 1],
-                                 prim.positions[3 * vi[k] + 2]);
-        for (int k = 0; k < 3; ++k) {
-          glm::dvec3 nk(prim.normals[3 * vi[k]], prim.normals[3 * vi[k] + 1], prim.normals[3 * vi[k] + 2]);
-          if (flip) nk = -nk;
-          const glm::dvec3 pk(prim.positions[3 * vi[k]], prim.positions[3 * vi[k] + 1],
-                              prim.positions[3 * vi[k] + 2]);
-          const double depth = glm::dot(p - pk, nk);
-          if (depth < 0.0) lift -= (w[k] * depth) * nk;
-        }
-        h.smooth_offset = inst->linear * lift;
-      }
-    }
-  }
-  return culled;
-}
+// (end_intersect, gather_hit and finish_hits: hit_normals.cpp)
 
 Hit SceneGeometry::past_culled(Ray ray, double t) const {
   // Each culled face is stepped over by a relative 2^-20 of its distance (float's own
@@ -552,12 +486,21 @@ template <int N> void SceneGeometry::intersect_packets(std::span<const Ray> rays
       const ScopedTraceFpMode fp;
       embree_intersect<N>(valid, static_cast<RTCScene>(scene_), &ctx, &rh);
     }
+    static_assert(N <= HitLanes::kMax);
+    HitLanes lanes;
+    int lane_of[N];
     for (int k = 0; k < m; ++k) {
       const Ray& ray = rays[base + size_t(k)];
-      Hit& h = hits[base + size_t(k)];
-      if (valid[k] && end_intersect(ray.origin, ray.direction, shift[k], lane_hit(rh, k), h))
-        h = past_culled(ray, h.t);
+      if (valid[k] &&
+          gather_hit(ray.origin, ray.direction, shift[k], lane_hit(rh, k), hits[base + size_t(k)], lanes))
+        lane_of[lanes.count - 1] = k;
     }
+    finish_hits(lanes);
+    for (int j = 0; j < lanes.count; ++j)
+      if (lanes.culled[j]) {
+        const size_t i = base + size_t(lane_of[j]);
+        hits[i] = past_culled(rays[i], hits[i].t);
+      }
   }
 }
 
@@ -660,13 +603,20 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
     }
     // (A lane Embree found nothing on keeps its plane hit or none: end_intersect would
     // return at once, so the lane's hit record is not even gathered.)
-    for (int k = 0; k < m; ++k) {
-      Hit& h = hits[base + size_t(k)];
-      if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID &&
-          end_intersect(origin, dirs[base + size_t(k)], 0.0, lane_hit(rh, k), h))
-        h = past_culled(Ray{origin, dirs[base + size_t(k)], 0.0, std::numeric_limits<double>::infinity()},
-                        h.t);
-    }
+    static_assert(N <= HitLanes::kMax);
+    HitLanes lanes;
+    int lane_of[N];
+    for (int k = 0; k < m; ++k)
+      if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID) {
+        lane_of[lanes.count] = k;
+        gather_hit(origin, dirs[base + size_t(k)], 0.0, lane_hit(rh, k), hits[base + size_t(k)], lanes);
+      }
+    finish_hits(lanes);
+    for (int j = 0; j < lanes.count; ++j)
+      if (lanes.culled[j]) {
+        const size_t i = base + size_t(lane_of[j]);
+        hits[i] = past_culled(Ray{origin, dirs[i], 0.0, std::numeric_limits<double>::infinity()}, hits[i].t);
+      }
   }
 }
 

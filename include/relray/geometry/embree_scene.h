@@ -130,6 +130,30 @@ private:
   // beyond it (past_culled).
   bool end_intersect(const glm::dvec3& origin, const glm::dvec3& direction, double shift, const EmbreeHit& e,
                      Hit& h) const;
+  struct Instance;
+  // end_intersect in two steps (hit_normals.cpp), so that a packet's square roots and
+  // divisions (normalising the geometric and shading normals) run in SIMD lanes:
+  // gather_hit does each lane's scalar part and appends it to HitLanes (false: Embree
+  // found nothing, h untouched), finish_hits normalises all lanes at once and writes them.
+  // The same IEEE operations in the same order as for one ray: the same bits.
+  struct HitLanes {
+    static constexpr int kMax = 16;
+    int count = 0;
+    Hit* hit[kMax];
+    const Instance* inst[kMax];
+    bool culled[kMax];
+    bool smooth[kMax];       // vertex normals: the shading normal and smooth offset to do
+    std::size_t vi[kMax][3]; // (smooth lanes) the triangle's vertices and weights
+    double w[kMax][3];
+    // The unnormalised geometric normal, the direction and the placed interpolated normal
+    // (zero for lanes without vertex normals); finish_hits normalises them in place.
+    alignas(32) double nx[kMax], ny[kMax], nz[kMax], dx[kMax], dy[kMax], dz[kMax];
+    alignas(32) double px[kMax], py[kMax], pz[kMax];
+    alignas(32) char ok[kMax], flip[kMax];
+  };
+  bool gather_hit(const glm::dvec3& origin, const glm::dvec3& direction, double shift, const EmbreeHit& e,
+                  Hit& h, HitLanes& lanes) const;
+  void finish_hits(HitLanes& lanes) const;
   // The hit of `ray` beyond the culled back face at distance t (ray.tnear moved past it).
   Hit past_culled(Ray ray, double t) const;
   // Writes a plane hit at t (nearest_plane's) into h; returns the tfar left to Embree.
