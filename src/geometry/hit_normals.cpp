@@ -20,8 +20,11 @@ namespace {
 // branches. Compiled for x86-64's baseline (SSE2, two double lanes) and AVX2 (four), chosen
 // at load time: the same bits either way, as square roots and divisions are correctly
 // rounded and no product is fused (neither clone enables FMA; -ffp-contract=off).
+// (no-trapping-math: GCC then lets the loop compare and divide in every lane and select,
+// where it would otherwise keep the branches for the floating-point exceptions they might
+// raise, which relray never traps on; every result keeps its IEEE value.)
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("avx2", "default"), optimize("no-trapping-math")))
 #endif
 void normalise_lanes(int m, double* __restrict nx, double* __restrict ny, double* __restrict nz,
                      const double* __restrict dx, const double* __restrict dy, const double* __restrict dz,
@@ -32,7 +35,10 @@ void normalise_lanes(int m, double* __restrict nx, double* __restrict ny, double
     const double x = nx[i], y = ny[i], z = nz[i];
     const double len = std::sqrt((x * x + y * y) + z * z);
     const bool pos = len > 0.0;
-    double ux = pos ? x / len : -dx[i], uy = pos ? y / len : -dy[i], uz = pos ? z / len : -dz[i];
+    // (Every lane divides, used or not: selects, not branches, which the loop needs to
+    // run in SIMD lanes.)
+    const double qx = x / len, qy = y / len, qz = z / len;
+    double ux = pos ? qx : -dx[i], uy = pos ? qy : -dy[i], uz = pos ? qz : -dz[i];
     const bool back = (ux * dx[i] + uy * dy[i]) + uz * dz[i] > 0.0; // face the viewer
     ux = back ? -ux : ux;
     uy = back ? -uy : uy;
@@ -42,7 +48,7 @@ void normalise_lanes(int m, double* __restrict nx, double* __restrict ny, double
     nz[i] = uz;
     const double a = px[i], b = py[i], c = pz[i];
     const double sl = std::sqrt((a * a + b * b) + c * c);
-    const bool good = sl > 0.0 && sl <= dmax; // (sl >= 0 or NaN: positive and finite)
+    const bool good = (sl > 0.0) & (sl <= dmax); // (sl >= 0 or NaN: positive and finite)
     const bool f = (a * ux + b * uy) + c * uz < 0.0;
     const double sa = a / sl, sb = b / sl, sc = c / sl;
     px[i] = f ? -sa : sa;
