@@ -160,7 +160,10 @@ target_link_libraries(relray_engine INTERFACE relray_io)
 # (util/simd_math.h's special cases), which GCC will not if-convert into SIMD lanes while
 # comparisons may trap. relray never reads the floating-point exception flags, and the flag
 # changes no result (IEEE operations, rounding and NaN/inf are as before).
-set_source_files_properties(src/spectral/planck_table_batch.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+# The same for the hits' normalisation loop (geometry/hit_normals.cpp: every lane divides,
+# then selects).
+set_source_files_properties(src/spectral/planck_table_batch.cpp src/geometry/hit_normals.cpp
+                            PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 
 # The command line: its subcommands as a library (the benchmarks run the real frame-sequence
 # code) and main.cpp as the executable.

@@ -20,11 +20,12 @@ namespace {
 // branches. Compiled for x86-64's baseline (SSE2, two double lanes) and AVX2 (four), chosen
 // at load time: the same bits either way, as square roots and divisions are correctly
 // rounded and no product is fused (neither clone enables FMA; -ffp-contract=off).
-// (no-trapping-math: GCC then lets the loop compare and divide in every lane and select,
-// where it would otherwise keep the branches for the floating-point exceptions they might
-// raise, which relray never traps on; every result keeps its IEEE value.)
+// (This file is compiled with -fno-trapping-math, CMakeLists.txt: GCC then lets the loop
+// compare and divide in every lane and select, where it would otherwise keep the branches
+// for the floating-point exceptions they might raise, which relray never reads; every
+// result keeps its IEEE value.)
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default"), optimize("no-trapping-math")))
+__attribute__((target_clones("avx2", "default")))
 #endif
 void normalise_lanes(int m, double* __restrict nx, double* __restrict ny, double* __restrict nz,
                      const double* __restrict dx, const double* __restrict dy, const double* __restrict dz,
