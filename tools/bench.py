@@ -59,15 +59,23 @@ def run(exe, filt, reps, env=None, interleave=False):
 
 
 def machine():
+    """The CPU's name with its family and model numbers (virtual machines often name only
+    the vendor: "AMD EPYC" covers generations whose single-ray and packet Embree rates differ
+    by a third, so the numbers say which one ran), and the logical core count."""
     model = platform.processor() or "unknown CPU"
+    fields = {}
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
+                if not line.strip():
+                    break  # the first processor's fields only
+                key, _, value = line.partition(":")
+                fields[key.strip()] = value.strip()
     except OSError:
         pass
+    model = fields.get("model name", model)
+    if "cpu family" in fields and "model" in fields:
+        model += f" (family {fields['cpu family']}, model {fields['model']})"
     return f"{model}, {os.cpu_count()} logical cores"
 
 
