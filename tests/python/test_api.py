@@ -311,12 +311,22 @@ def test_a_scene_the_memory_bound_refuses_is_an_error(tmp_path):
 
 def test_render_releases_the_gil():
     scene = relray.load_scene(DEFAULT, set={"camera.resolution": [64, 36]})
+    # A fixed spp ran in 0.198 s on a faster CI machine, under the 0.2 s this test needs
+    # to tell a held GIL from a released one. So time a short render first and size the
+    # long one to about 0.8 s on whatever machine this runs on. The first render of a
+    # process pays one-off set-up (0.12 s for 64 spp here, against 0.06 s for 256 after
+    # it), so a warm-up render comes before the timed one.
+    relray.render(scene, spp=16, threads=1)
+    t0 = time.perf_counter()
+    relray.render(scene, spp=256, threads=1)
+    per_sample = max((time.perf_counter() - t0) / 256, 1e-7)
+    spp = min(max(1024, math.ceil(0.8 / per_sample)), 1 << 22)
     done = threading.Event()
     result = {}
 
     def work():
         t0 = time.perf_counter()
-        result["image"] = relray.render(scene, spp=1024, threads=1)
+        result["image"] = relray.render(scene, spp=spp, threads=1)
         result["seconds"] = time.perf_counter() - t0
         done.set()
 
@@ -327,7 +337,7 @@ def test_render_releases_the_gil():
         ticks += 1  # Python bytecode on this thread, which needs the GIL
         time.sleep(0.001)
     t.join()
-    assert result["seconds"] > 0.2, "render too short to tell"
+    assert result["seconds"] > 0.2, ("render too short to tell", spp, result["seconds"])
     # Holding the GIL would leave this thread a tick or two; released, it runs throughout.
     assert ticks > 0.25 * result["seconds"] / 0.001 * 0.2, (ticks, result["seconds"])
 
