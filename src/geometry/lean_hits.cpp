@@ -5,6 +5,7 @@
 // read back with intersect_from's and end_intersect's operations in their order (the same
 // bits); what those do only for instances (culled faces, shading normals, surfaces) cannot
 // arise here.
+#include "packet_lanes.h"
 #include "relray/geometry/embree_scene.h"
 
 #include "relray/geometry/fp_mode.h"
@@ -17,20 +18,13 @@
 
 namespace relray::geometry {
 
+using packet::all_of3;
+using packet::embree_intersect;
+using packet::embree_occluded;
+using packet::kNear;
+using packet::kPlanes;
+
 namespace {
-
-constexpr double kNear = 1e12; // traceable(): origins within it are traced as they are
-constexpr size_t kPlanes = 16; // intersect_from's numerators kept on the stack
-
-// As scene_geometry.cpp's: every test evaluated, no branch taken.
-bool all_of3(bool a, bool b, bool c) { return (int(a) & int(b) & int(c)) != 0; }
-
-template <int N>
-void embree_intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHitNt<N>* rh) {
-  if constexpr (N == 4) rtcIntersect4(valid, s, c, reinterpret_cast<RTCRayHit4*>(rh));
-  if constexpr (N == 8) rtcIntersect8(valid, s, c, reinterpret_cast<RTCRayHit8*>(rh));
-  if constexpr (N == 16) rtcIntersect16(valid, s, c, reinterpret_cast<RTCRayHit16*>(rh));
-}
 
 constexpr size_t kChunk = 64; // rays per plane pass
 
@@ -82,12 +76,6 @@ void nearest_planes(size_t m, size_t np, const double* pn, const double* num, co
   }
 }
 
-template <int N> void embree_occluded(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayNt<N>* r) {
-  if constexpr (N == 4) rtcOccluded4(valid, s, c, reinterpret_cast<RTCRay4*>(r));
-  if constexpr (N == 8) rtcOccluded8(valid, s, c, reinterpret_cast<RTCRay8*>(r));
-  if constexpr (N == 16) rtcOccluded16(valid, s, c, reinterpret_cast<RTCRay16*>(r));
-}
-
 // occluded_along's plane test for m shadow-ray origins (ox, oy, oz) along one direction
 // (planes' points pp[3 j..], unit normals pn[3 j..], denominators denom[j]), in SIMD lanes:
 // per origin its rounding to float (not beyond |o| = 1e30, as nearest_plane() rounds it),
@@ -134,26 +122,15 @@ bool SceneGeometry::lean_from(const glm::dvec3& origin) const {
 
 void SceneGeometry::intersect_lean(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
                                    const HitArrays& out) const {
-  switch (packet_width_) {
-  case 16:
-    return intersect_lean_n<16>(origin, directions, out);
-  case 8:
-    return intersect_lean_n<8>(origin, directions, out);
-  default:
-    return intersect_lean_n<4>(origin, directions, out);
-  }
+  // (lean_from excludes single rays; were it called on them, packets of 4 still trace)
+  packet::with_packet_width(packet_width_,
+                            [&](auto n) { intersect_lean_n<n == 1 ? 4 : int(n)>(origin, directions, out); });
 }
 
 void SceneGeometry::occluded_lean(const glm::dvec3& direction, std::span<const glm::dvec3> origins,
                                   std::span<char> blocked) const {
-  switch (packet_width_) {
-  case 16:
-    return occluded_lean_n<16>(direction, origins, blocked);
-  case 8:
-    return occluded_lean_n<8>(direction, origins, blocked);
-  default:
-    return occluded_lean_n<4>(direction, origins, blocked);
-  }
+  packet::with_packet_width(
+      packet_width_, [&](auto n) { occluded_lean_n<n == 1 ? 4 : int(n)>(direction, origins, blocked); });
 }
 
 template <int N>
@@ -187,12 +164,7 @@ void SceneGeometry::occluded_lean_n(const glm::dvec3& direction, std::span<const
   alignas(64) RTCRayNt<N> r[kPackets];
   alignas(64) int valid[kPackets][N];
   for (size_t q = 0; q < kPackets; ++q)
-    for (int k = 0; k < N; ++k) {
-      r[q].time[k] = 0.0f;
-      r[q].id[k] = 0;
-      r[q].flags[k] = 0;
-      r[q].tnear[k] = 0.0f;
-    }
+    packet::set_fixed_lanes<N>(r[q]);
   alignas(64) double ox[kChunk], oy[kChunk], oz[kChunk], hit[kChunk];
   for (size_t chunk = 0; chunk < origins.size(); chunk += kChunk) {
     const size_t cm = std::min(kChunk, origins.size() - chunk);
@@ -268,16 +240,7 @@ void SceneGeometry::intersect_lean_n(const glm::dvec3& origin, std::span<const g
   alignas(64) RTCRayHitNt<N> rh[kPackets];
   alignas(64) int valid[kPackets][N];
   for (size_t q = 0; q < kPackets; ++q)
-    for (int k = 0; k < N; ++k) {
-      rh[q].ray.org_x[k] = ox;
-      rh[q].ray.org_y[k] = oy;
-      rh[q].ray.org_z[k] = oz;
-      rh[q].ray.tnear[k] = 0.0f;
-      rh[q].ray.time[k] = 0.0f;
-      rh[q].ray.mask[k] = 0xFFFFFFFFu;
-      rh[q].ray.id[k] = 0;
-      rh[q].ray.flags[k] = 0;
-    }
+    packet::set_shared_origin_lanes<N>(rh[q].ray, ox, oy, oz);
   const auto put = [&](size_t i, double t, const glm::dvec3& p, const glm::dvec3& n, int object) {
     out.t[i] = t;
     out.px[i] = p.x;

@@ -20,22 +20,12 @@
 
 namespace relray::render {
 
-namespace {
-
-bool per_hit_colours(const ShadingModel& s) {
-  for (const PreparedMaterial& m : s.materials)
-    if (m.per_hit_reflectance || m.per_hit_emission || m.emits) return true;
-  return false;
-}
-
-} // namespace
-
 bool Integrator::li_lean(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
                          std::span<const double> D, std::span<glm::dvec3> xyz, IntegratorCounters& c,
                          BatchScratch& b) const {
   const geometry::SceneGeometry& geo = scene_.geometry();
   const ShadingModel& shading = scene_.shading();
-  if (b.keep_hits || !geo.lean_from(origin) || per_hit_colours(shading)) return false;
+  if (b.keep_hits || !scene_.uniform_materials() || !geo.lean_from(origin)) return false;
   const SpectralSensor& sensor = scene_.sensor();
   const std::vector<ObjectShading>& objects = scene_.objects();
   const size_t n = directions.size(), nl = shading.lights.size(), nm = shading.materials.size();

@@ -114,8 +114,10 @@ PreparedScene::PreparedScene(const scene::Scene& sc, double max_rapidity, double
 
   // From what was built: a Lambert material with per-light terms, used by an object (as
   // its material or its checker's), makes shadow rays.
-  for (const PreparedMaterial& m : shading_.materials)
+  for (const PreparedMaterial& m : shading_.materials) {
     if (!m.emitter) lambert_light_pairs_ += int(m.per_light.size());
+    if (m.per_hit_reflectance || m.per_hit_emission || m.emits) uniform_materials_ = false;
+  }
   auto lit = [&](int mi) {
     if (mi >= 0 && !shading_.materials[size_t(mi)].emitter &&
         !shading_.materials[size_t(mi)].per_light.empty())

@@ -105,6 +105,10 @@ public:
   bool casts_shadow_rays() const { return shadow_rays_; }
   int lambert_light_pairs() const { return lambert_light_pairs_; }
   bool has_background() const { return shading_.has_background; }
+  // No material has a base colour that changes per hit (a glTF texture or vertex colours)
+  // or glTF emission: then, on a scene without glTF instances, the batch Li may take its
+  // lean path (integrator_lean.cpp). Found once here, not per batch.
+  bool uniform_materials() const { return uniform_materials_; }
   // Whether the spectral bound was checked over exactly what an observer sees: every
   // direction of its velocity (a sequence's bound, or an observer no faster than it), or
   // the scene camera's own view (a single frame, the default), which only that camera's
@@ -128,6 +132,7 @@ private:
   std::unique_ptr<const geometry::SceneGeometry> geometry_; // made from *device_
   std::vector<ObjectShading> objects_;
   bool shadow_rays_ = false;
+  bool uniform_materials_ = true;
   int lambert_light_pairs_ = 0;
   std::vector<std::string> material_names_, object_names_;
 };
