@@ -69,8 +69,9 @@ public:
   // The same for many rays at once: hits[i] = intersect(rays[i]), blocked[i] =
   // occluded(rays[i]), traced through Embree's ray packets of packet_width() (rtcIntersect4/
   // 8/16 and rtcOccluded4/8/16), or one ray at a time when the width is 1. The spans have
-  // the same size. Packet and single-ray traversal give the same hits on the scenes the
-  // tests render (tests/e2e/packets_test.cpp).
+  // the same size. Embree's packet traversal rounds a few hit distances differently from
+  // its single-ray traversal (a few float ulps of t): images agree within 1e-5 per pixel
+  // (tests/e2e/fast_paths_test.cpp).
   void intersect(std::span<const Ray> rays, std::span<Hit> hits) const;
   // Primary rays: hits[i] = intersect(Ray{origin, directions[i]}) (tnear 0, tfar infinite),
   // the same hits, with what depends only on the shared origin (its rounding to float, each
