@@ -1,5 +1,5 @@
 // SceneGeometry::intersect_lean: the primary rays of a batch from one origin, as
-// intersect_from (scene_geometry.cpp) traces them, with each hit written into arrays rather
+// intersect_from (packets.cpp) traces them, with each hit written into arrays rather
 // than a geometry::Hit: on a scene without glTF instances a hit is its distance, point,
 // normal and object, and the batch shading reads nothing else. The lanes are prepared and
 // read back with intersect_from's and end_intersect's operations in their order (the same

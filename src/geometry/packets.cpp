@@ -1,9 +1,10 @@
 // SceneGeometry's packet tracers: many rays at once through Embree's ray packets
 // (rtcIntersect4/8/16, rtcOccluded4/8/16), each lane prepared and finished exactly as a
-// single ray is (scene_geometry.cpp's begin_intersect, gather_hit/finish_hits and
-// traceable), and the forms for rays that share an origin (primary rays) or a direction (a
-// directional light's shadow rays), which work out what depends only on what is shared
-// once per call. The lean forms of the latter two are in lean_hits.cpp.
+// single ray is (scene_geometry.cpp's begin_intersect and traceable, hit_normals.cpp's
+// gather_hit and finish_hits), and the forms for rays that share an origin (primary
+// rays) or a direction (a directional light's shadow rays), which work out what depends
+// only on what is shared once per call. The lean forms of the latter two are in
+// lean_hits.cpp.
 #include "packet_lanes.h"
 #include "relray/geometry/embree_scene.h"
 #include "relray/geometry/fp_mode.h"
