@@ -143,15 +143,10 @@ void SceneGeometry::occluded_lean_n(const glm::dvec3& direction, std::span<const
   for (const glm::dvec3& o : origins)
     general |= !all_of3(std::abs(o.x) <= kNear, std::abs(o.y) <= kNear, std::abs(o.z) <= kNear);
   if (general) return occluded(direction, origins, blocked);
-  // occluded_along's direction and its denominators dot(normal, d).
-  constexpr double fmin = double(std::numeric_limits<float>::min());
-  const auto tiny = [](double c) { return c != 0.0 && std::abs(c) < fmin; };
-  const bool dir_in_float = !(tiny(direction.x) || tiny(direction.y) || tiny(direction.z));
-  const glm::dvec3 d = dir_in_float ? glm::dvec3(glm::vec3(direction)) : direction;
   const size_t np = planes_.size();
   double denom[kPlanes], pp[3 * kPlanes], pn[3 * kPlanes];
+  plane_denominators(direction, denom);
   for (size_t j = 0; j < np; ++j) {
-    denom[j] = glm::dot(planes_[j].normal, d);
     for (int a = 0; a < 3; ++a) {
       pp[3 * j + size_t(a)] = planes_[j].point[a];
       pn[3 * j + size_t(a)] = planes_[j].normal[a];
@@ -225,12 +220,8 @@ void SceneGeometry::occluded_lean_n(const glm::dvec3& direction, std::span<const
 template <int N>
 void SceneGeometry::intersect_lean_n(const glm::dvec3& origin, std::span<const glm::dvec3> dirs,
                                      const HitArrays& out) const {
-  // nearest_plane()'s origin, and its numerators dot(point - o, normal).
-  const bool in_float = glm::dot(origin, origin) < 1e60;
-  const glm::dvec3 o = in_float ? glm::dvec3(glm::vec3(origin)) : origin;
   double num[kPlanes];
-  for (size_t j = 0; j < planes_.size(); ++j)
-    num[j] = glm::dot(planes_[j].point - o, planes_[j].normal);
+  plane_numerators(origin, num);
   const float ox = float(origin.x), oy = float(origin.y), oz = float(origin.z); // to_embree's
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);

@@ -70,6 +70,24 @@ template <class P> SceneGeometry::EmbreeHit SceneGeometry::lane_hit(const P& rh,
                    {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}};
 }
 
+void SceneGeometry::plane_numerators(const glm::dvec3& origin, double* num) const {
+  const bool in_float = glm::dot(origin, origin) < 1e60; // nearest_plane()'s rounding of o
+  const glm::dvec3 o = in_float ? glm::dvec3(glm::vec3(origin)) : origin;
+  for (size_t j = 0; j < planes_.size(); ++j)
+    num[j] = glm::dot(planes_[j].point - o, planes_[j].normal);
+}
+
+void SceneGeometry::plane_denominators(const glm::dvec3& direction, double* denom) const {
+  // nearest_plane()'s rounding of d: to float, but not where a component is below float's
+  // normal range.
+  constexpr double fmin = double(std::numeric_limits<float>::min());
+  const auto tiny = [](double c) { return c != 0.0 && std::abs(c) < fmin; };
+  const bool dir_in_float = !(tiny(direction.x) || tiny(direction.y) || tiny(direction.z));
+  const glm::dvec3 d = dir_in_float ? glm::dvec3(glm::vec3(direction)) : direction;
+  for (size_t j = 0; j < planes_.size(); ++j)
+    denom[j] = glm::dot(planes_[j].normal, d);
+}
+
 // Each lane is prepared and finished exactly as a single ray is (begin/end_intersect);
 // only Embree's traversal runs N rays at once (invalid lanes: rays that miss the BVH).
 template <int N> void SceneGeometry::intersect_packets(std::span<const Ray> rays, std::span<Hit> hits) const {
@@ -136,12 +154,8 @@ void SceneGeometry::intersect_from(const glm::dvec3& origin, std::span<const glm
     }
     return;
   }
-  // nearest_plane()'s origin, and its numerators dot(point - o, normal).
-  const bool in_float = glm::dot(origin, origin) < 1e60;
-  const glm::dvec3 o = in_float ? glm::dvec3(glm::vec3(origin)) : origin;
   double num[kPlanes];
-  for (size_t j = 0; j < planes_.size(); ++j)
-    num[j] = glm::dot(planes_[j].point - o, planes_[j].normal);
+  plane_numerators(origin, num);
   const float ox = float(origin.x), oy = float(origin.y), oz = float(origin.z); // to_embree's
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -271,14 +285,8 @@ void SceneGeometry::occluded_along(const glm::dvec3& direction, std::span<const 
     }
     return;
   }
-  // nearest_plane()'s direction and its denominators dot(normal, d).
-  constexpr double fmin = double(std::numeric_limits<float>::min());
-  const auto tiny = [](double c) { return c != 0.0 && std::abs(c) < fmin; };
-  const bool dir_in_float = !(tiny(direction.x) || tiny(direction.y) || tiny(direction.z));
-  const glm::dvec3 d = dir_in_float ? glm::dvec3(glm::vec3(direction)) : direction;
   double denom[kPlanes];
-  for (size_t j = 0; j < planes_.size(); ++j)
-    denom[j] = glm::dot(planes_[j].normal, d);
+  plane_denominators(direction, denom);
   const bool dir_finite =
       std::isfinite(direction.x) && std::isfinite(direction.y) && std::isfinite(direction.z);
   const float dx = float(direction.x), dy = float(direction.y), dz = float(direction.z); // to_embree's

@@ -179,6 +179,11 @@ private:
   // Writes a plane hit at t (nearest_plane's) into h; returns the tfar left to Embree.
   double plane_hit(const glm::dvec3& origin, const glm::dvec3& direction, const PlaneHit& ph, Hit& h) const;
   template <int N> void intersect_packets(std::span<const Ray> rays, std::span<Hit> hits) const;
+  // nearest_plane()'s parts that rays sharing an origin, or a direction, share: per plane j
+  // (of at most packet::kPlanes) its numerator dot(point - o, normal), o the origin as
+  // nearest_plane rounds it, or its denominator dot(normal, d), d the direction so rounded.
+  void plane_numerators(const glm::dvec3& origin, double* num) const;
+  void plane_denominators(const glm::dvec3& direction, double* denom) const;
   template <int N>
   void intersect_from(const glm::dvec3& origin, std::span<const glm::dvec3> directions,
                       std::span<Hit> hits) const;
