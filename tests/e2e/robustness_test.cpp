@@ -274,8 +274,11 @@ TEST(Robustness, InlineMeshArraysLoadWithoutTheirDocument) {
 // A render long enough to be interrupted in the middle (seconds, not milliseconds: about
 // 3 s on two cores of the development machine, which at 400x300 and 64 spp finished
 // within the tests' 0.7 s).
+// A render the signals below land in: 640x480 at 1024 spp takes about 10 s on 2 threads
+// here (it took 2.9 s at 256 spp once the lean batch path came, too close to the tests'
+// 0.3-0.7 s delays for a faster machine), and the tests stop it well before its end.
 std::filesystem::path slow_scene(const std::filesystem::path& dir) {
-  return write_text(dir / "slow.json", scene_text("slow.exr", 640, 480, 256));
+  return write_text(dir / "slow.json", scene_text("slow.exr", 640, 480, 1024));
 }
 
 void expect_no_temporary_files(const std::filesystem::path& dir) {
