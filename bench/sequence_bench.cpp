@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -117,6 +118,32 @@ const LoopReference& loop_reference(int threads) {
   throw std::logic_error("sequence_bench: no reference for " + std::to_string(threads) + " threads");
 }
 
+// Standard output sent to /dev/null while it lives: run_sequence prints its summary line
+// even when quiet (as `relray render --worldline -q` does), and this process's standard
+// output is Google Benchmark's report, which tools/bench.py reads as JSON.
+class StdoutSilenced {
+public:
+  StdoutSilenced() {
+    std::fflush(stdout);
+    saved_ = ::dup(1);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 1);
+    if (null >= 0) ::close(null);
+  }
+  ~StdoutSilenced() {
+    std::fflush(stdout);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 1);
+      ::close(saved_);
+    }
+  }
+  StdoutSilenced(const StdoutSilenced&) = delete;
+  StdoutSilenced& operator=(const StdoutSilenced&) = delete;
+
+private:
+  int saved_ = -1;
+};
+
 void BM_HundredFrameSequence(benchmark::State& state) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("relray_bench_seq_" + std::to_string(::getpid()));
@@ -137,7 +164,10 @@ void BM_HundredFrameSequence(benchmark::State& state) {
     o.quiet = true;
     const double c0 = cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
-    relray::cli::run_sequence(sc, o);
+    {
+      const StdoutSilenced silenced;
+      relray::cli::run_sequence(sc, o);
+    }
     seq_s = cpu_seconds() - c0;
     wall_ratio =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / (kFrames * ref.wall_s);

@@ -316,7 +316,8 @@ def micro(exe, reps):
                          check=True, capture_output=True, text=True).stdout
     rows, counters, sequences = {}, {}, {}
     for b in json.loads(out)["benchmarks"]:
-        if b.get("aggregate_name") != "median":
+        # (one repetition: Google Benchmark reports no aggregates, so the run itself)
+        if b.get("aggregate_name") != "median" and not (str(reps) == "1" and b.get("run_type") == "iteration"):
             continue
         name = b["run_name"]
         ips = b.get("items_per_second")
@@ -329,7 +330,7 @@ def micro(exe, reps):
     print(f"{'benchmark':40s} {'ns/item (median)':>18s} {'x baseline':>12s}")
     for name, ns in rows.items():
         ratio = f"{ns / base:12.2f}" if (ns and base) else " " * 12
-        print(f"{name:40s} {ns:18.1f} {ratio}")
+        print(f"{name:40s} {ns:18.1f} {ratio}" if ns else f"{name:40s} {'(no items)':>18s}")
     print("baseline: BM_BaselineEmbreePrimary = one Embree closest-hit query per primary ray, no shading")
     for name, (ratio, over) in counters.items():
         print(f"{name}: frames 2..10, whole frame / frame 1's tile loop = {ratio:.2f} (median); "
