@@ -138,8 +138,9 @@ public:
   // xyz[i] = Li(Ray{origin, directions[i]}, D[i]) for every i (primary rays: one origin,
   // the observer's event), the same sums in the same order, with the primary rays and then
   // the shadow rays traced in Embree packets (geometry::SceneGeometry::intersect/occluded
-  // over spans). (Where Embree's packets round a hit distance differently from its single
-  // rays, the shading follows the hit: geometry::SceneGeometry::intersect over spans.)
+  // over spans). Not always the per-ray Li's bits: Embree's packet traversal rounds a few
+  // hit distances a float ulp away from its single-ray traversal, and the shading follows
+  // the hit (images within 1e-5 per pixel: tests/e2e/fast_paths_test.cpp).
   void Li(const glm::dvec3& origin, std::span<const glm::dvec3> directions, std::span<const double> D,
           std::span<glm::dvec3> xyz, IntegratorCounters& c, BatchScratch& scratch) const;
   // The terms Li(ray, D) observes, for any D (shading in S does not depend on D).
